@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <span>
+#include <vector>
+
+namespace fuzzyq {
+
+// A 2-D float64 array as NumPy's .npy format 1.0 stores it: little-endian, C order.
+struct NpyMatrix {
+  std::size_t rows = 0;
+  std::size_t cols = 0;
+  std::vector<double> data;  // rows x cols, row-major
+};
+
+// Writes atomically (temporary file, then rename). Throws std::runtime_error on I/O failure.
+void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
+               std::size_t cols);
+
+// Reads a file written by write_npy or by numpy.save of a 2-D float64 C-order array. Throws
+// std::runtime_error naming the file and what is wrong with it.
+[[nodiscard]] NpyMatrix read_npy(const std::filesystem::path& path);
+
+}  // namespace fuzzyq

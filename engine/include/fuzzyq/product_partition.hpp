@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "fuzzyq/partition.hpp"
+
+namespace fuzzyq {
+
+// The d-dimensional product of 1-D triangular partitions (the paper's eq. 13): one fuzzy set per
+// combination (i_1, ..., i_d) of 1-D sets, with degree mu_{i_1}(x_1) * ... * mu_{i_d}(x_d).
+// Sets are numbered lexicographically over (i_1, ..., i_d), the last dimension fastest; that is also
+// the row order of theta.
+class ProductPartition {
+ public:
+  explicit ProductPartition(std::vector<TriangularPartition> dims);
+
+  [[nodiscard]] std::size_t dims() const noexcept { return dims_.size(); }
+  [[nodiscard]] const TriangularPartition& dim(std::size_t k) const { return dims_[k]; }
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  // The most nonzero memberships any point can have: 2^d.
+  [[nodiscard]] std::size_t max_nonzeros() const noexcept { return std::size_t{1} << dims_.size(); }
+  // Distance in set index between neighbours along dimension k.
+  [[nodiscard]] std::size_t stride(std::size_t k) const { return strides_[k]; }
+
+  // The center x_i of set i, written to out (size d).
+  void center(std::size_t i, std::span<double> out) const;
+  [[nodiscard]] std::vector<double> center(std::size_t i) const;
+
+  // The nonzero memberships of x in O(2^d + d log n): index[m], degree[m] for m < the returned count,
+  // at most max_nonzeros(). Corners with an exact zero degree are dropped; the degrees sum to 1 up to
+  // rounding. Coordinates outside a dimension's outer centers are clamped to them.
+  std::size_t membership(std::span<const double> x, std::span<std::int32_t> index,
+                         std::span<double> degree) const;
+
+ private:
+  std::vector<TriangularPartition> dims_;
+  std::vector<std::size_t> strides_;
+  std::size_t size_ = 1;
+};
+
+}  // namespace fuzzyq

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "fuzzyq/model.hpp"
+#include "fuzzyq/policy.hpp"
+
+namespace fuzzyq {
+
+// A closed-loop run: states x_0 .. x_K, actions u_0 .. u_{K-1}, rewards r_1 .. r_K, flat and
+// row-major. It stops early when the model reports a terminal state.
+struct Trajectory {
+  std::size_t state_dim = 0;
+  std::size_t action_dim = 0;
+  double sample_time = 1.0;
+  std::vector<double> states;   // (steps + 1) x state_dim
+  std::vector<double> actions;  // steps x action_dim
+  std::vector<double> rewards;  // steps
+  double discounted_return = 0.0;  // sum_k gamma^k r_{k+1}, eq. (1)
+  bool terminated = false;
+
+  [[nodiscard]] std::size_t steps() const noexcept { return rewards.size(); }
+};
+
+// Runs `policy` on the true dynamics of `model` from x0 for at most `steps` steps.
+[[nodiscard]] Trajectory simulate(const Model& model, const Policy& policy,
+                                  std::span<const double> x0, std::size_t steps, double gamma);
+
+}  // namespace fuzzyq

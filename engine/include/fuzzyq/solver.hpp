@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string_view>
+#include <vector>
+
+#include "fuzzyq/solver_options.hpp"
+#include "fuzzyq/transition_table.hpp"
+
+namespace fuzzyq {
+
+enum class Variant {
+  parallel,  // Algorithm 1: Jacobi sweeps, every entry from theta_tau, rows split over threads
+  serial,    // Algorithm 2: Gauss-Seidel sweeps, in place, rows in index order
+};
+
+enum class StopReason { converged, max_iterations, stopped_by_observer };
+
+[[nodiscard]] std::string_view to_string(Variant v) noexcept;
+[[nodiscard]] std::string_view to_string(StopReason r) noexcept;
+// Throws std::invalid_argument naming the text when it is neither "parallel" nor "serial".
+[[nodiscard]] Variant parse_variant(std::string_view text);
+
+// What an observer sees after each sweep.
+struct IterationReport {
+  Variant variant;
+  int iteration;        // tau, counting from 1
+  double delta;         // ||theta_tau - theta_tau-1||_inf
+  double target_delta;  // options.delta
+  double gamma;
+  double seconds;       // since the solve started
+};
+
+enum class ObserverAction { proceed, stop };
+
+// Called after every sweep on the calling thread; returning stop ends the solve with
+// StopReason::stopped_by_observer.
+using IterationObserver = std::function<ObserverAction(const IterationReport&)>;
+
+struct SolveResult {
+  Variant variant;
+  std::vector<double> theta;  // states x actions, row-major
+  std::size_t states = 0;
+  std::size_t actions = 0;
+  int iterations = 0;
+  std::vector<double> deltas;  // one per iteration
+  StopReason stop_reason = StopReason::max_iterations;
+  double seconds = 0.0;  // wall time of the sweeps
+  int threads = 1;       // threads the sweeps ran on
+
+  [[nodiscard]] bool converged() const noexcept { return stop_reason == StopReason::converged; }
+  [[nodiscard]] double final_delta() const noexcept { return deltas.empty() ? 0.0 : deltas.back(); }
+  // A posteriori bound on ||theta - theta*||_inf from the contraction property:
+  // gamma * delta / (1 - gamma) for the last delta.
+  [[nodiscard]] double error_bound(double gamma) const noexcept {
+    return gamma * final_delta() / (1.0 - gamma);
+  }
+};
+
+// Fuzzy Q-iteration from theta_0 = 0. Validates the options first.
+[[nodiscard]] SolveResult solve(const TransitionTable& table, Variant variant,
+                                const SolverOptions& options,
+                                const IterationObserver& observer = {});
+
+}  // namespace fuzzyq

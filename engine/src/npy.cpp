@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/npy.hpp"
+
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <fmt/format.h>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <stdexcept>
+#include <string>
+
+#include "fuzzyq/atomic_file.hpp"
+
+namespace fuzzyq {
+
+static_assert(std::endian::native == std::endian::little,
+              ".npy files are written as little-endian float64 straight from memory");
+
+namespace {
+constexpr char kMagic[] = "\x93NUMPY";
+constexpr std::size_t kMagicSize = 6;
+}  // namespace
+
+void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
+               std::size_t cols) {
+  if (data.size() != rows * cols) {
+    throw std::invalid_argument(fmt::format("write_npy: {} values do not fill a {} x {} array",
+                                            data.size(), rows, cols));
+  }
+  std::string header =
+      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}), }}", rows, cols);
+  // Format 1.0: magic (6) + version (2) + length (2) + header, padded with spaces and ended by a
+  // newline so that the data starts on a 64-byte boundary.
+  const std::size_t unpadded = kMagicSize + 4 + header.size() + 1;
+  header.append((64 - unpadded % 64) % 64, ' ');
+  header.push_back('\n');
+  if (header.size() > 65535) throw std::invalid_argument("write_npy: header too long");
+  write_file_atomically(path, [&](std::ostream& out) {
+    out.write(kMagic, kMagicSize);
+    const unsigned char version_and_length[4] = {1, 0, static_cast<unsigned char>(header.size() & 0xff),
+                                                 static_cast<unsigned char>(header.size() >> 8)};
+    out.write(reinterpret_cast<const char*>(version_and_length), 4);
+    out.write(header.data(), static_cast<std::streamsize>(header.size()));
+    out.write(reinterpret_cast<const char*>(data.data()),
+              static_cast<std::streamsize>(data.size() * sizeof(double)));
+  });
+}
+
+NpyMatrix read_npy(const std::filesystem::path& path) {
+  const auto fail = [&](const std::string& what) {
+    return std::runtime_error(fmt::format("'{}' is not a usable .npy matrix: {}", path.string(), what));
+  };
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("cannot open '{}' for reading", path.string()));
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+
+  if (bytes.size() < kMagicSize + 4 || bytes.compare(0, kMagicSize, kMagic, kMagicSize) != 0) {
+    throw fail("it does not start with the .npy magic string");
+  }
+  const auto major = static_cast<unsigned char>(bytes[6]);
+  std::size_t header_len = 0;
+  std::size_t header_start = 0;
+  if (major == 1) {
+    header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
+    header_start = 10;
+  } else if (major == 2 || major == 3) {
+    if (bytes.size() < 12) throw fail("truncated header");
+    for (int b = 3; b >= 0; --b) header_len = (header_len << 8) | static_cast<unsigned char>(bytes[8 + b]);
+    header_start = 12;
+  } else {
+    throw fail(fmt::format("format version {} is not supported", major));
+  }
+  if (bytes.size() < header_start + header_len) throw fail("truncated header");
+  const std::string header = bytes.substr(header_start, header_len);
+
+  std::smatch match;
+  if (!std::regex_search(header, match, std::regex(R"('descr'\s*:\s*'([^']*)')"))) {
+    throw fail("no 'descr' in the header");
+  }
+  if (match[1] != "<f8") throw fail(fmt::format("dtype '{}' is not little-endian float64 ('<f8')", match[1].str()));
+  if (!std::regex_search(header, match, std::regex(R"('fortran_order'\s*:\s*(True|False))"))) {
+    throw fail("no 'fortran_order' in the header");
+  }
+  if (match[1] != "False") throw fail("the array is in Fortran order; C order is required");
+  if (!std::regex_search(header, match, std::regex(R"('shape'\s*:\s*\(([^)]*)\))"))) {
+    throw fail("no 'shape' in the header");
+  }
+  std::smatch dims;
+  const std::string shape = match[1];
+  if (!std::regex_match(shape, dims, std::regex(R"(\s*(\d+)\s*,\s*(\d+)\s*,?\s*)"))) {
+    throw fail(fmt::format("shape ({}) is not 2-D", shape));
+  }
+  NpyMatrix m;
+  m.rows = std::stoull(dims[1]);
+  m.cols = std::stoull(dims[2]);
+  const std::size_t data_bytes = bytes.size() - header_start - header_len;
+  if (data_bytes != m.rows * m.cols * sizeof(double)) {
+    throw fail(fmt::format("shape ({}, {}) needs {} bytes of data, the file holds {}", m.rows, m.cols,
+                           m.rows * m.cols * sizeof(double), data_bytes));
+  }
+  m.data.resize(m.rows * m.cols);
+  std::memcpy(m.data.data(), bytes.data() + header_start + header_len, data_bytes);
+  return m;
+}
+
+}  // namespace fuzzyq

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/product_partition.hpp"
+
+#include <cassert>
+#include <fmt/format.h>
+#include <limits>
+#include <stdexcept>
+
+namespace fuzzyq {
+
+namespace {
+// Memberships are stored as 32-bit state indices (half the bytes of 64-bit ones in the hot loop).
+constexpr std::size_t kMaxStates = static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
+constexpr std::size_t kMaxDims = 20;  // 2^20 corners per point is already far past useful
+}  // namespace
+
+ProductPartition::ProductPartition(std::vector<TriangularPartition> dims) : dims_(std::move(dims)) {
+  if (dims_.empty()) throw std::invalid_argument("a product partition needs at least 1 dimension");
+  if (dims_.size() > kMaxDims) {
+    throw std::invalid_argument(
+        fmt::format("a product partition supports at most {} dimensions, got {}", kMaxDims,
+                    dims_.size()));
+  }
+  strides_.assign(dims_.size(), 1);
+  for (std::size_t k = dims_.size(); k-- > 0;) {
+    strides_[k] = size_;
+    size_ *= dims_[k].size();
+    if (size_ > kMaxStates) {
+      throw std::invalid_argument(
+          fmt::format("the product partition has more than {} sets", kMaxStates));
+    }
+  }
+}
+
+void ProductPartition::center(std::size_t i, std::span<double> out) const {
+  assert(out.size() == dims_.size());
+  for (std::size_t k = 0; k < dims_.size(); ++k) {
+    out[k] = dims_[k].center((i / strides_[k]) % dims_[k].size());
+  }
+}
+
+std::vector<double> ProductPartition::center(std::size_t i) const {
+  std::vector<double> x(dims_.size());
+  center(i, x);
+  return x;
+}
+
+std::size_t ProductPartition::membership(std::span<const double> x, std::span<std::int32_t> index,
+                                         std::span<double> degree) const {
+  assert(x.size() == dims_.size());
+  assert(index.size() >= max_nonzeros() && degree.size() >= max_nonzeros());
+  // Grow the list of corners one dimension at a time: each corner splits into its lower and upper
+  // neighbour along dimension k. Zero factors are skipped, so a point on a center of every
+  // dimension yields a single corner with degree exactly 1.
+  std::size_t count = 1;
+  index[0] = 0;
+  degree[0] = 1.0;
+  for (std::size_t k = 0; k < dims_.size(); ++k) {
+    const Bracket b = dims_[k].bracket(x[k]);
+    const auto base = static_cast<std::int32_t>(b.lower * strides_[k]);
+    const auto step = static_cast<std::int32_t>(strides_[k]);
+    const double w_hi = b.upper_weight;
+    const double w_lo = 1.0 - w_hi;
+    std::size_t next = count;
+    if (w_hi != 0.0) {
+      for (std::size_t m = 0; m < count; ++m) {
+        index[next] = index[m] + base + step;
+        degree[next] = degree[m] * w_hi;
+        ++next;
+      }
+    }
+    if (w_lo != 0.0) {
+      for (std::size_t m = 0; m < count; ++m) {
+        index[m] += base;
+        degree[m] *= w_lo;
+      }
+    } else {
+      // Only the upper corners survive: move them down over the lower ones.
+      for (std::size_t m = count; m < next; ++m) {
+        index[m - count] = index[m];
+        degree[m - count] = degree[m];
+      }
+      next -= count;
+    }
+    count = next;
+  }
+  return count;
+}
+
+}  // namespace fuzzyq

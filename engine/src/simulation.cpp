@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/simulation.hpp"
+
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace fuzzyq {
+
+Trajectory simulate(const Model& model, const Policy& policy, std::span<const double> x0,
+                    std::size_t steps, double gamma) {
+  const std::size_t d = model.state_dim();
+  const std::size_t du = model.action_dim();
+  if (x0.size() != d) {
+    throw std::invalid_argument(
+        fmt::format("initial state has {} components but the model's state has {}", x0.size(), d));
+  }
+  Trajectory t;
+  t.state_dim = d;
+  t.action_dim = du;
+  t.sample_time = model.sample_time();
+  t.states.assign(x0.begin(), x0.end());
+  t.states.reserve((steps + 1) * d);
+  std::vector<double> x(x0.begin(), x0.end()), u(du), next(d);
+  double discount = 1.0;
+  for (std::size_t k = 0; k < steps; ++k) {
+    policy.act(x, u);
+    const StepOutcome out = model.step(x, u, next);
+    t.actions.insert(t.actions.end(), u.begin(), u.end());
+    t.rewards.push_back(out.reward);
+    t.states.insert(t.states.end(), next.begin(), next.end());
+    t.discounted_return += discount * out.reward;
+    discount *= gamma;
+    x.swap(next);
+    if (out.terminal) {
+      t.terminated = true;
+      break;
+    }
+  }
+  return t;
+}
+
+}  // namespace fuzzyq

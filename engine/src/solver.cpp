@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/solver.hpp"
+
+#include <chrono>
+#include <fmt/format.h>
+#include <stdexcept>
+#include <utility>
+
+#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "thread_arena.hpp"
+
+namespace fuzzyq {
+
+std::string_view to_string(Variant v) noexcept {
+  return v == Variant::parallel ? "parallel" : "serial";
+}
+
+std::string_view to_string(StopReason r) noexcept {
+  switch (r) {
+    case StopReason::converged:
+      return "converged";
+    case StopReason::max_iterations:
+      return "max_iterations";
+    case StopReason::stopped_by_observer:
+      return "stopped_by_observer";
+  }
+  return "unknown";
+}
+
+Variant parse_variant(std::string_view text) {
+  if (text == "parallel") return Variant::parallel;
+  if (text == "serial") return Variant::serial;
+  throw std::invalid_argument(
+      fmt::format("unknown variant '{}' (known: parallel, serial)", text));
+}
+
+SolveResult solve(const TransitionTable& table, Variant variant, const SolverOptions& options,
+                  const IterationObserver& observer) {
+  validate(options);
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const kernels::CsrView view = table.view();
+  const std::size_t m = table.actions();
+
+  SolveResult result;
+  result.variant = variant;
+  result.states = table.states();
+  result.actions = m;
+  result.theta.assign(table.rows(), 0.0);  // theta_0 = 0 (Algorithms 1 and 2, line 1)
+  result.threads = variant == Variant::parallel ? detail::resolve_threads(options.threads) : 1;
+  std::vector<double> spare(variant == Variant::parallel ? table.rows() : 0);
+
+  // One sweep of the chosen algorithm; the parallel one double-buffers theta.
+  const auto sweep = [&]() -> double {
+    if (variant == Variant::serial) {
+      return kernels::gauss_seidel_sweep(view, m, options.gamma, result.theta);
+    }
+    const double change = kernels::jacobi_sweep(view, m, options.gamma, result.theta, spare);
+    result.theta.swap(spare);
+    return change;
+  };
+
+  detail::run_with_threads(result.threads, [&] {
+    while (result.iterations < options.max_iter) {
+      const double change = sweep();
+      ++result.iterations;
+      result.deltas.push_back(change);
+      const bool converged = change <= options.delta;
+      if (observer) {
+        const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        const ObserverAction action =
+            observer({variant, result.iterations, change, options.delta, options.gamma, seconds});
+        if (action == ObserverAction::stop && !converged) {
+          result.stop_reason = StopReason::stopped_by_observer;
+          return;
+        }
+      }
+      if (converged) {
+        result.stop_reason = StopReason::converged;
+        return;
+      }
+    }
+    result.stop_reason = StopReason::max_iterations;
+  });
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace fuzzyq

@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/solver_options.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace fuzzyq {
+
+void validate(const SolverOptions& o) {
+  if (!(o.gamma >= 0.0 && o.gamma < 1.0)) {
+    throw std::invalid_argument(fmt::format("gamma = {} is outside [0, 1)", o.gamma));
+  }
+  if (!(o.delta > 0.0) || !std::isfinite(o.delta)) {
+    throw std::invalid_argument(fmt::format("delta = {} must be a positive number", o.delta));
+  }
+  if (o.max_iter < 1) throw std::invalid_argument(fmt::format("max_iter = {} must be >= 1", o.max_iter));
+  if (o.threads < 0) throw std::invalid_argument(fmt::format("threads = {} must be >= 0", o.threads));
+}
+
+}  // namespace fuzzyq

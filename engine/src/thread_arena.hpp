@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// Runs work on a oneTBB arena of a chosen size, so that a thread count given by the user bounds
+// every parallel loop inside (0 means all cores).
+#include <fmt/format.h>
+#include <stdexcept>
+#include <tbb/task_arena.h>
+#include <utility>
+
+namespace fuzzyq::detail {
+
+inline int resolve_threads(int threads) {
+  if (threads < 0) throw std::invalid_argument(fmt::format("threads must be >= 0, got {}", threads));
+  return threads == 0 ? tbb::this_task_arena::max_concurrency() : threads;
+}
+
+template <class F>
+decltype(auto) run_with_threads(int threads, F&& work) {
+  tbb::task_arena arena(resolve_threads(threads));
+  return arena.execute(std::forward<F>(work));
+}
+
+}  // namespace fuzzyq::detail

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/transition_table.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace fuzzyq {
+
+TransitionTable::TransitionTable(std::size_t states, std::size_t actions,
+                                 std::vector<std::uint64_t> row_ptr, std::vector<std::int32_t> col,
+                                 std::vector<double> weight, std::vector<double> reward,
+                                 std::vector<std::uint8_t> terminal)
+    : states_(states),
+      actions_(actions),
+      row_ptr_(std::move(row_ptr)),
+      col_(std::move(col)),
+      weight_(std::move(weight)),
+      reward_(std::move(reward)),
+      terminal_(std::move(terminal)) {
+  const std::size_t rows = states_ * actions_;
+  if (states_ == 0 || actions_ == 0) {
+    throw std::invalid_argument(
+        fmt::format("a transition table needs states and actions, got {} x {}", states_, actions_));
+  }
+  if (reward_.size() != rows || terminal_.size() != rows || row_ptr_.size() != rows + 1) {
+    throw std::invalid_argument(fmt::format(
+        "transition table sizes disagree: {} x {} = {} rows, but {} rewards, {} terminal flags and "
+        "{} row pointers",
+        states_, actions_, rows, reward_.size(), terminal_.size(), row_ptr_.size()));
+  }
+  if (col_.size() != weight_.size() || row_ptr_.front() != 0 || row_ptr_.back() != col_.size()) {
+    throw std::invalid_argument(fmt::format(
+        "transition table has {} columns, {} weights, row pointers from {} to {}", col_.size(),
+        weight_.size(), row_ptr_.front(), row_ptr_.back()));
+  }
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (row_ptr_[r + 1] < row_ptr_[r]) {
+      throw std::invalid_argument(fmt::format("transition table row {} ends before it starts", r));
+    }
+    if (!std::isfinite(reward_[r])) {
+      throw std::invalid_argument(fmt::format("transition table row {} has reward {}", r, reward_[r]));
+    }
+  }
+  for (std::size_t k = 0; k < col_.size(); ++k) {
+    if (col_[k] < 0 || static_cast<std::size_t>(col_[k]) >= states_) {
+      throw std::invalid_argument(
+          fmt::format("transition table entry {} names state {} of {}", k, col_[k], states_));
+    }
+    if (!std::isfinite(weight_[k])) {
+      throw std::invalid_argument(fmt::format("transition table entry {} has weight {}", k, weight_[k]));
+    }
+  }
+}
+
+std::size_t TransitionTable::bytes() const noexcept {
+  return row_ptr_.size() * sizeof(std::uint64_t) + col_.size() * sizeof(std::int32_t) +
+         weight_.size() * sizeof(double) + reward_.size() * sizeof(double) +
+         terminal_.size() * sizeof(std::uint8_t);
+}
+
+kernels::CsrView TransitionTable::view() const noexcept {
+  return {row_ptr_, col_, weight_, reward_, terminal_};
+}
+
+}  // namespace fuzzyq

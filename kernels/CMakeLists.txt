@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: MIT
+# The hot loops over flat arrays. They know nothing of models or partitions; the engine reaches them
+# only through the declarations in include/fuzzyq/kernels/. reference/ holds the plain twins that the
+# tests use as the oracle.
+add_library(fuzzyq_kernels STATIC
+  src/jacobi_sweep.cpp
+  src/gauss_seidel_sweep.cpp
+  src/greedy_actions.cpp
+  reference/jacobi_sweep_reference.cpp
+  reference/gauss_seidel_sweep_reference.cpp
+  reference/greedy_actions_reference.cpp)
+add_library(fuzzyq::kernels ALIAS fuzzyq_kernels)
+target_include_directories(fuzzyq_kernels PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(fuzzyq_kernels PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:fuzzyq_flags>)

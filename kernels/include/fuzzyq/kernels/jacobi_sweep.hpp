@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+#include "fuzzyq/kernels/csr_view.hpp"
+
+namespace fuzzyq::kernels {
+
+// One sweep of parallel fuzzy Q-iteration (the paper's Algorithm 1, line 4, for every row):
+//   theta_next[r] = reward[r] + gamma * max_j' sum_k weight_k * theta[col_k * actions + j']
+// reading only theta (Jacobi). Returns ||theta_next - theta||_inf. Rows are split over oneTBB
+// threads of the calling arena; every row is computed by the same code in the same order, so the
+// result is bitwise identical for any thread count. theta and theta_next must not overlap.
+double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next);
+
+// The plain, single-threaded twin: the test oracle.
+double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> theta_next);
+
+}  // namespace fuzzyq::kernels

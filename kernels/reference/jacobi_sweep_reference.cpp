@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: MIT
+// The obvious loop of Algorithm 1: no blocking, no threads, no shared row body. This is the oracle
+// the fast kernel is compared with, so it stays as plain as the paper's formula.
+#include <cmath>
+
+#include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "row_value_reference.hpp"
+
+namespace fuzzyq::kernels {
+
+double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> theta_next) {
+  double change = 0.0;
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    theta_next[r] = reference::row_value(table, actions, gamma, theta.data(), r);
+    change = std::fmax(change, std::fabs(theta_next[r] - theta[r]));
+  }
+  return change;
+}
+
+}  // namespace fuzzyq::kernels

@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: MIT
+add_executable(fuzzyq_cli
+  main.cpp
+  cli_parse.cpp
+  logging.cpp
+  results_json.cpp
+  simulate_command.cpp
+  solve_command.cpp)
+set_target_properties(fuzzyq_cli PROPERTIES OUTPUT_NAME fuzzyq)
+target_link_libraries(fuzzyq_cli PRIVATE fuzzyq::fuzzyq CLI11::CLI11 nlohmann_json::nlohmann_json
+                      spdlog::spdlog fuzzyq_flags)
+install(TARGETS fuzzyq_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

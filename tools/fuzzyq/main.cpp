@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+// fuzzyq: the command line over libfuzzyq. Subcommands are added by their own files; this one only
+// parses, sets up logging and turns exceptions into one clear line and an exit status
+// (2: bad usage, 1: a failure while working).
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <fmt/format.h>
+
+#include "cli_parse.hpp"
+#include "fuzzyq/version.hpp"
+#include "logging.hpp"
+#include "simulate_command.hpp"
+#include "solve_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"fuzzyq: fuzzy Q-iteration for continuous-state control (libfuzzyq)"};
+  app.set_version_flag("--version", fuzzyq::version());
+  bool verbose = false;
+  bool quiet = false;
+  app.add_flag("-v,--verbose", verbose, "Log debug detail");
+  app.add_flag("-q,--quiet", quiet, "Log warnings and errors only");
+  app.require_subcommand(1);
+  app.parse_complete_callback([&] { fuzzyq::cli::configure_logging(verbose, quiet); });
+  fuzzyq::cli::add_solve_command(app);
+  fuzzyq::cli::add_simulate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const fuzzyq::cli::UsageError& e) {
+    fmt::print(stderr, "fuzzyq: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "fuzzyq: error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

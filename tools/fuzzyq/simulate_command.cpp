@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: MIT
+#include "simulate_command.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <iostream>
+#include <memory>
+#include <spdlog/spdlog.h>
+#include <sstream>
+#include <vector>
+
+#include "cli_parse.hpp"
+#include "fuzzyq/atomic_file.hpp"
+#include "fuzzyq/npy.hpp"
+#include "fuzzyq/policy.hpp"
+#include "fuzzyq/problem_registry.hpp"
+#include "fuzzyq/simulation.hpp"
+
+namespace fuzzyq::cli {
+
+namespace {
+
+struct SimulateArgs {
+  std::string problem = "navigation-uniform";
+  std::filesystem::path theta;
+  std::vector<std::string> x0;
+  std::string policy = "interpolated";
+  double seconds = 15.0;
+  double gamma = 0.98;
+  std::filesystem::path out;  // empty: stdout
+};
+
+std::vector<double> load_theta(const std::filesystem::path& path, const Problem& problem) {
+  NpyMatrix m;
+  try {
+    m = read_npy(path);
+  } catch (const std::exception& e) {
+    throw UsageError(fmt::format("--theta: {}", e.what()));
+  }
+  if (m.rows != problem.partition.size() || m.cols != problem.actions.size()) {
+    throw UsageError(fmt::format("--theta '{}' has shape ({}, {}) but problem '{}' needs ({}, {})",
+                                 path.string(), m.rows, m.cols, problem.name,
+                                 problem.partition.size(), problem.actions.size()));
+  }
+  return std::move(m.data);
+}
+
+void write_csv(std::ostream& out, const Problem& problem, const std::vector<Trajectory>& runs) {
+  const auto sn = problem.model->state_names();
+  const auto an = problem.model->action_names();
+  out << fmt::format("run,step,time,{},{},reward\n", fmt::join(sn, ","), fmt::join(an, ","));
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Trajectory& t = runs[k];
+    const auto state = [&](std::size_t s) {
+      return std::span<const double>(t.states.data() + s * t.state_dim, t.state_dim);
+    };
+    for (std::size_t s = 0; s < t.steps(); ++s) {
+      out << fmt::format("{},{},{:.10g},{:.17g},{:.17g},{:.17g}\n", k, s, s * t.sample_time,
+                         fmt::join(state(s), ","),
+                         fmt::join(std::span<const double>(t.actions.data() + s * t.action_dim, t.action_dim), ","),
+                         t.rewards[s]);
+    }
+    // The final state has no action or reward of its own: those cells stay empty.
+    out << fmt::format("{},{},{:.10g},{:.17g},{}\n", k, t.steps(), t.steps() * t.sample_time,
+                       fmt::join(state(t.steps()), ","), std::string(t.action_dim, ','));
+  }
+}
+
+void run_simulate(const SimulateArgs& args) {
+  const Problem problem = [&] {
+    try {
+      return make_problem(args.problem);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("--problem: {}", e.what()));
+    }
+  }();
+  if (!(args.gamma >= 0.0 && args.gamma < 1.0)) {
+    throw UsageError(fmt::format("--gamma {} is outside [0, 1)", args.gamma));
+  }
+  if (!(args.seconds > 0.0) || !std::isfinite(args.seconds)) {
+    throw UsageError(fmt::format("--seconds {} must be a positive number", args.seconds));
+  }
+  if (args.policy != "crisp" && args.policy != "interpolated") {
+    throw UsageError(fmt::format("--policy '{}' is not one of crisp, interpolated", args.policy));
+  }
+  std::vector<std::vector<double>> starts;
+  for (const std::string& text : args.x0) {
+    starts.push_back(parse_numbers(text, "--x0", problem.model->state_dim()));
+  }
+  std::vector<double> theta = load_theta(args.theta, problem);
+
+  std::unique_ptr<Policy> policy;
+  if (args.policy == "crisp") {
+    policy = std::make_unique<GreedyPolicy>(problem, std::move(theta));
+  } else {
+    policy = std::make_unique<InterpolatedPolicy>(problem, theta);
+  }
+  const auto steps = static_cast<std::size_t>(std::llround(args.seconds / problem.model->sample_time()));
+
+  std::vector<Trajectory> runs;
+  for (const auto& x0 : starts) {
+    runs.push_back(simulate(*problem.model, *policy, x0, steps, args.gamma));
+    spdlog::info("start [{}]: {} steps, discounted return {:.6g}", fmt::join(x0, ", "),
+                 runs.back().steps(), runs.back().discounted_return);
+  }
+  if (args.out.empty()) {
+    write_csv(std::cout, problem, runs);
+  } else {
+    write_file_atomically(args.out, [&](std::ostream& out) { write_csv(out, problem, runs); });
+    spdlog::info("wrote {}", args.out.string());
+  }
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Run a solved policy on the true dynamics");
+  cmd->add_option("--problem", args->problem, "navigation-uniform or navigation-varying")
+      ->capture_default_str();
+  cmd->add_option("--theta", args->theta, "theta-*.npy written by fuzzyq solve")->required();
+  cmd->add_option("--x0", args->x0, "Initial state cx,cy,vx,vy (repeat for several)")->required();
+  cmd->add_option("--policy", args->policy, "crisp or interpolated")->capture_default_str();
+  cmd->add_option("--seconds", args->seconds, "Simulated time")->capture_default_str();
+  cmd->add_option("--gamma", args->gamma, "Discount factor of the reported returns")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "CSV file to write (default: standard output)");
+  cmd->callback([args] { run_simulate(*args); });
+}
+
+}  // namespace fuzzyq::cli

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+#include "solve_command.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fmt/format.h>
+#include <memory>
+#include <spdlog/spdlog.h>
+#include <stdexcept>
+#include <vector>
+
+#include "cli_parse.hpp"
+#include "fuzzyq/npy.hpp"
+#include "fuzzyq/problem_registry.hpp"
+#include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+#include "fuzzyq/version.hpp"
+#include "logging.hpp"
+#include "results_json.hpp"
+
+namespace fuzzyq::cli {
+
+namespace {
+
+struct SolveArgs {
+  std::string problem = "navigation-uniform";
+  std::string variant = "both";
+  SolverOptions options;
+  std::filesystem::path out = "fuzzyq-results";
+};
+
+std::vector<Variant> chosen_variants(const std::string& text) {
+  if (text == "both") return {Variant::parallel, Variant::serial};
+  try {
+    return {parse_variant(text)};
+  } catch (const std::invalid_argument&) {
+    throw UsageError(fmt::format("--variant '{}' is not one of parallel, serial, both", text));
+  }
+}
+
+void print_table(const std::vector<SolveResult>& results, const SolverOptions& o, double compile_s) {
+  std::string head = fmt::format("{:<22}", "");
+  for (const auto& r : results) head += fmt::format("{:>16}", to_string(r.variant));
+  fmt::print("{}\n", head);
+  const auto row = [&](const char* name, auto&& cell) {
+    std::string line = fmt::format("{:<22}", name);
+    for (const auto& r : results) line += fmt::format("{:>16}", cell(r));
+    fmt::print("{}\n", line);
+  };
+  row("iterations", [](const SolveResult& r) { return fmt::format("{}", r.iterations); });
+  row("stop reason", [](const SolveResult& r) { return std::string(to_string(r.stop_reason)); });
+  row("final delta", [](const SolveResult& r) { return fmt::format("{:.6g}", r.final_delta()); });
+  row("bound on error", [&](const SolveResult& r) { return fmt::format("{:.6g}", r.error_bound(o.gamma)); });
+  row("threads", [](const SolveResult& r) { return fmt::format("{}", r.threads); });
+  row("compile seconds", [&](const SolveResult&) { return fmt::format("{:.4f}", compile_s); });
+  row("solve seconds", [](const SolveResult& r) { return fmt::format("{:.4f}", r.seconds); });
+}
+
+void run_solve(const SolveArgs& args) {
+  const std::vector<Variant> variants = chosen_variants(args.variant);
+  try {
+    validate(args.options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const Problem problem = [&] {
+    try {
+      return make_problem(args.problem);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("--problem: {}", e.what()));
+    }
+  }();
+
+  const auto start = std::chrono::steady_clock::now();
+  const TransitionTable table =
+      compile_transitions(problem, {args.options.threads, compile_progress_logger()});
+  const double compile_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::vector<SolveResult> results;
+  for (Variant v : variants) {
+    spdlog::info("solving {} with {} fuzzy Q-iteration (gamma {}, delta {})", problem.name,
+                 to_string(v), args.options.gamma, args.options.delta);
+    results.push_back(solve(table, v, args.options, solve_progress_logger()));
+    const SolveResult& r = results.back();
+    if (!r.converged()) {
+      spdlog::warn("{} stopped after {} iterations ({}) with delta {} > {}", to_string(v),
+                   r.iterations, to_string(r.stop_reason), r.final_delta(), args.options.delta);
+    }
+  }
+  print_table(results, args.options, compile_s);
+
+  // Everything is computed; only now touch the output directory.
+  nlohmann::json doc = problem_json(problem);
+  doc["library_version"] = version();
+  doc["gamma"] = args.options.gamma;
+  doc["delta"] = args.options.delta;
+  doc["max_iter"] = args.options.max_iter;
+  doc["threads_requested"] = args.options.threads;
+  doc["compile"] = {{"seconds", compile_s},
+                    {"rows", table.rows()},
+                    {"nonzeros", table.nonzeros()},
+                    {"bytes", table.bytes()},
+                    {"layout", "csr"}};
+  doc["variants"] = nlohmann::json::object();
+  std::filesystem::create_directories(args.out);
+  for (const SolveResult& r : results) {
+    const std::string name(to_string(r.variant));
+    const auto npy = args.out / fmt::format("theta-{}.npy", name);
+    write_npy(npy, r.theta, r.states, r.actions);
+    doc["variants"][name] = solve_json(r, args.options);
+    doc["variants"][name]["theta_file"] = npy.filename().string();
+  }
+  write_json(args.out / "results.json", doc);
+  spdlog::info("wrote {}", (args.out / "results.json").string());
+}
+
+}  // namespace
+
+void add_solve_command(CLI::App& app) {
+  auto args = std::make_shared<SolveArgs>();
+  CLI::App* cmd = app.add_subcommand("solve", "Compile a problem and run fuzzy Q-iteration");
+  cmd->add_option("--problem", args->problem, "navigation-uniform or navigation-varying")
+      ->capture_default_str();
+  cmd->add_option("--variant", args->variant, "parallel, serial or both")->capture_default_str();
+  cmd->add_option("--gamma", args->options.gamma, "Discount factor in [0, 1)")->capture_default_str();
+  cmd->add_option("--delta", args->options.delta, "Stop when ||theta_tau - theta_tau-1||_inf <= delta")
+      ->capture_default_str();
+  cmd->add_option("--max-iter", args->options.max_iter, "Most sweeps")->capture_default_str();
+  cmd->add_option("--threads", args->options.threads, "oneTBB threads, 0 for all cores")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Directory for results.json and theta-*.npy")
+      ->capture_default_str();
+  cmd->callback([args] { run_solve(*args); });
+}
+
+}  // namespace fuzzyq::cli
