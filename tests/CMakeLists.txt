@@ -1,1 +1,35 @@
 # SPDX-License-Identifier: MIT
+find_package(Catch2 CONFIG REQUIRED)
+include(Catch)
+
+add_executable(fuzzyq_tests
+  test_main.cpp
+  action_grid_test.cpp
+  cli_parse_test.cpp
+  kernels_test.cpp
+  navigation_test.cpp
+  npy_test.cpp
+  partition_test.cpp
+  policy_test.cpp
+  reproduction_test.cpp
+  solver_test.cpp
+  theory_test.cpp
+  transition_compiler_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/fuzzyq/cli_parse.cpp)
+target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/fuzzyq)
+target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq Catch2::Catch2 TBB::tbb fuzzyq_flags)
+catch_discover_tests(fuzzyq_tests)
+
+# The command line, end to end: exit codes, messages, and files that numpy and json parse.
+if(FUZZYQ_BUILD_TOOLS)
+  find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+  set(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh)
+  foreach(case solve_outputs bad_problem bad_gamma_high bad_gamma_negative bad_delta
+               bad_variant bad_theta_missing bad_theta_shape bad_theta_corrupt bad_x0_text
+               bad_x0_count simulate_outputs)
+    add_test(NAME cli.${case}
+             COMMAND bash ${cli_test} ${case} $<TARGET_FILE:fuzzyq_cli> ${DEBIAN_PYTHON}
+                     ${CMAKE_CURRENT_BINARY_DIR}/cli-work/${case})
+    set_tests_properties(cli.${case} PROPERTIES LABELS cli)
+  endforeach()
+endif()

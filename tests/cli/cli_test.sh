@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# End-to-end checks of the fuzzyq command line, one case per ctest test:
+#   cli_test.sh CASE FUZZYQ PYTHON WORKDIR
+# A bad-argument case passes when fuzzyq exits non-zero, prints a message naming the bad value, and
+# leaves no output file behind.
+set -euo pipefail
+case_name=$1 fuzzyq=$2 python=$3 work=$4
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# expect_error REGEX ARGS...: non-zero exit, REGEX on stderr, nothing written to out/.
+expect_error() {
+  local regex=$1
+  shift
+  local status=0
+  "$fuzzyq" "$@" >stdout.txt 2>stderr.txt || status=$?
+  cat stderr.txt
+  [ "$status" -ne 0 ] || fail "exit status 0 for: $*"
+  grep -Eq -- "$regex" stderr.txt || fail "stderr does not match /$regex/"
+  if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "output left behind: $(ls out)"; fi
+}
+
+solve_small() {
+  "$fuzzyq" --quiet solve --problem navigation-uniform --variant both --out solved >/dev/null
+}
+
+case "$case_name" in
+  solve_outputs)
+    "$fuzzyq" solve --out out | tee table.txt
+    grep -Eq '^iterations +343 +339$' table.txt || fail "table lacks 'iterations 343 339'"
+    "$python" - <<'PY'
+import json, numpy as np
+doc = json.load(open("out/results.json"))
+for key in ["problem", "gamma", "delta", "max_iter", "centers", "actions", "theta_rows", "theta_cols", "variants"]:
+    assert key in doc, key
+assert doc["problem"] == "navigation-uniform"
+assert [len(c) for c in doc["centers"]] == [9, 9, 3, 3]
+assert len(doc["actions"]) == 9 and doc["actions"][1] == [-1, 0]
+for name, iters in [("parallel", 343), ("serial", 339)]:
+    v = doc["variants"][name]
+    assert v["iterations"] == iters, (name, v["iterations"])
+    assert v["converged"] and v["stop_reason"] == "converged"
+    assert len(v["deltas"]) == iters and v["final_delta"] <= 0.01
+    assert abs(v["bound"] - 0.98 * v["final_delta"] / 0.02) < 1e-9
+    for key in ["seconds", "threads"]:
+        assert key in v, key
+    theta = np.load("out/" + v["theta_file"])
+    assert theta.shape == (729, 9) and theta.dtype == np.float64, theta.shape
+    assert theta.flags["C_CONTIGUOUS"]
+    # The goal center (0, 0, 0, 0) is row ((4 * 9 + 4) * 3 + 1) * 3 + 1; with u = (0, 0), column 4,
+    # it stays put and collects 10 every step: after tau parallel sweeps its value is
+    # 10 (1 - gamma^tau) / (1 - gamma), the largest of the table.
+    goal = theta[((4 * 9 + 4) * 3 + 1) * 3 + 1, 4]
+    # (Gauss-Seidel order lets other entries run ahead of it, so this holds for parallel only.)
+    if name == "parallel":
+        assert abs(goal - 10 * (1 - 0.98 ** iters) / 0.02) < 1e-9, goal
+        assert goal == theta.max(), (goal, theta.max())
+print("results.json and .npy files parse")
+PY
+    ! ls out | grep -q tmp || fail "temporary file left in out/"
+    ;;
+  bad_problem)
+    expect_error "unknown problem 'nowhere'" solve --problem nowhere --out out ;;
+  bad_gamma_high)
+    expect_error "gamma = 1.5 is outside \[0, 1\)" solve --gamma 1.5 --out out ;;
+  bad_gamma_negative)
+    expect_error "gamma = -0.2 is outside" solve --gamma -0.2 --out out ;;
+  bad_delta)
+    expect_error "delta = 0 must be a positive number" solve --delta 0 --out out ;;
+  bad_variant)
+    expect_error "--variant 'fast'" solve --variant fast --out out ;;
+  bad_theta_missing)
+    expect_error "cannot open 'nothing.npy'" simulate --theta nothing.npy --x0 1,1,0,0 --out out/t.csv ;;
+  bad_theta_shape)
+    solve_small
+    expect_error "has shape \(729, 9\) but problem 'navigation-varying' needs \(1404, 9\)" \
+      simulate --problem navigation-varying --theta solved/theta-serial.npy --x0 1,1,0,0 --out out/t.csv ;;
+  bad_theta_corrupt)
+    printf 'not numpy' > corrupt.npy
+    expect_error "corrupt.npy' is not a usable .npy matrix" \
+      simulate --theta corrupt.npy --x0 1,1,0,0 --out out/t.csv ;;
+  bad_x0_text)
+    solve_small
+    expect_error "--x0 '1,one,0,0': component 2" \
+      simulate --theta solved/theta-serial.npy --x0 1,one,0,0 --out out/t.csv ;;
+  bad_x0_count)
+    solve_small
+    expect_error "--x0 '1,1,0' has 3 components; 4 are needed" \
+      simulate --theta solved/theta-serial.npy --x0 1,1,0 --out out/t.csv ;;
+  simulate_outputs)
+    solve_small
+    mkdir -p out
+    "$fuzzyq" simulate --theta solved/theta-serial.npy --x0=-4,-4,0,0 --x0 3,2,0,0 --policy interpolated \
+      --seconds 15 --out out/runs.csv
+    "$python" - <<'PY'
+import csv
+rows = list(csv.DictReader(open("out/runs.csv")))
+assert list(rows[0].keys()) == ["run", "step", "time", "cx", "cy", "vx", "vy", "ux", "uy", "reward"]
+for run in ("0", "1"):
+    r = [row for row in rows if row["run"] == run]
+    assert len(r) == 76, len(r)            # 75 steps of 0.2 s and the final state
+    last = r[-1]
+    assert all(abs(float(last[k])) <= 0.1 for k in ("cx", "cy", "vx", "vy")), last
+    assert last["ux"] == "" and last["reward"] == ""
+print("trajectories reach the goal")
+PY
+    ;;
+  *) fail "unknown case $case_name" ;;
+esac
+echo "PASS: $case_name"

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/policy.hpp"
+#include "fuzzyq/simulation.hpp"
+#include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+
+namespace {
+
+struct Solved {
+  fuzzyq::Problem problem = fuzzyq::navigation_uniform_problem();
+  std::vector<double> theta;
+  Solved() {
+    const auto table = fuzzyq::compile_transitions(problem);
+    theta = fuzzyq::solve(table, fuzzyq::Variant::serial, {}).theta;
+  }
+};
+
+const Solved& solved() {
+  static const Solved s;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("at the centers both policies take the center's best action", "[policy]") {
+  const auto& s = solved();
+  const fuzzyq::GreedyPolicy crisp(s.problem, s.theta);
+  const fuzzyq::InterpolatedPolicy interp(s.problem, s.theta);
+  const std::size_t m = s.problem.actions.size();
+  std::vector<double> uc(2), ui(2);
+  for (std::size_t i = 0; i < s.problem.partition.size(); ++i) {
+    const auto x = s.problem.partition.center(i);
+    std::size_t best = 0;
+    for (std::size_t j = 1; j < m; ++j) best = s.theta[i * m + j] > s.theta[i * m + best] ? j : best;
+    CHECK(crisp.action_index(x) == best);
+    crisp.act(x, uc);
+    interp.act(x, ui);
+    CHECK(uc == s.problem.actions.action(best));
+    CHECK(ui == uc);
+  }
+}
+
+TEST_CASE("between centers the interpolated policy blends the centers' actions", "[policy]") {
+  const auto& s = solved();
+  const fuzzyq::InterpolatedPolicy interp(s.problem, s.theta);
+  // Halfway between two centers that differ only in cx, the action is the mean of theirs.
+  const auto& part = s.problem.partition;
+  const std::size_t a = 2 * part.stride(0) + 4 * part.stride(1) + 1 * part.stride(2) + 1;
+  const std::size_t b = a + part.stride(0);
+  const auto xa = part.center(a), xb = part.center(b);
+  std::vector<double> mid(4), ua(2), ub(2), um(2);
+  for (int k = 0; k < 4; ++k) mid[k] = 0.5 * (xa[k] + xb[k]);
+  interp.act(xa, ua);
+  interp.act(xb, ub);
+  interp.act(mid, um);
+  for (int k = 0; k < 2; ++k) CHECK(um[k] == Approx(0.5 * (ua[k] + ub[k])).margin(1e-14));
+}
+
+TEST_CASE("the interpolated policy brings the mass from each corner into the goal within 15 s",
+          "[policy][simulation]") {
+  const auto& s = solved();
+  const fuzzyq::InterpolatedPolicy interp(s.problem, s.theta);
+  for (double cx : {-5.0, 5.0}) {
+    for (double cy : {-5.0, 5.0}) {
+      const std::vector<double> x0{cx, cy, 0, 0};
+      const auto t = fuzzyq::simulate(*s.problem.model, interp, x0, 75, 0.98);  // 15 s at Ts 0.2
+      REQUIRE(t.steps() == 75);
+      // In the goal box for good from some step on.
+      std::size_t first_for_good = t.steps() + 1;
+      for (std::size_t k = t.steps() + 1; k-- > 0;) {
+        bool in = true;
+        for (int d = 0; d < 4; ++d) in = in && std::fabs(t.states[k * 4 + d]) <= 0.1;
+        if (!in) break;
+        first_for_good = k;
+      }
+      INFO("corner (" << cx << ", " << cy << ")");
+      CHECK(first_for_good < t.steps());
+      // The return is eq. (1) of the rewards the run collected.
+      double ret = 0.0, disc = 1.0;
+      for (double r : t.rewards) {
+        ret += disc * r;
+        disc *= 0.98;
+      }
+      CHECK(t.discounted_return == Approx(ret).epsilon(1e-14));
+      CHECK(t.discounted_return > 0.0);
+    }
+  }
+}
+
+TEST_CASE("a theta of the wrong size is refused", "[policy]") {
+  const auto p = fuzzyq::navigation_uniform_problem();
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(fuzzyq::GreedyPolicy(p, std::vector<double>(10)),
+                    Contains("theta has 10 entries but problem 'navigation-uniform' needs 729 states x 9 actions"));
+}

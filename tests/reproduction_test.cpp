@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+// The paper's experiment (section 6.1): gamma 0.98, delta 0.01, theta_0 = 0. The paper reports
+// parallel 343 and serial 339 iterations; these counts are pinned here, as HiGHS pins its own.
+#include <catch2/catch.hpp>
+
+#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/policy.hpp"
+#include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+#include "random_problem.hpp"
+
+using fuzzyq::Variant;
+
+TEST_CASE("uniform landscape: parallel 343 and serial 339 iterations, as in the paper", "[regression]") {
+  const auto problem = fuzzyq::navigation_uniform_problem();
+  const auto table = fuzzyq::compile_transitions(problem);
+  const fuzzyq::SolverOptions paper{0.98, 0.01, 1000, 0};
+  const auto par = fuzzyq::solve(table, Variant::parallel, paper);
+  const auto ser = fuzzyq::solve(table, Variant::serial, paper);
+  CHECK(par.iterations == 343);
+  CHECK(ser.iterations == 339);
+  CHECK(par.converged());
+  CHECK(ser.converged());
+  CHECK(par.deltas.size() == 343);
+
+  // Both land on the same theta within their bounds ...
+  const double apart = fuzzyq::test::max_abs_diff(par.theta, ser.theta);
+  CHECK(apart <= par.error_bound(0.98) + ser.error_bound(0.98));
+  // ... and choose the same action at every center.
+  CHECK(fuzzyq::center_actions(problem, par.theta) == fuzzyq::center_actions(problem, ser.theta));
+
+  // The parallel result is bitwise the same on any number of threads.
+  for (int threads : {1, 2, 4}) {
+    const auto again = fuzzyq::solve(table, Variant::parallel, {0.98, 0.01, 1000, threads});
+    CHECK(again.theta == par.theta);
+    CHECK(again.deltas == par.deltas);
+  }
+}
+
+TEST_CASE("varying landscape: iteration counts with our centers", "[regression]") {
+  const auto problem = fuzzyq::navigation_varying_problem();
+  const auto table = fuzzyq::compile_transitions(problem);
+  const fuzzyq::SolverOptions paper{0.98, 0.01, 1000, 0};
+  const auto par = fuzzyq::solve(table, Variant::parallel, paper);
+  const auto ser = fuzzyq::solve(table, Variant::serial, paper);
+  // The paper's centers for 6.2 are only drawn (Fig. 3); with ours (docs/REPRODUCTION.md) the
+  // counts are these.
+  CHECK(par.iterations == 343);
+  CHECK(ser.iterations == 338);
+  CHECK(fuzzyq::test::max_abs_diff(par.theta, ser.theta) <=
+        par.error_bound(0.98) + ser.error_bound(0.98));
+}

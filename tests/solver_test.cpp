@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "fuzzyq/solver.hpp"
+#include "random_problem.hpp"
+
+using Catch::Matchers::Contains;
+using fuzzyq::SolverOptions;
+using fuzzyq::Variant;
+
+TEST_CASE("options out of range are refused with their value", "[solver]") {
+  CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{1.0, 0.01, 10, 0}), Contains("gamma = 1 is outside [0, 1)"));
+  CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{-0.1, 0.01, 10, 0}), Contains("gamma = -0.1"));
+  CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{0.9, 0.0, 10, 0}), Contains("delta = 0"));
+  CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{0.9, 0.1, 0, 0}), Contains("max_iter = 0"));
+  CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{0.9, 0.1, 10, -2}), Contains("threads = -2"));
+  CHECK_THROWS_WITH(fuzzyq::parse_variant("jacobi"), Contains("unknown variant 'jacobi'"));
+}
+
+TEST_CASE("the solve stops at max_iter or when the observer asks", "[solver]") {
+  std::mt19937_64 rng(8);
+  const auto t = fuzzyq::test::random_table(rng, {});
+  const auto capped = fuzzyq::solve(t, Variant::parallel, {0.99, 1e-12, 7, 1});
+  CHECK(capped.iterations == 7);
+  CHECK(capped.stop_reason == fuzzyq::StopReason::max_iterations);
+  CHECK(capped.deltas.size() == 7);
+
+  int seen = 0;
+  const auto stopped = fuzzyq::solve(t, Variant::serial, {0.99, 1e-12, 1000, 1},
+                                     [&](const fuzzyq::IterationReport& r) {
+                                       ++seen;
+                                       CHECK(r.iteration == seen);
+                                       return r.iteration == 5 ? fuzzyq::ObserverAction::stop
+                                                               : fuzzyq::ObserverAction::proceed;
+                                     });
+  CHECK(stopped.iterations == 5);
+  CHECK(seen == 5);
+  CHECK(stopped.stop_reason == fuzzyq::StopReason::stopped_by_observer);
+}
+
+TEST_CASE("deltas are the sup-norm distance of successive iterates", "[solver]") {
+  std::mt19937_64 rng(10);
+  const auto t = fuzzyq::test::random_table(rng, {});
+  for (auto v : {Variant::parallel, Variant::serial}) {
+    std::vector<double> prev(t.rows(), 0.0);
+    for (int k = 1; k <= 5; ++k) {
+      const auto r = fuzzyq::solve(t, v, {0.9, 1e-15, k, 1});
+      CHECK(r.deltas.back() == fuzzyq::test::max_abs_diff(r.theta, prev));
+      prev = r.theta;
+    }
+  }
+}

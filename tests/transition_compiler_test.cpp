@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: MIT
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+
+namespace {
+
+void check_rows(const fuzzyq::Problem& p, const fuzzyq::TransitionTable& t) {
+  REQUIRE(t.rows() == p.partition.size() * p.actions.size());
+  std::vector<double> next(p.partition.dims());
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const std::size_t begin = t.row_ptr()[r], end = t.row_ptr()[r + 1];
+    REQUIRE(end > begin);
+    REQUIRE(end - begin <= p.partition.max_nonzeros());
+    double sum = 0.0;
+    std::vector<double> mean(p.partition.dims(), 0.0);
+    for (std::size_t k = begin; k < end; ++k) {
+      CHECK(t.weight()[k] > 0.0);
+      sum += t.weight()[k];
+      const auto c = p.partition.center(static_cast<std::size_t>(t.col()[k]));
+      for (std::size_t d = 0; d < c.size(); ++d) mean[d] += t.weight()[k] * c[d];
+    }
+    CHECK(sum == Approx(1.0).margin(1e-14));
+    // Triangular partitions reproduce affine functions, so the membership-weighted centers are the
+    // next state itself: the row really encodes f(x_i, u_j).
+    p.model->step(p.partition.center(r / p.actions.size()), p.actions.action(r % p.actions.size()),
+                  next);
+    for (std::size_t d = 0; d < next.size(); ++d) CHECK(mean[d] == Approx(next[d]).margin(1e-12));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("compiled CSR rows sum to 1 and encode the next state", "[compiler]") {
+  const auto uniform = fuzzyq::navigation_uniform_problem();
+  check_rows(uniform, fuzzyq::compile_transitions(uniform));
+  const auto varying = fuzzyq::navigation_varying_problem();
+  check_rows(varying, fuzzyq::compile_transitions(varying));
+}
+
+TEST_CASE("the compiled table does not depend on the thread count", "[compiler]") {
+  const auto p = fuzzyq::navigation_varying_problem();
+  const auto one = fuzzyq::compile_transitions(p, {1, {}});
+  for (int threads : {2, 4}) {
+    const auto many = fuzzyq::compile_transitions(p, {threads, {}});
+    CHECK(many.row_ptr() == one.row_ptr());
+    CHECK(many.col() == one.col());
+    CHECK(many.weight() == one.weight());
+    CHECK(many.reward() == one.reward());
+    CHECK(many.terminal() == one.terminal());
+  }
+}
+
+TEST_CASE("compile progress reaches the total", "[compiler]") {
+  const auto p = fuzzyq::navigation_uniform_problem();
+  std::size_t last = 0, total = 0;
+  fuzzyq::CompileOptions options;
+  options.on_progress = [&](const fuzzyq::CompileProgress& pr) {
+    last = pr.rows_done;
+    total = pr.rows_total;
+  };
+  const auto t = fuzzyq::compile_transitions(p, options);
+  CHECK(total == t.rows());
+  CHECK(last == t.rows());
+}
+
+TEST_CASE("a malformed transition table is refused", "[compiler]") {
+  using Catch::Matchers::Contains;
+  // 1 state x 1 action, one entry pointing at state 3 of 1.
+  CHECK_THROWS_WITH(fuzzyq::TransitionTable(1, 1, {0, 1}, {3}, {1.0}, {0.0}, {0}),
+                    Contains("names state 3 of 1"));
+  CHECK_THROWS_WITH(fuzzyq::TransitionTable(1, 1, {0, 1}, {0}, {1.0}, {NAN}, {0}),
+                    Contains("row 0 has reward nan"));
+  CHECK_THROWS_WITH(fuzzyq::TransitionTable(2, 1, {0, 1}, {0}, {1.0}, {0.0}, {0}),
+                    Contains("sizes disagree"));
+}
