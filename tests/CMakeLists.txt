@@ -33,3 +33,9 @@ if(FUZZYQ_BUILD_TOOLS)
     set_tests_properties(cli.${case} PROPERTIES LABELS cli)
   endforeach()
 endif()
+
+# Packaging: install, then build a consumer with find_package(fuzzyq) (Ginkgo's test_install).
+add_test(NAME install.find_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install-work)
+set_tests_properties(install.find_package PROPERTIES LABELS install PASS_REGULAR_EXPRESSION "parallel 343, serial 339")

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Configures and builds libfuzzyq, the fuzzyq tool, the tests and the benchmarks into build/.
+# Under CI (CI=true) warnings are errors. Extra arguments go to the configure step.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${FUZZYQ_BUILD_DIR:-$root/build}
+werror=OFF
+if [ "${CI:-}" = "true" ]; then werror=ON; fi
+generator=()
+if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
+    -DFUZZYQ_WERROR=$werror -DFUZZYQ_BUILD_BENCH=ON "$@"
+elif [ $# -gt 0 ] || [ "$werror" = ON ]; then
+  cmake "$build" -DFUZZYQ_WERROR=$werror "$@"
+fi
+cmake --build "$build" --parallel "$(nproc)"
