@@ -23,11 +23,12 @@ const fuzzyq::TransitionTable& paper_table() {
 }
 
 void set_row_counters(benchmark::State& state, std::size_t rows) {
-  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows) * static_cast<double>(state.iterations()),
-                                                benchmark::Counter::kIsRate);
-  state.counters["ns/row"] = benchmark::Counter(
-      static_cast<double>(rows) * static_cast<double>(state.iterations()) * 1e-9,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["rows/s"] =
+      benchmark::Counter(static_cast<double>(rows) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+  state.counters["ns/row"] =
+      benchmark::Counter(static_cast<double>(rows) * static_cast<double>(state.iterations()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_compile(benchmark::State& state) {
@@ -45,7 +46,10 @@ void BM_jacobi_sweep(benchmark::State& state) {
   std::vector<double> theta(t.rows(), 1.0), next(t.rows());
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    arena.execute([&] { benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(t.view(), t.actions(), 0.98, theta, next)); });
+    arena.execute([&] {
+      benchmark::DoNotOptimize(
+          fuzzyq::kernels::jacobi_sweep(t.view(), t.actions(), 0.98, theta, next));
+    });
   }
   set_row_counters(state, t.rows());
 }
@@ -55,7 +59,8 @@ void BM_gauss_seidel_sweep(benchmark::State& state) {
   const auto& t = paper_table();
   std::vector<double> theta(t.rows(), 1.0);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(fuzzyq::kernels::gauss_seidel_sweep(t.view(), t.actions(), 0.98, theta));
+    benchmark::DoNotOptimize(
+        fuzzyq::kernels::gauss_seidel_sweep(t.view(), t.actions(), 0.98, theta));
   }
   set_row_counters(state, t.rows());
 }
@@ -67,7 +72,8 @@ void BM_paper_experiment(benchmark::State& state) {
     const auto t = fuzzyq::compile_transitions(paper_problem());
     const auto par = fuzzyq::solve(t, fuzzyq::Variant::parallel, {});
     const auto ser = fuzzyq::solve(t, fuzzyq::Variant::serial, {});
-    if (par.iterations != 343 || ser.iterations != 339) state.SkipWithError("iteration counts changed");
+    if (par.iterations != 343 || ser.iterations != 339)
+      state.SkipWithError("iteration counts changed");
   }
 }
 BENCHMARK(BM_paper_experiment)->Unit(benchmark::kMillisecond)->UseRealTime();

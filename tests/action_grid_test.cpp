@@ -16,5 +16,6 @@ TEST_CASE("actions are numbered lexicographically, the last dimension fastest", 
 TEST_CASE("bad action values are refused", "[actions]") {
   using Catch::Matchers::Contains;
   CHECK_THROWS_WITH(fuzzyq::ActionGrid({{1, 1}}), Contains("lists the value 1 twice"));
-  CHECK_THROWS_WITH(fuzzyq::ActionGrid(std::vector<std::vector<double>>{std::vector<double>{}}), Contains("dimension 0 has no values"));
+  CHECK_THROWS_WITH(fuzzyq::ActionGrid(std::vector<std::vector<double>>{std::vector<double>{}}),
+                    Contains("dimension 0 has no values"));
 }

@@ -3,8 +3,8 @@
 
 #include "cli_parse.hpp"
 
-using fuzzyq::cli::parse_numbers;
 using Catch::Matchers::Contains;
+using fuzzyq::cli::parse_numbers;
 
 TEST_CASE("comma-separated numbers parse, and bad ones are named", "[cli]") {
   CHECK(parse_numbers("1,-2.5,0,3e-1", "--x0", 4) == std::vector<double>{1, -2.5, 0, 0.3});

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Every fast kernel against its plain reference twin, bitwise, on random tables and on 1, 2 and 4
 // threads (the Ginkgo habit: the reference is the oracle).
+#include <tbb/task_arena.h>
 #include <catch2/catch.hpp>
 #include <random>
-#include <tbb/task_arena.h>
 #include <vector>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"

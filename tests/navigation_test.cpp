@@ -14,8 +14,8 @@ namespace {
 
 // Eq. (11) with constant damping b is linear with constant input: per axis
 //   v(t) = u/b + (v0 - u/b) e^{-bt},  c(t) = c0 + (u/b) t + (v0 - u/b)(1 - e^{-bt}) / b.
-std::vector<double> closed_form(const std::vector<double>& x, const std::vector<double>& u, double b,
-                                double t) {
+std::vector<double> closed_form(const std::vector<double>& x, const std::vector<double>& u,
+                                double b, double t) {
   std::vector<double> next(4);
   for (int axis = 0; axis < 2; ++axis) {
     const double c0 = x[axis], v0 = x[2 + axis], ub = u[axis] / b;

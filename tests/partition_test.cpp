@@ -101,14 +101,15 @@ TEST_CASE("product memberships equal a brute-force evaluation of all N sets", "[
         std::vector<double> sparse(p.size(), 0.0);
         double sum = 0.0;
         for (std::size_t k = 0; k < n; ++k) {
-          CHECK(deg[k] > 0.0);  // exact zeros are dropped
+          CHECK(deg[k] > 0.0);                                     // exact zeros are dropped
           CHECK(sparse[static_cast<std::size_t>(idx[k])] == 0.0);  // each set at most once
           sparse[static_cast<std::size_t>(idx[k])] = deg[k];
           sum += deg[k];
         }
         CHECK(sum == Approx(1.0).margin(1e-14));
         const auto dense = brute_force(p, x);
-        for (std::size_t i = 0; i < p.size(); ++i) CHECK(sparse[i] == Approx(dense[i]).margin(1e-14));
+        for (std::size_t i = 0; i < p.size(); ++i)
+          CHECK(sparse[i] == Approx(dense[i]).margin(1e-14));
       }
     }
   }
@@ -167,7 +168,8 @@ TEST_CASE("affine functions are reproduced exactly inside the grid", "[partition
       const auto x = random_point(rng, p, 0.0);
       const std::size_t n = p.membership(x, idx, deg);
       double interp = 0.0;
-      for (std::size_t k = 0; k < n; ++k) interp += deg[k] * g(p.center(static_cast<std::size_t>(idx[k])));
+      for (std::size_t k = 0; k < n; ++k)
+        interp += deg[k] * g(p.center(static_cast<std::size_t>(idx[k])));
       CHECK(interp == Approx(g(x)).margin(1e-11));
     }
   }
@@ -176,7 +178,8 @@ TEST_CASE("affine functions are reproduced exactly inside the grid", "[partition
 TEST_CASE("bad centers are refused with the offending value", "[partition]") {
   using Catch::Matchers::Contains;
   CHECK_THROWS_WITH(TriangularPartition({1.0}), Contains("at least 2 centers, got 1"));
-  CHECK_THROWS_WITH(TriangularPartition({0.0, 2.0, 1.0}), Contains("center 2 = 1 follows center 1 = 2"));
+  CHECK_THROWS_WITH(TriangularPartition({0.0, 2.0, 1.0}),
+                    Contains("center 2 = 1 follows center 1 = 2"));
   CHECK_THROWS_WITH(TriangularPartition({0.0, 0.0}), Contains("strictly increasing"));
   CHECK_THROWS_WITH(TriangularPartition({0.0, NAN}), Contains("center 1 is not finite"));
   CHECK_THROWS_WITH(TriangularPartition::uniform(1.0, 1.0, 3), Contains("lower < upper"));

@@ -36,7 +36,8 @@ TEST_CASE("at the centers both policies take the center's best action", "[policy
   for (std::size_t i = 0; i < s.problem.partition.size(); ++i) {
     const auto x = s.problem.partition.center(i);
     std::size_t best = 0;
-    for (std::size_t j = 1; j < m; ++j) best = s.theta[i * m + j] > s.theta[i * m + best] ? j : best;
+    for (std::size_t j = 1; j < m; ++j)
+      best = s.theta[i * m + j] > s.theta[i * m + best] ? j : best;
     CHECK(crisp.action_index(x) == best);
     crisp.act(x, uc);
     interp.act(x, ui);
@@ -95,6 +96,8 @@ TEST_CASE("the interpolated policy brings the mass from each corner into the goa
 TEST_CASE("a theta of the wrong size is refused", "[policy]") {
   const auto p = fuzzyq::navigation_uniform_problem();
   using Catch::Matchers::Contains;
-  CHECK_THROWS_WITH(fuzzyq::GreedyPolicy(p, std::vector<double>(10)),
-                    Contains("theta has 10 entries but problem 'navigation-uniform' needs 729 states x 9 actions"));
+  CHECK_THROWS_WITH(
+      fuzzyq::GreedyPolicy(p, std::vector<double>(10)),
+      Contains(
+          "theta has 10 entries but problem 'navigation-uniform' needs 729 states x 9 actions"));
 }

@@ -50,7 +50,8 @@ inline TransitionTable random_table(std::mt19937_64& rng, const RandomTableSpec&
                          std::move(rewards), std::move(terminal));
 }
 
-inline std::vector<double> random_vector(std::mt19937_64& rng, std::size_t n, double lo, double hi) {
+inline std::vector<double> random_vector(std::mt19937_64& rng, std::size_t n, double lo,
+                                         double hi) {
   std::uniform_real_distribution<double> d(lo, hi);
   std::vector<double> v(n);
   for (double& x : v) x = d(rng);
@@ -59,7 +60,8 @@ inline std::vector<double> random_vector(std::mt19937_64& rng, std::size_t n, do
 
 inline double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
   double m = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, a[i] > b[i] ? a[i] - b[i] : b[i] - a[i]);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    m = std::max(m, a[i] > b[i] ? a[i] - b[i] : b[i] - a[i]);
   return m;
 }
 

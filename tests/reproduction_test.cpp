@@ -2,6 +2,7 @@
 // The paper's experiment (section 6.1): gamma 0.98, delta 0.01, theta_0 = 0. The paper reports
 // parallel 343 and serial 339 iterations; these counts are pinned here, as HiGHS pins its own.
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "fuzzyq/navigation_problem.hpp"
 #include "fuzzyq/policy.hpp"
@@ -11,7 +12,8 @@
 
 using fuzzyq::Variant;
 
-TEST_CASE("uniform landscape: parallel 343 and serial 339 iterations, as in the paper", "[regression]") {
+TEST_CASE("uniform landscape: parallel 343 and serial 339 iterations, as in the paper",
+          "[regression]") {
   const auto problem = fuzzyq::navigation_uniform_problem();
   const auto table = fuzzyq::compile_transitions(problem);
   const fuzzyq::SolverOptions paper{0.98, 0.01, 1000, 0};
@@ -22,6 +24,11 @@ TEST_CASE("uniform landscape: parallel 343 and serial 339 iterations, as in the 
   CHECK(par.converged());
   CHECK(ser.converged());
   CHECK(par.deltas.size() == 343);
+  // Why 343: the goal center with u = 0 stays put and earns 10 every step, so its entry changes by
+  // exactly 10 gamma^(tau-1) in sweep tau, the most the contraction allows (docs/REPRODUCTION.md).
+  for (std::size_t k = 0; k < par.deltas.size(); ++k) {
+    CHECK(par.deltas[k] == Approx(10.0 * std::pow(0.98, static_cast<double>(k))).margin(1e-12));
+  }
 
   // Both land on the same theta within their bounds ...
   const double apart = fuzzyq::test::max_abs_diff(par.theta, ser.theta);

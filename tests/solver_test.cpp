@@ -10,7 +10,8 @@ using fuzzyq::SolverOptions;
 using fuzzyq::Variant;
 
 TEST_CASE("options out of range are refused with their value", "[solver]") {
-  CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{1.0, 0.01, 10, 0}), Contains("gamma = 1 is outside [0, 1)"));
+  CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{1.0, 0.01, 10, 0}),
+                    Contains("gamma = 1 is outside [0, 1)"));
   CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{-0.1, 0.01, 10, 0}), Contains("gamma = -0.1"));
   CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{0.9, 0.0, 10, 0}), Contains("delta = 0"));
   CHECK_THROWS_WITH(fuzzyq::validate(SolverOptions{0.9, 0.1, 0, 0}), Contains("max_iter = 0"));
@@ -27,13 +28,12 @@ TEST_CASE("the solve stops at max_iter or when the observer asks", "[solver]") {
   CHECK(capped.deltas.size() == 7);
 
   int seen = 0;
-  const auto stopped = fuzzyq::solve(t, Variant::serial, {0.99, 1e-12, 1000, 1},
-                                     [&](const fuzzyq::IterationReport& r) {
-                                       ++seen;
-                                       CHECK(r.iteration == seen);
-                                       return r.iteration == 5 ? fuzzyq::ObserverAction::stop
-                                                               : fuzzyq::ObserverAction::proceed;
-                                     });
+  const auto stopped = fuzzyq::solve(
+      t, Variant::serial, {0.99, 1e-12, 1000, 1}, [&](const fuzzyq::IterationReport& r) {
+        ++seen;
+        CHECK(r.iteration == seen);
+        return r.iteration == 5 ? fuzzyq::ObserverAction::stop : fuzzyq::ObserverAction::proceed;
+      });
   CHECK(stopped.iterations == 5);
   CHECK(seen == 5);
   CHECK(stopped.stop_reason == fuzzyq::StopReason::stopped_by_observer);

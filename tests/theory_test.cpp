@@ -19,13 +19,15 @@ using fuzzyq::test::random_vector;
 
 namespace {
 
-std::vector<double> ptf(const fuzzyq::TransitionTable& t, double gamma, const std::vector<double>& theta) {
+std::vector<double> ptf(const fuzzyq::TransitionTable& t, double gamma,
+                        const std::vector<double>& theta) {
   std::vector<double> out(theta.size());
   fuzzyq::kernels::jacobi_sweep_reference(t.view(), t.actions(), gamma, theta, out);
   return out;
 }
 
-std::vector<double> serial_map(const fuzzyq::TransitionTable& t, double gamma, std::vector<double> theta) {
+std::vector<double> serial_map(const fuzzyq::TransitionTable& t, double gamma,
+                               std::vector<double> theta) {
   fuzzyq::kernels::gauss_seidel_sweep_reference(t.view(), t.actions(), gamma, theta);
   return theta;
 }
@@ -50,7 +52,8 @@ TEST_CASE("PTF and the serial sweep are gamma-contractions in the infinity norm"
     const auto b = random_vector(rng, t.rows(), -100, 100);
     const double dist = max_abs_diff(a, b);
     CHECK(max_abs_diff(ptf(t, gamma, a), ptf(t, gamma, b)) <= gamma * dist * (1 + 1e-12));
-    CHECK(max_abs_diff(serial_map(t, gamma, a), serial_map(t, gamma, b)) <= gamma * dist * (1 + 1e-12));
+    CHECK(max_abs_diff(serial_map(t, gamma, a), serial_map(t, gamma, b)) <=
+          gamma * dist * (1 + 1e-12));
   }
 }
 
@@ -67,7 +70,8 @@ TEST_CASE("PTF is monotone (Lemma 1)", "[theory]") {
   }
 }
 
-TEST_CASE("from theta_0 = 0, serial stays between parallel and theta* (Proposition 3)", "[theory]") {
+TEST_CASE("from theta_0 = 0, serial stays between parallel and theta* (Proposition 3)",
+          "[theory]") {
   std::mt19937_64 rng(3);
   for (int trial = 0; trial < 100; ++trial) {
     const auto t = random_problem(rng, trial);  // rewards >= 0, so 0 <= PTF(0) <= theta*
@@ -124,8 +128,8 @@ TEST_CASE("parallel and serial reach the same fixed point, within their bounds",
 
 namespace {
 
-// A chain of n states on integer centers 0..n-1; actions move one step left, stay, or right; reward 1
-// in the goal state. On the centers every Q-function is a fixed point of FP (epsilon = 0 in
+// A chain of n states on integer centers 0..n-1; actions move one step left, stay, or right; reward
+// 1 in the goal state. On the centers every Q-function is a fixed point of FP (epsilon = 0 in
 // Proposition 4), and Q* is known in closed form:
 //   V*(s) = gamma^|s - g| / (1 - gamma),  Q*(s, u) = [s = g] + gamma V*(clamp(s + u)).
 class ChainModel final : public fuzzyq::Model {
@@ -147,7 +151,8 @@ class ChainModel final : public fuzzyq::Model {
 
 }  // namespace
 
-TEST_CASE("an exactly representable Q-function is recovered (Proposition 4, epsilon = 0)", "[theory]") {
+TEST_CASE("an exactly representable Q-function is recovered (Proposition 4, epsilon = 0)",
+          "[theory]") {
   const int n = 15, goal = 9;
   std::vector<double> centers;
   for (int i = 0; i < n; ++i) centers.push_back(i);
@@ -163,7 +168,8 @@ TEST_CASE("an exactly representable Q-function is recovered (Proposition 4, epsi
     for (int s = 0; s < n; ++s) {
       for (int a = 0; a < 3; ++a) {
         const int next = std::clamp(s + a - 1, 0, n - 1);
-        const double q = (s == goal ? 1.0 : 0.0) + gamma * std::pow(gamma, std::abs(next - goal)) / (1 - gamma);
+        const double q =
+            (s == goal ? 1.0 : 0.0) + gamma * std::pow(gamma, std::abs(next - goal)) / (1 - gamma);
         worst = std::max(worst, std::fabs(r.theta[static_cast<std::size_t>(s * 3 + a)] - q));
       }
     }

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/action_grid.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <fmt/format.h>
 #include <stdexcept>
 
 namespace fuzzyq {

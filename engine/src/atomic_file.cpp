@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/atomic_file.hpp"
 
-#include <atomic>
 #include <fmt/format.h>
+#include <unistd.h>
+#include <atomic>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace fuzzyq {
 

@@ -56,8 +56,8 @@ StepOutcome NavigationModel::step(std::span<const double> x, std::span<const dou
     ds[3] = uy - b * s[3];
   };
   State s{x[0], x[1], x[2], x[3]};
-  auto stepper =
-      odeint::make_controlled(settings_.abs_tol, settings_.rel_tol, odeint::runge_kutta_dopri5<State>());
+  auto stepper = odeint::make_controlled(settings_.abs_tol, settings_.rel_tol,
+                                         odeint::runge_kutta_dopri5<State>());
   // Start with the whole interval: the controller shrinks the step until the error estimate passes.
   odeint::integrate_adaptive(stepper, rhs, s, 0.0, settings_.sample_time, settings_.sample_time);
 
@@ -68,7 +68,8 @@ StepOutcome NavigationModel::step(std::span<const double> x, std::span<const dou
   next[2] = std::clamp(s[2], -v, v);
   next[3] = std::clamp(s[3], -v, v);
 
-  const double norm = std::max({std::fabs(x[0]), std::fabs(x[1]), std::fabs(x[2]), std::fabs(x[3])});
+  const double norm =
+      std::max({std::fabs(x[0]), std::fabs(x[1]), std::fabs(x[2]), std::fabs(x[3])});
   return {norm <= settings_.goal_radius ? settings_.goal_reward : 0.0, false};
 }
 

@@ -26,7 +26,8 @@ std::vector<std::vector<double>> paper_force_values() { return {{-1, 0, 1}, {-1,
 namespace {
 Problem navigation(std::string name, DampingLandscape damping, std::vector<double> cx,
                    std::vector<double> cy) {
-  ProductPartition partition({TriangularPartition(std::move(cx)), TriangularPartition(std::move(cy)),
+  ProductPartition partition({TriangularPartition(std::move(cx)),
+                              TriangularPartition(std::move(cy)),
                               TriangularPartition(paper_velocity_centers()),
                               TriangularPartition(paper_velocity_centers())});
   return Problem{std::move(name), std::make_shared<NavigationModel>(std::move(damping)),

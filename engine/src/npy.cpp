@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/npy.hpp"
 
+#include <fmt/format.h>
 #include <bit>
 #include <cstdint>
 #include <cstring>
-#include <fmt/format.h>
 #include <fstream>
 #include <iterator>
 #include <regex>
@@ -26,8 +26,8 @@ constexpr std::size_t kMagicSize = 6;
 void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
                std::size_t cols) {
   if (data.size() != rows * cols) {
-    throw std::invalid_argument(fmt::format("write_npy: {} values do not fill a {} x {} array",
-                                            data.size(), rows, cols));
+    throw std::invalid_argument(
+        fmt::format("write_npy: {} values do not fill a {} x {} array", data.size(), rows, cols));
   }
   std::string header =
       fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}), }}", rows, cols);
@@ -39,7 +39,8 @@ void write_npy(const std::filesystem::path& path, std::span<const double> data, 
   if (header.size() > 65535) throw std::invalid_argument("write_npy: header too long");
   write_file_atomically(path, [&](std::ostream& out) {
     out.write(kMagic, kMagicSize);
-    const unsigned char version_and_length[4] = {1, 0, static_cast<unsigned char>(header.size() & 0xff),
+    const unsigned char version_and_length[4] = {1, 0,
+                                                 static_cast<unsigned char>(header.size() & 0xff),
                                                  static_cast<unsigned char>(header.size() >> 8)};
     out.write(reinterpret_cast<const char*>(version_and_length), 4);
     out.write(header.data(), static_cast<std::streamsize>(header.size()));
@@ -50,7 +51,8 @@ void write_npy(const std::filesystem::path& path, std::span<const double> data, 
 
 NpyMatrix read_npy(const std::filesystem::path& path) {
   const auto fail = [&](const std::string& what) {
-    return std::runtime_error(fmt::format("'{}' is not a usable .npy matrix: {}", path.string(), what));
+    return std::runtime_error(
+        fmt::format("'{}' is not a usable .npy matrix: {}", path.string(), what));
   };
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("cannot open '{}' for reading", path.string()));
@@ -67,7 +69,8 @@ NpyMatrix read_npy(const std::filesystem::path& path) {
     header_start = 10;
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) throw fail("truncated header");
-    for (int b = 3; b >= 0; --b) header_len = (header_len << 8) | static_cast<unsigned char>(bytes[8 + b]);
+    for (int b = 3; b >= 0; --b)
+      header_len = (header_len << 8) | static_cast<unsigned char>(bytes[8 + b]);
     header_start = 12;
   } else {
     throw fail(fmt::format("format version {} is not supported", major));
@@ -79,7 +82,8 @@ NpyMatrix read_npy(const std::filesystem::path& path) {
   if (!std::regex_search(header, match, std::regex(R"('descr'\s*:\s*'([^']*)')"))) {
     throw fail("no 'descr' in the header");
   }
-  if (match[1] != "<f8") throw fail(fmt::format("dtype '{}' is not little-endian float64 ('<f8')", match[1].str()));
+  if (match[1] != "<f8")
+    throw fail(fmt::format("dtype '{}' is not little-endian float64 ('<f8')", match[1].str()));
   if (!std::regex_search(header, match, std::regex(R"('fortran_order'\s*:\s*(True|False))"))) {
     throw fail("no 'fortran_order' in the header");
   }
@@ -97,8 +101,8 @@ NpyMatrix read_npy(const std::filesystem::path& path) {
   m.cols = std::stoull(dims[2]);
   const std::size_t data_bytes = bytes.size() - header_start - header_len;
   if (data_bytes != m.rows * m.cols * sizeof(double)) {
-    throw fail(fmt::format("shape ({}, {}) needs {} bytes of data, the file holds {}", m.rows, m.cols,
-                           m.rows * m.cols * sizeof(double), data_bytes));
+    throw fail(fmt::format("shape ({}, {}) needs {} bytes of data, the file holds {}", m.rows,
+                           m.cols, m.rows * m.cols * sizeof(double), data_bytes));
   }
   m.data.resize(m.rows * m.cols);
   std::memcpy(m.data.data(), bytes.data() + header_start + header_len, data_bytes);

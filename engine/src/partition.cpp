@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/partition.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <stdexcept>
 
 namespace fuzzyq {
 
-TriangularPartition::TriangularPartition(std::vector<double> centers) : centers_(std::move(centers)) {
+TriangularPartition::TriangularPartition(std::vector<double> centers)
+    : centers_(std::move(centers)) {
   if (centers_.size() < 2) {
     throw std::invalid_argument(
         fmt::format("a triangular partition needs at least 2 centers, got {}", centers_.size()));
@@ -26,7 +27,8 @@ TriangularPartition::TriangularPartition(std::vector<double> centers) : centers_
 }
 
 TriangularPartition TriangularPartition::uniform(double lower, double upper, std::size_t n) {
-  if (n < 2) throw std::invalid_argument(fmt::format("a uniform partition needs n >= 2, got {}", n));
+  if (n < 2)
+    throw std::invalid_argument(fmt::format("a uniform partition needs n >= 2, got {}", n));
   if (!(upper > lower)) {
     throw std::invalid_argument(
         fmt::format("a uniform partition needs lower < upper, got [{}, {}]", lower, upper));

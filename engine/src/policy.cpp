@@ -13,9 +13,9 @@ namespace {
 void check_theta_size(const Problem& p, std::size_t size) {
   const std::size_t want = p.partition.size() * p.actions.size();
   if (size != want) {
-    throw std::invalid_argument(fmt::format(
-        "theta has {} entries but problem '{}' needs {} states x {} actions = {}", size, p.name,
-        p.partition.size(), p.actions.size(), want));
+    throw std::invalid_argument(
+        fmt::format("theta has {} entries but problem '{}' needs {} states x {} actions = {}", size,
+                    p.name, p.partition.size(), p.actions.size(), want));
   }
 }
 }  // namespace

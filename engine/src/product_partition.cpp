@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/product_partition.hpp"
 
-#include <cassert>
 #include <fmt/format.h>
+#include <cassert>
 #include <limits>
 #include <stdexcept>
 
@@ -10,16 +10,16 @@ namespace fuzzyq {
 
 namespace {
 // Memberships are stored as 32-bit state indices (half the bytes of 64-bit ones in the hot loop).
-constexpr std::size_t kMaxStates = static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
+constexpr std::size_t kMaxStates =
+    static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
 constexpr std::size_t kMaxDims = 20;  // 2^20 corners per point is already far past useful
 }  // namespace
 
 ProductPartition::ProductPartition(std::vector<TriangularPartition> dims) : dims_(std::move(dims)) {
   if (dims_.empty()) throw std::invalid_argument("a product partition needs at least 1 dimension");
   if (dims_.size() > kMaxDims) {
-    throw std::invalid_argument(
-        fmt::format("a product partition supports at most {} dimensions, got {}", kMaxDims,
-                    dims_.size()));
+    throw std::invalid_argument(fmt::format(
+        "a product partition supports at most {} dimensions, got {}", kMaxDims, dims_.size()));
   }
   strides_.assign(dims_.size(), 1);
   for (std::size_t k = dims_.size(); k-- > 0;) {

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/solver.hpp"
 
-#include <chrono>
 #include <fmt/format.h>
+#include <chrono>
 #include <stdexcept>
 #include <utility>
 
@@ -31,8 +31,7 @@ std::string_view to_string(StopReason r) noexcept {
 Variant parse_variant(std::string_view text) {
   if (text == "parallel") return Variant::parallel;
   if (text == "serial") return Variant::serial;
-  throw std::invalid_argument(
-      fmt::format("unknown variant '{}' (known: parallel, serial)", text));
+  throw std::invalid_argument(fmt::format("unknown variant '{}' (known: parallel, serial)", text));
 }
 
 SolveResult solve(const TransitionTable& table, Variant variant, const SolverOptions& options,

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/solver_options.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <stdexcept>
 
 namespace fuzzyq {
@@ -14,8 +14,10 @@ void validate(const SolverOptions& o) {
   if (!(o.delta > 0.0) || !std::isfinite(o.delta)) {
     throw std::invalid_argument(fmt::format("delta = {} must be a positive number", o.delta));
   }
-  if (o.max_iter < 1) throw std::invalid_argument(fmt::format("max_iter = {} must be >= 1", o.max_iter));
-  if (o.threads < 0) throw std::invalid_argument(fmt::format("threads = {} must be >= 0", o.threads));
+  if (o.max_iter < 1)
+    throw std::invalid_argument(fmt::format("max_iter = {} must be >= 1", o.max_iter));
+  if (o.threads < 0)
+    throw std::invalid_argument(fmt::format("threads = {} must be >= 0", o.threads));
 }
 
 }  // namespace fuzzyq

@@ -4,14 +4,15 @@
 // Runs work on a oneTBB arena of a chosen size, so that a thread count given by the user bounds
 // every parallel loop inside (0 means all cores).
 #include <fmt/format.h>
-#include <stdexcept>
 #include <tbb/task_arena.h>
+#include <stdexcept>
 #include <utility>
 
 namespace fuzzyq::detail {
 
 inline int resolve_threads(int threads) {
-  if (threads < 0) throw std::invalid_argument(fmt::format("threads must be >= 0, got {}", threads));
+  if (threads < 0)
+    throw std::invalid_argument(fmt::format("threads must be >= 0, got {}", threads));
   return threads == 0 ? tbb::this_task_arena::max_concurrency() : threads;
 }
 

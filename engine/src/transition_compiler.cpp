@@ -1,17 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/transition_compiler.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
-#include <fmt/ranges.h>
-#include <spdlog/spdlog.h>
-#include <stdexcept>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <mutex>
+#include <stdexcept>
 #include <vector>
 
 #include "thread_arena.hpp"
@@ -37,8 +37,8 @@ TransitionTable compile_transitions(const Problem& problem, const CompileOptions
   const std::size_t rows = part.size() * m;
   const std::size_t width = part.max_nonzeros();
 
-  spdlog::info("compiling {}: {} states x {} actions = {} rows, at most {} entries per row", problem.name,
-               part.size(), m, rows, width);
+  spdlog::info("compiling {}: {} states x {} actions = {} rows, at most {} entries per row",
+               problem.name, part.size(), m, rows, width);
   const auto start = Clock::now();
 
   // Pass 1 calls the model and keeps only the next states; pass 2 turns them into memberships
@@ -106,19 +106,20 @@ TransitionTable compile_transitions(const Problem& problem, const CompileOptions
   std::vector<double> weight(nnz);
 
   detail::run_with_threads(options.threads, [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        // membership() uses its whole 2^d buffer while it works, so it writes to
-                        // scratch and only the row's own entries are copied out.
-                        std::vector<std::int32_t> idx(width);
-                        std::vector<double> deg(width);
-                        for (std::size_t r = range.begin(); r != range.end(); ++r) {
-                          const std::size_t n = part.membership(
-                              std::span<const double>(next_states.data() + r * d, d), idx, deg);
-                          std::copy_n(idx.begin(), n, col.begin() + static_cast<std::ptrdiff_t>(row_ptr[r]));
-                          std::copy_n(deg.begin(), n, weight.begin() + static_cast<std::ptrdiff_t>(row_ptr[r]));
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, rows, kGrain),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          // membership() uses its whole 2^d buffer while it works, so it writes to
+          // scratch and only the row's own entries are copied out.
+          std::vector<std::int32_t> idx(width);
+          std::vector<double> deg(width);
+          for (std::size_t r = range.begin(); r != range.end(); ++r) {
+            const std::size_t n =
+                part.membership(std::span<const double>(next_states.data() + r * d, d), idx, deg);
+            std::copy_n(idx.begin(), n, col.begin() + static_cast<std::ptrdiff_t>(row_ptr[r]));
+            std::copy_n(deg.begin(), n, weight.begin() + static_cast<std::ptrdiff_t>(row_ptr[r]));
+          }
+        });
   });
   TransitionTable table(part.size(), m, std::move(row_ptr), std::move(col), std::move(weight),
                         std::move(reward), std::move(terminal));

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/transition_table.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <stdexcept>
 
 namespace fuzzyq {
@@ -30,16 +30,17 @@ TransitionTable::TransitionTable(std::size_t states, std::size_t actions,
         states_, actions_, rows, reward_.size(), terminal_.size(), row_ptr_.size()));
   }
   if (col_.size() != weight_.size() || row_ptr_.front() != 0 || row_ptr_.back() != col_.size()) {
-    throw std::invalid_argument(fmt::format(
-        "transition table has {} columns, {} weights, row pointers from {} to {}", col_.size(),
-        weight_.size(), row_ptr_.front(), row_ptr_.back()));
+    throw std::invalid_argument(
+        fmt::format("transition table has {} columns, {} weights, row pointers from {} to {}",
+                    col_.size(), weight_.size(), row_ptr_.front(), row_ptr_.back()));
   }
   for (std::size_t r = 0; r < rows; ++r) {
     if (row_ptr_[r + 1] < row_ptr_[r]) {
       throw std::invalid_argument(fmt::format("transition table row {} ends before it starts", r));
     }
     if (!std::isfinite(reward_[r])) {
-      throw std::invalid_argument(fmt::format("transition table row {} has reward {}", r, reward_[r]));
+      throw std::invalid_argument(
+          fmt::format("transition table row {} has reward {}", r, reward_[r]));
     }
   }
   for (std::size_t k = 0; k < col_.size(); ++k) {
@@ -48,7 +49,8 @@ TransitionTable::TransitionTable(std::size_t states, std::size_t actions,
           fmt::format("transition table entry {} names state {} of {}", k, col_[k], states_));
     }
     if (!std::isfinite(weight_[k])) {
-      throw std::invalid_argument(fmt::format("transition table entry {} has weight {}", k, weight_[k]));
+      throw std::invalid_argument(
+          fmt::format("transition table entry {} has weight {}", k, weight_[k]));
     }
   }
 }

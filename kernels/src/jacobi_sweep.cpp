@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 
-#include <algorithm>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
+#include <algorithm>
 
 #include "row_backup.hpp"
 
@@ -20,7 +20,8 @@ double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
       [&](const tbb::blocked_range<std::size_t>& range, double change) {
         detail::ActionScratch acc(actions);
         for (std::size_t r = range.begin(); r != range.end(); ++r) {
-          const double value = detail::row_backup(table, actions, gamma, theta.data(), r, acc.data());
+          const double value =
+              detail::row_backup(table, actions, gamma, theta.data(), r, acc.data());
           change = std::max(change, detail::abs_diff(value, theta[r]));
           theta_next[r] = value;
         }

@@ -8,6 +8,7 @@ int main() {
   const fuzzyq::TransitionTable t = fuzzyq::compile_transitions(p);
   const auto par = fuzzyq::solve(t, fuzzyq::Variant::parallel, {});
   const auto ser = fuzzyq::solve(t, fuzzyq::Variant::serial, {});
-  std::printf("libfuzzyq %s: parallel %d, serial %d\n", fuzzyq::version(), par.iterations, ser.iterations);
+  std::printf("libfuzzyq %s: parallel %d, serial %d\n", fuzzyq::version(), par.iterations,
+              ser.iterations);
   return par.iterations == 343 && ser.iterations == 339 ? 0 : 1;
 }

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "cli_parse.hpp"
 
+#include <fmt/format.h>
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace fuzzyq::cli {
 
@@ -13,12 +13,14 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& fl
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     double v = 0.0;
     const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
-    if (item.empty() || ec != std::errc() || end != item.data() + item.size() || !std::isfinite(v)) {
-      throw UsageError(fmt::format("{} '{}': component {} ('{}') is not a finite number", flag, text,
-                                   values.size() + 1, item));
+    if (item.empty() || ec != std::errc() || end != item.data() + item.size() ||
+        !std::isfinite(v)) {
+      throw UsageError(fmt::format("{} '{}': component {} ('{}') is not a finite number", flag,
+                                   text, values.size() + 1, item));
     }
     values.push_back(v);
     if (comma == std::string::npos) break;

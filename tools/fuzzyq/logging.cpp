@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "logging.hpp"
 
-#include <cmath>
-#include <memory>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <cmath>
+#include <memory>
 
 namespace fuzzyq::cli {
 
@@ -12,12 +12,15 @@ void configure_logging(bool verbose, bool quiet) {
   auto logger = spdlog::stderr_color_mt("fuzzyq");
   logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   spdlog::set_default_logger(logger);
-  spdlog::set_level(quiet ? spdlog::level::warn : verbose ? spdlog::level::debug : spdlog::level::info);
+  spdlog::set_level(quiet     ? spdlog::level::warn
+                    : verbose ? spdlog::level::debug
+                              : spdlog::level::info);
 }
 
 std::function<void(const CompileProgress&)> compile_progress_logger() {
   return [](const CompileProgress& p) {
-    if (p.rows_done == p.rows_total && p.seconds < 2.0) return;  // short compiles log once, at the end
+    if (p.rows_done == p.rows_total && p.seconds < 2.0)
+      return;  // short compiles log once, at the end
     spdlog::info("compile: {} / {} rows ({:.0f} rows/s)", p.rows_done, p.rows_total,
                  static_cast<double>(p.rows_done) / std::max(p.seconds, 1e-9));
   };
@@ -28,15 +31,14 @@ IterationObserver solve_progress_logger() {
   return [last](const IterationReport& r) {
     // The contraction gives delta_tau ~ delta_1 * gamma^tau, so reaching the target takes about
     // log(target / delta) / log(gamma) more sweeps.
-    const double remaining =
-        r.delta > r.target_delta && r.gamma > 0.0
-            ? std::ceil(std::log(r.target_delta / r.delta) / std::log(r.gamma))
-            : 0.0;
+    const double remaining = r.delta > r.target_delta && r.gamma > 0.0
+                                 ? std::ceil(std::log(r.target_delta / r.delta) / std::log(r.gamma))
+                                 : 0.0;
     spdlog::debug("{} iteration {}: delta {:.6g}", to_string(r.variant), r.iteration, r.delta);
     if (r.seconds - *last >= 2.0) {
       *last = r.seconds;
-      spdlog::info("{}: iteration {}, delta {:.6g}, about {:.0f} more to reach {}", to_string(r.variant),
-                   r.iteration, r.delta, remaining, r.target_delta);
+      spdlog::info("{}: iteration {}, delta {:.6g}, about {:.0f} more to reach {}",
+                   to_string(r.variant), r.iteration, r.delta, remaining, r.target_delta);
     }
     return ObserverAction::proceed;
   };

@@ -2,9 +2,9 @@
 // fuzzyq: the command line over libfuzzyq. Subcommands are added by their own files; this one only
 // parses, sets up logging and turns exceptions into one clear line and an exit status
 // (2: bad usage, 1: a failure while working).
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <exception>
-#include <fmt/format.h>
 
 #include "cli_parse.hpp"
 #include "fuzzyq/version.hpp"

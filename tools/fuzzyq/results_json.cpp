@@ -16,7 +16,8 @@ nlohmann::json problem_json(const Problem& problem) {
     centers.push_back(problem.partition.dim(k).centers());
   }
   nlohmann::json actions = nlohmann::json::array();
-  for (std::size_t j = 0; j < problem.actions.size(); ++j) actions.push_back(problem.actions.action(j));
+  for (std::size_t j = 0; j < problem.actions.size(); ++j)
+    actions.push_back(problem.actions.action(j));
   return {
       {"problem", problem.name},
       {"state_names", state_names},

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "simulate_command.hpp"
 
-#include <cmath>
-#include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+#include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
-#include <spdlog/spdlog.h>
 #include <sstream>
 #include <vector>
 
@@ -57,10 +57,12 @@ void write_csv(std::ostream& out, const Problem& problem, const std::vector<Traj
       return std::span<const double>(t.states.data() + s * t.state_dim, t.state_dim);
     };
     for (std::size_t s = 0; s < t.steps(); ++s) {
-      out << fmt::format("{},{},{:.10g},{:.17g},{:.17g},{:.17g}\n", k, s, s * t.sample_time,
-                         fmt::join(state(s), ","),
-                         fmt::join(std::span<const double>(t.actions.data() + s * t.action_dim, t.action_dim), ","),
-                         t.rewards[s]);
+      out << fmt::format(
+          "{},{},{:.10g},{:.17g},{:.17g},{:.17g}\n", k, s, s * t.sample_time,
+          fmt::join(state(s), ","),
+          fmt::join(std::span<const double>(t.actions.data() + s * t.action_dim, t.action_dim),
+                    ","),
+          t.rewards[s]);
     }
     // The final state has no action or reward of its own: those cells stay empty.
     out << fmt::format("{},{},{:.10g},{:.17g},{}\n", k, t.steps(), t.steps() * t.sample_time,
@@ -97,7 +99,8 @@ void run_simulate(const SimulateArgs& args) {
   } else {
     policy = std::make_unique<InterpolatedPolicy>(problem, theta);
   }
-  const auto steps = static_cast<std::size_t>(std::llround(args.seconds / problem.model->sample_time()));
+  const auto steps =
+      static_cast<std::size_t>(std::llround(args.seconds / problem.model->sample_time()));
 
   std::vector<Trajectory> runs;
   for (const auto& x0 : starts) {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "solve_command.hpp"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <chrono>
 #include <filesystem>
-#include <fmt/format.h>
 #include <memory>
-#include <spdlog/spdlog.h>
 #include <stdexcept>
 #include <vector>
 
@@ -38,7 +38,8 @@ std::vector<Variant> chosen_variants(const std::string& text) {
   }
 }
 
-void print_table(const std::vector<SolveResult>& results, const SolverOptions& o, double compile_s) {
+void print_table(const std::vector<SolveResult>& results, const SolverOptions& o,
+                 double compile_s) {
   std::string head = fmt::format("{:<22}", "");
   for (const auto& r : results) head += fmt::format("{:>16}", to_string(r.variant));
   fmt::print("{}\n", head);
@@ -50,7 +51,8 @@ void print_table(const std::vector<SolveResult>& results, const SolverOptions& o
   row("iterations", [](const SolveResult& r) { return fmt::format("{}", r.iterations); });
   row("stop reason", [](const SolveResult& r) { return std::string(to_string(r.stop_reason)); });
   row("final delta", [](const SolveResult& r) { return fmt::format("{:.6g}", r.final_delta()); });
-  row("bound on error", [&](const SolveResult& r) { return fmt::format("{:.6g}", r.error_bound(o.gamma)); });
+  row("bound on error",
+      [&](const SolveResult& r) { return fmt::format("{:.6g}", r.error_bound(o.gamma)); });
   row("threads", [](const SolveResult& r) { return fmt::format("{}", r.threads); });
   row("compile seconds", [&](const SolveResult&) { return fmt::format("{:.4f}", compile_s); });
   row("solve seconds", [](const SolveResult& r) { return fmt::format("{:.4f}", r.seconds); });
@@ -123,8 +125,10 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--problem", args->problem, "navigation-uniform or navigation-varying")
       ->capture_default_str();
   cmd->add_option("--variant", args->variant, "parallel, serial or both")->capture_default_str();
-  cmd->add_option("--gamma", args->options.gamma, "Discount factor in [0, 1)")->capture_default_str();
-  cmd->add_option("--delta", args->options.delta, "Stop when ||theta_tau - theta_tau-1||_inf <= delta")
+  cmd->add_option("--gamma", args->options.gamma, "Discount factor in [0, 1)")
+      ->capture_default_str();
+  cmd->add_option("--delta", args->options.delta,
+                  "Stop when ||theta_tau - theta_tau-1||_inf <= delta")
       ->capture_default_str();
   cmd->add_option("--max-iter", args->options.max_iter, "Most sweeps")->capture_default_str();
   cmd->add_option("--threads", args->options.threads, "oneTBB threads, 0 for all cores")

@@ -42,7 +42,8 @@ class Model {
   [[nodiscard]] virtual std::vector<std::string> state_names() const;
   [[nodiscard]] virtual std::vector<std::string> action_names() const;
 
-  // Writes f(x, u) into next (size state_dim()) and returns rho(x, u) and whether f(x, u) is terminal.
+  // Writes f(x, u) into next (size state_dim()) and returns rho(x, u) and whether f(x, u) is
+  // terminal.
   virtual StepOutcome step(std::span<const double> x, std::span<const double> u,
                            std::span<double> next) const = 0;
 };

@@ -29,10 +29,11 @@ struct DampingLandscape {
 };
 
 // The paper's 2-D navigation problem (section 6): a unit point mass with state
-// [cx, cy, vx, vy], force u = [ux, uy], and dynamics eq. (11), c'' = u - b(c) c'. One step integrates
-// eq. (11) over Ts with adaptive Dormand-Prince 5(4) and MATLAB ode45's default tolerances (the
-// paper's footnote 7), then saturates positions to [-5, 5] and velocities to [-2, 2] (Table 1).
-// Reward eq. (12): 10 when ||x||_inf <= 0.1 for the state x the action is taken in, else 0.
+// [cx, cy, vx, vy], force u = [ux, uy], and dynamics eq. (11), c'' = u - b(c) c'. One step
+// integrates eq. (11) over Ts with adaptive Dormand-Prince 5(4) and MATLAB ode45's default
+// tolerances (the paper's footnote 7), then saturates positions to [-5, 5] and velocities to [-2,
+// 2] (Table 1). Reward eq. (12): 10 when ||x||_inf <= 0.1 for the state x the action is taken in,
+// else 0.
 class NavigationModel final : public Model {
  public:
   struct Settings {

@@ -14,10 +14,10 @@ namespace fuzzyq {
 // are documented (with why) in docs/REPRODUCTION.md and listed by the two functions below.
 [[nodiscard]] Problem navigation_varying_problem();
 
-[[nodiscard]] std::vector<double> paper_position_centers();        // 6.1, cx and cy
-[[nodiscard]] std::vector<double> varying_cx_centers();            // 6.2, ours
-[[nodiscard]] std::vector<double> varying_cy_centers();            // 6.2, ours
-[[nodiscard]] std::vector<double> paper_velocity_centers();        // {-2, 0, 2}
+[[nodiscard]] std::vector<double> paper_position_centers();           // 6.1, cx and cy
+[[nodiscard]] std::vector<double> varying_cx_centers();               // 6.2, ours
+[[nodiscard]] std::vector<double> varying_cy_centers();               // 6.2, ours
+[[nodiscard]] std::vector<double> paper_velocity_centers();           // {-2, 0, 2}
 [[nodiscard]] std::vector<std::vector<double>> paper_force_values();  // {-1, 0, 1} x {-1, 0, 1}
 
 }  // namespace fuzzyq

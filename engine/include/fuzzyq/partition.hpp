@@ -14,10 +14,10 @@ struct Bracket {
   double upper_weight;
 };
 
-// A 1-D triangular fuzzy partition (the paper's Fig. 1, left). Set i peaks at center c_i with degree
-// 1 and falls linearly to 0 at its neighbours' centers, so the degrees of any point sum to 1 and
-// each set is normal: Assumptions 1 and 2 hold by construction, whatever the centers. Points beyond
-// the outer centers are clamped to them.
+// A 1-D triangular fuzzy partition (the paper's Fig. 1, left). Set i peaks at center c_i with
+// degree 1 and falls linearly to 0 at its neighbours' centers, so the degrees of any point sum to 1
+// and each set is normal: Assumptions 1 and 2 hold by construction, whatever the centers. Points
+// beyond the outer centers are clamped to them.
 class TriangularPartition {
  public:
   // Centers must be finite, strictly increasing, and at least 2; otherwise std::invalid_argument

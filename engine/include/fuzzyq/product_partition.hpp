@@ -12,8 +12,8 @@ namespace fuzzyq {
 
 // The d-dimensional product of 1-D triangular partitions (the paper's eq. 13): one fuzzy set per
 // combination (i_1, ..., i_d) of 1-D sets, with degree mu_{i_1}(x_1) * ... * mu_{i_d}(x_d).
-// Sets are numbered lexicographically over (i_1, ..., i_d), the last dimension fastest; that is also
-// the row order of theta.
+// Sets are numbered lexicographically over (i_1, ..., i_d), the last dimension fastest; that is
+// also the row order of theta.
 class ProductPartition {
  public:
   explicit ProductPartition(std::vector<TriangularPartition> dims);
@@ -30,9 +30,9 @@ class ProductPartition {
   void center(std::size_t i, std::span<double> out) const;
   [[nodiscard]] std::vector<double> center(std::size_t i) const;
 
-  // The nonzero memberships of x in O(2^d + d log n): index[m], degree[m] for m < the returned count,
-  // at most max_nonzeros(). Corners with an exact zero degree are dropped; the degrees sum to 1 up to
-  // rounding. Coordinates outside a dimension's outer centers are clamped to them.
+  // The nonzero memberships of x in O(2^d + d log n): index[m], degree[m] for m < the returned
+  // count, at most max_nonzeros(). Corners with an exact zero degree are dropped; the degrees sum
+  // to 1 up to rounding. Coordinates outside a dimension's outer centers are clamped to them.
   std::size_t membership(std::span<const double> x, std::span<std::int32_t> index,
                          std::span<double> degree) const;
 

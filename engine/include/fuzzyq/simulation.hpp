@@ -16,9 +16,9 @@ struct Trajectory {
   std::size_t state_dim = 0;
   std::size_t action_dim = 0;
   double sample_time = 1.0;
-  std::vector<double> states;   // (steps + 1) x state_dim
-  std::vector<double> actions;  // steps x action_dim
-  std::vector<double> rewards;  // steps
+  std::vector<double> states;      // (steps + 1) x state_dim
+  std::vector<double> actions;     // steps x action_dim
+  std::vector<double> rewards;     // steps
   double discounted_return = 0.0;  // sum_k gamma^k r_{k+1}, eq. (1)
   bool terminated = false;
 

@@ -30,7 +30,7 @@ struct IterationReport {
   double delta;         // ||theta_tau - theta_tau-1||_inf
   double target_delta;  // options.delta
   double gamma;
-  double seconds;       // since the solve started
+  double seconds;  // since the solve started
 };
 
 enum class ObserverAction { proceed, stop };

@@ -18,7 +18,7 @@ struct CompileProgress {
 };
 
 struct CompileOptions {
-  int threads = 0;  // 0: all cores
+  int threads = 0;                                          // 0: all cores
   std::function<void(const CompileProgress&)> on_progress;  // optional
 };
 

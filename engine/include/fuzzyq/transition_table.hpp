@@ -15,8 +15,8 @@ namespace fuzzyq {
 // not called again while solving.
 class TransitionTable {
  public:
-  // Checks the CSR structure (sizes, monotone row_ptr, columns in range, finite weights and rewards)
-  // and throws std::invalid_argument on the first violation.
+  // Checks the CSR structure (sizes, monotone row_ptr, columns in range, finite weights and
+  // rewards) and throws std::invalid_argument on the first violation.
   TransitionTable(std::size_t states, std::size_t actions, std::vector<std::uint64_t> row_ptr,
                   std::vector<std::int32_t> col, std::vector<double> weight,
                   std::vector<double> reward, std::vector<std::uint8_t> terminal);

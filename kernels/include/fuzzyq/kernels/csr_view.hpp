@@ -9,8 +9,8 @@ namespace fuzzyq::kernels {
 
 // A read-only view of a compiled transition table in CSR form: one row per (state i, action j)
 // pair, row r = i * actions + j. Row r holds the memberships mu_k(f(x_i, u_j)) of the next state as
-// (column k, weight) entries, the reward rho(x_i, u_j), and whether the next state is terminal (then
-// the row's value is its reward alone). The kernels assume, and the engine guarantees, that
+// (column k, weight) entries, the reward rho(x_i, u_j), and whether the next state is terminal
+// (then the row's value is its reward alone). The kernels assume, and the engine guarantees, that
 // row_ptr has rows + 1 entries and every column is a valid state index.
 struct CsrView {
   std::span<const std::uint64_t> row_ptr;
