@@ -32,9 +32,10 @@ void set_row_counters(benchmark::State& state, std::size_t rows) {
 }
 
 void BM_compile(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
+  fuzzyq::CompileOptions options;
+  options.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    auto t = fuzzyq::compile_transitions(paper_problem(), {threads, {}});
+    auto t = fuzzyq::compile_transitions(paper_problem(), options);
     benchmark::DoNotOptimize(t.nonzeros());
   }
   set_row_counters(state, paper_table().rows());

@@ -3,6 +3,7 @@ configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 add_library(fuzzyq
   src/action_grid.cpp
   src/atomic_file.cpp
+  src/compiled_model.cpp
   src/model.cpp
   src/navigation.cpp
   src/navigation_problem.cpp
@@ -15,6 +16,7 @@ add_library(fuzzyq
   src/simulation.cpp
   src/solver.cpp
   src/solver_options.cpp
+  src/stencil_table.cpp
   src/transition_compiler.cpp
   src/transition_table.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)

@@ -13,4 +13,7 @@ add_library(fuzzyq::kernels ALIAS fuzzyq_kernels)
 target_include_directories(fuzzyq_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# simd9.hpp's vector FMAs: see the comment there. The reference twins keep contraction off.
+set_source_files_properties(src/jacobi_sweep.cpp src/gauss_seidel_sweep.cpp
+                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 target_link_libraries(fuzzyq_kernels PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:fuzzyq_flags>)

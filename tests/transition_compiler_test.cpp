@@ -43,9 +43,12 @@ TEST_CASE("compiled CSR rows sum to 1 and encode the next state", "[compiler]") 
 
 TEST_CASE("the compiled table does not depend on the thread count", "[compiler]") {
   const auto p = fuzzyq::navigation_varying_problem();
-  const auto one = fuzzyq::compile_transitions(p, {1, {}});
+  fuzzyq::CompileOptions options;
+  options.threads = 1;
+  const auto one = fuzzyq::compile_transitions(p, options);
   for (int threads : {2, 4}) {
-    const auto many = fuzzyq::compile_transitions(p, {threads, {}});
+    options.threads = threads;
+    const auto many = fuzzyq::compile_transitions(p, options);
     CHECK(many.row_ptr() == one.row_ptr());
     CHECK(many.col() == one.col());
     CHECK(many.weight() == one.weight());

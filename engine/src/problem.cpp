@@ -22,4 +22,24 @@ void validate(const Problem& problem) {
   }
 }
 
+Problem with_uniform_grid(Problem problem, const std::vector<std::size_t>& counts) {
+  validate(problem);
+  const Box bounds = problem.model->state_bounds();
+  if (counts.size() != problem.model->state_dim()) {
+    throw std::invalid_argument(
+        fmt::format("problem '{}' has {} state dimensions but the grid gives {} counts",
+                    problem.name, problem.model->state_dim(), counts.size()));
+  }
+  std::vector<TriangularPartition> dims;
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    if (counts[k] < 2) {
+      throw std::invalid_argument(
+          fmt::format("grid count {} for dimension {} must be at least 2", counts[k], k));
+    }
+    dims.push_back(TriangularPartition::uniform(bounds.lower[k], bounds.upper[k], counts[k]));
+  }
+  problem.partition = ProductPartition(std::move(dims));
+  return problem;
+}
+
 }  // namespace fuzzyq

@@ -34,12 +34,15 @@ Variant parse_variant(std::string_view text) {
   throw std::invalid_argument(fmt::format("unknown variant '{}' (known: parallel, serial)", text));
 }
 
-SolveResult solve(const TransitionTable& table, Variant variant, const SolverOptions& options,
-                  const IterationObserver& observer) {
+namespace {
+
+template <class Table>
+SolveResult solve_table(const Table& table, Variant variant, const SolverOptions& options,
+                        const IterationObserver& observer) {
   validate(options);
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  const kernels::CsrView view = table.view();
+  const auto view = table.view();
   const std::size_t m = table.actions();
 
   SolveResult result;
@@ -84,6 +87,20 @@ SolveResult solve(const TransitionTable& table, Variant variant, const SolverOpt
   });
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptions& options,
+                  const IterationObserver& observer) {
+  return std::visit(
+      [&](const auto& table) { return solve_table(table, variant, options, observer); },
+      model.table());
+}
+
+SolveResult solve(const TransitionTable& table, Variant variant, const SolverOptions& options,
+                  const IterationObserver& observer) {
+  return solve_table(table, variant, options, observer);
 }
 
 }  // namespace fuzzyq

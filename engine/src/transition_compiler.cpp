@@ -12,7 +12,6 @@
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
-#include <vector>
 
 #include "thread_arena.hpp"
 
@@ -21,35 +20,40 @@ namespace fuzzyq {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr std::size_t kGrain = 1024;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+double mib(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
+
+// Runs body(r) for every row in parallel on `threads` threads.
+template <class Body>
+void parallel_rows(int threads, std::size_t rows, const Body& body) {
+  detail::run_with_threads(threads, [&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, kGrain),
+                      [&](const tbb::blocked_range<std::size_t>& range) { body(range); });
+  });
+}
+
 }  // namespace
 
-TransitionTable compile_transitions(const Problem& problem, const CompileOptions& options) {
+ModelSamples sample_model(const Problem& problem, const CompileOptions& options) {
   validate(problem);
   const Model& model = *problem.model;
   const ProductPartition& part = problem.partition;
-  const std::size_t d = part.dims();
-  const std::size_t m = problem.actions.size();
-  const std::size_t rows = part.size() * m;
-  const std::size_t width = part.max_nonzeros();
+  ModelSamples s;
+  s.states = part.size();
+  s.actions = problem.actions.size();
+  s.dims = part.dims();
+  const std::size_t rows = s.states * s.actions;
+  const std::size_t d = s.dims;
+  s.next.resize(rows * d);
+  s.reward.resize(rows);
+  s.terminal.resize(rows);
 
-  spdlog::info("compiling {}: {} states x {} actions = {} rows, at most {} entries per row",
-               problem.name, part.size(), m, rows, width);
   const auto start = Clock::now();
-
-  // Pass 1 calls the model and keeps only the next states; pass 2 turns them into memberships
-  // straight into the final arrays. That avoids a rows x 2^d scratch table, which at 32M rows
-  // would be larger than the result.
-  std::vector<double> next_states(rows * d);
-  std::vector<double> reward(rows);
-  std::vector<std::uint8_t> terminal(rows);
-  std::vector<std::uint64_t> row_ptr(rows + 1, 0);
-  constexpr std::size_t kGrain = 1024;
-
   // Progress from whichever worker finishes a block, at most twice a second, one at a time.
   std::atomic<std::size_t> done{0};
   std::mutex report_mutex;
@@ -59,74 +63,162 @@ TransitionTable compile_transitions(const Problem& problem, const CompileOptions
     const std::unique_lock lock(report_mutex, std::try_to_lock);
     if (!lock.owns_lock()) return;
     const double now = seconds_since(start);
-    if (now - last_report < 0.5 && rows_done < rows) return;
+    if (now - last_report < 0.5) return;
     last_report = now;
     options.on_progress({rows_done, rows, now});
   };
 
-  detail::run_with_threads(options.threads, [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        std::vector<double> x(d), u(problem.actions.dims());
-                        std::vector<std::int32_t> idx(width);
-                        std::vector<double> deg(width);
-                        for (std::size_t r = range.begin(); r != range.end(); ++r) {
-                          part.center(r / m, x);
-                          problem.actions.action(r % m, u);
-                          std::span<double> next(next_states.data() + r * d, d);
-                          const StepOutcome out = model.step(x, u, next);
-                          for (double v : next) {
-                            if (!std::isfinite(v)) {
-                              throw std::runtime_error(fmt::format(
-                                  "model '{}' returned a non-finite next state {} for state {} "
-                                  "(center [{}]) and action {} ([{}])",
-                                  problem.name, fmt::join(next, ", "), r / m, fmt::join(x, ", "),
-                                  r % m, fmt::join(u, ", ")));
-                            }
-                          }
-                          if (!std::isfinite(out.reward)) {
-                            throw std::runtime_error(fmt::format(
-                                "model '{}' returned reward {} for state {} and action {}",
-                                problem.name, out.reward, r / m, r % m));
-                          }
-                          reward[r] = out.reward;
-                          terminal[r] = out.terminal ? 1 : 0;
-                          row_ptr[r + 1] = part.membership(next, idx, deg);
-                        }
-                        report(done.fetch_add(range.size()) + range.size());
-                      });
+  parallel_rows(options.threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<double> x(d), u(problem.actions.dims());
+    for (std::size_t r = range.begin(); r != range.end(); ++r) {
+      part.center(r / s.actions, x);
+      problem.actions.action(r % s.actions, u);
+      const std::span<double> next(s.next.data() + r * d, d);
+      const StepOutcome out = model.step(x, u, next);
+      if (!std::all_of(next.begin(), next.end(), [](double v) { return std::isfinite(v); }) ||
+          !std::isfinite(out.reward)) {
+        throw std::runtime_error(fmt::format(
+            "model '{}' returned next state [{}] and reward {} for state {} (center [{}]) and "
+            "action {} ([{}])",
+            problem.name, fmt::join(next, ", "), out.reward, r / s.actions, fmt::join(x, ", "),
+            r % s.actions, fmt::join(u, ", ")));
+      }
+      s.reward[r] = out.reward;
+      s.terminal[r] = out.terminal ? 1 : 0;
+    }
+    report(done.fetch_add(range.size()) + range.size());
   });
-
+  s.any_terminal =
+      std::any_of(s.terminal.begin(), s.terminal.end(), [](std::uint8_t t) { return t != 0; });
   if (options.on_progress) options.on_progress({rows, rows, seconds_since(start)});
+  return s;
+}
 
-  // Row lengths to offsets.
-  for (std::size_t r = 0; r < rows; ++r) row_ptr[r + 1] += row_ptr[r];
-  const std::size_t nnz = row_ptr[rows];
-  std::vector<std::int32_t> col(nnz);
-  std::vector<double> weight(nnz);
+template <class Weight>
+CsrTable<Weight> build_csr(const ModelSamples& s, const ProductPartition& part, int threads) {
+  const std::size_t rows = s.rows();
+  const std::size_t d = s.dims;
+  const std::size_t width = part.max_nonzeros();
+  const auto next_of = [&](std::size_t r) {
+    return std::span<const double>(s.next.data() + r * d, d);
+  };
 
-  detail::run_with_threads(options.threads, [&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, rows, kGrain),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-          // membership() uses its whole 2^d buffer while it works, so it writes to
-          // scratch and only the row's own entries are copied out.
-          std::vector<std::int32_t> idx(width);
-          std::vector<double> deg(width);
-          for (std::size_t r = range.begin(); r != range.end(); ++r) {
-            const std::size_t n =
-                part.membership(std::span<const double>(next_states.data() + r * d, d), idx, deg);
-            std::copy_n(idx.begin(), n, col.begin() + static_cast<std::ptrdiff_t>(row_ptr[r]));
-            std::copy_n(deg.begin(), n, weight.begin() + static_cast<std::ptrdiff_t>(row_ptr[r]));
-          }
-        });
+  // Pass 1 counts each row's nonzeros, pass 2 writes them in place. membership() uses its whole 2^d
+  // buffer while it works, so it writes to scratch and only the row's own entries are copied out.
+  std::vector<std::uint64_t> row_ptr(rows + 1, 0);
+  parallel_rows(threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<std::int32_t> idx(width);
+    std::vector<double> deg(width);
+    for (std::size_t r = range.begin(); r != range.end(); ++r) {
+      row_ptr[r + 1] = part.membership(next_of(r), idx, deg);
+    }
   });
-  TransitionTable table(part.size(), m, std::move(row_ptr), std::move(col), std::move(weight),
-                        std::move(reward), std::move(terminal));
-  spdlog::info("compiled {} rows, {} entries ({:.2f} per row), {:.1f} MiB, in {:.3f} s", rows, nnz,
-               static_cast<double>(nnz) / static_cast<double>(rows),
-               static_cast<double>(table.bytes()) / (1024.0 * 1024.0), seconds_since(start));
-  return table;
+  for (std::size_t r = 0; r < rows; ++r) row_ptr[r + 1] += row_ptr[r];
+  std::vector<std::int32_t> col(row_ptr[rows]);
+  std::vector<Weight> weight(row_ptr[rows]);
+  parallel_rows(threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<std::int32_t> idx(width);
+    std::vector<double> deg(width);
+    for (std::size_t r = range.begin(); r != range.end(); ++r) {
+      const std::size_t n = part.membership(next_of(r), idx, deg);
+      const auto at = static_cast<std::ptrdiff_t>(row_ptr[r]);
+      std::copy_n(idx.begin(), n, col.begin() + at);
+      std::transform(deg.begin(), deg.begin() + static_cast<std::ptrdiff_t>(n), weight.begin() + at,
+                     [](double v) { return static_cast<Weight>(v); });
+    }
+  });
+  return CsrTable<Weight>(s.states, s.actions, std::move(row_ptr), std::move(col),
+                          std::move(weight), s.reward, s.terminal);
+}
+
+template CsrTable<double> build_csr<double>(const ModelSamples&, const ProductPartition&, int);
+template CsrTable<float> build_csr<float>(const ModelSamples&, const ProductPartition&, int);
+
+StencilTable build_stencil(const ModelSamples& s, const ProductPartition& part, int threads) {
+  const std::size_t d = s.dims;
+  if (d > kernels::kMaxStencilDims) {
+    throw std::invalid_argument(fmt::format(
+        "the stencil layout supports at most {} dimensions, got {}", kernels::kMaxStencilDims, d));
+  }
+  const std::size_t rows = s.rows();
+  std::vector<std::int64_t> strides(d);
+  for (std::size_t k = 0; k < d; ++k) strides[k] = static_cast<std::int64_t>(part.stride(k));
+  std::vector<std::int32_t> base(rows);
+  std::vector<double> frac(rows * d);
+  parallel_rows(threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t r = range.begin(); r != range.end(); ++r) {
+      std::size_t b = 0;
+      for (std::size_t k = 0; k < d; ++k) {
+        const Bracket br = part.dim(k).bracket(s.next[r * d + k]);
+        b += br.lower * part.stride(k);
+        frac[r * d + k] = br.upper_weight;
+      }
+      base[r] = static_cast<std::int32_t>(b);
+    }
+  });
+  return StencilTable(s.states, s.actions, std::move(strides), std::move(base), std::move(frac),
+                      s.reward, s.any_terminal ? s.terminal : std::vector<std::uint8_t>{});
+}
+
+Layout auto_layout(const Problem& problem) {
+  return problem.partition.dims() <= kernels::kMaxStencilDims ? Layout::stencil : Layout::csr;
+}
+
+MemoryEstimate estimate_memory(const Problem& problem, Layout layout) {
+  const std::size_t rows = problem.partition.size() * problem.actions.size();
+  const std::size_t d = problem.partition.dims();
+  const std::size_t per_row_common = sizeof(double) + 1;  // reward, terminal flag
+  std::size_t table = 0;
+  switch (layout) {
+    case Layout::csr:
+    case Layout::csr_float: {
+      const std::size_t w = layout == Layout::csr ? sizeof(double) : sizeof(float);
+      table = rows * (per_row_common + sizeof(std::uint64_t) +
+                      problem.partition.max_nonzeros() * (sizeof(std::int32_t) + w));
+      break;
+    }
+    case Layout::stencil:
+      table = rows * (per_row_common + sizeof(std::int32_t) + d * sizeof(double));
+      break;
+  }
+  const std::size_t samples = rows * (d * sizeof(double) + per_row_common);
+  return {table, table + samples};
+}
+
+CompiledModel compile_model(const Problem& problem, const CompileOptions& options) {
+  const Layout layout = options.layout.value_or(auto_layout(problem));
+  const std::size_t rows = problem.partition.size() * problem.actions.size();
+  const MemoryEstimate mem = estimate_memory(problem, layout);
+  spdlog::info(
+      "compiling {}: {} states x {} actions = {} rows, layout {}, at most {:.1f} MiB ({:.1f} "
+      "MiB peak while compiling)",
+      problem.name, problem.partition.size(), problem.actions.size(), rows, to_string(layout),
+      mib(mem.table_bytes), mib(mem.peak_bytes));
+  const auto start = Clock::now();
+  const ModelSamples samples = sample_model(problem, options);
+  const double model_s = seconds_since(start);
+  CompiledModel compiled = [&]() -> CompiledModel {
+    switch (layout) {
+      case Layout::csr:
+        return CompiledModel(build_csr<double>(samples, problem.partition, options.threads));
+      case Layout::csr_float:
+        return CompiledModel(build_csr<float>(samples, problem.partition, options.threads));
+      case Layout::stencil:
+        break;
+    }
+    return CompiledModel(build_stencil(samples, problem.partition, options.threads));
+  }();
+  spdlog::info(
+      "compiled {} rows into {:.1f} MiB ({:.1f} bytes per row) in {:.3f} s ({:.3f} s in the "
+      "model)",
+      rows, mib(compiled.bytes()),
+      static_cast<double>(compiled.bytes()) / static_cast<double>(rows), seconds_since(start),
+      model_s);
+  return compiled;
+}
+
+TransitionTable compile_transitions(const Problem& problem, const CompileOptions& options) {
+  return build_csr<double>(sample_model(problem, options), problem.partition, options.threads);
 }
 
 }  // namespace fuzzyq

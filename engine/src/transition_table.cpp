@@ -7,10 +7,11 @@
 
 namespace fuzzyq {
 
-TransitionTable::TransitionTable(std::size_t states, std::size_t actions,
-                                 std::vector<std::uint64_t> row_ptr, std::vector<std::int32_t> col,
-                                 std::vector<double> weight, std::vector<double> reward,
-                                 std::vector<std::uint8_t> terminal)
+template <class Weight>
+CsrTable<Weight>::CsrTable(std::size_t states, std::size_t actions,
+                           std::vector<std::uint64_t> row_ptr, std::vector<std::int32_t> col,
+                           std::vector<Weight> weight, std::vector<double> reward,
+                           std::vector<std::uint8_t> terminal)
     : states_(states),
       actions_(actions),
       row_ptr_(std::move(row_ptr)),
@@ -48,21 +49,26 @@ TransitionTable::TransitionTable(std::size_t states, std::size_t actions,
       throw std::invalid_argument(
           fmt::format("transition table entry {} names state {} of {}", k, col_[k], states_));
     }
-    if (!std::isfinite(weight_[k])) {
+    if (!std::isfinite(static_cast<double>(weight_[k]))) {
       throw std::invalid_argument(
           fmt::format("transition table entry {} has weight {}", k, weight_[k]));
     }
   }
 }
 
-std::size_t TransitionTable::bytes() const noexcept {
+template <class Weight>
+std::size_t CsrTable<Weight>::bytes() const noexcept {
   return row_ptr_.size() * sizeof(std::uint64_t) + col_.size() * sizeof(std::int32_t) +
-         weight_.size() * sizeof(double) + reward_.size() * sizeof(double) +
+         weight_.size() * sizeof(Weight) + reward_.size() * sizeof(double) +
          terminal_.size() * sizeof(std::uint8_t);
 }
 
-kernels::CsrView TransitionTable::view() const noexcept {
+template <class Weight>
+kernels::CsrViewOf<Weight> CsrTable<Weight>::view() const noexcept {
   return {row_ptr_, col_, weight_, reward_, terminal_};
 }
+
+template class CsrTable<double>;
+template class CsrTable<float>;
 
 }  // namespace fuzzyq

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The obvious loop of Algorithm 1: no blocking, no threads, no shared row body. This is the oracle
-// the fast kernel is compared with, so it stays as plain as the paper's formula.
+// the fast kernels are compared with, so it stays as plain as the paper's formula.
 #include <cmath>
 
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
@@ -8,14 +8,30 @@
 
 namespace fuzzyq::kernels {
 
-double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
-                              std::span<const double> theta, std::span<double> theta_next) {
+namespace {
+template <class Table>
+double jacobi(const Table& table, std::size_t actions, double gamma, std::span<const double> theta,
+              std::span<double> theta_next) {
   double change = 0.0;
   for (std::size_t r = 0; r < table.rows(); ++r) {
     theta_next[r] = reference::row_value(table, actions, gamma, theta.data(), r);
     change = std::fmax(change, std::fabs(theta_next[r] - theta[r]));
   }
   return change;
+}
+}  // namespace
+
+double jacobi_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> next) {
+  return jacobi(t, actions, gamma, theta, next);
+}
+double jacobi_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> next) {
+  return jacobi(t, actions, gamma, theta, next);
+}
+double jacobi_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> next) {
+  return jacobi(t, actions, gamma, theta, next);
 }
 
 }  // namespace fuzzyq::kernels

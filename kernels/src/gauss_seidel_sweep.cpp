@@ -1,22 +1,54 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 
-#include <algorithm>
-
-#include "row_backup.hpp"
+#include "simd9.hpp"
+#include "sweep_drivers.hpp"
 
 namespace fuzzyq::kernels {
 
-double gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamma,
+namespace {
+template <class W>
+double gauss_seidel_csr(const CsrViewOf<W>& t, std::size_t actions, double gamma,
+                        std::span<double> theta) {
+  return detail::with_actions(actions, [&]<std::size_t M>() {
+    return detail::gauss_seidel_rows(t.rows(), actions, theta,
+                                     [&](const double* th, std::size_t r, double* acc) {
+                                       if constexpr (M == 9) {
+                                         (void)acc;
+                                         return detail::csr_row9<detail::Acc9>(t, gamma, th, r);
+                                       } else {
+                                         return detail::csr_row<M>(t, actions, gamma, th, r, acc);
+                                       }
+                                     });
+  });
+}
+}  // namespace
+
+double gauss_seidel_sweep(const CsrView& t, std::size_t actions, double gamma,
                           std::span<double> theta) {
-  detail::ActionScratch acc(actions);
-  double change = 0.0;
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    const double value = detail::row_backup(table, actions, gamma, theta.data(), r, acc.data());
-    change = std::max(change, detail::abs_diff(value, theta[r]));
-    theta[r] = value;
-  }
-  return change;
+  return gauss_seidel_csr(t, actions, gamma, theta);
+}
+
+double gauss_seidel_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
+                          std::span<double> theta) {
+  return gauss_seidel_csr(t, actions, gamma, theta);
+}
+
+double gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamma,
+                          std::span<double> theta) {
+  return detail::with_dims(t.dims, [&]<std::size_t D>() {
+    return detail::with_actions(actions, [&]<std::size_t M>() {
+      return detail::gauss_seidel_rows(
+          t.rows(), actions, theta, [&](const double* th, std::size_t r, double* acc) {
+            if constexpr (M == 9) {
+              (void)acc;
+              return detail::stencil_row9<detail::Acc9, D>(t, gamma, th, r);
+            } else {
+              return detail::stencil_row<D, M>(t, actions, gamma, th, r, acc);
+            }
+          });
+    });
+  });
 }
 
 }  // namespace fuzzyq::kernels

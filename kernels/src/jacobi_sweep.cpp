@@ -1,33 +1,54 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
-#include <algorithm>
-
-#include "row_backup.hpp"
+#include "simd9.hpp"
+#include "sweep_drivers.hpp"
 
 namespace fuzzyq::kernels {
 
-double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> theta_next) {
-  // 4096 rows per block: large enough that scheduling is noise, small enough to balance two cores
-  // on the paper's 6561-row table. The max reduction is exact, so the order blocks combine in does
-  // not change the result.
-  constexpr std::size_t kGrain = 4096;
-  return tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, table.rows(), kGrain), 0.0,
-      [&](const tbb::blocked_range<std::size_t>& range, double change) {
-        detail::ActionScratch acc(actions);
-        for (std::size_t r = range.begin(); r != range.end(); ++r) {
-          const double value =
-              detail::row_backup(table, actions, gamma, theta.data(), r, acc.data());
-          change = std::max(change, detail::abs_diff(value, theta[r]));
-          theta_next[r] = value;
-        }
-        return change;
-      },
-      [](double a, double b) { return std::max(a, b); });
+namespace {
+template <class W>
+double jacobi_csr(const CsrViewOf<W>& t, std::size_t actions, double gamma,
+                  std::span<const double> theta, std::span<double> next) {
+  return detail::with_actions(actions, [&]<std::size_t M>() {
+    return detail::jacobi_rows(t.rows(), actions, theta, next,
+                               [&](const double* th, std::size_t r, double* acc) {
+                                 if constexpr (M == 9) {
+                                   (void)acc;
+                                   return detail::csr_row9<detail::Acc9>(t, gamma, th, r);
+                                 } else {
+                                   return detail::csr_row<M>(t, actions, gamma, th, r, acc);
+                                 }
+                               });
+  });
+}
+}  // namespace
+
+double jacobi_sweep(const CsrView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next) {
+  return jacobi_csr(t, actions, gamma, theta, next);
+}
+
+double jacobi_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next) {
+  return jacobi_csr(t, actions, gamma, theta, next);
+}
+
+double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next) {
+  return detail::with_dims(t.dims, [&]<std::size_t D>() {
+    return detail::with_actions(actions, [&]<std::size_t M>() {
+      return detail::jacobi_rows(
+          t.rows(), actions, theta, next, [&](const double* th, std::size_t r, double* acc) {
+            if constexpr (M == 9) {
+              (void)acc;
+              return detail::stencil_row9<detail::Acc9, D>(t, gamma, th, r);
+            } else {
+              return detail::stencil_row<D, M>(t, actions, gamma, th, r, acc);
+            }
+          });
+    });
+  });
 }
 
 }  // namespace fuzzyq::kernels

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
-// The one row body that both sweeps share (the oneTBB serial/parallel pattern): the Jacobi sweep
-// runs it over blocks of rows on many threads, the Gauss-Seidel sweep over all rows in order.
+// The row bodies that both sweeps share (the oneTBB serial/parallel pattern): the Jacobi sweep runs
+// them over blocks of rows on many threads, the Gauss-Seidel sweep over all rows in order. Each is
+// a template on the number of actions M (0: known only at run time) so that the paper's M = 9 gets
+// loops of fixed length that the compiler unrolls and vectorizes; sums run over the corners in
+// stored order and use madd(), exactly as the reference twins do.
 
 #include <cstddef>
 #include <cstdint>
@@ -10,6 +13,8 @@
 #include <vector>
 
 #include "fuzzyq/kernels/csr_view.hpp"
+#include "fuzzyq/kernels/stencil_view.hpp"
+#include "madd.hpp"
 
 namespace fuzzyq::kernels::detail {
 
@@ -27,24 +32,150 @@ class ActionScratch {
   double* data_;
 };
 
-// reward[r] + gamma * max_j' sum_k w_k theta[col_k * actions + j'] for row r. The sums run over the
-// entries in stored order, the max over actions in index order: the reference twins add in the
-// same order, which is what makes the comparison bitwise.
-inline double row_backup(const CsrView& t, std::size_t actions, double gamma, const double* theta,
-                         std::size_t r, double* acc) noexcept {
-  if (t.terminal[r]) return t.reward[r];
-  for (std::size_t j = 0; j < actions; ++j) acc[j] = 0.0;
-  const std::uint64_t end = t.row_ptr[r + 1];
-  for (std::uint64_t k = t.row_ptr[r]; k < end; ++k) {
-    const double w = t.weight[k];
-    const double* row = theta + static_cast<std::size_t>(t.col[k]) * actions;
-    for (std::size_t j = 0; j < actions; ++j) acc[j] += w * row[j];
-  }
+inline double abs_diff(double a, double b) noexcept { return a > b ? a - b : b - a; }
+
+template <std::size_t M>
+inline double best_of(const double* acc, std::size_t actions) noexcept {
+  const std::size_t m = M == 0 ? actions : M;
   double best = acc[0];
-  for (std::size_t j = 1; j < actions; ++j) best = acc[j] > best ? acc[j] : best;
-  return t.reward[r] + gamma * best;
+  for (std::size_t j = 1; j < m; ++j) best = acc[j] > best ? acc[j] : best;
+  return best;
 }
 
-inline double abs_diff(double a, double b) noexcept { return a > b ? a - b : b - a; }
+// Accumulators for the per-action sums: a local array when M is known at compile time, so that
+// the compiler keeps them in vector registers (through the caller's scratch, every update would be
+// a store and a reload, and the sweep would run at store-forwarding latency), else the scratch.
+template <std::size_t M>
+struct Accumulators {
+  double local[M == 0 ? 1 : M];
+  double* data(double* scratch) noexcept {
+    if constexpr (M == 0) {
+      return scratch;
+    } else {
+      (void)scratch;
+      return local;
+    }
+  }
+};
+
+// reward[r] + gamma * max_j' sum_k w_k theta[col_k * M + j'] for CSR row r.
+template <std::size_t M, class W>
+inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, const double* theta,
+                      std::size_t r, double* scratch) noexcept {
+  if (t.terminal[r]) return t.reward[r];
+  const std::size_t m = M == 0 ? actions : M;
+  Accumulators<M> storage;
+  double* acc = storage.data(scratch);
+  for (std::size_t j = 0; j < m; ++j) acc[j] = 0.0;
+  const std::uint64_t end = t.row_ptr[r + 1];
+  for (std::uint64_t k = t.row_ptr[r]; k < end; ++k) {
+    const double w = static_cast<double>(t.weight[k]);
+    const double* row = theta + static_cast<std::size_t>(t.col[k]) * m;
+    for (std::size_t j = 0; j < m; ++j) acc[j] = madd(w, row[j], acc[j]);
+  }
+  return madd(gamma, best_of<M>(acc, m), t.reward[r]);
+}
+
+// The 2^D corner states and weights of stencil row r, lexicographic with dimension 0 most
+// significant; weight products are formed in dimension order, ((1 * a_0) * a_1) * ...
+template <std::size_t D>
+inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* index,
+                            double* weight) noexcept {
+  const double* f = t.frac.data() + r * D;
+  index[0] = t.base[r];
+  weight[0] = 1.0;
+  std::size_t n = 1;
+  for (std::size_t k = 0; k < D; ++k) {
+    const double hi = f[k];
+    const double lo = 1.0 - hi;
+    const std::int64_t step = t.strides[k];
+    for (std::size_t c = n;
+         c-- > 0;) {  // backwards, so that 2c and 2c + 1 overwrite only done slots
+      index[2 * c + 1] = index[c] + step;
+      index[2 * c] = index[c];
+      weight[2 * c + 1] = weight[c] * hi;
+      weight[2 * c] = weight[c] * lo;
+    }
+    n *= 2;
+  }
+}
+
+template <std::size_t D, std::size_t M>
+inline double stencil_row(const StencilView& t, std::size_t actions, double gamma,
+                          const double* theta, std::size_t r, double* scratch) noexcept {
+  if (t.is_terminal(r)) return t.reward[r];
+  constexpr std::size_t kCorners = std::size_t{1} << D;
+  std::int64_t index[kCorners];
+  double weight[kCorners];
+  stencil_corners<D>(t, r, index, weight);
+  const std::size_t m = M == 0 ? actions : M;
+  Accumulators<M> storage;
+  double* acc = storage.data(scratch);
+  for (std::size_t j = 0; j < m; ++j) acc[j] = 0.0;
+  for (std::size_t c = 0; c < kCorners; ++c) {
+    const double* row = theta + static_cast<std::size_t>(index[c]) * m;
+    for (std::size_t j = 0; j < m; ++j) acc[j] = madd(weight[c], row[j], acc[j]);
+  }
+  return madd(gamma, best_of<M>(acc, m), t.reward[r]);
+}
+
+// The same two row bodies for exactly 9 actions, through the 8 + 1 lane split of simd9.hpp. They
+// add in the same order as the generic ones, so they return the same bits.
+template <class Acc, class W>
+inline double csr_row9(const CsrViewOf<W>& t, double gamma, const double* theta,
+                       std::size_t r) noexcept {
+  if (t.terminal[r]) return t.reward[r];
+  Acc acc;
+  const std::uint64_t end = t.row_ptr[r + 1];
+  for (std::uint64_t k = t.row_ptr[r]; k < end; ++k) {
+    acc.add(static_cast<double>(t.weight[k]), theta + static_cast<std::size_t>(t.col[k]) * 9);
+  }
+  return madd(gamma, acc.best(), t.reward[r]);
+}
+
+template <class Acc, std::size_t D>
+inline double stencil_row9(const StencilView& t, double gamma, const double* theta,
+                           std::size_t r) noexcept {
+  if (t.is_terminal(r)) return t.reward[r];
+  constexpr std::size_t kCorners = std::size_t{1} << D;
+  std::int64_t index[kCorners];
+  double weight[kCorners];
+  stencil_corners<D>(t, r, index, weight);
+  Acc acc;
+  for (std::size_t c = 0; c < kCorners; ++c) {
+    acc.add(weight[c], theta + static_cast<std::size_t>(index[c]) * 9);
+  }
+  return madd(gamma, acc.best(), t.reward[r]);
+}
+
+// Calls f.template operator()<M>() with M = 9 (the paper's action count) or 0 (run time).
+template <class F>
+inline decltype(auto) with_actions(std::size_t actions, F&& f) {
+  if (actions == 9) return f.template operator()<9>();
+  return f.template operator()<0>();
+}
+
+// Calls f.template operator()<D>() for the stencil's dimension, 1 <= D <= kMaxStencilDims.
+template <class F>
+inline decltype(auto) with_dims(std::size_t dims, F&& f) {
+  switch (dims) {
+    case 1:
+      return f.template operator()<1>();
+    case 2:
+      return f.template operator()<2>();
+    case 3:
+      return f.template operator()<3>();
+    case 4:
+      return f.template operator()<4>();
+    case 5:
+      return f.template operator()<5>();
+    case 6:
+      return f.template operator()<6>();
+    case 7:
+      return f.template operator()<7>();
+    default:
+      return f.template operator()<8>();
+  }
+}
 
 }  // namespace fuzzyq::kernels::detail

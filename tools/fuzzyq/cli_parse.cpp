@@ -33,4 +33,19 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& fl
   return values;
 }
 
+std::vector<std::size_t> parse_counts(const std::string& text, const std::string& flag,
+                                      std::size_t expected, std::size_t minimum) {
+  std::vector<std::size_t> counts;
+  std::size_t k = 0;
+  for (double v : parse_numbers(text, flag, expected)) {
+    ++k;
+    if (v != std::floor(v) || v < static_cast<double>(minimum) || v > 1e9) {
+      throw UsageError(fmt::format("{} '{}': component {} ({}) must be a whole number >= {}", flag,
+                                   text, k, v, minimum));
+    }
+    counts.push_back(static_cast<std::size_t>(v));
+  }
+  return counts;
+}
+
 }  // namespace fuzzyq::cli

@@ -19,4 +19,9 @@ class UsageError : public std::runtime_error {
 [[nodiscard]] std::vector<double> parse_numbers(const std::string& text, const std::string& flag,
                                                 std::size_t expected = 0);
 
+// "41,41,21,21" -> {41, 41, 21, 21}: whole numbers >= minimum, `expected` of them when > 0.
+[[nodiscard]] std::vector<std::size_t> parse_counts(const std::string& text,
+                                                    const std::string& flag, std::size_t expected,
+                                                    std::size_t minimum);
+
 }  // namespace fuzzyq::cli

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -27,6 +28,8 @@ struct SolveArgs {
   std::string variant = "both";
   SolverOptions options;
   std::filesystem::path out = "fuzzyq-results";
+  std::string grid;  // empty: the problem's own centers
+  std::string layout = "auto";
 };
 
 std::vector<Variant> chosen_variants(const std::string& text) {
@@ -55,6 +58,11 @@ void print_table(const std::vector<SolveResult>& results, const SolverOptions& o
       [&](const SolveResult& r) { return fmt::format("{:.6g}", r.error_bound(o.gamma)); });
   row("threads", [](const SolveResult& r) { return fmt::format("{}", r.threads); });
   row("compile seconds", [&](const SolveResult&) { return fmt::format("{:.4f}", compile_s); });
+  row("solve ns per row", [](const SolveResult& r) {
+    return fmt::format(
+        "{:.2f}", 1e9 * r.seconds /
+                      (static_cast<double>(r.iterations) * static_cast<double>(r.theta.size())));
+  });
   row("solve seconds", [](const SolveResult& r) { return fmt::format("{:.4f}", r.seconds); });
 }
 
@@ -65,17 +73,28 @@ void run_solve(const SolveArgs& args) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  const Problem problem = [&] {
+  Problem problem = [&] {
     try {
       return make_problem(args.problem);
     } catch (const std::invalid_argument& e) {
       throw UsageError(fmt::format("--problem: {}", e.what()));
     }
   }();
+  if (!args.grid.empty()) {
+    problem = with_uniform_grid(std::move(problem),
+                                parse_counts(args.grid, "--grid", problem.model->state_dim(), 2));
+  }
+  CompileOptions compile_options{args.options.threads, std::nullopt, compile_progress_logger()};
+  if (args.layout != "auto") {
+    try {
+      compile_options.layout = parse_layout(args.layout);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("--layout: {}", e.what()));
+    }
+  }
 
   const auto start = std::chrono::steady_clock::now();
-  const TransitionTable table =
-      compile_transitions(problem, {args.options.threads, compile_progress_logger()});
+  const CompiledModel table = compile_model(problem, compile_options);
   const double compile_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -99,11 +118,13 @@ void run_solve(const SolveArgs& args) {
   doc["delta"] = args.options.delta;
   doc["max_iter"] = args.options.max_iter;
   doc["threads_requested"] = args.options.threads;
-  doc["compile"] = {{"seconds", compile_s},
-                    {"rows", table.rows()},
-                    {"nonzeros", table.nonzeros()},
-                    {"bytes", table.bytes()},
-                    {"layout", "csr"}};
+  doc["grid"] = args.grid.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.grid);
+  doc["compile"] = {
+      {"seconds", compile_s},
+      {"rows", table.rows()},
+      {"bytes", table.bytes()},
+      {"bytes_per_row", static_cast<double>(table.bytes()) / static_cast<double>(table.rows())},
+      {"layout", std::string(to_string(table.layout()))}};
   doc["variants"] = nlohmann::json::object();
   std::filesystem::create_directories(args.out);
   for (const SolveResult& r : results) {
@@ -132,6 +153,10 @@ void add_solve_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-iter", args->options.max_iter, "Most sweeps")->capture_default_str();
   cmd->add_option("--threads", args->options.threads, "oneTBB threads, 0 for all cores")
+      ->capture_default_str();
+  cmd->add_option("--grid", args->grid,
+                  "Replace the centers with N evenly spaced ones per dimension, e.g. 41,41,21,21");
+  cmd->add_option("--layout", args->layout, "Transition layout: csr, csr-float, stencil or auto")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Directory for results.json and theta-*.npy")
       ->capture_default_str();

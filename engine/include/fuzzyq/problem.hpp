@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "fuzzyq/action_grid.hpp"
 #include "fuzzyq/model.hpp"
@@ -21,5 +22,10 @@ struct Problem {
 
 // Throws std::invalid_argument when the parts disagree on dimensions.
 void validate(const Problem& problem);
+
+// The same problem with its partition replaced by counts[k] evenly spaced centers over the model's
+// state bounds in each dimension k (the way to try the method at any size). Throws
+// std::invalid_argument naming a count below 2 or a count list of the wrong length.
+[[nodiscard]] Problem with_uniform_grid(Problem problem, const std::vector<std::size_t>& counts);
 
 }  // namespace fuzzyq

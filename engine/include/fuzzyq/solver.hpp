@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/solver_options.hpp"
 #include "fuzzyq/transition_table.hpp"
 
@@ -59,7 +60,11 @@ struct SolveResult {
   }
 };
 
-// Fuzzy Q-iteration from theta_0 = 0. Validates the options first.
+// Fuzzy Q-iteration from theta_0 = 0 over a compiled model in any layout. Validates the options
+// first.
+[[nodiscard]] SolveResult solve(const CompiledModel& model, Variant variant,
+                                const SolverOptions& options,
+                                const IterationObserver& observer = {});
 [[nodiscard]] SolveResult solve(const TransitionTable& table, Variant variant,
                                 const SolverOptions& options,
                                 const IterationObserver& observer = {});

@@ -2,15 +2,18 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <optional>
+#include <vector>
 
+#include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/problem.hpp"
-#include "fuzzyq/transition_table.hpp"
 
 namespace fuzzyq {
 
-// Progress of a compile: reported about twice a second from a worker thread, one call at a time,
-// and once more when every row is done.
+// Progress of the model calls: reported about twice a second from a worker thread, one call at a
+// time, and once more when every row is done.
 struct CompileProgress {
   std::size_t rows_done;
   std::size_t rows_total;
@@ -19,12 +22,54 @@ struct CompileProgress {
 
 struct CompileOptions {
   int threads = 0;                                          // 0: all cores
+  std::optional<Layout> layout;                             // empty: auto_layout(problem)
   std::function<void(const CompileProgress&)> on_progress;  // optional
 };
 
-// Calls the model once for every (center x_i, action u_j), in parallel on oneTBB, and compiles the
-// memberships of each next state into a TransitionTable. Throws std::runtime_error naming the state
-// and action when the model returns a non-finite next state or reward.
+// f(x_i, u_j), rho(x_i, u_j) and the terminal flag for every row r = i * actions + j: the model's
+// part of compiling, kept apart so that one sampling can feed several layouts.
+struct ModelSamples {
+  std::size_t states = 0;
+  std::size_t actions = 0;
+  std::size_t dims = 0;
+  std::vector<double> next;  // rows x dims
+  std::vector<double> reward;
+  std::vector<std::uint8_t> terminal;
+  bool any_terminal = false;
+
+  [[nodiscard]] std::size_t rows() const noexcept { return reward.size(); }
+};
+
+// Calls the model once for every (center, action), in parallel on oneTBB. Throws
+// std::runtime_error naming the state and action when the model returns a non-finite next state or
+// reward.
+[[nodiscard]] ModelSamples sample_model(const Problem& problem, const CompileOptions& options = {});
+
+// The layouts built from samples (memberships are computed in parallel).
+template <class Weight>
+[[nodiscard]] CsrTable<Weight> build_csr(const ModelSamples& samples,
+                                         const ProductPartition& partition, int threads = 0);
+[[nodiscard]] StencilTable build_stencil(const ModelSamples& samples,
+                                         const ProductPartition& partition, int threads = 0);
+
+// The stencil when the partition allows it (a product of at most 8 triangular partitions), CSR
+// otherwise.
+[[nodiscard]] Layout auto_layout(const Problem& problem);
+
+// An upper bound on the bytes of the compiled model in `layout`, and on the peak memory while
+// compiling it (the samples live until the layout is built), computed before anything is built.
+struct MemoryEstimate {
+  std::size_t table_bytes;
+  std::size_t peak_bytes;
+};
+[[nodiscard]] MemoryEstimate estimate_memory(const Problem& problem, Layout layout);
+
+// sample_model, then the chosen layout; logs rows, bytes and seconds through spdlog.
+[[nodiscard]] CompiledModel compile_model(const Problem& problem,
+                                          const CompileOptions& options = {});
+
+// The general CSR layout with double weights, as compile_model with Layout::csr but without its
+// log lines.
 [[nodiscard]] TransitionTable compile_transitions(const Problem& problem,
                                                   const CompileOptions& options = {});
 

@@ -5,6 +5,7 @@
 #include <span>
 
 #include "fuzzyq/kernels/csr_view.hpp"
+#include "fuzzyq/kernels/stencil_view.hpp"
 
 namespace fuzzyq::kernels {
 
@@ -14,9 +15,17 @@ namespace fuzzyq::kernels {
 // ||theta_tau - theta_tau-1||_inf because every entry changes exactly once per sweep.
 double gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamma,
                           std::span<double> theta);
+double gauss_seidel_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
+                          std::span<double> theta);
+double gauss_seidel_sweep(const StencilView& table, std::size_t actions, double gamma,
+                          std::span<double> theta);
 
-// The plain twin: the test oracle.
+// The plain twins: the test oracles.
 double gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
+                                    std::span<double> theta);
+double gauss_seidel_sweep_reference(const CsrViewFloat& table, std::size_t actions, double gamma,
+                                    std::span<double> theta);
+double gauss_seidel_sweep_reference(const StencilView& table, std::size_t actions, double gamma,
                                     std::span<double> theta);
 
 }  // namespace fuzzyq::kernels

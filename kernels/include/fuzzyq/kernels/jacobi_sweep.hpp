@@ -5,6 +5,7 @@
 #include <span>
 
 #include "fuzzyq/kernels/csr_view.hpp"
+#include "fuzzyq/kernels/stencil_view.hpp"
 
 namespace fuzzyq::kernels {
 
@@ -15,9 +16,17 @@ namespace fuzzyq::kernels {
 // result is bitwise identical for any thread count. theta and theta_next must not overlap.
 double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next);
+double jacobi_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next);
+double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next);
 
-// The plain, single-threaded twin: the test oracle.
+// The plain, single-threaded twins: the test oracles.
 double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> theta_next);
+double jacobi_sweep_reference(const CsrViewFloat& table, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> theta_next);
+double jacobi_sweep_reference(const StencilView& table, std::size_t actions, double gamma,
                               std::span<const double> theta, std::span<double> theta_next);
 
 }  // namespace fuzzyq::kernels

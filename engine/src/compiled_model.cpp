@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/compiled_model.hpp"
+
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace fuzzyq {
+
+static_assert(
+    std::variant_size_v<CompiledModel::Table> == 3 &&
+        std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(Layout::stencil),
+                                                  CompiledModel::Table>,
+                       StencilTable>,
+    "Layout values index the Table alternatives");
+
+std::string_view to_string(Layout layout) noexcept {
+  switch (layout) {
+    case Layout::csr:
+      return "csr";
+    case Layout::csr_float:
+      return "csr-float";
+    case Layout::stencil:
+      return "stencil";
+  }
+  return "unknown";
+}
+
+Layout parse_layout(std::string_view text) {
+  if (text == "csr") return Layout::csr;
+  if (text == "csr-float") return Layout::csr_float;
+  if (text == "stencil") return Layout::stencil;
+  throw std::invalid_argument(
+      fmt::format("unknown layout '{}' (known: csr, csr-float, stencil)", text));
+}
+
+std::size_t CompiledModel::states() const {
+  return std::visit([](const auto& t) { return t.states(); }, table_);
+}
+std::size_t CompiledModel::actions() const {
+  return std::visit([](const auto& t) { return t.actions(); }, table_);
+}
+std::size_t CompiledModel::rows() const {
+  return std::visit([](const auto& t) { return t.rows(); }, table_);
+}
+std::size_t CompiledModel::bytes() const {
+  return std::visit([](const auto& t) { return t.bytes(); }, table_);
+}
+
+}  // namespace fuzzyq

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// The two ways of running a row body over a table: Jacobi (parallel blocks, reading theta, writing
+// theta_next) and Gauss-Seidel (all rows in order, in place). `row(theta, r, scratch)` returns the
+// new value of row r.
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+#include <algorithm>
+#include <cstddef>
+#include <span>
+
+#include "row_backup.hpp"
+
+namespace fuzzyq::kernels::detail {
+
+template <class Row>
+double jacobi_rows(std::size_t rows, std::size_t actions, std::span<const double> theta,
+                   std::span<double> theta_next, const Row& row) {
+  // 4096 rows per block: large enough that scheduling is noise, small enough to balance two cores
+  // on the paper's 6561-row table. The max reduction is exact, so the order in which blocks combine
+  // does not change the result: any thread count gives the same bits.
+  constexpr std::size_t kGrain = 4096;
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, rows, kGrain), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& range, double change) {
+        ActionScratch acc(actions);
+        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+          const double value = row(theta.data(), r, acc.data());
+          change = std::max(change, abs_diff(value, theta[r]));
+          theta_next[r] = value;
+        }
+        return change;
+      },
+      [](double a, double b) { return std::max(a, b); });
+}
+
+template <class Row>
+double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double> theta,
+                         const Row& row) {
+  ActionScratch acc(actions);
+  double change = 0.0;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const double value = row(theta.data(), r, acc.data());
+    change = std::max(change, abs_diff(value, theta[r]));
+    theta[r] = value;
+  }
+  return change;
+}
+
+}  // namespace fuzzyq::kernels::detail
