@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
-// One Jacobi sweep, in ns per row, for every layout x {1, 2} threads x grid size (args: grid index,
-// layout, threads). Counters: rows/s and table bytes streamed per second. Benchmarks are ordered by
-// grid so that each table is built once.
+// One sweep, in ns per row, for every layout x {1, 2} threads x grid size (args: grid index,
+// layout case, threads). Counters: rows/s, ns per row, and the table's bytes streamed per second.
+// Benchmarks are registered grid by grid so that each table is built once.
 //   build/bench/fuzzyq_bench_sweep --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
+#include <type_traits>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
@@ -13,70 +14,106 @@
 namespace {
 
 using fuzzyq::Layout;
+using fuzzyq::kernels::ThetaLayout;
+
+// Layout case: 0 csr, 1 csr-float, 2 stencil over row-major theta, 3 stencil over split9 theta.
+struct Case {
+  Layout layout;
+  ThetaLayout theta;
+  const char* name;
+};
+
+Case layout_case(long arg) {
+  switch (arg) {
+    case 0:
+      return {Layout::csr, ThetaLayout::row_major, "csr"};
+    case 1:
+      return {Layout::csr_float, ThetaLayout::row_major, "csr-float"};
+    case 2:
+      return {Layout::stencil, ThetaLayout::row_major, "stencil/row-major"};
+    default:
+      return {Layout::stencil, ThetaLayout::split9, "stencil/split9"};
+  }
+}
+
+template <class Table>
+constexpr bool is_stencil = std::is_same_v<std::decay_t<Table>, fuzzyq::StencilTable>;
+
+double jacobi_any(const fuzzyq::CompiledModel& m, ThetaLayout layout,
+                  const std::vector<double>& theta, std::vector<double>& next) {
+  return std::visit(
+      [&](const auto& table) {
+        if constexpr (is_stencil<decltype(table)>) {
+          return fuzzyq::kernels::jacobi_sweep(table.view(), m.actions(), 0.98, theta, next, layout);
+        } else {
+          return fuzzyq::kernels::jacobi_sweep(table.view(), m.actions(), 0.98, theta, next);
+        }
+      },
+      m.table());
+}
+
+double gauss_seidel_any(const fuzzyq::CompiledModel& m, ThetaLayout layout,
+                        std::vector<double>& theta) {
+  return std::visit(
+      [&](const auto& table) {
+        if constexpr (is_stencil<decltype(table)>) {
+          return fuzzyq::kernels::gauss_seidel_sweep(table.view(), m.actions(), 0.98, theta, layout);
+        } else {
+          return fuzzyq::kernels::gauss_seidel_sweep(table.view(), m.actions(), 0.98, theta);
+        }
+      },
+      m.table());
+}
 
 void set_counters(benchmark::State& state, const fuzzyq::CompiledModel& m) {
   const double rows = static_cast<double>(m.rows()) * static_cast<double>(state.iterations());
   state.counters["rows/s"] = benchmark::Counter(rows, benchmark::Counter::kIsRate);
   state.counters["ns_per_row"] =
       benchmark::Counter(rows * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["table_bytes/s"] =
-      benchmark::Counter(static_cast<double>(m.bytes()) * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["table_bytes/s"] = benchmark::Counter(
+      static_cast<double>(m.bytes()) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
   state.counters["bytes_per_row"] = static_cast<double>(m.bytes()) / static_cast<double>(m.rows());
-}
-
-template <class F>
-void sweep_any(const fuzzyq::CompiledModel& m, F&& f) {
-  std::visit([&](const auto& table) { f(table.view()); }, m.table());
 }
 
 void BM_jacobi(benchmark::State& state) {
   const auto grid = static_cast<std::size_t>(state.range(0));
-  const auto layout = static_cast<Layout>(state.range(1));
-  const auto& m = fuzzyq::bench::grid_table(grid, layout);
-  state.SetLabel(fuzzyq::bench::grid_name(grid) + " " + std::string(to_string(layout)));
+  const Case c = layout_case(state.range(1));
+  const auto& m = fuzzyq::bench::grid_table(grid, c.layout);
+  state.SetLabel(fuzzyq::bench::grid_name(grid) + " " + c.name);
   std::vector<double> theta(m.rows(), 1.0), next(m.rows());
   tbb::task_arena arena(static_cast<int>(state.range(2)));
   for (auto _ : state) {
-    sweep_any(m, [&](const auto& view) {
-      arena.execute([&] {
-        benchmark::DoNotOptimize(
-            fuzzyq::kernels::jacobi_sweep(view, m.actions(), 0.98, theta, next));
-      });
-    });
+    arena.execute([&] { benchmark::DoNotOptimize(jacobi_any(m, c.theta, theta, next)); });
   }
   set_counters(state, m);
 }
 
 void BM_gauss_seidel(benchmark::State& state) {
   const auto grid = static_cast<std::size_t>(state.range(0));
-  const auto layout = static_cast<Layout>(state.range(1));
-  const auto& m = fuzzyq::bench::grid_table(grid, layout);
-  state.SetLabel(fuzzyq::bench::grid_name(grid) + " " + std::string(to_string(layout)));
+  const Case c = layout_case(state.range(1));
+  const auto& m = fuzzyq::bench::grid_table(grid, c.layout);
+  state.SetLabel(fuzzyq::bench::grid_name(grid) + " " + c.name);
   std::vector<double> theta(m.rows(), 1.0);
-  for (auto _ : state) {
-    sweep_any(m, [&](const auto& view) {
-      benchmark::DoNotOptimize(fuzzyq::kernels::gauss_seidel_sweep(view, m.actions(), 0.98, theta));
-    });
-  }
+  for (auto _ : state) benchmark::DoNotOptimize(gauss_seidel_any(m, c.theta, theta));
   set_counters(state, m);
 }
 
-void sweep_args(benchmark::internal::Benchmark* b) {
+// Per grid: the Jacobi cases, then the Gauss-Seidel ones, so a grid's tables are built once.
+void register_all() {
   for (long grid = 0; grid < static_cast<long>(fuzzyq::bench::kGrids.size()); ++grid) {
-    for (long layout : {0, 1, 2}) {
-      for (long threads : {1, 2}) b->Args({grid, layout, threads});
+    for (long layout : {0, 1, 2, 3}) {
+      auto* j = benchmark::RegisterBenchmark("BM_jacobi", BM_jacobi);
+      j->ArgNames({"grid", "layout", "threads"})->UseRealTime();
+      for (long threads : {1, 2}) j->Args({grid, layout, threads});
+      benchmark::RegisterBenchmark("BM_gauss_seidel", BM_gauss_seidel)
+          ->ArgNames({"grid", "layout"})
+          ->Args({grid, layout})
+          ->UseRealTime();
     }
   }
 }
 
-void gauss_seidel_args(benchmark::internal::Benchmark* b) {
-  for (long grid = 0; grid < static_cast<long>(fuzzyq::bench::kGrids.size()); ++grid) {
-    for (long layout : {0, 1, 2}) b->Args({grid, layout});
-  }
-}
-
-BENCHMARK(BM_jacobi)->Apply(sweep_args)->ArgNames({"grid", "layout", "threads"})->UseRealTime();
-BENCHMARK(BM_gauss_seidel)->Apply(gauss_seidel_args)->ArgNames({"grid", "layout"})->UseRealTime();
+const int registered = (register_all(), 0);
 
 }  // namespace

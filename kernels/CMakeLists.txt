@@ -6,6 +6,7 @@ add_library(fuzzyq_kernels STATIC
   src/jacobi_sweep.cpp
   src/gauss_seidel_sweep.cpp
   src/greedy_actions.cpp
+  src/theta_layout.cpp
   reference/jacobi_sweep_reference.cpp
   reference/gauss_seidel_sweep_reference.cpp
   reference/greedy_actions_reference.cpp)

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 
+#include <stdexcept>
+
 #include "simd9.hpp"
+#include "stencil_split9.hpp"
 #include "sweep_drivers.hpp"
 
 namespace fuzzyq::kernels {
@@ -35,7 +38,24 @@ double jacobi_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
 }
 
 double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> next) {
+                    std::span<const double> theta, std::span<double> next, ThetaLayout layout) {
+  if (layout == ThetaLayout::split9) {
+    if (preferred_theta_layout(t, actions) != ThetaLayout::split9) {
+      throw std::invalid_argument("jacobi_sweep: split9 needs 9 actions and 3 to 8 dimensions");
+    }
+    const std::size_t states = t.rows() / 9;
+    return detail::with_dims(t.dims, [&]<std::size_t D>() {
+      if constexpr (D < 3) {
+        return 0.0;  // excluded above
+      } else {
+        detail::StencilSplit9<D> body(t, states);
+        body.set_gamma(gamma);
+        return detail::jacobi_states9(states, theta, next, [&](const double* th, std::size_t r) {
+          return body(th, r);
+        });
+      }
+    });
+  }
   return detail::with_dims(t.dims, [&]<std::size_t D>() {
     return detail::with_actions(actions, [&]<std::size_t M>() {
       return detail::jacobi_rows(

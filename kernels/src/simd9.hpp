@@ -16,6 +16,8 @@
 namespace fuzzyq::kernels::detail {
 
 using v8d = double __attribute__((vector_size(64)));
+using v4d = double __attribute__((vector_size(32)));
+using v2d = double __attribute__((vector_size(16)));
 
 inline v8d load8(const double* p) noexcept {
   v8d v;
@@ -23,10 +25,27 @@ inline v8d load8(const double* p) noexcept {
   return v;
 }
 
+inline v2d load2(const double* p) noexcept {
+  v2d v;
+  __builtin_memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+// Tree reductions: halves, quarters, pairs (3 shuffles and 3 operations, not 7 serial ones).
 inline double max8(v8d v) noexcept {
-  double m = v[0];
-  for (int l = 1; l < 8; ++l) m = v[l] > m ? v[l] : m;
-  return m;
+  const v4d lo = __builtin_shufflevector(v, v, 0, 1, 2, 3);
+  const v4d hi = __builtin_shufflevector(v, v, 4, 5, 6, 7);
+  const v4d m4 = lo > hi ? lo : hi;
+  const v2d a = __builtin_shufflevector(m4, m4, 0, 1);
+  const v2d b = __builtin_shufflevector(m4, m4, 2, 3);
+  const v2d m2 = a > b ? a : b;
+  return m2[0] > m2[1] ? m2[0] : m2[1];
+}
+
+inline double sum8(v8d v) noexcept {
+  const v4d s4 = __builtin_shufflevector(v, v, 0, 1, 2, 3) + __builtin_shufflevector(v, v, 4, 5, 6, 7);
+  const v2d s2 = __builtin_shufflevector(s4, s4, 0, 1) + __builtin_shufflevector(s4, s4, 2, 3);
+  return s2[0] + s2[1];
 }
 
 // Sums for actions 0-7 (vector) and 8 (scalar) over corners with theta rows of 9 doubles.

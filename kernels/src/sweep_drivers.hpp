@@ -3,7 +3,8 @@
 
 // The two ways of running a row body over a table: Jacobi (parallel blocks, reading theta, writing
 // theta_next) and Gauss-Seidel (all rows in order, in place). `row(theta, r, scratch)` returns the
-// new value of row r.
+// new value of row r, which the sweep stores at `pos(r)`: r itself for row-major theta, elsewhere
+// for the split9 layout.
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
@@ -15,9 +16,13 @@
 
 namespace fuzzyq::kernels::detail {
 
-template <class Row>
+struct Identity {
+  std::size_t operator()(std::size_t r) const noexcept { return r; }
+};
+
+template <class Row, class Pos = Identity>
 double jacobi_rows(std::size_t rows, std::size_t actions, std::span<const double> theta,
-                   std::span<double> theta_next, const Row& row) {
+                   std::span<double> theta_next, const Row& row, const Pos& pos = {}) {
   // 4096 rows per block: large enough that scheduling is noise, small enough to balance two cores
   // on the paper's 6561-row table. The max reduction is exact, so the order in which blocks combine
   // does not change the result: any thread count gives the same bits.
@@ -28,8 +33,46 @@ double jacobi_rows(std::size_t rows, std::size_t actions, std::span<const double
         ActionScratch acc(actions);
         for (std::size_t r = range.begin(); r != range.end(); ++r) {
           const double value = row(theta.data(), r, acc.data());
-          change = std::max(change, abs_diff(value, theta[r]));
-          theta_next[r] = value;
+          const std::size_t at = pos(r);
+          change = std::max(change, abs_diff(value, theta[at]));
+          theta_next[at] = value;
+        }
+        return change;
+      },
+      [](double a, double b) { return std::max(a, b); });
+}
+
+template <class Row, class Pos = Identity>
+double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double> theta,
+                         const Row& row, const Pos& pos = {}) {
+  ActionScratch acc(actions);
+  double change = 0.0;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const double value = row(theta.data(), r, acc.data());
+    const std::size_t at = pos(r);
+    change = std::max(change, abs_diff(value, theta[at]));
+    theta[at] = value;
+  }
+  return change;
+}
+
+// The split9 forms of the two drivers: rows visited state by state, action by action, so that the
+// split position of row (i, j) is computed without a division: 8 i + j for j < 8, 8 N + i for j = 8.
+// `row(theta, r)` returns the new value of row r = 9 i + j.
+template <class Row>
+double jacobi_states9(std::size_t states, std::span<const double> theta,
+                      std::span<double> theta_next, const Row& row) {
+  constexpr std::size_t kGrain = 512;  // states, 4608 rows: as the row-major driver's 4096
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, states, kGrain), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& range, double change) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          for (std::size_t j = 0; j < 9; ++j) {
+            const double value = row(theta.data(), 9 * i + j);
+            const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;
+            change = std::max(change, abs_diff(value, theta[at]));
+            theta_next[at] = value;
+          }
         }
         return change;
       },
@@ -37,14 +80,15 @@ double jacobi_rows(std::size_t rows, std::size_t actions, std::span<const double
 }
 
 template <class Row>
-double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double> theta,
-                         const Row& row) {
-  ActionScratch acc(actions);
+double gauss_seidel_states9(std::size_t states, std::span<double> theta, const Row& row) {
   double change = 0.0;
-  for (std::size_t r = 0; r < rows; ++r) {
-    const double value = row(theta.data(), r, acc.data());
-    change = std::max(change, abs_diff(value, theta[r]));
-    theta[r] = value;
+  for (std::size_t i = 0; i < states; ++i) {
+    for (std::size_t j = 0; j < 9; ++j) {
+      const double value = row(theta.data(), 9 * i + j);
+      const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;
+      change = std::max(change, abs_diff(value, theta[at]));
+      theta[at] = value;
+    }
   }
   return change;
 }

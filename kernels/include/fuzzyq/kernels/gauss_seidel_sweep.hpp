@@ -6,6 +6,7 @@
 
 #include "fuzzyq/kernels/csr_view.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
 
 namespace fuzzyq::kernels {
 
@@ -18,7 +19,7 @@ double gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamm
 double gauss_seidel_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
                           std::span<double> theta);
 double gauss_seidel_sweep(const StencilView& table, std::size_t actions, double gamma,
-                          std::span<double> theta);
+                          std::span<double> theta, ThetaLayout layout = ThetaLayout::row_major);
 
 // The plain twins: the test oracles.
 double gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,

@@ -6,6 +6,7 @@
 
 #include "fuzzyq/kernels/csr_view.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
 
 namespace fuzzyq::kernels {
 
@@ -18,8 +19,11 @@ double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next);
 double jacobi_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next);
+// The stencil sweep also takes theta (both buffers) in the split9 layout, where it is fastest; see
+// preferred_theta_layout().
 double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> theta_next);
+                    std::span<const double> theta, std::span<double> theta_next,
+                    ThetaLayout layout = ThetaLayout::row_major);
 
 // The plain, single-threaded twins: the test oracles.
 double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/kernels/theta_layout.hpp"
+
+#include <algorithm>
+
+namespace fuzzyq::kernels {
+
+ThetaLayout preferred_theta_layout(const StencilView& table, std::size_t actions) {
+  // Pairs of corners are adjacent states only when the last dimension has stride 1.
+  const bool pairs = table.dims >= 3 && table.dims <= kMaxStencilDims &&
+                     table.strides.size() == table.dims && table.strides[table.dims - 1] == 1;
+  return actions == 9 && pairs ? ThetaLayout::split9 : ThetaLayout::row_major;
+}
+
+void to_theta_layout(ThetaLayout layout, std::size_t actions, std::span<const double> row_major,
+                     std::span<double> out) {
+  const std::size_t states = row_major.size() / actions;
+  for (std::size_t i = 0; i < states; ++i) {
+    for (std::size_t j = 0; j < actions; ++j) {
+      out[theta_position(layout, states, actions, i, j)] = row_major[i * actions + j];
+    }
+  }
+}
+
+void from_theta_layout(ThetaLayout layout, std::size_t actions, std::span<const double> in,
+                       std::span<double> row_major) {
+  const std::size_t states = in.size() / actions;
+  for (std::size_t i = 0; i < states; ++i) {
+    for (std::size_t j = 0; j < actions; ++j) {
+      row_major[i * actions + j] = in[theta_position(layout, states, actions, i, j)];
+    }
+  }
+}
+
+}  // namespace fuzzyq::kernels
