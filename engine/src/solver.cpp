@@ -4,10 +4,13 @@
 #include <fmt/format.h>
 #include <chrono>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "aligned_buffer.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
 #include "thread_arena.hpp"
 
 namespace fuzzyq {
@@ -49,17 +52,27 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   result.variant = variant;
   result.states = table.states();
   result.actions = m;
-  result.theta.assign(table.rows(), 0.0);  // theta_0 = 0 (Algorithms 1 and 2, line 1)
   result.threads = variant == Variant::parallel ? detail::resolve_threads(options.threads) : 1;
-  std::vector<double> spare(variant == Variant::parallel ? table.rows() : 0);
+
+  // The sweeps work on 64-byte aligned buffers in the kernel's preferred theta layout (split9 for
+  // the stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to row-major at the
+  // end. theta_0 = 0 (Algorithms 1 and 2, line 1) is the same in every layout.
+  kernels::ThetaLayout layout = kernels::ThetaLayout::row_major;
+  if constexpr (std::is_same_v<Table, StencilTable>) layout = kernels::preferred_theta_layout(view, m);
+  detail::AlignedBuffer theta(table.rows());
+  detail::AlignedBuffer spare(variant == Variant::parallel ? table.rows() : 0);
 
   // One sweep of the chosen algorithm; the parallel one double-buffers theta.
   const auto sweep = [&]() -> double {
-    if (variant == Variant::serial) {
-      return kernels::gauss_seidel_sweep(view, m, options.gamma, result.theta);
+    double change = 0.0;
+    if constexpr (std::is_same_v<Table, StencilTable>) {
+      if (variant == Variant::serial) return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout);
+      change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), layout);
+    } else {
+      if (variant == Variant::serial) return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span());
+      change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span());
     }
-    const double change = kernels::jacobi_sweep(view, m, options.gamma, result.theta, spare);
-    result.theta.swap(spare);
+    theta.swap(spare);
     return change;
   };
 
@@ -85,6 +98,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     }
     result.stop_reason = StopReason::max_iterations;
   });
+  result.theta.resize(table.rows());
+  kernels::from_theta_layout(layout, m, theta.span(), result.theta);
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
