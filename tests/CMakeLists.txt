@@ -13,6 +13,8 @@ add_executable(fuzzyq_tests
   policy_test.cpp
   reproduction_test.cpp
   solver_test.cpp
+  stencil_kernels_test.cpp
+  layouts_test.cpp
   theory_test.cpp
   transition_compiler_test.cpp
   ${PROJECT_SOURCE_DIR}/tools/fuzzyq/cli_parse.cpp)

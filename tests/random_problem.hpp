@@ -66,3 +66,77 @@ inline double max_abs_diff(const std::vector<double>& a, const std::vector<doubl
 }
 
 }  // namespace fuzzyq::test
+
+#include "fuzzyq/stencil_table.hpp"
+
+namespace fuzzyq::test {
+
+// A random stencil table over a random grid of `dims` dimensions (2 to 6 points each): every row's
+// cell is random, and so are its fractions, with exact 0 and 1 mixed in (points on centers).
+inline StencilTable random_stencil(std::mt19937_64& rng, std::size_t dims, std::size_t actions,
+                                   double terminal_fraction = 0.0) {
+  std::uniform_int_distribution<std::size_t> points(2, 6);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<std::size_t> n(dims);
+  for (auto& v : n) v = points(rng);
+  std::vector<std::int64_t> strides(dims);
+  std::size_t states = 1;
+  for (std::size_t k = dims; k-- > 0;) {
+    strides[k] = static_cast<std::int64_t>(states);
+    states *= n[k];
+  }
+  const std::size_t rows = states * actions;
+  std::vector<std::int32_t> base(rows);
+  std::vector<double> frac(rows * dims), reward(rows);
+  std::vector<std::uint8_t> terminal(terminal_fraction > 0 ? rows : 0);
+  for (std::size_t r = 0; r < rows; ++r) {
+    std::int64_t b = 0;
+    for (std::size_t k = 0; k < dims; ++k) {
+      b += static_cast<std::int64_t>(std::uniform_int_distribution<std::size_t>(0, n[k] - 2)(rng)) *
+           strides[k];
+      const double u = unit(rng);
+      frac[r * dims + k] = u < 0.1 ? 0.0 : u > 0.9 ? 1.0 : unit(rng);
+    }
+    base[r] = static_cast<std::int32_t>(b);
+    reward[r] = unit(rng) < 0.2 ? 10.0 * unit(rng) : 0.0;
+    if (!terminal.empty()) terminal[r] = unit(rng) < terminal_fraction ? 1 : 0;
+  }
+  return StencilTable(states, actions, std::move(strides), std::move(base), std::move(frac),
+                      std::move(reward), std::move(terminal));
+}
+
+// The same table in CSR form, corners in the stencil's order with zero weights kept: a second,
+// independent route to the same sums.
+inline TransitionTable stencil_as_csr(const StencilTable& s) {
+  const auto v = s.view();
+  const std::size_t d = v.dims, corners = std::size_t{1} << d;
+  std::vector<std::uint64_t> row_ptr{0};
+  std::vector<std::int32_t> col;
+  std::vector<double> weight;
+  for (std::size_t r = 0; r < s.rows(); ++r) {
+    for (std::size_t c = 0; c < corners; ++c) {
+      std::int64_t i = v.base[r];
+      double w = 1.0;
+      for (std::size_t k = 0; k < d; ++k) {
+        const bool up = (c >> (d - 1 - k)) & 1U;
+        i += up ? v.strides[k] : 0;
+        w *= up ? v.frac[r * d + k] : 1.0 - v.frac[r * d + k];
+      }
+      col.push_back(static_cast<std::int32_t>(i));
+      weight.push_back(w);
+    }
+    row_ptr.push_back(col.size());
+  }
+  std::vector<std::uint8_t> terminal(s.rows(), 0);
+  for (std::size_t r = 0; r < s.rows(); ++r) terminal[r] = v.is_terminal(r) ? 1 : 0;
+  return TransitionTable(s.states(), s.actions(), std::move(row_ptr), std::move(col),
+                         std::move(weight), s.reward(), std::move(terminal));
+}
+
+inline double max_abs(const std::vector<double>& a) {
+  double m = 0.0;
+  for (double v : a) m = std::max(m, v > 0 ? v : -v);
+  return m;
+}
+
+}  // namespace fuzzyq::test

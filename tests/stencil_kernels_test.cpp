@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: MIT
+// The stencil and float-CSR sweeps against their reference twins, and the split9 theta layout.
+#include <catch2/catch.hpp>
+#include <random>
+#include <tbb/task_arena.h>
+#include <vector>
+
+#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
+#include "random_problem.hpp"
+
+using fuzzyq::kernels::ThetaLayout;
+using fuzzyq::test::random_stencil;
+using fuzzyq::test::random_vector;
+
+TEST_CASE("float-weight CSR sweeps equal their reference bitwise on 1, 2 and 4 threads", "[kernel]") {
+  std::mt19937_64 rng(50);
+  for (std::size_t actions : {1, 9, 70}) {
+    const auto dbl = fuzzyq::test::random_table(rng, {2000, actions, 16, 10.0, 0.0, 0.05});
+    std::vector<float> w(dbl.weight().begin(), dbl.weight().end());
+    const fuzzyq::TransitionTableFloat t(dbl.states(), actions, dbl.row_ptr(), dbl.col(), w,
+                                         dbl.reward(), dbl.terminal());
+    const auto theta = random_vector(rng, t.rows(), -20, 20);
+    std::vector<double> want(t.rows());
+    const double want_change = fuzzyq::kernels::jacobi_sweep_reference(t.view(), actions, 0.9, theta, want);
+    for (int threads : {1, 2, 4}) {
+      std::vector<double> got(t.rows());
+      const double change = tbb::task_arena(threads).execute(
+          [&] { return fuzzyq::kernels::jacobi_sweep(t.view(), actions, 0.9, theta, got); });
+      CHECK(got == want);
+      CHECK(change == want_change);
+    }
+    auto a = theta, b = theta;
+    CHECK(fuzzyq::kernels::gauss_seidel_sweep(t.view(), actions, 0.9, a) ==
+          fuzzyq::kernels::gauss_seidel_sweep_reference(t.view(), actions, 0.9, b));
+    CHECK(a == b);
+  }
+}
+
+TEST_CASE("row-major stencil sweeps equal their reference bitwise", "[kernel][stencil]") {
+  std::mt19937_64 rng(51);
+  for (std::size_t dims = 1; dims <= 6; ++dims) {
+    for (std::size_t actions : {1, 9, 4}) {
+      const auto s = random_stencil(rng, dims, actions, dims % 2 ? 0.1 : 0.0);
+      const auto theta = random_vector(rng, s.rows(), -20, 20);
+      std::vector<double> want(s.rows());
+      const double want_change = fuzzyq::kernels::jacobi_sweep_reference(s.view(), actions, 0.95, theta, want);
+      for (int threads : {1, 2, 4}) {
+        std::vector<double> got(s.rows());
+        const double change = tbb::task_arena(threads).execute(
+            [&] { return fuzzyq::kernels::jacobi_sweep(s.view(), actions, 0.95, theta, got); });
+        CHECK(got == want);
+        CHECK(change == want_change);
+      }
+      auto a = theta, b = theta;
+      CHECK(fuzzyq::kernels::gauss_seidel_sweep(s.view(), actions, 0.95, a) ==
+            fuzzyq::kernels::gauss_seidel_sweep_reference(s.view(), actions, 0.95, b));
+      CHECK(a == b);
+    }
+  }
+}
+
+TEST_CASE("the stencil reference equals CSR rows built from the same cells", "[kernel][stencil]") {
+  std::mt19937_64 rng(52);
+  for (std::size_t dims : {2, 4}) {
+    const auto s = random_stencil(rng, dims, 9, 0.1);
+    const auto csr = fuzzyq::test::stencil_as_csr(s);
+    const auto theta = random_vector(rng, s.rows(), -20, 20);
+    std::vector<double> a(s.rows()), b(s.rows());
+    fuzzyq::kernels::jacobi_sweep_reference(s.view(), 9, 0.95, theta, a);
+    fuzzyq::kernels::jacobi_sweep_reference(csr.view(), 9, 0.95, theta, b);
+    CHECK(a == b);
+  }
+}
+
+TEST_CASE("split9 stencil sweeps match the reference to rounding, bitwise across threads",
+          "[kernel][stencil]") {
+  std::mt19937_64 rng(53);
+  for (std::size_t dims = 3; dims <= 6; ++dims) {
+    const auto s = random_stencil(rng, dims, 9, dims == 4 ? 0.1 : 0.0);
+    REQUIRE(fuzzyq::kernels::preferred_theta_layout(s.view(), 9) == ThetaLayout::split9);
+    const auto theta = random_vector(rng, s.rows(), -20, 20);
+    const double scale = fuzzyq::test::max_abs(theta);
+    std::vector<double> want(s.rows());
+    fuzzyq::kernels::jacobi_sweep_reference(s.view(), 9, 0.95, theta, want);
+
+    std::vector<double> split(s.rows()), first;
+    fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 9, theta, split);
+    for (int threads : {1, 2, 4}) {
+      std::vector<double> next(s.rows()), back(s.rows());
+      tbb::task_arena(threads).execute([&] {
+        fuzzyq::kernels::jacobi_sweep(s.view(), 9, 0.95, split, next, ThetaLayout::split9);
+      });
+      fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, next, back);
+      for (std::size_t r = 0; r < s.rows(); ++r) REQUIRE(back[r] == Approx(want[r]).margin(1e-12 * scale));
+      if (first.empty()) first = back;
+      CHECK(back == first);
+    }
+    // Gauss-Seidel: the same in-place order, so the same values to rounding.
+    auto gs_ref = theta;
+    fuzzyq::kernels::gauss_seidel_sweep_reference(s.view(), 9, 0.95, gs_ref);
+    auto gs = split;
+    fuzzyq::kernels::gauss_seidel_sweep(s.view(), 9, 0.95, gs, ThetaLayout::split9);
+    std::vector<double> back(s.rows());
+    fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, gs, back);
+    for (std::size_t r = 0; r < s.rows(); ++r) REQUIRE(back[r] == Approx(gs_ref[r]).margin(1e-11 * scale));
+  }
+}
+
+TEST_CASE("split9 needs 9 actions and at least 3 dimensions", "[kernel][stencil]") {
+  std::mt19937_64 rng(54);
+  const auto two = random_stencil(rng, 2, 9);
+  CHECK(fuzzyq::kernels::preferred_theta_layout(two.view(), 9) == ThetaLayout::row_major);
+  const auto four = random_stencil(rng, 4, 4);
+  CHECK(fuzzyq::kernels::preferred_theta_layout(four.view(), 4) == ThetaLayout::row_major);
+  std::vector<double> theta(two.rows()), next(two.rows());
+  CHECK_THROWS(fuzzyq::kernels::jacobi_sweep(two.view(), 9, 0.9, theta, next, ThetaLayout::split9));
+}
+
+TEST_CASE("theta layouts round-trip", "[kernel]") {
+  std::mt19937_64 rng(55);
+  const auto theta = random_vector(rng, 9 * 31, -1, 1);
+  std::vector<double> split(theta.size()), back(theta.size());
+  fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 9, theta, split);
+  CHECK(split[8 * 31 + 5] == theta[5 * 9 + 8]);
+  CHECK(split[8 * 7 + 3] == theta[7 * 9 + 3]);
+  fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, split, back);
+  CHECK(back == theta);
+}
