@@ -3,15 +3,15 @@
 
 // The stencil row body for 9 actions over the split9 theta layout (theta_layout.hpp), for 3 to 8
 // dimensions: the sweep that issue 3's targets are about. Per row:
-//  - the 2^D corner weights as 2^(D-3) vectors of 8: the last three dimensions vary across the
-//    lanes, the others are a scalar prefix product; the products are formed in dimension order,
-//    as in the reference;
-//  - actions 0-7: one 8-lane FMA per corner on that corner's aligned 64-byte line;
-//  - action 8: the values of corners 2c and 2c + 1 (states s and s + 1) are one 16-byte load, so 8
-//    corners fill one vector and the sum over corners is 2^(D-3) FMAs and one horizontal add.
-// The horizontal add sums action 8 in a different order than the reference's corner loop, so this
-// body matches the reference to rounding (tested to 1e-12 relative), not bitwise; it is still the
-// same for any thread count.
+//  - actions 0-7: each corner's values are one aligned 64-byte line, and the two corners that
+//    differ in the last dimension are adjacent lines; the weighted sum is contracted dimension by
+//    dimension (8 + 4 + 2 + 1 pairs of vector multiply-adds for D = 4);
+//  - action 8: the values of corners 2c and 2c + 1 (states s and s + 1) are one 16-byte load, so
+//    8 corners fill one vector; it is contracted the same way down to one vector, whose lanes are
+//    weighted and added.
+// The contraction adds in another order than the reference's corner loop, so this body matches
+// the reference to rounding (tested to 1e-12 relative), not bitwise; it is still the same for any
+// thread count, since every row is computed alike.
 
 #include <cstddef>
 #include <cstdint>
@@ -47,46 +47,49 @@ class StencilSplit9 {
     }
   }
 
-  // Row r's new value, reading theta in the split9 layout.
+  // Row r's new value, reading theta in the split9 layout. The sum over corners is contracted one
+  // dimension at a time (the weights are a tensor product): first the last dimension within each
+  // adjacent pair of lines, then pairs of pairs, and so on. That needs two scalar weights per
+  // dimension instead of a broadcast weight per corner, and half the multiplies.
   double operator()(const double* theta, std::size_t r) const noexcept {
     if (t_.is_terminal(r)) return t_.reward[r];
     const double* f = t_.frac.data() + r * D;
-    // Prefix products over dimensions 0 .. D-4, one per vector of 8 corners.
-    double prefix[kVectors];
-    prefix[0] = 1.0;
-    std::size_t n = 1;
-    for (std::size_t k = 0; k + 3 < D; ++k) {
-      for (std::size_t q = n; q-- > 0;) {
-        prefix[2 * q + 1] = prefix[q] * f[k];
-        prefix[2 * q] = prefix[q] * (1.0 - f[k]);
-      }
-      n *= 2;
+    double hi[D], lo[D];
+    for (std::size_t k = 0; k < D; ++k) {
+      hi[k] = f[k];
+      lo[k] = 1.0 - f[k];
     }
-    const double h1 = f[D - 3], l1 = 1.0 - h1;
-    const double h2 = f[D - 2], l2 = 1.0 - h2;
-    const double h3 = f[D - 1], l3 = 1.0 - h3;
-    const v8d a1{l1, l1, l1, l1, h1, h1, h1, h1};
-    const v8d a2{l2, l2, h2, h2, l2, l2, h2, h2};
-    const v8d a3{l3, h3, l3, h3, l3, h3, l3, h3};
-
     const std::int64_t base = t_.base[r];
     const double* lines = theta + 8 * base;           // actions 0-7 of the base state
     const double* last = theta + 8 * states_ + base;  // action 8 of the base state
-    // Four independent FMA chains (corners by c mod 4), so that the FMA latency overlaps.
-    v8d acc[4] = {};
-    v8d acc_last = {0, 0, 0, 0, 0, 0, 0, 0};
-    for (std::size_t q = 0; q < kVectors; ++q) {
-      const v8d w = ((prefix[q] * a1) * a2) * a3;
-      const std::int64_t* o = pair_ + 4 * q;
-      for (std::size_t p = 0; p < 4; ++p) {
-        const double* pair = lines + 8 * o[p];  // corners 2p and 2p + 1: two adjacent lines
-        acc[(2 * p) % 4] = w[2 * p] * load8(pair) + acc[(2 * p) % 4];
-        acc[(2 * p + 1) % 4] = w[2 * p + 1] * load8(pair + 8) + acc[(2 * p + 1) % 4];
-      }
-      acc_last = w * load_pairs(last + o[0], last + o[1], last + o[2], last + o[3]) + acc_last;
+
+    // Actions 0-7. Pair p holds corners 2p and 2p + 1; bit (D - 2 - k) of p is dimension k.
+    constexpr std::size_t kPairs = kCorners / 2;
+    v8d s[kPairs];
+    for (std::size_t p = 0; p < kPairs; ++p) {
+      const double* line = lines + 8 * pair_[p];
+      s[p] = lo[D - 1] * load8(line) + hi[D - 1] * load8(line + 8);
     }
-    const double a8 = sum8(acc_last);
-    const double m = max8((acc[0] + acc[2]) + (acc[1] + acc[3]));
+    for (std::size_t k = D - 1, n = kPairs; k-- > 0; n /= 2) {
+      for (std::size_t q = 0; q < n / 2; ++q) s[q] = lo[k] * s[2 * q] + hi[k] * s[2 * q + 1];
+    }
+
+    // Action 8: 4 pairs per vector; the vectors differ in dimensions 0 .. D-4, the lanes in the
+    // last three. Contract across vectors, then weight the lanes and add them.
+    v8d v[kVectors];
+    for (std::size_t q = 0; q < kVectors; ++q) {
+      const std::int64_t* o = pair_ + 4 * q;
+      v[q] = load_pairs(last + o[0], last + o[1], last + o[2], last + o[3]);
+    }
+    for (std::size_t k = D - 3, n = kVectors; k-- > 0; n /= 2) {
+      for (std::size_t q = 0; q < n / 2; ++q) v[q] = lo[k] * v[2 * q] + hi[k] * v[2 * q + 1];
+    }
+    const double h1 = hi[D - 3], l1 = lo[D - 3], h2 = hi[D - 2], l2 = lo[D - 2];
+    const double h3 = hi[D - 1], l3 = lo[D - 1];
+    const v8d lanes{l1 * l2 * l3, l1 * l2 * h3, l1 * h2 * l3, l1 * h2 * h3,
+                    h1 * l2 * l3, h1 * l2 * h3, h1 * h2 * l3, h1 * h2 * h3};
+    const double a8 = sum8(v[0] * lanes);
+    const double m = max8(s[0]);
     return madd(gamma_, a8 > m ? a8 : m, t_.reward[r]);
   }
 
