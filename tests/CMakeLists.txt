@@ -41,3 +41,11 @@ add_test(NAME install.find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install-work)
 set_tests_properties(install.find_package PROPERTIES LABELS install PASS_REGULAR_EXPRESSION "parallel 343, serial 339")
+
+# An independent implementation: the SciPy sweep over the table fuzzyq exports must take the
+# paper's 343 parallel iterations too.
+add_test(NAME scipy.paper_iterations
+         COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/bench/scipy_baseline.py
+                 --fuzzyq $<TARGET_FILE:fuzzyq_cli> --check --grids "")
+set_tests_properties(scipy.paper_iterations PROPERTIES LABELS scipy
+                     PASS_REGULAR_EXPRESSION "paper's problem: 343 iterations")

@@ -10,6 +10,7 @@
 #include <regex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "fuzzyq/atomic_file.hpp"
 
@@ -23,31 +24,60 @@ constexpr char kMagic[] = "\x93NUMPY";
 constexpr std::size_t kMagicSize = 6;
 }  // namespace
 
-void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
-               std::size_t cols) {
-  if (data.size() != rows * cols) {
-    throw std::invalid_argument(
-        fmt::format("write_npy: {} values do not fill a {} x {} array", data.size(), rows, cols));
-  }
+namespace {
+
+// Format 1.0: magic (6) + version (2) + header length (2) + header, padded with spaces and ended
+// by a newline so that the data starts on a 64-byte boundary.
+void write_npy_raw(const std::filesystem::path& path, const std::string& descr,
+                   const std::string& shape, const void* data, std::size_t bytes) {
   std::string header =
-      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}), }}", rows, cols);
-  // Format 1.0: magic (6) + version (2) + length (2) + header, padded with spaces and ended by a
-  // newline so that the data starts on a 64-byte boundary.
+      fmt::format("{{'descr': '{}', 'fortran_order': False, 'shape': {}, }}", descr, shape);
   const std::size_t unpadded = kMagicSize + 4 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
   header.push_back('\n');
   if (header.size() > 65535) throw std::invalid_argument("write_npy: header too long");
   write_file_atomically(path, [&](std::ostream& out) {
     out.write(kMagic, kMagicSize);
-    const unsigned char version_and_length[4] = {1, 0,
-                                                 static_cast<unsigned char>(header.size() & 0xff),
+    const unsigned char version_and_length[4] = {1, 0, static_cast<unsigned char>(header.size() & 0xff),
                                                  static_cast<unsigned char>(header.size() >> 8)};
     out.write(reinterpret_cast<const char*>(version_and_length), 4);
     out.write(header.data(), static_cast<std::streamsize>(header.size()));
-    out.write(reinterpret_cast<const char*>(data.data()),
-              static_cast<std::streamsize>(data.size() * sizeof(double)));
+    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
   });
 }
+
+template <class T>
+constexpr const char* npy_descr() {
+  if constexpr (std::is_same_v<T, double>) return "<f8";
+  if constexpr (std::is_same_v<T, float>) return "<f4";
+  if constexpr (std::is_same_v<T, std::int32_t>) return "<i4";
+  if constexpr (std::is_same_v<T, std::uint64_t>) return "<u8";
+  if constexpr (std::is_same_v<T, std::uint8_t>) return "|u1";
+}
+
+}  // namespace
+
+void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
+               std::size_t cols) {
+  if (data.size() != rows * cols) {
+    throw std::invalid_argument(fmt::format("write_npy: {} values do not fill a {} x {} array",
+                                            data.size(), rows, cols));
+  }
+  write_npy_raw(path, "<f8", fmt::format("({}, {})", rows, cols), data.data(),
+                data.size() * sizeof(double));
+}
+
+template <class T>
+void write_npy_vector(const std::filesystem::path& path, std::span<const T> data) {
+  write_npy_raw(path, npy_descr<T>(), fmt::format("({},)", data.size()), data.data(),
+                data.size() * sizeof(T));
+}
+
+template void write_npy_vector<double>(const std::filesystem::path&, std::span<const double>);
+template void write_npy_vector<float>(const std::filesystem::path&, std::span<const float>);
+template void write_npy_vector<std::int32_t>(const std::filesystem::path&, std::span<const std::int32_t>);
+template void write_npy_vector<std::uint64_t>(const std::filesystem::path&, std::span<const std::uint64_t>);
+template void write_npy_vector<std::uint8_t>(const std::filesystem::path&, std::span<const std::uint8_t>);
 
 NpyMatrix read_npy(const std::filesystem::path& path) {
   const auto fail = [&](const std::string& what) {

@@ -2,6 +2,8 @@
 add_executable(fuzzyq_cli
   main.cpp
   cli_parse.cpp
+  compile_command.cpp
+  problem_args.cpp
   logging.cpp
   results_json.cpp
   simulate_command.cpp

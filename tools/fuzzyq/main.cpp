@@ -9,6 +9,7 @@
 #include "cli_parse.hpp"
 #include "fuzzyq/version.hpp"
 #include "logging.hpp"
+#include "compile_command.hpp"
 #include "simulate_command.hpp"
 #include "solve_command.hpp"
 
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.parse_complete_callback([&] { fuzzyq::cli::configure_logging(verbose, quiet); });
   fuzzyq::cli::add_solve_command(app);
+  fuzzyq::cli::add_compile_command(app);
   fuzzyq::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);

@@ -17,6 +17,7 @@
 #include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/version.hpp"
 #include "logging.hpp"
+#include "problem_args.hpp"
 #include "results_json.hpp"
 
 namespace fuzzyq::cli {
@@ -24,12 +25,10 @@ namespace fuzzyq::cli {
 namespace {
 
 struct SolveArgs {
-  std::string problem = "navigation-uniform";
+  ProblemArgs problem;
   std::string variant = "both";
   SolverOptions options;
   std::filesystem::path out = "fuzzyq-results";
-  std::string grid;  // empty: the problem's own centers
-  std::string layout = "auto";
 };
 
 std::vector<Variant> chosen_variants(const std::string& text) {
@@ -73,28 +72,11 @@ void run_solve(const SolveArgs& args) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  Problem problem = [&] {
-    try {
-      return make_problem(args.problem);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(fmt::format("--problem: {}", e.what()));
-    }
-  }();
-  if (!args.grid.empty()) {
-    problem = with_uniform_grid(std::move(problem),
-                                parse_counts(args.grid, "--grid", problem.model->state_dim(), 2));
-  }
-  CompileOptions compile_options{args.options.threads, std::nullopt, compile_progress_logger()};
-  if (args.layout != "auto") {
-    try {
-      compile_options.layout = parse_layout(args.layout);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(fmt::format("--layout: {}", e.what()));
-    }
-  }
+  const Problem problem = build_problem(args.problem);
+  const CompileOptions compile_opts = compile_options(args.problem, args.options.threads);
 
   const auto start = std::chrono::steady_clock::now();
-  const CompiledModel table = compile_model(problem, compile_options);
+  const CompiledModel table = compile_model(problem, compile_opts);
   const double compile_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -118,7 +100,7 @@ void run_solve(const SolveArgs& args) {
   doc["delta"] = args.options.delta;
   doc["max_iter"] = args.options.max_iter;
   doc["threads_requested"] = args.options.threads;
-  doc["grid"] = args.grid.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.grid);
+  doc["grid"] = args.problem.grid.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.problem.grid);
   doc["compile"] = {
       {"seconds", compile_s},
       {"rows", table.rows()},
@@ -143,8 +125,7 @@ void run_solve(const SolveArgs& args) {
 void add_solve_command(CLI::App& app) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* cmd = app.add_subcommand("solve", "Compile a problem and run fuzzy Q-iteration");
-  cmd->add_option("--problem", args->problem, "navigation-uniform or navigation-varying")
-      ->capture_default_str();
+  add_problem_options(*cmd, args->problem);
   cmd->add_option("--variant", args->variant, "parallel, serial or both")->capture_default_str();
   cmd->add_option("--gamma", args->options.gamma, "Discount factor in [0, 1)")
       ->capture_default_str();
@@ -153,10 +134,6 @@ void add_solve_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-iter", args->options.max_iter, "Most sweeps")->capture_default_str();
   cmd->add_option("--threads", args->options.threads, "oneTBB threads, 0 for all cores")
-      ->capture_default_str();
-  cmd->add_option("--grid", args->grid,
-                  "Replace the centers with N evenly spaced ones per dimension, e.g. 41,41,21,21");
-  cmd->add_option("--layout", args->layout, "Transition layout: csr, csr-float, stencil or auto")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Directory for results.json and theta-*.npy")
       ->capture_default_str();

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace fuzzyq {
@@ -18,6 +19,10 @@ struct NpyMatrix {
 // Writes atomically (temporary file, then rename). Throws std::runtime_error on I/O failure.
 void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
                std::size_t cols);
+
+// A 1-D array of float64, float32, int32, uint64 or uint8 (for exporting compiled tables).
+template <class T>
+void write_npy_vector(const std::filesystem::path& path, std::span<const T> data);
 
 // Reads a file written by write_npy or by numpy.save of a 2-D float64 C-order array. Throws
 // std::runtime_error naming the file and what is wrong with it.
