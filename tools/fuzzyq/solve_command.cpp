@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <chrono>
+#include <sys/resource.h>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -23,6 +24,13 @@
 namespace fuzzyq::cli {
 
 namespace {
+
+// The process's peak resident memory so far (Linux reports kilobytes).
+std::size_t peak_rss_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;
+}
 
 struct SolveArgs {
   ProblemArgs problem;
@@ -92,6 +100,8 @@ void run_solve(const SolveArgs& args) {
     }
   }
   print_table(results, args.options, compile_s);
+  spdlog::info("compiled model {:.1f} MiB ({}), peak memory {:.1f} MiB", table.bytes() / 1048576.0,
+               to_string(table.layout()), peak_rss_bytes() / 1048576.0);
 
   // Everything is computed; only now touch the output directory.
   nlohmann::json doc = problem_json(problem);
@@ -116,6 +126,7 @@ void run_solve(const SolveArgs& args) {
     doc["variants"][name] = solve_json(r, args.options);
     doc["variants"][name]["theta_file"] = npy.filename().string();
   }
+  doc["peak_rss_bytes"] = peak_rss_bytes();
   write_json(args.out / "results.json", doc);
   spdlog::info("wrote {}", (args.out / "results.json").string());
 }
