@@ -86,9 +86,10 @@ class StencilSplit9 {
     }
     const double h1 = hi[D - 3], l1 = lo[D - 3], h2 = hi[D - 2], l2 = lo[D - 2];
     const double h3 = hi[D - 1], l3 = lo[D - 1];
-    const v8d lanes{l1 * l2 * l3, l1 * l2 * h3, l1 * h2 * l3, l1 * h2 * h3,
-                    h1 * l2 * l3, h1 * l2 * h3, h1 * h2 * l3, h1 * h2 * h3};
-    const double a8 = sum8(v[0] * lanes);
+    const v8d a1{l1, l1, l1, l1, h1, h1, h1, h1};
+    const v8d a2{l2, l2, h2, h2, l2, l2, h2, h2};
+    const v8d a3{l3, h3, l3, h3, l3, h3, l3, h3};
+    const double a8 = sum8(((v[0] * a1) * a2) * a3);
     const double m = max8(s[0]);
     return madd(gamma_, a8 > m ? a8 : m, t_.reward[r]);
   }
