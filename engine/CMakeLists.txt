@@ -4,6 +4,7 @@ add_library(fuzzyq
   src/action_grid.cpp
   src/atomic_file.cpp
   src/compiled_model.cpp
+  src/evaluation.cpp
   src/model.cpp
   src/navigation.cpp
   src/navigation_problem.cpp

@@ -139,6 +139,7 @@ class ChainModel final : public fuzzyq::Model {
   std::size_t action_dim() const override { return 1; }
   fuzzyq::Box state_bounds() const override { return {{0.0}, {n_ - 1.0}}; }
   double sample_time() const override { return 1.0; }
+  double max_abs_reward() const override { return 1.0; }
   fuzzyq::StepOutcome step(std::span<const double> x, std::span<const double> u,
                            std::span<double> next) const override {
     next[0] = std::clamp(x[0] + u[0], 0.0, n_ - 1.0);

@@ -33,6 +33,24 @@ NavigationModel::NavigationModel(DampingLandscape damping)
 NavigationModel::NavigationModel(DampingLandscape damping, Settings settings)
     : damping_(std::move(damping)), settings_(settings) {}
 
+std::vector<std::pair<std::string, double>> NavigationModel::parameters() const {
+  std::vector<std::pair<std::string, double>> p = {
+      {"sample_time", settings_.sample_time},   {"rel_tol", settings_.rel_tol},
+      {"abs_tol", settings_.abs_tol},           {"position_bound", settings_.position_bound},
+      {"velocity_bound", settings_.velocity_bound}, {"goal_radius", settings_.goal_radius},
+      {"goal_reward", settings_.goal_reward},   {"b0", damping_.b0}};
+  for (std::size_t i = 0; i < damping_.bumps.size(); ++i) {
+    const DampingBump& g = damping_.bumps[i];
+    const std::string k = "bump" + std::to_string(i + 1) + "_";
+    p.insert(p.end(), {{k + "height", g.height},
+                       {k + "gx", g.gx},
+                       {k + "gy", g.gy},
+                       {k + "sigma_x", g.sigma_x},
+                       {k + "sigma_y", g.sigma_y}});
+  }
+  return p;
+}
+
 Box NavigationModel::state_bounds() const {
   const double p = settings_.position_bound;
   const double v = settings_.velocity_bound;

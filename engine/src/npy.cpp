@@ -79,15 +79,29 @@ template void write_npy_vector<std::int32_t>(const std::filesystem::path&, std::
 template void write_npy_vector<std::uint64_t>(const std::filesystem::path&, std::span<const std::uint64_t>);
 template void write_npy_vector<std::uint8_t>(const std::filesystem::path&, std::span<const std::uint8_t>);
 
-NpyMatrix read_npy(const std::filesystem::path& path) {
-  const auto fail = [&](const std::string& what) {
-    return std::runtime_error(
-        fmt::format("'{}' is not a usable .npy matrix: {}", path.string(), what));
-  };
+namespace {
+
+// A parsed .npy file: its dtype, its shape, and the raw data bytes.
+struct NpyFile {
+  std::string descr;
+  std::vector<std::size_t> shape;
+  std::string bytes;
+  std::size_t data_offset = 0;
+
+  [[nodiscard]] std::size_t data_bytes() const { return bytes.size() - data_offset; }
+};
+
+std::runtime_error npy_error(const std::filesystem::path& path, const std::string& what) {
+  return std::runtime_error(fmt::format("'{}' is not a usable .npy file: {}", path.string(), what));
+}
+
+NpyFile parse_npy(const std::filesystem::path& path) {
+  const auto fail = [&](const std::string& what) { return npy_error(path, what); };
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("cannot open '{}' for reading", path.string()));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-
+  NpyFile f;
+  f.bytes.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string& bytes = f.bytes;
   if (bytes.size() < kMagicSize + 4 || bytes.compare(0, kMagicSize, kMagic, kMagicSize) != 0) {
     throw fail("it does not start with the .npy magic string");
   }
@@ -99,21 +113,22 @@ NpyMatrix read_npy(const std::filesystem::path& path) {
     header_start = 10;
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) throw fail("truncated header");
-    for (int b = 3; b >= 0; --b)
+    for (int b = 3; b >= 0; --b) {
       header_len = (header_len << 8) | static_cast<unsigned char>(bytes[8 + b]);
+    }
     header_start = 12;
   } else {
     throw fail(fmt::format("format version {} is not supported", major));
   }
   if (bytes.size() < header_start + header_len) throw fail("truncated header");
   const std::string header = bytes.substr(header_start, header_len);
+  f.data_offset = header_start + header_len;
 
   std::smatch match;
   if (!std::regex_search(header, match, std::regex(R"('descr'\s*:\s*'([^']*)')"))) {
     throw fail("no 'descr' in the header");
   }
-  if (match[1] != "<f8")
-    throw fail(fmt::format("dtype '{}' is not little-endian float64 ('<f8')", match[1].str()));
+  f.descr = match[1];
   if (!std::regex_search(header, match, std::regex(R"('fortran_order'\s*:\s*(True|False))"))) {
     throw fail("no 'fortran_order' in the header");
   }
@@ -121,22 +136,56 @@ NpyMatrix read_npy(const std::filesystem::path& path) {
   if (!std::regex_search(header, match, std::regex(R"('shape'\s*:\s*\(([^)]*)\))"))) {
     throw fail("no 'shape' in the header");
   }
-  std::smatch dims;
   const std::string shape = match[1];
-  if (!std::regex_match(shape, dims, std::regex(R"(\s*(\d+)\s*,\s*(\d+)\s*,?\s*)"))) {
-    throw fail(fmt::format("shape ({}) is not 2-D", shape));
+  const std::regex number(R"(\d+)");
+  for (auto it = std::sregex_iterator(shape.begin(), shape.end(), number); it != std::sregex_iterator(); ++it) {
+    f.shape.push_back(std::stoull(it->str()));
   }
+  return f;
+}
+
+void check_size(const std::filesystem::path& path, const NpyFile& f, std::size_t elements,
+                std::size_t element_size) {
+  if (f.data_bytes() != elements * element_size) {
+    throw npy_error(path, fmt::format("its shape needs {} bytes of data, the file holds {}",
+                                      elements * element_size, f.data_bytes()));
+  }
+}
+
+}  // namespace
+
+NpyMatrix read_npy(const std::filesystem::path& path) {
+  const NpyFile f = parse_npy(path);
+  if (f.descr != "<f8") {
+    throw npy_error(path, fmt::format("dtype '{}' is not little-endian float64 ('<f8')", f.descr));
+  }
+  if (f.shape.size() != 2) throw npy_error(path, fmt::format("it has {} dimensions, not 2", f.shape.size()));
   NpyMatrix m;
-  m.rows = std::stoull(dims[1]);
-  m.cols = std::stoull(dims[2]);
-  const std::size_t data_bytes = bytes.size() - header_start - header_len;
-  if (data_bytes != m.rows * m.cols * sizeof(double)) {
-    throw fail(fmt::format("shape ({}, {}) needs {} bytes of data, the file holds {}", m.rows,
-                           m.cols, m.rows * m.cols * sizeof(double), data_bytes));
-  }
+  m.rows = f.shape[0];
+  m.cols = f.shape[1];
+  check_size(path, f, m.rows * m.cols, sizeof(double));
   m.data.resize(m.rows * m.cols);
-  std::memcpy(m.data.data(), bytes.data() + header_start + header_len, data_bytes);
+  std::memcpy(m.data.data(), f.bytes.data() + f.data_offset, f.data_bytes());
   return m;
 }
+
+template <class T>
+std::vector<T> read_npy_vector(const std::filesystem::path& path) {
+  const NpyFile f = parse_npy(path);
+  if (f.descr != npy_descr<T>()) {
+    throw npy_error(path, fmt::format("dtype '{}' is not the expected '{}'", f.descr, npy_descr<T>()));
+  }
+  if (f.shape.size() != 1) throw npy_error(path, fmt::format("it has {} dimensions, not 1", f.shape.size()));
+  check_size(path, f, f.shape[0], sizeof(T));
+  std::vector<T> v(f.shape[0]);
+  std::memcpy(v.data(), f.bytes.data() + f.data_offset, f.data_bytes());
+  return v;
+}
+
+template std::vector<double> read_npy_vector<double>(const std::filesystem::path&);
+template std::vector<float> read_npy_vector<float>(const std::filesystem::path&);
+template std::vector<std::int32_t> read_npy_vector<std::int32_t>(const std::filesystem::path&);
+template std::vector<std::uint64_t> read_npy_vector<std::uint64_t>(const std::filesystem::path&);
+template std::vector<std::uint8_t> read_npy_vector<std::uint8_t>(const std::filesystem::path&);
 
 }  // namespace fuzzyq

@@ -81,7 +81,7 @@ PY
       simulate --problem navigation-varying --theta solved/theta-serial.npy --x0 1,1,0,0 --out out/t.csv ;;
   bad_theta_corrupt)
     printf 'not numpy' > corrupt.npy
-    expect_error "corrupt.npy' is not a usable .npy matrix" \
+    expect_error "corrupt.npy' is not a usable .npy file" \
       simulate --theta corrupt.npy --x0 1,1,0,0 --out out/t.csv ;;
   bad_x0_text)
     solve_small

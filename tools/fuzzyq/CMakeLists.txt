@@ -3,6 +3,9 @@ add_executable(fuzzyq_cli
   main.cpp
   cli_parse.cpp
   compile_command.cpp
+  evaluate_command.cpp
+  policy_source.cpp
+  solution_files.cpp
   problem_args.cpp
   logging.cpp
   results_json.cpp

@@ -10,6 +10,7 @@
 #include "fuzzyq/version.hpp"
 #include "logging.hpp"
 #include "compile_command.hpp"
+#include "evaluate_command.hpp"
 #include "simulate_command.hpp"
 #include "solve_command.hpp"
 
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] { fuzzyq::cli::configure_logging(verbose, quiet); });
   fuzzyq::cli::add_solve_command(app);
   fuzzyq::cli::add_compile_command(app);
+  fuzzyq::cli::add_evaluate_command(app);
   fuzzyq::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);

@@ -17,35 +17,20 @@
 #include "fuzzyq/policy.hpp"
 #include "fuzzyq/problem_registry.hpp"
 #include "fuzzyq/simulation.hpp"
+#include "policy_source.hpp"
 
 namespace fuzzyq::cli {
 
 namespace {
 
 struct SimulateArgs {
-  std::string problem = "navigation-uniform";
-  std::filesystem::path theta;
+  PolicySourceArgs source;
   std::vector<std::string> x0;
   std::string policy = "interpolated";
   double seconds = 15.0;
   double gamma = 0.98;
   std::filesystem::path out;  // empty: stdout
 };
-
-std::vector<double> load_theta(const std::filesystem::path& path, const Problem& problem) {
-  NpyMatrix m;
-  try {
-    m = read_npy(path);
-  } catch (const std::exception& e) {
-    throw UsageError(fmt::format("--theta: {}", e.what()));
-  }
-  if (m.rows != problem.partition.size() || m.cols != problem.actions.size()) {
-    throw UsageError(fmt::format("--theta '{}' has shape ({}, {}) but problem '{}' needs ({}, {})",
-                                 path.string(), m.rows, m.cols, problem.name,
-                                 problem.partition.size(), problem.actions.size()));
-  }
-  return std::move(m.data);
-}
 
 void write_csv(std::ostream& out, const Problem& problem, const std::vector<Trajectory>& runs) {
   const auto sn = problem.model->state_names();
@@ -71,34 +56,19 @@ void write_csv(std::ostream& out, const Problem& problem, const std::vector<Traj
 }
 
 void run_simulate(const SimulateArgs& args) {
-  const Problem problem = [&] {
-    try {
-      return make_problem(args.problem);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(fmt::format("--problem: {}", e.what()));
-    }
-  }();
   if (!(args.gamma >= 0.0 && args.gamma < 1.0)) {
     throw UsageError(fmt::format("--gamma {} is outside [0, 1)", args.gamma));
   }
   if (!(args.seconds > 0.0) || !std::isfinite(args.seconds)) {
     throw UsageError(fmt::format("--seconds {} must be a positive number", args.seconds));
   }
-  if (args.policy != "crisp" && args.policy != "interpolated") {
-    throw UsageError(fmt::format("--policy '{}' is not one of crisp, interpolated", args.policy));
-  }
+  const PolicySource source = load_policy_source(args.source);
+  const Problem& problem = source.problem;
   std::vector<std::vector<double>> starts;
   for (const std::string& text : args.x0) {
     starts.push_back(parse_numbers(text, "--x0", problem.model->state_dim()));
   }
-  std::vector<double> theta = load_theta(args.theta, problem);
-
-  std::unique_ptr<Policy> policy;
-  if (args.policy == "crisp") {
-    policy = std::make_unique<GreedyPolicy>(problem, std::move(theta));
-  } else {
-    policy = std::make_unique<InterpolatedPolicy>(problem, theta);
-  }
+  const std::unique_ptr<Policy> policy = make_policy(args.policy, problem, source.theta);
   const auto steps =
       static_cast<std::size_t>(std::llround(args.seconds / problem.model->sample_time()));
 
@@ -121,9 +91,7 @@ void run_simulate(const SimulateArgs& args) {
 void add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand("simulate", "Run a solved policy on the true dynamics");
-  cmd->add_option("--problem", args->problem, "navigation-uniform or navigation-varying")
-      ->capture_default_str();
-  cmd->add_option("--theta", args->theta, "theta-*.npy written by fuzzyq solve")->required();
+  add_policy_source_options(*cmd, args->source);
   cmd->add_option("--x0", args->x0, "Initial state cx,cy,vx,vy (repeat for several)")->required();
   cmd->add_option("--policy", args->policy, "crisp or interpolated")->capture_default_str();
   cmd->add_option("--seconds", args->seconds, "Simulated time")->capture_default_str();

@@ -20,6 +20,7 @@
 #include "logging.hpp"
 #include "problem_args.hpp"
 #include "results_json.hpp"
+#include "solution_files.hpp"
 
 namespace fuzzyq::cli {
 
@@ -104,13 +105,12 @@ void run_solve(const SolveArgs& args) {
                to_string(table.layout()), peak_rss_bytes() / 1048576.0);
 
   // Everything is computed; only now touch the output directory.
-  nlohmann::json doc = problem_json(problem);
+  nlohmann::json doc = problem_identity(problem, args.problem.grid);
   doc["library_version"] = version();
   doc["gamma"] = args.options.gamma;
   doc["delta"] = args.options.delta;
   doc["max_iter"] = args.options.max_iter;
   doc["threads_requested"] = args.options.threads;
-  doc["grid"] = args.problem.grid.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.problem.grid);
   doc["compile"] = {
       {"seconds", compile_s},
       {"rows", table.rows()},

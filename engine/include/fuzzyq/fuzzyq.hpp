@@ -4,6 +4,8 @@
 // Everything of libfuzzyq's public API in one include.
 #include "fuzzyq/action_grid.hpp"
 #include "fuzzyq/atomic_file.hpp"
+#include "fuzzyq/compiled_model.hpp"
+#include "fuzzyq/evaluation.hpp"
 #include "fuzzyq/model.hpp"
 #include "fuzzyq/navigation.hpp"
 #include "fuzzyq/navigation_problem.hpp"
@@ -16,6 +18,7 @@
 #include "fuzzyq/simulation.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/solver_options.hpp"
+#include "fuzzyq/stencil_table.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/transition_table.hpp"
 #include "fuzzyq/version.hpp"

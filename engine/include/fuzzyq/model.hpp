@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fuzzyq {
@@ -41,6 +42,11 @@ class Model {
   // unless a model says better.
   [[nodiscard]] virtual std::vector<std::string> state_names() const;
   [[nodiscard]] virtual std::vector<std::string> action_names() const;
+  // The model's parameters by name, recorded in saved solutions so that a solution is refused by a
+  // model that has changed since; none unless a model says.
+  [[nodiscard]] virtual std::vector<std::pair<std::string, double>> parameters() const { return {}; }
+  // A bound on |rho(x, u)|, from which policy evaluation chooses its horizon.
+  [[nodiscard]] virtual double max_abs_reward() const = 0;
 
   // Writes f(x, u) into next (size state_dim()) and returns rho(x, u) and whether f(x, u) is
   // terminal.

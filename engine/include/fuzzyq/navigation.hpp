@@ -57,6 +57,8 @@ class NavigationModel final : public Model {
     return {"cx", "cy", "vx", "vy"};
   }
   [[nodiscard]] std::vector<std::string> action_names() const override { return {"ux", "uy"}; }
+  [[nodiscard]] std::vector<std::pair<std::string, double>> parameters() const override;
+  [[nodiscard]] double max_abs_reward() const override { return settings_.goal_reward; }
   StepOutcome step(std::span<const double> x, std::span<const double> u,
                    std::span<double> next) const override;
 

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "fuzzyq/model.hpp"
+#include "fuzzyq/policy.hpp"
+
+namespace fuzzyq {
+
+// The smallest horizon K whose truncated discounted return is within epsilon of the infinite one
+// for any policy: the tail sum_{k >= K} gamma^k |rho| <= gamma^K max|rho| / (1 - gamma) <= epsilon,
+// that is K = ceil(log(epsilon (1 - gamma) / max|rho|) / log gamma), at least 1.
+[[nodiscard]] std::size_t horizon_for_precision(double epsilon, double gamma, double max_abs_reward);
+
+struct EvaluationOptions {
+  double gamma = 0.98;
+  double epsilon = 0.01;  // precision of each return; sets the horizon
+  int threads = 0;        // 0: all cores
+};
+
+// One start: its return and whether (and after how many steps) the goal set was reached. The goal
+// set is where the reward is positive, as for the navigation problem's eq. (12).
+struct StartOutcome {
+  std::vector<double> x0;
+  double discounted_return = 0.0;
+  bool reached_goal = false;
+  std::size_t steps_to_goal = 0;  // the step k whose reward rho(x_k, u_k) was first positive
+  bool terminated = false;
+};
+
+struct PolicyEvaluation {
+  std::size_t horizon = 0;
+  std::vector<StartOutcome> starts;
+  double mean_return = 0.0;
+  double min_return = 0.0;
+  double max_return = 0.0;
+  double fraction_reaching_goal = 0.0;
+};
+
+// Simulates `policy` on `model` from every start for the horizon the precision asks for. Starts
+// run in parallel, each on its own, so the result does not depend on the thread count.
+[[nodiscard]] PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
+                                               const std::vector<std::vector<double>>& starts,
+                                               const EvaluationOptions& options);
+
+// counts[k] evenly spaced values over the model's bounds in each dimension (a count of 1 takes the
+// middle), all combinations, the last dimension fastest.
+[[nodiscard]] std::vector<std::vector<double>> grid_of_starts(const Box& bounds,
+                                                              const std::vector<std::size_t>& counts);
+
+}  // namespace fuzzyq

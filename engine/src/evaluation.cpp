@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+#include <tbb/parallel_for.h>
+
+#include "fuzzyq/simulation.hpp"
+#include "thread_arena.hpp"
+
+namespace fuzzyq {
+
+std::size_t horizon_for_precision(double epsilon, double gamma, double max_abs_reward) {
+  if (!(epsilon > 0.0)) throw std::invalid_argument(fmt::format("epsilon = {} must be positive", epsilon));
+  if (!(gamma >= 0.0 && gamma < 1.0)) {
+    throw std::invalid_argument(fmt::format("gamma = {} is outside [0, 1)", gamma));
+  }
+  if (gamma == 0.0 || max_abs_reward <= 0.0) return 1;
+  const double k = std::log(epsilon * (1.0 - gamma) / max_abs_reward) / std::log(gamma);
+  return static_cast<std::size_t>(std::max(1.0, std::ceil(k)));
+}
+
+PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
+                                 const std::vector<std::vector<double>>& starts,
+                                 const EvaluationOptions& options) {
+  PolicyEvaluation ev;
+  ev.horizon = horizon_for_precision(options.epsilon, options.gamma, model.max_abs_reward());
+  ev.starts.resize(starts.size());
+  detail::run_with_threads(options.threads, [&] {
+    tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t s) {
+      const Trajectory t = simulate(model, policy, starts[s], ev.horizon, options.gamma);
+      StartOutcome& out = ev.starts[s];
+      out.x0 = starts[s];
+      out.discounted_return = t.discounted_return;
+      out.terminated = t.terminated;
+      const auto hit = std::find_if(t.rewards.begin(), t.rewards.end(), [](double r) { return r > 0.0; });
+      out.reached_goal = hit != t.rewards.end();
+      out.steps_to_goal = out.reached_goal ? static_cast<std::size_t>(hit - t.rewards.begin()) : 0;
+    });
+  });
+  if (!starts.empty()) {
+    double sum = 0.0;
+    std::size_t reached = 0;
+    ev.min_return = ev.max_return = ev.starts[0].discounted_return;
+    for (const StartOutcome& o : ev.starts) {  // in start order: the same sum on any thread count
+      sum += o.discounted_return;
+      ev.min_return = std::min(ev.min_return, o.discounted_return);
+      ev.max_return = std::max(ev.max_return, o.discounted_return);
+      reached += o.reached_goal ? 1 : 0;
+    }
+    ev.mean_return = sum / static_cast<double>(starts.size());
+    ev.fraction_reaching_goal = static_cast<double>(reached) / static_cast<double>(starts.size());
+  }
+  return ev;
+}
+
+std::vector<std::vector<double>> grid_of_starts(const Box& bounds,
+                                                const std::vector<std::size_t>& counts) {
+  if (counts.size() != bounds.lower.size()) {
+    throw std::invalid_argument(fmt::format("the start grid has {} counts for {} dimensions",
+                                            counts.size(), bounds.lower.size()));
+  }
+  std::vector<std::vector<double>> axes(counts.size());
+  std::size_t total = 1;
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    if (counts[k] == 0) throw std::invalid_argument(fmt::format("start grid count {} is 0", k));
+    for (std::size_t i = 0; i < counts[k]; ++i) {
+      const double t = counts[k] == 1 ? 0.5 : static_cast<double>(i) / static_cast<double>(counts[k] - 1);
+      axes[k].push_back(bounds.lower[k] * (1.0 - t) + bounds.upper[k] * t);
+    }
+    total *= counts[k];
+  }
+  std::vector<std::vector<double>> starts(total, std::vector<double>(counts.size()));
+  for (std::size_t s = 0; s < total; ++s) {
+    std::size_t rest = s;
+    for (std::size_t k = counts.size(); k-- > 0;) {
+      starts[s][k] = axes[k][rest % counts[k]];
+      rest /= counts[k];
+    }
+  }
+  return starts;
+}
+
+}  // namespace fuzzyq

@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+#include "evaluate_command.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <memory>
+#include <spdlog/spdlog.h>
+#include <sstream>
+
+#include "cli_parse.hpp"
+#include "fuzzyq/atomic_file.hpp"
+#include "fuzzyq/evaluation.hpp"
+#include "policy_source.hpp"
+#include "results_json.hpp"
+
+namespace fuzzyq::cli {
+
+namespace {
+
+struct EvaluateArgs {
+  PolicySourceArgs source;
+  std::string starts_grid = "5,5,1,1";
+  std::vector<std::string> x0;
+  std::string policy = "both";
+  double epsilon = 0.01;
+  double gamma = -1.0;  // < 0: the solution's gamma, else 0.98
+  int threads = 0;
+  std::filesystem::path out = "evaluation.json";
+  std::filesystem::path csv;
+};
+
+nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
+  nlohmann::json starts = nlohmann::json::array();
+  for (const StartOutcome& o : ev.starts) {
+    starts.push_back({{"x0", o.x0},
+                      {"return", o.discounted_return},
+                      {"reached_goal", o.reached_goal},
+                      {"steps_to_goal", o.reached_goal ? nlohmann::json(o.steps_to_goal) : nullptr},
+                      {"time_to_goal", o.reached_goal ? nlohmann::json(o.steps_to_goal * sample_time)
+                                                      : nullptr}});
+  }
+  return {{"horizon_steps", ev.horizon},
+          {"summary",
+           {{"mean_return", ev.mean_return},
+            {"min_return", ev.min_return},
+            {"max_return", ev.max_return},
+            {"fraction_reaching_goal", ev.fraction_reaching_goal},
+            {"starts", ev.starts.size()}}},
+          {"starts", starts}};
+}
+
+void run_evaluate(const EvaluateArgs& args) {
+  if (!(args.epsilon > 0.0)) throw UsageError(fmt::format("--epsilon {} must be positive", args.epsilon));
+  if (args.threads < 0) throw UsageError(fmt::format("--threads {} must be >= 0", args.threads));
+  if (args.policy != "both" && args.policy != "crisp" && args.policy != "interpolated") {
+    throw UsageError(fmt::format("--policy '{}' is not one of crisp, interpolated, both", args.policy));
+  }
+  const PolicySource source = load_policy_source(args.source);
+  const Problem& problem = source.problem;
+  const double gamma = args.gamma >= 0.0 ? args.gamma
+                       : source.solution.is_object() ? source.solution.at("gamma").get<double>()
+                                                     : 0.98;
+  if (!(gamma >= 0.0 && gamma < 1.0)) throw UsageError(fmt::format("--gamma {} is outside [0, 1)", gamma));
+
+  std::vector<std::vector<double>> starts;
+  for (const std::string& text : args.x0) {
+    starts.push_back(parse_numbers(text, "--x0", problem.model->state_dim()));
+  }
+  if (starts.empty()) {
+    starts = grid_of_starts(problem.model->state_bounds(),
+                            parse_counts(args.starts_grid, "--starts-grid", problem.model->state_dim(), 1));
+  }
+  const std::vector<std::string> kinds =
+      args.policy == "both" ? std::vector<std::string>{"crisp", "interpolated"}
+                            : std::vector<std::string>{args.policy};
+
+  nlohmann::json doc = problem_json(problem);
+  doc["gamma"] = gamma;
+  doc["epsilon"] = args.epsilon;
+  doc["policies"] = nlohmann::json::object();
+  std::ostringstream csv;
+  csv << fmt::format("policy,start,{},return,reached_goal,time_to_goal\n",
+                     fmt::join(problem.model->state_names(), ","));
+  fmt::print("{:<14}{:>10}{:>14}{:>14}{:>14}{:>16}\n", "policy", "starts", "mean return",
+             "min return", "max return", "reach the goal");
+  for (const std::string& kind : kinds) {
+    const auto policy = make_policy(kind, problem, source.theta);
+    const PolicyEvaluation ev =
+        evaluate_policy(*problem.model, *policy, starts, {gamma, args.epsilon, args.threads});
+    doc["policies"][kind] = evaluation_json(ev, problem.model->sample_time());
+    fmt::print("{:<14}{:>10}{:>14.4f}{:>14.4f}{:>14.4f}{:>15.1f}%\n", kind, ev.starts.size(),
+               ev.mean_return, ev.min_return, ev.max_return, 100.0 * ev.fraction_reaching_goal);
+    for (std::size_t s = 0; s < ev.starts.size(); ++s) {
+      const StartOutcome& o = ev.starts[s];
+      csv << fmt::format("{},{},{:.17g},{:.17g},{},{}\n", kind, s, fmt::join(o.x0, ","),
+                         o.discounted_return, o.reached_goal ? 1 : 0,
+                         o.reached_goal ? fmt::format("{:.10g}", o.steps_to_goal * problem.model->sample_time())
+                                        : std::string());
+    }
+    spdlog::info("{}: horizon {} steps for precision {}", kind, ev.horizon, args.epsilon);
+  }
+  write_json(args.out, doc);
+  spdlog::info("wrote {}", args.out.string());
+  if (!args.csv.empty()) {
+    write_file_atomically(args.csv, [&](std::ostream& out) { out << csv.str(); });
+    spdlog::info("wrote {}", args.csv.string());
+  }
+}
+
+}  // namespace
+
+void add_evaluate_command(CLI::App& app) {
+  auto args = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = app.add_subcommand("evaluate", "Evaluate the crisp and interpolated policies");
+  add_policy_source_options(*cmd, args->source);
+  cmd->add_option("--starts-grid", args->starts_grid,
+                  "Starts evenly spaced over the state bounds, per dimension (1: the middle)")
+      ->capture_default_str();
+  cmd->add_option("--x0", args->x0, "Explicit starts cx,cy,vx,vy instead of the grid");
+  cmd->add_option("--policy", args->policy, "crisp, interpolated or both")->capture_default_str();
+  cmd->add_option("--epsilon", args->epsilon, "Precision of each discounted return")
+      ->capture_default_str();
+  cmd->add_option("--gamma", args->gamma, "Discount factor (default: the solution's, else 0.98)");
+  cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")->capture_default_str();
+  cmd->add_option("--out", args->out, "JSON file to write")->capture_default_str();
+  cmd->add_option("--csv", args->csv, "CSV file to write, one row per policy and start");
+  cmd->callback([args] { run_evaluate(*args); });
+}
+
+}  // namespace fuzzyq::cli
