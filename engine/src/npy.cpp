@@ -52,6 +52,7 @@ constexpr const char* npy_descr() {
   if constexpr (std::is_same_v<T, float>) return "<f4";
   if constexpr (std::is_same_v<T, std::int32_t>) return "<i4";
   if constexpr (std::is_same_v<T, std::uint64_t>) return "<u8";
+  if constexpr (std::is_same_v<T, std::int64_t>) return "<i8";
   if constexpr (std::is_same_v<T, std::uint8_t>) return "|u1";
 }
 
@@ -77,6 +78,7 @@ template void write_npy_vector<double>(const std::filesystem::path&, std::span<c
 template void write_npy_vector<float>(const std::filesystem::path&, std::span<const float>);
 template void write_npy_vector<std::int32_t>(const std::filesystem::path&, std::span<const std::int32_t>);
 template void write_npy_vector<std::uint64_t>(const std::filesystem::path&, std::span<const std::uint64_t>);
+template void write_npy_vector<std::int64_t>(const std::filesystem::path&, std::span<const std::int64_t>);
 template void write_npy_vector<std::uint8_t>(const std::filesystem::path&, std::span<const std::uint8_t>);
 
 namespace {
@@ -186,6 +188,7 @@ template std::vector<double> read_npy_vector<double>(const std::filesystem::path
 template std::vector<float> read_npy_vector<float>(const std::filesystem::path&);
 template std::vector<std::int32_t> read_npy_vector<std::int32_t>(const std::filesystem::path&);
 template std::vector<std::uint64_t> read_npy_vector<std::uint64_t>(const std::filesystem::path&);
+template std::vector<std::int64_t> read_npy_vector<std::int64_t>(const std::filesystem::path&);
 template std::vector<std::uint8_t> read_npy_vector<std::uint8_t>(const std::filesystem::path&);
 
 }  // namespace fuzzyq

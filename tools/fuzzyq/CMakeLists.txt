@@ -6,6 +6,7 @@ add_executable(fuzzyq_cli
   evaluate_command.cpp
   policy_source.cpp
   solution_files.cpp
+  table_files.cpp
   problem_args.cpp
   logging.cpp
   results_json.cpp

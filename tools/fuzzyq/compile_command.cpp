@@ -7,9 +7,8 @@
 #include <spdlog/spdlog.h>
 #include <type_traits>
 
-#include "fuzzyq/npy.hpp"
 #include "problem_args.hpp"
-#include "results_json.hpp"
+#include "table_files.hpp"
 
 namespace fuzzyq::cli {
 
@@ -21,13 +20,6 @@ struct CompileArgs {
   std::filesystem::path out = "fuzzyq-table";
 };
 
-template <class T>
-void write_array(const std::filesystem::path& dir, const char* name, const std::vector<T>& v,
-                 nlohmann::json& files) {
-  write_npy_vector<T>(dir / fmt::format("{}.npy", name), v);
-  files[name] = fmt::format("{}.npy", name);
-}
-
 void run_compile(const CompileArgs& args) {
   const Problem problem = build_problem(args.problem);
   const CompileOptions options = compile_options(args.problem, args.threads);
@@ -35,32 +27,7 @@ void run_compile(const CompileArgs& args) {
   const CompiledModel model = compile_model(problem, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::filesystem::create_directories(args.out);
-  nlohmann::json doc = problem_json(problem);
-  doc["grid"] = args.problem.grid.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.problem.grid);
-  doc["layout"] = std::string(to_string(model.layout()));
-  doc["rows"] = model.rows();
-  doc["states"] = model.states();
-  doc["bytes"] = model.bytes();
-  doc["seconds"] = seconds;
-  nlohmann::json files = nlohmann::json::object();
-  std::visit(
-      [&](const auto& t) {
-        using Table = std::decay_t<decltype(t)>;
-        if constexpr (std::is_same_v<Table, StencilTable>) {
-          write_array(args.out, "base", t.base(), files);
-          write_array(args.out, "frac", t.frac(), files);
-        } else {
-          write_array(args.out, "row_ptr", t.row_ptr(), files);
-          write_array(args.out, "col", t.col(), files);
-          write_array(args.out, "weight", t.weight(), files);
-          write_array(args.out, "terminal", t.terminal(), files);
-        }
-        write_array(args.out, "reward", t.reward(), files);
-      },
-      model.table());
-  doc["files"] = files;
-  write_json(args.out / "table.json", doc);
+  write_table(args.out, problem, args.problem.grid, model, seconds);
   spdlog::info("wrote {}", (args.out / "table.json").string());
 }
 

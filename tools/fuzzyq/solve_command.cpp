@@ -21,6 +21,7 @@
 #include "problem_args.hpp"
 #include "results_json.hpp"
 #include "solution_files.hpp"
+#include "table_files.hpp"
 
 namespace fuzzyq::cli {
 
@@ -38,6 +39,8 @@ struct SolveArgs {
   std::string variant = "both";
   SolverOptions options;
   std::filesystem::path out = "fuzzyq-results";
+  bool save_table = false;
+  std::filesystem::path table;  // load instead of compiling
 };
 
 std::vector<Variant> chosen_variants(const std::string& text) {
@@ -85,7 +88,10 @@ void run_solve(const SolveArgs& args) {
   const CompileOptions compile_opts = compile_options(args.problem, args.options.threads);
 
   const auto start = std::chrono::steady_clock::now();
-  const CompiledModel table = compile_model(problem, compile_opts);
+  const CompiledModel table = args.table.empty()
+                                  ? compile_model(problem, compile_opts)
+                                  : read_table(args.table, problem, args.problem.grid);
+  if (!args.table.empty()) spdlog::info("loaded the compiled model from {}", args.table.string());
   const double compile_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -126,6 +132,10 @@ void run_solve(const SolveArgs& args) {
     doc["variants"][name] = solve_json(r, args.options);
     doc["variants"][name]["theta_file"] = npy.filename().string();
   }
+  if (args.save_table) {
+    write_table(args.out / "table", problem, args.problem.grid, table, compile_s);
+    doc["table_dir"] = "table";
+  }
   doc["peak_rss_bytes"] = peak_rss_bytes();
   write_json(args.out / "results.json", doc);
   spdlog::info("wrote {}", (args.out / "results.json").string());
@@ -146,6 +156,11 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--max-iter", args->options.max_iter, "Most sweeps")->capture_default_str();
   cmd->add_option("--threads", args->options.threads, "oneTBB threads, 0 for all cores")
       ->capture_default_str();
+  cmd->add_flag("--save-table", args->save_table,
+               "Also write the compiled model to DIR/table, for --table later");
+  cmd->add_option("--table", args->table,
+                  "Solve a compiled model saved by --save-table or fuzzyq compile instead of "
+                  "compiling (same --problem and --grid)");
   cmd->add_option("--out", args->out, "Directory for results.json and theta-*.npy")
       ->capture_default_str();
   cmd->callback([args] { run_solve(*args); });

@@ -20,7 +20,7 @@ struct NpyMatrix {
 void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
                std::size_t cols);
 
-// A 1-D array of float64, float32, int32, uint64 or uint8 (for exporting compiled tables).
+// A 1-D array of float64, float32, int32, int64, uint64 or uint8 (for exporting compiled tables).
 template <class T>
 void write_npy_vector(const std::filesystem::path& path, std::span<const T> data);
 

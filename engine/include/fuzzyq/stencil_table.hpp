@@ -32,6 +32,8 @@ class StencilTable {
   [[nodiscard]] const std::vector<std::int32_t>& base() const noexcept { return base_; }
   [[nodiscard]] const std::vector<double>& frac() const noexcept { return frac_; }
   [[nodiscard]] const std::vector<double>& reward() const noexcept { return reward_; }
+  [[nodiscard]] const std::vector<std::int64_t>& strides() const noexcept { return strides_; }
+  [[nodiscard]] const std::vector<std::uint8_t>& terminal() const noexcept { return terminal_; }
 
  private:
   std::size_t states_;
