@@ -4,6 +4,7 @@ add_executable(fuzzyq_cli
   cli_parse.cpp
   compile_command.cpp
   evaluate_command.cpp
+  plot_command.cpp
   policy_source.cpp
   solution_files.cpp
   table_files.cpp
@@ -16,3 +17,4 @@ set_target_properties(fuzzyq_cli PROPERTIES OUTPUT_NAME fuzzyq)
 target_link_libraries(fuzzyq_cli PRIVATE fuzzyq::fuzzyq CLI11::CLI11 nlohmann_json::nlohmann_json
                       spdlog::spdlog fuzzyq_flags)
 install(TARGETS fuzzyq_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_compile_definitions(fuzzyq_cli PRIVATE FUZZYQ_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")

@@ -11,6 +11,7 @@
 #include "logging.hpp"
 #include "compile_command.hpp"
 #include "evaluate_command.hpp"
+#include "plot_command.hpp"
 #include "simulate_command.hpp"
 #include "solve_command.hpp"
 
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   fuzzyq::cli::add_solve_command(app);
   fuzzyq::cli::add_compile_command(app);
   fuzzyq::cli::add_evaluate_command(app);
+  fuzzyq::cli::add_plot_command(app);
   fuzzyq::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
