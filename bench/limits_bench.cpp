@@ -17,9 +17,15 @@ BENCHMARK(BM_peak_fma)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTi
 
 void BM_triad_bandwidth(benchmark::State& state) {
   double rate = 0.0;
-  for (auto _ : state) rate = fuzzyq::bench::measure_triad_bandwidth(static_cast<int>(state.range(0)));
+  for (auto _ : state)
+    rate = fuzzyq::bench::measure_triad_bandwidth(static_cast<int>(state.range(0)));
   state.counters["bytes/s"] = rate;
 }
-BENCHMARK(BM_triad_bandwidth)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_triad_bandwidth)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace

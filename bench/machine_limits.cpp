@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "machine_limits.hpp"
 
-#include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <vector>
 
 namespace fuzzyq::bench {

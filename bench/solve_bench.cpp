@@ -24,8 +24,9 @@ void BM_compile(benchmark::State& state) {
     rows = m.rows();
   }
   state.SetLabel(fuzzyq::bench::grid_name(grid) + " stencil");
-  state.counters["rows/s"] = benchmark::Counter(
-      static_cast<double>(rows) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rows/s"] =
+      benchmark::Counter(static_cast<double>(rows) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_compile)
     ->ArgNames({"grid", "threads"})
@@ -69,7 +70,8 @@ void BM_paper_experiment(benchmark::State& state) {
     const auto m = fuzzyq::compile_model(p);
     const auto par = fuzzyq::solve(m, Variant::parallel, {});
     const auto ser = fuzzyq::solve(m, Variant::serial, {});
-    if (par.iterations != 343 || ser.iterations != 339) state.SkipWithError("iteration counts changed");
+    if (par.iterations != 343 || ser.iterations != 339)
+      state.SkipWithError("iteration counts changed");
   }
 }
 BENCHMARK(BM_paper_experiment)->Unit(benchmark::kMillisecond)->UseRealTime();

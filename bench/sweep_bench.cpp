@@ -44,7 +44,8 @@ double jacobi_any(const fuzzyq::CompiledModel& m, ThetaLayout layout,
   return std::visit(
       [&](const auto& table) {
         if constexpr (is_stencil<decltype(table)>) {
-          return fuzzyq::kernels::jacobi_sweep(table.view(), m.actions(), 0.98, theta, next, layout);
+          return fuzzyq::kernels::jacobi_sweep(table.view(), m.actions(), 0.98, theta, next,
+                                               layout);
         } else {
           return fuzzyq::kernels::jacobi_sweep(table.view(), m.actions(), 0.98, theta, next);
         }
@@ -57,7 +58,8 @@ double gauss_seidel_any(const fuzzyq::CompiledModel& m, ThetaLayout layout,
   return std::visit(
       [&](const auto& table) {
         if constexpr (is_stencil<decltype(table)>) {
-          return fuzzyq::kernels::gauss_seidel_sweep(table.view(), m.actions(), 0.98, theta, layout);
+          return fuzzyq::kernels::gauss_seidel_sweep(table.view(), m.actions(), 0.98, theta,
+                                                     layout);
         } else {
           return fuzzyq::kernels::gauss_seidel_sweep(table.view(), m.actions(), 0.98, theta);
         }
@@ -70,9 +72,9 @@ void set_counters(benchmark::State& state, const fuzzyq::CompiledModel& m) {
   state.counters["rows/s"] = benchmark::Counter(rows, benchmark::Counter::kIsRate);
   state.counters["ns_per_row"] =
       benchmark::Counter(rows * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["table_bytes/s"] = benchmark::Counter(
-      static_cast<double>(m.bytes()) * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate);
+  state.counters["table_bytes/s"] =
+      benchmark::Counter(static_cast<double>(m.bytes()) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
   state.counters["bytes_per_row"] = static_cast<double>(m.bytes()) / static_cast<double>(m.rows());
 }
 

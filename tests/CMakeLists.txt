@@ -6,6 +6,8 @@ add_executable(fuzzyq_tests
   test_main.cpp
   action_grid_test.cpp
   cli_parse_test.cpp
+  evaluation_test.cpp
+  solution_files_test.cpp
   kernels_test.cpp
   navigation_test.cpp
   npy_test.cpp
@@ -17,9 +19,9 @@ add_executable(fuzzyq_tests
   layouts_test.cpp
   theory_test.cpp
   transition_compiler_test.cpp
-  ${PROJECT_SOURCE_DIR}/tools/fuzzyq/cli_parse.cpp)
-target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/fuzzyq)
-target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq Catch2::Catch2 TBB::tbb fuzzyq_flags)
+)
+target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2::Catch2 TBB::tbb fuzzyq_flags)
 catch_discover_tests(fuzzyq_tests)
 
 # The command line, end to end: exit codes, messages, and files that numpy and json parse.
@@ -28,7 +30,8 @@ if(FUZZYQ_BUILD_TOOLS)
   set(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh)
   foreach(case solve_outputs bad_problem bad_gamma_high bad_gamma_negative bad_delta
                bad_variant bad_theta_missing bad_theta_shape bad_theta_corrupt bad_x0_text
-               bad_x0_count simulate_outputs)
+               bad_x0_count simulate_outputs evaluate_outputs plot_outputs bad_solution
+               bad_solution_mismatch table_reuse)
     add_test(NAME cli.${case}
              COMMAND bash ${cli_test} ${case} $<TARGET_FILE:fuzzyq_cli> ${DEBIAN_PYTHON}
                      ${CMAKE_CURRENT_BINARY_DIR}/cli-work/${case})

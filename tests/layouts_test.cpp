@@ -31,7 +31,8 @@ TEST_CASE("the paper's counts, 343 and 339, hold in every layout", "[regression]
     CHECK(par.iterations == 343);
     CHECK(ser.iterations == 339);
     // Float weights carry about 1e-7 relative error per membership; the others are rounding only.
-    const double tol = (layout == Layout::csr_float ? 1e-5 : 1e-9) * fuzzyq::test::max_abs(reference);
+    const double tol =
+        (layout == Layout::csr_float ? 1e-5 : 1e-9) * fuzzyq::test::max_abs(reference);
     CHECK(fuzzyq::test::max_abs_diff(par.theta, reference) <= tol);
   }
 }

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The stencil and float-CSR sweeps against their reference twins, and the split9 theta layout.
+#include <tbb/task_arena.h>
 #include <catch2/catch.hpp>
 #include <random>
-#include <tbb/task_arena.h>
 #include <vector>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
@@ -14,7 +14,8 @@ using fuzzyq::kernels::ThetaLayout;
 using fuzzyq::test::random_stencil;
 using fuzzyq::test::random_vector;
 
-TEST_CASE("float-weight CSR sweeps equal their reference bitwise on 1, 2 and 4 threads", "[kernel]") {
+TEST_CASE("float-weight CSR sweeps equal their reference bitwise on 1, 2 and 4 threads",
+          "[kernel]") {
   std::mt19937_64 rng(50);
   for (std::size_t actions : {1, 9, 70}) {
     const auto dbl = fuzzyq::test::random_table(rng, {2000, actions, 16, 10.0, 0.0, 0.05});
@@ -23,7 +24,8 @@ TEST_CASE("float-weight CSR sweeps equal their reference bitwise on 1, 2 and 4 t
                                          dbl.reward(), dbl.terminal());
     const auto theta = random_vector(rng, t.rows(), -20, 20);
     std::vector<double> want(t.rows());
-    const double want_change = fuzzyq::kernels::jacobi_sweep_reference(t.view(), actions, 0.9, theta, want);
+    const double want_change =
+        fuzzyq::kernels::jacobi_sweep_reference(t.view(), actions, 0.9, theta, want);
     for (int threads : {1, 2, 4}) {
       std::vector<double> got(t.rows());
       const double change = tbb::task_arena(threads).execute(
@@ -45,7 +47,8 @@ TEST_CASE("row-major stencil sweeps equal their reference bitwise", "[kernel][st
       const auto s = random_stencil(rng, dims, actions, dims % 2 ? 0.1 : 0.0);
       const auto theta = random_vector(rng, s.rows(), -20, 20);
       std::vector<double> want(s.rows());
-      const double want_change = fuzzyq::kernels::jacobi_sweep_reference(s.view(), actions, 0.95, theta, want);
+      const double want_change =
+          fuzzyq::kernels::jacobi_sweep_reference(s.view(), actions, 0.95, theta, want);
       for (int threads : {1, 2, 4}) {
         std::vector<double> got(s.rows());
         const double change = tbb::task_arena(threads).execute(
@@ -93,7 +96,8 @@ TEST_CASE("split9 stencil sweeps match the reference to rounding, bitwise across
         fuzzyq::kernels::jacobi_sweep(s.view(), 9, 0.95, split, next, ThetaLayout::split9);
       });
       fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, next, back);
-      for (std::size_t r = 0; r < s.rows(); ++r) REQUIRE(back[r] == Approx(want[r]).margin(1e-12 * scale));
+      for (std::size_t r = 0; r < s.rows(); ++r)
+        REQUIRE(back[r] == Approx(want[r]).margin(1e-12 * scale));
       if (first.empty()) first = back;
       CHECK(back == first);
     }
@@ -104,7 +108,8 @@ TEST_CASE("split9 stencil sweeps match the reference to rounding, bitwise across
     fuzzyq::kernels::gauss_seidel_sweep(s.view(), 9, 0.95, gs, ThetaLayout::split9);
     std::vector<double> back(s.rows());
     fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, gs, back);
-    for (std::size_t r = 0; r < s.rows(); ++r) REQUIRE(back[r] == Approx(gs_ref[r]).margin(1e-11 * scale));
+    for (std::size_t r = 0; r < s.rows(); ++r)
+      REQUIRE(back[r] == Approx(gs_ref[r]).margin(1e-11 * scale));
   }
 }
 

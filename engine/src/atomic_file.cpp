@@ -15,6 +15,7 @@ void write_file_atomically(const std::filesystem::path& path,
   std::filesystem::path tmp = path;
   tmp += fmt::format(".tmp.{}.{}", static_cast<long>(::getpid()), counter.fetch_add(1));
   try {
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       if (!out) throw std::runtime_error(fmt::format("cannot open '{}' for writing", tmp.string()));

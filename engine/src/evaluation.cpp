@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/evaluation.hpp"
 
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <stdexcept>
-#include <tbb/parallel_for.h>
 
 #include "fuzzyq/simulation.hpp"
 #include "thread_arena.hpp"
@@ -13,7 +13,8 @@
 namespace fuzzyq {
 
 std::size_t horizon_for_precision(double epsilon, double gamma, double max_abs_reward) {
-  if (!(epsilon > 0.0)) throw std::invalid_argument(fmt::format("epsilon = {} must be positive", epsilon));
+  if (!(epsilon > 0.0))
+    throw std::invalid_argument(fmt::format("epsilon = {} must be positive", epsilon));
   if (!(gamma >= 0.0 && gamma < 1.0)) {
     throw std::invalid_argument(fmt::format("gamma = {} is outside [0, 1)", gamma));
   }
@@ -35,7 +36,8 @@ PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
       out.x0 = starts[s];
       out.discounted_return = t.discounted_return;
       out.terminated = t.terminated;
-      const auto hit = std::find_if(t.rewards.begin(), t.rewards.end(), [](double r) { return r > 0.0; });
+      const auto hit =
+          std::find_if(t.rewards.begin(), t.rewards.end(), [](double r) { return r > 0.0; });
       out.reached_goal = hit != t.rewards.end();
       out.steps_to_goal = out.reached_goal ? static_cast<std::size_t>(hit - t.rewards.begin()) : 0;
     });
@@ -67,7 +69,8 @@ std::vector<std::vector<double>> grid_of_starts(const Box& bounds,
   for (std::size_t k = 0; k < counts.size(); ++k) {
     if (counts[k] == 0) throw std::invalid_argument(fmt::format("start grid count {} is 0", k));
     for (std::size_t i = 0; i < counts[k]; ++i) {
-      const double t = counts[k] == 1 ? 0.5 : static_cast<double>(i) / static_cast<double>(counts[k] - 1);
+      const double t =
+          counts[k] == 1 ? 0.5 : static_cast<double>(i) / static_cast<double>(counts[k] - 1);
       axes[k].push_back(bounds.lower[k] * (1.0 - t) + bounds.upper[k] * t);
     }
     total *= counts[k];

@@ -34,11 +34,14 @@ NavigationModel::NavigationModel(DampingLandscape damping, Settings settings)
     : damping_(std::move(damping)), settings_(settings) {}
 
 std::vector<std::pair<std::string, double>> NavigationModel::parameters() const {
-  std::vector<std::pair<std::string, double>> p = {
-      {"sample_time", settings_.sample_time},   {"rel_tol", settings_.rel_tol},
-      {"abs_tol", settings_.abs_tol},           {"position_bound", settings_.position_bound},
-      {"velocity_bound", settings_.velocity_bound}, {"goal_radius", settings_.goal_radius},
-      {"goal_reward", settings_.goal_reward},   {"b0", damping_.b0}};
+  std::vector<std::pair<std::string, double>> p = {{"sample_time", settings_.sample_time},
+                                                   {"rel_tol", settings_.rel_tol},
+                                                   {"abs_tol", settings_.abs_tol},
+                                                   {"position_bound", settings_.position_bound},
+                                                   {"velocity_bound", settings_.velocity_bound},
+                                                   {"goal_radius", settings_.goal_radius},
+                                                   {"goal_reward", settings_.goal_reward},
+                                                   {"b0", damping_.b0}};
   for (std::size_t i = 0; i < damping_.bumps.size(); ++i) {
     const DampingBump& g = damping_.bumps[i];
     const std::string k = "bump" + std::to_string(i + 1) + "_";

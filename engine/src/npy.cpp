@@ -38,7 +38,8 @@ void write_npy_raw(const std::filesystem::path& path, const std::string& descr,
   if (header.size() > 65535) throw std::invalid_argument("write_npy: header too long");
   write_file_atomically(path, [&](std::ostream& out) {
     out.write(kMagic, kMagicSize);
-    const unsigned char version_and_length[4] = {1, 0, static_cast<unsigned char>(header.size() & 0xff),
+    const unsigned char version_and_length[4] = {1, 0,
+                                                 static_cast<unsigned char>(header.size() & 0xff),
                                                  static_cast<unsigned char>(header.size() >> 8)};
     out.write(reinterpret_cast<const char*>(version_and_length), 4);
     out.write(header.data(), static_cast<std::streamsize>(header.size()));
@@ -61,8 +62,8 @@ constexpr const char* npy_descr() {
 void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
                std::size_t cols) {
   if (data.size() != rows * cols) {
-    throw std::invalid_argument(fmt::format("write_npy: {} values do not fill a {} x {} array",
-                                            data.size(), rows, cols));
+    throw std::invalid_argument(
+        fmt::format("write_npy: {} values do not fill a {} x {} array", data.size(), rows, cols));
   }
   write_npy_raw(path, "<f8", fmt::format("({}, {})", rows, cols), data.data(),
                 data.size() * sizeof(double));
@@ -76,10 +77,14 @@ void write_npy_vector(const std::filesystem::path& path, std::span<const T> data
 
 template void write_npy_vector<double>(const std::filesystem::path&, std::span<const double>);
 template void write_npy_vector<float>(const std::filesystem::path&, std::span<const float>);
-template void write_npy_vector<std::int32_t>(const std::filesystem::path&, std::span<const std::int32_t>);
-template void write_npy_vector<std::uint64_t>(const std::filesystem::path&, std::span<const std::uint64_t>);
-template void write_npy_vector<std::int64_t>(const std::filesystem::path&, std::span<const std::int64_t>);
-template void write_npy_vector<std::uint8_t>(const std::filesystem::path&, std::span<const std::uint8_t>);
+template void write_npy_vector<std::int32_t>(const std::filesystem::path&,
+                                             std::span<const std::int32_t>);
+template void write_npy_vector<std::uint64_t>(const std::filesystem::path&,
+                                              std::span<const std::uint64_t>);
+template void write_npy_vector<std::int64_t>(const std::filesystem::path&,
+                                             std::span<const std::int64_t>);
+template void write_npy_vector<std::uint8_t>(const std::filesystem::path&,
+                                             std::span<const std::uint8_t>);
 
 namespace {
 
@@ -140,7 +145,8 @@ NpyFile parse_npy(const std::filesystem::path& path) {
   }
   const std::string shape = match[1];
   const std::regex number(R"(\d+)");
-  for (auto it = std::sregex_iterator(shape.begin(), shape.end(), number); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(shape.begin(), shape.end(), number);
+       it != std::sregex_iterator(); ++it) {
     f.shape.push_back(std::stoull(it->str()));
   }
   return f;
@@ -161,7 +167,8 @@ NpyMatrix read_npy(const std::filesystem::path& path) {
   if (f.descr != "<f8") {
     throw npy_error(path, fmt::format("dtype '{}' is not little-endian float64 ('<f8')", f.descr));
   }
-  if (f.shape.size() != 2) throw npy_error(path, fmt::format("it has {} dimensions, not 2", f.shape.size()));
+  if (f.shape.size() != 2)
+    throw npy_error(path, fmt::format("it has {} dimensions, not 2", f.shape.size()));
   NpyMatrix m;
   m.rows = f.shape[0];
   m.cols = f.shape[1];
@@ -175,9 +182,11 @@ template <class T>
 std::vector<T> read_npy_vector(const std::filesystem::path& path) {
   const NpyFile f = parse_npy(path);
   if (f.descr != npy_descr<T>()) {
-    throw npy_error(path, fmt::format("dtype '{}' is not the expected '{}'", f.descr, npy_descr<T>()));
+    throw npy_error(path,
+                    fmt::format("dtype '{}' is not the expected '{}'", f.descr, npy_descr<T>()));
   }
-  if (f.shape.size() != 1) throw npy_error(path, fmt::format("it has {} dimensions, not 1", f.shape.size()));
+  if (f.shape.size() != 1)
+    throw npy_error(path, fmt::format("it has {} dimensions, not 1", f.shape.size()));
   check_size(path, f, f.shape[0], sizeof(T));
   std::vector<T> v(f.shape[0]);
   std::memcpy(v.data(), f.bytes.data() + f.data_offset, f.data_bytes());

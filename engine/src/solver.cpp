@@ -7,9 +7,9 @@
 #include <type_traits>
 #include <utility>
 
+#include "aligned_buffer.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
-#include "aligned_buffer.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
 #include "thread_arena.hpp"
 
@@ -58,7 +58,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   // the stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to row-major at the
   // end. theta_0 = 0 (Algorithms 1 and 2, line 1) is the same in every layout.
   kernels::ThetaLayout layout = kernels::ThetaLayout::row_major;
-  if constexpr (std::is_same_v<Table, StencilTable>) layout = kernels::preferred_theta_layout(view, m);
+  if constexpr (std::is_same_v<Table, StencilTable>)
+    layout = kernels::preferred_theta_layout(view, m);
   detail::AlignedBuffer theta(table.rows());
   detail::AlignedBuffer spare(variant == Variant::parallel ? table.rows() : 0);
 
@@ -66,10 +67,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   const auto sweep = [&]() -> double {
     double change = 0.0;
     if constexpr (std::is_same_v<Table, StencilTable>) {
-      if (variant == Variant::serial) return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout);
+      if (variant == Variant::serial)
+        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout);
       change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), layout);
     } else {
-      if (variant == Variant::serial) return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span());
+      if (variant == Variant::serial)
+        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span());
       change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span());
     }
     theta.swap(spare);

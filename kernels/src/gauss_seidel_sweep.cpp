@@ -51,9 +51,8 @@ double gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamm
       } else {
         detail::StencilSplit9<D> body(t, states);
         body.set_gamma(gamma);
-        return detail::gauss_seidel_states9(states, theta, [&](const double* th, std::size_t r) {
-          return body(th, r);
-        });
+        return detail::gauss_seidel_states9(
+            states, theta, [&](const double* th, std::size_t r) { return body(th, r); });
       }
     });
   }

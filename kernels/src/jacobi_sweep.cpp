@@ -50,9 +50,8 @@ double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
       } else {
         detail::StencilSplit9<D> body(t, states);
         body.set_gamma(gamma);
-        return detail::jacobi_states9(states, theta, next, [&](const double* th, std::size_t r) {
-          return body(th, r);
-        });
+        return detail::jacobi_states9(states, theta, next,
+                                      [&](const double* th, std::size_t r) { return body(th, r); });
       }
     });
   }

@@ -29,7 +29,6 @@ inline v8d load_pairs(const double* a, const double* b, const double* c, const d
   return __builtin_shufflevector(ab, cd, 0, 1, 2, 3, 4, 5, 6, 7);
 }
 
-
 template <std::size_t D>
 class StencilSplit9 {
  public:

@@ -57,8 +57,8 @@ double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double
 }
 
 // The split9 forms of the two drivers: rows visited state by state, action by action, so that the
-// split position of row (i, j) is computed without a division: 8 i + j for j < 8, 8 N + i for j = 8.
-// `row(theta, r)` returns the new value of row r = 9 i + j.
+// split position of row (i, j) is computed without a division: 8 i + j for j < 8, 8 N + i for j
+// = 8. `row(theta, r)` returns the new value of row r = 9 i + j.
 template <class Row>
 double jacobi_states9(std::size_t states, std::span<const double> theta,
                       std::span<double> theta_next, const Row& row) {

@@ -109,6 +109,54 @@ for run in ("0", "1"):
 print("trajectories reach the goal")
 PY
     ;;
+  evaluate_outputs)
+    solve_small
+    "$fuzzyq" evaluate --solution solved --starts-grid 3,3,1,1 --out out/eval.json --csv out/eval.csv | tee table.txt
+    grep -Eq '^interpolated +9 ' table.txt || fail "no interpolated row in the summary"
+    "$python" - <<'PY'
+import csv, json
+doc = json.load(open("out/eval.json"))
+for kind in ("crisp", "interpolated"):
+    ev = doc["policies"][kind]
+    assert len(ev["starts"]) == 9 and ev["horizon_steps"] == 536, ev["horizon_steps"]
+    s = ev["summary"]
+    assert s["min_return"] <= s["mean_return"] <= s["max_return"]
+assert doc["policies"]["interpolated"]["summary"]["fraction_reaching_goal"] == 1.0
+rows = list(csv.DictReader(open("out/eval.csv")))
+assert len(rows) == 18 and rows[0]["policy"] == "crisp"
+print("evaluation JSON and CSV parse")
+PY
+    ;;
+  plot_outputs)
+    solve_small
+    "$fuzzyq" --quiet plot --solution solved --out figs --samples 9
+    for f in partition policy convergence; do
+      for ext in png svg; do
+        [ -s "figs/$f.$ext" ] || fail "figs/$f.$ext is missing or empty"
+      done
+    done
+    head -c 8 figs/policy.png | od -c | grep -q 'P   N   G' || fail "policy.png is not a PNG"
+    grep -q '<svg' figs/policy.svg || fail "policy.svg is not an SVG"
+    ;;
+  bad_solution)
+    solve_small
+    sed -i 's/"format_version": 1/"format_version": 99/' solved/results.json
+    expect_error "format_version 99 is not supported" evaluate --solution solved --out out/e.json ;;
+  bad_solution_mismatch)
+    solve_small
+    /usr/bin/python3 - <<'PY'
+import json
+d = json.load(open("solved/results.json")); d["centers"][0][1] = -2.5
+json.dump(d, open("solved/results.json", "w"))
+PY
+    expect_error "'centers' differ from those of problem 'navigation-uniform'" \
+      simulate --solution solved --x0 1,1,0,0 --out out/t.csv ;;
+  table_reuse)
+    "$fuzzyq" --quiet solve --save-table --out first >/dev/null
+    "$fuzzyq" --quiet solve --table first/table --gamma 0.95 --out second | tee table.txt
+    grep -Eq '^iterations +136 +132$' table.txt || fail "re-solve at gamma 0.95 changed"
+    expect_error "its 'problem' \(\"navigation-uniform\"\) differs" \
+      solve --problem navigation-varying --table first/table --out out ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"

@@ -1,20 +1,26 @@
 # SPDX-License-Identifier: MIT
+# The command line's own pieces (file formats, option parsing) are a library, so the tests reach them.
+add_library(fuzzyq_cli_lib STATIC
+  cli_parse.cpp
+  logging.cpp
+  policy_source.cpp
+  problem_args.cpp
+  results_json.cpp
+  solution_files.cpp
+  table_files.cpp)
+target_include_directories(fuzzyq_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fuzzyq_cli_lib PUBLIC fuzzyq::fuzzyq CLI11::CLI11 nlohmann_json::nlohmann_json
+                      spdlog::spdlog PRIVATE fuzzyq_flags)
+
 add_executable(fuzzyq_cli
   main.cpp
-  cli_parse.cpp
   compile_command.cpp
   evaluate_command.cpp
   plot_command.cpp
-  policy_source.cpp
-  solution_files.cpp
-  table_files.cpp
-  problem_args.cpp
-  logging.cpp
-  results_json.cpp
   simulate_command.cpp
   solve_command.cpp)
 set_target_properties(fuzzyq_cli PROPERTIES OUTPUT_NAME fuzzyq)
-target_link_libraries(fuzzyq_cli PRIVATE fuzzyq::fuzzyq CLI11::CLI11 nlohmann_json::nlohmann_json
-                      spdlog::spdlog fuzzyq_flags)
-install(TARGETS fuzzyq_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_link_libraries(fuzzyq_cli PRIVATE fuzzyq_cli_lib fuzzyq_flags)
+# Where `fuzzyq plot` finds its drawing script unless --script or $FUZZYQ_PLOT_SCRIPT says.
 target_compile_definitions(fuzzyq_cli PRIVATE FUZZYQ_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
+install(TARGETS fuzzyq_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

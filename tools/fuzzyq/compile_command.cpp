@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "compile_command.hpp"
 
+#include <spdlog/spdlog.h>
 #include <chrono>
 #include <filesystem>
 #include <memory>
-#include <spdlog/spdlog.h>
 #include <type_traits>
 
 #include "problem_args.hpp"
@@ -25,7 +25,8 @@ void run_compile(const CompileArgs& args) {
   const CompileOptions options = compile_options(args.problem, args.threads);
   const auto start = std::chrono::steady_clock::now();
   const CompiledModel model = compile_model(problem, options);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   write_table(args.out, problem, args.problem.grid, model, seconds);
   spdlog::info("wrote {}", (args.out / "table.json").string());
@@ -35,9 +36,11 @@ void run_compile(const CompileArgs& args) {
 
 void add_compile_command(CLI::App& app) {
   auto args = std::make_shared<CompileArgs>();
-  CLI::App* cmd = app.add_subcommand("compile", "Compile a problem and export its transition table");
+  CLI::App* cmd =
+      app.add_subcommand("compile", "Compile a problem and export its transition table");
   add_problem_options(*cmd, args->problem);
-  cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Directory for table.json and the .npy arrays")
       ->capture_default_str();
   cmd->callback([args] { run_compile(*args); });

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "evaluate_command.hpp"
 
-#include <cmath>
-#include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <memory>
 #include <spdlog/spdlog.h>
+#include <cmath>
+#include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "cli_parse.hpp"
@@ -38,8 +38,8 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
                       {"return", o.discounted_return},
                       {"reached_goal", o.reached_goal},
                       {"steps_to_goal", o.reached_goal ? nlohmann::json(o.steps_to_goal) : nullptr},
-                      {"time_to_goal", o.reached_goal ? nlohmann::json(o.steps_to_goal * sample_time)
-                                                      : nullptr}});
+                      {"time_to_goal",
+                       o.reached_goal ? nlohmann::json(o.steps_to_goal * sample_time) : nullptr}});
   }
   return {{"horizon_steps", ev.horizon},
           {"summary",
@@ -52,29 +52,33 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
 }
 
 void run_evaluate(const EvaluateArgs& args) {
-  if (!(args.epsilon > 0.0)) throw UsageError(fmt::format("--epsilon {} must be positive", args.epsilon));
+  if (!(args.epsilon > 0.0))
+    throw UsageError(fmt::format("--epsilon {} must be positive", args.epsilon));
   if (args.threads < 0) throw UsageError(fmt::format("--threads {} must be >= 0", args.threads));
   if (args.policy != "both" && args.policy != "crisp" && args.policy != "interpolated") {
-    throw UsageError(fmt::format("--policy '{}' is not one of crisp, interpolated, both", args.policy));
+    throw UsageError(
+        fmt::format("--policy '{}' is not one of crisp, interpolated, both", args.policy));
   }
   const PolicySource source = load_policy_source(args.source);
   const Problem& problem = source.problem;
-  const double gamma = args.gamma >= 0.0 ? args.gamma
+  const double gamma = args.gamma >= 0.0             ? args.gamma
                        : source.solution.is_object() ? source.solution.at("gamma").get<double>()
                                                      : 0.98;
-  if (!(gamma >= 0.0 && gamma < 1.0)) throw UsageError(fmt::format("--gamma {} is outside [0, 1)", gamma));
+  if (!(gamma >= 0.0 && gamma < 1.0))
+    throw UsageError(fmt::format("--gamma {} is outside [0, 1)", gamma));
 
   std::vector<std::vector<double>> starts;
   for (const std::string& text : args.x0) {
     starts.push_back(parse_numbers(text, "--x0", problem.model->state_dim()));
   }
   if (starts.empty()) {
-    starts = grid_of_starts(problem.model->state_bounds(),
-                            parse_counts(args.starts_grid, "--starts-grid", problem.model->state_dim(), 1));
+    starts = grid_of_starts(
+        problem.model->state_bounds(),
+        parse_counts(args.starts_grid, "--starts-grid", problem.model->state_dim(), 1));
   }
-  const std::vector<std::string> kinds =
-      args.policy == "both" ? std::vector<std::string>{"crisp", "interpolated"}
-                            : std::vector<std::string>{args.policy};
+  const std::vector<std::string> kinds = args.policy == "both"
+                                             ? std::vector<std::string>{"crisp", "interpolated"}
+                                             : std::vector<std::string>{args.policy};
 
   nlohmann::json doc = problem_json(problem);
   doc["gamma"] = gamma;
@@ -94,10 +98,11 @@ void run_evaluate(const EvaluateArgs& args) {
                ev.mean_return, ev.min_return, ev.max_return, 100.0 * ev.fraction_reaching_goal);
     for (std::size_t s = 0; s < ev.starts.size(); ++s) {
       const StartOutcome& o = ev.starts[s];
-      csv << fmt::format("{},{},{:.17g},{:.17g},{},{}\n", kind, s, fmt::join(o.x0, ","),
-                         o.discounted_return, o.reached_goal ? 1 : 0,
-                         o.reached_goal ? fmt::format("{:.10g}", o.steps_to_goal * problem.model->sample_time())
-                                        : std::string());
+      csv << fmt::format(
+          "{},{},{:.17g},{:.17g},{},{}\n", kind, s, fmt::join(o.x0, ","), o.discounted_return,
+          o.reached_goal ? 1 : 0,
+          o.reached_goal ? fmt::format("{:.10g}", o.steps_to_goal * problem.model->sample_time())
+                         : std::string());
     }
     spdlog::info("{}: horizon {} steps for precision {}", kind, ev.horizon, args.epsilon);
   }
@@ -123,7 +128,8 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("--epsilon", args->epsilon, "Precision of each discounted return")
       ->capture_default_str();
   cmd->add_option("--gamma", args->gamma, "Discount factor (default: the solution's, else 0.98)");
-  cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "JSON file to write")->capture_default_str();
   cmd->add_option("--csv", args->csv, "CSV file to write, one row per policy and start");
   cmd->callback([args] { run_evaluate(*args); });

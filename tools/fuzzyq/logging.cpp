@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "logging.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 namespace fuzzyq::cli {
@@ -28,13 +31,27 @@ std::function<void(const CompileProgress&)> compile_progress_logger() {
 
 IterationObserver solve_progress_logger() {
   auto last = std::make_shared<double>(0.0);
-  return [last](const IterationReport& r) {
+  // On a terminal one line is rewritten in place, 5 times a second; otherwise (a log file, CI) a
+  // log line every 2 seconds. Quiet runs show neither.
+  const bool live = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
+  return [last, live](const IterationReport& r) {
     // The contraction gives delta_tau ~ delta_1 * gamma^tau, so reaching the target takes about
     // log(target / delta) / log(gamma) more sweeps.
     const double remaining = r.delta > r.target_delta && r.gamma > 0.0
                                  ? std::ceil(std::log(r.target_delta / r.delta) / std::log(r.gamma))
                                  : 0.0;
     spdlog::debug("{} iteration {}: delta {:.6g}", to_string(r.variant), r.iteration, r.delta);
+    const bool done = r.delta <= r.target_delta;
+    if (live) {
+      if (r.seconds - *last >= 0.2 || done) {
+        *last = r.seconds;
+        fmt::print(
+            stderr, "\r{}: iteration {:>5}, delta {:<12.6g} about {:>5.0f} more  {:>7.1f} s{}",
+            to_string(r.variant), r.iteration, r.delta, remaining, r.seconds, done ? "\n" : "");
+        std::fflush(stderr);
+      }
+      return ObserverAction::proceed;
+    }
     if (r.seconds - *last >= 2.0) {
       *last = r.seconds;
       spdlog::info("{}: iteration {}, delta {:.6g}, about {:.0f} more to reach {}",

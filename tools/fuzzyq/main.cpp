@@ -7,10 +7,10 @@
 #include <exception>
 
 #include "cli_parse.hpp"
-#include "fuzzyq/version.hpp"
-#include "logging.hpp"
 #include "compile_command.hpp"
 #include "evaluate_command.hpp"
+#include "fuzzyq/version.hpp"
+#include "logging.hpp"
 #include "plot_command.hpp"
 #include "simulate_command.hpp"
 #include "solve_command.hpp"

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "plot_command.hpp"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <cstdlib>
 #include <filesystem>
-#include <fmt/format.h>
 #include <memory>
-#include <spdlog/spdlog.h>
 #include <vector>
 
 #include "cli_parse.hpp"
@@ -36,7 +36,8 @@ struct PlotArgs {
 
 std::vector<double> linspace(double a, double b, std::size_t n) {
   std::vector<double> v(n);
-  for (std::size_t i = 0; i < n; ++i) v[i] = a + (b - a) * static_cast<double>(i) / static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    v[i] = a + (b - a) * static_cast<double>(i) / static_cast<double>(n - 1);
   return v;
 }
 
@@ -58,15 +59,20 @@ nlohmann::json partition_json(const Problem& p, std::size_t k) {
     for (std::size_t j = 0; j < b.size(); ++j) {
       std::vector<std::vector<double>> z(gy.size(), std::vector<double>(gx.size()));
       for (std::size_t r = 0; r < gy.size(); ++r) {
-        for (std::size_t c = 0; c < gx.size(); ++c) z[r][c] = a.degree(i, gx[c]) * b.degree(j, gy[r]);
+        for (std::size_t c = 0; c < gx.size(); ++c)
+          z[r][c] = a.degree(i, gx[c]) * b.degree(j, gy[r]);
       }
       surfaces.push_back(z);
     }
   }
   const auto names = p.model->state_names();
-  return {{"names", {names[k], names[k + 1]}}, {"centers", {a.centers(), b.centers()}},
-          {"x", xs},  {"degrees", line},       {"grid_x", gx},
-          {"grid_y", gy}, {"surfaces", surfaces}};
+  return {{"names", {names[k], names[k + 1]}},
+          {"centers", {a.centers(), b.centers()}},
+          {"x", xs},
+          {"degrees", line},
+          {"grid_x", gx},
+          {"grid_y", gy},
+          {"surfaces", surfaces}};
 }
 
 void run_plot(const PlotArgs& args) {
@@ -78,7 +84,8 @@ void run_plot(const PlotArgs& args) {
   if (p.partition.dims() != 4 || p.actions.dims() != 2) {
     throw UsageError("fuzzyq plot draws 4-D states with 2-D actions (the navigation problems)");
   }
-  if (args.samples < 2) throw UsageError(fmt::format("--samples {} must be at least 2", args.samples));
+  if (args.samples < 2)
+    throw UsageError(fmt::format("--samples {} must be at least 2", args.samples));
   const std::filesystem::path out = args.out.empty() ? args.solution / "figures" : args.out;
 
   const InterpolatedPolicy interp(p, source.theta);
@@ -116,15 +123,17 @@ void run_plot(const PlotArgs& args) {
   std::vector<std::vector<double>> starts;
   for (const std::string& text : args.x0) starts.push_back(parse_numbers(text, "--x0", 4));
   if (starts.empty()) {
-    starts = {{-5, -5, 0, 0}, {-5, 5, 0, 0}, {5, -5, 0, 0}, {5, 5, 0, 0},
+    starts = {{-5, -5, 0, 0}, {-5, 5, 0, 0},  {5, -5, 0, 0}, {5, 5, 0, 0},
               {-1, 4, 0, 0},  {3, 0.5, 0, 0}, {0, -4, 0, 0}, {-3.5, -1, 0, 0}};
   }
   const auto steps = static_cast<std::size_t>(std::llround(args.seconds / p.model->sample_time()));
   nlohmann::json trajectories = nlohmann::json::array();
   for (const auto& x0 : starts) {
-    const Trajectory t = simulate(*p.model, interp, x0, steps, source.solution.at("gamma").get<double>());
+    const Trajectory t =
+        simulate(*p.model, interp, x0, steps, source.solution.at("gamma").get<double>());
     std::vector<std::vector<double>> pos;
-    for (std::size_t k = 0; k <= t.steps(); ++k) pos.push_back({t.states[k * 4], t.states[k * 4 + 1]});
+    for (std::size_t k = 0; k <= t.steps(); ++k)
+      pos.push_back({t.states[k * 4], t.states[k * 4 + 1]});
     trajectories.push_back(pos);
   }
 
@@ -138,8 +147,11 @@ void run_plot(const PlotArgs& args) {
       {"gamma", source.solution.at("gamma")},
       {"delta", source.solution.at("delta")},
       {"partition", partition_json(p, 2)},
-      {"slice", {{"samples", samples}, {"centers", centers}, {"damping", damping},
-                 {"bounds", {box.lower[0], box.upper[0], box.lower[1], box.upper[1]}}}},
+      {"slice",
+       {{"samples", samples},
+        {"centers", centers},
+        {"damping", damping},
+        {"bounds", {box.lower[0], box.upper[0], box.lower[1], box.upper[1]}}}},
       {"trajectories", trajectories},
       {"convergence", convergence}};
   std::filesystem::create_directories(out);
@@ -169,7 +181,8 @@ void add_plot_command(CLI::App& app) {
   cmd->add_option("--x0", args->x0, "Trajectory starts cx,cy,vx,vy (default: corners and 4 more)");
   cmd->add_option("--samples", args->samples, "Policy arrows per axis")->capture_default_str();
   cmd->add_option("--seconds", args->seconds, "Trajectory length")->capture_default_str();
-  cmd->add_option("--formats", args->formats, "Comma-separated: png, svg, pdf")->capture_default_str();
+  cmd->add_option("--formats", args->formats, "Comma-separated: png, svg, pdf")
+      ->capture_default_str();
   cmd->add_option("--python", args->python, "Interpreter with matplotlib")->capture_default_str();
   cmd->add_option("--script", args->script, "The drawing script (default tools/plot.py)");
   cmd->callback([args] { run_plot(*args); });

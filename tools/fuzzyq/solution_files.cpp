@@ -7,6 +7,7 @@
 #include "cli_parse.hpp"
 #include "fuzzyq/npy.hpp"
 #include "fuzzyq/problem_registry.hpp"
+#include "fuzzyq/version.hpp"
 #include "results_json.hpp"
 
 namespace fuzzyq::cli {
@@ -20,6 +21,27 @@ nlohmann::json problem_identity(const Problem& problem, const std::string& grid)
   for (const auto& [name, value] : problem.model->parameters()) params[name] = value;
   doc["problem_parameters"] = params;
   return doc;
+}
+
+void save_solution(const std::filesystem::path& dir, const Problem& problem,
+                   const std::string& grid, const SolverOptions& options,
+                   const std::vector<SolveResult>& results, const nlohmann::json& extra) {
+  nlohmann::json doc = problem_identity(problem, grid);
+  doc["library_version"] = version();
+  doc["gamma"] = options.gamma;
+  doc["delta"] = options.delta;
+  doc["max_iter"] = options.max_iter;
+  doc["variants"] = nlohmann::json::object();
+  std::filesystem::create_directories(dir);
+  for (const SolveResult& r : results) {
+    const std::string name(to_string(r.variant));
+    const auto npy = dir / fmt::format("theta-{}.npy", name);
+    write_npy(npy, r.theta, r.states, r.actions);
+    doc["variants"][name] = solve_json(r, options);
+    doc["variants"][name]["theta_file"] = npy.filename().string();
+  }
+  doc.update(extra);
+  write_json(dir / "results.json", doc);
 }
 
 Solution load_solution(const std::filesystem::path& dir, const std::string& variant) {
@@ -37,8 +59,8 @@ Solution load_solution(const std::filesystem::path& dir, const std::string& vari
   }
   try {
     if (!doc.is_object() || doc.value("format", "") != kSolutionFormat) {
-      throw bad(fmt::format("format is '{}', not '{}'", doc.is_object() ? doc.value("format", "") : "",
-                            kSolutionFormat));
+      throw bad(fmt::format("format is '{}', not '{}'",
+                            doc.is_object() ? doc.value("format", "") : "", kSolutionFormat));
     }
     const int version = doc.at("format_version").get<int>();
     if (version != kSolutionFormatVersion) {
@@ -47,17 +69,20 @@ Solution load_solution(const std::filesystem::path& dir, const std::string& vari
     }
     const std::string grid = doc.at("grid").is_null() ? "" : doc.at("grid").get<std::string>();
     Problem p = make_problem(doc.at("problem").get<std::string>());
-    if (!grid.empty()) p = with_uniform_grid(std::move(p), parse_counts(grid, "grid", p.model->state_dim(), 2));
+    if (!grid.empty())
+      p = with_uniform_grid(std::move(p), parse_counts(grid, "grid", p.model->state_dim(), 2));
     const nlohmann::json now = problem_identity(p, grid);
     for (const char* field : {"centers", "actions", "problem_parameters", "theta_shape"}) {
       if (doc.at(field) != now.at(field)) {
-        throw bad(fmt::format("its '{}' differ from those of problem '{}' in this fuzzyq", field, p.name));
+        throw bad(fmt::format("its '{}' differ from those of problem '{}' in this fuzzyq", field,
+                              p.name));
       }
     }
     const double gamma = doc.at("gamma").get<double>();
     const auto& variants = doc.at("variants");
-    const std::string chosen =
-        !variant.empty() ? variant : variants.contains("serial") ? "serial" : "parallel";
+    const std::string chosen = !variant.empty()              ? variant
+                               : variants.contains("serial") ? "serial"
+                                                             : "parallel";
     if (!variants.contains(chosen)) throw bad(fmt::format("it holds no '{}' variant", chosen));
     const auto npy = dir / variants.at(chosen).at("theta_file").get<std::string>();
     NpyMatrix m;

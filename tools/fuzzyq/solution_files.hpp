@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fuzzyq/problem.hpp"
+#include "fuzzyq/solver.hpp"
 
 namespace fuzzyq::cli {
 
@@ -18,6 +19,13 @@ inline constexpr int kSolutionFormatVersion = 1;
 // The metadata that identifies the problem of a solution: name, grid, model parameters, centers,
 // actions, theta layout, and the format's name and version.
 [[nodiscard]] nlohmann::json problem_identity(const Problem& problem, const std::string& grid);
+
+// Writes theta-<variant>.npy for every result and then DIR/results.json, merging `extra` into it.
+// results.json comes last: a directory that has it is complete.
+void save_solution(const std::filesystem::path& dir, const Problem& problem,
+                   const std::string& grid, const SolverOptions& options,
+                   const std::vector<SolveResult>& results,
+                   const nlohmann::json& extra = nlohmann::json::object());
 
 struct Solution {
   std::filesystem::path dir;

@@ -3,8 +3,8 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <chrono>
 #include <sys/resource.h>
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -111,33 +111,22 @@ void run_solve(const SolveArgs& args) {
                to_string(table.layout()), peak_rss_bytes() / 1048576.0);
 
   // Everything is computed; only now touch the output directory.
-  nlohmann::json doc = problem_identity(problem, args.problem.grid);
-  doc["library_version"] = version();
-  doc["gamma"] = args.options.gamma;
-  doc["delta"] = args.options.delta;
-  doc["max_iter"] = args.options.max_iter;
-  doc["threads_requested"] = args.options.threads;
-  doc["compile"] = {
-      {"seconds", compile_s},
-      {"rows", table.rows()},
-      {"bytes", table.bytes()},
-      {"bytes_per_row", static_cast<double>(table.bytes()) / static_cast<double>(table.rows())},
-      {"layout", std::string(to_string(table.layout()))}};
-  doc["variants"] = nlohmann::json::object();
-  std::filesystem::create_directories(args.out);
-  for (const SolveResult& r : results) {
-    const std::string name(to_string(r.variant));
-    const auto npy = args.out / fmt::format("theta-{}.npy", name);
-    write_npy(npy, r.theta, r.states, r.actions);
-    doc["variants"][name] = solve_json(r, args.options);
-    doc["variants"][name]["theta_file"] = npy.filename().string();
-  }
+  nlohmann::json extra = {
+      {"threads_requested", args.options.threads},
+      {"compile",
+       {{"seconds", compile_s},
+        {"rows", table.rows()},
+        {"bytes", table.bytes()},
+        {"bytes_per_row", static_cast<double>(table.bytes()) / static_cast<double>(table.rows())},
+        {"layout", std::string(to_string(table.layout()))},
+        {"loaded_from",
+         args.table.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.table.string())}}}};
   if (args.save_table) {
     write_table(args.out / "table", problem, args.problem.grid, table, compile_s);
-    doc["table_dir"] = "table";
+    extra["table_dir"] = "table";
   }
-  doc["peak_rss_bytes"] = peak_rss_bytes();
-  write_json(args.out / "results.json", doc);
+  extra["peak_rss_bytes"] = peak_rss_bytes();
+  save_solution(args.out, problem, args.problem.grid, args.options, results, extra);
   spdlog::info("wrote {}", (args.out / "results.json").string());
 }
 
@@ -157,7 +146,7 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--threads", args->options.threads, "oneTBB threads, 0 for all cores")
       ->capture_default_str();
   cmd->add_flag("--save-table", args->save_table,
-               "Also write the compiled model to DIR/table, for --table later");
+                "Also write the compiled model to DIR/table, for --table later");
   cmd->add_option("--table", args->table,
                   "Solve a compiled model saved by --save-table or fuzzyq compile instead of "
                   "compiling (same --problem and --grid)");

@@ -2,8 +2,8 @@
 #include "table_files.hpp"
 
 #include <fmt/format.h>
-#include <fstream>
 #include <spdlog/spdlog.h>
+#include <fstream>
 #include <type_traits>
 
 #include "cli_parse.hpp"
@@ -69,10 +69,13 @@ CompiledModel read_table(const std::filesystem::path& dir, const Problem& proble
                               "problem_parameters"}) {
       if (doc.at(field) != want.at(field)) {
         throw bad(fmt::format("its '{}' ({}) differs from this problem's ({})", field,
-                              doc.at(field).dump().substr(0, 80), want.at(field).dump().substr(0, 80)));
+                              doc.at(field).dump().substr(0, 80),
+                              want.at(field).dump().substr(0, 80)));
       }
     }
-    const auto path = [&](const char* name) { return dir / doc.at("files").at(name).get<std::string>(); };
+    const auto path = [&](const char* name) {
+      return dir / doc.at("files").at(name).get<std::string>();
+    };
     const Layout layout = parse_layout(doc.at("layout").get<std::string>());
     const std::size_t states = problem.partition.size(), actions = problem.actions.size();
     switch (layout) {
@@ -80,12 +83,14 @@ CompiledModel read_table(const std::filesystem::path& dir, const Problem& proble
         return CompiledModel(TransitionTable(
             states, actions, read_npy_vector<std::uint64_t>(path("row_ptr")),
             read_npy_vector<std::int32_t>(path("col")), read_npy_vector<double>(path("weight")),
-            read_npy_vector<double>(path("reward")), read_npy_vector<std::uint8_t>(path("terminal"))));
+            read_npy_vector<double>(path("reward")),
+            read_npy_vector<std::uint8_t>(path("terminal"))));
       case Layout::csr_float:
         return CompiledModel(TransitionTableFloat(
             states, actions, read_npy_vector<std::uint64_t>(path("row_ptr")),
             read_npy_vector<std::int32_t>(path("col")), read_npy_vector<float>(path("weight")),
-            read_npy_vector<double>(path("reward")), read_npy_vector<std::uint8_t>(path("terminal"))));
+            read_npy_vector<double>(path("reward")),
+            read_npy_vector<std::uint8_t>(path("terminal"))));
       case Layout::stencil:
         break;
     }

@@ -12,7 +12,8 @@ namespace fuzzyq {
 // The smallest horizon K whose truncated discounted return is within epsilon of the infinite one
 // for any policy: the tail sum_{k >= K} gamma^k |rho| <= gamma^K max|rho| / (1 - gamma) <= epsilon,
 // that is K = ceil(log(epsilon (1 - gamma) / max|rho|) / log gamma), at least 1.
-[[nodiscard]] std::size_t horizon_for_precision(double epsilon, double gamma, double max_abs_reward);
+[[nodiscard]] std::size_t horizon_for_precision(double epsilon, double gamma,
+                                                double max_abs_reward);
 
 struct EvaluationOptions {
   double gamma = 0.98;
@@ -47,7 +48,7 @@ struct PolicyEvaluation {
 
 // counts[k] evenly spaced values over the model's bounds in each dimension (a count of 1 takes the
 // middle), all combinations, the last dimension fastest.
-[[nodiscard]] std::vector<std::vector<double>> grid_of_starts(const Box& bounds,
-                                                              const std::vector<std::size_t>& counts);
+[[nodiscard]] std::vector<std::vector<double>> grid_of_starts(
+    const Box& bounds, const std::vector<std::size_t>& counts);
 
 }  // namespace fuzzyq

@@ -44,7 +44,9 @@ class Model {
   [[nodiscard]] virtual std::vector<std::string> action_names() const;
   // The model's parameters by name, recorded in saved solutions so that a solution is refused by a
   // model that has changed since; none unless a model says.
-  [[nodiscard]] virtual std::vector<std::pair<std::string, double>> parameters() const { return {}; }
+  [[nodiscard]] virtual std::vector<std::pair<std::string, double>> parameters() const {
+    return {};
+  }
   // A bound on |rho(x, u)|, from which policy evaluation chooses its horizon.
   [[nodiscard]] virtual double max_abs_reward() const = 0;
 

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "fuzzyq/evaluation.hpp"
+#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+
+TEST_CASE("the horizon meets the precision and no more", "[evaluation]") {
+  const std::size_t k = fuzzyq::horizon_for_precision(0.01, 0.98, 10.0);
+  // gamma^K max|rho| / (1 - gamma) <= epsilon, and K - 1 would not do.
+  CHECK(std::pow(0.98, k) * 10.0 / 0.02 <= 0.01);
+  CHECK(std::pow(0.98, k - 1) * 10.0 / 0.02 > 0.01);
+  CHECK(fuzzyq::horizon_for_precision(0.5, 0.0, 10.0) == 1);
+  CHECK_THROWS_WITH(fuzzyq::horizon_for_precision(0.0, 0.9, 1.0),
+                    Catch::Matchers::Contains("epsilon = 0"));
+}
+
+TEST_CASE("evaluation is the same on 1, 2 and 4 threads", "[evaluation]") {
+  const auto p = fuzzyq::navigation_uniform_problem();
+  const auto theta = fuzzyq::solve(fuzzyq::compile_model(p), fuzzyq::Variant::serial, {}).theta;
+  const fuzzyq::InterpolatedPolicy interp(p, theta);
+  const fuzzyq::GreedyPolicy crisp(p, theta);
+  const auto starts = fuzzyq::grid_of_starts(p.model->state_bounds(), {4, 4, 2, 1});
+  REQUIRE(starts.size() == 32);
+  CHECK(starts[1] == std::vector<double>{-5, -5, 2, 0});  // the last dimension fastest; 1 -> middle
+  for (const fuzzyq::Policy* policy :
+       {static_cast<const fuzzyq::Policy*>(&interp), static_cast<const fuzzyq::Policy*>(&crisp)}) {
+    const auto one = fuzzyq::evaluate_policy(*p.model, *policy, starts, {0.98, 0.01, 1});
+    for (int threads : {2, 4}) {
+      const auto many = fuzzyq::evaluate_policy(*p.model, *policy, starts, {0.98, 0.01, threads});
+      REQUIRE(many.starts.size() == one.starts.size());
+      for (std::size_t s = 0; s < starts.size(); ++s) {
+        CHECK(many.starts[s].discounted_return == one.starts[s].discounted_return);
+        CHECK(many.starts[s].reached_goal == one.starts[s].reached_goal);
+        CHECK(many.starts[s].steps_to_goal == one.starts[s].steps_to_goal);
+      }
+      CHECK(many.mean_return == one.mean_return);
+    }
+    CHECK(one.min_return <= one.mean_return);
+    CHECK(one.mean_return <= one.max_return);
+  }
+  // The interpolated policy reaches the goal from every start of this grid.
+  CHECK(fuzzyq::evaluate_policy(*p.model, interp, starts, {}).fraction_reaching_goal == 1.0);
+}
