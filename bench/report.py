@@ -65,7 +65,7 @@ def main():
             if not one or not two:
                 continue
             rows = round(two["rows/s"] * two["real_time"] * 1e-9)
-            ns1, ns2 = one["ns_per_row"] * 1e9, two["ns_per_row"] * 1e9
+            ns1, ns2 = one["ns_per_row"], two["ns_per_row"]
             sc = scipy.get(grid)
             emit(f"| {grid} | {rows} | {name} | {two['bytes_per_row']:.0f} | {ns1:.2f} | {ns2:.2f} | "
                  f"{ns1 / ns2:.2f} | {ns2 / floor2:.1f} | {two['table_bytes/s'] / 1e9:.1f} | "
@@ -85,7 +85,7 @@ def main():
             gs = sweep.get(f"BM_gauss_seidel/grid:{g}/layout:{l}/real_time")
             j1 = sweep.get(f"BM_jacobi/grid:{g}/layout:{l}/threads:1/real_time")
             if gs and j1:
-                emit(f"| {grid} | {name} | {gs['ns_per_row'] * 1e9:.2f} | {j1['ns_per_row'] * 1e9:.2f} | "
+                emit(f"| {grid} | {name} | {gs['ns_per_row']:.2f} | {j1['ns_per_row']:.2f} | "
                      f"{gs['ns_per_row'] / j1['ns_per_row']:.2f} |")
     emit("")
     emit("Full solves at 41x41x21x21 (stencil, gamma 0.98, delta 0.01), one run each:")

@@ -15,6 +15,7 @@
 #include "fuzzyq/kernels/csr_view.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
 #include "madd.hpp"
+#include "simd9.hpp"
 
 namespace fuzzyq::kernels::detail {
 
@@ -176,6 +177,41 @@ inline decltype(auto) with_dims(std::size_t dims, F&& f) {
     default:
       return f.template operator()<8>();
   }
+}
+
+// The row body of a table, chosen once per sweep: f(row) is called with row(theta, r, scratch),
+// specialised for the paper's 9 actions where that pays. Both sweep drivers take their bodies from
+// here, so the choice is written once.
+template <class W, class F>
+inline decltype(auto) with_csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma,
+                                   F&& f) {
+  return with_actions(actions, [&]<std::size_t M>() {
+    return f([&](const double* theta, std::size_t r, double* scratch) {
+      if constexpr (M == 9) {
+        (void)scratch;
+        return csr_row9<Acc9>(t, gamma, theta, r);
+      } else {
+        return csr_row<M>(t, actions, gamma, theta, r, scratch);
+      }
+    });
+  });
+}
+
+template <class F>
+inline decltype(auto) with_stencil_row(const StencilView& t, std::size_t actions, double gamma,
+                                       F&& f) {
+  return with_dims(t.dims, [&]<std::size_t D>() {
+    return with_actions(actions, [&]<std::size_t M>() {
+      return f([&](const double* theta, std::size_t r, double* scratch) {
+        if constexpr (M == 9) {
+          (void)scratch;
+          return stencil_row9<Acc9, D>(t, gamma, theta, r);
+        } else {
+          return stencil_row<D, M>(t, actions, gamma, theta, r, scratch);
+        }
+      });
+    });
+  });
 }
 
 }  // namespace fuzzyq::kernels::detail

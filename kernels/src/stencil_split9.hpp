@@ -15,9 +15,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 #include "fuzzyq/kernels/stencil_view.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
 #include "madd.hpp"
+#include "row_backup.hpp"
 #include "simd9.hpp"
 
 namespace fuzzyq::kernels::detail {
@@ -101,5 +105,26 @@ class StencilSplit9 {
   double gamma_ = 0.0;
   std::int64_t pair_[kCorners / 2];
 };
+
+// Calls f(row, states) with the split9 body of `t`, row(theta, r); `who` names the sweep in the
+// error thrown when the table does not allow split9.
+template <class F>
+inline double with_split9_row(const StencilView& t, std::size_t actions, double gamma,
+                              const char* who, F&& f) {
+  if (preferred_theta_layout(t, actions) != ThetaLayout::split9) {
+    throw std::invalid_argument(
+        std::string(who) + ": split9 needs 9 actions, 3 to 8 dimensions and a last stride of 1");
+  }
+  const std::size_t states = t.rows() / 9;
+  return with_dims(t.dims, [&]<std::size_t D>() {
+    if constexpr (D < 3) {
+      return 0.0;  // excluded above
+    } else {
+      StencilSplit9<D> body(t, states);
+      body.set_gamma(gamma);
+      return f([&](const double* theta, std::size_t r) { return body(theta, r); }, states);
+    }
+  });
+}
 
 }  // namespace fuzzyq::kernels::detail
