@@ -119,3 +119,32 @@ void register_all() {
 const int registered = (register_all(), 0);
 
 }  // namespace
+
+namespace {
+
+// The split9 stencil sweep of the 41 grid with every base folded into a 4096-state window, so that
+// theta stays in L2: what the sweep costs when memory costs nothing. Compared with BM_jacobi at
+// grid:2/layout:3 it shows how compute-bound the sweep is (docs/PERFORMANCE.md).
+void BM_jacobi_compute_bound(benchmark::State& state) {
+  const auto& m = fuzzyq::bench::grid_table(2, Layout::stencil);
+  const auto& real = std::get<fuzzyq::StencilTable>(m.table());
+  std::vector<std::int32_t> folded(real.base());
+  for (auto& b : folded) b %= 4096;
+  const fuzzyq::StencilTable t(real.states(), real.actions(), real.strides(), folded, real.frac(),
+                               real.reward(), real.terminal());
+  std::vector<double> theta(t.rows(), 1.0), next(t.rows());
+  tbb::task_arena arena(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    arena.execute([&] {
+      benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(t.view(), 9, 0.98, theta, next,
+                                                             ThetaLayout::split9));
+    });
+  }
+  const double rows = static_cast<double>(t.rows()) * static_cast<double>(state.iterations());
+  state.counters["ns_per_row"] =
+      benchmark::Counter(rows * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel("41x41x21x21 stencil/split9, bases folded into 4096 states");
+}
+BENCHMARK(BM_jacobi_compute_bound)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
+
+}  // namespace
