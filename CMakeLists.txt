@@ -31,6 +31,10 @@ target_compile_options(fuzzyq_flags INTERFACE
   # Fused multiply-adds are contracted differently in different loops; with contraction off the
   # fast kernels and their reference twins round identically and can be compared bitwise.
   -ffp-contract=off
+  # The kernels' 8-lane vector types (GCC vector extensions) make g++ warn that passing them by
+  # value would change the ABI without AVX-512; they never cross a library boundary (all inline,
+  # internal), so the warning does not apply.
+  -Wno-psabi
   $<$<BOOL:${FUZZYQ_WERROR}>:-Werror>
   $<$<BOOL:${FUZZYQ_NATIVE}>:-march=native>)
 

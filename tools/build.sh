@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Configures and builds libfuzzyq, the fuzzyq tool, the tests and the benchmarks into build/.
-# Under CI (CI=true) warnings are errors. Extra arguments go to the configure step.
+# Under CI (CI=true) warnings are errors. The build is for this machine's CPU (-march=native:
+# AVX-512 and FMA on the project's machines) unless FUZZYQ_NATIVE=OFF. Extra arguments go to the
+# configure step.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${FUZZYQ_BUILD_DIR:-$root/build}
@@ -11,7 +13,7 @@ generator=()
 if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
-    -DFUZZYQ_WERROR=$werror -DFUZZYQ_BUILD_BENCH=ON "$@"
+    -DFUZZYQ_WERROR=$werror -DFUZZYQ_BUILD_BENCH=ON -DFUZZYQ_NATIVE="${FUZZYQ_NATIVE:-ON}" "$@"
 elif [ $# -gt 0 ] || [ "$werror" = ON ]; then
   cmake "$build" -DFUZZYQ_WERROR=$werror "$@"
 fi

@@ -28,7 +28,7 @@ double seconds_since(Clock::time_point start) {
 
 double mib(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
 
-// Runs body(r) for every row in parallel on `threads` threads.
+// Runs body(range) over blocks of the rows in parallel on `threads` threads.
 template <class Body>
 void parallel_rows(int threads, std::size_t rows, const Body& body) {
   detail::run_with_threads(threads, [&] {

@@ -3,8 +3,7 @@
 
 // The two ways of running a row body over a table: Jacobi (parallel blocks, reading theta, writing
 // theta_next) and Gauss-Seidel (all rows in order, in place). `row(theta, r, scratch)` returns the
-// new value of row r, which the sweep stores at `pos(r)`: r itself for row-major theta, elsewhere
-// for the split9 layout.
+// new value of row r. The split9 forms below visit rows state by state instead.
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
@@ -16,13 +15,9 @@
 
 namespace fuzzyq::kernels::detail {
 
-struct Identity {
-  std::size_t operator()(std::size_t r) const noexcept { return r; }
-};
-
-template <class Row, class Pos = Identity>
+template <class Row>
 double jacobi_rows(std::size_t rows, std::size_t actions, std::span<const double> theta,
-                   std::span<double> theta_next, const Row& row, const Pos& pos = {}) {
+                   std::span<double> theta_next, const Row& row) {
   // 4096 rows per block: large enough that scheduling is noise, small enough to balance two cores
   // on the paper's 6561-row table. The max reduction is exact, so the order in which blocks combine
   // does not change the result: any thread count gives the same bits.
@@ -33,25 +28,23 @@ double jacobi_rows(std::size_t rows, std::size_t actions, std::span<const double
         ActionScratch acc(actions);
         for (std::size_t r = range.begin(); r != range.end(); ++r) {
           const double value = row(theta.data(), r, acc.data());
-          const std::size_t at = pos(r);
-          change = std::max(change, abs_diff(value, theta[at]));
-          theta_next[at] = value;
+          change = std::max(change, abs_diff(value, theta[r]));
+          theta_next[r] = value;
         }
         return change;
       },
       [](double a, double b) { return std::max(a, b); });
 }
 
-template <class Row, class Pos = Identity>
+template <class Row>
 double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double> theta,
-                         const Row& row, const Pos& pos = {}) {
+                         const Row& row) {
   ActionScratch acc(actions);
   double change = 0.0;
   for (std::size_t r = 0; r < rows; ++r) {
     const double value = row(theta.data(), r, acc.data());
-    const std::size_t at = pos(r);
-    change = std::max(change, abs_diff(value, theta[at]));
-    theta[at] = value;
+    change = std::max(change, abs_diff(value, theta[r]));
+    theta[r] = value;
   }
   return change;
 }
