@@ -87,8 +87,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       const bool converged = change <= options.delta;
       if (observer) {
         const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-        const ObserverAction action =
-            observer({variant, result.iterations, change, options.delta, options.gamma, seconds});
+        const ObserverAction action = observer({variant, result.iterations, change, options.delta,
+                                                options.gamma, seconds, options.max_iter});
         if (action == ObserverAction::stop && !converged) {
           result.stop_reason = StopReason::stopped_by_observer;
           return;

@@ -5,6 +5,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -21,11 +22,20 @@ void configure_logging(bool verbose, bool quiet) {
 }
 
 std::function<void(const CompileProgress&)> compile_progress_logger() {
-  return [](const CompileProgress& p) {
-    if (p.rows_done == p.rows_total && p.seconds < 2.0)
-      return;  // short compiles log once, at the end
-    spdlog::info("compile: {} / {} rows ({:.0f} rows/s)", p.rows_done, p.rows_total,
-                 static_cast<double>(p.rows_done) / std::max(p.seconds, 1e-9));
+  // As for the solve below: one line rewritten in place on a terminal, else a line every report
+  // (about twice a second) once the compile has run for 2 s.
+  const bool live = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
+  return [live](const CompileProgress& p) {
+    const double rate = static_cast<double>(p.rows_done) / std::max(p.seconds, 1e-9);
+    const bool done = p.rows_done == p.rows_total;
+    if (live) {
+      fmt::print(stderr, "\rcompile: {} / {} rows ({:.0f} rows/s){}", p.rows_done, p.rows_total,
+                 rate, done ? "\n" : "");
+      std::fflush(stderr);
+      return;
+    }
+    if (done && p.seconds < 2.0) return;  // short compiles log once, at the end (compile_model)
+    spdlog::info("compile: {} / {} rows ({:.0f} rows/s)", p.rows_done, p.rows_total, rate);
   };
 }
 
@@ -41,7 +51,7 @@ IterationObserver solve_progress_logger() {
                                  ? std::ceil(std::log(r.target_delta / r.delta) / std::log(r.gamma))
                                  : 0.0;
     spdlog::debug("{} iteration {}: delta {:.6g}", to_string(r.variant), r.iteration, r.delta);
-    const bool done = r.delta <= r.target_delta;
+    const bool done = r.delta <= r.target_delta || r.iteration >= r.max_iterations;
     if (live) {
       if (r.seconds - *last >= 0.2 || done) {
         *last = r.seconds;

@@ -31,7 +31,8 @@ struct IterationReport {
   double delta;         // ||theta_tau - theta_tau-1||_inf
   double target_delta;  // options.delta
   double gamma;
-  double seconds;  // since the solve started
+  double seconds;      // since the solve started
+  int max_iterations;  // options.max_iter: the solve ends at this iteration at the latest
 };
 
 enum class ObserverAction { proceed, stop };
