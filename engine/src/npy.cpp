@@ -174,7 +174,7 @@ NpyMatrix read_npy(const std::filesystem::path& path) {
   m.cols = f.shape[1];
   check_size(path, f, m.rows * m.cols, sizeof(double));
   m.data.resize(m.rows * m.cols);
-  std::memcpy(m.data.data(), f.bytes.data() + f.data_offset, f.data_bytes());
+  if (!m.data.empty()) std::memcpy(m.data.data(), f.bytes.data() + f.data_offset, f.data_bytes());
   return m;
 }
 
@@ -189,7 +189,7 @@ std::vector<T> read_npy_vector(const std::filesystem::path& path) {
     throw npy_error(path, fmt::format("it has {} dimensions, not 1", f.shape.size()));
   check_size(path, f, f.shape[0], sizeof(T));
   std::vector<T> v(f.shape[0]);
-  std::memcpy(v.data(), f.bytes.data() + f.data_offset, f.data_bytes());
+  if (!v.empty()) std::memcpy(v.data(), f.bytes.data() + f.data_offset, f.data_bytes());
   return v;
 }
 
