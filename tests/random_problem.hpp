@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "fuzzyq/stencil_table.hpp"
 #include "fuzzyq/transition_table.hpp"
 
 namespace fuzzyq::test {
@@ -66,8 +67,6 @@ inline double max_abs_diff(const std::vector<double>& a, const std::vector<doubl
 }
 
 }  // namespace fuzzyq::test
-
-#include "fuzzyq/stencil_table.hpp"
 
 namespace fuzzyq::test {
 

@@ -40,7 +40,7 @@ class StencilSplit9 {
   static constexpr std::size_t kCorners = std::size_t{1} << D;
   static constexpr std::size_t kVectors = kCorners / 8;
 
-  StencilSplit9(const StencilView& t, std::size_t states) : t_(t), states_(states) {
+  StencilSplit9(const StencilView& t, double gamma) : t_(t), states_(t.rows() / 9), gamma_(gamma) {
     // Corner pair p (corners 2p and 2p + 1) starts at the base's state plus the strides of the
     // dimensions whose bit is set in p; bit (D - 2 - k) of p stands for dimension k < D - 1.
     for (std::size_t p = 0; p < kCorners / 2; ++p) {
@@ -97,12 +97,12 @@ class StencilSplit9 {
     return madd(gamma_, a8 > m ? a8 : m, t_.reward[r]);
   }
 
-  void set_gamma(double gamma) noexcept { gamma_ = gamma; }
+  [[nodiscard]] std::size_t states() const noexcept { return states_; }
 
  private:
   const StencilView& t_;
   std::size_t states_;
-  double gamma_ = 0.0;
+  double gamma_;
   std::int64_t pair_[kCorners / 2];
 };
 
@@ -115,14 +115,12 @@ inline double with_split9_row(const StencilView& t, std::size_t actions, double 
     throw std::invalid_argument(
         std::string(who) + ": split9 needs 9 actions, 3 to 8 dimensions and a last stride of 1");
   }
-  const std::size_t states = t.rows() / 9;
   return with_dims(t.dims, [&]<std::size_t D>() {
     if constexpr (D < 3) {
       return 0.0;  // excluded above
     } else {
-      StencilSplit9<D> body(t, states);
-      body.set_gamma(gamma);
-      return f([&](const double* theta, std::size_t r) { return body(theta, r); }, states);
+      const StencilSplit9<D> body(t, gamma);
+      return f([&](const double* theta, std::size_t r) { return body(theta, r); }, body.states());
     }
   });
 }

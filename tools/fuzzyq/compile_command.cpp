@@ -5,7 +5,6 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
-#include <type_traits>
 
 #include "problem_args.hpp"
 #include "table_files.hpp"
