@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 #include <type_traits>
 
+#include "aligned_vector.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "grid_tables.hpp"
@@ -40,7 +41,7 @@ template <class Table>
 constexpr bool is_stencil = std::is_same_v<std::decay_t<Table>, fuzzyq::StencilTable>;
 
 double jacobi_any(const fuzzyq::CompiledModel& m, ThetaLayout layout,
-                  const std::vector<double>& theta, std::vector<double>& next) {
+                  const fuzzyq::bench::AlignedVector& theta, fuzzyq::bench::AlignedVector& next) {
   return std::visit(
       [&](const auto& table) {
         if constexpr (is_stencil<decltype(table)>) {
@@ -54,7 +55,7 @@ double jacobi_any(const fuzzyq::CompiledModel& m, ThetaLayout layout,
 }
 
 double gauss_seidel_any(const fuzzyq::CompiledModel& m, ThetaLayout layout,
-                        std::vector<double>& theta) {
+                        fuzzyq::bench::AlignedVector& theta) {
   return std::visit(
       [&](const auto& table) {
         if constexpr (is_stencil<decltype(table)>) {
@@ -83,7 +84,7 @@ void BM_jacobi(benchmark::State& state) {
   const Case c = layout_case(state.range(1));
   const auto& m = fuzzyq::bench::grid_table(grid, c.layout);
   state.SetLabel(fuzzyq::bench::grid_name(grid) + " " + c.name);
-  std::vector<double> theta(m.rows(), 1.0), next(m.rows());
+  fuzzyq::bench::AlignedVector theta(m.rows(), 1.0), next(m.rows());
   tbb::task_arena arena(static_cast<int>(state.range(2)));
   for (auto _ : state) {
     arena.execute([&] { benchmark::DoNotOptimize(jacobi_any(m, c.theta, theta, next)); });
@@ -96,7 +97,7 @@ void BM_gauss_seidel(benchmark::State& state) {
   const Case c = layout_case(state.range(1));
   const auto& m = fuzzyq::bench::grid_table(grid, c.layout);
   state.SetLabel(fuzzyq::bench::grid_name(grid) + " " + c.name);
-  std::vector<double> theta(m.rows(), 1.0);
+  fuzzyq::bench::AlignedVector theta(m.rows(), 1.0);
   for (auto _ : state) benchmark::DoNotOptimize(gauss_seidel_any(m, c.theta, theta));
   set_counters(state, m);
 }
@@ -132,12 +133,12 @@ void BM_jacobi_compute_bound(benchmark::State& state) {
   for (auto& b : folded) b %= 4096;
   const fuzzyq::StencilTable t(real.states(), real.actions(), real.strides(), folded, real.frac(),
                                real.reward(), real.terminal());
-  std::vector<double> theta(t.rows(), 1.0), next(t.rows());
+  fuzzyq::bench::AlignedVector theta(t.rows(), 1.0), next(t.rows());
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     arena.execute([&] {
-      benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(t.view(), 9, 0.98, theta, next,
-                                                             ThetaLayout::split9));
+      benchmark::DoNotOptimize(
+          fuzzyq::kernels::jacobi_sweep(t.view(), 9, 0.98, theta, next, ThetaLayout::split9));
     });
   }
   const double rows = static_cast<double>(t.rows()) * static_cast<double>(state.iterations());
