@@ -29,7 +29,7 @@ if(FUZZYQ_BUILD_TOOLS)
   find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
   set(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh)
   foreach(case solve_outputs bad_problem bad_gamma_high bad_gamma_negative bad_delta
-               bad_variant bad_theta_missing bad_theta_shape bad_theta_corrupt bad_x0_text
+               bad_variant bad_flag bad_theta_missing bad_theta_shape bad_theta_corrupt bad_x0_text
                bad_x0_count simulate_outputs evaluate_outputs plot_outputs bad_solution
                bad_solution_mismatch table_reuse)
     add_test(NAME cli.${case}

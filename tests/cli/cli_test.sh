@@ -73,6 +73,15 @@ PY
     expect_error "delta = 0 must be a positive number" solve --delta 0 --out out ;;
   bad_variant)
     expect_error "--variant 'fast'" solve --variant fast --out out ;;
+  bad_flag)
+    # An unknown option is bad usage: status 2 exactly, the option named. -q is taken after the
+    # subcommand too.
+    status=0
+    "$fuzzyq" solve --no-such-flag --out out 2>stderr.txt || status=$?
+    [ "$status" -eq 2 ] || fail "unknown option exits $status, not 2"
+    grep -q -- "--no-such-flag" stderr.txt || fail "stderr does not name --no-such-flag"
+    "$fuzzyq" solve -q --variant parallel --out quiet >stdout.txt
+    [ -f quiet/results.json ] || fail "solve -q wrote no results" ;;
   bad_theta_missing)
     expect_error "cannot open 'nothing.npy'" simulate --theta nothing.npy --x0 1,1,0,0 --out out/t.csv ;;
   bad_theta_shape)

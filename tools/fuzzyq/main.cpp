@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "Log debug detail");
   app.add_flag("-q,--quiet", quiet, "Log warnings and errors only");
   app.require_subcommand(1);
+  // -v and -q also after the subcommand: `fuzzyq solve -q` is how people type it.
+  app.fallthrough();
   app.parse_complete_callback([&] { fuzzyq::cli::configure_logging(verbose, quiet); });
   fuzzyq::cli::add_solve_command(app);
   fuzzyq::cli::add_compile_command(app);
@@ -32,7 +34,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message (or the help) and has its own codes; ours are 0 and 2.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const fuzzyq::cli::UsageError& e) {
     fmt::print(stderr, "fuzzyq: error: {}\n", e.what());
     return 2;
