@@ -51,20 +51,10 @@ TEST_CASE("stencil and CSR give the same theta within 1e-6 relative on a uniform
   }
 }
 
-TEST_CASE("auto picks CSR for tables that stay in cache and the stencil beyond",
-          "[compiler][stencil]") {
-  const auto paper = fuzzyq::navigation_uniform_problem();
-  CHECK(fuzzyq::auto_layout(paper) == Layout::csr);
-  CHECK(fuzzyq::compile_model(paper).layout() == Layout::csr);
-  // 21 x 21 x 11 x 11: about 87 MB as CSR, over the 16 MiB that stays in cache.
-  const auto big = fuzzyq::with_uniform_grid(paper, {21, 21, 11, 11});
-  REQUIRE(fuzzyq::estimate_memory(big, Layout::csr).table_bytes > std::size_t{16} << 20);
-  CHECK(fuzzyq::auto_layout(big) == Layout::stencil);
-}
-
-TEST_CASE("the stencil is the smallest layout", "[compiler][stencil]") {
+TEST_CASE("the stencil is chosen automatically and is the smallest layout", "[compiler][stencil]") {
   const auto p = fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {11, 11, 5, 5});
-  const auto stencil = compile(p, Layout::stencil);
+  CHECK(fuzzyq::auto_layout(p) == Layout::stencil);
+  const auto stencil = fuzzyq::compile_model(p);
   CHECK(stencil.layout() == Layout::stencil);
   CHECK(stencil.bytes() <= 45 * stencil.rows());
   const auto csr = compile(p, Layout::csr);

@@ -161,13 +161,7 @@ StencilTable build_stencil(const ModelSamples& s, const ProductPartition& part, 
 }
 
 Layout auto_layout(const Problem& problem) {
-  if (problem.partition.dims() > kernels::kMaxStencilDims) return Layout::csr;
-  // A table this small stays in cache whatever its layout, and there CSR's 9.2 nonzeros per row
-  // (the paper's grid) beat the stencil's 16 corners; beyond it the sweeps wait on memory and the
-  // stencil's 44 bytes per row win (docs/DESIGN.md, "Transition layouts").
-  constexpr std::size_t kCachedTableBytes = std::size_t{16} << 20;
-  return estimate_memory(problem, Layout::csr).table_bytes <= kCachedTableBytes ? Layout::csr
-                                                                                 : Layout::stencil;
+  return problem.partition.dims() <= kernels::kMaxStencilDims ? Layout::stencil : Layout::csr;
 }
 
 MemoryEstimate estimate_memory(const Problem& problem, Layout layout) {

@@ -52,8 +52,8 @@ template <class Weight>
 [[nodiscard]] StencilTable build_stencil(const ModelSamples& samples,
                                          const ProductPartition& partition, int threads = 0);
 
-// CSR for tables small enough to stay in cache (CSR at most 16 MiB, such as the paper's grid), else
-// the stencil when the partition allows it (a product of at most 8 triangular partitions), else CSR.
+// The stencil when the partition allows it (a product of at most 8 triangular partitions), CSR
+// otherwise.
 [[nodiscard]] Layout auto_layout(const Problem& problem);
 
 // An upper bound on the bytes of the compiled model in `layout`, and on the peak memory while
