@@ -67,7 +67,9 @@ void BM_gauss_seidel_sweep(benchmark::State& state) {
 }
 BENCHMARK(BM_gauss_seidel_sweep)->UseRealTime();
 
-// Compile + parallel + serial, as `fuzzyq solve` runs it (without writing files).
+// Compile + parallel + serial over the CSR table, without writing files. fuzzyq_bench_solve's
+// BM_paper_experiment times the same through compile_model's auto layout (the stencil), as
+// `fuzzyq solve` runs it; the two measure within noise of each other (docs/PERFORMANCE.md).
 void BM_paper_experiment(benchmark::State& state) {
   for (auto _ : state) {
     const auto t = fuzzyq::compile_transitions(paper_problem());
