@@ -69,7 +69,8 @@ BENCHMARK(BM_gauss_seidel_sweep)->UseRealTime();
 
 // Compile + parallel + serial over the CSR table, without writing files. fuzzyq_bench_solve's
 // BM_paper_experiment times the same through compile_model's auto layout (the stencil), as
-// `fuzzyq solve` runs it; the two measure within noise of each other (docs/PERFORMANCE.md).
+// `fuzzyq solve` runs it; through the CLI the two layouts differ by about 1% on this problem
+// (docs/DESIGN.md, "Transition layouts").
 void BM_paper_experiment(benchmark::State& state) {
   for (auto _ : state) {
     const auto t = fuzzyq::compile_transitions(paper_problem());

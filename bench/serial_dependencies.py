@@ -14,6 +14,7 @@ per grid, from the CSR table that `fuzzyq compile --layout csr` writes, to set b
 Needs Debian's python3-numpy (/usr/bin/python3).
 """
 import argparse
+import json
 import subprocess
 import sys
 import tempfile
@@ -27,15 +28,16 @@ def fractions(fuzzyq, grid):
         if grid != "9x9x3x3":  # the paper's own centers
             cmd += ["--grid", grid.replace("x", ",")]
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        actions = len(json.load(open(f"{tmp}/table.json"))["actions"])
         row_ptr = np.load(f"{tmp}/row_ptr.npy").astype(np.int64)
         col = np.load(f"{tmp}/col.npy")
         weight = np.load(f"{tmp}/weight.npy")
     rows = len(row_ptr) - 1
     row_of_entry = np.repeat(np.arange(rows), np.diff(row_ptr))
-    own = (col == row_of_entry // 9) & (weight > 0)
+    own = (col == row_of_entry // actions) & (weight > 0)
     reads_own = np.zeros(rows, dtype=bool)
     reads_own[row_of_entry[own]] = True
-    after_first = np.arange(rows) % 9 > 0
+    after_first = np.arange(rows) % actions > 0
     return rows, reads_own.mean(), (reads_own & after_first).mean()
 
 
