@@ -31,6 +31,13 @@ inline v2d load2(const double* p) noexcept {
   return v;
 }
 
+// Four pairs of adjacent doubles as one vector: 4 16-byte loads and 3 shuffles.
+inline v8d load_pairs(const double* a, const double* b, const double* c, const double* d) noexcept {
+  const v4d ab = __builtin_shufflevector(load2(a), load2(b), 0, 1, 2, 3);
+  const v4d cd = __builtin_shufflevector(load2(c), load2(d), 0, 1, 2, 3);
+  return __builtin_shufflevector(ab, cd, 0, 1, 2, 3, 4, 5, 6, 7);
+}
+
 // Tree reductions: halves, quarters, pairs (3 shuffles and 3 operations, not 7 serial ones).
 inline double max8(v8d v) noexcept {
   const v4d lo = __builtin_shufflevector(v, v, 0, 1, 2, 3);

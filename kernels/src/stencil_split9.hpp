@@ -26,13 +26,6 @@
 
 namespace fuzzyq::kernels::detail {
 
-// Four pairs of adjacent doubles as one vector: 4 16-byte loads and 3 shuffles.
-inline v8d load_pairs(const double* a, const double* b, const double* c, const double* d) noexcept {
-  const v4d ab = __builtin_shufflevector(load2(a), load2(b), 0, 1, 2, 3);
-  const v4d cd = __builtin_shufflevector(load2(c), load2(d), 0, 1, 2, 3);
-  return __builtin_shufflevector(ab, cd, 0, 1, 2, 3, 4, 5, 6, 7);
-}
-
 template <std::size_t D>
 class StencilSplit9 {
  public:
@@ -106,21 +99,26 @@ class StencilSplit9 {
   std::int64_t pair_[kCorners / 2];
 };
 
-// Calls f(row, states) with the split9 body of `t`, row(theta, r); `who` names the sweep in the
-// error thrown when the table does not allow split9.
-template <class F>
-inline double with_split9_row(const StencilView& t, std::size_t actions, double gamma,
-                              const char* who, F&& f) {
+// Throws, naming the sweep `who`, unless table `t` with `actions` allows the split9 layout.
+inline void require_split9(const StencilView& t, std::size_t actions, const char* who) {
   if (preferred_theta_layout(t, actions) != ThetaLayout::split9) {
     throw std::invalid_argument(
         std::string(who) + ": split9 needs 9 actions, 3 to 8 dimensions and a last stride of 1");
   }
+}
+
+// Calls f(body) with Body<D>(t, gamma) for t's dimension D; `who` names the sweep in the error
+// thrown when the table does not allow split9. Body is StencilSplit9 (rows, for Gauss-Seidel) or
+// StencilSplit9State (states, for Jacobi).
+template <template <std::size_t> class Body, class F>
+inline double with_split9(const StencilView& t, std::size_t actions, double gamma, const char* who,
+                          F&& f) {
+  require_split9(t, actions, who);
   return with_dims(t.dims, [&]<std::size_t D>() {
     if constexpr (D < 3) {
       return 0.0;  // excluded above
     } else {
-      const StencilSplit9<D> body(t, gamma);
-      return f([&](const double* theta, std::size_t r) { return body(theta, r); }, body.states());
+      return f(Body<D>(t, gamma));
     }
   });
 }

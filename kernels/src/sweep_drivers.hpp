@@ -3,7 +3,7 @@
 
 // The two ways of running a row body over a table: Jacobi (parallel blocks, reading theta, writing
 // theta_next) and Gauss-Seidel (all rows in order, in place). `row(theta, r, scratch)` returns the
-// new value of row r. The split9 forms below visit rows state by state instead.
+// new value of row r. The split9 forms below visit states instead of rows.
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
@@ -49,29 +49,23 @@ double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double
   return change;
 }
 
-// The split9 forms of the two drivers: rows visited state by state, action by action, so that the
-// split position of row (i, j) is computed without a division: 8 i + j for j < 8, 8 N + i for j
-// = 8. `row(theta, r)` returns the new value of row r = 9 i + j.
-template <class Row>
-double jacobi_states9(std::size_t states, std::span<const double> theta,
-                      std::span<double> theta_next, const Row& row) {
+// Jacobi over blocks of states: block(begin, end) computes the rows of states [begin, end) and
+// returns their largest change. The split9 Jacobi body works a state at a time (all its rows
+// together, stencil_split9_state.hpp).
+template <class Block>
+double jacobi_state_blocks(std::size_t states, const Block& block) {
   constexpr std::size_t kGrain = 512;  // states, 4608 rows: as the row-major driver's 4096
   return tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, states, kGrain), 0.0,
       [&](const tbb::blocked_range<std::size_t>& range, double change) {
-        for (std::size_t i = range.begin(); i != range.end(); ++i) {
-          for (std::size_t j = 0; j < 9; ++j) {
-            const double value = row(theta.data(), 9 * i + j);
-            const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;
-            change = std::max(change, abs_diff(value, theta[at]));
-            theta_next[at] = value;
-          }
-        }
-        return change;
+        return std::max(change, block(range.begin(), range.end()));
       },
       [](double a, double b) { return std::max(a, b); });
 }
 
+// Gauss-Seidel over the split9 layout: rows visited state by state, action by action, so that the
+// split position of row (i, j) is computed without a division: 8 i + j for j < 8, 8 N + i for
+// j = 8. `row(theta, r)` returns the new value of row r = 9 i + j.
 template <class Row>
 double gauss_seidel_states9(std::size_t states, std::span<double> theta, const Row& row) {
   double change = 0.0;

@@ -1,0 +1,184 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// The Jacobi form of the split9 stencil body (stencil_split9.hpp has the row form that
+// Gauss-Seidel uses): all 9 rows of one state at once. The Jacobi sweep may compute a state's rows
+// together because none of them reads what another writes; Gauss-Seidel may not.
+//
+// Per row, the corner sum is formed directly rather than contracted dimension by dimension:
+//  - the 2^D corner weights are built as whole vectors (8 corners per vector, the last three
+//    dimensions in the lanes) with one multiply-add per dimension, and kept in a small buffer;
+//  - actions 0-7 are then one multiply-add per corner, the corner's aligned line times its
+//    weight broadcast from that buffer (the broadcast is a load, not a shuffle);
+//  - action 8 is the weight vectors times the corners' action-8 values, 4 pairs of adjacent
+//    states per vector, left unsummed.
+// Rows 0-7 of the state are then reduced together: their 8 maxima over actions 0-7 and their 8
+// action-8 sums come out as two vectors through a transposition (3 levels of shuffles and
+// operations for 8 rows instead of 8 separate horizontal reductions), and the state's new line
+// is one vector multiply-add, one compare and one store. That halves the instructions per row of
+// the row form (docs/PERFORMANCE.md). Row 8 is reduced alone.
+//
+// Sums are formed in another order than the reference's corner loop, so this body matches the
+// reference to rounding (tested to 1e-12 relative), not bitwise; it is still the same for any
+// thread count, since every state is computed alike.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzzyq/kernels/stencil_view.hpp"
+#include "madd.hpp"
+#include "row_backup.hpp"
+#include "simd9.hpp"
+
+namespace fuzzyq::kernels::detail {
+
+using v8l = long long __attribute__((vector_size(64)));
+
+inline v8d splat8(double x) noexcept { return v8d{x, x, x, x, x, x, x, x}; }
+
+inline void store8(double* p, v8d v) noexcept { __builtin_memcpy(p, &v, sizeof(v)); }
+
+// r[j] = op over the lanes of x[bitrev(j)]: a transposed reduction of 8 vectors. Pass the rows in
+// bit-reversed order (0, 4, 2, 6, 1, 5, 3, 7) to get lane j = row j.
+template <class Op>
+inline v8d transpose_reduce(const v8d (&x)[8], Op op) noexcept {
+  v8d y[4], z[2];
+  for (int k = 0; k < 4; ++k) {  // halves: lanes 0-3 row 2k, 4-7 row 2k + 1
+    y[k] = op(__builtin_shufflevector(x[2 * k], x[2 * k + 1], 0, 1, 2, 3, 8, 9, 10, 11),
+              __builtin_shufflevector(x[2 * k], x[2 * k + 1], 4, 5, 6, 7, 12, 13, 14, 15));
+  }
+  for (int k = 0; k < 2; ++k) {  // quarters
+    z[k] = op(__builtin_shufflevector(y[2 * k], y[2 * k + 1], 0, 1, 8, 9, 4, 5, 12, 13),
+              __builtin_shufflevector(y[2 * k], y[2 * k + 1], 2, 3, 10, 11, 6, 7, 14, 15));
+  }
+  return op(__builtin_shufflevector(z[0], z[1], 0, 8, 2, 10, 4, 12, 6, 14),
+            __builtin_shufflevector(z[0], z[1], 1, 9, 3, 11, 5, 13, 7, 15));
+}
+
+template <std::size_t D>
+class StencilSplit9State {
+ public:
+  static_assert(D >= 3 && D <= kMaxStencilDims);
+  static constexpr std::size_t kCorners = std::size_t{1} << D;
+  static constexpr std::size_t kGroups = kCorners / 8;  // weight vectors of 8 corners
+
+  StencilSplit9State(const StencilView& t, double gamma)
+      : base_(t.base.data()),
+        frac_(t.frac.data()),
+        reward_(t.reward.data()),
+        terminal_(t.terminal.empty() ? nullptr : t.terminal.data()),
+        states_(t.rows() / 9),
+        gamma_(gamma) {
+    // Corner pair p (corners 2p and 2p + 1) starts at the base's state plus the strides of the
+    // dimensions whose bit is set in p; bit (D - 2 - k) of p stands for dimension k < D - 1.
+    for (std::size_t p = 0; p < kCorners / 2; ++p) {
+      std::int64_t o = 0;
+      for (std::size_t k = 0; k + 1 < D; ++k) o += ((p >> (D - 2 - k)) & 1U) ? t.strides[k] : 0;
+      pair_[p] = o;
+    }
+  }
+
+  [[nodiscard]] std::size_t states() const noexcept { return states_; }
+
+  // Computes the rows of states [begin, end) from theta into next (both split9) and returns the
+  // largest |new - old| among them.
+  double operator()(const double* theta, std::size_t begin, std::size_t end,
+                    double* next) const noexcept {
+    v8d change8{};
+    double change = 0.0;
+    for (std::size_t i = begin; i != end; ++i) state(theta, i, next, change8, change);
+    const double c8 = max8(change8);
+    return c8 > change ? c8 : change;
+  }
+
+ private:
+  void state(const double* theta, std::size_t i, double* next, v8d& change8,
+             double& change) const noexcept {
+    const std::size_t r0 = 9 * i;
+    v8d best[8], part[8];
+    // Bit-reversed slots, so that the transposed reductions put row j in lane j.
+    constexpr int kSlot[8] = {0, 4, 2, 6, 1, 5, 3, 7};
+    for (std::size_t j = 0; j < 8; ++j) sums(theta, r0 + j, best[kSlot[j]], part[kSlot[j]]);
+    const auto max_op = [](v8d a, v8d b) { return a > b ? a : b; };
+    const auto add_op = [](v8d a, v8d b) { return a + b; };
+    const v8d m = transpose_reduce(best, max_op);
+    const v8d a8 = transpose_reduce(part, add_op);
+    v8d value = gamma_ * (a8 > m ? a8 : m) + load8(reward_ + r0);
+    if (terminal_ != nullptr) value = terminal8(r0) ? load8(reward_ + r0) : value;
+    const v8d old = load8(theta + 8 * i);
+    const v8d d = value > old ? value - old : old - value;
+    change8 = change8 < d ? d : change8;
+    store8(next + 8 * i, value);
+
+    const std::size_t r8 = r0 + 8;
+    double v = reward_[r8];
+    if (terminal_ == nullptr || terminal_[r8] == 0) {
+      v8d b, p;
+      sums(theta, r8, b, p);
+      const double s = sum8(p), mx = max8(b);
+      v = madd(gamma_, s > mx ? s : mx, v);
+    }
+    const std::size_t at = 8 * states_ + i;
+    const double dv = abs_diff(v, theta[at]);
+    change = change < dv ? dv : change;
+    next[at] = v;
+  }
+
+  // All-ones lanes where rows r0 .. r0 + 7 are terminal.
+  [[nodiscard]] v8l terminal8(std::size_t r0) const noexcept {
+    using u8x8 = unsigned char __attribute__((vector_size(8)));
+    u8x8 t;
+    __builtin_memcpy(&t, terminal_ + r0, sizeof(t));
+    return __builtin_convertvector(t, v8l) != 0;
+  }
+
+  // Row r's sums: best = per action 0-7 the weighted corner sum, part = per lane the weighted
+  // action-8 values (its lanes still to be added).
+  void sums(const double* theta, std::size_t r, v8d& best, v8d& part) const noexcept {
+    const double* f = frac_ + r * D;
+    // Lane l of a weight vector is corner 8q + l: bit 0 of l is dimension D - 1, bit 1 D - 2,
+    // bit 2 D - 3; bit (D - 4 - k) of the group q is dimension k < D - 3. The weight along a
+    // dimension is c0 + c1 f, that is 1 - f or f, rounded once as 1.0 - f would be.
+    const v8d c0_1{1, 0, 1, 0, 1, 0, 1, 0}, c1_1{-1, 1, -1, 1, -1, 1, -1, 1};
+    const v8d c0_2{1, 1, 0, 0, 1, 1, 0, 0}, c1_2{-1, -1, 1, 1, -1, -1, 1, 1};
+    const v8d c0_3{1, 1, 1, 1, 0, 0, 0, 0}, c1_3{-1, -1, -1, -1, 1, 1, 1, 1};
+    const v8d lanes = ((c1_3 * splat8(f[D - 3]) + c0_3) * (c1_2 * splat8(f[D - 2]) + c0_2)) *
+                      (c1_1 * splat8(f[D - 1]) + c0_1);
+    alignas(64) double w[kCorners];
+    v8d wv[kGroups];
+    for (std::size_t q = 0; q < kGroups; ++q) {
+      double g = 1.0;
+      for (std::size_t k = 0; k + 3 < D; ++k) g *= ((q >> (D - 4 - k)) & 1U) ? f[k] : 1.0 - f[k];
+      wv[q] = D == 3 ? lanes : lanes * g;
+      store8(w + 8 * q, wv[q]);
+    }
+
+    const std::int64_t base = base_[r];
+    const double* lines = theta + 8 * base;           // actions 0-7 of the base state
+    const double* last = theta + 8 * states_ + base;  // action 8 of the base state
+    // Actions 0-7: four independent chains of multiply-adds, one corner each in turn.
+    v8d acc[4] = {};
+    for (std::size_t p = 0; p < kCorners / 2; ++p) {
+      const double* line = lines + 8 * pair_[p];
+      acc[(2 * p) % 4] = splat8(w[2 * p]) * load8(line) + acc[(2 * p) % 4];
+      acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(line + 8) + acc[(2 * p + 1) % 4];
+    }
+    best = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    // Action 8: corners 2p and 2p + 1 are adjacent doubles, 4 pairs per vector.
+    part = v8d{};
+    for (std::size_t q = 0; q < kGroups; ++q) {
+      const std::int64_t* o = pair_ + 4 * q;
+      part = wv[q] * load_pairs(last + o[0], last + o[1], last + o[2], last + o[3]) + part;
+    }
+  }
+
+  const std::int32_t* base_;
+  const double* frac_;
+  const double* reward_;
+  const std::uint8_t* terminal_;
+  std::size_t states_;
+  double gamma_;
+  std::int64_t pair_[kCorners / 2];
+};
+
+}  // namespace fuzzyq::kernels::detail
