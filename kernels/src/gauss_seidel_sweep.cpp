@@ -36,9 +36,9 @@ double gauss_seidel_sweep(const CsrViewFloat& t, std::size_t actions, double gam
 double gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamma,
                           std::span<double> theta, ThetaLayout layout) {
   if (layout == ThetaLayout::row_major) return gauss_seidel_any(t, actions, gamma, theta);
-  return detail::with_split9<detail::StencilSplit9>(
-      t, actions, gamma, "gauss_seidel_sweep",
-      [&](const auto& body) { return detail::gauss_seidel_states9(body.states(), theta, body); });
+  return detail::with_split9(t, actions, gamma, "gauss_seidel_sweep", [&](const auto& body) {
+    return detail::gauss_seidel_states9(body.states(), theta, body);
+  });
 }
 
 }  // namespace fuzzyq::kernels

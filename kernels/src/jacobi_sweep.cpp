@@ -4,7 +4,6 @@
 #include <type_traits>
 
 #include "stencil_split9.hpp"
-#include "stencil_split9_state.hpp"
 #include "sweep_drivers.hpp"
 
 namespace fuzzyq::kernels {
@@ -37,12 +36,11 @@ double jacobi_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
 double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> next, ThetaLayout layout) {
   if (layout == ThetaLayout::row_major) return jacobi_any(t, actions, gamma, theta, next);
-  return detail::with_split9<detail::StencilSplit9State>(
-      t, actions, gamma, "jacobi_sweep", [&](const auto& body) {
-        return detail::jacobi_state_blocks(body.states(), [&](std::size_t begin, std::size_t end) {
-          return body(theta.data(), begin, end, next.data());
-        });
-      });
+  return detail::with_split9(t, actions, gamma, "jacobi_sweep", [&](const auto& body) {
+    return detail::jacobi_state_blocks(body.states(), [&](std::size_t begin, std::size_t end) {
+      return body.states(theta.data(), begin, end, next.data());
+    });
+  });
 }
 
 }  // namespace fuzzyq::kernels

@@ -7,6 +7,7 @@
 // loops of fixed length that the compiler unrolls and vectorizes; sums run over the corners in
 // stored order and use madd(), exactly as the reference twins do.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -33,7 +34,8 @@ class ActionScratch {
   double* data_;
 };
 
-inline double abs_diff(double a, double b) noexcept { return a > b ? a - b : b - a; }
+// |a - b| without a branch: b - a is exactly -(a - b), so this equals a > b ? a - b : b - a.
+inline double abs_diff(double a, double b) noexcept { return std::fabs(a - b); }
 
 template <std::size_t M>
 inline double best_of(const double* acc, std::size_t actions) noexcept {

@@ -1,18 +1,30 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
-// The stencil row body for 9 actions over the split9 theta layout (theta_layout.hpp), for 3 to 8
-// dimensions: the sweep that issue 3's targets are about. Per row:
-//  - actions 0-7: each corner's values are one aligned 64-byte line, and the two corners that
-//    differ in the last dimension are adjacent lines; the weighted sum is contracted dimension by
-//    dimension (8 + 4 + 2 + 1 pairs of vector multiply-adds for D = 4);
-//  - action 8: the values of corners 2c and 2c + 1 (states s and s + 1) are one 16-byte load, so
-//    8 corners fill one vector; it is contracted the same way down to one vector, whose lanes are
-//    weighted and added.
-// The contraction adds in another order than the reference's corner loop, so this body matches
-// the reference to rounding (tested to 1e-12 relative), not bitwise; it is still the same for any
+// The stencil body for 9 actions over the split9 theta layout (theta_layout.hpp), for 3 to 8
+// dimensions: the sweep that issue 3's targets are about. It has two forms over one row
+// computation: rows one at a time for Gauss-Seidel, which must see each row's update before the
+// next, and all 9 rows of a state at once for Jacobi, where none of a state's rows reads what
+// another writes.
+//
+// Per row, the corner sum is formed directly rather than contracted dimension by dimension:
+//  - the 2^D corner weights are built as whole vectors (8 corners per vector, the last three
+//    dimensions in the lanes) with one multiply-add per dimension;
+//  - actions 0-7 are then one multiply-add per corner: the corner's aligned 64-byte line times
+//    its weight broadcast;
+//  - action 8 is the weight vectors times the corners' action-8 values, 4 pairs of adjacent
+//    states (one 16-byte load each) per vector, left unsummed.
+// In the Jacobi form, rows 0-7 of a state are then reduced together: their 8 maxima over actions
+// 0-7 and their 8 action-8 sums come out as two vectors through a transposition (3 levels of
+// shuffles and operations for 8 rows instead of 8 horizontal reductions each), and the state's
+// new line is one vector multiply-add, one compare and one store, without a branch. Row 8 is
+// reduced alone, as every row is in the Gauss-Seidel form.
+//
+// Sums are formed in another order than the reference's corner loop, so this body matches the
+// reference to rounding (tested to 1e-12 relative), not bitwise; it is still the same for any
 // thread count, since every row is computed alike.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -26,14 +38,43 @@
 
 namespace fuzzyq::kernels::detail {
 
+using v8l = long long __attribute__((vector_size(64)));
+
+inline v8d splat8(double x) noexcept { return v8d{x, x, x, x, x, x, x, x}; }
+
+inline void store8(double* p, v8d v) noexcept { __builtin_memcpy(p, &v, sizeof(v)); }
+
+// r[j] = op over the lanes of x[bitrev(j)]: a transposed reduction of 8 vectors. Pass the rows in
+// bit-reversed order (0, 4, 2, 6, 1, 5, 3, 7) to get lane j = row j.
+template <class Op>
+inline v8d transpose_reduce(const v8d (&x)[8], Op op) noexcept {
+  v8d y[4], z[2];
+  for (int k = 0; k < 4; ++k) {  // halves: lanes 0-3 row 2k, 4-7 row 2k + 1
+    y[k] = op(__builtin_shufflevector(x[2 * k], x[2 * k + 1], 0, 1, 2, 3, 8, 9, 10, 11),
+              __builtin_shufflevector(x[2 * k], x[2 * k + 1], 4, 5, 6, 7, 12, 13, 14, 15));
+  }
+  for (int k = 0; k < 2; ++k) {  // quarters
+    z[k] = op(__builtin_shufflevector(y[2 * k], y[2 * k + 1], 0, 1, 8, 9, 4, 5, 12, 13),
+              __builtin_shufflevector(y[2 * k], y[2 * k + 1], 2, 3, 10, 11, 6, 7, 14, 15));
+  }
+  return op(__builtin_shufflevector(z[0], z[1], 0, 8, 2, 10, 4, 12, 6, 14),
+            __builtin_shufflevector(z[0], z[1], 1, 9, 3, 11, 5, 13, 7, 15));
+}
+
 template <std::size_t D>
 class StencilSplit9 {
  public:
   static_assert(D >= 3 && D <= kMaxStencilDims);
   static constexpr std::size_t kCorners = std::size_t{1} << D;
-  static constexpr std::size_t kVectors = kCorners / 8;
+  static constexpr std::size_t kGroups = kCorners / 8;  // weight vectors of 8 corners
 
-  StencilSplit9(const StencilView& t, double gamma) : t_(t), states_(t.rows() / 9), gamma_(gamma) {
+  StencilSplit9(const StencilView& t, double gamma)
+      : base_(t.base.data()),
+        frac_(t.frac.data()),
+        reward_(t.reward.data()),
+        terminal_(t.terminal.empty() ? nullptr : t.terminal.data()),
+        states_(t.rows() / 9),
+        gamma_(gamma) {
     // Corner pair p (corners 2p and 2p + 1) starts at the base's state plus the strides of the
     // dimensions whose bit is set in p; bit (D - 2 - k) of p stands for dimension k < D - 1.
     for (std::size_t p = 0; p < kCorners / 2; ++p) {
@@ -43,57 +84,106 @@ class StencilSplit9 {
     }
   }
 
-  // Row r's new value, reading theta in the split9 layout. The sum over corners is contracted one
-  // dimension at a time (the weights are a tensor product): first the last dimension within each
-  // adjacent pair of lines, then pairs of pairs, and so on. That needs two scalar weights per
-  // dimension instead of a broadcast weight per corner, and half the multiplies.
-  double operator()(const double* theta, std::size_t r) const noexcept {
-    if (t_.is_terminal(r)) return t_.reward[r];
-    const double* f = t_.frac.data() + r * D;
-    double hi[D], lo[D];
-    for (std::size_t k = 0; k < D; ++k) {
-      hi[k] = f[k];
-      lo[k] = 1.0 - f[k];
-    }
-    const std::int64_t base = t_.base[r];
-    const double* lines = theta + 8 * base;           // actions 0-7 of the base state
-    const double* last = theta + 8 * states_ + base;  // action 8 of the base state
-
-    // Actions 0-7. Pair p holds corners 2p and 2p + 1; bit (D - 2 - k) of p is dimension k.
-    constexpr std::size_t kPairs = kCorners / 2;
-    v8d s[kPairs];
-    for (std::size_t p = 0; p < kPairs; ++p) {
-      const double* line = lines + 8 * pair_[p];
-      s[p] = lo[D - 1] * load8(line) + hi[D - 1] * load8(line + 8);
-    }
-    for (std::size_t k = D - 1, n = kPairs; k-- > 0; n /= 2) {
-      for (std::size_t q = 0; q < n / 2; ++q) s[q] = lo[k] * s[2 * q] + hi[k] * s[2 * q + 1];
-    }
-
-    // Action 8: 4 pairs per vector; the vectors differ in dimensions 0 .. D-4, the lanes in the
-    // last three. Contract across vectors, then weight the lanes and add them.
-    v8d v[kVectors];
-    for (std::size_t q = 0; q < kVectors; ++q) {
-      const std::int64_t* o = pair_ + 4 * q;
-      v[q] = load_pairs(last + o[0], last + o[1], last + o[2], last + o[3]);
-    }
-    for (std::size_t k = D - 3, n = kVectors; k-- > 0; n /= 2) {
-      for (std::size_t q = 0; q < n / 2; ++q) v[q] = lo[k] * v[2 * q] + hi[k] * v[2 * q + 1];
-    }
-    const double h1 = hi[D - 3], l1 = lo[D - 3], h2 = hi[D - 2], l2 = lo[D - 2];
-    const double h3 = hi[D - 1], l3 = lo[D - 1];
-    const v8d a1{l1, l1, l1, l1, h1, h1, h1, h1};
-    const v8d a2{l2, l2, h2, h2, l2, l2, h2, h2};
-    const v8d a3{l3, h3, l3, h3, l3, h3, l3, h3};
-    const double a8 = sum8(((v[0] * a1) * a2) * a3);
-    const double m = max8(s[0]);
-    return madd(gamma_, a8 > m ? a8 : m, t_.reward[r]);
-  }
-
   [[nodiscard]] std::size_t states() const noexcept { return states_; }
 
+  // Row r's new value (the Gauss-Seidel form).
+  double operator()(const double* theta, std::size_t r) const noexcept {
+    if (terminal_ != nullptr && terminal_[r] != 0) return reward_[r];
+    v8d b, p;
+    sums(theta, r, b, p);
+    const double s = sum8(p), m = max8(b);
+    return madd(gamma_, s > m ? s : m, reward_[r]);
+  }
+
+  // Computes the rows of states [begin, end) from theta into next (both split9) and returns the
+  // largest |new - old| among them (the Jacobi form).
+  double states(const double* theta, std::size_t begin, std::size_t end,
+                double* next) const noexcept {
+    v8d change8{};
+    double change = 0.0;
+    for (std::size_t i = begin; i != end; ++i) state(theta, i, next, change8, change);
+    const double c8 = max8(change8);
+    return c8 > change ? c8 : change;
+  }
+
  private:
-  const StencilView& t_;
+  void state(const double* theta, std::size_t i, double* next, v8d& change8,
+             double& change) const noexcept {
+    const std::size_t r0 = 9 * i;
+    v8d best[8], part[8];
+    // Bit-reversed slots, so that the transposed reductions put row j in lane j.
+    constexpr int kSlot[8] = {0, 4, 2, 6, 1, 5, 3, 7};
+    for (std::size_t j = 0; j < 8; ++j) sums(theta, r0 + j, best[kSlot[j]], part[kSlot[j]]);
+    const auto max_op = [](v8d a, v8d b) { return a > b ? a : b; };
+    const auto add_op = [](v8d a, v8d b) { return a + b; };
+    const v8d m = transpose_reduce(best, max_op);
+    const v8d a8 = transpose_reduce(part, add_op);
+    v8d value = gamma_ * (a8 > m ? a8 : m) + load8(reward_ + r0);
+    if (terminal_ != nullptr) value = terminal8(r0) ? load8(reward_ + r0) : value;
+    const v8d old = load8(theta + 8 * i);
+    const v8d d = value > old ? value - old : old - value;
+    change8 = change8 < d ? d : change8;
+    store8(next + 8 * i, value);
+
+    const double v = (*this)(theta, r0 + 8);
+    const std::size_t at = 8 * states_ + i;
+    const double dv = abs_diff(v, theta[at]);
+    change = change < dv ? dv : change;
+    next[at] = v;
+  }
+
+  // All-ones lanes where rows r0 .. r0 + 7 are terminal.
+  [[nodiscard]] v8l terminal8(std::size_t r0) const noexcept {
+    using u8x8 = unsigned char __attribute__((vector_size(8)));
+    u8x8 t;
+    __builtin_memcpy(&t, terminal_ + r0, sizeof(t));
+    return __builtin_convertvector(t, v8l) != 0;
+  }
+
+  // Row r's sums: best = per action 0-7 the weighted corner sum, part = per lane the weighted
+  // action-8 values (its lanes still to be added).
+  void sums(const double* theta, std::size_t r, v8d& best, v8d& part) const noexcept {
+    const double* f = frac_ + r * D;
+    // Lane l of a weight vector is corner 8q + l: bit 0 of l is dimension D - 1, bit 1 D - 2,
+    // bit 2 D - 3; bit (D - 4 - k) of the group q is dimension k < D - 3. The weight along a
+    // dimension is c0 + c1 f, that is 1 - f or f, rounded once as 1.0 - f would be.
+    const v8d c0_1{1, 0, 1, 0, 1, 0, 1, 0}, c1_1{-1, 1, -1, 1, -1, 1, -1, 1};
+    const v8d c0_2{1, 1, 0, 0, 1, 1, 0, 0}, c1_2{-1, -1, 1, 1, -1, -1, 1, 1};
+    const v8d c0_3{1, 1, 1, 1, 0, 0, 0, 0}, c1_3{-1, -1, -1, -1, 1, 1, 1, 1};
+    const v8d lanes = ((c1_3 * splat8(f[D - 3]) + c0_3) * (c1_2 * splat8(f[D - 2]) + c0_2)) *
+                      (c1_1 * splat8(f[D - 1]) + c0_1);
+    alignas(64) double w[kCorners];
+    v8d wv[kGroups];
+    for (std::size_t q = 0; q < kGroups; ++q) {
+      double g = 1.0;
+      for (std::size_t k = 0; k + 3 < D; ++k) g *= ((q >> (D - 4 - k)) & 1U) ? f[k] : 1.0 - f[k];
+      wv[q] = D == 3 ? lanes : lanes * g;
+      store8(w + 8 * q, wv[q]);
+    }
+
+    const std::int64_t base = base_[r];
+    const double* lines = theta + 8 * base;           // actions 0-7 of the base state
+    const double* last = theta + 8 * states_ + base;  // action 8 of the base state
+    // Actions 0-7: four independent chains of multiply-adds, one corner each in turn.
+    v8d acc[4] = {};
+    for (std::size_t p = 0; p < kCorners / 2; ++p) {
+      const double* line = lines + 8 * pair_[p];
+      acc[(2 * p) % 4] = splat8(w[2 * p]) * load8(line) + acc[(2 * p) % 4];
+      acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(line + 8) + acc[(2 * p + 1) % 4];
+    }
+    best = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    // Action 8: corners 2p and 2p + 1 are adjacent doubles, 4 pairs per vector.
+    part = v8d{};
+    for (std::size_t q = 0; q < kGroups; ++q) {
+      const std::int64_t* o = pair_ + 4 * q;
+      part = wv[q] * load_pairs(last + o[0], last + o[1], last + o[2], last + o[3]) + part;
+    }
+  }
+
+  const std::int32_t* base_;
+  const double* frac_;
+  const double* reward_;
+  const std::uint8_t* terminal_;
   std::size_t states_;
   double gamma_;
   std::int64_t pair_[kCorners / 2];
@@ -107,10 +197,9 @@ inline void require_split9(const StencilView& t, std::size_t actions, const char
   }
 }
 
-// Calls f(body) with Body<D>(t, gamma) for t's dimension D; `who` names the sweep in the error
-// thrown when the table does not allow split9. Body is StencilSplit9 (rows, for Gauss-Seidel) or
-// StencilSplit9State (states, for Jacobi).
-template <template <std::size_t> class Body, class F>
+// Calls f(body) with the StencilSplit9<D> body of t; `who` names the sweep in the error thrown
+// when the table does not allow split9.
+template <class F>
 inline double with_split9(const StencilView& t, std::size_t actions, double gamma, const char* who,
                           F&& f) {
   require_split9(t, actions, who);
@@ -118,7 +207,7 @@ inline double with_split9(const StencilView& t, std::size_t actions, double gamm
     if constexpr (D < 3) {
       return 0.0;  // excluded above
     } else {
-      return f(Body<D>(t, gamma));
+      return f(StencilSplit9<D>(t, gamma));
     }
   });
 }

@@ -51,7 +51,7 @@ double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double
 
 // Jacobi over blocks of states: block(begin, end) computes the rows of states [begin, end) and
 // returns their largest change. The split9 Jacobi body works a state at a time (all its rows
-// together, stencil_split9_state.hpp).
+// together, stencil_split9.hpp).
 template <class Block>
 double jacobi_state_blocks(std::size_t states, const Block& block) {
   constexpr std::size_t kGrain = 512;  // states, 4608 rows: as the row-major driver's 4096
