@@ -9,6 +9,7 @@
 #include "fuzzyq/navigation_problem.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
+#include "random_theta.hpp"
 
 namespace {
 
@@ -44,7 +45,7 @@ BENCHMARK(BM_compile)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTim
 
 void BM_jacobi_sweep(benchmark::State& state) {
   const auto& t = paper_table();
-  std::vector<double> theta(t.rows(), 1.0), next(t.rows());
+  fuzzyq::bench::AlignedVector theta = fuzzyq::bench::random_theta(t.rows()), next(t.rows());
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     arena.execute([&] {
@@ -58,7 +59,7 @@ BENCHMARK(BM_jacobi_sweep)->Arg(1)->Arg(2)->UseRealTime();
 
 void BM_gauss_seidel_sweep(benchmark::State& state) {
   const auto& t = paper_table();
-  std::vector<double> theta(t.rows(), 1.0);
+  fuzzyq::bench::AlignedVector theta = fuzzyq::bench::random_theta(t.rows());
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         fuzzyq::kernels::gauss_seidel_sweep(t.view(), t.actions(), 0.98, theta));

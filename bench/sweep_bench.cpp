@@ -11,6 +11,7 @@
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "grid_tables.hpp"
+#include "random_theta.hpp"
 
 namespace {
 
@@ -84,7 +85,7 @@ void BM_jacobi(benchmark::State& state) {
   const Case c = layout_case(state.range(1));
   const auto& m = fuzzyq::bench::grid_table(grid, c.layout);
   state.SetLabel(fuzzyq::bench::grid_name(grid) + " " + c.name);
-  fuzzyq::bench::AlignedVector theta(m.rows(), 1.0), next(m.rows());
+  fuzzyq::bench::AlignedVector theta = fuzzyq::bench::random_theta(m.rows()), next(m.rows());
   tbb::task_arena arena(static_cast<int>(state.range(2)));
   for (auto _ : state) {
     arena.execute([&] { benchmark::DoNotOptimize(jacobi_any(m, c.theta, theta, next)); });
@@ -97,7 +98,7 @@ void BM_gauss_seidel(benchmark::State& state) {
   const Case c = layout_case(state.range(1));
   const auto& m = fuzzyq::bench::grid_table(grid, c.layout);
   state.SetLabel(fuzzyq::bench::grid_name(grid) + " " + c.name);
-  fuzzyq::bench::AlignedVector theta(m.rows(), 1.0);
+  fuzzyq::bench::AlignedVector theta = fuzzyq::bench::random_theta(m.rows());
   for (auto _ : state) benchmark::DoNotOptimize(gauss_seidel_any(m, c.theta, theta));
   set_counters(state, m);
 }
@@ -133,7 +134,7 @@ void BM_jacobi_compute_bound(benchmark::State& state) {
   for (auto& b : folded) b %= 4096;
   const fuzzyq::StencilTable t(real.states(), real.actions(), real.strides(), folded, real.frac(),
                                real.reward(), real.terminal());
-  fuzzyq::bench::AlignedVector theta(t.rows(), 1.0), next(t.rows());
+  fuzzyq::bench::AlignedVector theta = fuzzyq::bench::random_theta(t.rows()), next(t.rows());
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     arena.execute([&] {
