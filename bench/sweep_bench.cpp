@@ -124,15 +124,16 @@ const int registered = (register_all(), 0);
 
 namespace {
 
-// The split9 stencil sweep of the 41 grid with every base folded into a 4096-state window, so that
-// theta stays in L2: what the sweep costs when memory costs nothing. Compared with BM_jacobi at
-// grid:2/layout:3 it shows how compute-bound the sweep is (docs/PERFORMANCE.md).
+// The split9 stencil sweep of the 41 grid with its corners moved into the first 32 states
+// (strides 8, 4, 2, 1 and bases 0 to 15), so that the theta it reads stays in L1: what the sweep
+// costs when theta costs nothing (the table itself still streams from memory). Compared with
+// BM_jacobi at grid:2/layout:3 it shows how much of the sweep is memory (docs/PERFORMANCE.md).
 void BM_jacobi_compute_bound(benchmark::State& state) {
   const auto& m = fuzzyq::bench::grid_table(2, Layout::stencil);
   const auto& real = std::get<fuzzyq::StencilTable>(m.table());
-  std::vector<std::int32_t> folded(real.base());
-  for (auto& b : folded) b %= 4096;
-  const fuzzyq::StencilTable t(real.states(), real.actions(), real.strides(), folded, real.frac(),
+  std::vector<std::int32_t> near(real.base().size());
+  for (std::size_t r = 0; r < near.size(); ++r) near[r] = static_cast<std::int32_t>(r * 7 % 16);
+  const fuzzyq::StencilTable t(real.states(), real.actions(), {8, 4, 2, 1}, near, real.frac(),
                                real.reward(), real.terminal());
   fuzzyq::bench::AlignedVector theta = fuzzyq::bench::random_theta(t.rows()), next(t.rows());
   tbb::task_arena arena(static_cast<int>(state.range(0)));
@@ -145,7 +146,7 @@ void BM_jacobi_compute_bound(benchmark::State& state) {
   const double rows = static_cast<double>(t.rows()) * static_cast<double>(state.iterations());
   state.counters["ns_per_row"] =
       benchmark::Counter(rows * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetLabel("41x41x21x21 stencil/split9, bases folded into 4096 states");
+  state.SetLabel("41x41x21x21 stencil/split9, corners within 32 states (theta in L1)");
 }
 BENCHMARK(BM_jacobi_compute_bound)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
 
