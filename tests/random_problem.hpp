@@ -73,8 +73,8 @@ namespace fuzzyq::test {
 // A random stencil table over a random grid of `dims` dimensions (2 to 6 points each): every row's
 // cell is random, and so are its fractions, with exact 0 and 1 mixed in (points on centers).
 inline StencilTable random_stencil(std::mt19937_64& rng, std::size_t dims, std::size_t actions,
-                                   double terminal_fraction = 0.0) {
-  std::uniform_int_distribution<std::size_t> points(2, 6);
+                                   double terminal_fraction = 0.0, std::size_t max_points = 6) {
+  std::uniform_int_distribution<std::size_t> points(2, max_points);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<std::size_t> n(dims);
   for (auto& v : n) v = points(rng);

@@ -80,8 +80,11 @@ TEST_CASE("the stencil reference equals CSR rows built from the same cells", "[k
 TEST_CASE("split9 stencil sweeps match the reference to rounding, bitwise across threads",
           "[kernel][stencil]") {
   std::mt19937_64 rng(53);
-  for (std::size_t dims = 3; dims <= 6; ++dims) {
-    const auto s = random_stencil(rng, dims, 9, dims == 4 ? 0.1 : 0.0);
+  // Every dimension the split9 body is compiled for (3 to kMaxStencilDims = 8: 1 to 32 weight
+  // vectors per row), small grids beyond 6 so that the 256-corner reference stays quick.
+  for (std::size_t dims = 3; dims <= fuzzyq::kernels::kMaxStencilDims; ++dims) {
+    const auto s =
+        random_stencil(rng, dims, 9, dims == 4 || dims == 7 ? 0.1 : 0.0, dims > 6 ? 3 : 6);
     REQUIRE(fuzzyq::kernels::preferred_theta_layout(s.view(), 9) == ThetaLayout::split9);
     const auto theta = random_vector(rng, s.rows(), -20, 20);
     const double scale = fuzzyq::test::max_abs(theta);
