@@ -9,7 +9,8 @@
 //
 // Per row, the corner sum is formed directly rather than contracted dimension by dimension:
 //  - the 2^D corner weights are built as whole vectors (8 corners per vector, the last three
-//    dimensions in the lanes) with one multiply-add per dimension;
+//    dimensions in the lanes: one multiply-add each), each vector then scaled by the weight of
+//    its corner in the other dimensions;
 //  - actions 0-7 are then one multiply-add per corner: the corner's aligned 64-byte line times
 //    its weight broadcast;
 //  - action 8 is the weight vectors times the corners' action-8 values, 4 pairs of adjacent
@@ -24,7 +25,6 @@
 // reference to rounding (tested to 1e-12 relative), not bitwise; it is still the same for any
 // thread count, since every row is computed alike.
 
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -189,20 +189,15 @@ class StencilSplit9 {
   std::int64_t pair_[kCorners / 2];
 };
 
-// Throws, naming the sweep `who`, unless table `t` with `actions` allows the split9 layout.
-inline void require_split9(const StencilView& t, std::size_t actions, const char* who) {
-  if (preferred_theta_layout(t, actions) != ThetaLayout::split9) {
-    throw std::invalid_argument(
-        std::string(who) + ": split9 needs 9 actions, 3 to 8 dimensions and a last stride of 1");
-  }
-}
-
 // Calls f(body) with the StencilSplit9<D> body of t; `who` names the sweep in the error thrown
 // when the table does not allow split9.
 template <class F>
 inline double with_split9(const StencilView& t, std::size_t actions, double gamma, const char* who,
                           F&& f) {
-  require_split9(t, actions, who);
+  if (preferred_theta_layout(t, actions) != ThetaLayout::split9) {
+    throw std::invalid_argument(
+        std::string(who) + ": split9 needs 9 actions, 3 to 8 dimensions and a last stride of 1");
+  }
   return with_dims(t.dims, [&]<std::size_t D>() {
     if constexpr (D < 3) {
       return 0.0;  // excluded above
