@@ -5,7 +5,7 @@
 // scale) from a fixed seed. Not a constant: with every theta equal, each row's best action and
 // each comparison of old and new values come out the same, so bodies with branches on them run
 // as if the branches were free. On a mid-solve theta of the 41 grid the session-2 row body took
-// 21 ns per row where the same binary took 15 on a constant theta (docs/PERFORMANCE.md).
+// 21 ns per row where this benchmark, on a constant theta, had measured 15 (docs/PERFORMANCE.md).
 #include <cstddef>
 #include <random>
 

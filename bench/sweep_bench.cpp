@@ -126,7 +126,8 @@ namespace {
 
 // The split9 stencil sweep of the 41 grid with its corners moved into the first 32 states
 // (strides 8, 4, 2, 1 and bases 0 to 15), so that the theta it reads stays in L1: what the sweep
-// costs when theta costs nothing (the table itself still streams from memory). Compared with
+// costs when theta costs nothing (the table and the new theta still stream from and to memory).
+// Compared with
 // BM_jacobi at grid:2/layout:3 it shows how much of the sweep is memory (docs/PERFORMANCE.md).
 void BM_jacobi_compute_bound(benchmark::State& state) {
   const auto& m = fuzzyq::bench::grid_table(2, Layout::stencil);
