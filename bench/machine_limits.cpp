@@ -3,6 +3,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 #include <algorithm>
 #include <atomic>
@@ -29,7 +30,128 @@ double fma_chains(long iterations, double seed) {
   }
   return sum;
 }
+// r[j] = op over the lanes of x[bitrev(j)], as the split9 body's transpose_reduce.
+template <class Op>
+v8d transpose_reduce(const v8d (&x)[8], Op op) {
+  v8d y[4], z[2];
+  for (int k = 0; k < 4; ++k) {
+    y[k] = op(__builtin_shufflevector(x[2 * k], x[2 * k + 1], 0, 1, 2, 3, 8, 9, 10, 11),
+              __builtin_shufflevector(x[2 * k], x[2 * k + 1], 4, 5, 6, 7, 12, 13, 14, 15));
+  }
+  for (int k = 0; k < 2; ++k) {
+    z[k] = op(__builtin_shufflevector(y[2 * k], y[2 * k + 1], 0, 1, 8, 9, 4, 5, 12, 13),
+              __builtin_shufflevector(y[2 * k], y[2 * k + 1], 2, 3, 10, 11, 6, 7, 14, 15));
+  }
+  return op(__builtin_shufflevector(z[0], z[1], 0, 8, 2, 10, 4, 12, 6, 14),
+            __builtin_shufflevector(z[0], z[1], 1, 9, 3, 11, 5, 13, 7, 15));
+}
+
+v8d load8(const double* p) {
+  v8d v;
+  __builtin_memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+v8d splat8(double x) { return v8d{x, x, x, x, x, x, x, x}; }
+
+// The data of the row-floor skeleton: rings small enough to stay in L1 (20 KB in all).
+struct FloorData {
+  static constexpr int kRows = 64, kLines = 48;
+  alignas(64) double lines[kLines * 8];   // theta lines (actions 0-7) of 48 states
+  alignas(64) double last[kRows][16];     // per row: its 16 corners' action-8 values, gathered
+  alignas(64) double weights[kRows][16];  // per row: its 16 corner weights
+  FloorData() {
+    for (int i = 0; i < kLines * 8; ++i) lines[i] = 0.01 * (i * 37 % 101);
+    for (int r = 0; r < kRows; ++r) {
+      for (int c = 0; c < 16; ++c) {
+        last[r][c] = 0.01 * ((r * 16 + c) * 13 % 97);
+        weights[r][c] = 1.0 / 16 + 1e-3 * (c - 8) + 1e-4 * r;
+      }
+    }
+  }
+};
+
+// Sweeps the skeleton's rows of states [begin, end), 8 rows per state; returns a value that
+// depends on every row so that nothing is optimized away.
+template <int Corners, bool Action8, bool Tree>
+double floor_states(const FloorData& d, std::size_t begin, std::size_t end, double* out) {
+  constexpr int kSlot[8] = {0, 4, 2, 6, 1, 5, 3, 7};
+  v8d change{};
+  for (std::size_t i = begin; i != end; ++i) {
+    v8d best[8], part[8];
+    for (int j = 0; j < 8; ++j) {
+      const std::size_t r = (9 * i + j) % FloorData::kRows;
+      const double* base = d.lines + 8 * ((7 * r) % (FloorData::kLines - Corners));
+      const double* w = d.weights[r];
+      if constexpr (Tree) {
+        // Sessions 1 and 2's form: one dimension at a time, a + f (b - a), 4 broadcasts a row
+        // (w[0..3] stand for the row's fractions).
+        v8d t[Corners];
+        for (int c = 0; c < Corners; ++c) t[c] = load8(base + 8 * c);
+        int level = 0;
+        for (int n = Corners / 2; n >= 1; n /= 2, ++level) {
+          const v8d f = splat8(w[level]);
+          for (int k = 0; k < n; ++k) t[k] = f * (t[2 * k + 1] - t[2 * k]) + t[2 * k];
+        }
+        best[kSlot[j]] = t[0];
+      } else {
+        // The kept body's form: each corner's line times its weight broadcast.
+        v8d acc[4] = {};
+        for (int c = 0; c < Corners; ++c)
+          acc[c % 4] = splat8(w[c]) * load8(base + 8 * c) + acc[c % 4];
+        best[kSlot[j]] = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+      }
+      v8d p{};
+      if constexpr (Action8) {
+        for (int q = 0; q < Corners / 8; ++q) p = load8(w + 8 * q) * load8(d.last[r] + 8 * q) + p;
+      }
+      part[kSlot[j]] = p;
+    }
+    const v8d m = transpose_reduce(best, [](v8d a, v8d b) { return a > b ? a : b; });
+    const v8d a8 = transpose_reduce(part, [](v8d a, v8d b) { return a + b; });
+    const v8d value = 0.98 * (a8 > m ? a8 : m) + 1.0;
+    change = change > value ? change : value;
+    __builtin_memcpy(out + 8 * (i % 4096), &value, sizeof(value));
+  }
+  double c = 0.0;
+  for (int l = 0; l < 8; ++l) c = std::max(c, change[l]);
+  return c;
+}
+
+template <int Corners, bool Action8, bool Tree>
+double row_floor(int threads) {
+  constexpr std::size_t kStates = 741321;  // as the 41 x 41 x 21 x 21 grid: 8 timed rows each
+  const FloorData data;
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(threads),
+                                       std::vector<double>(8 * 4096));
+  tbb::task_arena arena(threads);
+  const auto sweep = [&] {
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, kStates, 512), 0.0,
+        [&](const tbb::blocked_range<std::size_t>& range, double c) {
+          const int slot = std::max(0, tbb::this_task_arena::current_thread_index());
+          return std::max(
+              c, floor_states<Corners, Action8, Tree>(data, range.begin(), range.end(),
+                                                      out[static_cast<std::size_t>(slot)].data()));
+        },
+        [](double a, double b) { return std::max(a, b); });
+  };
+  double best = 1e30, sink = 0.0;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto start = Clock::now();
+    arena.execute([&] { sink += sweep(); });
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  return sink == 0.12345 ? 0.0 : best * 1e9 / (8.0 * kStates);
+}
 }  // namespace
+
+double measure_row_floor(int threads, int corners, bool action8, bool tree) {
+  if (tree) return row_floor<16, true, true>(threads);
+  if (corners == 8)
+    return action8 ? row_floor<8, true, false>(threads) : row_floor<8, false, false>(threads);
+  return action8 ? row_floor<16, true, false>(threads) : row_floor<16, false, false>(threads);
+}
 
 double measure_peak_fma(int threads) {
   constexpr long kIterations = 20'000'000;

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
-// Two probes of this machine's limits, run in the same binary as the sweeps so that every sweep
+// Probes of this machine's limits, run in the same binary as the sweeps so that every sweep
 // figure can be read as a fraction of them:
 //  - peak FMA: independent chains of 8-lane fused multiply-adds in registers, per thread;
-//  - STREAM-like triad a[i] = b[i] + s * c[i] over arrays far larger than the caches.
+//  - STREAM-like triad a[i] = b[i] + s * c[i] over arrays far larger than the caches;
+//  - the row floor: what the split9 Jacobi row costs when it does nothing but its corner work.
 #include <cstddef>
 
 namespace fuzzyq::bench {
@@ -14,5 +15,16 @@ double measure_peak_fma(int threads);
 
 // Bytes per second (reads + writes) of the triad on `threads` threads over `bytes` per array.
 double measure_triad_bandwidth(int threads, std::size_t bytes = std::size_t{512} << 20);
+
+// Nanoseconds per row of a skeleton split9 Jacobi sweep (kernels/src/stencil_split9.hpp) that keeps
+// only the work no row body can avoid, everything in L1: per row, `corners` 64-byte theta lines
+// (actions 0-7) each times its weight broadcast, accumulated; with `action8`, the corners' action-8
+// values as corners / 8 pre-gathered vectors times their weight vectors; rows reduced 8 at a time
+// by the body's transpositions (max over actions, action-8 sums), one 64-byte store per 8 rows.
+// Nothing else: no table is read (weights and corner lines come from small rings already in L1), no
+// weights are computed, no addresses, no row 8, no terminal rows. With `tree` (16 corners and
+// action 8 only), actions 0-7 are contracted one dimension at a time instead, as a + f (b - a) with
+// 4 broadcasts a row (the form of sessions 1 and 2). docs/PERFORMANCE.md, session 4.
+double measure_row_floor(int threads, int corners, bool action8, bool tree = false);
 
 }  // namespace fuzzyq::bench
