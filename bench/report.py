@@ -44,6 +44,9 @@ def main():
     fma1 = limits["BM_peak_fma/1/iterations:3/real_time"]["lane_fma/s"]
     bw2 = limits["BM_triad_bandwidth/2/iterations:1/real_time"]["bytes/s"]
     floor2 = 144 / fma2 * 1e9
+    # The split9 row with only its corner work, in L1 (BM_row_floor): what no row body goes below.
+    row_floor = {t: limits.get(f"BM_row_floor/threads:{t}/corners:16/action8:1/tree:0/iterations:1/real_time")
+                 for t in (1, 2)}
 
     lines = []
     emit = lines.append
@@ -52,6 +55,9 @@ def main():
     emit(f"Limits measured in the same run: peak FMA {fma1 / 1e9:.1f} G lane-FMA/s on 1 thread, "
          f"{fma2 / 1e9:.1f} G on 2 (the FMA floor of a 16-corner, 9-action row: {floor2:.2f} ns/row); "
          f"triad bandwidth {bw2 / 1e9:.1f} GB/s on 2 threads.")
+    if row_floor[1] and row_floor[2]:
+        emit(f"Row floor (a split9 row with nothing but its 16 corners' work, in L1): "
+             f"{row_floor[1]['ns_per_row']:.2f} ns/row on 1 thread, {row_floor[2]['ns_per_row']:.2f} on 2.")
     emit("")
     emit("| grid | rows | layout | bytes/row | ns/row 1 thr | ns/row 2 thr | 1->2 speedup | "
          "x FMA floor | table GB/s (2 thr) | SciPy ns/row | speedup vs SciPy |")
@@ -137,6 +143,9 @@ def main():
             ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=name +
                     ("" if name.startswith("SciPy") else " (2 threads)"))
         ax.axhline(floor2, color="gray", linestyle="--", label="FMA floor (2 threads)")
+        if row_floor[2]:
+            ax.axhline(row_floor[2]["ns_per_row"], color="black", linestyle=":",
+                       label="row floor: corner work only, in L1 (2 threads)")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("rows (states x 9 actions)")
