@@ -30,6 +30,7 @@ double fma_chains(long iterations, double seed) {
   }
   return sum;
 }
+
 // r[j] = op over the lanes of x[bitrev(j)], as the split9 body's transpose_reduce.
 template <class Op>
 v8d transpose_reduce(const v8d (&x)[8], Op op) {
