@@ -6,6 +6,10 @@ add_executable(fuzzyq_bench_sweep sweep_bench.cpp)
 target_link_libraries(fuzzyq_bench_sweep PRIVATE fuzzyq::fuzzyq benchmark::benchmark_main fuzzyq_flags)
 add_library(fuzzyq_bench_limits STATIC machine_limits.cpp)
 target_link_libraries(fuzzyq_bench_limits PUBLIC TBB::tbb PRIVATE fuzzyq_flags)
+# The row-floor probe uses the split9 body's private helpers (kernels/src), so that it measures
+# that body's own loads and reductions.
+target_link_libraries(fuzzyq_bench_limits PRIVATE fuzzyq_kernels)
+target_include_directories(fuzzyq_bench_limits PRIVATE ${PROJECT_SOURCE_DIR}/kernels/src)
 set_source_files_properties(machine_limits.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 target_link_libraries(fuzzyq_bench_sweep PRIVATE fuzzyq_bench_limits)
 add_executable(fuzzyq_bench_limits_main limits_bench.cpp)

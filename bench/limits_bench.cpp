@@ -29,19 +29,19 @@ BENCHMARK(BM_triad_bandwidth)
     ->Iterations(1);
 
 // The split9 row with nothing but its corner work (machine_limits.hpp): what no row body can go
-// below on this machine. Args: threads, corners (8 or 16), action 8 (0 or 1), tree (0: the kept
-// body's broadcast form, 1: the interpolation tree).
+// below on this machine. Args: threads, corners (8 or 16), action 8 (0 or 1), form (0: the kept
+// body's broadcasts, 1: the interpolation tree, 2: the lines summed without weights).
 void BM_row_floor(benchmark::State& state) {
   double ns = 0.0;
   for (auto _ : state) {
     ns = fuzzyq::bench::measure_row_floor(static_cast<int>(state.range(0)),
                                           static_cast<int>(state.range(1)), state.range(2) != 0,
-                                          state.range(3) != 0);
+                                          static_cast<fuzzyq::bench::FloorForm>(state.range(3)));
   }
   state.counters["ns_per_row"] = ns;
 }
 BENCHMARK(BM_row_floor)
-    ->ArgNames({"threads", "corners", "action8", "tree"})
+    ->ArgNames({"threads", "corners", "action8", "form"})
     ->Args({1, 16, 1, 0})
     ->Args({2, 16, 1, 0})
     ->Args({1, 16, 0, 0})
@@ -50,6 +50,8 @@ BENCHMARK(BM_row_floor)
     ->Args({2, 8, 1, 0})
     ->Args({1, 16, 1, 1})
     ->Args({2, 16, 1, 1})
+    ->Args({1, 16, 0, 2})
+    ->Args({2, 16, 0, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);

@@ -10,6 +10,8 @@
 #include <chrono>
 #include <vector>
 
+#include "stencil_split9.hpp"  // kernels/src: the body whose floor BM_row_floor measures
+
 namespace fuzzyq::bench {
 
 namespace {
@@ -31,29 +33,11 @@ double fma_chains(long iterations, double seed) {
   return sum;
 }
 
-// r[j] = op over the lanes of x[bitrev(j)], as the split9 body's transpose_reduce.
-template <class Op>
-v8d transpose_reduce(const v8d (&x)[8], Op op) {
-  v8d y[4], z[2];
-  for (int k = 0; k < 4; ++k) {
-    y[k] = op(__builtin_shufflevector(x[2 * k], x[2 * k + 1], 0, 1, 2, 3, 8, 9, 10, 11),
-              __builtin_shufflevector(x[2 * k], x[2 * k + 1], 4, 5, 6, 7, 12, 13, 14, 15));
-  }
-  for (int k = 0; k < 2; ++k) {
-    z[k] = op(__builtin_shufflevector(y[2 * k], y[2 * k + 1], 0, 1, 8, 9, 4, 5, 12, 13),
-              __builtin_shufflevector(y[2 * k], y[2 * k + 1], 2, 3, 10, 11, 6, 7, 14, 15));
-  }
-  return op(__builtin_shufflevector(z[0], z[1], 0, 8, 2, 10, 4, 12, 6, 14),
-            __builtin_shufflevector(z[0], z[1], 1, 9, 3, 11, 5, 13, 7, 15));
-}
-
-v8d load8(const double* p) {
-  v8d v;
-  __builtin_memcpy(&v, p, sizeof(v));
-  return v;
-}
-
-v8d splat8(double x) { return v8d{x, x, x, x, x, x, x, x}; }
+// The skeleton below reduces, loads and broadcasts with the split9 body's own helpers, so that it
+// stays the body's floor if they change.
+using kernels::detail::load8;
+using kernels::detail::splat8;
+using kernels::detail::transpose_reduce;
 
 // The data of the row-floor skeleton: rings small enough to stay in L1 (20 KB in all).
 struct FloorData {
@@ -74,7 +58,7 @@ struct FloorData {
 
 // Sweeps the skeleton's rows of states [begin, end), 8 rows per state; returns a value that
 // depends on every row so that nothing is optimized away.
-template <int Corners, bool Action8, bool Tree>
+template <int Corners, bool Action8, FloorForm Form>
 double floor_states(const FloorData& d, std::size_t begin, std::size_t end, double* out) {
   constexpr int kSlot[8] = {0, 4, 2, 6, 1, 5, 3, 7};
   v8d change{};
@@ -84,7 +68,7 @@ double floor_states(const FloorData& d, std::size_t begin, std::size_t end, doub
       const std::size_t r = (9 * i + j) % FloorData::kRows;
       const double* base = d.lines + 8 * ((7 * r) % (FloorData::kLines - Corners));
       const double* w = d.weights[r];
-      if constexpr (Tree) {
+      if constexpr (Form == FloorForm::tree) {
         // Sessions 1 and 2's form: one dimension at a time, a + f (b - a), 4 broadcasts a row
         // (w[0..3] stand for the row's fractions).
         v8d t[Corners];
@@ -95,6 +79,11 @@ double floor_states(const FloorData& d, std::size_t begin, std::size_t end, doub
           for (int k = 0; k < n; ++k) t[k] = f * (t[2 * k + 1] - t[2 * k]) + t[2 * k];
         }
         best[kSlot[j]] = t[0];
+      } else if constexpr (Form == FloorForm::lines_only) {
+        // No weights at all: the lines' plain sum, which no body can do with less.
+        v8d acc[4] = {};
+        for (int c = 0; c < Corners; ++c) acc[c % 4] = load8(base + 8 * c) + acc[c % 4];
+        best[kSlot[j]] = (acc[0] + acc[1]) + (acc[2] + acc[3]);
       } else {
         // The kept body's form: each corner's line times its weight broadcast.
         v8d acc[4] = {};
@@ -119,7 +108,7 @@ double floor_states(const FloorData& d, std::size_t begin, std::size_t end, doub
   return c;
 }
 
-template <int Corners, bool Action8, bool Tree>
+template <int Corners, bool Action8, FloorForm Form>
 double row_floor(int threads) {
   constexpr std::size_t kStates = 741321;  // as the 41 x 41 x 21 x 21 grid: 8 timed rows each
   const FloorData data;
@@ -132,7 +121,7 @@ double row_floor(int threads) {
         [&](const tbb::blocked_range<std::size_t>& range, double c) {
           const int slot = std::max(0, tbb::this_task_arena::current_thread_index());
           return std::max(
-              c, floor_states<Corners, Action8, Tree>(data, range.begin(), range.end(),
+              c, floor_states<Corners, Action8, Form>(data, range.begin(), range.end(),
                                                       out[static_cast<std::size_t>(slot)].data()));
         },
         [](double a, double b) { return std::max(a, b); });
@@ -147,11 +136,13 @@ double row_floor(int threads) {
 }
 }  // namespace
 
-double measure_row_floor(int threads, int corners, bool action8, bool tree) {
-  if (tree) return row_floor<16, true, true>(threads);
+double measure_row_floor(int threads, int corners, bool action8, FloorForm form) {
+  if (form == FloorForm::tree) return row_floor<16, true, FloorForm::tree>(threads);
+  if (form == FloorForm::lines_only) return row_floor<16, false, FloorForm::lines_only>(threads);
+  constexpr FloorForm kB = FloorForm::broadcast;
   if (corners == 8)
-    return action8 ? row_floor<8, true, false>(threads) : row_floor<8, false, false>(threads);
-  return action8 ? row_floor<16, true, false>(threads) : row_floor<16, false, false>(threads);
+    return action8 ? row_floor<8, true, kB>(threads) : row_floor<8, false, kB>(threads);
+  return action8 ? row_floor<16, true, kB>(threads) : row_floor<16, false, kB>(threads);
 }
 
 double measure_peak_fma(int threads) {
