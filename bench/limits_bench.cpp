@@ -28,6 +28,22 @@ BENCHMARK(BM_triad_bandwidth)
     ->UseRealTime()
     ->Iterations(1);
 
+void BM_l1_load_bandwidth(benchmark::State& state) {
+  double rate = 0.0;
+  for (auto _ : state)
+    rate = fuzzyq::bench::measure_l1_load_bandwidth(static_cast<int>(state.range(0)));
+  state.counters["bytes/s per thread"] = rate;
+  // A split9 row reads 16 corner lines and 16 action-8 values: 1152 bytes of theta.
+  state.counters["l1_floor_ns_per_row"] =
+      1152.0 / (rate * static_cast<double>(state.range(0))) * 1e9;
+}
+BENCHMARK(BM_l1_load_bandwidth)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
 // The split9 row with nothing but its corner work (machine_limits.hpp): what no row body can go
 // below on this machine. Args: threads, corners (8 or 16), action 8 (0 or 1), form (0: the kept
 // body's broadcasts, 1: the interpolation tree, 2: the lines summed without weights).

@@ -145,6 +145,33 @@ double measure_row_floor(int threads, int corners, bool action8, FloorForm form)
   return action8 ? row_floor<16, true, kB>(threads) : row_floor<16, false, kB>(threads);
 }
 
+double measure_l1_load_bandwidth(int threads) {
+  constexpr int kVectors = 16 * 1024 / 64;  // 16 KB: in L1 (48 KB here) with room
+  constexpr long kPasses = 500'000;
+  std::atomic<double> sink{0.0};
+  tbb::task_arena arena(threads);
+  const auto start = Clock::now();
+  arena.execute([&] {
+    tbb::parallel_for(0, threads, [&](int t) {
+      std::vector<v8d> buffer(kVectors, splat8(1.0 + t));
+      v8d acc[8] = {};
+      for (long pass = 0; pass < kPasses; ++pass) {
+        for (int i = 0; i < kVectors; i += 8) {
+          for (int k = 0; k < 8; ++k) acc[k] = acc[k] + buffer[static_cast<std::size_t>(i + k)];
+        }
+        asm volatile("" ::: "memory");  // the buffer is read again on every pass
+      }
+      double s = 0.0;
+      for (const auto& a : acc) s += a[0];
+      double old = sink.load();
+      while (!sink.compare_exchange_weak(old, old + s)) {
+      }
+    });
+  });
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return sink.load() == 0.12345 ? 0.0 : 64.0 * kVectors * kPasses / seconds;
+}
+
 double measure_peak_fma(int threads) {
   constexpr long kIterations = 20'000'000;
   std::atomic<double> sink{0.0};

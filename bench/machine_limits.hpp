@@ -16,6 +16,10 @@ double measure_peak_fma(int threads);
 // Bytes per second (reads + writes) of the triad on `threads` threads over `bytes` per array.
 double measure_triad_bandwidth(int threads, std::size_t bytes = std::size_t{512} << 20);
 
+// Bytes per second per thread that 8-lane loads (each added into one of 8 accumulators) stream from
+// a 16 KB buffer in L1, on `threads` threads at once: the load side of the row floor below.
+double measure_l1_load_bandwidth(int threads);
+
 // How the row-floor skeleton forms a row's sum over its corners' lines (actions 0-7).
 enum class FloorForm {
   broadcast,   // each line times its weight broadcast: the kept body's form

@@ -55,6 +55,10 @@ def main():
     emit(f"Limits measured in the same run: peak FMA {fma1 / 1e9:.1f} G lane-FMA/s on 1 thread, "
          f"{fma2 / 1e9:.1f} G on 2 (the FMA floor of a 16-corner, 9-action row: {floor2:.2f} ns/row); "
          f"triad bandwidth {bw2 / 1e9:.1f} GB/s on 2 threads.")
+    l1 = limits.get("BM_l1_load_bandwidth/2/iterations:3/real_time")
+    if l1:
+        emit(f"L1 loads: {l1['bytes/s per thread'] / 1e9:.0f} GB/s per thread on 2 threads "
+             f"(a row's 1152 bytes of theta: {l1['l1_floor_ns_per_row']:.2f} ns/row on 2 threads).")
     if row_floor[1] and row_floor[2]:
         emit(f"Row floor (a split9 row with nothing but its 16 corners' work, in L1): "
              f"{row_floor[1]['ns_per_row']:.2f} ns/row on 1 thread, {row_floor[2]['ns_per_row']:.2f} on 2.")
