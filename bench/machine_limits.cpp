@@ -33,6 +33,28 @@ double fma_chains(long iterations, double seed) {
   return sum;
 }
 
+volatile double sink = 0.0;  // where the probes' results go, so that their work is kept
+
+// Runs work(t) on threads t = 0 .. threads - 1 at once and returns the wall seconds. The values
+// work returns are summed into a volatile, so that the work cannot be optimized away.
+template <class Work>
+double seconds_on_threads(int threads, const Work& work) {
+  std::atomic<double> sum{0.0};
+  tbb::task_arena arena(threads);
+  const auto start = Clock::now();
+  arena.execute([&] {
+    tbb::parallel_for(0, threads, [&](int t) {
+      const double s = work(t);
+      double old = sum.load();
+      while (!sum.compare_exchange_weak(old, old + s)) {
+      }
+    });
+  });
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  sink = sum.load();
+  return seconds;
+}
+
 // The skeleton below reduces, loads and broadcasts with the split9 body's own helpers, so that it
 // stays the body's floor if they change.
 using kernels::detail::load8;
@@ -126,13 +148,14 @@ double row_floor(int threads) {
         },
         [](double a, double b) { return std::max(a, b); });
   };
-  double best = 1e30, sink = 0.0;
+  double best = 1e30, total = 0.0;
   for (int rep = 0; rep < 5; ++rep) {
     const auto start = Clock::now();
-    arena.execute([&] { sink += sweep(); });
+    arena.execute([&] { total += sweep(); });
     best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
   }
-  return sink == 0.12345 ? 0.0 : best * 1e9 / (8.0 * kStates);
+  sink = total;
+  return best * 1e9 / (8.0 * kStates);
 }
 }  // namespace
 
@@ -148,45 +171,27 @@ double measure_row_floor(int threads, int corners, bool action8, FloorForm form)
 double measure_l1_load_bandwidth(int threads) {
   constexpr int kVectors = 16 * 1024 / 64;  // 16 KB: in L1 (48 KB here) with room
   constexpr long kPasses = 500'000;
-  std::atomic<double> sink{0.0};
-  tbb::task_arena arena(threads);
-  const auto start = Clock::now();
-  arena.execute([&] {
-    tbb::parallel_for(0, threads, [&](int t) {
-      std::vector<v8d> buffer(kVectors, splat8(1.0 + t));
-      v8d acc[8] = {};
-      for (long pass = 0; pass < kPasses; ++pass) {
-        for (int i = 0; i < kVectors; i += 8) {
-          for (int k = 0; k < 8; ++k) acc[k] = acc[k] + buffer[static_cast<std::size_t>(i + k)];
-        }
-        asm volatile("" ::: "memory");  // the buffer is read again on every pass
+  const double seconds = seconds_on_threads(threads, [](int t) {
+    const std::vector<v8d> buffer(kVectors, splat8(1.0 + t));
+    v8d acc[8] = {};
+    for (long pass = 0; pass < kPasses; ++pass) {
+      for (int i = 0; i < kVectors; i += 8) {
+        for (int k = 0; k < 8; ++k) acc[k] = acc[k] + buffer[static_cast<std::size_t>(i + k)];
       }
-      double s = 0.0;
-      for (const auto& a : acc) s += a[0];
-      double old = sink.load();
-      while (!sink.compare_exchange_weak(old, old + s)) {
-      }
-    });
+      asm volatile("" ::: "memory");  // the buffer is read again on every pass
+    }
+    double s = 0.0;
+    for (const auto& a : acc) s += a[0];
+    return s;
   });
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  return sink.load() == 0.12345 ? 0.0 : 64.0 * kVectors * kPasses / seconds;
+  return 64.0 * kVectors * kPasses / seconds;
 }
 
 double measure_peak_fma(int threads) {
   constexpr long kIterations = 20'000'000;
-  std::atomic<double> sink{0.0};
-  tbb::task_arena arena(threads);
-  const auto start = Clock::now();
-  arena.execute([&] {
-    tbb::parallel_for(0, threads, [&](int t) {
-      const double s = fma_chains(kIterations, 1.0 + t);
-      double old = sink.load();
-      while (!sink.compare_exchange_weak(old, old + s)) {
-      }
-    });
-  });
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  return sink.load() == 0.12345 ? 0.0 : 12.0 * 8.0 * kIterations * threads / seconds;
+  const double seconds =
+      seconds_on_threads(threads, [](int t) { return fma_chains(kIterations, 1.0 + t); });
+  return 12.0 * 8.0 * kIterations * threads / seconds;
 }
 
 double measure_triad_bandwidth(int threads, std::size_t bytes) {
