@@ -44,8 +44,8 @@ BENCHMARK(BM_l1_load_bandwidth)
     ->UseRealTime()
     ->Iterations(3);
 
-// The split9 row with nothing but its corner work (machine_limits.hpp): what no row body can go
-// below on this machine. Args: threads, corners (8 or 16), action 8 (0 or 1), form (0: the kept
+// The split9 row with nothing but the corner work every row body has to do (machine_limits.hpp),
+// timed on this machine. Args: threads, corners (8 or 16), action 8 (0 or 1), form (0: the kept
 // body's broadcasts, 1: the interpolation tree, 2: the lines summed without weights).
 void BM_row_floor(benchmark::State& state) {
   double ns = 0.0;

@@ -5,6 +5,7 @@
 // figure can be read as a fraction of them:
 //  - peak FMA: independent chains of 8-lane fused multiply-adds in registers, per thread;
 //  - STREAM-like triad a[i] = b[i] + s * c[i] over arrays far larger than the caches;
+//  - L1 loads: 8-lane loads from a buffer in L1;
 //  - the row floor: what the split9 Jacobi row costs when it does nothing but its corner work.
 #include <cstddef>
 

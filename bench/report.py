@@ -44,7 +44,7 @@ def main():
     fma1 = limits["BM_peak_fma/1/iterations:3/real_time"]["lane_fma/s"]
     bw2 = limits["BM_triad_bandwidth/2/iterations:1/real_time"]["bytes/s"]
     floor2 = 144 / fma2 * 1e9
-    # The split9 row with only its corner work, in L1 (BM_row_floor): what no row body goes below.
+    # The split9 row with only the corner work every body has to do, in L1 (BM_row_floor).
     row_floor = {t: limits.get(f"BM_row_floor/threads:{t}/corners:16/action8:1/form:0/iterations:1/real_time")
                  for t in (1, 2)}
 
