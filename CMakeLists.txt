@@ -23,6 +23,10 @@ find_package(TBB CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 find_package(Boost 1.74 CONFIG REQUIRED)
+find_package(Eigen3 3.3 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(muparser CONFIG REQUIRED)
 
 # One place for the flags every target of ours shares.
 add_library(fuzzyq_flags INTERFACE)
@@ -38,12 +42,22 @@ target_compile_options(fuzzyq_flags INTERFACE
   $<$<BOOL:${FUZZYQ_WERROR}>:-Werror>
   $<$<BOOL:${FUZZYQ_NATIVE}>:-march=native>)
 
+# The layers, each a target of its own: kernels <- engine <- io, problems <- tools.
 add_subdirectory(kernels)
 add_subdirectory(engine)
+add_subdirectory(io)
+add_subdirectory(problems)
+
+# What users link: the whole library.
+add_library(fuzzyq INTERFACE)
+add_library(fuzzyq::fuzzyq ALIAS fuzzyq)
+target_link_libraries(fuzzyq INTERFACE fuzzyq_engine fuzzyq_io fuzzyq_problems)
+target_include_directories(fuzzyq INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 if(FUZZYQ_BUILD_TOOLS)
   find_package(CLI11 CONFIG REQUIRED)
-  find_package(nlohmann_json CONFIG REQUIRED)
   add_subdirectory(tools/fuzzyq)
 endif()
 
@@ -61,12 +75,21 @@ endif()
 
 # Installation: `find_package(fuzzyq)` then link `fuzzyq::fuzzyq`.
 include(CMakePackageConfigHelpers)
-install(TARGETS fuzzyq fuzzyq_kernels EXPORT fuzzyqTargets
+install(TARGETS fuzzyq fuzzyq_engine fuzzyq_io fuzzyq_problems fuzzyq_kernels
+        EXPORT fuzzyqTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY engine/include/fuzzyq kernels/include/fuzzyq
+install(DIRECTORY include/fuzzyq engine/include/fuzzyq kernels/include/fuzzyq io/include/fuzzyq
+                  problems/include/fuzzyq
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The shipped problem files, for `fuzzyq solve --problem-file` after an install.
+install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fuzzyq/problems
+        FILES_MATCHING PATTERN "*.toml")
+# pkg-config, for builds without CMake: the static libraries in link order, and the libraries
+# they need (oneTBB, fmt, toml++, muParser; the rest are header-only).
+configure_file(cmake/fuzzyq.pc.in ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(EXPORT fuzzyqTargets NAMESPACE fuzzyq::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fuzzyq)
 configure_package_config_file(cmake/fuzzyqConfig.cmake.in

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "fuzzyq/compiled_model.hpp"
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
 namespace fuzzyq::bench {

@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "fuzzyq/problem_registry.hpp"
+#include "fuzzyq/problems/registry.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 

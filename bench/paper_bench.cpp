@@ -6,7 +6,7 @@
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "random_theta.hpp"

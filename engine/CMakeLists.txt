@@ -1,18 +1,16 @@
 # SPDX-License-Identifier: MIT
 configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
-add_library(fuzzyq
+add_library(fuzzyq_engine
   src/action_grid.cpp
   src/atomic_file.cpp
   src/compiled_model.cpp
   src/evaluation.cpp
+  src/linear_system.cpp
   src/model.cpp
-  src/navigation.cpp
-  src/navigation_problem.cpp
   src/npy.cpp
   src/partition.cpp
   src/policy.cpp
   src/problem.cpp
-  src/problem_registry.cpp
   src/product_partition.cpp
   src/simulation.cpp
   src/solver.cpp
@@ -21,10 +19,13 @@ add_library(fuzzyq
   src/transition_compiler.cpp
   src/transition_table.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
-add_library(fuzzyq::fuzzyq ALIAS fuzzyq)
-target_include_directories(fuzzyq PUBLIC
+add_library(fuzzyq::engine ALIAS fuzzyq_engine)
+target_include_directories(fuzzyq_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(fuzzyq
-  PUBLIC fuzzyq_kernels TBB::tbb fmt::fmt
-  PRIVATE spdlog::spdlog Boost::headers $<BUILD_INTERFACE:fuzzyq_flags>)
+# Boost (Odeint) is public: fuzzyq/integrators.hpp is a header of templates. Eigen stays inside
+# (linear_system.cpp); it parallelises only through OpenMP, which we do not want under oneTBB.
+target_link_libraries(fuzzyq_engine
+  PUBLIC fuzzyq_kernels TBB::tbb fmt::fmt Boost::headers
+  PRIVATE spdlog::spdlog $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:fuzzyq_flags>)
+target_compile_definitions(fuzzyq_engine PRIVATE EIGEN_DONT_PARALLELIZE)

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "fuzzyq/evaluation.hpp"
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 

@@ -2,7 +2,7 @@
 // The three layouts of one problem solve to the same theta, and the paper's counts hold in each.
 #include <catch2/catch.hpp>
 
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "random_problem.hpp"

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fuzzyq/navigation.hpp"
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 
 using fuzzyq::DampingLandscape;
 using fuzzyq::NavigationModel;
@@ -48,7 +48,7 @@ TEST_CASE("uniform damping: Dormand-Prince next states match the closed form to 
 }
 
 TEST_CASE("reward eq. (12) is 10 exactly on the closed inf-norm ball of radius 0.1", "[model]") {
-  const NavigationModel m(DampingLandscape::uniform());
+  const NavigationModel m("navigation-uniform", DampingLandscape::uniform());
   std::vector<double> next(4);
   const std::vector<double> u{0, 0};
   CHECK(m.step(std::vector<double>{0, 0, 0, 0}, u, next).reward == 10.0);
@@ -68,8 +68,8 @@ TEST_CASE("varying damping has its two maxima near 8.5 at (0, -2.3) and (4.7, 1)
 }
 
 TEST_CASE("high damping slows the point mass", "[model]") {
-  const NavigationModel uniform(DampingLandscape::uniform());
-  const NavigationModel varying(DampingLandscape::varying());
+  const NavigationModel uniform("navigation-uniform", DampingLandscape::uniform());
+  const NavigationModel varying("navigation-varying", DampingLandscape::varying());
   const std::vector<double> x{0, -2.3, 1.5, 0}, u{0, 0};
   std::vector<double> a(4), b(4);
   uniform.step(x, u, a);

@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/partition.hpp"
 #include "fuzzyq/product_partition.hpp"
 
@@ -182,7 +182,7 @@ TEST_CASE("bad centers are refused with the offending value", "[partition]") {
                     Contains("center 2 = 1 follows center 1 = 2"));
   CHECK_THROWS_WITH(TriangularPartition({0.0, 0.0}), Contains("strictly increasing"));
   CHECK_THROWS_WITH(TriangularPartition({0.0, NAN}), Contains("center 1 is not finite"));
-  CHECK_THROWS_WITH(TriangularPartition::uniform(1.0, 1.0, 3), Contains("lower < upper"));
+  CHECK_THROWS_WITH(TriangularPartition::uniform(1.0, 1.0, 3), Contains("linspace needs finite a < b, got a = 1, b = 1"));
 }
 
 TEST_CASE("uniform partitions hit both bounds exactly", "[partition]") {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/policy.hpp"
 #include "fuzzyq/simulation.hpp"
 #include "fuzzyq/solver.hpp"

@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/policy.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -32,7 +32,7 @@ TEST_CASE("uniform landscape: parallel 343 and serial 339 iterations, as in the 
 
   // Both land on the same theta within their bounds ...
   const double apart = fuzzyq::test::max_abs_diff(par.theta, ser.theta);
-  CHECK(apart <= par.error_bound(0.98) + ser.error_bound(0.98));
+  CHECK(apart <= par.error_bound() + ser.error_bound());
   // ... and choose the same action at every center.
   CHECK(fuzzyq::center_actions(problem, par.theta) == fuzzyq::center_actions(problem, ser.theta));
 
@@ -55,5 +55,5 @@ TEST_CASE("varying landscape: iteration counts with our centers", "[regression]"
   CHECK(par.iterations == 343);
   CHECK(ser.iterations == 338);
   CHECK(fuzzyq::test::max_abs_diff(par.theta, ser.theta) <=
-        par.error_bound(0.98) + ser.error_bound(0.98));
+        par.error_bound() + ser.error_bound());
 }

@@ -3,12 +3,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cli_parse.hpp"
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
+#include "fuzzyq/problems/problem_file.hpp"
+#include "fuzzyq/solution_files.hpp"
 #include "fuzzyq/solver.hpp"
+#include "fuzzyq/table_files.hpp"
 #include "fuzzyq/transition_compiler.hpp"
-#include "solution_files.hpp"
-#include "table_files.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -19,73 +19,128 @@ fs::path fresh_dir(const std::string& name) {
   fs::remove_all(dir);
   return dir;
 }
+
+std::string bytes(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A model of the user's own, as a control researcher writes it: a double integrator whose
+// parameter (the mass) identifies it.
+class PointMass final : public fuzzyq::Model {
+ public:
+  explicit PointMass(double mass) : mass_(mass) {}
+  std::string name() const override { return "test-point-mass"; }
+  std::size_t state_dim() const override { return 2; }
+  std::size_t action_dim() const override { return 1; }
+  fuzzyq::Box state_bounds() const override { return {{-1, -1}, {1, 1}}; }
+  double sample_time() const override { return 0.1; }
+  std::vector<std::pair<std::string, double>> parameters() const override {
+    return {{"mass", mass_}};
+  }
+  double max_abs_reward() const override { return 2.0; }
+  fuzzyq::StepOutcome step(std::span<const double> x, std::span<const double> u,
+                           std::span<double> next) const override {
+    next[0] = std::clamp(x[0] + 0.1 * x[1], -1.0, 1.0);
+    next[1] = std::clamp(x[1] + 0.1 * u[0] / mass_, -1.0, 1.0);
+    return {-(x[0] * x[0] + x[1] * x[1]), false};
+  }
+
+ private:
+  double mass_;
+};
+
+fuzzyq::Problem point_mass(double mass) {
+  return {"my-point-mass", std::make_shared<PointMass>(mass),
+          fuzzyq::ProductPartition({fuzzyq::TriangularPartition::uniform(-1, 1, 7),
+                                    fuzzyq::TriangularPartition::uniform(-1, 1, 7)}),
+          fuzzyq::ActionGrid({{-1.0, 0.0, 1.0}})};
+}
+
 }  // namespace
 
-TEST_CASE("a saved solution round-trips: theta bitwise, metadata equal", "[io][solution]") {
+TEST_CASE("a saved solution round-trips: theta bitwise, results and options equal", "[io][solution]") {
   const auto p = fuzzyq::with_uniform_grid(fuzzyq::navigation_varying_problem(), {7, 7, 3, 3});
   const auto model = fuzzyq::compile_model(p);
-  const fuzzyq::SolverOptions o{0.95, 0.05, 1000, 2};
-  const std::vector<fuzzyq::SolveResult> results = {
-      fuzzyq::solve(model, fuzzyq::Variant::parallel, o),
-      fuzzyq::solve(model, fuzzyq::Variant::serial, o)};
+  fuzzyq::SolverOptions o{0.95, 0.05, 1000, 2};
+  std::vector<fuzzyq::SolveResult> results = {fuzzyq::solve(model, fuzzyq::Variant::parallel, o)};
+  o.serial_order = fuzzyq::SerialOrder::matlab;
+  results.push_back(fuzzyq::solve(model, fuzzyq::Variant::serial, o));
   const auto dir = fresh_dir("roundtrip");
-  fuzzyq::cli::save_solution(dir, p, "7,7,3,3", o, results, {{"note", "test"}});
+  fuzzyq::save_solution(dir, p, results, "", R"({"note": "test"})");
   for (const auto& r : results) {
-    const auto s = fuzzyq::cli::load_solution(dir, std::string(to_string(r.variant)));
-    CHECK(s.theta == r.theta);
-    CHECK(s.gamma == 0.95);
-    CHECK(s.problem.partition.size() == p.partition.size());
-    const auto& v = s.doc.at("variants").at(std::string(to_string(r.variant)));
-    CHECK(v.at("iterations") == r.iterations);
-    CHECK(v.at("deltas").get<std::vector<double>>() == r.deltas);
-    CHECK(v.at("stop_reason") == std::string(to_string(r.stop_reason)));
-    CHECK(s.doc.at("note") == "test");
-    CHECK(s.doc.at("format_version") == fuzzyq::cli::kSolutionFormatVersion);
-    CHECK(s.doc.at("problem_parameters").at("bump2_gx") == 4.7);
+    const auto s = fuzzyq::load_solution(dir, p, to_string(r.variant));
+    const fuzzyq::SolveResult& l = s.result();
+    CHECK(l.variant == r.variant);
+    CHECK(l.theta == r.theta);
+    CHECK(l.iterations == r.iterations);
+    CHECK(l.deltas == r.deltas);
+    CHECK(l.stop_reason == r.stop_reason);
+    CHECK(l.options.gamma == 0.95);
+    CHECK(l.options.delta == 0.05);
+    CHECK(l.options.serial_order == r.options.serial_order);
+    CHECK(l.error_bound() == r.error_bound());
+    CHECK(s.results.size() == 2);
+    CHECK(s.problem_file.empty());
   }
+  CHECK_THAT(bytes(dir / "results.json"), Contains("\"note\": \"test\""));
+  CHECK_THAT(bytes(dir / "results.json"), Contains("\"bump2_gx\": 4.7"));
   // Saved twice, the files are byte for byte the same (nothing depends on the run but the data).
   const auto again = fresh_dir("roundtrip-again");
-  fuzzyq::cli::save_solution(again, p, "7,7,3,3", o, results, {{"note", "test"}});
-  const auto bytes = [](const fs::path& f) {
-    std::ifstream in(f, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
+  fuzzyq::save_solution(again, p, results, "", R"({"note": "test"})");
   CHECK(bytes(dir / "results.json") == bytes(again / "results.json"));
   CHECK(bytes(dir / "theta-serial.npy") == bytes(again / "theta-serial.npy"));
+}
+
+TEST_CASE("a user's own C++ model saves, loads, and is refused once its parameters change",
+          "[io][solution]") {
+  const fuzzyq::Problem p = point_mass(1.0);
+  const auto r = fuzzyq::solve(fuzzyq::compile_model(p), fuzzyq::Variant::parallel, {0.9});
+  const auto dir = fresh_dir("custom");
+  fuzzyq::save_solution(dir, p, {r});
+  CHECK(fuzzyq::load_solution(dir, point_mass(1.0)).result().theta == r.theta);
+  CHECK_THROWS_WITH(fuzzyq::load_solution(dir, point_mass(2.0)),
+                    Contains("model parameter 'mass' is 1.0 there but 2.0"));
+  // Another partition is another problem, whatever the problem is called.
+  fuzzyq::Problem finer = fuzzyq::with_uniform_grid(point_mass(1.0), {9, 7});
+  CHECK_THROWS_WITH(fuzzyq::load_solution(dir, finer), Contains("'centers'"));
+  // Its model cannot be written as a problem file: the library says so rather than guessing.
+  CHECK_THROWS_WITH(fuzzyq::to_problem_file({p, {}, ""}),
+                    Contains("neither a built-in problem nor a model of expressions"));
 }
 
 TEST_CASE("damaged or mismatched solutions are refused with a message", "[io][solution]") {
   const auto p = fuzzyq::navigation_uniform_problem();
   const auto model = fuzzyq::compile_model(p);
-  const fuzzyq::SolverOptions o;
-  const auto r = fuzzyq::solve(model, fuzzyq::Variant::serial, o);
+  const auto r = fuzzyq::solve(model, fuzzyq::Variant::serial, {});
   const auto dir = fresh_dir("damaged");
-  fuzzyq::cli::save_solution(dir, p, "", o, {r});
+  fuzzyq::save_solution(dir, p, {r});
   const auto rewrite = [&](const std::string& from, const std::string& to) {
-    std::ifstream in(dir / "results.json");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string text = bytes(dir / "results.json");
     const auto at = text.find(from);
     REQUIRE(at != std::string::npos);
     text.replace(at, from.size(), to);
     std::ofstream(dir / "results.json") << text;
   };
-  using fuzzyq::cli::load_solution;
-  CHECK_THROWS_WITH(load_solution(dir, "parallel"), Contains("holds no 'parallel' variant"));
-  rewrite("\"format_version\": 1", "\"format_version\": 2");
-  CHECK_THROWS_WITH(load_solution(dir, ""), Contains("format_version 2 is not supported"));
+  using fuzzyq::load_solution;
+  CHECK_THROWS_WITH(load_solution(dir, p, "parallel"), Contains("holds no 'parallel' variant"));
   rewrite("\"format_version\": 2", "\"format_version\": 1");
+  CHECK_THROWS_WITH(load_solution(dir, p), Contains("format_version 1 is not supported"));
+  rewrite("\"format_version\": 1", "\"format_version\": 2");
   rewrite("\"goal_reward\": 10.0", "\"goal_reward\": 11.0");
-  CHECK_THROWS_WITH(load_solution(dir, ""), Contains("'problem_parameters' differ"));
+  CHECK_THROWS_WITH(load_solution(dir, p), Contains("model parameter 'goal_reward' is 11.0 there"));
   rewrite("\"goal_reward\": 11.0", "\"goal_reward\": 10.0");
-  rewrite("\"problem\": \"navigation-uniform\"", "\"problem\": \"navigation-varying\"");
-  CHECK_THROWS_WITH(load_solution(dir, ""), Contains("'centers' differ"));
-  rewrite("\"problem\": \"navigation-varying\"", "\"problem\": \"navigation-uniform\"");
-  CHECK_NOTHROW(load_solution(dir, ""));
+  CHECK_THROWS_WITH(load_solution(dir, fuzzyq::navigation_varying_problem()),
+                    Contains("model name"));
+  CHECK_NOTHROW(load_solution(dir, p));
+  rewrite("\"theta_file\": \"theta-serial.npy\"", "\"theta_file\": \"../theta-serial.npy\"");
+  CHECK_THROWS_WITH(load_solution(dir, p), Contains("is not a file name inside the solution"));
+  rewrite("\"theta_file\": \"../theta-serial.npy\"", "\"theta_file\": \"theta-serial.npy\"");
   fs::resize_file(dir / "theta-serial.npy", 1000);
-  CHECK_THROWS_WITH(load_solution(dir, ""), Contains("bytes of data"));
+  CHECK_THROWS_WITH(load_solution(dir, p), Contains("bytes of data"));
   std::ofstream(dir / "results.json") << "{ not json";
-  CHECK_THROWS_WITH(load_solution(dir, ""), Contains("not valid JSON"));
-  CHECK_THROWS_WITH(load_solution(fresh_dir("nothing"), ""), Contains("cannot open solution"));
+  CHECK_THROWS_WITH(load_solution(dir, p), Contains("not valid JSON"));
+  CHECK_THROWS_WITH(load_solution(fresh_dir("nothing"), p), Contains("cannot open"));
 }
 
 TEST_CASE("a saved compiled table solves to the same bits", "[io][table]") {
@@ -95,13 +150,14 @@ TEST_CASE("a saved compiled table solves to the same bits", "[io][table]") {
     co.layout = layout;
     const auto model = fuzzyq::compile_model(p, co);
     const auto dir = fresh_dir(std::string("table-") + std::string(to_string(layout)));
-    fuzzyq::cli::write_table(dir, p, "9,9,5,5", model, 0.0);
-    const auto loaded = fuzzyq::cli::read_table(dir, p, "9,9,5,5");
+    fuzzyq::write_table(dir, p, model);
+    const auto loaded = fuzzyq::read_table(dir, p);
     CHECK(loaded.layout() == layout);
     CHECK(loaded.bytes() == model.bytes());
     const fuzzyq::SolverOptions o{0.9, 0.01, 1000, 2};
     CHECK(fuzzyq::solve(loaded, fuzzyq::Variant::parallel, o).theta ==
           fuzzyq::solve(model, fuzzyq::Variant::parallel, o).theta);
-    CHECK_THROWS_WITH(fuzzyq::cli::read_table(dir, p, "9,9,5,6"), Contains("'grid'"));
+    const auto other = fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {9, 9, 5, 6});
+    CHECK_THROWS_WITH(fuzzyq::read_table(dir, other), Contains("'centers'"));
   }
 }

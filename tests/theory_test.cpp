@@ -119,7 +119,7 @@ TEST_CASE("parallel and serial reach the same fixed point, within their bounds",
     for (auto v : {fuzzyq::Variant::parallel, fuzzyq::Variant::serial}) {
       const fuzzyq::SolverOptions loose{0.9, 0.05, 100000, 2};
       const auto r = fuzzyq::solve(t, v, loose);
-      CHECK(max_abs_diff(r.theta, par.theta) <= r.error_bound(0.9) + 1e-9);
+      CHECK(max_abs_diff(r.theta, par.theta) <= r.error_bound() + 1e-9);
     }
     // theta* is a fixed point of PTF.
     CHECK(max_abs_diff(ptf(t, 0.9, par.theta), par.theta) <= 1e-10);
@@ -135,6 +135,7 @@ namespace {
 class ChainModel final : public fuzzyq::Model {
  public:
   ChainModel(int n, int goal) : n_(n), goal_(goal) {}
+  std::string name() const override { return "test-chain"; }
   std::size_t state_dim() const override { return 1; }
   std::size_t action_dim() const override { return 1; }
   fuzzyq::Box state_bounds() const override { return {{0.0}, {n_ - 1.0}}; }
@@ -174,7 +175,7 @@ TEST_CASE("an exactly representable Q-function is recovered (Proposition 4, epsi
         worst = std::max(worst, std::fabs(r.theta[static_cast<std::size_t>(s * 3 + a)] - q));
       }
     }
-    CHECK(worst <= r.error_bound(gamma) + 1e-12);
+    CHECK(worst <= r.error_bound() + 1e-12);
   }
 }
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "fuzzyq/navigation_problem.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
 namespace {

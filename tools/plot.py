@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
-"""Draws the paper's figures from the plot-data.json that `fuzzyq plot` writes; it computes nothing
-of the method itself.
+"""Draws a solution's figures from the plot-data.json that `fuzzyq plot` writes; it computes nothing
+of the method itself (every number comes from libfuzzyq).
 
     /usr/bin/python3 tools/plot.py OUT/plot-data.json OUT [--formats png,svg]
 
-Writes OUT/partition.*, OUT/policy.* and OUT/convergence.* (Debian's python3-matplotlib).
+Writes OUT/partition.*, OUT/policy.*, OUT/trajectories.* and OUT/convergence.* (Debian's
+python3-matplotlib).
 """
 import argparse
 import json
@@ -28,70 +29,131 @@ def save(fig, out, name, formats):
 
 
 def partition_figure(d, out, formats):
-    """Fig. 1: a 1-D triangular partition and the product of two of them."""
+    """Fig. 1: 1-D triangular partitions and, when few enough, their product sets."""
     p = d["partition"]
-    fig = plt.figure(figsize=(11, 4.2))
-    ax = fig.add_subplot(1, 2, 1)
+    surfaces = p.get("surfaces") or []
+    panels = len(p["dims"]) if not surfaces else 2
+    fig = plt.figure(figsize=(5.5 * panels, 4.2))
     styles = ["-", "--", ":", "-."]
-    for i, deg in enumerate(p["degrees"]):
-        ax.plot(p["x"], deg, styles[i % len(styles)], color="black", lw=1.5, label=f"set {i + 1}")
-    ax.set_xlabel(p["names"][0])
-    ax.set_ylabel("membership degree")
-    ax.set_title(f"triangular partition of {p['names'][0]}")
-    ax.legend(fontsize=8)
-    ax3 = fig.add_subplot(1, 2, 2, projection="3d")
-    X, Y = np.meshgrid(p["grid_x"], p["grid_y"])
-    cmaps = ["Greys", "Blues", "Greens", "Oranges", "Purples", "Reds", "YlOrBr", "BuGn", "PuRd"]
-    for k, z in enumerate(p["surfaces"]):
-        ax3.plot_surface(X, Y, np.array(z), cmap=cmaps[k % len(cmaps)], alpha=0.55, linewidth=0,
-                         rstride=2, cstride=2)
-    ax3.set_xlabel(p["names"][0])
-    ax3.set_ylabel(p["names"][1])
-    ax3.set_zlabel("degree")
-    ax3.set_title("product partition (eq. 13)")
+    for k, dim in enumerate(p["dims"][: (1 if surfaces else 2)]):
+        ax = fig.add_subplot(1, panels, k + 1)
+        for i, deg in enumerate(dim["degrees"]):
+            ax.plot(dim["x"], deg, styles[i % len(styles)], color="black", lw=1.2)
+        ax.plot(dim["centers"], [1.0] * len(dim["centers"]), "o", color="black", ms=3)
+        ax.set_xlabel(dim["name"])
+        ax.set_ylabel("membership degree")
+        kind = "periodic " if dim["periodic"] else ""
+        ax.set_title(f"{kind}triangular partition of {dim['name']} ({len(dim['centers'])} sets)")
+    if surfaces:
+        ax3 = fig.add_subplot(1, 2, 2, projection="3d")
+        X, Y = np.meshgrid(p["grid_x"], p["grid_y"])
+        cmaps = ["Greys", "Blues", "Greens", "Oranges", "Purples", "Reds", "YlOrBr", "BuGn", "PuRd"]
+        for k, z in enumerate(surfaces):
+            ax3.plot_surface(X, Y, np.array(z), cmap=cmaps[k % len(cmaps)], alpha=0.55, linewidth=0,
+                             rstride=2, cstride=2)
+        ax3.set_xlabel(p["dims"][0]["name"])
+        ax3.set_ylabel(p["dims"][1]["name"])
+        ax3.set_zlabel("degree")
+        ax3.set_title("product partition (eq. 13)")
     fig.tight_layout()
     save(fig, out, "partition", formats)
 
 
-def policy_figure(d, out, formats):
-    """Fig. 2 / Fig. 3: the zero-velocity policy slice and controlled trajectories."""
-    s = d["slice"]
+def shade_background(ax, s):
+    """The model's background field (the damping, the hill), where it varies."""
+    bg = s.get("background")
+    if not bg:
+        return False
+    v = np.array(bg["values"])
+    if np.ptp(v) <= 1e-9:
+        return False
     x0, x1, y0, y1 = s["bounds"]
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 5.6))
-    # Shade the damping landscape only where it varies (6.2); a uniform one (6.1) stays white.
-    varying = bool(s["damping"]) and np.ptp(np.array(s["damping"]["b"])) > 1e-9
-    for a in (ax, bx):
-        if varying:
-            b = np.array(s["damping"]["b"])
-            a.imshow(b, extent=(x0, x1, y0, y1), origin="lower", cmap="Greys", alpha=0.5,
-                     vmin=0, vmax=max(1.0, b.max() * 1.3))
-        a.set_xlim(x0 - 0.3, x1 + 0.3)
-        a.set_ylim(y0 - 0.3, y1 + 0.3)
-        a.set_aspect("equal")
-        a.set_xlabel("cx [m]")
-        a.set_ylabel("cy [m]")
-    smp = np.array(s["samples"])
-    scale = 0.22 * (x1 - x0) / np.sqrt(len(smp))
-    ax.plot(smp[:, 0], smp[:, 1], ".", color="0.4", ms=3)
-    for cx, cy, ux, uy in smp:
-        ax.plot([cx, cx + scale * ux], [cy, cy + scale * uy], color="0.35", lw=0.8)
-    cen = np.array(s["centers"])
-    ax.plot(cen[:, 0], cen[:, 1], "o", color="black", ms=4.5)
-    for cx, cy, ux, uy in cen:
-        ax.plot([cx, cx + scale * ux], [cy, cy + scale * uy], color="black", lw=2.2)
-    title = "interpolated policy at zero velocity"
-    ax.set_title(title + (" (darker: more damping)" if varying else ""))
+    ax.imshow(v, extent=(x0, x1, y0, y1), origin="lower", cmap="Greys", alpha=0.35, aspect="auto")
+    return True
+
+
+def policy_figure(d, out, formats):
+    """Fig. 2 / Fig. 3: the interpolated policy on the model's slice, and controlled trajectories."""
+    s = d["slice"]
+    ax_i, ay_i = s["x_axis"], s["y_axis"]
+    labels = d["state_labels"]
+    x0, x1, y0, y1 = s["bounds"]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 5.4))
+    smp = s["samples"]
+    xs = np.array([p["x"] for p in smp])
+    ys = np.array([p["y"] for p in smp])
+    us = np.array([p["u"] for p in smp])
+    cen = s["centers"]
+    cx = np.array([p["x"] for p in cen])
+    cy = np.array([p["y"] for p in cen])
+    shaded = False
+    if us.shape[1] == 2:
+        shaded = shade_background(ax, s)
+        scale = 0.22 * (x1 - x0) / np.sqrt(len(smp))
+        yscale = 0.22 * (y1 - y0) / np.sqrt(len(smp))
+        for x, y, u in zip(xs, ys, us):
+            ax.plot([x, x + scale * u[0]], [y, y + yscale * u[1]], color="0.35", lw=0.8)
+        ax.plot(cx, cy, "o", color="black", ms=4)
+        cu = np.array([p["u"] for p in cen])
+        for x, y, u in zip(cx, cy, cu):
+            ax.plot([x, x + scale * u[0]], [y, y + yscale * u[1]], color="black", lw=2)
+        ax.set_title("interpolated policy (arrows: " + ", ".join(d["action_labels"]) + ")")
+    else:
+        n = int(round(np.sqrt(len(smp))))
+        grid = us[:, 0].reshape(n, n).T  # samples run y fastest
+        mesh = ax.pcolormesh(np.unique(xs), np.unique(ys), grid, shading="nearest", cmap="coolwarm")
+        fig.colorbar(mesh, ax=ax, label=d["action_labels"][0])
+        ax.plot(cx, cy, ".", color="black", ms=3)
+        ax.set_title("interpolated policy (dots: the centers)")
+    shade_background(bx, s)
     shades = np.linspace(0.0, 0.65, max(2, len(d["trajectories"])))
     for k, traj in enumerate(d["trajectories"]):
-        t = np.array(traj)
+        t = np.array(traj["states"])
         c = str(shades[k])
-        bx.plot(t[:, 0], t[:, 1], "-", color=c, lw=1)
-        bx.plot(t[:, 0], t[:, 1], ".", color=c, ms=3)
-        bx.plot(t[0, 0], t[0, 1], "s", color=c, ms=5)
-    bx.set_title("controlled trajectories from rest")
-    fig.suptitle(f"{d['problem']}: gamma {d['gamma']}, delta {d['delta']}")
+        bx.plot(t[:, ax_i], t[:, ay_i], "-", color=c, lw=1)
+        bx.plot(t[0, ax_i], t[0, ay_i], "s", color=c, ms=5)
+        bx.plot(t[-1, ax_i], t[-1, ay_i], "o", color=c, ms=4, mfc="white")
+    bx.set_title("controlled trajectories (square: start, circle: end)")
+    px, py = 0.03 * (x1 - x0), 0.03 * (y1 - y0)
+    for a in (ax, bx):
+        a.set_xlim(x0 - px, x1 + px)
+        a.set_ylim(y0 - py, y1 + py)
+        a.set_xlabel(labels[ax_i])
+        a.set_ylabel(labels[ay_i])
+    at = [f"{labels[k]} = {v:g}" for k, v in enumerate(s["at"]) if k not in (ax_i, ay_i)]
+    note = (" (" + ", ".join(at) + ")") if at else ""
+    bg = s.get("background")
+    if shaded and bg:
+        note += f"; shaded: {bg['label']}"
+    fig.suptitle(f"{d['problem']}: gamma {d['gamma']}, delta {d['delta']}{note}")
     fig.tight_layout()
     save(fig, out, "policy", formats)
+
+
+def trajectories_figure(d, out, formats):
+    """Every state component and action over time, for each trajectory."""
+    labels = d["state_labels"] + d["action_labels"]
+    fig, axes = plt.subplots(len(labels), 1, figsize=(8, 1.9 * len(labels)), sharex=True,
+                             squeeze=False)
+    shades = np.linspace(0.0, 0.65, max(2, len(d["trajectories"])))
+    ts = d["sample_time"]
+    for k, traj in enumerate(d["trajectories"]):
+        x = np.array(traj["states"])
+        t = np.arange(len(x)) * ts
+        c = str(shades[k])
+        for i in range(x.shape[1]):
+            axes[i, 0].plot(t, x[:, i], color=c, lw=1)
+        if traj["actions"]:
+            u = np.array(traj["actions"])
+            for j in range(u.shape[1]):
+                axes[x.shape[1] + j, 0].step(t[:-1], u[:, j], where="post", color=c, lw=1)
+    for a, label in zip(axes[:, 0], labels):
+        a.set_ylabel(label)
+        a.grid(True, alpha=0.3)
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle(f"{d['problem']}: closed-loop trajectories of the interpolated policy")
+    fig.tight_layout()
+    save(fig, out, "trajectories", formats)
 
 
 def convergence_figure(d, out, formats):
@@ -126,6 +188,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     partition_figure(d, a.out, formats)
     policy_figure(d, a.out, formats)
+    trajectories_figure(d, a.out, formats)
     convergence_figure(d, a.out, formats)
 
 

@@ -7,6 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libtbb-dev libspdlog-dev libfmt-dev libboost-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libtomlplusplus-dev libmuparser-dev
   catch2 libbenchmark-dev
   python3 python3-numpy python3-scipy python3-matplotlib
 )

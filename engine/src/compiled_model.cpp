@@ -2,6 +2,9 @@
 #include "fuzzyq/compiled_model.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <functional>
+#include <numeric>
 #include <stdexcept>
 
 namespace fuzzyq {
@@ -31,6 +34,21 @@ Layout parse_layout(std::string_view text) {
   if (text == "stencil") return Layout::stencil;
   throw std::invalid_argument(
       fmt::format("unknown layout '{}' (known: csr, csr-float, stencil)", text));
+}
+
+CompiledModel::CompiledModel(Table table, GridShape shape)
+    : table_(std::move(table)), shape_(std::move(shape)) {
+  if (shape_.states.empty()) shape_.states = {states()};
+  if (shape_.actions.empty()) shape_.actions = {actions()};
+  const auto product = [](const std::vector<std::size_t>& v) {
+    return std::accumulate(v.begin(), v.end(), std::size_t{1}, std::multiplies<>());
+  };
+  if (product(shape_.states) != states() || product(shape_.actions) != actions()) {
+    throw std::invalid_argument(
+        fmt::format("grid shape ({}) x ({}) does not match a table of {} states x {} actions",
+                    fmt::join(shape_.states, ", "), fmt::join(shape_.actions, ", "), states(),
+                    actions()));
+  }
 }
 
 std::size_t CompiledModel::states() const {

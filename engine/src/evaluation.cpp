@@ -27,6 +27,7 @@ PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
                                  const std::vector<std::vector<double>>& starts,
                                  const EvaluationOptions& options) {
   PolicyEvaluation ev;
+  ev.has_goal = model.has_goal();
   ev.horizon = horizon_for_precision(options.epsilon, options.gamma, model.max_abs_reward());
   ev.starts.resize(starts.size());
   detail::run_with_threads(options.threads, [&] {
@@ -36,24 +37,34 @@ PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
       out.x0 = starts[s];
       out.discounted_return = t.discounted_return;
       out.terminated = t.terminated;
-      const auto hit =
-          std::find_if(t.rewards.begin(), t.rewards.end(), [](double r) { return r > 0.0; });
-      out.reached_goal = hit != t.rewards.end();
-      out.steps_to_goal = out.reached_goal ? static_cast<std::size_t>(hit - t.rewards.begin()) : 0;
+      out.steps = t.steps();
+      if (model.has_goal()) {
+        const std::size_t d = t.state_dim;
+        for (std::size_t k = 0; k <= t.steps(); ++k) {
+          if (model.in_goal(std::span<const double>(t.states.data() + k * d, d))) {
+            out.reached_goal = true;
+            out.steps_to_goal = k;
+            break;
+          }
+        }
+      }
     });
   });
   if (!starts.empty()) {
     double sum = 0.0;
-    std::size_t reached = 0;
+    std::size_t reached = 0, terminated = 0;
     ev.min_return = ev.max_return = ev.starts[0].discounted_return;
     for (const StartOutcome& o : ev.starts) {  // in start order: the same sum on any thread count
       sum += o.discounted_return;
       ev.min_return = std::min(ev.min_return, o.discounted_return);
       ev.max_return = std::max(ev.max_return, o.discounted_return);
       reached += o.reached_goal ? 1 : 0;
+      terminated += o.terminated ? 1 : 0;
     }
-    ev.mean_return = sum / static_cast<double>(starts.size());
-    ev.fraction_reaching_goal = static_cast<double>(reached) / static_cast<double>(starts.size());
+    const auto n = static_cast<double>(starts.size());
+    ev.mean_return = sum / n;
+    ev.fraction_reaching_goal = static_cast<double>(reached) / n;
+    ev.fraction_terminated = static_cast<double>(terminated) / n;
   }
   return ev;
 }

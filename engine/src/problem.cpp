@@ -24,11 +24,11 @@ void validate(const Problem& problem) {
 
 Problem with_uniform_grid(Problem problem, const std::vector<std::size_t>& counts) {
   validate(problem);
-  const Box bounds = problem.model->state_bounds();
-  if (counts.size() != problem.model->state_dim()) {
+  const ProductPartition& old = problem.partition;
+  if (counts.size() != old.dims()) {
     throw std::invalid_argument(
         fmt::format("problem '{}' has {} state dimensions but the grid gives {} counts",
-                    problem.name, problem.model->state_dim(), counts.size()));
+                    problem.name, old.dims(), counts.size()));
   }
   std::vector<TriangularPartition> dims;
   for (std::size_t k = 0; k < counts.size(); ++k) {
@@ -36,10 +36,26 @@ Problem with_uniform_grid(Problem problem, const std::vector<std::size_t>& count
       throw std::invalid_argument(
           fmt::format("grid count {} for dimension {} must be at least 2", counts[k], k));
     }
-    dims.push_back(TriangularPartition::uniform(bounds.lower[k], bounds.upper[k], counts[k]));
+    const TriangularPartition& d = old.dim(k);
+    const double lo = d.centers().front();
+    if (d.is_periodic()) {
+      std::vector<double> c = linspace(lo, lo + d.period(), counts[k] + 1);
+      c.pop_back();  // lo + period is lo again
+      dims.push_back(TriangularPartition::periodic(std::move(c), d.period()));
+    } else {
+      dims.push_back(TriangularPartition::uniform(lo, d.centers().back(), counts[k]));
+    }
   }
   problem.partition = ProductPartition(std::move(dims));
   return problem;
+}
+
+GridShape grid_shape(const Problem& problem) {
+  GridShape shape;
+  for (std::size_t k = 0; k < problem.partition.dims(); ++k)
+    shape.states.push_back(problem.partition.dim(k).size());
+  for (const auto& values : problem.actions.values()) shape.actions.push_back(values.size());
+  return shape;
 }
 
 }  // namespace fuzzyq

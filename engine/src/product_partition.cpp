@@ -57,21 +57,21 @@ std::size_t ProductPartition::membership(std::span<const double> x, std::span<st
   degree[0] = 1.0;
   for (std::size_t k = 0; k < dims_.size(); ++k) {
     const Bracket b = dims_[k].bracket(x[k]);
-    const auto base = static_cast<std::int32_t>(b.lower * strides_[k]);
-    const auto step = static_cast<std::int32_t>(strides_[k]);
+    const auto lo = static_cast<std::int32_t>(b.lower * strides_[k]);
+    const auto hi = static_cast<std::int32_t>(b.upper * strides_[k]);
     const double w_hi = b.upper_weight;
     const double w_lo = 1.0 - w_hi;
     std::size_t next = count;
     if (w_hi != 0.0) {
       for (std::size_t m = 0; m < count; ++m) {
-        index[next] = index[m] + base + step;
+        index[next] = index[m] + hi;
         degree[next] = degree[m] * w_hi;
         ++next;
       }
     }
     if (w_lo != 0.0) {
       for (std::size_t m = 0; m < count; ++m) {
-        index[m] += base;
+        index[m] += lo;
         degree[m] *= w_lo;
       }
     } else {

@@ -39,10 +39,37 @@ Variant parse_variant(std::string_view text) {
 
 namespace {
 
+// Index order of a grid with the first dimension fastest, as C indices (last dimension fastest).
+std::vector<std::int32_t> first_fastest(const std::vector<std::size_t>& counts) {
+  std::size_t total = 1;
+  for (std::size_t n : counts) total *= n;
+  std::vector<std::size_t> strides(counts.size(), 1);
+  for (std::size_t k = counts.size(); k-- > 1;) strides[k - 1] = strides[k] * counts[k];
+  std::vector<std::int32_t> order(total);
+  for (std::size_t m = 0; m < total; ++m) {
+    std::size_t rest = m, c = 0;
+    for (std::size_t k = 0; k < counts.size(); ++k) {
+      c += (rest % counts[k]) * strides[k];
+      rest /= counts[k];
+    }
+    order[m] = static_cast<std::int32_t>(c);
+  }
+  return order;
+}
+
 template <class Table>
 SolveResult solve_table(const Table& table, Variant variant, const SolverOptions& options,
-                        const IterationObserver& observer) {
+                        const IterationObserver& observer, const GridShape* shape) {
   validate(options);
+  SerialVisit visit;
+  if (variant == Variant::serial && options.serial_order != SerialOrder::c) {
+    if (shape == nullptr) {
+      throw std::invalid_argument(
+          "the serial variant's MATLAB order needs the grid's shape: solve a CompiledModel");
+    }
+    visit = serial_visit(options.serial_order, *shape);
+  }
+  const kernels::VisitOrder order{visit.states, visit.actions};
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const auto view = table.view();
@@ -50,6 +77,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
 
   SolveResult result;
   result.variant = variant;
+  result.options = options;
   result.states = table.states();
   result.actions = m;
   result.threads = variant == Variant::parallel ? detail::resolve_threads(options.threads) : 1;
@@ -68,11 +96,11 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     double change = 0.0;
     if constexpr (std::is_same_v<Table, StencilTable>) {
       if (variant == Variant::serial)
-        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout);
+        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, order);
       change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), layout);
     } else {
       if (variant == Variant::serial)
-        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span());
+        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), order);
       change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span());
     }
     theta.swap(spare);
@@ -112,13 +140,20 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
 SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptions& options,
                   const IterationObserver& observer) {
   return std::visit(
-      [&](const auto& table) { return solve_table(table, variant, options, observer); },
+      [&](const auto& table) {
+        return solve_table(table, variant, options, observer, &model.shape());
+      },
       model.table());
 }
 
 SolveResult solve(const TransitionTable& table, Variant variant, const SolverOptions& options,
                   const IterationObserver& observer) {
-  return solve_table(table, variant, options, observer);
+  return solve_table(table, variant, options, observer, nullptr);
+}
+
+SerialVisit serial_visit(SerialOrder order, const GridShape& shape) {
+  if (order == SerialOrder::c) return {};
+  return {first_fastest(shape.states), first_fastest(shape.actions)};
 }
 
 }  // namespace fuzzyq

@@ -7,8 +7,18 @@
 
 namespace fuzzyq {
 
+std::string_view to_string(SerialOrder order) noexcept {
+  return order == SerialOrder::c ? "c" : "matlab";
+}
+
+SerialOrder parse_serial_order(std::string_view text) {
+  if (text == "c") return SerialOrder::c;
+  if (text == "matlab") return SerialOrder::matlab;
+  throw std::invalid_argument(fmt::format("unknown serial order '{}' (known: c, matlab)", text));
+}
+
 void validate(const SolverOptions& o) {
-  if (!(o.gamma >= 0.0 && o.gamma < 1.0)) {
+  if (!(o.gamma >= 0.0 && o.gamma < 1.0)) {  // also refuses NaN
     throw std::invalid_argument(fmt::format("gamma = {} is outside [0, 1)", o.gamma));
   }
   if (!(o.delta > 0.0) || !std::isfinite(o.delta)) {

@@ -141,23 +141,43 @@ StencilTable build_stencil(const ModelSamples& s, const ProductPartition& part, 
         "the stencil layout supports at most {} dimensions, got {}", kernels::kMaxStencilDims, d));
   }
   const std::size_t rows = s.rows();
-  std::vector<std::int64_t> strides(d);
-  for (std::size_t k = 0; k < d; ++k) strides[k] = static_cast<std::int64_t>(part.stride(k));
+  std::vector<std::int64_t> strides(d), wrap_strides;
+  bool periodic = false;
+  for (std::size_t k = 0; k < d; ++k) {
+    strides[k] = static_cast<std::int64_t>(part.stride(k));
+    periodic = periodic || part.dim(k).is_periodic();
+  }
+  if (periodic) {
+    // The seam cell's upper corner is center 0 again, n - 1 centers below its lower one.
+    for (std::size_t k = 0; k < d; ++k) {
+      wrap_strides.push_back(-static_cast<std::int64_t>(part.dim(k).size() - 1) * strides[k]);
+    }
+  }
   std::vector<std::int32_t> base(rows);
   std::vector<double> frac(rows * d);
+  std::vector<std::uint8_t> wrap(periodic ? rows : 0);
+  std::atomic<bool> any_wrap{false};
   parallel_rows(threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
+    bool wrapped = false;
     for (std::size_t r = range.begin(); r != range.end(); ++r) {
       std::size_t b = 0;
+      unsigned mask = 0;
       for (std::size_t k = 0; k < d; ++k) {
         const Bracket br = part.dim(k).bracket(s.next[r * d + k]);
         b += br.lower * part.stride(k);
         frac[r * d + k] = br.upper_weight;
+        if (br.upper < br.lower) mask |= 1U << k;
       }
       base[r] = static_cast<std::int32_t>(b);
+      if (periodic) wrap[r] = static_cast<std::uint8_t>(mask);
+      wrapped = wrapped || mask != 0;
     }
+    if (wrapped) any_wrap = true;
   });
+  if (!any_wrap) wrap.clear();
   return StencilTable(s.states, s.actions, std::move(strides), std::move(base), std::move(frac),
-                      s.reward, s.any_terminal ? s.terminal : std::vector<std::uint8_t>{});
+                      s.reward, s.any_terminal ? s.terminal : std::vector<std::uint8_t>{},
+                      std::move(wrap_strides), std::move(wrap));
 }
 
 Layout auto_layout(const Problem& problem) {
@@ -178,7 +198,7 @@ MemoryEstimate estimate_memory(const Problem& problem, Layout layout) {
       break;
     }
     case Layout::stencil:
-      table = rows * (per_row_common + sizeof(std::int32_t) + d * sizeof(double));
+      table = rows * (per_row_common + sizeof(std::int32_t) + d * sizeof(double) + 1);
       break;
   }
   const std::size_t samples = rows * (d * sizeof(double) + per_row_common);
@@ -197,16 +217,17 @@ CompiledModel compile_model(const Problem& problem, const CompileOptions& option
   const auto start = Clock::now();
   const ModelSamples samples = sample_model(problem, options);
   const double model_s = seconds_since(start);
+  const GridShape shape = grid_shape(problem);
   CompiledModel compiled = [&]() -> CompiledModel {
     switch (layout) {
       case Layout::csr:
-        return CompiledModel(build_csr<double>(samples, problem.partition, options.threads));
+        return CompiledModel(build_csr<double>(samples, problem.partition, options.threads), shape);
       case Layout::csr_float:
-        return CompiledModel(build_csr<float>(samples, problem.partition, options.threads));
+        return CompiledModel(build_csr<float>(samples, problem.partition, options.threads), shape);
       case Layout::stencil:
         break;
     }
-    return CompiledModel(build_stencil(samples, problem.partition, options.threads));
+    return CompiledModel(build_stencil(samples, problem.partition, options.threads), shape);
   }();
   spdlog::info(
       "compiled {} rows into {:.1f} MiB ({:.1f} bytes per row) in {:.3f} s ({:.3f} s in the "

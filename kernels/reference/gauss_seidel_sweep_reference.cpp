@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Algorithm 2's loop as written: each entry is overwritten as soon as it is computed.
+// Algorithm 2's loop as written: each entry is overwritten as soon as it is computed, in the
+// given order of states and actions.
 #include <cmath>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
@@ -9,29 +10,35 @@ namespace fuzzyq::kernels {
 
 namespace {
 template <class Table>
-double gauss_seidel(const Table& table, std::size_t actions, double gamma,
-                    std::span<double> theta) {
+double gauss_seidel(const Table& table, std::size_t actions, double gamma, std::span<double> theta,
+                    const VisitOrder& order) {
+  const std::size_t states = table.rows() / actions;
   double change = 0.0;
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    const double value = reference::row_value(table, actions, gamma, theta.data(), r);
-    change = std::fmax(change, std::fabs(value - theta[r]));
-    theta[r] = value;
+  for (std::size_t s = 0; s < states; ++s) {
+    const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
+    for (std::size_t a = 0; a < actions; ++a) {
+      const std::size_t j = order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a]);
+      const std::size_t r = i * actions + j;
+      const double value = reference::row_value(table, actions, gamma, theta.data(), r);
+      change = std::fmax(change, std::fabs(value - theta[r]));
+      theta[r] = value;
+    }
   }
   return change;
 }
 }  // namespace
 
 double gauss_seidel_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
-                                    std::span<double> theta) {
-  return gauss_seidel(t, actions, gamma, theta);
+                                    std::span<double> theta, const VisitOrder& order) {
+  return gauss_seidel(t, actions, gamma, theta, order);
 }
 double gauss_seidel_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
-                                    std::span<double> theta) {
-  return gauss_seidel(t, actions, gamma, theta);
+                                    std::span<double> theta, const VisitOrder& order) {
+  return gauss_seidel(t, actions, gamma, theta, order);
 }
 double gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
-                                    std::span<double> theta) {
-  return gauss_seidel(t, actions, gamma, theta);
+                                    std::span<double> theta, const VisitOrder& order) {
+  return gauss_seidel(t, actions, gamma, theta, order);
 }
 
 }  // namespace fuzzyq::kernels

@@ -46,7 +46,7 @@ inline double row_value(const StencilView& table, std::size_t actions, double ga
     for (std::size_t k = 0; k < d; ++k) {
       const bool upper = (c >> (d - 1 - k)) & 1U;
       const double f = table.frac[r * d + k];
-      i += upper ? table.strides[k] : 0;
+      i += upper ? table.step(r, k) : 0;
       w *= upper ? f : 1.0 - f;
     }
     index[c] = static_cast<std::size_t>(i);

@@ -85,13 +85,14 @@ template <std::size_t D>
 inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* index,
                             double* weight) noexcept {
   const double* f = t.frac.data() + r * D;
+  const std::uint8_t wrap = t.wrap_mask(r);
   index[0] = t.base[r];
   weight[0] = 1.0;
   std::size_t n = 1;
   for (std::size_t k = 0; k < D; ++k) {
     const double hi = f[k];
     const double lo = 1.0 - hi;
-    const std::int64_t step = t.strides[k];
+    const std::int64_t step = ((wrap >> k) & 1U) != 0 ? t.wrap_strides[k] : t.strides[k];
     for (std::size_t c = n;
          c-- > 0;) {  // backwards, so that 2c and 2c + 1 overwrite only done slots
       index[2 * c + 1] = index[c] + step;

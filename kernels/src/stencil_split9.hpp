@@ -196,7 +196,9 @@ inline double with_split9(const StencilView& t, std::size_t actions, double gamm
                           F&& f) {
   if (preferred_theta_layout(t, actions) != ThetaLayout::split9) {
     throw std::invalid_argument(
-        std::string(who) + ": split9 needs 9 actions, 3 to 8 dimensions and a last stride of 1");
+        std::string(who) +
+        ": split9 needs 9 actions, 3 to 8 dimensions, a last stride of 1 and no row across a "
+        "periodic seam");
   }
   return with_dims(t.dims, [&]<std::size_t D>() {
     if constexpr (D < 3) {

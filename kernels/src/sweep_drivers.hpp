@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <span>
 
+#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "row_backup.hpp"
 
 namespace fuzzyq::kernels::detail {
@@ -38,13 +39,25 @@ double jacobi_rows(std::size_t rows, std::size_t actions, std::span<const double
 
 template <class Row>
 double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double> theta,
-                         const Row& row) {
+                         const Row& row, const VisitOrder& order) {
   ActionScratch acc(actions);
   double change = 0.0;
-  for (std::size_t r = 0; r < rows; ++r) {
+  const auto update = [&](std::size_t r) {
     const double value = row(theta.data(), r, acc.data());
     change = std::max(change, abs_diff(value, theta[r]));
     theta[r] = value;
+  };
+  if (order.states.empty() && order.actions.empty()) {
+    for (std::size_t r = 0; r < rows; ++r) update(r);
+    return change;
+  }
+  const std::size_t states = rows / actions;
+  for (std::size_t s = 0; s < states; ++s) {
+    const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
+    for (std::size_t a = 0; a < actions; ++a) {
+      update(i * actions +
+             (order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a])));
+    }
   }
   return change;
 }
@@ -67,10 +80,13 @@ double jacobi_state_blocks(std::size_t states, const Block& block) {
 // split position of row (i, j) is computed without a division: 8 i + j for j < 8, 8 N + i for
 // j = 8. `row(theta, r)` returns the new value of row r = 9 i + j.
 template <class Row>
-double gauss_seidel_states9(std::size_t states, std::span<double> theta, const Row& row) {
+double gauss_seidel_states9(std::size_t states, std::span<double> theta, const Row& row,
+                            const VisitOrder& order) {
   double change = 0.0;
-  for (std::size_t i = 0; i < states; ++i) {
-    for (std::size_t j = 0; j < 9; ++j) {
+  for (std::size_t s = 0; s < states; ++s) {
+    const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
+    for (std::size_t a = 0; a < 9; ++a) {
+      const std::size_t j = order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a]);
       const double value = row(theta.data(), 9 * i + j);
       const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;
       change = std::max(change, abs_diff(value, theta[at]));

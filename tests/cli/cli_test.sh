@@ -139,7 +139,7 @@ PY
   plot_outputs)
     solve_small
     "$fuzzyq" --quiet plot --solution solved --out figs --samples 9
-    for f in partition policy convergence; do
+    for f in partition policy trajectories convergence; do
       for ext in png svg; do
         [ -s "figs/$f.$ext" ] || fail "figs/$f.$ext is missing or empty"
       done
@@ -149,7 +149,7 @@ PY
     ;;
   bad_solution)
     solve_small
-    sed -i 's/"format_version": 1/"format_version": 99/' solved/results.json
+    sed -i 's/"format_version": 2/"format_version": 99/' solved/results.json
     expect_error "format_version 99 is not supported" evaluate --solution solved --out out/e.json ;;
   bad_solution_mismatch)
     solve_small
@@ -158,13 +158,13 @@ import json
 d = json.load(open("solved/results.json")); d["centers"][0][1] = -2.5
 json.dump(d, open("solved/results.json", "w"))
 PY
-    expect_error "'centers' differ from those of problem 'navigation-uniform'" \
+    expect_error "its 'centers' is \[\[-5.0,-2.5,.*but problem 'navigation-uniform' has \[\[-5.0,-2.0," \
       simulate --solution solved --x0 1,1,0,0 --out out/t.csv ;;
   table_reuse)
     "$fuzzyq" --quiet solve --save-table --out first >/dev/null
     "$fuzzyq" --quiet solve --table first/table --gamma 0.95 --out second | tee table.txt
     grep -Eq '^iterations +136 +132$' table.txt || fail "re-solve at gamma 0.95 changed"
-    expect_error "its 'problem' \(\"navigation-uniform\"\) differs" \
+    expect_error "its model name is \"navigation-uniform\", but problem 'navigation-varying' has" \
       solve --problem navigation-varying --table first/table --out out ;;
   *) fail "unknown case $case_name" ;;
 esac

@@ -5,9 +5,7 @@ add_library(fuzzyq_cli_lib STATIC
   logging.cpp
   policy_source.cpp
   problem_args.cpp
-  results_json.cpp
-  solution_files.cpp
-  table_files.cpp)
+  results_json.cpp)
 target_include_directories(fuzzyq_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fuzzyq_cli_lib PUBLIC fuzzyq::fuzzyq CLI11::CLI11 nlohmann_json::nlohmann_json
                       spdlog::spdlog PRIVATE fuzzyq_flags)
@@ -17,6 +15,7 @@ add_executable(fuzzyq_cli
   compile_command.cpp
   evaluate_command.cpp
   plot_command.cpp
+  problems_command.cpp
   simulate_command.cpp
   solve_command.cpp)
 set_target_properties(fuzzyq_cli PROPERTIES OUTPUT_NAME fuzzyq)

@@ -5,9 +5,10 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 
+#include "fuzzyq/table_files.hpp"
 #include "problem_args.hpp"
-#include "table_files.hpp"
 
 namespace fuzzyq::cli {
 
@@ -20,14 +21,14 @@ struct CompileArgs {
 };
 
 void run_compile(const CompileArgs& args) {
-  const Problem problem = build_problem(args.problem);
+  const ProblemDefinition def = resolve_problem(args.problem.choice);
   const CompileOptions options = compile_options(args.problem, args.threads);
   const auto start = std::chrono::steady_clock::now();
-  const CompiledModel model = compile_model(problem, options);
+  const CompiledModel model = compile_model(def.problem, options);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  write_table(args.out, problem, args.problem.grid, model, seconds);
+  write_table(args.out, def.problem, model, nlohmann::json{{"seconds", seconds}}.dump());
   spdlog::info("wrote {}", (args.out / "table.json").string());
 }
 

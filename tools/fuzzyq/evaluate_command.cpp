@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli_parse.hpp"
@@ -21,11 +22,11 @@ namespace {
 
 struct EvaluateArgs {
   PolicySourceArgs source;
-  std::string starts_grid = "5,5,1,1";
+  std::string starts_grid;  // empty: 5 per dimension
   std::vector<std::string> x0;
   std::string policy = "both";
   double epsilon = 0.01;
-  double gamma = -1.0;  // < 0: the solution's gamma, else 0.98
+  std::optional<double> gamma;  // unset: the solution's, else the problem's
   int threads = 0;
   std::filesystem::path out = "evaluation.json";
   std::filesystem::path csv;
@@ -36,7 +37,9 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
   for (const StartOutcome& o : ev.starts) {
     starts.push_back({{"x0", o.x0},
                       {"return", o.discounted_return},
-                      {"reached_goal", o.reached_goal},
+                      {"steps", o.steps},
+                      {"terminated", o.terminated},
+                      {"reached_goal", ev.has_goal ? nlohmann::json(o.reached_goal) : nullptr},
                       {"steps_to_goal", o.reached_goal ? nlohmann::json(o.steps_to_goal) : nullptr},
                       {"time_to_goal",
                        o.reached_goal ? nlohmann::json(o.steps_to_goal * sample_time) : nullptr}});
@@ -46,7 +49,10 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
            {{"mean_return", ev.mean_return},
             {"min_return", ev.min_return},
             {"max_return", ev.max_return},
-            {"fraction_reaching_goal", ev.fraction_reaching_goal},
+            {"has_goal", ev.has_goal},
+            {"fraction_reaching_goal",
+             ev.has_goal ? nlohmann::json(ev.fraction_reaching_goal) : nullptr},
+            {"fraction_terminated", ev.fraction_terminated},
             {"starts", ev.starts.size()}}},
           {"starts", starts}};
 }
@@ -60,10 +66,8 @@ void run_evaluate(const EvaluateArgs& args) {
         fmt::format("--policy '{}' is not one of crisp, interpolated, both", args.policy));
   }
   const PolicySource source = load_policy_source(args.source);
-  const Problem& problem = source.problem;
-  const double gamma = args.gamma >= 0.0             ? args.gamma
-                       : source.solution.is_object() ? source.solution.at("gamma").get<double>()
-                                                     : 0.98;
+  const Problem& problem = source.definition.problem;
+  const double gamma = args.gamma.value_or(source.definition.options.gamma);
   if (!(gamma >= 0.0 && gamma < 1.0))
     throw UsageError(fmt::format("--gamma {} is outside [0, 1)", gamma));
 
@@ -72,9 +76,11 @@ void run_evaluate(const EvaluateArgs& args) {
     starts.push_back(parse_numbers(text, "--x0", problem.model->state_dim()));
   }
   if (starts.empty()) {
-    starts = grid_of_starts(
-        problem.model->state_bounds(),
-        parse_counts(args.starts_grid, "--starts-grid", problem.model->state_dim(), 1));
+    const std::size_t d = problem.model->state_dim();
+    const std::vector<std::size_t> counts =
+        args.starts_grid.empty() ? std::vector<std::size_t>(d, 5)
+                                 : parse_counts(args.starts_grid, "--starts-grid", d, 1);
+    starts = grid_of_starts(problem.model->state_bounds(), counts);
   }
   const std::vector<std::string> kinds = args.policy == "both"
                                              ? std::vector<std::string>{"crisp", "interpolated"}
@@ -85,7 +91,7 @@ void run_evaluate(const EvaluateArgs& args) {
   doc["epsilon"] = args.epsilon;
   doc["policies"] = nlohmann::json::object();
   std::ostringstream csv;
-  csv << fmt::format("policy,start,{},return,reached_goal,time_to_goal\n",
+  csv << fmt::format("policy,start,{},return,terminated,reached_goal,time_to_goal\n",
                      fmt::join(problem.model->state_names(), ","));
   fmt::print("{:<14}{:>10}{:>14}{:>14}{:>14}{:>16}\n", "policy", "starts", "mean return",
              "min return", "max return", "reach the goal");
@@ -94,13 +100,15 @@ void run_evaluate(const EvaluateArgs& args) {
     const PolicyEvaluation ev =
         evaluate_policy(*problem.model, *policy, starts, {gamma, args.epsilon, args.threads});
     doc["policies"][kind] = evaluation_json(ev, problem.model->sample_time());
-    fmt::print("{:<14}{:>10}{:>14.4f}{:>14.4f}{:>14.4f}{:>15.1f}%\n", kind, ev.starts.size(),
-               ev.mean_return, ev.min_return, ev.max_return, 100.0 * ev.fraction_reaching_goal);
+    fmt::print("{:<14}{:>10}{:>14.4f}{:>14.4f}{:>14.4f}{:>16}\n", kind, ev.starts.size(),
+               ev.mean_return, ev.min_return, ev.max_return,
+               ev.has_goal ? fmt::format("{:.1f}%", 100.0 * ev.fraction_reaching_goal)
+                           : std::string("no goal set"));
     for (std::size_t s = 0; s < ev.starts.size(); ++s) {
       const StartOutcome& o = ev.starts[s];
       csv << fmt::format(
-          "{},{},{:.17g},{:.17g},{},{}\n", kind, s, fmt::join(o.x0, ","), o.discounted_return,
-          o.reached_goal ? 1 : 0,
+          "{},{},{:.17g},{:.17g},{},{},{}\n", kind, s, fmt::join(o.x0, ","), o.discounted_return,
+          o.terminated ? 1 : 0, ev.has_goal ? (o.reached_goal ? "1" : "0") : "",
           o.reached_goal ? fmt::format("{:.10g}", o.steps_to_goal * problem.model->sample_time())
                          : std::string());
     }
@@ -121,13 +129,16 @@ void add_evaluate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("evaluate", "Evaluate the crisp and interpolated policies");
   add_policy_source_options(*cmd, args->source);
   cmd->add_option("--starts-grid", args->starts_grid,
-                  "Starts evenly spaced over the state bounds, per dimension (1: the middle)")
-      ->capture_default_str();
-  cmd->add_option("--x0", args->x0, "Explicit starts cx,cy,vx,vy instead of the grid");
+                  "Starts evenly spaced over the state bounds, a count per dimension (1: the "
+                  "middle; default 5 each)");
+  cmd->add_option("--x0", args->x0,
+                  "Explicit starts instead of the grid, components comma-separated in the "
+                  "problem's order");
   cmd->add_option("--policy", args->policy, "crisp, interpolated or both")->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Precision of each discounted return")
       ->capture_default_str();
-  cmd->add_option("--gamma", args->gamma, "Discount factor (default: the solution's, else 0.98)");
+  cmd->add_option("--gamma", args->gamma,
+                  "Discount factor (default: the solution's, else the problem's)");
   cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "JSON file to write")->capture_default_str();

@@ -12,6 +12,7 @@
 #include "fuzzyq/version.hpp"
 #include "logging.hpp"
 #include "plot_command.hpp"
+#include "problems_command.hpp"
 #include "simulate_command.hpp"
 #include "solve_command.hpp"
 
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   fuzzyq::cli::add_evaluate_command(app);
   fuzzyq::cli::add_plot_command(app);
   fuzzyq::cli::add_simulate_command(app);
+  fuzzyq::cli::add_problems_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,16 +5,15 @@
 
 #include "cli_parse.hpp"
 #include "fuzzyq/npy.hpp"
-#include "fuzzyq/problem_registry.hpp"
-#include "solution_files.hpp"
 
 namespace fuzzyq::cli {
 
 void add_policy_source_options(CLI::App& cmd, PolicySourceArgs& args) {
   cmd.add_option("--solution", args.solution, "Directory written by fuzzyq solve");
   cmd.add_option("--variant", args.variant, "Which theta of the solution: parallel or serial");
-  cmd.add_option("--theta", args.theta, "Instead of --solution: a theta .npy file, with --problem");
-  cmd.add_option("--problem", args.problem, "The problem of --theta")->capture_default_str();
+  cmd.add_option("--theta", args.theta,
+                 "Instead of --solution: a theta .npy file, with --problem or --problem-file");
+  add_problem_choice(cmd, args.choice);
 }
 
 PolicySource load_policy_source(const PolicySourceArgs& args) {
@@ -22,28 +21,34 @@ PolicySource load_policy_source(const PolicySourceArgs& args) {
     throw UsageError("give exactly one of --solution DIR and --theta FILE.npy");
   }
   if (!args.solution.empty()) {
-    Solution s = load_solution(args.solution, args.variant);
-    return {std::move(s.problem), std::move(s.theta), std::move(s.doc)};
-  }
-  Problem problem = [&] {
-    try {
-      return make_problem(args.problem);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(fmt::format("--problem: {}", e.what()));
+    if (!args.choice.problem_file.empty() || !args.choice.grid.empty()) {
+      throw UsageError("--solution records its problem: give no --problem-file or --grid with it");
     }
-  }();
+    // The problem comes from the solution itself: its recorded problem file.
+    ProblemDefinition def = read_problem_file(args.solution / "results.json");
+    try {
+      Solution s = load_solution(args.solution, def.problem, args.variant);
+      def.options = s.result().options;
+      std::vector<double> theta = std::move(s.results.at(s.chosen).theta);
+      return {std::move(def), std::move(theta), std::move(s)};
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
+  ProblemDefinition def = resolve_problem(args.choice);
   NpyMatrix m;
   try {
     m = read_npy(args.theta);
   } catch (const std::exception& e) {
     throw UsageError(fmt::format("--theta: {}", e.what()));
   }
-  if (m.rows != problem.partition.size() || m.cols != problem.actions.size()) {
+  const Problem& p = def.problem;
+  if (m.rows != p.partition.size() || m.cols != p.actions.size()) {
     throw UsageError(fmt::format("--theta '{}' has shape ({}, {}) but problem '{}' needs ({}, {})",
-                                 args.theta.string(), m.rows, m.cols, problem.name,
-                                 problem.partition.size(), problem.actions.size()));
+                                 args.theta.string(), m.rows, m.cols, p.name, p.partition.size(),
+                                 p.actions.size()));
   }
-  return {std::move(problem), std::move(m.data), nullptr};
+  return {std::move(def), std::move(m.data), std::nullopt};
 }
 
 std::unique_ptr<Policy> make_policy(const std::string& kind, const Problem& problem,

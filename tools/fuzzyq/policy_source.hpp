@@ -4,19 +4,21 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <memory>
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fuzzyq/policy.hpp"
-#include "fuzzyq/problem.hpp"
+#include "fuzzyq/problems/problem_file.hpp"
+#include "fuzzyq/solution_files.hpp"
+#include "problem_args.hpp"
 
 namespace fuzzyq::cli {
 
-// Where a command gets its solved theta: a saved solution (--solution DIR, which also names the
-// problem) or a bare .npy file (--theta FILE with --problem).
+// Where a command gets its solved theta: a saved solution (--solution DIR, whose results.json
+// records the problem) or a bare .npy file (--theta FILE with --problem or --problem-file).
 struct PolicySourceArgs {
-  std::string problem = "navigation-uniform";
+  ProblemChoice choice;
   std::filesystem::path theta;
   std::filesystem::path solution;
   std::string variant;  // of the solution; empty: serial when present
@@ -25,9 +27,9 @@ struct PolicySourceArgs {
 void add_policy_source_options(CLI::App& cmd, PolicySourceArgs& args);
 
 struct PolicySource {
-  Problem problem;
+  ProblemDefinition definition;
   std::vector<double> theta;
-  nlohmann::json solution;  // results.json of the solution, or null for --theta
+  std::optional<Solution> solution;  // for --solution
 };
 
 // Exactly one of --solution and --theta; UsageError otherwise or when the source is unusable.

@@ -2,35 +2,78 @@
 #include "problem_args.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli_parse.hpp"
-#include "fuzzyq/problem_registry.hpp"
+#include "fuzzyq/problems/registry.hpp"
+#include "fuzzyq/solution_files.hpp"
 #include "logging.hpp"
 
 namespace fuzzyq::cli {
 
-void add_problem_options(CLI::App& cmd, ProblemArgs& args) {
-  cmd.add_option("--problem", args.problem, "navigation-uniform or navigation-varying")
-      ->capture_default_str();
+void add_problem_choice(CLI::App& cmd, ProblemChoice& args) {
+  CLI::Option* name =
+      cmd.add_option("--problem", args.problem,
+                     fmt::format("A built-in problem: {} (`fuzzyq problems` lists them)",
+                                 fmt::join(problem_names(), ", ")))
+          ->capture_default_str();
+  cmd.add_option("--problem-file", args.problem_file,
+                 "A problem file (TOML, docs/PROBLEM_FILES.md), or a solution's results.json; "
+                 "instead of --problem")
+      ->excludes(name);
   cmd.add_option("--grid", args.grid,
-                 "Replace the centers with N evenly spaced ones per dimension, e.g. 41,41,21,21");
-  cmd.add_option("--layout", args.layout, "Transition layout: csr, csr-float, stencil or auto")
-      ->capture_default_str();
+                 "Replace the centers with N evenly spaced ones per state dimension, e.g. "
+                 "41,41,21,21");
 }
 
-Problem build_problem(const ProblemArgs& args) {
-  Problem problem = [&] {
+ProblemDefinition read_problem_file(const std::filesystem::path& path) {
+  try {
+    if (path.extension() == ".json") {
+      const std::string text = recorded_problem_file(path.parent_path());
+      if (path.filename() != "results.json") {
+        throw UsageError(fmt::format(
+            "--problem-file '{}': a .json problem source must be a solution's results.json",
+            path.string()));
+      }
+      if (text.empty()) {
+        throw UsageError(fmt::format(
+            "--problem-file '{}' records no problem file (its model is not built in and not "
+            "made of expressions)",
+            path.string()));
+      }
+      return parse_problem_file(text, path.string() + " (its problem_file)");
+    }
+    return load_problem_file(path);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+ProblemDefinition resolve_problem(const ProblemChoice& args) {
+  ProblemDefinition def = [&] {
+    if (!args.problem_file.empty()) return read_problem_file(args.problem_file);
     try {
-      return make_problem(args.problem);
+      return builtin_definition(args.problem);
     } catch (const std::invalid_argument& e) {
       throw UsageError(fmt::format("--problem: {}", e.what()));
     }
   }();
   if (!args.grid.empty()) {
-    problem = with_uniform_grid(std::move(problem),
-                                parse_counts(args.grid, "--grid", problem.model->state_dim(), 2));
+    try {
+      def.problem = with_uniform_grid(
+          std::move(def.problem),
+          parse_counts(args.grid, "--grid", def.problem.partition.dims(), 2));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("--grid: {}", e.what()));
+    }
   }
-  return problem;
+  return def;
+}
+
+void add_problem_options(CLI::App& cmd, ProblemArgs& args) {
+  add_problem_choice(cmd, args.choice);
+  cmd.add_option("--layout", args.layout, "Transition layout: csr, csr-float, stencil or auto")
+      ->capture_default_str();
 }
 
 CompileOptions compile_options(const ProblemArgs& args, int threads) {

@@ -2,24 +2,38 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <string>
 
-#include "fuzzyq/problem.hpp"
+#include "fuzzyq/problems/problem_file.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
 namespace fuzzyq::cli {
 
-// The options that choose and compile a problem, shared by the subcommands that compile one.
-struct ProblemArgs {
+// The options that choose a problem: a built-in one by name, or a problem file (a .toml file, or
+// the results.json of a saved solution, which records its resolved problem file).
+struct ProblemChoice {
   std::string problem = "navigation-uniform";
+  std::filesystem::path problem_file;
   std::string grid;  // empty: the problem's own centers
+};
+
+void add_problem_choice(CLI::App& cmd, ProblemChoice& args);
+
+// The chosen problem, with --grid applied; UsageError naming the flag or the file on a bad value.
+[[nodiscard]] ProblemDefinition resolve_problem(const ProblemChoice& args);
+
+// The problem file behind a --problem-file path: the file itself, or the problem_file recorded in
+// a results.json. UsageError when a results.json recorded none.
+[[nodiscard]] ProblemDefinition read_problem_file(const std::filesystem::path& path);
+
+// The options that compile a problem: a choice as above, and the layout.
+struct ProblemArgs {
+  ProblemChoice choice;
   std::string layout = "auto";
 };
 
 void add_problem_options(CLI::App& cmd, ProblemArgs& args);
-
-// The named problem, with --grid applied; UsageError naming the flag on a bad value.
-[[nodiscard]] Problem build_problem(const ProblemArgs& args);
 
 // --layout parsed, threads and progress logging set.
 [[nodiscard]] CompileOptions compile_options(const ProblemArgs& args, int threads);

@@ -1,16 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "results_json.hpp"
 
-#include <fmt/format.h>
-#include <fmt/ranges.h>
-
 #include "fuzzyq/atomic_file.hpp"
 
 namespace fuzzyq::cli {
 
 nlohmann::json problem_json(const Problem& problem) {
-  const auto state_names = problem.model->state_names();
-  const auto action_names = problem.model->action_names();
+  const Model& m = *problem.model;
   nlohmann::json centers = nlohmann::json::array();
   for (std::size_t k = 0; k < problem.partition.dims(); ++k) {
     centers.push_back(problem.partition.dim(k).centers());
@@ -18,35 +14,15 @@ nlohmann::json problem_json(const Problem& problem) {
   nlohmann::json actions = nlohmann::json::array();
   for (std::size_t j = 0; j < problem.actions.size(); ++j)
     actions.push_back(problem.actions.action(j));
-  return {
-      {"problem", problem.name},
-      {"state_names", state_names},
-      {"action_names", action_names},
-      {"sample_time", problem.model->sample_time()},
-      {"centers", centers},
-      {"actions", actions},
-      {"theta_shape", {problem.partition.size(), problem.actions.size()}},
-      {"theta_rows",
-       fmt::format("states in lexicographic order of their per-dimension center indices over ({}), "
-                   "the last dimension fastest",
-                   fmt::join(state_names, ", "))},
-      {"theta_cols", fmt::format("actions in lexicographic order over ({}), the last fastest; "
-                                 "see 'actions'",
-                                 fmt::join(action_names, ", "))},
-  };
-}
-
-nlohmann::json solve_json(const SolveResult& r, const SolverOptions& options) {
-  return {
-      {"iterations", r.iterations},
-      {"final_delta", r.final_delta()},
-      {"converged", r.converged()},
-      {"stop_reason", std::string(to_string(r.stop_reason))},
-      {"bound", r.error_bound(options.gamma)},
-      {"deltas", r.deltas},
-      {"seconds", {{"solve", r.seconds}}},
-      {"threads", r.threads},
-  };
+  return {{"problem", problem.name},
+          {"model", m.name()},
+          {"state_names", m.state_names()},
+          {"state_units", m.state_units()},
+          {"action_names", m.action_names()},
+          {"action_units", m.action_units()},
+          {"sample_time", m.sample_time()},
+          {"centers", centers},
+          {"actions", actions}};
 }
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& doc) {

@@ -5,16 +5,12 @@
 #include <nlohmann/json.hpp>
 
 #include "fuzzyq/problem.hpp"
-#include "fuzzyq/solver.hpp"
 
 namespace fuzzyq::cli {
 
-// The problem as results.json describes it: names, centers of each dimension, the action list, and
-// the row/column order of theta.
+// The problem in a command's JSON output: its name, the model's name, names and units of the state
+// and action components, sample time, centers and actions.
 [[nodiscard]] nlohmann::json problem_json(const Problem& problem);
-
-// One variant's outcome: iterations, deltas, stop reason, bound, seconds, threads.
-[[nodiscard]] nlohmann::json solve_json(const SolveResult& result, const SolverOptions& options);
 
 // Pretty-printed, written atomically.
 void write_json(const std::filesystem::path& path, const nlohmann::json& doc);

@@ -8,14 +8,13 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <vector>
 
 #include "cli_parse.hpp"
 #include "fuzzyq/atomic_file.hpp"
-#include "fuzzyq/npy.hpp"
 #include "fuzzyq/policy.hpp"
-#include "fuzzyq/problem_registry.hpp"
 #include "fuzzyq/simulation.hpp"
 #include "policy_source.hpp"
 
@@ -28,7 +27,7 @@ struct SimulateArgs {
   std::vector<std::string> x0;
   std::string policy = "interpolated";
   double seconds = 15.0;
-  double gamma = 0.98;
+  std::optional<double> gamma;  // unset: the solution's, else the problem's
   std::filesystem::path out;  // empty: stdout
 };
 
@@ -56,14 +55,15 @@ void write_csv(std::ostream& out, const Problem& problem, const std::vector<Traj
 }
 
 void run_simulate(const SimulateArgs& args) {
-  if (!(args.gamma >= 0.0 && args.gamma < 1.0)) {
-    throw UsageError(fmt::format("--gamma {} is outside [0, 1)", args.gamma));
+  if (args.gamma && !(*args.gamma >= 0.0 && *args.gamma < 1.0)) {
+    throw UsageError(fmt::format("--gamma {} is outside [0, 1)", *args.gamma));
   }
   if (!(args.seconds > 0.0) || !std::isfinite(args.seconds)) {
     throw UsageError(fmt::format("--seconds {} must be a positive number", args.seconds));
   }
   const PolicySource source = load_policy_source(args.source);
-  const Problem& problem = source.problem;
+  const Problem& problem = source.definition.problem;
+  const double gamma = args.gamma.value_or(source.definition.options.gamma);
   std::vector<std::vector<double>> starts;
   for (const std::string& text : args.x0) {
     starts.push_back(parse_numbers(text, "--x0", problem.model->state_dim()));
@@ -74,7 +74,7 @@ void run_simulate(const SimulateArgs& args) {
 
   std::vector<Trajectory> runs;
   for (const auto& x0 : starts) {
-    runs.push_back(simulate(*problem.model, *policy, x0, steps, args.gamma));
+    runs.push_back(simulate(*problem.model, *policy, x0, steps, gamma));
     spdlog::info("start [{}]: {} steps, discounted return {:.6g}", fmt::join(x0, ", "),
                  runs.back().steps(), runs.back().discounted_return);
   }
@@ -92,11 +92,15 @@ void add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand("simulate", "Run a solved policy on the true dynamics");
   add_policy_source_options(*cmd, args->source);
-  cmd->add_option("--x0", args->x0, "Initial state cx,cy,vx,vy (repeat for several)")->required();
+  cmd->add_option("--x0", args->x0,
+                  "Initial state, its components comma-separated in the problem's order (repeat "
+                  "for several; --x0=-1,0 when the first is negative)")
+      ->required();
   cmd->add_option("--policy", args->policy, "crisp or interpolated")->capture_default_str();
   cmd->add_option("--seconds", args->seconds, "Simulated time")->capture_default_str();
-  cmd->add_option("--gamma", args->gamma, "Discount factor of the reported returns")
-      ->capture_default_str();
+  cmd->add_option("--gamma", args->gamma,
+                  "Discount factor of the reported returns (default: the solution's or the "
+                  "problem's)");
   cmd->add_option("--out", args->out, "CSV file to write (default: standard output)");
   cmd->callback([args] { run_simulate(*args); });
 }

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 #include "fuzzyq/stencil_table.hpp"
 #include "fuzzyq/transition_table.hpp"
@@ -22,14 +23,25 @@ enum class Layout {
 // "csr", "csr-float" or "stencil"; throws std::invalid_argument naming the text otherwise.
 [[nodiscard]] Layout parse_layout(std::string_view text);
 
+// The grid a table was compiled on: the number of centers of each state dimension and of values
+// of each action dimension (their products are the table's states and actions). The serial
+// variant's MATLAB order is built from it.
+struct GridShape {
+  std::vector<std::size_t> states;
+  std::vector<std::size_t> actions;
+};
+
 // A compiled model in one of the layouts, as the solver takes it.
 class CompiledModel {
  public:
   using Table = std::variant<TransitionTable, TransitionTableFloat, StencilTable>;
-  explicit CompiledModel(Table table) : table_(std::move(table)) {}
+  // An empty shape means a single dimension of each kind. std::invalid_argument when the shape's
+  // products disagree with the table.
+  explicit CompiledModel(Table table, GridShape shape = {});
 
   [[nodiscard]] Layout layout() const noexcept { return static_cast<Layout>(table_.index()); }
   [[nodiscard]] const Table& table() const noexcept { return table_; }
+  [[nodiscard]] const GridShape& shape() const noexcept { return shape_; }
   [[nodiscard]] std::size_t states() const;
   [[nodiscard]] std::size_t actions() const;
   [[nodiscard]] std::size_t rows() const;
@@ -37,6 +49,7 @@ class CompiledModel {
 
  private:
   Table table_;
+  GridShape shape_;
 };
 
 }  // namespace fuzzyq

@@ -21,14 +21,15 @@ struct EvaluationOptions {
   int threads = 0;        // 0: all cores
 };
 
-// One start: its return and whether (and after how many steps) the goal set was reached. The goal
-// set is where the reward is positive, as for the navigation problem's eq. (12).
+// One start: its return and whether (and after how many steps) the model's goal set was reached
+// (Model::in_goal; never, for a model without one).
 struct StartOutcome {
   std::vector<double> x0;
   double discounted_return = 0.0;
   bool reached_goal = false;
-  std::size_t steps_to_goal = 0;  // the step k whose reward rho(x_k, u_k) was first positive
-  bool terminated = false;
+  std::size_t steps_to_goal = 0;  // the first k with x_k in the goal set
+  bool terminated = false;        // the run ended in a terminal state before the horizon
+  std::size_t steps = 0;          // steps simulated
 };
 
 struct PolicyEvaluation {
@@ -37,7 +38,9 @@ struct PolicyEvaluation {
   double mean_return = 0.0;
   double min_return = 0.0;
   double max_return = 0.0;
-  double fraction_reaching_goal = 0.0;
+  bool has_goal = false;                // the model has a goal set; the fraction below means it
+  double fraction_reaching_goal = 0.0;  // 0 when it has none
+  double fraction_terminated = 0.0;
 };
 
 // Simulates `policy` on `model` from every start for the horizon the precision asks for. Starts

@@ -11,7 +11,7 @@ namespace fuzzyq {
 
 // What one step of a model returns besides the next state.
 struct StepOutcome {
-  double reward = 0.0;    // rho(x, u), on the state the action is taken in
+  double reward = 0.0;    // rho(x, u) of the transition (the model decides on which state)
   bool terminal = false;  // the next state ends the episode: no value follows it
 };
 
@@ -21,10 +21,23 @@ struct Box {
   std::vector<double> upper;
 };
 
-// A deterministic control problem in discrete time: x_{k+1} = f(x_k, u_k), r_{k+1} = rho(x_k, u_k).
+// How `fuzzyq plot` draws a model's policy: a slice through two state dimensions with the others
+// held at `slice`, trajectories from `starts` in the same plane, and optionally a background
+// field (the model's background()) under both.
+struct Drawing {
+  std::size_t x_axis = 0;
+  std::size_t y_axis = 1;
+  std::vector<double> slice;                // a full state; empty: the middle of the bounds
+  std::vector<std::vector<double>> starts;  // trajectory starts; empty: the slice's corners
+  double seconds = 0.0;                     // trajectory length; 0: 100 sample times
+  std::string background_label;             // empty: no background field
+};
+
+// A deterministic control problem in discrete time: x_{k+1} = f(x_k, u_k), with a reward and a
+// terminal flag per transition.
 //
 // An abstract class rather than a concept: problems are chosen at run time (by name on the command
-// line, later from a TOML file), the engine and its compiled library are not templates, and one
+// line, or from a problem file), the engine and its compiled library are not templates, and one
 // virtual call per step is nothing next to integrating an ODE (docs/DESIGN.md).
 //
 // step() is called concurrently from many threads on one const model, so it must not touch shared
@@ -33,27 +46,44 @@ class Model {
  public:
   virtual ~Model() = default;
 
+  // The model's name, recorded with its parameters in saved solutions and tables: a solution is
+  // loaded only by a model of the same name and parameters.
+  [[nodiscard]] virtual std::string name() const = 0;
   [[nodiscard]] virtual std::size_t state_dim() const = 0;
   [[nodiscard]] virtual std::size_t action_dim() const = 0;
   [[nodiscard]] virtual Box state_bounds() const = 0;
   // Seconds between decisions (Ts); 1 for a model that is discrete-time by nature.
   [[nodiscard]] virtual double sample_time() const = 0;
-  // Names for the state and action components, used in output files; x0, x1, ... and u0, u1, ...
-  // unless a model says better.
+  // Names and units of the state and action components, for output files and figures; x0, x1, ...
+  // and u0, u1, ... and no units unless a model says better.
   [[nodiscard]] virtual std::vector<std::string> state_names() const;
   [[nodiscard]] virtual std::vector<std::string> action_names() const;
+  [[nodiscard]] virtual std::vector<std::string> state_units() const;
+  [[nodiscard]] virtual std::vector<std::string> action_units() const;
   // The model's parameters by name, recorded in saved solutions so that a solution is refused by a
   // model that has changed since; none unless a model says.
   [[nodiscard]] virtual std::vector<std::pair<std::string, double>> parameters() const {
     return {};
   }
-  // A bound on |rho(x, u)|, from which policy evaluation chooses its horizon.
+  // For a model that numbers alone do not describe (dynamics given as expressions), the text that
+  // does; recorded and compared like the parameters. Empty otherwise.
+  [[nodiscard]] virtual std::string definition() const { return {}; }
+  // A bound on |rho|, from which policy evaluation chooses its horizon.
   [[nodiscard]] virtual double max_abs_reward() const = 0;
 
-  // Writes f(x, u) into next (size state_dim()) and returns rho(x, u) and whether f(x, u) is
+  // Writes f(x, u) into next (size state_dim()) and returns the reward and whether f(x, u) is
   // terminal.
   virtual StepOutcome step(std::span<const double> x, std::span<const double> u,
                            std::span<double> next) const = 0;
+
+  // What "reaching the goal" means for policy evaluation: a set of states, or none. Evaluation
+  // reports the first step k whose state x_k is in it.
+  [[nodiscard]] virtual bool has_goal() const { return false; }
+  [[nodiscard]] virtual bool in_goal(std::span<const double> /*x*/) const { return false; }
+
+  [[nodiscard]] virtual Drawing drawing() const { return {}; }
+  // The background field of the drawing at state x (for the navigation problem, its damping).
+  [[nodiscard]] virtual double background(std::span<const double> /*x*/) const { return 0.0; }
 };
 
 }  // namespace fuzzyq

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fuzzyq/action_grid.hpp"
+#include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/model.hpp"
 #include "fuzzyq/product_partition.hpp"
 
@@ -23,9 +24,13 @@ struct Problem {
 // Throws std::invalid_argument when the parts disagree on dimensions.
 void validate(const Problem& problem);
 
-// The same problem with its partition replaced by counts[k] evenly spaced centers over the model's
-// state bounds in each dimension k (the way to try the method at any size). Throws
+// The same problem with its partition replaced by counts[k] evenly spaced centers in each
+// dimension k (the way to try the method at any size): over the outer centers of a clamped
+// dimension (linspace), around the circle of a periodic one (the seam one center). Throws
 // std::invalid_argument naming a count below 2 or a count list of the wrong length.
 [[nodiscard]] Problem with_uniform_grid(Problem problem, const std::vector<std::size_t>& counts);
+
+// The grid shape of the problem's table: centers per state dimension, values per action dimension.
+[[nodiscard]] GridShape grid_shape(const Problem& problem);
 
 }  // namespace fuzzyq

@@ -32,7 +32,8 @@ class ProductPartition {
 
   // The nonzero memberships of x in O(2^d + d log n): index[m], degree[m] for m < the returned
   // count, at most max_nonzeros(). Corners with an exact zero degree are dropped; the degrees sum
-  // to 1 up to rounding. Coordinates outside a dimension's outer centers are clamped to them.
+  // to 1 up to rounding. Coordinates outside a dimension's outer centers are clamped to them, or
+  // wrapped in a periodic dimension.
   std::size_t membership(std::span<const double> x, std::span<std::int32_t> index,
                          std::span<double> degree) const;
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string_view>
 #include <vector>
@@ -43,6 +44,7 @@ using IterationObserver = std::function<ObserverAction(const IterationReport&)>;
 
 struct SolveResult {
   Variant variant;
+  SolverOptions options;      // what it was solved with
   std::vector<double> theta;  // states x actions, row-major
   std::size_t states = 0;
   std::size_t actions = 0;
@@ -56,8 +58,8 @@ struct SolveResult {
   [[nodiscard]] double final_delta() const noexcept { return deltas.empty() ? 0.0 : deltas.back(); }
   // A posteriori bound on ||theta - theta*||_inf from the contraction property:
   // gamma * delta / (1 - gamma) for the last delta.
-  [[nodiscard]] double error_bound(double gamma) const noexcept {
-    return gamma * final_delta() / (1.0 - gamma);
+  [[nodiscard]] double error_bound() const noexcept {
+    return options.gamma * final_delta() / (1.0 - options.gamma);
   }
 };
 
@@ -66,8 +68,18 @@ struct SolveResult {
 [[nodiscard]] SolveResult solve(const CompiledModel& model, Variant variant,
                                 const SolverOptions& options,
                                 const IterationObserver& observer = {});
+// The same over a bare CSR table. It knows no grid, so the serial variant's MATLAB order is refused
+// there (std::invalid_argument): solve a CompiledModel for that.
 [[nodiscard]] SolveResult solve(const TransitionTable& table, Variant variant,
                                 const SolverOptions& options,
                                 const IterationObserver& observer = {});
+
+// The visiting order of `order` on a grid of this shape: the state and action indices in the order
+// the serial variant visits them (both empty for SerialOrder::c, which is index order).
+struct SerialVisit {
+  std::vector<std::int32_t> states;
+  std::vector<std::int32_t> actions;
+};
+[[nodiscard]] SerialVisit serial_visit(SerialOrder order, const GridShape& shape);
 
 }  // namespace fuzzyq

@@ -15,12 +15,14 @@ namespace fuzzyq {
 // bytes per row against 150-220 for CSR, and the sweeps are bound by those bytes.
 class StencilTable {
  public:
-  // Checks sizes, that every corner of every row is a valid state, and that the fractions are in
-  // [0, 1]; throws std::invalid_argument on the first violation. An empty `terminal` means no row
-  // is terminal.
+  // Checks sizes, that every corner of every row is a valid state, that the fractions are in
+  // [0, 1], the rewards finite and the flags 0 or 1; throws std::invalid_argument on the first
+  // violation. An empty `terminal` means no row is terminal. `wrap_strides` and `wrap` describe the
+  // rows across a periodic seam (kernels::StencilView); both empty when there are none.
   StencilTable(std::size_t states, std::size_t actions, std::vector<std::int64_t> strides,
                std::vector<std::int32_t> base, std::vector<double> frac, std::vector<double> reward,
-               std::vector<std::uint8_t> terminal);
+               std::vector<std::uint8_t> terminal, std::vector<std::int64_t> wrap_strides = {},
+               std::vector<std::uint8_t> wrap = {});
 
   [[nodiscard]] std::size_t states() const noexcept { return states_; }
   [[nodiscard]] std::size_t actions() const noexcept { return actions_; }
@@ -34,6 +36,10 @@ class StencilTable {
   [[nodiscard]] const std::vector<double>& reward() const noexcept { return reward_; }
   [[nodiscard]] const std::vector<std::int64_t>& strides() const noexcept { return strides_; }
   [[nodiscard]] const std::vector<std::uint8_t>& terminal() const noexcept { return terminal_; }
+  [[nodiscard]] const std::vector<std::int64_t>& wrap_strides() const noexcept {
+    return wrap_strides_;
+  }
+  [[nodiscard]] const std::vector<std::uint8_t>& wrap() const noexcept { return wrap_; }
 
  private:
   std::size_t states_;
@@ -43,6 +49,8 @@ class StencilTable {
   std::vector<double> frac_;
   std::vector<double> reward_;
   std::vector<std::uint8_t> terminal_;
+  std::vector<std::int64_t> wrap_strides_;
+  std::vector<std::uint8_t> wrap_;
 };
 
 }  // namespace fuzzyq

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "fuzzyq/kernels/csr_view.hpp"
@@ -10,23 +11,32 @@
 
 namespace fuzzyq::kernels {
 
+// The order in which a Gauss-Seidel sweep visits the rows: the states in `states` (each exactly
+// once), and within each state the actions in `actions` (each exactly once). An empty span means
+// index order. The sweep's result depends on it; the engine builds it (SerialOrder).
+struct VisitOrder {
+  std::span<const std::int32_t> states;
+  std::span<const std::int32_t> actions;
+};
+
 // One sweep of serial fuzzy Q-iteration (the paper's Algorithm 2): the rows are updated in place in
 // index order, so each row sees the values already updated in this sweep, including the
 // lower-numbered actions of its own state. Returns the largest |change| of any entry, which is
 // ||theta_tau - theta_tau-1||_inf because every entry changes exactly once per sweep.
 double gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamma,
-                          std::span<double> theta);
+                          std::span<double> theta, const VisitOrder& order = {});
 double gauss_seidel_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
-                          std::span<double> theta);
+                          std::span<double> theta, const VisitOrder& order = {});
 double gauss_seidel_sweep(const StencilView& table, std::size_t actions, double gamma,
-                          std::span<double> theta, ThetaLayout layout = ThetaLayout::row_major);
+                          std::span<double> theta, ThetaLayout layout = ThetaLayout::row_major,
+                          const VisitOrder& order = {});
 
 // The plain twins: the test oracles.
 double gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
-                                    std::span<double> theta);
+                                    std::span<double> theta, const VisitOrder& order = {});
 double gauss_seidel_sweep_reference(const CsrViewFloat& table, std::size_t actions, double gamma,
-                                    std::span<double> theta);
+                                    std::span<double> theta, const VisitOrder& order = {});
 double gauss_seidel_sweep_reference(const StencilView& table, std::size_t actions, double gamma,
-                                    std::span<double> theta);
+                                    std::span<double> theta, const VisitOrder& order = {});
 
 }  // namespace fuzzyq::kernels

@@ -18,8 +18,9 @@ namespace fuzzyq::kernels {
 //              vectors (docs/PERFORMANCE.md).
 enum class ThetaLayout { row_major, split9 };
 
-// The layout the stencil sweeps are fastest with: split9 for 9 actions, 3 to 8 dimensions and a
-// last-dimension stride of 1 (so that corner pairs are adjacent states); row_major otherwise.
+// The layout the stencil sweeps are fastest with: split9 for 9 actions, 3 to 8 dimensions, a
+// last-dimension stride of 1 and no row across a periodic seam (so that corner pairs are adjacent
+// states); row_major otherwise.
 [[nodiscard]] ThetaLayout preferred_theta_layout(const StencilView& table, std::size_t actions);
 
 // Where entry (state i, action j) of a states x actions table lives in `layout`.

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// The integrators models share for one sample interval of a continuous-time system x' = f(x, u)
+// (u held constant): the toolbox's fixed-step Runge-Kutta 4 and the adaptive Dormand-Prince 5(4)
+// of MATLAB's ode45. A model supplies the right-hand side; nothing here knows a model.
+#include <array>
+#include <boost/numeric/odeint/integrate/integrate_adaptive.hpp>
+#include <boost/numeric/odeint/stepper/generation.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+#include <cassert>
+#include <cstddef>
+#include <span>
+
+namespace fuzzyq {
+
+// The largest state the span form of runge_kutta4 takes (its stages live on the stack).
+inline constexpr std::size_t kMaxIntegratorDim = 16;
+
+// Classical Runge-Kutta 4 over one sample time ts in `substeps` steps of h = ts / substeps:
+//   f1 = f(x), f2 = f(x + h/2 f1), f3 = f(x + h/2 f2), f4 = f(x + h f3),
+//   x += h/6 (f1 + 2 f2 + 2 f3 + f4),
+// each operation in that order, as the toolbox's problems write it, so that their transitions are
+// reproduced to rounding. f(x, dx) writes the derivative at x (spans of x.size()).
+template <class Rhs>
+void runge_kutta4(const Rhs& f, std::span<double> x, double ts, std::size_t substeps) {
+  const std::size_t n = x.size();
+  assert(n <= kMaxIntegratorDim && substeps >= 1);
+  std::array<double, kMaxIntegratorDim> f1{}, f2{}, f3{}, f4{}, y{};
+  const std::span<double> k1(f1.data(), n), k2(f2.data(), n), k3(f3.data(), n), k4(f4.data(), n),
+      tmp(y.data(), n);
+  const double h = ts / static_cast<double>(substeps);
+  for (std::size_t s = 0; s < substeps; ++s) {
+    f(std::span<const double>(x), k1);
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h / 2 * k1[i];
+    f(std::span<const double>(tmp), k2);
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h / 2 * k2[i];
+    f(std::span<const double>(tmp), k3);
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h * k3[i];
+    f(std::span<const double>(tmp), k4);
+    for (std::size_t i = 0; i < n; ++i) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  }
+}
+
+// Adaptive Dormand-Prince 5(4) (Boost.Odeint's controlled runge_kutta_dopri5) over [0, ts] with
+// the given tolerances; the first trial step is the whole interval and the controller shrinks it
+// until the error estimate passes. rhs(s, ds, t) as Odeint calls it.
+template <std::size_t N, class Rhs>
+void dormand_prince(const Rhs& rhs, std::array<double, N>& x, double ts, double rel_tol,
+                    double abs_tol) {
+  namespace odeint = boost::numeric::odeint;
+  auto stepper =
+      odeint::make_controlled(abs_tol, rel_tol, odeint::runge_kutta_dopri5<std::array<double, N>>());
+  odeint::integrate_adaptive(stepper, rhs, x, 0.0, ts, ts);
+}
+
+}  // namespace fuzzyq

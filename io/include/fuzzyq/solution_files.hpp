@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fuzzyq/problem.hpp"
+#include "fuzzyq/solver.hpp"
+
+namespace fuzzyq {
+
+// A saved solution is a directory (docs/FORMATS.md): results.json, the metadata, and one
+// theta-<variant>.npy per variant solved. It is identified by what it contains: the model's name,
+// parameters and definition, the centers (and periods) of every state dimension, and the actions.
+// Any problem whose model reports the same is the same problem, whatever it is called; a built-in
+// model, a model from a problem file and a user's own C++ model are saved and loaded alike.
+inline constexpr const char* kSolutionFormat = "fuzzyq-solution";
+inline constexpr int kSolutionFormatVersion = 2;
+
+// Writes theta-<variant>.npy for every result and then dir/results.json (last: a directory that
+// has it is complete). `problem_file`, when not empty, is the resolved problem file that rebuilds
+// the problem, recorded verbatim so that the solution can be solved again from results.json alone.
+// `extra_json`, a JSON object's text, is merged into results.json (the command line's compile
+// statistics, say). std::runtime_error names the file on I/O failure.
+void save_solution(const std::filesystem::path& dir, const Problem& problem,
+                   const std::vector<SolveResult>& results, const std::string& problem_file = {},
+                   std::string_view extra_json = "{}");
+
+struct Solution {
+  std::filesystem::path dir;
+  // Every variant saved, with its options, iterations, deltas, stop reason, seconds and threads;
+  // theta is read for the chosen one only (the others' stay empty).
+  std::vector<SolveResult> results;
+  std::size_t chosen = 0;
+  std::string problem_file;  // as recorded; empty when none was
+  std::string library_version;
+
+  [[nodiscard]] const SolveResult& result() const { return results.at(chosen); }
+};
+
+// Loads dir/results.json for `problem` and the theta of `variant` ("": serial when present, else
+// parallel). std::invalid_argument, naming the file and the field, refuses a file of another format
+// or version, a problem whose model, parameters, definition, centers, periods or actions differ
+// from `problem`'s, a theta file outside dir, and a theta of the wrong shape.
+[[nodiscard]] Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
+                                     std::string_view variant = {});
+
+// The problem file a solution recorded (empty when none), to rebuild its problem before
+// load_solution. std::invalid_argument when dir holds no readable results.json.
+[[nodiscard]] std::string recorded_problem_file(const std::filesystem::path& dir);
+
+}  // namespace fuzzyq

@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+#include "problem_identity.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <fstream>
+#include <stdexcept>
+
+#include "fuzzyq/atomic_file.hpp"
+
+namespace fuzzyq::detail {
+
+nlohmann::json problem_identity(const Problem& problem) {
+  const Model& m = *problem.model;
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [name, value] : m.parameters()) params[name] = value;
+  nlohmann::json centers = nlohmann::json::array(), periods = nlohmann::json::array();
+  for (std::size_t k = 0; k < problem.partition.dims(); ++k) {
+    const TriangularPartition& d = problem.partition.dim(k);
+    centers.push_back(d.centers());
+    periods.push_back(d.is_periodic() ? nlohmann::json(d.period()) : nlohmann::json(nullptr));
+  }
+  nlohmann::json actions = nlohmann::json::array();
+  for (std::size_t j = 0; j < problem.actions.size(); ++j)
+    actions.push_back(problem.actions.action(j));
+  const auto state_names = m.state_names();
+  const auto action_names = m.action_names();
+  const std::string definition = m.definition();
+  return {
+      {"problem", problem.name},
+      {"model",
+       {{"name", m.name()},
+        {"parameters", params},
+        {"definition", definition.empty() ? nlohmann::json(nullptr) : nlohmann::json(definition)}}},
+      {"state_names", state_names},
+      {"state_units", m.state_units()},
+      {"action_names", action_names},
+      {"action_units", m.action_units()},
+      {"sample_time", m.sample_time()},
+      {"centers", centers},
+      {"periods", periods},
+      {"action_values", problem.actions.values()},
+      {"actions", actions},
+      {"theta_shape", {problem.partition.size(), problem.actions.size()}},
+      {"theta_rows",
+       fmt::format("states in lexicographic order of their per-dimension center indices over ({}), "
+                   "the last dimension fastest",
+                   fmt::join(state_names, ", "))},
+      {"theta_cols", fmt::format("actions in lexicographic order over ({}), the last fastest; "
+                                 "see 'actions'",
+                                 fmt::join(action_names, ", "))},
+  };
+}
+
+namespace {
+void compare_identity(const nlohmann::json& doc, const Problem& problem, const std::string& file) {
+  const nlohmann::json now = problem_identity(problem);
+  const auto differs = [&](const std::string& what, const nlohmann::json& saved,
+                           const nlohmann::json& here) {
+    return std::invalid_argument(fmt::format("'{}': its {} is {}, but problem '{}' has {}", file,
+                                             what, saved.dump().substr(0, 120), problem.name,
+                                             here.dump().substr(0, 120)));
+  };
+  const nlohmann::json& model = doc.at("model");
+  if (model.at("name") != now["model"]["name"]) {
+    throw differs("model name", model.at("name"), now["model"]["name"]);
+  }
+  // Parameters one by one, so that the message names the one that changed.
+  const nlohmann::json& saved_params = model.at("parameters");
+  const nlohmann::json& params = now["model"]["parameters"];
+  for (const auto& [name, value] : params.items()) {
+    if (!saved_params.contains(name) || saved_params.at(name) != value) {
+      throw std::invalid_argument(fmt::format(
+          "'{}': model parameter '{}' is {} there but {} in problem '{}'", file, name,
+          saved_params.contains(name) ? saved_params.at(name).dump() : "missing", value.dump(),
+          problem.name));
+    }
+  }
+  for (const auto& [name, value] : saved_params.items()) {
+    if (!params.contains(name)) {
+      throw std::invalid_argument(fmt::format("'{}': model parameter '{}' = {} is unknown to problem '{}'",
+                                              file, name, value.dump(), problem.name));
+    }
+  }
+  if (model.at("definition") != now["model"]["definition"]) {
+    throw differs("model definition", model.at("definition"), now["model"]["definition"]);
+  }
+  for (const char* field :
+       {"state_names", "action_names", "centers", "periods", "actions", "theta_shape"}) {
+    if (doc.at(field) != now.at(field)) {
+      throw differs(fmt::format("'{}'", field), doc.at(field), now.at(field));
+    }
+  }
+}
+}  // namespace
+
+void check_identity(const nlohmann::json& doc, const Problem& problem, const std::string& file) {
+  try {
+    compare_identity(doc, problem, file);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(
+        fmt::format("'{}': the problem's identity is missing or damaged ({})", file, e.what()));
+  }
+}
+
+nlohmann::json read_json_file(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(fmt::format("cannot open '{}'", file));
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(fmt::format("'{}' is not valid JSON ({})", file, e.what()));
+  }
+}
+
+void merge_json(nlohmann::json& doc, std::string_view extra) {
+  nlohmann::json e;
+  try {
+    e = nlohmann::json::parse(extra);
+  } catch (const nlohmann::json::exception& ex) {
+    throw std::invalid_argument(fmt::format("extra metadata is not valid JSON ({})", ex.what()));
+  }
+  if (!e.is_object()) throw std::invalid_argument("extra metadata is not a JSON object");
+  doc.update(e);
+}
+
+void write_json_file(const std::string& file, const nlohmann::json& doc) {
+  write_file_atomically(file, [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
+}
+
+}  // namespace fuzzyq::detail

@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/solution_files.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "fuzzyq/npy.hpp"
+#include "fuzzyq/version.hpp"
+#include "problem_identity.hpp"
+
+namespace fuzzyq {
+
+namespace {
+
+nlohmann::json options_json(const SolverOptions& o) {
+  return {{"gamma", o.gamma},
+          {"delta", o.delta},
+          {"max_iter", o.max_iter},
+          {"threads", o.threads},
+          {"serial_order", std::string(to_string(o.serial_order))}};
+}
+
+nlohmann::json result_json(const SolveResult& r) {
+  return {
+      {"options", options_json(r.options)},
+      {"iterations", r.iterations},
+      {"final_delta", r.final_delta()},
+      {"converged", r.converged()},
+      {"stop_reason", std::string(to_string(r.stop_reason))},
+      {"bound", r.error_bound()},
+      {"deltas", r.deltas},
+      {"seconds", {{"solve", r.seconds}}},
+      {"threads", r.threads},
+  };
+}
+
+StopReason parse_stop_reason(const std::string& text) {
+  for (StopReason r :
+       {StopReason::converged, StopReason::max_iterations, StopReason::stopped_by_observer}) {
+    if (to_string(r) == text) return r;
+  }
+  throw std::invalid_argument(fmt::format("unknown stop_reason '{}'", text));
+}
+
+SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Problem& problem) {
+  SolveResult r;
+  r.variant = variant;
+  const nlohmann::json& o = v.at("options");
+  r.options.gamma = o.at("gamma").get<double>();
+  r.options.delta = o.at("delta").get<double>();
+  r.options.max_iter = o.at("max_iter").get<int>();
+  r.options.threads = o.at("threads").get<int>();
+  r.options.serial_order = parse_serial_order(o.at("serial_order").get<std::string>());
+  validate(r.options);
+  r.iterations = v.at("iterations").get<int>();
+  r.deltas = v.at("deltas").get<std::vector<double>>();
+  if (r.deltas.size() != static_cast<std::size_t>(r.iterations)) {
+    throw std::invalid_argument(fmt::format("{} deltas for {} iterations", r.deltas.size(),
+                                            r.iterations));
+  }
+  r.stop_reason = parse_stop_reason(v.at("stop_reason").get<std::string>());
+  r.seconds = v.at("seconds").at("solve").get<double>();
+  r.threads = v.at("threads").get<int>();
+  r.states = problem.partition.size();
+  r.actions = problem.actions.size();
+  return r;
+}
+
+}  // namespace
+
+void save_solution(const std::filesystem::path& dir, const Problem& problem,
+                   const std::vector<SolveResult>& results, const std::string& problem_file,
+                   std::string_view extra_json) {
+  if (results.empty()) throw std::invalid_argument("save_solution: no results to save");
+  nlohmann::json doc = detail::problem_identity(problem);
+  doc["format"] = kSolutionFormat;
+  doc["format_version"] = kSolutionFormatVersion;
+  doc["library_version"] = version();
+  // The first result's settings, for readers that want one gamma; each variant has its own.
+  doc["gamma"] = results.front().options.gamma;
+  doc["delta"] = results.front().options.delta;
+  doc["max_iter"] = results.front().options.max_iter;
+  doc["problem_file"] = problem_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(problem_file);
+  doc["variants"] = nlohmann::json::object();
+  detail::merge_json(doc, extra_json);
+  std::filesystem::create_directories(dir);
+  for (const SolveResult& r : results) {
+    const std::string name(to_string(r.variant));
+    if (r.theta.size() != problem.partition.size() * problem.actions.size()) {
+      throw std::invalid_argument(fmt::format(
+          "save_solution: the {} theta has {} entries, the problem needs {} x {}", name,
+          r.theta.size(), problem.partition.size(), problem.actions.size()));
+    }
+    const auto npy = dir / fmt::format("theta-{}.npy", name);
+    write_npy(npy, r.theta, r.states, r.actions);
+    doc["variants"][name] = result_json(r);
+    doc["variants"][name]["theta_file"] = npy.filename().string();
+  }
+  detail::write_json_file((dir / "results.json").string(), doc);
+}
+
+namespace {
+
+nlohmann::json read_results(const std::string& file) {
+  nlohmann::json doc = detail::read_json_file(file);
+  if (!doc.is_object() || !doc.contains("format") || doc.at("format") != kSolutionFormat) {
+    throw std::invalid_argument(fmt::format(
+        "'{}': format is {}, not '{}'", file,
+        doc.is_object() && doc.contains("format") ? doc.at("format").dump() : "missing",
+        kSolutionFormat));
+  }
+  const nlohmann::json& v = doc.at("format_version");
+  if (!v.is_number_integer() || v.get<int>() != kSolutionFormatVersion) {
+    throw std::invalid_argument(
+        fmt::format("'{}': format_version {} is not supported (this fuzzyq reads version {})",
+                    file, v.dump(), kSolutionFormatVersion));
+  }
+  return doc;
+}
+
+}  // namespace
+
+std::string recorded_problem_file(const std::filesystem::path& dir) {
+  const std::string file = (dir / "results.json").string();
+  const nlohmann::json doc = read_results(file);
+  try {
+    const nlohmann::json& p = doc.at("problem_file");
+    return p.is_null() ? std::string() : p.get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(fmt::format("'{}': problem_file: {}", file, e.what()));
+  }
+}
+
+Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
+                       std::string_view variant) {
+  const std::string file = (dir / "results.json").string();
+  const nlohmann::json doc = read_results(file);
+  const auto bad = [&](const std::string& what) {
+    return std::invalid_argument(fmt::format("solution '{}': {}", file, what));
+  };
+  detail::check_identity(doc, problem, file);
+  try {
+    Solution s;
+    s.dir = dir;
+    s.library_version = doc.at("library_version").get<std::string>();
+    const nlohmann::json& p = doc.at("problem_file");
+    s.problem_file = p.is_null() ? std::string() : p.get<std::string>();
+    const nlohmann::json& variants = doc.at("variants");
+    const std::string chosen = !variant.empty()              ? std::string(variant)
+                               : variants.contains("serial") ? "serial"
+                                                             : "parallel";
+    if (!variants.contains(chosen)) throw bad(fmt::format("it holds no '{}' variant", chosen));
+    for (const auto& [name, v] : variants.items()) {
+      const Variant which = parse_variant(name);
+      SolveResult r = result_from_json(v, which, problem);
+      if (name == chosen) {
+        // Only a plain file name beside results.json: never a path that leaves the solution.
+        const std::string theta_file = v.at("theta_file").get<std::string>();
+        if (theta_file.empty() || theta_file.find('/') != std::string::npos ||
+            theta_file == "." || theta_file == "..") {
+          throw bad(fmt::format("theta_file '{}' is not a file name inside the solution",
+                                theta_file));
+        }
+        const NpyMatrix m = read_npy(dir / theta_file);
+        if (m.rows != r.states || m.cols != r.actions) {
+          throw bad(fmt::format("'{}' has shape ({}, {}) but the problem needs ({}, {})",
+                                (dir / theta_file).string(), m.rows, m.cols, r.states,
+                                r.actions));
+        }
+        r.theta = m.data;
+        s.chosen = s.results.size();
+      }
+      s.results.push_back(std::move(r));
+    }
+    return s;
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(fmt::format("a field is missing or of the wrong type ({})", e.what()));
+  } catch (const std::invalid_argument& e) {
+    if (std::string_view(e.what()).starts_with("solution '")) throw;
+    throw bad(e.what());
+  } catch (const std::runtime_error& e) {
+    throw bad(e.what());
+  }
+}
+
+}  // namespace fuzzyq

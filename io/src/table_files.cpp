@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/table_files.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <type_traits>
+
+#include "fuzzyq/npy.hpp"
+#include "fuzzyq/version.hpp"
+#include "problem_identity.hpp"
+
+namespace fuzzyq {
+
+namespace {
+template <class T>
+void write_array(const std::filesystem::path& dir, const char* name, const std::vector<T>& v,
+                 nlohmann::json& files) {
+  write_npy_vector<T>(dir / fmt::format("{}.npy", name), v);
+  files[name] = fmt::format("{}.npy", name);
+}
+}  // namespace
+
+void write_table(const std::filesystem::path& dir, const Problem& problem,
+                 const CompiledModel& model, std::string_view extra_json) {
+  nlohmann::json doc = detail::problem_identity(problem);
+  doc["format"] = kTableFormat;
+  doc["format_version"] = kTableFormatVersion;
+  doc["library_version"] = version();
+  doc["layout"] = std::string(to_string(model.layout()));
+  doc["rows"] = model.rows();
+  doc["states"] = model.states();
+  doc["bytes"] = model.bytes();
+  detail::merge_json(doc, extra_json);
+  std::filesystem::create_directories(dir);
+  nlohmann::json files = nlohmann::json::object();
+  std::visit(
+      [&](const auto& t) {
+        using Table = std::decay_t<decltype(t)>;
+        if constexpr (std::is_same_v<Table, StencilTable>) {
+          write_array(dir, "strides", t.strides(), files);
+          write_array(dir, "base", t.base(), files);
+          write_array(dir, "frac", t.frac(), files);
+          write_array(dir, "terminal", t.terminal(), files);
+          write_array(dir, "wrap_strides", t.wrap_strides(), files);
+          write_array(dir, "wrap", t.wrap(), files);
+        } else {
+          write_array(dir, "row_ptr", t.row_ptr(), files);
+          write_array(dir, "col", t.col(), files);
+          write_array(dir, "weight", t.weight(), files);
+          write_array(dir, "terminal", t.terminal(), files);
+        }
+        write_array(dir, "reward", t.reward(), files);
+      },
+      model.table());
+  doc["files"] = files;
+  // table.json last: a directory without it is not a table.
+  detail::write_json_file((dir / "table.json").string(), doc);
+}
+
+CompiledModel read_table(const std::filesystem::path& dir, const Problem& problem) {
+  const std::string file = (dir / "table.json").string();
+  const auto bad = [&](const std::string& what) {
+    return std::invalid_argument(fmt::format("table '{}': {}", file, what));
+  };
+  const nlohmann::json doc = detail::read_json_file(file);
+  if (!doc.is_object() || !doc.contains("format") || doc.at("format") != kTableFormat ||
+      !doc.contains("format_version") || doc.at("format_version") != kTableFormatVersion) {
+    throw bad(fmt::format("not a '{}' of version {}", kTableFormat, kTableFormatVersion));
+  }
+  detail::check_identity(doc, problem, file);
+  try {
+    const auto path = [&](const char* name) {
+      const std::string f = doc.at("files").at(name).get<std::string>();
+      if (f.empty() || f.find('/') != std::string::npos || f == "." || f == "..") {
+        throw bad(fmt::format("file '{}' of array '{}' is not a file name inside the table", f,
+                              name));
+      }
+      return dir / f;
+    };
+    const Layout layout = parse_layout(doc.at("layout").get<std::string>());
+    const std::size_t states = problem.partition.size(), actions = problem.actions.size();
+    const GridShape shape = grid_shape(problem);
+    switch (layout) {
+      case Layout::csr:
+        return CompiledModel(
+            TransitionTable(states, actions, read_npy_vector<std::uint64_t>(path("row_ptr")),
+                            read_npy_vector<std::int32_t>(path("col")),
+                            read_npy_vector<double>(path("weight")),
+                            read_npy_vector<double>(path("reward")),
+                            read_npy_vector<std::uint8_t>(path("terminal"))),
+            shape);
+      case Layout::csr_float:
+        return CompiledModel(
+            TransitionTableFloat(states, actions, read_npy_vector<std::uint64_t>(path("row_ptr")),
+                                 read_npy_vector<std::int32_t>(path("col")),
+                                 read_npy_vector<float>(path("weight")),
+                                 read_npy_vector<double>(path("reward")),
+                                 read_npy_vector<std::uint8_t>(path("terminal"))),
+            shape);
+      case Layout::stencil:
+        break;
+    }
+    return CompiledModel(
+        StencilTable(states, actions, read_npy_vector<std::int64_t>(path("strides")),
+                     read_npy_vector<std::int32_t>(path("base")),
+                     read_npy_vector<double>(path("frac")), read_npy_vector<double>(path("reward")),
+                     read_npy_vector<std::uint8_t>(path("terminal")),
+                     read_npy_vector<std::int64_t>(path("wrap_strides")),
+                     read_npy_vector<std::uint8_t>(path("wrap"))),
+        shape);
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(fmt::format("a field is missing or of the wrong type ({})", e.what()));
+  } catch (const std::invalid_argument& e) {
+    if (std::string_view(e.what()).starts_with("table '")) throw;
+    throw bad(e.what());
+  } catch (const std::runtime_error& e) {
+    throw bad(e.what());
+  }
+}
+
+}  // namespace fuzzyq

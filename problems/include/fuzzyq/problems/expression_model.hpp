@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fuzzyq/model.hpp"
+
+namespace fuzzyq {
+
+// A model whose dynamics, reward, terminal and goal are expressions in a problem file, parsed with
+// muParser: no compiler needed. Two kinds:
+// - ode: the right-hand sides x' = f(x, u), one per state component, integrated over the sample
+//   time by Runge-Kutta 4 (`substeps` steps) or adaptive Dormand-Prince 5(4);
+// - map: the next state directly, x_{k+1} = f(x_k, u_k).
+// After the step each component may be wrapped into its bounds [lower, upper) or clipped to them.
+// The expressions name the state and action components and the constants; reward and terminal
+// also see the next state as next_<name>. Terminal is true where its expression is nonzero; the
+// goal (a set of states, for evaluation) likewise.
+//
+// Each thread evaluates with parsers of its own (muParser's parsers are not reentrant), made on the
+// thread's first step.
+class ExpressionModel final : public Model {
+ public:
+  enum class Kind { ode, map };
+  enum class Integrator { rk4, dopri5 };
+  enum class AfterStep { none, clip, wrap };
+
+  struct Spec {
+    std::string name = "expression";
+    Kind kind = Kind::ode;
+    std::vector<std::string> state_names;
+    std::vector<std::string> state_units;
+    std::vector<std::string> action_names;
+    std::vector<std::string> action_units;
+    Box bounds;
+    std::vector<AfterStep> after_step;  // per state component
+    double sample_time = 1.0;
+    Integrator integrator = Integrator::rk4;
+    std::size_t substeps = 1;  // rk4
+    double rel_tol = 1e-3;     // dopri5: MATLAB ode45's defaults
+    double abs_tol = 1e-6;
+    // Named constants in the order given; each is a number or an expression in earlier ones.
+    std::vector<std::pair<std::string, std::string>> constants;
+    std::vector<std::string> dynamics;  // derivatives (ode) or next states (map)
+    std::string reward;
+    std::string terminal;  // empty: never
+    std::string goal;      // empty: no goal set
+    double max_abs_reward = 0.0;
+  };
+
+  // Parses every expression once and evaluates the constants; std::invalid_argument names the
+  // expression, its text and what is wrong (a syntax error, or a name that is not a state, action,
+  // next state or constant, with the known names), or the field of the spec that is inconsistent.
+  explicit ExpressionModel(Spec spec);
+  ~ExpressionModel() override;
+
+  [[nodiscard]] const Spec& spec() const noexcept { return spec_; }
+
+  [[nodiscard]] std::string name() const override { return spec_.name; }
+  [[nodiscard]] std::size_t state_dim() const override { return spec_.state_names.size(); }
+  [[nodiscard]] std::size_t action_dim() const override { return spec_.action_names.size(); }
+  [[nodiscard]] Box state_bounds() const override { return spec_.bounds; }
+  [[nodiscard]] double sample_time() const override { return spec_.sample_time; }
+  [[nodiscard]] std::vector<std::string> state_names() const override {
+    return spec_.state_names;
+  }
+  [[nodiscard]] std::vector<std::string> action_names() const override {
+    return spec_.action_names;
+  }
+  [[nodiscard]] std::vector<std::string> state_units() const override {
+    return spec_.state_units;
+  }
+  [[nodiscard]] std::vector<std::string> action_units() const override {
+    return spec_.action_units;
+  }
+  // The constants' values.
+  [[nodiscard]] std::vector<std::pair<std::string, double>> parameters() const override;
+  // Everything else that defines the model, one "key = value" line each, in a fixed order.
+  [[nodiscard]] std::string definition() const override;
+  [[nodiscard]] double max_abs_reward() const override { return spec_.max_abs_reward; }
+  StepOutcome step(std::span<const double> x, std::span<const double> u,
+                   std::span<double> next) const override;
+  [[nodiscard]] bool has_goal() const override { return !spec_.goal.empty(); }
+  [[nodiscard]] bool in_goal(std::span<const double> x) const override;
+
+ private:
+  struct Evaluator;
+  struct PerThread;
+  Spec spec_;
+  std::vector<double> constant_values_;
+  std::unique_ptr<PerThread> per_thread_;
+};
+
+[[nodiscard]] const char* to_string(ExpressionModel::Kind kind) noexcept;
+[[nodiscard]] const char* to_string(ExpressionModel::Integrator integrator) noexcept;
+[[nodiscard]] const char* to_string(ExpressionModel::AfterStep after) noexcept;
+
+}  // namespace fuzzyq

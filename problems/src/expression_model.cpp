@@ -1,0 +1,301 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/problems/expression_model.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <muParser.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "fuzzyq/integrators.hpp"
+#include "fuzzyq/state_limits.hpp"
+
+namespace fuzzyq {
+
+const char* to_string(ExpressionModel::Kind kind) noexcept {
+  return kind == ExpressionModel::Kind::ode ? "ode" : "map";
+}
+const char* to_string(ExpressionModel::Integrator integrator) noexcept {
+  return integrator == ExpressionModel::Integrator::rk4 ? "rk4" : "dopri5";
+}
+const char* to_string(ExpressionModel::AfterStep after) noexcept {
+  switch (after) {
+    case ExpressionModel::AfterStep::none:
+      return "none";
+    case ExpressionModel::AfterStep::clip:
+      return "clip";
+    case ExpressionModel::AfterStep::wrap:
+      return "wrap";
+  }
+  return "none";
+}
+
+namespace {
+
+bool is_identifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  return std::all_of(s.begin(), s.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+// Which names an expression may use.
+enum Scope : unsigned { kState = 1, kAction = 2, kNext = 4, kConstant = 8 };
+
+std::string next_name(const std::string& state) { return "next_" + state; }
+
+}  // namespace
+
+// One thread's parsers, bound by pointer to its own variables: x, u, next x, constants.
+struct ExpressionModel::Evaluator {
+  std::vector<double> vars;
+  std::size_t d, m;
+  std::vector<std::unique_ptr<mu::Parser>> dynamics;
+  std::unique_ptr<mu::Parser> reward, terminal, goal;
+
+  Evaluator(const Spec& s, const std::vector<double>& constants)
+      : vars(2 * s.state_names.size() + s.action_names.size() + constants.size()),
+        d(s.state_names.size()),
+        m(s.action_names.size()) {
+    std::copy(constants.begin(), constants.end(), vars.begin() + static_cast<long>(2 * d + m));
+    for (std::size_t i = 0; i < s.dynamics.size(); ++i) {
+      dynamics.push_back(make(s, fmt::format("dynamics[{}]", i), s.dynamics[i],
+                              kState | kAction | kConstant));
+    }
+    reward = make(s, "reward", s.reward, kState | kAction | kNext | kConstant);
+    if (!s.terminal.empty())
+      terminal = make(s, "terminal", s.terminal, kState | kAction | kNext | kConstant);
+    if (!s.goal.empty()) goal = make(s, "goal", s.goal, kState | kConstant);
+  }
+
+  double* x() { return vars.data(); }
+  double* u() { return vars.data() + d; }
+  double* next() { return vars.data() + d + m; }
+
+  // A parser of `text` that sees the names in `scope`; the first evaluation parses it, so that a
+  // syntax error or an unknown name shows here, once, with the expression named.
+  std::unique_ptr<mu::Parser> make(const Spec& s, const std::string& what, const std::string& text,
+                                   unsigned scope) {
+    auto p = std::make_unique<mu::Parser>();
+    std::vector<std::string> known;
+    const auto define = [&](const std::string& name, double* where) {
+      p->DefineVar(name, where);
+      known.push_back(name);
+    };
+    if (scope & kState) {
+      for (std::size_t i = 0; i < d; ++i) define(s.state_names[i], x() + i);
+    }
+    if (scope & kAction) {
+      for (std::size_t i = 0; i < m; ++i) define(s.action_names[i], u() + i);
+    }
+    if (scope & kNext) {
+      for (std::size_t i = 0; i < d; ++i) define(next_name(s.state_names[i]), next() + i);
+    }
+    if (scope & kConstant) {
+      for (std::size_t i = 0; i < s.constants.size(); ++i)
+        define(s.constants[i].first, vars.data() + 2 * d + m + i);
+    }
+    try {
+      p->SetExpr(text);
+      (void)p->Eval();
+    } catch (const mu::Parser::exception_type& e) {
+      if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN || e.GetCode() == mu::ecUNEXPECTED_VAR) {
+        throw std::invalid_argument(
+            fmt::format("expression {} = \"{}\" names '{}', which is not known there (known: {}; "
+                        "and muParser's functions and _pi, _e)",
+                        what, text, e.GetToken(), fmt::join(known, ", ")));
+      }
+      throw std::invalid_argument(
+          fmt::format("expression {} = \"{}\" does not parse: {}", what, text, e.GetMsg()));
+    }
+    return p;
+  }
+};
+
+struct ExpressionModel::PerThread {
+  tbb::enumerable_thread_specific<std::unique_ptr<Evaluator>> local;
+};
+
+ExpressionModel::ExpressionModel(Spec spec)
+    : spec_(std::move(spec)), per_thread_(std::make_unique<PerThread>()) {
+  const Spec& s = spec_;
+  const std::size_t d = s.state_names.size();
+  if (d == 0 || d > kMaxIntegratorDim) {
+    throw std::invalid_argument(fmt::format(
+        "an expression model needs 1 to {} state components, got {}", kMaxIntegratorDim, d));
+  }
+  if (s.action_names.empty())
+    throw std::invalid_argument("an expression model needs at least one action component");
+  if (s.state_units.size() != d || s.action_units.size() != s.action_names.size() ||
+      s.after_step.size() != d || s.bounds.lower.size() != d || s.bounds.upper.size() != d) {
+    throw std::invalid_argument("expression model: names, units, bounds and after_step disagree "
+                                "on the number of components");
+  }
+  if (s.dynamics.size() != d) {
+    throw std::invalid_argument(fmt::format(
+        "expression model: {} {} for {} state components ({})", s.dynamics.size(),
+        s.kind == Kind::ode ? "derivatives" : "next-state expressions", d,
+        fmt::join(s.state_names, ", ")));
+  }
+  std::set<std::string> names;
+  const auto claim = [&](const std::string& name, const char* what) {
+    if (!is_identifier(name)) {
+      throw std::invalid_argument(fmt::format(
+          "{} name '{}' is not a name an expression can use (letters, digits, _; not a digit "
+          "first)",
+          what, name));
+    }
+    if (!names.insert(name).second) {
+      throw std::invalid_argument(fmt::format("the name '{}' is used twice", name));
+    }
+  };
+  for (const auto& n : s.state_names) claim(n, "state");
+  for (const auto& n : s.action_names) claim(n, "action");
+  for (const auto& n : s.state_names) claim(next_name(n), "next state");
+  for (const auto& [n, text] : s.constants) claim(n, "constant");
+  for (std::size_t k = 0; k < d; ++k) {
+    if (!std::isfinite(s.bounds.lower[k]) || !std::isfinite(s.bounds.upper[k]) ||
+        !(s.bounds.lower[k] < s.bounds.upper[k])) {
+      throw std::invalid_argument(fmt::format("state '{}': bounds [{}, {}] are not finite with "
+                                              "lower < upper",
+                                              s.state_names[k], s.bounds.lower[k],
+                                              s.bounds.upper[k]));
+    }
+  }
+  if (!(s.sample_time > 0.0) || !std::isfinite(s.sample_time)) {
+    throw std::invalid_argument(
+        fmt::format("expression model: sample_time {} must be a positive number", s.sample_time));
+  }
+  if (s.substeps < 1) throw std::invalid_argument("expression model: substeps must be >= 1");
+  if (!(s.rel_tol > 0.0) || !(s.abs_tol > 0.0)) {
+    throw std::invalid_argument(fmt::format(
+        "expression model: rel_tol {} and abs_tol {} must be positive", s.rel_tol, s.abs_tol));
+  }
+  if (!(s.max_abs_reward > 0.0) || !std::isfinite(s.max_abs_reward)) {
+    throw std::invalid_argument(fmt::format(
+        "expression model: max_abs_reward {} must be a positive number", s.max_abs_reward));
+  }
+  if (s.reward.empty()) throw std::invalid_argument("expression model: reward is missing");
+
+  // Constants in order, each in the ones before it.
+  for (std::size_t i = 0; i < s.constants.size(); ++i) {
+    mu::Parser p;
+    std::vector<std::string> known;
+    for (std::size_t j = 0; j < i; ++j) {
+      p.DefineVar(s.constants[j].first, &constant_values_[j]);
+      known.push_back(s.constants[j].first);
+    }
+    const auto& [name, text] = s.constants[i];
+    double v = 0.0;
+    try {
+      p.SetExpr(text);
+      v = p.Eval();
+    } catch (const mu::Parser::exception_type& e) {
+      throw std::invalid_argument(
+          fmt::format("constant {} = \"{}\": {} (a constant may use the constants before it: {})",
+                      name, text, e.GetMsg(), known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+    }
+    if (!std::isfinite(v)) {
+      throw std::invalid_argument(
+          fmt::format("constant {} = \"{}\" is {}, not a finite number", name, text, v));
+    }
+    constant_values_.push_back(v);
+  }
+  // Parse everything now, on this thread, so that mistakes surface here.
+  per_thread_->local.local() = std::make_unique<Evaluator>(spec_, constant_values_);
+}
+
+ExpressionModel::~ExpressionModel() = default;
+
+std::vector<std::pair<std::string, double>> ExpressionModel::parameters() const {
+  std::vector<std::pair<std::string, double>> p;
+  for (std::size_t i = 0; i < spec_.constants.size(); ++i)
+    p.emplace_back(spec_.constants[i].first, constant_values_[i]);
+  return p;
+}
+
+std::string ExpressionModel::definition() const {
+  const Spec& s = spec_;
+  std::vector<std::string> after, bounds;
+  for (std::size_t k = 0; k < s.state_names.size(); ++k) {
+    after.push_back(to_string(s.after_step[k]));
+    bounds.push_back(fmt::format("[{}, {}]", s.bounds.lower[k], s.bounds.upper[k]));
+  }
+  std::vector<std::string> constants;
+  for (const auto& [name, text] : s.constants) constants.push_back(fmt::format("{} = {}", name, text));
+  std::string out = fmt::format("kind = {}\nsample_time = {}\n", to_string(s.kind), s.sample_time);
+  if (s.kind == Kind::ode) {
+    out += fmt::format("integrator = {}\n", to_string(s.integrator));
+    if (s.integrator == Integrator::rk4) {
+      out += fmt::format("substeps = {}\n", s.substeps);
+    } else {
+      out += fmt::format("rel_tol = {}\nabs_tol = {}\n", s.rel_tol, s.abs_tol);
+    }
+  }
+  out += fmt::format("states = [{}]\nactions = [{}]\nbounds = [{}]\nafter_step = [{}]\n",
+                     fmt::join(s.state_names, ", "), fmt::join(s.action_names, ", "),
+                     fmt::join(bounds, ", "), fmt::join(after, ", "));
+  out += fmt::format("constants = [{}]\ndynamics = [{}]\nreward = {}\nterminal = {}\ngoal = {}\n"
+                     "max_abs_reward = {}\n",
+                     fmt::join(constants, "; "), fmt::join(s.dynamics, "; "), s.reward, s.terminal,
+                     s.goal, s.max_abs_reward);
+  return out;
+}
+
+StepOutcome ExpressionModel::step(std::span<const double> x, std::span<const double> u,
+                                  std::span<double> next) const {
+  auto& slot = per_thread_->local.local();
+  if (!slot) slot = std::make_unique<Evaluator>(spec_, constant_values_);
+  Evaluator& e = *slot;
+  const Spec& s = spec_;
+  const std::size_t d = e.d;
+  assert(x.size() == d && u.size() == e.m && next.size() == d);
+  std::copy(u.begin(), u.end(), e.u());
+  if (s.kind == Kind::map) {
+    std::copy(x.begin(), x.end(), e.x());
+    for (std::size_t i = 0; i < d; ++i) next[i] = e.dynamics[i]->Eval();
+  } else {
+    const auto rhs = [&](std::span<const double> y, std::span<double> dy) {
+      std::copy(y.begin(), y.end(), e.x());
+      for (std::size_t i = 0; i < d; ++i) dy[i] = e.dynamics[i]->Eval();
+    };
+    if (s.integrator == Integrator::rk4) {
+      std::copy(x.begin(), x.end(), next.begin());
+      runge_kutta4(rhs, next, s.sample_time, s.substeps);
+    } else {
+      using State = std::array<double, kMaxIntegratorDim>;
+      State y{};
+      std::copy(x.begin(), x.end(), y.begin());
+      dormand_prince(
+          [&](const State& a, State& da, double) {
+            rhs(std::span<const double>(a.data(), d), std::span<double>(da.data(), d));
+          },
+          y, s.sample_time, s.rel_tol, s.abs_tol);
+      std::copy_n(y.begin(), d, next.begin());
+    }
+  }
+  for (std::size_t k = 0; k < d; ++k) {
+    const double lo = s.bounds.lower[k], hi = s.bounds.upper[k];
+    if (s.after_step[k] == AfterStep::clip) next[k] = std::clamp(next[k], lo, hi);
+    if (s.after_step[k] == AfterStep::wrap) next[k] = wrap_into(next[k], lo, hi);
+  }
+  std::copy(x.begin(), x.end(), e.x());
+  std::copy(next.begin(), next.end(), e.next());
+  const double reward = e.reward->Eval();
+  const bool terminal = e.terminal && e.terminal->Eval() != 0.0;
+  return {reward, terminal};
+}
+
+bool ExpressionModel::in_goal(std::span<const double> x) const {
+  if (spec_.goal.empty()) return false;
+  auto& slot = per_thread_->local.local();
+  if (!slot) slot = std::make_unique<Evaluator>(spec_, constant_values_);
+  std::copy(x.begin(), x.end(), slot->x());
+  return slot->goal->Eval() != 0.0;
+}
+
+}  // namespace fuzzyq
