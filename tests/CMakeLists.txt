@@ -17,6 +17,7 @@ add_executable(fuzzyq_tests
   solver_test.cpp
   stencil_kernels_test.cpp
   layouts_test.cpp
+  models_test.cpp
   theory_test.cpp
   transition_compiler_test.cpp
 )

@@ -70,29 +70,39 @@ inline double max_abs_diff(const std::vector<double>& a, const std::vector<doubl
 
 namespace fuzzyq::test {
 
-// A random stencil table over a random grid of `dims` dimensions (2 to 6 points each): every row's
-// cell is random, and so are its fractions, with exact 0 and 1 mixed in (points on centers).
+// A random stencil table over a random grid of `dims` dimensions (2 to max_points points each):
+// every row's cell is random, and so are its fractions, with exact 0 and 1 mixed in (points on
+// centers). With `periodic`, the odd dimensions are periodic: their seam cell (from the last
+// center back to the first) is drawn as often as any other.
 inline StencilTable random_stencil(std::mt19937_64& rng, std::size_t dims, std::size_t actions,
-                                   double terminal_fraction = 0.0, std::size_t max_points = 6) {
+                                   double terminal_fraction = 0.0, std::size_t max_points = 6,
+                                   bool periodic = false) {
   std::uniform_int_distribution<std::size_t> points(2, max_points);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<std::size_t> n(dims);
   for (auto& v : n) v = points(rng);
-  std::vector<std::int64_t> strides(dims);
+  std::vector<std::int64_t> strides(dims), wrap_strides;
   std::size_t states = 1;
   for (std::size_t k = dims; k-- > 0;) {
     strides[k] = static_cast<std::int64_t>(states);
     states *= n[k];
   }
+  const auto is_periodic = [&](std::size_t k) { return periodic && k % 2 == 1; };
+  if (periodic) {
+    for (std::size_t k = 0; k < dims; ++k)
+      wrap_strides.push_back(-static_cast<std::int64_t>(n[k] - 1) * strides[k]);
+  }
   const std::size_t rows = states * actions;
   std::vector<std::int32_t> base(rows);
   std::vector<double> frac(rows * dims), reward(rows);
-  std::vector<std::uint8_t> terminal(terminal_fraction > 0 ? rows : 0);
+  std::vector<std::uint8_t> terminal(terminal_fraction > 0 ? rows : 0), wrap(periodic ? rows : 0);
   for (std::size_t r = 0; r < rows; ++r) {
     std::int64_t b = 0;
     for (std::size_t k = 0; k < dims; ++k) {
-      b += static_cast<std::int64_t>(std::uniform_int_distribution<std::size_t>(0, n[k] - 2)(rng)) *
-           strides[k];
+      const std::size_t last = is_periodic(k) ? n[k] - 1 : n[k] - 2;
+      const std::size_t lower = std::uniform_int_distribution<std::size_t>(0, last)(rng);
+      b += static_cast<std::int64_t>(lower) * strides[k];
+      if (is_periodic(k) && lower == n[k] - 1) wrap[r] |= static_cast<std::uint8_t>(1U << k);
       const double u = unit(rng);
       frac[r * dims + k] = u < 0.1 ? 0.0 : u > 0.9 ? 1.0 : unit(rng);
     }
@@ -101,7 +111,8 @@ inline StencilTable random_stencil(std::mt19937_64& rng, std::size_t dims, std::
     if (!terminal.empty()) terminal[r] = unit(rng) < terminal_fraction ? 1 : 0;
   }
   return StencilTable(states, actions, std::move(strides), std::move(base), std::move(frac),
-                      std::move(reward), std::move(terminal));
+                      std::move(reward), std::move(terminal), std::move(wrap_strides),
+                      std::move(wrap));
 }
 
 // The same table in CSR form, corners in the stencil's order with zero weights kept: a second,
@@ -118,7 +129,7 @@ inline TransitionTable stencil_as_csr(const StencilTable& s) {
       double w = 1.0;
       for (std::size_t k = 0; k < d; ++k) {
         const bool up = (c >> (d - 1 - k)) & 1U;
-        i += up ? v.strides[k] : 0;
+        i += up ? v.step(r, k) : 0;
         w *= up ? v.frac[r * d + k] : 1.0 - v.frac[r * d + k];
       }
       col.push_back(static_cast<std::int32_t>(i));

@@ -64,10 +64,37 @@ TEST_CASE("row-major stencil sweeps equal their reference bitwise", "[kernel][st
   }
 }
 
+TEST_CASE("row-major stencil sweeps across periodic seams equal their reference bitwise",
+          "[kernel][stencil][periodic]") {
+  std::mt19937_64 rng(56);
+  for (std::size_t dims = 1; dims <= 6; ++dims) {
+    for (std::size_t actions : {2, 3, 9}) {
+      const auto s = random_stencil(rng, dims, actions, 0.1, 6, true);
+      // Any wrapped row keeps the table off split9, whose corner offsets are one set for all rows.
+      CHECK(fuzzyq::kernels::preferred_theta_layout(s.view(), actions) == ThetaLayout::row_major);
+      const auto theta = random_vector(rng, s.rows(), -20, 20);
+      std::vector<double> want(s.rows());
+      const double want_change =
+          fuzzyq::kernels::jacobi_sweep_reference(s.view(), actions, 0.95, theta, want);
+      for (int threads : {1, 2, 4}) {
+        std::vector<double> got(s.rows());
+        const double change = tbb::task_arena(threads).execute(
+            [&] { return fuzzyq::kernels::jacobi_sweep(s.view(), actions, 0.95, theta, got); });
+        CHECK(got == want);
+        CHECK(change == want_change);
+      }
+      auto a = theta, b = theta;
+      CHECK(fuzzyq::kernels::gauss_seidel_sweep(s.view(), actions, 0.95, a) ==
+            fuzzyq::kernels::gauss_seidel_sweep_reference(s.view(), actions, 0.95, b));
+      CHECK(a == b);
+    }
+  }
+}
+
 TEST_CASE("the stencil reference equals CSR rows built from the same cells", "[kernel][stencil]") {
   std::mt19937_64 rng(52);
-  for (std::size_t dims : {2, 4}) {
-    const auto s = random_stencil(rng, dims, 9, 0.1);
+  for (std::size_t dims : {1, 2, 4}) {
+    const auto s = random_stencil(rng, dims, 9, 0.1, 6, dims != 4);
     const auto csr = fuzzyq::test::stencil_as_csr(s);
     const auto theta = random_vector(rng, s.rows(), -20, 20);
     std::vector<double> a(s.rows()), b(s.rows());

@@ -59,10 +59,14 @@ Bracket TriangularPartition::bracket(double x) const noexcept {
   if (period_ > 0.0) {
     // Wrap into [c_0, c_0 + P) as MATLAB's mod does (x - floor(x / P) P); rounding can land on
     // c_0 + P itself, which is c_0.
+    // Points inside one period are left as they are, so that the centers stay exact.
     const double c0 = centers_.front();
-    const double shifted = x - c0;
-    double y = c0 + (shifted - std::floor(shifted / period_) * period_);
-    if (!(y < c0 + period_) || !(y >= c0)) y = c0;
+    double y = x;
+    if (!(x >= c0 && x < c0 + period_)) {
+      const double shifted = x - c0;
+      y = c0 + (shifted - std::floor(shifted / period_) * period_);
+      if (!(y < c0 + period_) || !(y >= c0)) y = c0;
+    }
     if (y >= centers_[last]) {
       const double w = (y - centers_[last]) / (c0 + period_ - centers_[last]);
       return {last, 0, std::min(w, 1.0)};
