@@ -13,6 +13,7 @@ add_executable(fuzzyq_tests
   npy_test.cpp
   partition_test.cpp
   policy_test.cpp
+  problem_file_test.cpp
   reproduction_test.cpp
   solver_test.cpp
   stencil_kernels_test.cpp
@@ -22,6 +23,7 @@ add_executable(fuzzyq_tests
   transition_compiler_test.cpp
 )
 target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(fuzzyq_tests PRIVATE FUZZYQ_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
 target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2::Catch2 TBB::tbb fuzzyq_flags)
 catch_discover_tests(fuzzyq_tests)
 

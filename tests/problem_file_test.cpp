@@ -1,0 +1,323 @@
+// SPDX-License-Identifier: MIT
+// Problem files: the shipped ones rebuild the built-in problems exactly, the resolved file of any
+// problem rebuilds it, and every mistake is refused with the file, the key and the value.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <string>
+
+#include "fuzzyq/problems/expression_model.hpp"
+#include "fuzzyq/problems/problem_file.hpp"
+#include "fuzzyq/problems/registry.hpp"
+#include "fuzzyq/solution_files.hpp"
+#include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+#include "random_problem.hpp"
+
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kProblems = FUZZYQ_PROBLEMS_DIR;
+
+fuzzyq::ProblemDefinition parse(const std::string& text) {
+  return fuzzyq::parse_problem_file(text, "test.toml");
+}
+
+std::vector<double> solve_theta(const fuzzyq::Problem& p, fuzzyq::Variant v,
+                                const fuzzyq::SolverOptions& o) {
+  return fuzzyq::solve(fuzzyq::compile_model(p), v, o).theta;
+}
+
+// A small valid file of each kind, for the mistakes below to break one line of.
+const std::string kBuiltin = R"toml(
+[model]
+name = "car-on-hill"
+[model.parameters]
+mass = 1.0
+
+[[state]]
+name = "position"
+bounds = [-1, 1]
+linspace = 5
+
+[[state]]
+name = "speed"
+centers = [-3, -1, 0, 1, 3]
+
+[[action]]
+values = [-4, 4]
+
+[solver]
+gamma = 0.9
+)toml";
+
+const std::string kExpression = R"toml(
+[model]
+kind = "ode"
+sample_time = 0.1
+derivatives = ["v", "u - c*v"]
+reward = "-(x*x + v*v)"
+max_abs_reward = 10
+
+[model.constants]
+c = 0.5
+
+[[state]]
+name = "x"
+bounds = [-1, 1]
+after_step = "clip"
+linspace = 5
+
+[[state]]
+name = "v"
+bounds = [-1, 1]
+after_step = "clip"
+linspace = 5
+
+[[action]]
+name = "u"
+values = [-1, 0, 1]
+)toml";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("the paper's scenarios as files give the built-in problems' theta exactly",
+          "[problem-file][regression]") {
+  for (const char* name : {"navigation-uniform", "navigation-varying"}) {
+    const auto file = fuzzyq::load_problem_file(kProblems / (std::string(name) + ".toml"));
+    const auto builtin = fuzzyq::builtin_definition(name);
+    CHECK(file.options.gamma == 0.98);
+    CHECK(file.options.delta == 0.01);
+    for (auto v : {fuzzyq::Variant::parallel, fuzzyq::Variant::serial}) {
+      CHECK(solve_theta(file.problem, v, file.options) ==
+            solve_theta(builtin.problem, v, builtin.options));
+    }
+  }
+}
+
+TEST_CASE("every shipped problem file matches its built-in problem or model", "[problem-file]") {
+  const auto names = fuzzyq::problem_names();
+  for (const auto& entry : fs::directory_iterator(kProblems)) {
+    if (entry.path().extension() != ".toml") continue;
+    INFO(entry.path().string());
+    const auto def = fuzzyq::load_problem_file(entry.path());
+    const std::string stem = entry.path().stem().string();
+    // A file named after a built-in problem holds its defaults: the same centers and actions.
+    if (std::find(names.begin(), names.end(), stem) != names.end()) {
+      const auto builtin = fuzzyq::builtin_definition(stem);
+      CHECK(def.problem.model->name() == stem);
+      CHECK(def.problem.model->parameters() == builtin.problem.model->parameters());
+      for (std::size_t k = 0; k < builtin.problem.partition.dims(); ++k)
+        CHECK(def.problem.partition.dim(k).centers() == builtin.problem.partition.dim(k).centers());
+      CHECK(def.problem.actions.values() == builtin.problem.actions.values());
+      CHECK(def.options.gamma == builtin.options.gamma);
+      CHECK(def.options.delta == builtin.options.delta);
+    }
+  }
+}
+
+TEST_CASE("the pendulum written as expressions gives the built-in pendulum's theta",
+          "[problem-file][expression]") {
+  const auto expr = fuzzyq::load_problem_file(kProblems / "pendulum-swingup-expr.toml");
+  const auto builtin = fuzzyq::builtin_definition("pendulum-swingup");
+  REQUIRE(dynamic_cast<const fuzzyq::ExpressionModel*>(expr.problem.model.get()) != nullptr);
+  // Transitions first: the same from every center under every action.
+  const auto a = fuzzyq::sample_model(expr.problem);
+  const auto b = fuzzyq::sample_model(builtin.problem);
+  CHECK(fuzzyq::test::max_abs_diff(a.next, b.next) <= 1e-12);
+  CHECK(fuzzyq::test::max_abs_diff(a.reward, b.reward) <= 1e-12);
+  for (auto v : {fuzzyq::Variant::parallel, fuzzyq::Variant::serial}) {
+    const auto te = fuzzyq::solve(fuzzyq::compile_model(expr.problem), v, expr.options);
+    const auto tb = fuzzyq::solve(fuzzyq::compile_model(builtin.problem), v, builtin.options);
+    CHECK(te.iterations == tb.iterations);
+    CHECK(fuzzyq::test::max_abs_diff(te.theta, tb.theta) <= 1e-9);
+  }
+  CHECK(expr.problem.model->has_goal());
+  CHECK(expr.problem.model->in_goal(std::vector<double>{0.05, 0.1}));
+  CHECK_FALSE(expr.problem.model->in_goal(std::vector<double>{0.5, 0.1}));
+}
+
+TEST_CASE("a map model's next state, terminal and next-state reward", "[problem-file][expression]") {
+  // A walk on a line that ends past |x| > 2: reward 1 for leaving on the right, -1 on the left.
+  const auto def = parse(R"toml(
+[model]
+kind = "map"
+sample_time = 1
+next = ["x + u"]
+reward = "next_x > 2 ? 1 : (next_x < -2 ? -1 : 0)"
+terminal = "abs(next_x) > 2"
+goal = "x > 2"
+max_abs_reward = 1
+
+[[state]]
+name = "x"
+bounds = [-2, 2]
+linspace = 5
+
+[[action]]
+name = "u"
+values = [-1, 1]
+)toml");
+  const auto& m = *def.problem.model;
+  double next[1];
+  const double x[1] = {2.0}, right[1] = {1.0}, left[1] = {-1.0};
+  auto o = m.step(x, right, next);
+  CHECK(next[0] == 3.0);
+  CHECK(o.reward == 1.0);
+  CHECK(o.terminal);
+  o = m.step(x, left, next);
+  CHECK(next[0] == 1.0);
+  CHECK(o.reward == 0.0);
+  CHECK_FALSE(o.terminal);
+  // Solved: from the right end, step right at once (1); the value there is rho alone.
+  const auto r = fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::serial,
+                               {0.9, 1e-9, 1000});
+  CHECK(r.theta[4 * 2 + 1] == 1.0);
+  CHECK(r.theta[0 * 2 + 0] == -1.0);
+}
+
+TEST_CASE("the resolved problem file rebuilds the problem bit for bit", "[problem-file]") {
+  std::vector<fuzzyq::ProblemDefinition> defs;
+  for (const auto& name : fuzzyq::problem_names()) defs.push_back(fuzzyq::builtin_definition(name));
+  defs.push_back(fuzzyq::load_problem_file(kProblems / "pendulum-swingup-expr.toml"));
+  defs.push_back(fuzzyq::load_problem_file(kProblems / "pendulum-swingup-periodic.toml"));
+  defs.push_back(parse(kBuiltin));
+  defs.push_back(parse(kExpression));
+  for (const auto& def : defs) {
+    INFO(def.problem.name);
+    const std::string text = fuzzyq::to_problem_file(def);
+    const auto back = fuzzyq::parse_problem_file(text, "resolved.toml");
+    const auto& p = def.problem;
+    const auto& q = back.problem;
+    CHECK(q.model->name() == p.model->name());
+    CHECK(q.model->parameters() == p.model->parameters());
+    CHECK(q.model->definition() == p.model->definition());
+    REQUIRE(q.partition.dims() == p.partition.dims());
+    for (std::size_t k = 0; k < p.partition.dims(); ++k) {
+      CHECK(q.partition.dim(k).centers() == p.partition.dim(k).centers());
+      CHECK(q.partition.dim(k).period() == p.partition.dim(k).period());
+    }
+    CHECK(q.actions.values() == p.actions.values());
+    CHECK(back.options.gamma == def.options.gamma);
+    CHECK(back.options.delta == def.options.delta);
+    CHECK(back.options.max_iter == def.options.max_iter);
+    CHECK(fuzzyq::to_problem_file(back) == text);
+  }
+}
+
+TEST_CASE("a file-defined model's solution saves and loads, and a changed file is refused",
+          "[problem-file][io]") {
+  const auto def = parse(kExpression);
+  const auto r = fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::parallel,
+                               def.options);
+  const fs::path dir = fs::temp_directory_path() / "fuzzyq-problem-file-test" / "expr";
+  fs::remove_all(dir);
+  fuzzyq::save_solution(dir, def.problem, {r}, fuzzyq::to_problem_file(def));
+  // Rebuilt from the solution alone.
+  const auto again = fuzzyq::parse_problem_file(fuzzyq::recorded_problem_file(dir), "recorded");
+  CHECK(fuzzyq::load_solution(dir, again.problem).result().theta == r.theta);
+  // Another constant, another expression: refused with what changed.
+  CHECK_THROWS_WITH(fuzzyq::load_solution(dir, parse(replaced(kExpression, "c = 0.5", "c = 0.6")).problem),
+                    Contains("model parameter 'c' is 0.5 there but 0.6"));
+  CHECK_THROWS_WITH(
+      fuzzyq::load_solution(dir, parse(replaced(kExpression, "u - c*v", "u - c*v*v")).problem),
+      Contains("model definition"));
+}
+
+TEST_CASE("every mistake in a problem file is refused with the file, the key and the value",
+          "[problem-file][validation]") {
+  const auto refused = [](const std::string& text, const std::string& what) {
+    INFO(what);
+    CHECK_THROWS_WITH(parse(text), Contains("problem file 'test.toml'") && Contains(what));
+  };
+  refused("[model\nname = 1", "not valid TOML");
+  refused(kBuiltin + "\nsolver_gamma = 1\n", "solver_gamma: unknown key");
+  refused(replaced(kBuiltin, "linspace = 5", "linspace = 5\nlinsapce = 5"),
+          "state[0].linsapce: unknown key (known here: name, unit, bounds");
+  refused(replaced(kBuiltin, "gamma = 0.9", "gamma = \"high\""),
+          "solver.gamma: expected a number, got 'high'");
+  refused(replaced(kBuiltin, "gamma = 0.9", "gamma = 1.5"), "gamma = 1.5 is outside [0, 1)");
+  refused(replaced(kBuiltin, "[-3, -1, 0, 1, 3]", "[-3, 0, -1, 1, 3]"),
+          "state[1].centers: centers must be strictly increasing: center 2 = -1 follows center 1 = 0");
+  refused(replaced(kBuiltin, "[-3, -1, 0, 1, 3]", "[-3, -1, -1, 1, 3]"),
+          "center 2 = -1 follows center 1 = -1");
+  refused(replaced(kBuiltin, "[-3, -1, 0, 1, 3]", "[-3, -1, 0, 1, 4]"),
+          "state[1].centers: center 4 = 4 lies outside the bounds [-3, 3]");
+  refused(replaced(kBuiltin, "bounds = [-1, 1]", "bounds = [1, -1]"),
+          "state[0].bounds: expected [lower, upper] with lower < upper, got [1, -1]");
+  refused(replaced(kBuiltin, "values = [-4, 4]", "values = []"),
+          "action[0].values: the action set is empty");
+  refused(replaced(kBuiltin, "values = [-4, 4]", "values = [4, 4]"), "lists the value 4 twice");
+  refused(replaced(kBuiltin, "\"car-on-hill\"", "\"car-on-a-hill\""),
+          "model.name: unknown problem 'car-on-a-hill' (known: navigation-uniform");
+  refused(replaced(kBuiltin, "mass = 1.0", "weight = 1.0"),
+          "problem 'car-on-hill' has no parameter 'weight' (known: mass");
+  refused(replaced(kBuiltin, "mass = 1.0", "mass = -2"),
+          "parameter 'mass' of problem 'car-on-hill' is -2, outside its range");
+  refused(replaced(kBuiltin, "mass = 1.0", "mass = \"heavy\""),
+          "model.parameters.mass: expected a number, got 'heavy'");
+  refused(replaced(kBuiltin, "name = \"speed\"", "name = \"velocity\""),
+          "state[1].name: 'velocity', but state 1 of model 'car-on-hill' is 'speed'");
+  refused(replaced(kBuiltin, "linspace = 5", "linspace = 5\nafter_step = \"clip\""),
+          "state[0].after_step: only an expression model's states have after_step");
+  refused(replaced(kBuiltin, "linspace = 5", "linspace = 5\ncenters = [-1, 1]"),
+          "state[0]: give only one of centers, linspace and symlog");
+  refused(replaced(kBuiltin, "linspace = 5", "linspace = 1"),
+          "state[0].linspace: 1 is below the least allowed, 2");
+  refused(replaced(kBuiltin, "linspace = 5", "centers = [-1, 0, 1]\nperiodic = true"),
+          "center 2 = 1 lies outside the bounds [-1, 1) of the periodic dimension");
+  refused(replaced(kBuiltin, "[[state]]\nname = \"speed\"\ncenters = [-3, -1, 0, 1, 3]\n", ""),
+          "1 [[state]] sections for a model of 2 states (position, speed)");
+  refused("[solver]\ngamma = 0.9\n", "the [model] section is missing");
+  // Expression models.
+  refused(replaced(kExpression, "\"u - c*v\"", "\"u - c*(v\""), "expression dynamics[1] = \"u - c*(v\" does not parse");
+  refused(replaced(kExpression, "\"u - c*v\"", "\"u - k*v\""),
+          "expression dynamics[1] = \"u - k*v\" names 'k', which is not known there (known: x, v, u, c");
+  refused(replaced(kExpression, "\"-(x*x + v*v)\"", "\"-(x*x + w*v)\""), "names 'w'");
+  refused(replaced(kExpression, "[\"v\", \"u - c*v\"]", "[\"v\"]"),
+          "model.derivatives: 1 expressions for 2 states (x, v): one per state, in order");
+  refused(replaced(kExpression, "kind = \"ode\"", "kind = \"pde\""), "model.kind: 'pde' is not one of ode, map");
+  refused(replaced(kExpression, "max_abs_reward = 10\n", ""), "needs 'max_abs_reward'");
+  refused(replaced(kExpression, "c = 0.5", "c = \"d + 1\""), "constant c = \"d + 1\"");
+  refused(replaced(kExpression, "after_step = \"clip\"\nlinspace", "after_step = \"fold\"\nlinspace"),
+          "state[0].after_step: 'fold' is not one of none, clip, wrap");
+  refused(replaced(kExpression, "name = \"x\"", "name = \"2x\""), "state name '2x' is not a name");
+  refused(replaced(kExpression, "name = \"u\"", "name = \"x\""), "the name 'x' is used twice");
+  refused(replaced(kExpression, "sample_time = 0.1", "sample_time = 0.1\nsubsteps = 0"),
+          "model.substeps: 0 is below the least allowed, 1");
+  // Line numbers point at the mistake.
+  CHECK_THROWS_WITH(parse(replaced(kBuiltin, "gamma = 0.9", "gamma = \"x\"")), Contains("line 20: solver.gamma"));
+}
+
+TEST_CASE("a file without [[state]] or [[action]] takes the built-in problem's", "[problem-file]") {
+  const auto def = parse("[model]\nname = \"dc-motor\"\n");
+  const auto builtin = fuzzyq::builtin_definition("dc-motor");
+  CHECK(def.problem.partition.size() == builtin.problem.partition.size());
+  CHECK(def.problem.actions.values() == builtin.problem.actions.values());
+  CHECK(def.options.gamma == 0.95);
+  // symlog and periodic grids as users write them.
+  const auto grid = parse(R"toml(
+[model]
+name = "pendulum-swingup"
+[[state]]
+name = "angle"
+periodic = true
+linspace = 16
+[[state]]
+symlog = { n = 11, end_power = 2 }
+)toml");
+  const auto& angle = grid.problem.partition.dim(0);
+  CHECK(angle.is_periodic());
+  CHECK(angle.size() == 16);
+  CHECK(angle.period() == 2 * 3.141592653589793);
+  CHECK(angle.centers().front() == -3.141592653589793);
+  CHECK(grid.problem.partition.dim(1).centers() ==
+        fuzzyq::symmetric_log_grid(11, 15 * 3.141592653589793, 0, 2));
+}
