@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include "fuzzyq/problems/navigation.hpp"
+#include "fuzzyq/problems/problem_file.hpp"
+#include "fuzzyq/problems/registry.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "random_problem.hpp"
@@ -77,4 +79,65 @@ TEST_CASE("a uniform grid spans the model's bounds", "[problem]") {
                     Contains("4 state dimensions but the grid gives 3"));
   CHECK_THROWS_WITH(fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {5, 1, 5, 5}),
                     Contains("grid count 1 for dimension 1"));
+}
+
+TEST_CASE("terminal transitions have value rho alone in every layout and variant",
+          "[regression][terminal]") {
+  // The car on the hill: every exit from |p| <= 1, |s| <= 3 is terminal (+1 on the right at an
+  // admissible speed, -1 otherwise), the toolbox's term = 'zero'.
+  const auto p = fuzzyq::make_problem("car-on-hill");
+  const fuzzyq::SolverOptions o{0.95, 1e-6, 2000, 2};
+  const auto samples = fuzzyq::sample_model(p);
+  REQUIRE(samples.any_terminal);
+  std::vector<double> reference;
+  double reference_bound = 0.0;
+  for (Layout layout : {Layout::csr, Layout::csr_float, Layout::stencil}) {
+    const auto m = compile(p, layout);
+    for (Variant v : {Variant::parallel, Variant::serial}) {
+      INFO("layout " << to_string(layout) << ", " << to_string(v));
+      const auto r = fuzzyq::solve(m, v, o);
+      REQUIRE(r.converged());
+      std::size_t terminal_rows = 0;
+      for (std::size_t row = 0; row < samples.rows(); ++row) {
+        if (samples.terminal[row] == 0) continue;
+        ++terminal_rows;
+        CHECK(r.theta[row] == samples.reward[row]);
+        CHECK((r.theta[row] == 1.0 || r.theta[row] == -1.0));
+      }
+      CHECK(terminal_rows > 20);
+      // Everything else is rho + gamma * (values in [-1, 1]): |theta| <= 1 throughout.
+      CHECK(fuzzyq::test::max_abs(r.theta) <= 1.0);
+      // Each is within its a-posteriori bound of theta* (float weights add about 1e-7).
+      if (reference.empty()) {
+        reference = r.theta;
+        reference_bound = r.error_bound();
+      }
+      CHECK(fuzzyq::test::max_abs_diff(r.theta, reference) <=
+            reference_bound + r.error_bound() + 1e-6);
+    }
+  }
+}
+
+TEST_CASE("the stencil layout handles a periodic dimension by itself", "[regression][periodic]") {
+  auto def = fuzzyq::builtin_definition("pendulum-swingup");
+  const double pi = 3.141592653589793;
+  std::vector<double> angle = fuzzyq::linspace(-pi, pi, 21);
+  angle.pop_back();
+  def.problem.partition =
+      fuzzyq::ProductPartition({fuzzyq::TriangularPartition::periodic(angle, 2 * pi),
+                                def.problem.partition.dim(1)});
+  const auto stencil = compile(def.problem, Layout::stencil);
+  const auto& table = std::get<fuzzyq::StencilTable>(stencil.table());
+  // Next states between the last angle center (0.9 pi) and pi interpolate across the seam.
+  REQUIRE_FALSE(table.wrap().empty());
+  const auto seam_rows =
+      std::count_if(table.wrap().begin(), table.wrap().end(), [](std::uint8_t w) { return w != 0; });
+  CHECK(seam_rows > 0);
+  const auto csr = compile(def.problem, Layout::csr);
+  for (Variant v : {Variant::parallel, Variant::serial}) {
+    const auto a = fuzzyq::solve(stencil, v, def.options);
+    const auto b = fuzzyq::solve(csr, v, def.options);
+    CHECK(a.iterations == b.iterations);
+    CHECK(fuzzyq::test::max_abs_diff(a.theta, b.theta) <= 1e-9 * fuzzyq::test::max_abs(b.theta));
+  }
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fuzzyq/problems/navigation.hpp"
+#include "fuzzyq/problems/problem_file.hpp"
 #include "fuzzyq/policy.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -56,4 +57,35 @@ TEST_CASE("varying landscape: iteration counts with our centers", "[regression]"
   CHECK(ser.iterations == 338);
   CHECK(fuzzyq::test::max_abs_diff(par.theta, ser.theta) <=
         par.error_bound() + ser.error_bound());
+}
+
+TEST_CASE("iteration counts of every shipped problem, pinned", "[regression]") {
+  // The HiGHS habit: a change that moves any of these is a change in the method's results.
+  // Parallel, serial in row order (c), serial in the toolbox's order (matlab), on the problems'
+  // own grids and solver settings.
+  struct Pin {
+    const char* problem;
+    int parallel, serial_c, serial_matlab;
+  };
+  for (const Pin& pin : {Pin{"navigation-uniform", 343, 339, 339},
+                         Pin{"navigation-varying", 343, 338, 338}, Pin{"dc-motor", 69, 62, 61},
+                         Pin{"dc-motor-wrap", 67, 58, 59}, Pin{"pendulum-swingup", 268, 262, 262},
+                         Pin{"car-on-hill", 46, 32, 28}}) {
+    INFO(pin.problem);
+    const auto def = fuzzyq::builtin_definition(pin.problem);
+    const auto m = fuzzyq::compile_model(def.problem);
+    fuzzyq::SolverOptions o = def.options;
+    const auto par = fuzzyq::solve(m, fuzzyq::Variant::parallel, o);
+    const auto ser = fuzzyq::solve(m, fuzzyq::Variant::serial, o);
+    o.serial_order = fuzzyq::SerialOrder::matlab;
+    const auto mat = fuzzyq::solve(m, fuzzyq::Variant::serial, o);
+    CHECK(par.iterations == pin.parallel);
+    CHECK(ser.iterations == pin.serial_c);
+    CHECK(mat.iterations == pin.serial_matlab);
+    // Proposition 3 in either order, and one fixed point for all (within the bounds).
+    CHECK(ser.iterations <= par.iterations);
+    CHECK(mat.iterations <= par.iterations);
+    CHECK(fuzzyq::test::max_abs_diff(ser.theta, par.theta) <= ser.error_bound() + par.error_bound());
+    CHECK(fuzzyq::test::max_abs_diff(mat.theta, par.theta) <= mat.error_bound() + par.error_bound());
+  }
 }

@@ -2,6 +2,7 @@
 // The stencil and float-CSR sweeps against their reference twins, and the split9 theta layout.
 #include <tbb/task_arena.h>
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -162,4 +163,45 @@ TEST_CASE("theta layouts round-trip", "[kernel]") {
   CHECK(split[8 * 7 + 3] == theta[7 * 9 + 3]);
   fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, split, back);
   CHECK(back == theta);
+}
+
+TEST_CASE("Gauss-Seidel in a given visiting order equals its reference in that order",
+          "[kernel][stencil][order]") {
+  std::mt19937_64 rng(57);
+  for (std::size_t dims : {2, 4}) {
+    for (std::size_t actions : {3, 9}) {
+      const auto s = random_stencil(rng, dims, actions, 0.1);
+      const std::size_t states = s.states();
+      std::vector<std::int32_t> state_order(states), action_order(actions);
+      for (std::size_t i = 0; i < states; ++i) state_order[i] = static_cast<std::int32_t>(i);
+      for (std::size_t j = 0; j < actions; ++j) action_order[j] = static_cast<std::int32_t>(j);
+      std::shuffle(state_order.begin(), state_order.end(), rng);
+      std::shuffle(action_order.begin(), action_order.end(), rng);
+      const fuzzyq::kernels::VisitOrder order{state_order, action_order};
+      const auto theta = random_vector(rng, s.rows(), -20, 20);
+      auto want = theta, got = theta, natural = theta;
+      const double want_change =
+          fuzzyq::kernels::gauss_seidel_sweep_reference(s.view(), actions, 0.95, want, order);
+      CHECK(fuzzyq::kernels::gauss_seidel_sweep(s.view(), actions, 0.95, got,
+                                                ThetaLayout::row_major, order) == want_change);
+      CHECK(got == want);
+      // The order matters: index order gives another iterate.
+      fuzzyq::kernels::gauss_seidel_sweep_reference(s.view(), actions, 0.95, natural);
+      CHECK(natural != want);
+      // CSR rows of the same cells, in the same order.
+      const auto csr = fuzzyq::test::stencil_as_csr(s);
+      auto c = theta;
+      fuzzyq::kernels::gauss_seidel_sweep(csr.view(), actions, 0.95, c, order);
+      CHECK(c == want);
+      if (fuzzyq::kernels::preferred_theta_layout(s.view(), actions) == ThetaLayout::split9) {
+        std::vector<double> split(s.rows()), back(s.rows());
+        fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, actions, theta, split);
+        fuzzyq::kernels::gauss_seidel_sweep(s.view(), actions, 0.95, split, ThetaLayout::split9,
+                                            order);
+        fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, actions, split, back);
+        for (std::size_t r = 0; r < s.rows(); ++r)
+          REQUIRE(back[r] == Approx(want[r]).margin(1e-11 * fuzzyq::test::max_abs(theta)));
+      }
+    }
+  }
 }
