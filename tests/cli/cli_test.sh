@@ -6,6 +6,7 @@
 # leaves no output file behind.
 set -euo pipefail
 case_name=$1 fuzzyq=$2 python=$3 work=$4
+problems=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../problems" && pwd)
 rm -rf "$work"
 mkdir -p "$work"
 cd "$work"
@@ -166,6 +167,45 @@ PY
     grep -Eq '^iterations +136 +132$' table.txt || fail "re-solve at gamma 0.95 changed"
     expect_error "its model name is \"navigation-uniform\", but problem 'navigation-varying' has" \
       solve --problem navigation-varying --table first/table --out out ;;
+  problem_file_commands)
+    # A problem file through every command, and its solution solved again from results.json alone.
+    "$fuzzyq" --quiet solve --problem-file "$problems/car-on-hill.toml" --out car | tee table.txt
+    grep -Eq '^iterations +46 +32$' table.txt || fail "car-on-hill counts changed"
+    "$fuzzyq" --quiet evaluate --solution car --starts-grid 3,3 --out car/eval.json
+    "$fuzzyq" --quiet simulate --solution car --x0=-0.5,0 --out car/run.csv
+    "$fuzzyq" --quiet plot --solution car --formats png --out car/figs
+    "$fuzzyq" --quiet compile --problem-file "$problems/car-on-hill.toml" --out car-table
+    "$fuzzyq" --quiet solve --problem-file car/results.json --table car-table --out again >/dev/null
+    cmp car/theta-serial.npy again/theta-serial.npy || fail "re-solving from results.json changed theta"
+    "$python" - <<'PY'
+import csv, json
+doc = json.load(open("car/results.json"))
+assert doc["model"]["name"] == "car-on-hill" and "[model]" in doc["problem_file"]
+ev = json.load(open("car/eval.json"))["policies"]["crisp"]["summary"]
+assert ev["has_goal"] and 0 < ev["fraction_reaching_goal"] <= 1, ev
+rows = list(csv.DictReader(open("car/run.csv")))
+assert list(rows[0].keys()) == ["run", "step", "time", "position", "speed", "force", "reward"]
+assert float(rows[-1]["position"]) > 1.0, rows[-1]   # the car left on the right
+assert float(rows[-2]["reward"]) == 1.0
+PY
+    [ -s car/figs/policy.png ] || fail "no policy figure"
+    ;;
+  bad_problem_file)
+    # A mistake in a file: exit 2, the file, line, key and value named, nothing written.
+    sed 's/values = \[-4, 4\]/values = [-4, "four"]/' "$problems/car-on-hill.toml" > bad.toml
+    expect_error "problem file 'bad.toml', line [0-9]+: action\[0\]\.values\[1\]: expected a number, got 'four'" \
+      solve --problem-file bad.toml --out out
+    status=0
+    "$fuzzyq" solve --problem-file bad.toml --out out 2>/dev/null || status=$?
+    [ "$status" -eq 2 ] || fail "a bad problem file exits $status, not 2"
+    expect_error "cannot open problem file 'missing.toml'" solve --problem-file missing.toml --out out
+    expect_error "excludes --problem|--problem-file excludes" \
+      solve --problem car-on-hill --problem-file "$problems/car-on-hill.toml" --out out ;;
+  serial_order)
+    "$fuzzyq" --quiet solve --problem car-on-hill --variant serial --serial-order matlab --out m | tee table.txt
+    grep -Eq '^iterations +28$' table.txt || fail "the MATLAB order's count changed"
+    "$python" -c "import json; v = json.load(open('m/results.json'))['variants']['serial']; assert v['options']['serial_order'] == 'matlab', v['options']"
+    expect_error "unknown serial order 'fortran'" solve --serial-order fortran --out out ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"
