@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.25)
-project(fuzzyq VERSION 0.1.0 LANGUAGES CXX
+project(fuzzyq VERSION 0.2.0 LANGUAGES CXX
         DESCRIPTION "Fuzzy Q-iteration: model-based approximate dynamic programming")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -88,6 +88,8 @@ install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fuzzyq/problems
         FILES_MATCHING PATTERN "*.toml")
 # pkg-config, for builds without CMake: the static libraries in link order, and the libraries
 # they need (oneTBB, fmt, toml++, muParser; the rest are header-only).
+# The prefix is found relative to the .pc file, so that the package can be installed anywhere.
+file(RELATIVE_PATH FUZZYQ_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 configure_file(cmake/fuzzyq.pc.in ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(EXPORT fuzzyqTargets NAMESPACE fuzzyq::

@@ -43,12 +43,14 @@ if(FUZZYQ_BUILD_TOOLS)
   endforeach()
 endif()
 
-# Packaging: install, then build a consumer with find_package(fuzzyq) (Ginkgo's test_install).
+# Packaging: install, then build a consumer with find_package(fuzzyq) (Ginkgo's test_install), the
+# custom-model example, and the consumer again with pkg-config.
 add_test(NAME install.find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/install-work "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
-                 "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
-set_tests_properties(install.find_package PROPERTIES LABELS install PASS_REGULAR_EXPRESSION "parallel 343, serial 339")
+                 ${CMAKE_CURRENT_BINARY_DIR}/install-work "${CMAKE_CXX_FLAGS}"
+                 "${CMAKE_EXE_LINKER_FLAGS}")
+set_tests_properties(install.find_package PROPERTIES LABELS install
+  PASS_REGULAR_EXPRESSION "ok  : the policy brings the cart to rest.*pkg-config build: libfuzzyq [0-9.]+: parallel 343, serial 339")
 
 # An independent implementation: the SciPy sweep over the table fuzzyq exports must take the
 # paper's 343 parallel iterations too.

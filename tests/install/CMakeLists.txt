@@ -3,6 +3,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(fuzzyq_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
-find_package(fuzzyq 0.1 CONFIG REQUIRED)
+find_package(fuzzyq 0.2 CONFIG REQUIRED)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE fuzzyq::fuzzyq)

@@ -1,15 +1,28 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# install_test.sh BUILD_DIR WORK_DIR [CMAKE_ARGS...]: installs the build into WORK_DIR/prefix, then
-# configures (with CMAKE_ARGS: the parent's compiler flags, so that a sanitizer build links),
-# builds and runs the consumer project against it.
+# install_test.sh BUILD_DIR WORK_DIR CXX_FLAGS LINKER_FLAGS: installs the build into
+# WORK_DIR/prefix, then builds against it, with the parent's compiler flags (so that a sanitizer
+# build links):
+#   - tests/install, a consumer found by find_package(fuzzyq), which must print 343 / 339;
+#   - examples/custom-model, a user's own C++ model solved, saved, reloaded and evaluated;
+#   - the same consumer compiled with pkg-config's flags alone (fuzzyq.pc), no CMake.
 set -euo pipefail
-build=$1 work=$2
-shift 2
+build=$1 work=$2 cxx_flags=${3:-} linker_flags=${4:-}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(cd "$here/../.." && pwd)
 rm -rf "$work"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
-cmake -S "$here" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
-  "$@" >/dev/null
-cmake --build "$work/consumer" >/dev/null
+configure() {
+  cmake -S "$1" -B "$2" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_EXE_LINKER_FLAGS="$linker_flags" >/dev/null
+  cmake --build "$2" >/dev/null
+}
+configure "$here" "$work/consumer"
 "$work/consumer/consumer"
+configure "$root/examples/custom-model" "$work/example"
+"$work/example/custom_model" "$work/example/solution" 2>/dev/null
+[ -f "$work/example/solution/results.json" ] || { echo "the example saved no solution"; exit 1; }
+pc_flags=$(PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags --libs fuzzyq)
+# shellcheck disable=SC2086
+g++ -O1 $cxx_flags "$here/consumer.cpp" -o "$work/consumer-pkgconfig" $pc_flags $linker_flags
+"$work/consumer-pkgconfig" | sed 's/^/pkg-config build: /'
