@@ -9,6 +9,7 @@ import argparse
 import json
 import os
 import platform
+import iteration_table  # noqa: E402  (beside this script)
 
 
 def load(path):
@@ -117,16 +118,7 @@ def main():
         emit(f"\nThe paper's experiment end to end (compile + parallel + serial): {pe['real_time']:.1f} ms "
              f"(median).")
     emit("")
-    emit("Iterations to ||theta_tau - theta_tau-1||_inf <= delta from theta_0 = 0 (parallel / serial):")
-    emit("")
-    emit("| problem | gamma | delta = 0.1 | 0.01 | 0.001 |")
-    emit("|---|---|---|---|---|")
-    table = {}
-    for key, b in iters.items():
-        table.setdefault((b["label"], b["gamma"]), {})[b["delta"]] = (b["parallel_iterations"], b["serial_iterations"])
-    for (problem, gamma), row in sorted(table.items()):
-        cells = " | ".join(f"{row[d][0]:.0f} / {row[d][1]:.0f}" for d in sorted(row, reverse=True))
-        emit(f"| {problem} | {gamma:g} | {cells} |")
+    emit(iteration_table.table(iters.values()))
     text = "\n".join(lines)
     print(text)
     with open(os.path.join(r, "tables.md"), "w") as f:
