@@ -60,3 +60,17 @@ TEST_CASE("a failed atomic write leaves neither the file nor a temporary", "[io]
     CHECK(entry.path().filename().string().find("atomic.txt.tmp") == std::string::npos);
   }
 }
+
+TEST_CASE("an atomic write never replaces what is not a regular file", "[io]") {
+  using Catch::Matchers::Contains;
+  const auto write = [](const std::filesystem::path& p) {
+    fuzzyq::write_file_atomically(p, [](std::ostream& out) { out << "data"; });
+  };
+  // /dev/null stays a device, and a directory stays a directory.
+  CHECK_THROWS_WITH(write("/dev/null"), Contains("'/dev/null': it exists and is not a regular file"));
+  CHECK(std::filesystem::is_character_file("/dev/null"));
+  const auto dir = std::filesystem::temp_directory_path() / "fuzzyq-atomic-dir";
+  std::filesystem::create_directories(dir);
+  CHECK_THROWS_WITH(write(dir), Contains("is not a regular file"));
+  CHECK(std::filesystem::is_directory(dir));
+}

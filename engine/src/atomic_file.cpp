@@ -11,6 +11,15 @@ namespace fuzzyq {
 
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write) {
+  // Renaming over a device, a directory or a pipe would replace it with a plain file (a run with
+  // --out /dev/null once did that to /dev/null): only plain files are replaced.
+  std::error_code ec;
+  const auto status = std::filesystem::symlink_status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw std::runtime_error(fmt::format(
+        "could not write '{}': it exists and is not a regular file, so it is not replaced",
+        path.string()));
+  }
   static std::atomic<unsigned> counter{0};
   std::filesystem::path tmp = path;
   tmp += fmt::format(".tmp.{}.{}", static_cast<long>(::getpid()), counter.fetch_add(1));
