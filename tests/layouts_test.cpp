@@ -141,3 +141,25 @@ TEST_CASE("the stencil layout handles a periodic dimension by itself", "[regress
     CHECK(fuzzyq::test::max_abs_diff(a.theta, b.theta) <= 1e-9 * fuzzyq::test::max_abs(b.theta));
   }
 }
+
+TEST_CASE("the toolbox's twin centers at -pi and +pi are a periodic grid in disguise",
+          "[regression][periodic]") {
+  // The pendulum wraps every next angle into [-pi, pi), so on the toolbox's clamped grid the
+  // centers at -pi and +pi have the same transitions and, in Jacobi sweeps from theta_0 = 0, the
+  // same values; removing the twin gives the periodic grid, whose theta is the same.
+  const auto clamped = fuzzyq::builtin_definition("pendulum-swingup");
+  const double pi = 3.141592653589793;
+  std::vector<double> angle = fuzzyq::linspace(-pi, pi, 21);
+  angle.pop_back();
+  fuzzyq::Problem periodic = clamped.problem;
+  periodic.partition = fuzzyq::ProductPartition(
+      {fuzzyq::TriangularPartition::periodic(angle, 2 * pi), clamped.problem.partition.dim(1)});
+  const auto a = fuzzyq::solve(compile(clamped.problem, Layout::stencil), Variant::parallel, clamped.options);
+  const auto b = fuzzyq::solve(compile(periodic, Layout::stencil), Variant::parallel, clamped.options);
+  CHECK(a.iterations == b.iterations);
+  const std::size_t per_angle = 21 * 3;  // velocity centers x actions
+  const double scale = fuzzyq::test::max_abs(a.theta);
+  for (std::size_t r = 0; r < 20 * per_angle; ++r) REQUIRE(b.theta[r] == Approx(a.theta[r]).margin(1e-13 * scale));
+  for (std::size_t r = 0; r < per_angle; ++r)
+    REQUIRE(a.theta[20 * per_angle + r] == Approx(a.theta[r]).margin(1e-13 * scale));
+}
