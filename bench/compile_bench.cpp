@@ -46,9 +46,8 @@ void BM_sample_model(benchmark::State& state) {
   state.counters["rows"] = static_cast<double>(rows);
   state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows) * state.iterations(),
                                                 benchmark::Counter::kIsRate);
-  state.counters["rows/s/thread"] =
-      benchmark::Counter(static_cast<double>(rows) * state.iterations() / threads,
-                         benchmark::Counter::kIsRate);
+  state.counters["rows/s/thread"] = benchmark::Counter(
+      static_cast<double>(rows) * state.iterations() / threads, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_sample_model)
     ->ArgsProduct({{0, 1, 2}, {1, 2}})

@@ -24,8 +24,10 @@ target_include_directories(fuzzyq_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Boost (Odeint) is public: fuzzyq/integrators.hpp is a header of templates. Eigen stays inside
-# (linear_system.cpp); it parallelises only through OpenMP, which we do not want under oneTBB.
+# (linear_system.cpp): it parallelises only through OpenMP, which we do not want under oneTBB, and
+# it is not vectorized, since its matrices here are a few rows (a model's A and B) and its AVX-512
+# packet code trips g++ 12's -Wmaybe-uninitialized inside GCC's own immintrin headers.
 target_link_libraries(fuzzyq_engine
   PUBLIC fuzzyq_kernels TBB::tbb fmt::fmt Boost::headers
   PRIVATE spdlog::spdlog $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:fuzzyq_flags>)
-target_compile_definitions(fuzzyq_engine PRIVATE EIGEN_DONT_PARALLELIZE)
+target_compile_definitions(fuzzyq_engine PRIVATE EIGEN_DONT_PARALLELIZE EIGEN_DONT_VECTORIZE)

@@ -46,13 +46,15 @@ TEST_CASE("evaluation is the same on 1, 2 and 4 threads", "[evaluation]") {
   CHECK(fuzzyq::evaluate_policy(*p.model, interp, starts, {}).fraction_reaching_goal == 1.0);
 }
 
-TEST_CASE("evaluation follows the model's goal set and stops at terminal states", "[evaluation][terminal]") {
+TEST_CASE("evaluation follows the model's goal set and stops at terminal states",
+          "[evaluation][terminal]") {
   const auto def = fuzzyq::builtin_definition("car-on-hill");
   const auto theta =
       fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::serial, def.options).theta;
   const fuzzyq::GreedyPolicy crisp(def.problem, theta);
   // From rest in the valley the car swings back once and leaves on the right.
-  const auto ev = fuzzyq::evaluate_policy(*def.problem.model, crisp, {{-0.5, 0.0}}, {0.95, 0.01, 1});
+  const auto ev =
+      fuzzyq::evaluate_policy(*def.problem.model, crisp, {{-0.5, 0.0}}, {0.95, 0.01, 1});
   REQUIRE(ev.has_goal);
   const auto& o = ev.starts[0];
   CHECK(o.reached_goal);
@@ -60,7 +62,8 @@ TEST_CASE("evaluation follows the model's goal set and stops at terminal states"
   CHECK(o.steps == o.steps_to_goal);  // the run ends on the step that reaches the goal
   CHECK(o.steps < ev.horizon);
   // The only reward is +1 on that last transition: the return is gamma^(k - 1).
-  CHECK(o.discounted_return == Approx(std::pow(0.95, static_cast<double>(o.steps - 1))).epsilon(1e-12));
+  CHECK(o.discounted_return ==
+        Approx(std::pow(0.95, static_cast<double>(o.steps - 1))).epsilon(1e-12));
   CHECK(ev.fraction_reaching_goal == 1.0);
   CHECK(ev.fraction_terminated == 1.0);
   // A model without a goal set reports none reached, and says it has none.
@@ -68,7 +71,8 @@ TEST_CASE("evaluation follows the model's goal set and stops at terminal states"
   const auto dc_theta =
       fuzzyq::solve(fuzzyq::compile_model(dc.problem), fuzzyq::Variant::serial, dc.options).theta;
   const fuzzyq::GreedyPolicy dc_policy(dc.problem, dc_theta);
-  const auto none = fuzzyq::evaluate_policy(*dc.problem.model, dc_policy, {{1.0, 0.0}}, {0.95, 0.01, 1});
+  const auto none =
+      fuzzyq::evaluate_policy(*dc.problem.model, dc_policy, {{1.0, 0.0}}, {0.95, 0.01, 1});
   CHECK_FALSE(none.has_goal);
   CHECK_FALSE(none.starts[0].reached_goal);
   CHECK_FALSE(none.starts[0].terminated);

@@ -123,15 +123,14 @@ TEST_CASE("the stencil layout handles a periodic dimension by itself", "[regress
   const double pi = 3.141592653589793;
   std::vector<double> angle = fuzzyq::linspace(-pi, pi, 21);
   angle.pop_back();
-  def.problem.partition =
-      fuzzyq::ProductPartition({fuzzyq::TriangularPartition::periodic(angle, 2 * pi),
-                                def.problem.partition.dim(1)});
+  def.problem.partition = fuzzyq::ProductPartition(
+      {fuzzyq::TriangularPartition::periodic(angle, 2 * pi), def.problem.partition.dim(1)});
   const auto stencil = compile(def.problem, Layout::stencil);
   const auto& table = std::get<fuzzyq::StencilTable>(stencil.table());
   // Next states between the last angle center (0.9 pi) and pi interpolate across the seam.
   REQUIRE_FALSE(table.wrap().empty());
-  const auto seam_rows =
-      std::count_if(table.wrap().begin(), table.wrap().end(), [](std::uint8_t w) { return w != 0; });
+  const auto seam_rows = std::count_if(table.wrap().begin(), table.wrap().end(),
+                                       [](std::uint8_t w) { return w != 0; });
   CHECK(seam_rows > 0);
   const auto csr = compile(def.problem, Layout::csr);
   for (Variant v : {Variant::parallel, Variant::serial}) {
@@ -154,12 +153,15 @@ TEST_CASE("the toolbox's twin centers at -pi and +pi are a periodic grid in disg
   fuzzyq::Problem periodic = clamped.problem;
   periodic.partition = fuzzyq::ProductPartition(
       {fuzzyq::TriangularPartition::periodic(angle, 2 * pi), clamped.problem.partition.dim(1)});
-  const auto a = fuzzyq::solve(compile(clamped.problem, Layout::stencil), Variant::parallel, clamped.options);
-  const auto b = fuzzyq::solve(compile(periodic, Layout::stencil), Variant::parallel, clamped.options);
+  const auto a =
+      fuzzyq::solve(compile(clamped.problem, Layout::stencil), Variant::parallel, clamped.options);
+  const auto b =
+      fuzzyq::solve(compile(periodic, Layout::stencil), Variant::parallel, clamped.options);
   CHECK(a.iterations == b.iterations);
   const std::size_t per_angle = 21 * 3;  // velocity centers x actions
   const double scale = fuzzyq::test::max_abs(a.theta);
-  for (std::size_t r = 0; r < 20 * per_angle; ++r) REQUIRE(b.theta[r] == Approx(a.theta[r]).margin(1e-13 * scale));
+  for (std::size_t r = 0; r < 20 * per_angle; ++r)
+    REQUIRE(b.theta[r] == Approx(a.theta[r]).margin(1e-13 * scale));
   for (std::size_t r = 0; r < per_angle; ++r)
     REQUIRE(a.theta[20 * per_angle + r] == Approx(a.theta[r]).margin(1e-13 * scale));
 }

@@ -124,8 +124,8 @@ TEST_CASE("RK4 integrates an exponential to fourth order", "[model]") {
   // x' = -x over 1 s: the error falls by 2^4 per halving of the step.
   const auto error = [](std::size_t substeps) {
     double x[1] = {1.0};
-    fuzzyq::runge_kutta4([](std::span<const double> y, std::span<double> dy) { dy[0] = -y[0]; },
-                         x, 1.0, substeps);
+    fuzzyq::runge_kutta4([](std::span<const double> y, std::span<double> dy) { dy[0] = -y[0]; }, x,
+                         1.0, substeps);
     return std::fabs(x[0] - std::exp(-1.0));
   };
   CHECK(error(20) / error(40) == Approx(16.0).epsilon(0.05));
@@ -137,7 +137,8 @@ TEST_CASE("zero_order_hold of a double integrator is the textbook one", "[model]
   CHECK(d.a == std::vector<double>{1, 0.1, 0, 1});
   CHECK(d.b[0] == Approx(0.005).epsilon(1e-14));
   CHECK(d.b[1] == Approx(0.1).epsilon(1e-14));
-  CHECK_THROWS_WITH(fuzzyq::zero_order_hold(a, b, 2, 2, 0.1), Contains("for n = 2 states and m = 2"));
+  CHECK_THROWS_WITH(fuzzyq::zero_order_hold(a, b, 2, 2, 0.1),
+                    Contains("for n = 2 states and m = 2"));
 }
 
 TEST_CASE("the registry builds every problem and checks parameters", "[model][registry]") {

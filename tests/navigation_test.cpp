@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "fuzzyq/problems/navigation.hpp"
-#include "fuzzyq/problems/navigation.hpp"
 
 using fuzzyq::DampingLandscape;
 using fuzzyq::NavigationModel;

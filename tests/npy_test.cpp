@@ -67,7 +67,8 @@ TEST_CASE("an atomic write never replaces what is not a regular file", "[io]") {
     fuzzyq::write_file_atomically(p, [](std::ostream& out) { out << "data"; });
   };
   // /dev/null stays a device, and a directory stays a directory.
-  CHECK_THROWS_WITH(write("/dev/null"), Contains("'/dev/null': it exists and is not a regular file"));
+  CHECK_THROWS_WITH(write("/dev/null"),
+                    Contains("'/dev/null': it exists and is not a regular file"));
   CHECK(std::filesystem::is_character_file("/dev/null"));
   const auto dir = std::filesystem::temp_directory_path() / "fuzzyq-atomic-dir";
   std::filesystem::create_directories(dir);

@@ -5,13 +5,13 @@
 #include <random>
 #include <vector>
 
-#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/partition.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/product_partition.hpp"
 
+using Catch::Matchers::Contains;
 using fuzzyq::ProductPartition;
 using fuzzyq::TriangularPartition;
-using Catch::Matchers::Contains;
 
 namespace {
 
@@ -182,7 +182,8 @@ TEST_CASE("bad centers are refused with the offending value", "[partition]") {
                     Contains("center 2 = 1 follows center 1 = 2"));
   CHECK_THROWS_WITH(TriangularPartition({0.0, 0.0}), Contains("strictly increasing"));
   CHECK_THROWS_WITH(TriangularPartition({0.0, NAN}), Contains("center 1 is not finite"));
-  CHECK_THROWS_WITH(TriangularPartition::uniform(1.0, 1.0, 3), Contains("linspace needs finite a < b, got a = 1, b = 1"));
+  CHECK_THROWS_WITH(TriangularPartition::uniform(1.0, 1.0, 3),
+                    Contains("linspace needs finite a < b, got a = 1, b = 1"));
 }
 
 TEST_CASE("uniform partitions hit both bounds exactly", "[partition]") {
@@ -226,7 +227,8 @@ TEST_CASE("linspace builds from both ends as MATLAB and Octave do", "[partition]
 TEST_CASE("the symmetric logarithmic grid is the toolbox's symloggrid", "[partition]") {
   const auto c = fuzzyq::symmetric_log_grid(7, 2.0);
   REQUIRE(c.size() == 7);
-  // ls = (10^linspace(0, 1, 4) - 1) / 9, mirrored: 0, (10^(1/3) - 1) / 9 b, (10^(2/3) - 1) / 9 b, b.
+  // ls = (10^linspace(0, 1, 4) - 1) / 9, mirrored: 0, (10^(1/3) - 1) / 9 b, (10^(2/3) - 1) / 9 b,
+  // b.
   CHECK(c[3] == 0.0);
   CHECK(c[6] == 2.0);
   CHECK(c[0] == -2.0);
@@ -249,7 +251,7 @@ TEST_CASE("a periodic partition: degrees sum to 1, continuous across the seam, p
       c.pop_back();
     } else {
       std::uniform_real_distribution<double> u(-pi, pi);
-      for (std::size_t i = 0; i < 2 + trial % 7; ++i) c.push_back(u(rng));
+      for (int i = 0; i < 2 + trial % 7; ++i) c.push_back(u(rng));
       std::sort(c.begin(), c.end());
       c.erase(std::unique(c.begin(), c.end()), c.end());
       if (c.size() < 2) continue;
@@ -298,12 +300,13 @@ TEST_CASE("a periodic partition: degrees sum to 1, continuous across the seam, p
   CHECK_THROWS_WITH(TriangularPartition::periodic({0.0, 1.0}, 0.0), Contains("positive, finite"));
 }
 
-TEST_CASE("product memberships on a periodic dimension are its seam's corners", "[partition][periodic]") {
+TEST_CASE("product memberships on a periodic dimension are its seam's corners",
+          "[partition][periodic]") {
   const double pi = 3.141592653589793;
   std::vector<double> angle = fuzzyq::linspace(-pi, pi, 9);
   angle.pop_back();
-  const ProductPartition p({TriangularPartition::periodic(angle, 2 * pi),
-                            TriangularPartition({-1.0, 0.0, 1.0})});
+  const ProductPartition p(
+      {TriangularPartition::periodic(angle, 2 * pi), TriangularPartition({-1.0, 0.0, 1.0})});
   std::vector<std::int32_t> idx(4);
   std::vector<double> deg(4);
   // Halfway between the last angle center (index 7) and pi = -pi (index 0), at velocity 0.5.
@@ -313,5 +316,6 @@ TEST_CASE("product memberships on a periodic dimension are its seam's corners", 
   for (std::size_t k = 0; k < 4; ++k) got.emplace_back(idx[k], deg[k]);
   std::sort(got.begin(), got.end());
   // States (angle i, velocity j) are i * 3 + j: (0, 1), (0, 2), (7, 1), (7, 2), 0.25 each.
-  CHECK(got == std::vector<std::pair<std::int32_t, double>>{{1, 0.25}, {2, 0.25}, {22, 0.25}, {23, 0.25}});
+  CHECK(got ==
+        std::vector<std::pair<std::int32_t, double>>{{1, 0.25}, {2, 0.25}, {22, 0.25}, {23, 0.25}});
 }

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/policy.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/simulation.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"

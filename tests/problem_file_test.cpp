@@ -144,7 +144,8 @@ TEST_CASE("the pendulum written as expressions gives the built-in pendulum's the
   CHECK_FALSE(expr.problem.model->in_goal(std::vector<double>{0.5, 0.1}));
 }
 
-TEST_CASE("a map model's next state, terminal and next-state reward", "[problem-file][expression]") {
+TEST_CASE("a map model's next state, terminal and next-state reward",
+          "[problem-file][expression]") {
   // A walk on a line that ends past |x| > 2: reward 1 for leaving on the right, -1 on the left.
   const auto def = parse(R"toml(
 [model]
@@ -177,8 +178,8 @@ values = [-1, 1]
   CHECK(o.reward == 0.0);
   CHECK_FALSE(o.terminal);
   // Solved: from the right end, step right at once (1); the value there is rho alone.
-  const auto r = fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::serial,
-                               {0.9, 1e-9, 1000});
+  const auto r =
+      fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::serial, {0.9, 1e-9, 1000});
   CHECK(r.theta[4 * 2 + 1] == 1.0);
   CHECK(r.theta[0 * 2 + 0] == -1.0);
 }
@@ -215,8 +216,8 @@ TEST_CASE("the resolved problem file rebuilds the problem bit for bit", "[proble
 TEST_CASE("a file-defined model's solution saves and loads, and a changed file is refused",
           "[problem-file][io]") {
   const auto def = parse(kExpression);
-  const auto r = fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::parallel,
-                               def.options);
+  const auto r =
+      fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::parallel, def.options);
   const fs::path dir = fs::temp_directory_path() / "fuzzyq-problem-file-test" / "expr";
   fs::remove_all(dir);
   fuzzyq::save_solution(dir, def.problem, {r}, fuzzyq::to_problem_file(def));
@@ -224,8 +225,9 @@ TEST_CASE("a file-defined model's solution saves and loads, and a changed file i
   const auto again = fuzzyq::parse_problem_file(fuzzyq::recorded_problem_file(dir), "recorded");
   CHECK(fuzzyq::load_solution(dir, again.problem).result().theta == r.theta);
   // Another constant, another expression: refused with what changed.
-  CHECK_THROWS_WITH(fuzzyq::load_solution(dir, parse(replaced(kExpression, "c = 0.5", "c = 0.6")).problem),
-                    Contains("model parameter 'c' is 0.5 there but 0.6"));
+  CHECK_THROWS_WITH(
+      fuzzyq::load_solution(dir, parse(replaced(kExpression, "c = 0.5", "c = 0.6")).problem),
+      Contains("model parameter 'c' is 0.5 there but 0.6"));
   CHECK_THROWS_WITH(
       fuzzyq::load_solution(dir, parse(replaced(kExpression, "u - c*v", "u - c*v*v")).problem),
       Contains("model definition"));
@@ -244,8 +246,9 @@ TEST_CASE("every mistake in a problem file is refused with the file, the key and
   refused(replaced(kBuiltin, "gamma = 0.9", "gamma = \"high\""),
           "solver.gamma: expected a number, got 'high'");
   refused(replaced(kBuiltin, "gamma = 0.9", "gamma = 1.5"), "gamma = 1.5 is outside [0, 1)");
-  refused(replaced(kBuiltin, "[-3, -1, 0, 1, 3]", "[-3, 0, -1, 1, 3]"),
-          "state[1].centers: centers must be strictly increasing: center 2 = -1 follows center 1 = 0");
+  refused(
+      replaced(kBuiltin, "[-3, -1, 0, 1, 3]", "[-3, 0, -1, 1, 3]"),
+      "state[1].centers: centers must be strictly increasing: center 2 = -1 follows center 1 = 0");
   refused(replaced(kBuiltin, "[-3, -1, 0, 1, 3]", "[-3, -1, -1, 1, 3]"),
           "center 2 = -1 follows center 1 = -1");
   refused(replaced(kBuiltin, "[-3, -1, 0, 1, 3]", "[-3, -1, 0, 1, 4]"),
@@ -277,23 +280,28 @@ TEST_CASE("every mistake in a problem file is refused with the file, the key and
           "1 [[state]] sections for a model of 2 states (position, speed)");
   refused("[solver]\ngamma = 0.9\n", "the [model] section is missing");
   // Expression models.
-  refused(replaced(kExpression, "\"u - c*v\"", "\"u - c*(v\""), "expression dynamics[1] = \"u - c*(v\" does not parse");
+  refused(replaced(kExpression, "\"u - c*v\"", "\"u - c*(v\""),
+          "expression dynamics[1] = \"u - c*(v\" does not parse");
   refused(replaced(kExpression, "\"u - c*v\"", "\"u - k*v\""),
-          "expression dynamics[1] = \"u - k*v\" names 'k', which is not known there (known: x, v, u, c");
+          "expression dynamics[1] = \"u - k*v\" names 'k', which is not known there (known: x, v, "
+          "u, c");
   refused(replaced(kExpression, "\"-(x*x + v*v)\"", "\"-(x*x + w*v)\""), "names 'w'");
   refused(replaced(kExpression, "[\"v\", \"u - c*v\"]", "[\"v\"]"),
           "model.derivatives: 1 expressions for 2 states (x, v): one per state, in order");
-  refused(replaced(kExpression, "kind = \"ode\"", "kind = \"pde\""), "model.kind: 'pde' is not one of ode, map");
+  refused(replaced(kExpression, "kind = \"ode\"", "kind = \"pde\""),
+          "model.kind: 'pde' is not one of ode, map");
   refused(replaced(kExpression, "max_abs_reward = 10\n", ""), "needs 'max_abs_reward'");
   refused(replaced(kExpression, "c = 0.5", "c = \"d + 1\""), "constant c = \"d + 1\"");
-  refused(replaced(kExpression, "after_step = \"clip\"\nlinspace", "after_step = \"fold\"\nlinspace"),
-          "state[0].after_step: 'fold' is not one of none, clip, wrap");
+  refused(
+      replaced(kExpression, "after_step = \"clip\"\nlinspace", "after_step = \"fold\"\nlinspace"),
+      "state[0].after_step: 'fold' is not one of none, clip, wrap");
   refused(replaced(kExpression, "name = \"x\"", "name = \"2x\""), "state name '2x' is not a name");
   refused(replaced(kExpression, "name = \"u\"", "name = \"x\""), "the name 'x' is used twice");
   refused(replaced(kExpression, "sample_time = 0.1", "sample_time = 0.1\nsubsteps = 0"),
           "model.substeps: 0 is below the least allowed, 1");
   // Line numbers point at the mistake.
-  CHECK_THROWS_WITH(parse(replaced(kBuiltin, "gamma = 0.9", "gamma = \"x\"")), Contains("line 20: solver.gamma"));
+  CHECK_THROWS_WITH(parse(replaced(kBuiltin, "gamma = 0.9", "gamma = \"x\"")),
+                    Contains("line 20: solver.gamma"));
 }
 
 TEST_CASE("a file without [[state]] or [[action]] takes the built-in problem's", "[problem-file]") {

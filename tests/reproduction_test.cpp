@@ -4,9 +4,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fuzzyq/policy.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
-#include "fuzzyq/policy.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "random_problem.hpp"
@@ -55,8 +55,7 @@ TEST_CASE("varying landscape: iteration counts with our centers", "[regression]"
   // counts are these.
   CHECK(par.iterations == 343);
   CHECK(ser.iterations == 338);
-  CHECK(fuzzyq::test::max_abs_diff(par.theta, ser.theta) <=
-        par.error_bound() + ser.error_bound());
+  CHECK(fuzzyq::test::max_abs_diff(par.theta, ser.theta) <= par.error_bound() + ser.error_bound());
 }
 
 TEST_CASE("iteration counts of every shipped problem, pinned", "[regression]") {
@@ -67,10 +66,10 @@ TEST_CASE("iteration counts of every shipped problem, pinned", "[regression]") {
     const char* problem;
     int parallel, serial_c, serial_matlab;
   };
-  for (const Pin& pin : {Pin{"navigation-uniform", 343, 339, 339},
-                         Pin{"navigation-varying", 343, 338, 338}, Pin{"dc-motor", 69, 62, 61},
-                         Pin{"dc-motor-wrap", 67, 58, 59}, Pin{"pendulum-swingup", 268, 262, 262},
-                         Pin{"car-on-hill", 46, 32, 28}}) {
+  for (const Pin& pin :
+       {Pin{"navigation-uniform", 343, 339, 339}, Pin{"navigation-varying", 343, 338, 338},
+        Pin{"dc-motor", 69, 62, 61}, Pin{"dc-motor-wrap", 67, 58, 59},
+        Pin{"pendulum-swingup", 268, 262, 262}, Pin{"car-on-hill", 46, 32, 28}}) {
     INFO(pin.problem);
     const auto def = fuzzyq::builtin_definition(pin.problem);
     const auto m = fuzzyq::compile_model(def.problem);
@@ -85,7 +84,9 @@ TEST_CASE("iteration counts of every shipped problem, pinned", "[regression]") {
     // Proposition 3 in either order, and one fixed point for all (within the bounds).
     CHECK(ser.iterations <= par.iterations);
     CHECK(mat.iterations <= par.iterations);
-    CHECK(fuzzyq::test::max_abs_diff(ser.theta, par.theta) <= ser.error_bound() + par.error_bound());
-    CHECK(fuzzyq::test::max_abs_diff(mat.theta, par.theta) <= mat.error_bound() + par.error_bound());
+    CHECK(fuzzyq::test::max_abs_diff(ser.theta, par.theta) <=
+          ser.error_bound() + par.error_bound());
+    CHECK(fuzzyq::test::max_abs_diff(mat.theta, par.theta) <=
+          mat.error_bound() + par.error_bound());
   }
 }

@@ -59,7 +59,8 @@ fuzzyq::Problem point_mass(double mass) {
 
 }  // namespace
 
-TEST_CASE("a saved solution round-trips: theta bitwise, results and options equal", "[io][solution]") {
+TEST_CASE("a saved solution round-trips: theta bitwise, results and options equal",
+          "[io][solution]") {
   const auto p = fuzzyq::with_uniform_grid(fuzzyq::navigation_varying_problem(), {7, 7, 3, 3});
   const auto model = fuzzyq::compile_model(p);
   fuzzyq::SolverOptions o{0.95, 0.05, 1000, 2};
@@ -157,7 +158,8 @@ TEST_CASE("a saved compiled table solves to the same bits", "[io][table]") {
     const fuzzyq::SolverOptions o{0.9, 0.01, 1000, 2};
     CHECK(fuzzyq::solve(loaded, fuzzyq::Variant::parallel, o).theta ==
           fuzzyq::solve(model, fuzzyq::Variant::parallel, o).theta);
-    const auto other = fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {9, 9, 5, 6});
+    const auto other =
+        fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {9, 9, 5, 6});
     CHECK_THROWS_WITH(fuzzyq::read_table(dir, other), Contains("'centers'"));
   }
 }

@@ -52,14 +52,16 @@ TEST_CASE("deltas are the sup-norm distance of successive iterates", "[solver]")
   }
 }
 
-TEST_CASE("the serial variant's MATLAB order visits the first dimension fastest", "[solver][order]") {
+TEST_CASE("the serial variant's MATLAB order visits the first dimension fastest",
+          "[solver][order]") {
   const auto v = fuzzyq::serial_visit(fuzzyq::SerialOrder::matlab, {{2, 3}, {3, 2}});
   // States (i, j) are 3 i + j; MATLAB's linear index runs i fastest.
   CHECK(v.states == std::vector<std::int32_t>{0, 3, 1, 4, 2, 5});
   CHECK(v.actions == std::vector<std::int32_t>{0, 2, 4, 1, 3, 5});
   CHECK(fuzzyq::serial_visit(fuzzyq::SerialOrder::c, {{2, 3}, {3}}).states.empty());
   CHECK(fuzzyq::parse_serial_order("matlab") == fuzzyq::SerialOrder::matlab);
-  CHECK_THROWS_WITH(fuzzyq::parse_serial_order("fortran"), Contains("unknown serial order 'fortran'"));
+  CHECK_THROWS_WITH(fuzzyq::parse_serial_order("fortran"),
+                    Contains("unknown serial order 'fortran'"));
   // A bare CSR table knows no grid, so it refuses the MATLAB order instead of guessing.
   std::mt19937_64 rng(9);
   const auto t = fuzzyq::test::random_table(rng, {});

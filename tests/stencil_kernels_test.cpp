@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The stencil and float-CSR sweeps against their reference twins, and the split9 theta layout.
 #include <tbb/task_arena.h>
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <random>
 #include <vector>
 

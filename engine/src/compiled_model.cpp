@@ -44,10 +44,9 @@ CompiledModel::CompiledModel(Table table, GridShape shape)
     return std::accumulate(v.begin(), v.end(), std::size_t{1}, std::multiplies<>());
   };
   if (product(shape_.states) != states() || product(shape_.actions) != actions()) {
-    throw std::invalid_argument(
-        fmt::format("grid shape ({}) x ({}) does not match a table of {} states x {} actions",
-                    fmt::join(shape_.states, ", "), fmt::join(shape_.actions, ", "), states(),
-                    actions()));
+    throw std::invalid_argument(fmt::format(
+        "grid shape ({}) x ({}) does not match a table of {} states x {} actions",
+        fmt::join(shape_.states, ", "), fmt::join(shape_.actions, ", "), states(), actions()));
   }
 }
 

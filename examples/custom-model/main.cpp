@@ -14,8 +14,7 @@ namespace {
 
 class Cart final : public fuzzyq::Model {
  public:
-  explicit Cart(double mass)
-      : mass_(mass), discrete_(discretize(mass)) {}
+  explicit Cart(double mass) : mass_(mass), discrete_(discretize(mass)) {}
 
   std::string name() const override { return "example-cart"; }
   std::size_t state_dim() const override { return 2; }
@@ -100,6 +99,7 @@ int main(int argc, char** argv) {
   const auto ev = fuzzyq::evaluate_policy(*problem.model, policy, starts, eo);
   std::printf("evaluation: %zu starts, mean return %.4f, %.0f%% come to rest at the origin\n",
               ev.starts.size(), ev.mean_return, 100.0 * ev.fraction_reaching_goal);
-  ok &= check(ev.fraction_reaching_goal == 1.0, "the policy brings the cart to rest from every start");
+  ok &= check(ev.fraction_reaching_goal == 1.0,
+              "the policy brings the cart to rest from every start");
   return ok ? 0 : 1;
 }

@@ -70,16 +70,17 @@ void compare_identity(const nlohmann::json& doc, const Problem& problem, const s
   const nlohmann::json& params = now["model"]["parameters"];
   for (const auto& [name, value] : params.items()) {
     if (!saved_params.contains(name) || saved_params.at(name) != value) {
-      throw std::invalid_argument(fmt::format(
-          "'{}': model parameter '{}' is {} there but {} in problem '{}'", file, name,
-          saved_params.contains(name) ? saved_params.at(name).dump() : "missing", value.dump(),
-          problem.name));
+      throw std::invalid_argument(
+          fmt::format("'{}': model parameter '{}' is {} there but {} in problem '{}'", file, name,
+                      saved_params.contains(name) ? saved_params.at(name).dump() : "missing",
+                      value.dump(), problem.name));
     }
   }
   for (const auto& [name, value] : saved_params.items()) {
     if (!params.contains(name)) {
-      throw std::invalid_argument(fmt::format("'{}': model parameter '{}' = {} is unknown to problem '{}'",
-                                              file, name, value.dump(), problem.name));
+      throw std::invalid_argument(
+          fmt::format("'{}': model parameter '{}' = {} is unknown to problem '{}'", file, name,
+                      value.dump(), problem.name));
     }
   }
   if (model.at("definition") != now["model"]["definition"]) {

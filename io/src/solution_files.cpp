@@ -56,8 +56,8 @@ SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Pro
   r.iterations = v.at("iterations").get<int>();
   r.deltas = v.at("deltas").get<std::vector<double>>();
   if (r.deltas.size() != static_cast<std::size_t>(r.iterations)) {
-    throw std::invalid_argument(fmt::format("{} deltas for {} iterations", r.deltas.size(),
-                                            r.iterations));
+    throw std::invalid_argument(
+        fmt::format("{} deltas for {} iterations", r.deltas.size(), r.iterations));
   }
   r.stop_reason = parse_stop_reason(v.at("stop_reason").get<std::string>());
   r.seconds = v.at("seconds").at("solve").get<double>();
@@ -81,16 +81,17 @@ void save_solution(const std::filesystem::path& dir, const Problem& problem,
   doc["gamma"] = results.front().options.gamma;
   doc["delta"] = results.front().options.delta;
   doc["max_iter"] = results.front().options.max_iter;
-  doc["problem_file"] = problem_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(problem_file);
+  doc["problem_file"] =
+      problem_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(problem_file);
   doc["variants"] = nlohmann::json::object();
   detail::merge_json(doc, extra_json);
   std::filesystem::create_directories(dir);
   for (const SolveResult& r : results) {
     const std::string name(to_string(r.variant));
     if (r.theta.size() != problem.partition.size() * problem.actions.size()) {
-      throw std::invalid_argument(fmt::format(
-          "save_solution: the {} theta has {} entries, the problem needs {} x {}", name,
-          r.theta.size(), problem.partition.size(), problem.actions.size()));
+      throw std::invalid_argument(
+          fmt::format("save_solution: the {} theta has {} entries, the problem needs {} x {}", name,
+                      r.theta.size(), problem.partition.size(), problem.actions.size()));
     }
     const auto npy = dir / fmt::format("theta-{}.npy", name);
     write_npy(npy, r.theta, r.states, r.actions);
@@ -105,16 +106,16 @@ namespace {
 nlohmann::json read_results(const std::string& file) {
   nlohmann::json doc = detail::read_json_file(file);
   if (!doc.is_object() || !doc.contains("format") || doc.at("format") != kSolutionFormat) {
-    throw std::invalid_argument(fmt::format(
-        "'{}': format is {}, not '{}'", file,
-        doc.is_object() && doc.contains("format") ? doc.at("format").dump() : "missing",
-        kSolutionFormat));
+    throw std::invalid_argument(
+        fmt::format("'{}': format is {}, not '{}'", file,
+                    doc.is_object() && doc.contains("format") ? doc.at("format").dump() : "missing",
+                    kSolutionFormat));
   }
   const nlohmann::json& v = doc.at("format_version");
   if (!v.is_number_integer() || v.get<int>() != kSolutionFormatVersion) {
     throw std::invalid_argument(
-        fmt::format("'{}': format_version {} is not supported (this fuzzyq reads version {})",
-                    file, v.dump(), kSolutionFormatVersion));
+        fmt::format("'{}': format_version {} is not supported (this fuzzyq reads version {})", file,
+                    v.dump(), kSolutionFormatVersion));
   }
   return doc;
 }
@@ -157,16 +158,15 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
       if (name == chosen) {
         // Only a plain file name beside results.json: never a path that leaves the solution.
         const std::string theta_file = v.at("theta_file").get<std::string>();
-        if (theta_file.empty() || theta_file.find('/') != std::string::npos ||
-            theta_file == "." || theta_file == "..") {
-          throw bad(fmt::format("theta_file '{}' is not a file name inside the solution",
-                                theta_file));
+        if (theta_file.empty() || theta_file.find('/') != std::string::npos || theta_file == "." ||
+            theta_file == "..") {
+          throw bad(
+              fmt::format("theta_file '{}' is not a file name inside the solution", theta_file));
         }
         const NpyMatrix m = read_npy(dir / theta_file);
         if (m.rows != r.states || m.cols != r.actions) {
           throw bad(fmt::format("'{}' has shape ({}, {}) but the problem needs ({}, {})",
-                                (dir / theta_file).string(), m.rows, m.cols, r.states,
-                                r.actions));
+                                (dir / theta_file).string(), m.rows, m.cols, r.states, r.actions));
         }
         r.theta = m.data;
         s.chosen = s.results.size();

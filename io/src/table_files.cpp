@@ -73,8 +73,8 @@ CompiledModel read_table(const std::filesystem::path& dir, const Problem& proble
     const auto path = [&](const char* name) {
       const std::string f = doc.at("files").at(name).get<std::string>();
       if (f.empty() || f.find('/') != std::string::npos || f == "." || f == "..") {
-        throw bad(fmt::format("file '{}' of array '{}' is not a file name inside the table", f,
-                              name));
+        throw bad(
+            fmt::format("file '{}' of array '{}' is not a file name inside the table", f, name));
       }
       return dir / f;
     };

@@ -19,9 +19,9 @@ Box CarOnHillModel::state_bounds() const {
 
 std::vector<std::pair<std::string, double>> CarOnHillModel::parameters() const {
   const Settings& s = settings_;
-  return {{"mass", s.mass},           {"gravity", s.gravity},
-          {"sample_time", s.sample_time}, {"substeps", s.substeps},
-          {"max_position", s.max_position}, {"max_speed", s.max_speed}};
+  return {
+      {"mass", s.mass},         {"gravity", s.gravity},           {"sample_time", s.sample_time},
+      {"substeps", s.substeps}, {"max_position", s.max_position}, {"max_speed", s.max_speed}};
 }
 
 StepOutcome CarOnHillModel::step(std::span<const double> x, std::span<const double> u,

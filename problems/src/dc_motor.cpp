@@ -30,11 +30,16 @@ Box DcMotorModel::state_bounds() const {
 
 std::vector<std::pair<std::string, double>> DcMotorModel::parameters() const {
   const Settings& s = settings_;
-  return {{"inertia", s.inertia},         {"damping", s.damping},
-          {"torque_constant", s.torque_constant}, {"resistance", s.resistance},
-          {"sample_time", s.sample_time}, {"max_velocity", s.max_velocity},
-          {"max_voltage", s.max_voltage}, {"q_angle", s.q_angle},
-          {"q_velocity", s.q_velocity},   {"r_voltage", s.r_voltage}};
+  return {{"inertia", s.inertia},
+          {"damping", s.damping},
+          {"torque_constant", s.torque_constant},
+          {"resistance", s.resistance},
+          {"sample_time", s.sample_time},
+          {"max_velocity", s.max_velocity},
+          {"max_voltage", s.max_voltage},
+          {"q_angle", s.q_angle},
+          {"q_velocity", s.q_velocity},
+          {"r_voltage", s.r_voltage}};
 }
 
 double DcMotorModel::max_abs_reward() const {
@@ -88,11 +93,16 @@ BuiltinProblem dc_motor_entry(bool wrap_angle) {
                  : "the toolbox's DC motor (exact ZOH of a linear system): regulate to rest at 0";
   return {name, std::move(description), std::move(params),
           [name, wrap_angle](const ParameterValues& v) {
-            DcMotorModel::Settings st{parameter(v, "inertia"),    parameter(v, "damping"),
-                                      parameter(v, "torque_constant"), parameter(v, "resistance"),
-                                      parameter(v, "sample_time"), parameter(v, "max_velocity"),
-                                      parameter(v, "max_voltage"), parameter(v, "q_angle"),
-                                      parameter(v, "q_velocity"),  parameter(v, "r_voltage"),
+            DcMotorModel::Settings st{parameter(v, "inertia"),
+                                      parameter(v, "damping"),
+                                      parameter(v, "torque_constant"),
+                                      parameter(v, "resistance"),
+                                      parameter(v, "sample_time"),
+                                      parameter(v, "max_velocity"),
+                                      parameter(v, "max_voltage"),
+                                      parameter(v, "q_angle"),
+                                      parameter(v, "q_velocity"),
+                                      parameter(v, "r_voltage"),
                                       wrap_angle};
             auto model = std::make_shared<DcMotorModel>(name, st);
             const Box b = model->state_bounds();

@@ -39,8 +39,9 @@ namespace {
 
 bool is_identifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-  return std::all_of(s.begin(), s.end(),
-                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
 }
 
 // Which names an expression may use.
@@ -63,8 +64,8 @@ struct ExpressionModel::Evaluator {
         m(s.action_names.size()) {
     std::copy(constants.begin(), constants.end(), vars.begin() + static_cast<long>(2 * d + m));
     for (std::size_t i = 0; i < s.dynamics.size(); ++i) {
-      dynamics.push_back(make(s, fmt::format("dynamics[{}]", i), s.dynamics[i],
-                              kState | kAction | kConstant));
+      dynamics.push_back(
+          make(s, fmt::format("dynamics[{}]", i), s.dynamics[i], kState | kAction | kConstant));
     }
     reward = make(s, "reward", s.reward, kState | kAction | kNext | kConstant);
     if (!s.terminal.empty())
@@ -132,14 +133,15 @@ ExpressionModel::ExpressionModel(Spec spec)
     throw std::invalid_argument("an expression model needs at least one action component");
   if (s.state_units.size() != d || s.action_units.size() != s.action_names.size() ||
       s.after_step.size() != d || s.bounds.lower.size() != d || s.bounds.upper.size() != d) {
-    throw std::invalid_argument("expression model: names, units, bounds and after_step disagree "
-                                "on the number of components");
+    throw std::invalid_argument(
+        "expression model: names, units, bounds and after_step disagree "
+        "on the number of components");
   }
   if (s.dynamics.size() != d) {
-    throw std::invalid_argument(fmt::format(
-        "expression model: {} {} for {} state components ({})", s.dynamics.size(),
-        s.kind == Kind::ode ? "derivatives" : "next-state expressions", d,
-        fmt::join(s.state_names, ", ")));
+    throw std::invalid_argument(
+        fmt::format("expression model: {} {} for {} state components ({})", s.dynamics.size(),
+                    s.kind == Kind::ode ? "derivatives" : "next-state expressions", d,
+                    fmt::join(s.state_names, ", ")));
   }
   std::set<std::string> names;
   const auto claim = [&](const std::string& name, const char* what) {
@@ -160,10 +162,10 @@ ExpressionModel::ExpressionModel(Spec spec)
   for (std::size_t k = 0; k < d; ++k) {
     if (!std::isfinite(s.bounds.lower[k]) || !std::isfinite(s.bounds.upper[k]) ||
         !(s.bounds.lower[k] < s.bounds.upper[k])) {
-      throw std::invalid_argument(fmt::format("state '{}': bounds [{}, {}] are not finite with "
-                                              "lower < upper",
-                                              s.state_names[k], s.bounds.lower[k],
-                                              s.bounds.upper[k]));
+      throw std::invalid_argument(
+          fmt::format("state '{}': bounds [{}, {}] are not finite with "
+                      "lower < upper",
+                      s.state_names[k], s.bounds.lower[k], s.bounds.upper[k]));
     }
   }
   if (!(s.sample_time > 0.0) || !std::isfinite(s.sample_time)) {
@@ -195,9 +197,9 @@ ExpressionModel::ExpressionModel(Spec spec)
       p.SetExpr(text);
       v = p.Eval();
     } catch (const mu::Parser::exception_type& e) {
-      throw std::invalid_argument(
-          fmt::format("constant {} = \"{}\": {} (a constant may use the constants before it: {})",
-                      name, text, e.GetMsg(), known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+      throw std::invalid_argument(fmt::format(
+          "constant {} = \"{}\": {} (a constant may use the constants before it: {})", name, text,
+          e.GetMsg(), known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
     }
     if (!std::isfinite(v)) {
       throw std::invalid_argument(
@@ -226,7 +228,8 @@ std::string ExpressionModel::definition() const {
     bounds.push_back(fmt::format("[{}, {}]", s.bounds.lower[k], s.bounds.upper[k]));
   }
   std::vector<std::string> constants;
-  for (const auto& [name, text] : s.constants) constants.push_back(fmt::format("{} = {}", name, text));
+  for (const auto& [name, text] : s.constants)
+    constants.push_back(fmt::format("{} = {}", name, text));
   std::string out = fmt::format("kind = {}\nsample_time = {}\n", to_string(s.kind), s.sample_time);
   if (s.kind == Kind::ode) {
     out += fmt::format("integrator = {}\n", to_string(s.integrator));
@@ -239,10 +242,11 @@ std::string ExpressionModel::definition() const {
   out += fmt::format("states = [{}]\nactions = [{}]\nbounds = [{}]\nafter_step = [{}]\n",
                      fmt::join(s.state_names, ", "), fmt::join(s.action_names, ", "),
                      fmt::join(bounds, ", "), fmt::join(after, ", "));
-  out += fmt::format("constants = [{}]\ndynamics = [{}]\nreward = {}\nterminal = {}\ngoal = {}\n"
-                     "max_abs_reward = {}\n",
-                     fmt::join(constants, "; "), fmt::join(s.dynamics, "; "), s.reward, s.terminal,
-                     s.goal, s.max_abs_reward);
+  out += fmt::format(
+      "constants = [{}]\ndynamics = [{}]\nreward = {}\nterminal = {}\ngoal = {}\n"
+      "max_abs_reward = {}\n",
+      fmt::join(constants, "; "), fmt::join(s.dynamics, "; "), s.reward, s.terminal, s.goal,
+      s.max_abs_reward);
   return out;
 }
 

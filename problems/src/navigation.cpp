@@ -100,8 +100,8 @@ Drawing NavigationModel::drawing() const {
   d.slice = {0.0, 0.0, 0.0, 0.0};
   const double p = settings_.position_bound;
   // The paper's four corners at rest, and four starts on either side of the damping bumps.
-  d.starts = {{-p, -p, 0, 0}, {-p, p, 0, 0},    {p, -p, 0, 0}, {p, p, 0, 0},
-              {-1, 4, 0, 0},  {3, 0.5, 0, 0},   {0, -4, 0, 0}, {-3.5, -1, 0, 0}};
+  d.starts = {{-p, -p, 0, 0}, {-p, p, 0, 0},  {p, -p, 0, 0}, {p, p, 0, 0},
+              {-1, 4, 0, 0},  {3, 0.5, 0, 0}, {0, -4, 0, 0}, {-3.5, -1, 0, 0}};
   d.seconds = 15.0;
   d.background_label = "damping b(cx, cy)";
   return d;
@@ -154,8 +154,9 @@ Problem navigation(std::string name, std::shared_ptr<const NavigationModel> mode
                    std::vector<double> cx, std::vector<double> cy) {
   const double v = model->settings().velocity_bound;
   const std::vector<double> velocities = {-v, 0.0, v};
-  ProductPartition partition({TriangularPartition(std::move(cx)), TriangularPartition(std::move(cy)),
-                              TriangularPartition(velocities), TriangularPartition(velocities)});
+  ProductPartition partition({TriangularPartition(std::move(cx)),
+                              TriangularPartition(std::move(cy)), TriangularPartition(velocities),
+                              TriangularPartition(velocities)});
   return Problem{std::move(name), std::move(model), std::move(partition),
                  ActionGrid(paper_force_values())};
 }
@@ -171,7 +172,9 @@ Problem navigation_from(const ParameterValues& v, const std::string& name,
                         const std::vector<double>& cx, const std::vector<double>& cy) {
   DampingLandscape damping{parameter(v, "b0"), {}};
   for (int i = 1; v.count(fmt::format("bump{}_height", i)) != 0; ++i) {
-    const auto p = [&](const char* field) { return parameter(v, fmt::format("bump{}_{}", i, field)); };
+    const auto p = [&](const char* field) {
+      return parameter(v, fmt::format("bump{}_{}", i, field));
+    };
     damping.bumps.push_back({p("height"), p("gx"), p("gy"), p("sigma_x"), p("sigma_y")});
   }
   const NavigationModel::Settings s = settings_of(v);

@@ -3,13 +3,13 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
-#include <toml++/toml.h>
 
 #include "fuzzyq/problems/expression_model.hpp"
 #include "fuzzyq/problems/registry.hpp"
@@ -104,7 +104,8 @@ class Reader {
   [[nodiscard]] std::vector<double> numbers(const toml::node& n, const std::string& key) const {
     std::vector<double> v;
     std::size_t i = 0;
-    for (const toml::node& e : array(n, key)) v.push_back(number(e, fmt::format("{}[{}]", key, i++)));
+    for (const toml::node& e : array(n, key))
+      v.push_back(number(e, fmt::format("{}[{}]", key, i++)));
     return v;
   }
 
@@ -112,7 +113,8 @@ class Reader {
                                                  const std::string& key) const {
     std::vector<std::string> v;
     std::size_t i = 0;
-    for (const toml::node& e : array(n, key)) v.push_back(string(e, fmt::format("{}[{}]", key, i++)));
+    for (const toml::node& e : array(n, key))
+      v.push_back(string(e, fmt::format("{}[{}]", key, i++)));
     return v;
   }
 
@@ -150,9 +152,9 @@ StateSection read_state_names(const Reader& r, const toml::table& t, const std::
   if (const toml::node* n = t.get("bounds")) {
     const std::vector<double> b = r.numbers(*n, path + ".bounds");
     if (b.size() != 2 || !(b[0] < b[1])) {
-      throw r.error(n, path + ".bounds",
-                    fmt::format("expected [lower, upper] with lower < upper, got [{}]",
-                                fmt::join(b, ", ")));
+      throw r.error(
+          n, path + ".bounds",
+          fmt::format("expected [lower, upper] with lower < upper, got [{}]", fmt::join(b, ", ")));
     }
     s.lower = b[0];
     s.upper = b[1];
@@ -172,8 +174,7 @@ StateSection read_state_names(const Reader& r, const toml::table& t, const std::
     } else if (a == "wrap") {
       s.after = ExpressionModel::AfterStep::wrap;
     } else {
-      throw r.error(n, path + ".after_step",
-                    fmt::format("'{}' is not one of none, clip, wrap", a));
+      throw r.error(n, path + ".after_step", fmt::format("'{}' is not one of none, clip, wrap", a));
     }
   }
   return s;
@@ -188,7 +189,8 @@ TriangularPartition read_partition(const Reader& r, const toml::table& t, const 
   if (const toml::node* n = t.get("period")) {
     if (!periodic) throw r.error(n, path + ".period", "a period needs periodic = true");
     period = r.number(*n, path + ".period");
-    if (!(period > 0.0)) throw r.error(n, path + ".period", fmt::format("{} is not positive", period));
+    if (!(period > 0.0))
+      throw r.error(n, path + ".period", fmt::format("{} is not positive", period));
   }
   const toml::node* centers = t.get("centers");
   const toml::node* lin = t.get("linspace");
@@ -202,8 +204,9 @@ TriangularPartition read_partition(const Reader& r, const toml::table& t, const 
   }
   std::vector<double> c;
   const toml::node* source = centers != nullptr ? centers : lin != nullptr ? lin : sym;
-  const std::string key =
-      path + (centers != nullptr ? ".centers" : lin != nullptr ? ".linspace" : ".symlog");
+  const std::string key = path + (centers != nullptr ? ".centers"
+                                  : lin != nullptr   ? ".linspace"
+                                                     : ".symlog");
   try {
     if (centers != nullptr) {
       c = r.numbers(*centers, key);
@@ -220,24 +223,24 @@ TriangularPartition read_partition(const Reader& r, const toml::table& t, const 
       r.only(s, key, {"n", "start_power", "end_power"});
       const toml::node* n = s.get("n");
       if (n == nullptr) throw r.error(sym, key, "symlog needs n, the (odd) number of centers");
-      const double sp = s.get("start_power") ? r.number(*s.get("start_power"), key + ".start_power")
-                                             : 0.0;
+      const double sp =
+          s.get("start_power") ? r.number(*s.get("start_power"), key + ".start_power") : 0.0;
       const double ep =
           s.get("end_power") ? r.number(*s.get("end_power"), key + ".end_power") : 1.0;
       if (lower != -upper) {
-        throw r.error(sym, key,
-                      fmt::format("a symmetric grid needs bounds [-b, b], got [{}, {}]", lower,
-                                  upper));
+        throw r.error(
+            sym, key,
+            fmt::format("a symmetric grid needs bounds [-b, b], got [{}, {}]", lower, upper));
       }
       c = symmetric_log_grid(static_cast<std::size_t>(r.integer(*n, key + ".n", 3)), upper, sp, ep);
     }
     for (std::size_t i = 0; i < c.size(); ++i) {
-      const bool inside = periodic ? c[i] >= lower && c[i] < lower + period
-                                   : c[i] >= lower && c[i] <= upper;
+      const bool inside =
+          periodic ? c[i] >= lower && c[i] < lower + period : c[i] >= lower && c[i] <= upper;
       if (!inside) {
-        throw std::invalid_argument(fmt::format(
-            "center {} = {} lies outside the bounds [{}, {}{}", i, c[i], lower,
-            periodic ? lower + period : upper, periodic ? ") of the periodic dimension" : "]"));
+        throw std::invalid_argument(fmt::format("center {} = {} lies outside the bounds [{}, {}{}",
+                                                i, c[i], lower, periodic ? lower + period : upper,
+                                                periodic ? ") of the periodic dimension" : "]"));
       }
     }
     return periodic ? TriangularPartition::periodic(std::move(c), period)
@@ -265,8 +268,9 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
   const auto required = [&](const char* key) -> const toml::node& {
     const toml::node* n = m.get(key);
     if (n == nullptr) {
-      throw r.error(&m, "model", fmt::format("an expression model of kind '{}' needs '{}'",
-                                             to_string(kind), key));
+      throw r.error(
+          &m, "model",
+          fmt::format("an expression model of kind '{}' needs '{}'", to_string(kind), key));
     }
     return *n;
   };
@@ -292,10 +296,12 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
   for (const char* key : {"rel_tol", "abs_tol"}) {
     if (const toml::node* n = m.get(key)) {
       if (spec.integrator != ExpressionModel::Integrator::dopri5) {
-        throw r.error(n, fmt::format("model.{}", key), "tolerances belong to integrator = \"dopri5\"");
+        throw r.error(n, fmt::format("model.{}", key),
+                      "tolerances belong to integrator = \"dopri5\"");
       }
       const double v = r.number(*n, fmt::format("model.{}", key));
-      if (!(v > 0.0)) throw r.error(n, fmt::format("model.{}", key), fmt::format("{} is not positive", v));
+      if (!(v > 0.0))
+        throw r.error(n, fmt::format("model.{}", key), fmt::format("{} is not positive", v));
       (std::string_view(key) == "rel_tol" ? spec.rel_tol : spec.abs_tol) = v;
     }
   }
@@ -336,9 +342,9 @@ ProblemDefinition parse_problem_file(std::string_view text, const std::string& o
   try {
     root = toml::parse(text, origin);
   } catch (const toml::parse_error& e) {
-    throw std::invalid_argument(fmt::format("problem file '{}', line {}, column {}: not valid TOML: {}",
-                                            origin, e.source().begin.line, e.source().begin.column,
-                                            e.description()));
+    throw std::invalid_argument(
+        fmt::format("problem file '{}', line {}, column {}: not valid TOML: {}", origin,
+                    e.source().begin.line, e.source().begin.column, e.description()));
   }
   r.only(root, "", {"description", "model", "state", "action", "solver"});
   SolverOptions options;
@@ -371,11 +377,14 @@ ProblemDefinition parse_problem_file(std::string_view text, const std::string& o
     }
     ExpressionModel::Spec spec = read_expression_model(
         r, m, kind == "ode" ? ExpressionModel::Kind::ode : ExpressionModel::Kind::map);
-    if (states.empty()) throw r.error(&root, "state", "an expression model needs [[state]] sections");
-    if (actions.empty()) throw r.error(&root, "action", "an expression model needs [[action]] sections");
+    if (states.empty())
+      throw r.error(&root, "state", "an expression model needs [[state]] sections");
+    if (actions.empty())
+      throw r.error(&root, "action", "an expression model needs [[action]] sections");
     for (std::size_t k = 0; k < states.size(); ++k) {
       const std::string path = fmt::format("state[{}]", k);
-      if (sections[k].name.empty()) throw r.error(states[k], path, "needs a name (the expressions use it)");
+      if (sections[k].name.empty())
+        throw r.error(states[k], path, "needs a name (the expressions use it)");
       if (!sections[k].has_bounds) throw r.error(states[k], path, "needs bounds = [lower, upper]");
       spec.state_names.push_back(sections[k].name);
       spec.state_units.push_back(sections[k].unit);
@@ -461,8 +470,8 @@ ProblemDefinition parse_problem_file(std::string_view text, const std::string& o
       }
       if (!expression && !s.unit.empty() && s.unit != units[k]) {
         throw r.error(states[k], path + ".unit",
-                      fmt::format("'{}', but state '{}' of model '{}' is in '{}'", s.unit,
-                                  names[k], model->name(), units[k]));
+                      fmt::format("'{}', but state '{}' of model '{}' is in '{}'", s.unit, names[k],
+                                  model->name(), units[k]));
       }
       const double lo = s.has_bounds ? s.lower : bounds.lower[k];
       const double hi = s.has_bounds ? s.upper : bounds.upper[k];
@@ -477,10 +486,10 @@ ProblemDefinition parse_problem_file(std::string_view text, const std::string& o
     grid = defaults->actions;
   } else {
     if (actions.size() != model->action_dim()) {
-      throw r.error(actions.front(), "action",
-                    fmt::format("{} [[action]] sections for a model of {} action components ({})",
-                                actions.size(), model->action_dim(),
-                                fmt::join(model->action_names(), ", ")));
+      throw r.error(
+          actions.front(), "action",
+          fmt::format("{} [[action]] sections for a model of {} action components ({})",
+                      actions.size(), model->action_dim(), fmt::join(model->action_names(), ", ")));
     }
     std::vector<std::vector<double>> values;
     const auto action_names = model->action_names();
@@ -589,7 +598,8 @@ std::string to_problem_file(const ProblemDefinition& def) {
   const Model& m = *p.model;
   const auto* expr = dynamic_cast<const ExpressionModel*>(&m);
   std::string out = "# The resolved problem: every parameter, center and action written out.\n";
-  if (!def.description.empty()) out += fmt::format("description = {}\n", toml_string(def.description));
+  if (!def.description.empty())
+    out += fmt::format("description = {}\n", toml_string(def.description));
   out += "\n[model]\n";
   if (expr != nullptr) {
     const ExpressionModel::Spec& s = expr->spec();
@@ -614,7 +624,8 @@ std::string to_problem_file(const ProblemDefinition& def) {
     out += fmt::format("max_abs_reward = {}\n", number_text(s.max_abs_reward));
     if (!s.constants.empty()) {
       out += "\n[model.constants]\n";
-      for (const auto& [name, text] : s.constants) out += fmt::format("{} = {}\n", name, toml_string(text));
+      for (const auto& [name, text] : s.constants)
+        out += fmt::format("{} = {}\n", name, toml_string(text));
     }
   } else {
     const BuiltinProblem* entry = nullptr;

@@ -50,13 +50,13 @@ ParameterValues resolve_parameters(const BuiltinProblem& entry, const ParameterV
     }
     if (!std::isfinite(value) || value < spec->min || value > spec->max) {
       throw std::invalid_argument(
-          fmt::format("parameter '{}' of problem '{}' is {}, outside its range [{}, {}] ({})",
-                      name, entry.name, value, spec->min, spec->max, spec->description));
+          fmt::format("parameter '{}' of problem '{}' is {}, outside its range [{}, {}] ({})", name,
+                      entry.name, value, spec->min, spec->max, spec->description));
     }
     if (spec->integer && value != std::floor(value)) {
-      throw std::invalid_argument(fmt::format(
-          "parameter '{}' of problem '{}' is {}, but must be a whole number ({})", name,
-          entry.name, value, spec->description));
+      throw std::invalid_argument(
+          fmt::format("parameter '{}' of problem '{}' is {}, but must be a whole number ({})", name,
+                      entry.name, value, spec->description));
     }
     values[name] = value;
   }

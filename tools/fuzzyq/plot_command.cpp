@@ -52,8 +52,11 @@ nlohmann::json degrees_json(const TriangularPartition& d, const std::string& nam
     for (double x : xs) deg.push_back(d.degree(i, x));
     sets.push_back(deg);
   }
-  return {{"name", name}, {"centers", d.centers()}, {"periodic", d.is_periodic()},
-          {"x", xs},      {"degrees", sets}};
+  return {{"name", name},
+          {"centers", d.centers()},
+          {"periodic", d.is_periodic()},
+          {"x", xs},
+          {"degrees", sets}};
 }
 
 // Fig. 1: the 1-D partitions of the two adjacent dimensions with the fewest product sets, and the
@@ -67,7 +70,9 @@ nlohmann::json partition_json(const Problem& p) {
   }
   std::size_t k = 0;
   for (std::size_t j = 1; j + 1 < p.partition.dims(); ++j) {
-    const auto size = [&](std::size_t i) { return p.partition.dim(i).size() * p.partition.dim(i + 1).size(); };
+    const auto size = [&](std::size_t i) {
+      return p.partition.dim(i).size() * p.partition.dim(i + 1).size();
+    };
     if (size(j) < size(k)) k = j;
   }
   const TriangularPartition& a = p.partition.dim(k);
@@ -111,7 +116,8 @@ void run_plot(const PlotArgs& args) {
                                        model.name(), drawing.x_axis, drawing.y_axis));
   }
   if (drawing.slice.empty()) {
-    for (std::size_t k = 0; k < d; ++k) drawing.slice.push_back(0.5 * (box.lower[k] + box.upper[k]));
+    for (std::size_t k = 0; k < d; ++k)
+      drawing.slice.push_back(0.5 * (box.lower[k] + box.upper[k]));
   }
   const std::size_t ax = drawing.x_axis, ay = d > 1 ? drawing.y_axis : drawing.x_axis;
   std::vector<std::vector<double>> starts;
@@ -127,7 +133,7 @@ void run_plot(const PlotArgs& args) {
       }
     }
   }
-  const double seconds = args.seconds > 0.0   ? args.seconds
+  const double seconds = args.seconds > 0.0    ? args.seconds
                          : drawing.seconds > 0 ? drawing.seconds
                                                : 100.0 * model.sample_time();
   const auto steps = static_cast<std::size_t>(std::llround(seconds / model.sample_time()));
@@ -200,9 +206,8 @@ void run_plot(const PlotArgs& args) {
 
   nlohmann::json convergence = nlohmann::json::object();
   for (const SolveResult& r : source.solution->results) {
-    convergence[std::string(to_string(r.variant))] = {{"deltas", r.deltas},
-                                                      {"bound", r.error_bound()},
-                                                      {"delta", r.options.delta}};
+    convergence[std::string(to_string(r.variant))] = {
+        {"deltas", r.deltas}, {"bound", r.error_bound()}, {"delta", r.options.delta}};
   }
   const auto label = [](const std::string& name, const std::string& unit) {
     return unit.empty() ? name : fmt::format("{} [{}]", name, unit);

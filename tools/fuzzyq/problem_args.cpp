@@ -60,9 +60,9 @@ ProblemDefinition resolve_problem(const ProblemChoice& args) {
   }();
   if (!args.grid.empty()) {
     try {
-      def.problem = with_uniform_grid(
-          std::move(def.problem),
-          parse_counts(args.grid, "--grid", def.problem.partition.dims(), 2));
+      def.problem =
+          with_uniform_grid(std::move(def.problem),
+                            parse_counts(args.grid, "--grid", def.problem.partition.dims(), 2));
     } catch (const std::invalid_argument& e) {
       throw UsageError(fmt::format("--grid: {}", e.what()));
     }

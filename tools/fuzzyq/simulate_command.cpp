@@ -28,7 +28,7 @@ struct SimulateArgs {
   std::string policy = "interpolated";
   double seconds = 15.0;
   std::optional<double> gamma;  // unset: the solution's, else the problem's
-  std::filesystem::path out;  // empty: stdout
+  std::filesystem::path out;    // empty: stdout
 };
 
 void write_csv(std::ostream& out, const Problem& problem, const std::vector<Trajectory>& runs) {

@@ -67,7 +67,8 @@ void print_table(const std::vector<SolveResult>& results, double compile_s) {
   row("iterations", [](const SolveResult& r) { return fmt::format("{}", r.iterations); });
   row("stop reason", [](const SolveResult& r) { return std::string(to_string(r.stop_reason)); });
   row("final delta", [](const SolveResult& r) { return fmt::format("{:.6g}", r.final_delta()); });
-  row("bound on error", [](const SolveResult& r) { return fmt::format("{:.6g}", r.error_bound()); });
+  row("bound on error",
+      [](const SolveResult& r) { return fmt::format("{:.6g}", r.error_bound()); });
   row("threads", [](const SolveResult& r) { return fmt::format("{}", r.threads); });
   row("compile seconds", [&](const SolveResult&) { return fmt::format("{:.4f}", compile_s); });
   row("solve ns per row", [](const SolveResult& r) {
@@ -126,8 +127,9 @@ void run_solve(const SolveArgs& args) {
   for (Variant v : variants) {
     spdlog::info("solving {} with {} fuzzy Q-iteration (gamma {}, delta {}{})", problem.name,
                  to_string(v), def.options.gamma, def.options.delta,
-                 v == Variant::serial ? fmt::format(", {} order", to_string(def.options.serial_order))
-                                      : std::string());
+                 v == Variant::serial
+                     ? fmt::format(", {} order", to_string(def.options.serial_order))
+                     : std::string());
     results.push_back(solve(table, v, def.options, solve_progress_logger()));
     const SolveResult& r = results.back();
     if (!r.converged()) {
@@ -152,8 +154,7 @@ void run_solve(const SolveArgs& args) {
         {"loaded_from",
          args.table.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.table.string())}}}};
   if (args.save_table) {
-    write_table(args.out / "table", problem, table,
-                nlohmann::json{{"seconds", compile_s}}.dump());
+    write_table(args.out / "table", problem, table, nlohmann::json{{"seconds", compile_s}}.dump());
     extra["table_dir"] = "table";
   }
   extra["peak_rss_bytes"] = peak_rss_bytes();

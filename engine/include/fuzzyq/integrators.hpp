@@ -38,7 +38,8 @@ void runge_kutta4(const Rhs& f, std::span<double> x, double ts, std::size_t subs
     f(std::span<const double>(tmp), k3);
     for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h * k3[i];
     f(std::span<const double>(tmp), k4);
-    for (std::size_t i = 0; i < n; ++i) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    for (std::size_t i = 0; i < n; ++i)
+      x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
   }
 }
 
@@ -49,8 +50,8 @@ template <std::size_t N, class Rhs>
 void dormand_prince(const Rhs& rhs, std::array<double, N>& x, double ts, double rel_tol,
                     double abs_tol) {
   namespace odeint = boost::numeric::odeint;
-  auto stepper =
-      odeint::make_controlled(abs_tol, rel_tol, odeint::runge_kutta_dopri5<std::array<double, N>>());
+  auto stepper = odeint::make_controlled(abs_tol, rel_tol,
+                                         odeint::runge_kutta_dopri5<std::array<double, N>>());
   odeint::integrate_adaptive(stepper, rhs, x, 0.0, ts, ts);
 }
 

@@ -19,13 +19,13 @@ namespace fuzzyq {
 class DcMotorModel final : public Model {
  public:
   struct Settings {
-    double inertia = 3.24e-5;       // J (kg m^2)
-    double damping = 3e-6;          // b (N m s/rad)
+    double inertia = 3.24e-5;          // J (kg m^2)
+    double damping = 3e-6;             // b (N m s/rad)
     double torque_constant = 53.6e-3;  // K (N m/A)
-    double resistance = 9.5;        // R (ohm)
+    double resistance = 9.5;           // R (ohm)
     double sample_time = 0.005;
     double max_velocity = 16 * std::numbers::pi;
-    double max_voltage = 10.0;      // u is saturated to +-this
+    double max_voltage = 10.0;  // u is saturated to +-this
     double q_angle = 5.0;
     double q_velocity = 0.01;
     double r_voltage = 0.01;

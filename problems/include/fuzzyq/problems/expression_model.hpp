@@ -65,15 +65,11 @@ class ExpressionModel final : public Model {
   [[nodiscard]] std::size_t action_dim() const override { return spec_.action_names.size(); }
   [[nodiscard]] Box state_bounds() const override { return spec_.bounds; }
   [[nodiscard]] double sample_time() const override { return spec_.sample_time; }
-  [[nodiscard]] std::vector<std::string> state_names() const override {
-    return spec_.state_names;
-  }
+  [[nodiscard]] std::vector<std::string> state_names() const override { return spec_.state_names; }
   [[nodiscard]] std::vector<std::string> action_names() const override {
     return spec_.action_names;
   }
-  [[nodiscard]] std::vector<std::string> state_units() const override {
-    return spec_.state_units;
-  }
+  [[nodiscard]] std::vector<std::string> state_units() const override { return spec_.state_units; }
   [[nodiscard]] std::vector<std::string> action_units() const override {
     return spec_.action_units;
   }
