@@ -15,6 +15,29 @@ using fuzzyq::kernels::ThetaLayout;
 using fuzzyq::test::random_stencil;
 using fuzzyq::test::random_vector;
 
+namespace {
+// Both sweeps of a table against their reference twins, bitwise: Jacobi on 1, 2 and 4 threads
+// (values and change), Gauss-Seidel in index order.
+template <class View>
+void check_bitwise_against_reference(const View& view, std::size_t actions, double gamma,
+                                     const std::vector<double>& theta) {
+  std::vector<double> want(theta.size());
+  const double want_change =
+      fuzzyq::kernels::jacobi_sweep_reference(view, actions, gamma, theta, want);
+  for (int threads : {1, 2, 4}) {
+    std::vector<double> got(theta.size());
+    const double change = tbb::task_arena(threads).execute(
+        [&] { return fuzzyq::kernels::jacobi_sweep(view, actions, gamma, theta, got); });
+    CHECK(got == want);
+    CHECK(change == want_change);
+  }
+  auto a = theta, b = theta;
+  CHECK(fuzzyq::kernels::gauss_seidel_sweep(view, actions, gamma, a) ==
+        fuzzyq::kernels::gauss_seidel_sweep_reference(view, actions, gamma, b));
+  CHECK(a == b);
+}
+}  // namespace
+
 TEST_CASE("float-weight CSR sweeps equal their reference bitwise on 1, 2 and 4 threads",
           "[kernel]") {
   std::mt19937_64 rng(50);
@@ -23,21 +46,7 @@ TEST_CASE("float-weight CSR sweeps equal their reference bitwise on 1, 2 and 4 t
     std::vector<float> w(dbl.weight().begin(), dbl.weight().end());
     const fuzzyq::TransitionTableFloat t(dbl.states(), actions, dbl.row_ptr(), dbl.col(), w,
                                          dbl.reward(), dbl.terminal());
-    const auto theta = random_vector(rng, t.rows(), -20, 20);
-    std::vector<double> want(t.rows());
-    const double want_change =
-        fuzzyq::kernels::jacobi_sweep_reference(t.view(), actions, 0.9, theta, want);
-    for (int threads : {1, 2, 4}) {
-      std::vector<double> got(t.rows());
-      const double change = tbb::task_arena(threads).execute(
-          [&] { return fuzzyq::kernels::jacobi_sweep(t.view(), actions, 0.9, theta, got); });
-      CHECK(got == want);
-      CHECK(change == want_change);
-    }
-    auto a = theta, b = theta;
-    CHECK(fuzzyq::kernels::gauss_seidel_sweep(t.view(), actions, 0.9, a) ==
-          fuzzyq::kernels::gauss_seidel_sweep_reference(t.view(), actions, 0.9, b));
-    CHECK(a == b);
+    check_bitwise_against_reference(t.view(), actions, 0.9, random_vector(rng, t.rows(), -20, 20));
   }
 }
 
@@ -46,21 +55,8 @@ TEST_CASE("row-major stencil sweeps equal their reference bitwise", "[kernel][st
   for (std::size_t dims = 1; dims <= 6; ++dims) {
     for (std::size_t actions : {1, 9, 4}) {
       const auto s = random_stencil(rng, dims, actions, dims % 2 ? 0.1 : 0.0);
-      const auto theta = random_vector(rng, s.rows(), -20, 20);
-      std::vector<double> want(s.rows());
-      const double want_change =
-          fuzzyq::kernels::jacobi_sweep_reference(s.view(), actions, 0.95, theta, want);
-      for (int threads : {1, 2, 4}) {
-        std::vector<double> got(s.rows());
-        const double change = tbb::task_arena(threads).execute(
-            [&] { return fuzzyq::kernels::jacobi_sweep(s.view(), actions, 0.95, theta, got); });
-        CHECK(got == want);
-        CHECK(change == want_change);
-      }
-      auto a = theta, b = theta;
-      CHECK(fuzzyq::kernels::gauss_seidel_sweep(s.view(), actions, 0.95, a) ==
-            fuzzyq::kernels::gauss_seidel_sweep_reference(s.view(), actions, 0.95, b));
-      CHECK(a == b);
+      check_bitwise_against_reference(s.view(), actions, 0.95,
+                                      random_vector(rng, s.rows(), -20, 20));
     }
   }
 }
@@ -73,21 +69,8 @@ TEST_CASE("row-major stencil sweeps across periodic seams equal their reference 
       const auto s = random_stencil(rng, dims, actions, 0.1, 6, true);
       // Any wrapped row keeps the table off split9, whose corner offsets are one set for all rows.
       CHECK(fuzzyq::kernels::preferred_theta_layout(s.view(), actions) == ThetaLayout::row_major);
-      const auto theta = random_vector(rng, s.rows(), -20, 20);
-      std::vector<double> want(s.rows());
-      const double want_change =
-          fuzzyq::kernels::jacobi_sweep_reference(s.view(), actions, 0.95, theta, want);
-      for (int threads : {1, 2, 4}) {
-        std::vector<double> got(s.rows());
-        const double change = tbb::task_arena(threads).execute(
-            [&] { return fuzzyq::kernels::jacobi_sweep(s.view(), actions, 0.95, theta, got); });
-        CHECK(got == want);
-        CHECK(change == want_change);
-      }
-      auto a = theta, b = theta;
-      CHECK(fuzzyq::kernels::gauss_seidel_sweep(s.view(), actions, 0.95, a) ==
-            fuzzyq::kernels::gauss_seidel_sweep_reference(s.view(), actions, 0.95, b));
-      CHECK(a == b);
+      check_bitwise_against_reference(s.view(), actions, 0.95,
+                                      random_vector(rng, s.rows(), -20, 20));
     }
   }
 }

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "fuzzyq/integrators.hpp"
-#include "parameter_values.hpp"
+#include "builtin_helpers.hpp"
 
 namespace fuzzyq {
 
@@ -90,12 +90,8 @@ BuiltinProblem car_on_hill_entry() {
             CarOnHillModel::Settings st{parameter(v, "mass"),         parameter(v, "gravity"),
                                         parameter(v, "sample_time"),  parameter(v, "substeps"),
                                         parameter(v, "max_position"), parameter(v, "max_speed")};
-            auto model = std::make_shared<CarOnHillModel>(st);
-            const Box b = model->state_bounds();
-            ProductPartition partition({TriangularPartition::uniform(b.lower[0], b.upper[0], 21),
-                                        TriangularPartition::uniform(b.lower[1], b.upper[1], 21)});
-            return Problem{"car-on-hill", std::move(model), std::move(partition),
-                           ActionGrid({{-4.0, 4.0}})};
+            return detail::grid_problem("car-on-hill", std::make_shared<CarOnHillModel>(st),
+                                        {21, 21}, {{-4.0, 4.0}});
           },
           SolverOptions{0.95, 0.001, 1000, 0}};
 }

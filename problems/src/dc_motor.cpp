@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "fuzzyq/state_limits.hpp"
-#include "parameter_values.hpp"
+#include "builtin_helpers.hpp"
 
 namespace fuzzyq {
 
@@ -104,12 +104,8 @@ BuiltinProblem dc_motor_entry(bool wrap_angle) {
                                       parameter(v, "q_velocity"),
                                       parameter(v, "r_voltage"),
                                       wrap_angle};
-            auto model = std::make_shared<DcMotorModel>(name, st);
-            const Box b = model->state_bounds();
-            ProductPartition partition({TriangularPartition::uniform(b.lower[0], b.upper[0], 11),
-                                        TriangularPartition::uniform(b.lower[1], b.upper[1], 11)});
-            return Problem{name, std::move(model), std::move(partition),
-                           ActionGrid({{-10.0, -5.0, 0.0, 5.0, 10.0}})};
+            return detail::grid_problem(name, std::make_shared<DcMotorModel>(name, st), {11, 11},
+                                        {{-10.0, -5.0, 0.0, 5.0, 10.0}});
           },
           SolverOptions{0.95, 0.01, 1000, 0}};
 }

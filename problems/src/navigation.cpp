@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "fuzzyq/integrators.hpp"
-#include "parameter_values.hpp"
+#include "builtin_helpers.hpp"
 
 namespace fuzzyq {
 

@@ -8,7 +8,7 @@
 
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/state_limits.hpp"
-#include "parameter_values.hpp"
+#include "builtin_helpers.hpp"
 
 namespace fuzzyq {
 
@@ -128,12 +128,9 @@ BuiltinProblem pendulum_swingup_entry() {
             st.r_voltage = parameter(v, "r_voltage");
             st.goal_angle = parameter(v, "goal_angle");
             st.goal_velocity = parameter(v, "goal_velocity");
-            auto model = std::make_shared<PendulumSwingupModel>(st);
-            const Box b = model->state_bounds();
-            ProductPartition partition({TriangularPartition::uniform(b.lower[0], b.upper[0], 21),
-                                        TriangularPartition::uniform(b.lower[1], b.upper[1], 21)});
-            return Problem{"pendulum-swingup", std::move(model), std::move(partition),
-                           ActionGrid({{-3.0, 0.0, 3.0}})};
+            return detail::grid_problem("pendulum-swingup",
+                                        std::make_shared<PendulumSwingupModel>(st), {21, 21},
+                                        {{-3.0, 0.0, 3.0}});
           },
           SolverOptions{0.98, 0.1, 1000, 0}};
 }
