@@ -80,19 +80,21 @@ inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, 
 }
 
 // The 2^D corner states and weights of stencil row r, lexicographic with dimension 0 most
-// significant; weight products are formed in dimension order, ((1 * a_0) * a_1) * ...
-template <std::size_t D>
+// significant; weight products are formed in dimension order, ((1 * a_0) * a_1) * ... Wrap: the
+// table has rows across a periodic seam, whose step along a dimension comes from the row's mask
+// (a template flag, so that tables without any pay nothing for them).
+template <std::size_t D, bool Wrap>
 inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* index,
                             double* weight) noexcept {
   const double* f = t.frac.data() + r * D;
-  const std::uint8_t wrap = t.wrap_mask(r);
+  const unsigned wrap = Wrap ? t.wrap[r] : 0U;
   index[0] = t.base[r];
   weight[0] = 1.0;
   std::size_t n = 1;
   for (std::size_t k = 0; k < D; ++k) {
     const double hi = f[k];
     const double lo = 1.0 - hi;
-    const std::int64_t step = ((wrap >> k) & 1U) != 0 ? t.wrap_strides[k] : t.strides[k];
+    const std::int64_t step = Wrap && ((wrap >> k) & 1U) != 0 ? t.wrap_strides[k] : t.strides[k];
     for (std::size_t c = n;
          c-- > 0;) {  // backwards, so that 2c and 2c + 1 overwrite only done slots
       index[2 * c + 1] = index[c] + step;
@@ -104,14 +106,14 @@ inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* i
   }
 }
 
-template <std::size_t D, std::size_t M>
+template <std::size_t D, std::size_t M, bool Wrap>
 inline double stencil_row(const StencilView& t, std::size_t actions, double gamma,
                           const double* theta, std::size_t r, double* scratch) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
   constexpr std::size_t kCorners = std::size_t{1} << D;
   std::int64_t index[kCorners];
   double weight[kCorners];
-  stencil_corners<D>(t, r, index, weight);
+  stencil_corners<D, Wrap>(t, r, index, weight);
   const std::size_t m = M == 0 ? actions : M;
   Accumulators<M> storage;
   double* acc = storage.data(scratch);
@@ -137,14 +139,14 @@ inline double csr_row9(const CsrViewOf<W>& t, double gamma, const double* theta,
   return madd(gamma, acc.best(), t.reward[r]);
 }
 
-template <class Acc, std::size_t D>
+template <class Acc, std::size_t D, bool Wrap>
 inline double stencil_row9(const StencilView& t, double gamma, const double* theta,
                            std::size_t r) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
   constexpr std::size_t kCorners = std::size_t{1} << D;
   std::int64_t index[kCorners];
   double weight[kCorners];
-  stencil_corners<D>(t, r, index, weight);
+  stencil_corners<D, Wrap>(t, r, index, weight);
   Acc acc;
   for (std::size_t c = 0; c < kCorners; ++c) {
     acc.add(weight[c], theta + static_cast<std::size_t>(index[c]) * 9);
@@ -203,18 +205,22 @@ inline decltype(auto) with_csr_row(const CsrViewOf<W>& t, std::size_t actions, d
 template <class F>
 inline decltype(auto) with_stencil_row(const StencilView& t, std::size_t actions, double gamma,
                                        F&& f) {
-  return with_dims(t.dims, [&]<std::size_t D>() {
-    return with_actions(actions, [&]<std::size_t M>() {
-      return f([&](const double* theta, std::size_t r, double* scratch) {
-        if constexpr (M == 9) {
-          (void)scratch;
-          return stencil_row9<Acc9, D>(t, gamma, theta, r);
-        } else {
-          return stencil_row<D, M>(t, actions, gamma, theta, r, scratch);
-        }
+  const auto rows = [&]<bool Wrap>() {
+    return with_dims(t.dims, [&]<std::size_t D>() {
+      return with_actions(actions, [&]<std::size_t M>() {
+        return f([&](const double* theta, std::size_t r, double* scratch) {
+          if constexpr (M == 9) {
+            (void)scratch;
+            return stencil_row9<Acc9, D, Wrap>(t, gamma, theta, r);
+          } else {
+            return stencil_row<D, M, Wrap>(t, actions, gamma, theta, r, scratch);
+          }
+        });
       });
     });
-  });
+  };
+  if (t.wrap.empty()) return rows.template operator()<false>();
+  return rows.template operator()<true>();
 }
 
 }  // namespace fuzzyq::kernels::detail
