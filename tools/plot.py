@@ -72,9 +72,36 @@ def shade_background(ax, s):
     return True
 
 
+def line_policy_figure(d, out, formats):
+    """A model of one state: the policy along it, and the trajectories over time."""
+    s = d["slice"]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.5))
+    xs = np.array([p["x"] for p in s["samples"]])
+    us = np.array([p["u"] for p in s["samples"]])
+    for j in range(us.shape[1]):
+        ax.plot(xs, us[:, j], "-", color="black", lw=1.2, label=d["action_labels"][j])
+    cen = s["centers"]
+    ax.plot([p["x"] for p in cen], [p["u"][0] for p in cen], "o", color="black", ms=4)
+    ax.set_xlabel(d["state_labels"][0])
+    ax.set_ylabel(d["action_labels"][0])
+    ax.set_title("interpolated policy (dots: crisp, at the centers)")
+    for k, traj in enumerate(d["trajectories"]):
+        x = np.array(traj["states"])
+        bx.plot(np.arange(len(x)) * d["sample_time"], x[:, 0], "-o", ms=3, lw=1)
+    bx.set_xlabel("time [s]")
+    bx.set_ylabel(d["state_labels"][0])
+    bx.set_title("controlled trajectories")
+    fig.suptitle(f"{d['problem']}: gamma {d['gamma']}, delta {d['delta']}")
+    fig.tight_layout()
+    save(fig, out, "policy", formats)
+
+
 def policy_figure(d, out, formats):
     """Fig. 2 / Fig. 3: the interpolated policy on the model's slice, and controlled trajectories."""
     s = d["slice"]
+    if s["x_axis"] == s["y_axis"]:
+        line_policy_figure(d, out, formats)
+        return
     ax_i, ay_i = s["x_axis"], s["y_axis"]
     labels = d["state_labels"]
     x0, x1, y0, y1 = s["bounds"]

@@ -190,6 +190,39 @@ assert float(rows[-2]["reward"]) == 1.0
 PY
     [ -s car/figs/policy.png ] || fail "no policy figure"
     ;;
+  one_state_model)
+    # A map model of one state, written in a file: solved, evaluated against its goal, drawn.
+    cat > walk.toml <<'TOML'
+[model]
+kind = "map"
+sample_time = 1
+next = ["x + u"]
+reward = "next_x > 2 ? 1 : (next_x < -2 ? -1 : 0)"
+terminal = "abs(next_x) > 2"
+goal = "x > 2"
+max_abs_reward = 1
+
+[[state]]
+name = "x"
+bounds = [-2, 2]
+linspace = 5
+
+[[action]]
+name = "u"
+values = [-1, 1]
+TOML
+    "$fuzzyq" --quiet solve --problem-file walk.toml --gamma 0.9 --out walk >/dev/null
+    "$fuzzyq" --quiet evaluate --solution walk --starts-grid 5 --out walk/eval.json >/dev/null
+    "$fuzzyq" --quiet plot --solution walk --formats png --out walk/figs
+    "$python" - <<'PY'
+import json, numpy as np
+theta = np.load("walk/theta-serial.npy")
+# From x = 2, stepping right leaves at once for +1; from -2, stepping left for -1.
+assert theta[4, 1] == 1.0 and theta[0, 0] == -1.0, theta
+s = json.load(open("walk/eval.json"))["policies"]["crisp"]["summary"]
+assert s["fraction_reaching_goal"] == 1.0 and s["fraction_terminated"] == 1.0, s
+PY
+    [ -s walk/figs/policy.png ] || fail "no policy figure for a one-state model" ;;
   bad_problem_file)
     # A mistake in a file: exit 2, the file, line, key and value named, nothing written.
     sed 's/values = \[-4, 4\]/values = [-4, "four"]/' "$problems/car-on-hill.toml" > bad.toml

@@ -111,6 +111,7 @@ void run_plot(const PlotArgs& args) {
   const std::size_t d = model.state_dim();
   const Box box = model.state_bounds();
   Drawing drawing = model.drawing();
+  if (d == 1) drawing.x_axis = drawing.y_axis = 0;  // a line, not a plane
   if (drawing.x_axis >= d || drawing.y_axis >= d || (d > 1 && drawing.x_axis == drawing.y_axis)) {
     throw std::logic_error(fmt::format("model '{}' draws itself on state axes {} and {}",
                                        model.name(), drawing.x_axis, drawing.y_axis));
@@ -127,8 +128,8 @@ void run_plot(const PlotArgs& args) {
     for (double a : {box.lower[ax], box.upper[ax]}) {
       for (double b : {box.lower[ay], box.upper[ay]}) {
         std::vector<double> x = drawing.slice;
-        x[ax] = a;
         x[ay] = b;
+        x[ax] = a;
         starts.push_back(x);
       }
     }
@@ -149,24 +150,27 @@ void run_plot(const PlotArgs& args) {
 
   // Fig. 2/3 left: the policy on the slice, on sample points and at the centers.
   nlohmann::json samples = nlohmann::json::array();
+  // On a 1-D model the slice is the line itself: one value along y.
   const auto xs = evenly(box.lower[ax], box.upper[ax], args.samples);
-  const auto ys = evenly(box.lower[ay], box.upper[ay], args.samples);
-  std::vector<double> x = drawing.slice;
+  const auto ys =
+      d == 1 ? std::vector<double>{0.0} : evenly(box.lower[ay], box.upper[ay], args.samples);
+  const auto center_ys = d == 1 ? std::vector<double>{0.0} : p.partition.dim(ay).centers();
+  const auto on_slice = [&](double a, double b) {
+    std::vector<double> x = drawing.slice;
+    x[ax] = a;
+    if (d > 1) x[ay] = b;
+    return x;
+  };
   for (double a : xs) {
     for (double b : ys) {
-      x[ax] = a;
-      x[ay] = b;
-      interp.act(x, u);
+      interp.act(on_slice(a, b), u);
       samples.push_back({{"x", a}, {"y", b}, {"u", u}});
     }
   }
   nlohmann::json centers = nlohmann::json::array();
-  x = drawing.slice;
   for (double a : p.partition.dim(ax).centers()) {
-    for (double b : p.partition.dim(ay).centers()) {
-      x[ax] = a;
-      x[ay] = b;
-      crisp.act(x, u);
+    for (double b : center_ys) {
+      crisp.act(on_slice(a, b), u);
       centers.push_back({{"x", a}, {"y", b}, {"u", u}});
     }
   }
@@ -175,13 +179,9 @@ void run_plot(const PlotArgs& args) {
     const auto gx = evenly(box.lower[ax], box.upper[ax], 101);
     const auto gy = evenly(box.lower[ay], box.upper[ay], 101);
     std::vector<std::vector<double>> f(gy.size(), std::vector<double>(gx.size()));
-    x = drawing.slice;
     for (std::size_t r = 0; r < gy.size(); ++r) {
-      for (std::size_t c = 0; c < gx.size(); ++c) {
-        x[ax] = gx[c];
-        x[ay] = gy[r];
-        f[r][c] = model.background(x);
-      }
+      for (std::size_t c = 0; c < gx.size(); ++c)
+        f[r][c] = model.background(on_slice(gx[c], gy[r]));
     }
     background = {{"label", drawing.background_label}, {"x", gx}, {"y", gy}, {"values", f}};
   }
