@@ -15,6 +15,7 @@ add_executable(fuzzyq_tests
   policy_test.cpp
   problem_file_test.cpp
   reproduction_test.cpp
+  self_rule_test.cpp
   solver_test.cpp
   stencil_kernels_test.cpp
   layouts_test.cpp

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -16,7 +17,17 @@
 namespace fuzzyq {
 
 std::string_view to_string(Variant v) noexcept {
-  return v == Variant::parallel ? "parallel" : "serial";
+  switch (v) {
+    case Variant::parallel:
+      return "parallel";
+    case Variant::serial:
+      return "serial";
+    case Variant::parallel_self:
+      return "parallel-self";
+    case Variant::serial_self:
+      return "serial-self";
+  }
+  return "unknown";
 }
 
 std::string_view to_string(StopReason r) noexcept {
@@ -32,9 +43,12 @@ std::string_view to_string(StopReason r) noexcept {
 }
 
 Variant parse_variant(std::string_view text) {
-  if (text == "parallel") return Variant::parallel;
-  if (text == "serial") return Variant::serial;
-  throw std::invalid_argument(fmt::format("unknown variant '{}' (known: parallel, serial)", text));
+  for (Variant v :
+       {Variant::parallel, Variant::serial, Variant::parallel_self, Variant::serial_self}) {
+    if (text == to_string(v)) return v;
+  }
+  throw std::invalid_argument(fmt::format(
+      "unknown variant '{}' (known: parallel, serial, parallel-self, serial-self)", text));
 }
 
 namespace {
@@ -59,10 +73,26 @@ std::vector<std::int32_t> first_fastest(const std::vector<std::size_t>& counts) 
 
 template <class Table>
 SolveResult solve_table(const Table& table, Variant variant, const SolverOptions& options,
-                        const IterationObserver& observer, const GridShape* shape) {
+                        const IterationObserver& observer, const GridShape* shape,
+                        std::span<const double> theta0) {
   validate(options);
+  if (!theta0.empty()) {
+    if (theta0.size() != table.rows()) {
+      throw std::invalid_argument(
+          fmt::format("theta_0 has {} entries, the table {} rows", theta0.size(), table.rows()));
+    }
+    for (std::size_t r = 0; r < theta0.size(); ++r) {
+      if (!std::isfinite(theta0[r])) {
+        throw std::invalid_argument(fmt::format("theta_0 entry {} is {}", r, theta0[r]));
+      }
+    }
+  }
+  const bool serial = is_serial(variant);
+  const kernels::RowRule rule = variant == Variant::parallel_self || variant == Variant::serial_self
+                                    ? kernels::RowRule::self
+                                    : kernels::RowRule::paper;
   SerialVisit visit;
-  if (variant == Variant::serial && options.serial_order != SerialOrder::c) {
+  if (serial && options.serial_order != SerialOrder::c) {
     if (shape == nullptr) {
       throw std::invalid_argument(
           "the serial variant's MATLAB order needs the grid's shape: solve a CompiledModel");
@@ -80,7 +110,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   result.options = options;
   result.states = table.states();
   result.actions = m;
-  result.threads = variant == Variant::parallel ? detail::resolve_threads(options.threads) : 1;
+  result.threads = serial ? 1 : detail::resolve_threads(options.threads);
 
   // The sweeps work on 64-byte aligned buffers in the kernel's preferred theta layout (split9 for
   // the stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to row-major at the
@@ -89,33 +119,42 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   if constexpr (std::is_same_v<Table, StencilTable>)
     layout = kernels::preferred_theta_layout(view, m);
   detail::AlignedBuffer theta(table.rows());
-  detail::AlignedBuffer spare(variant == Variant::parallel ? table.rows() : 0);
+  detail::AlignedBuffer spare(serial ? 0 : table.rows());
+  if (!theta0.empty()) kernels::to_theta_layout(layout, m, theta0, theta.span());
 
   // One sweep of the chosen algorithm; the parallel one double-buffers theta.
   const auto sweep = [&]() -> double {
     double change = 0.0;
     if constexpr (std::is_same_v<Table, StencilTable>) {
-      if (variant == Variant::serial)
-        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, order);
-      change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), layout);
+      if (serial)
+        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, order,
+                                           rule);
+      change =
+          kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), layout, rule);
     } else {
-      if (variant == Variant::serial)
-        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), order);
-      change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span());
+      if (serial)
+        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), order, rule);
+      change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), rule);
     }
     theta.swap(spare);
     return change;
   };
 
+  // The delta the stop rule amounts to, for observers' progress estimates.
+  const double target_delta = options.bound > 0.0 && options.gamma > 0.0
+                                  ? options.bound * (1.0 - options.gamma) / options.gamma
+                                  : options.delta;
   detail::run_with_threads(result.threads, [&] {
     while (result.iterations < options.max_iter) {
       const double change = sweep();
       ++result.iterations;
       result.deltas.push_back(change);
-      const bool converged = change <= options.delta;
+      const bool converged = options.bound > 0.0
+                                 ? options.gamma * change / (1.0 - options.gamma) <= options.bound
+                                 : change <= options.delta;
       if (observer) {
         const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-        const ObserverAction action = observer({variant, result.iterations, change, options.delta,
+        const ObserverAction action = observer({variant, result.iterations, change, target_delta,
                                                 options.gamma, seconds, options.max_iter});
         if (action == ObserverAction::stop && !converged) {
           result.stop_reason = StopReason::stopped_by_observer;
@@ -138,17 +177,17 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
 }  // namespace
 
 SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptions& options,
-                  const IterationObserver& observer) {
+                  const IterationObserver& observer, std::span<const double> theta0) {
   return std::visit(
       [&](const auto& table) {
-        return solve_table(table, variant, options, observer, &model.shape());
+        return solve_table(table, variant, options, observer, &model.shape(), theta0);
       },
       model.table());
 }
 
 SolveResult solve(const TransitionTable& table, Variant variant, const SolverOptions& options,
-                  const IterationObserver& observer) {
-  return solve_table(table, variant, options, observer, nullptr);
+                  const IterationObserver& observer, std::span<const double> theta0) {
+  return solve_table(table, variant, options, observer, nullptr, theta0);
 }
 
 SerialVisit serial_visit(SerialOrder order, const GridShape& shape) {

@@ -28,6 +28,10 @@ void validate(const SolverOptions& o) {
     throw std::invalid_argument(fmt::format("max_iter = {} must be >= 1", o.max_iter));
   if (o.threads < 0)
     throw std::invalid_argument(fmt::format("threads = {} must be >= 0", o.threads));
+  if (!(o.bound >= 0.0) || !std::isfinite(o.bound)) {
+    throw std::invalid_argument(
+        fmt::format("bound = {} must be a finite number >= 0 (0: stop on delta)", o.bound));
+  }
 }
 
 }  // namespace fuzzyq

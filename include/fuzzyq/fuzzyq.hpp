@@ -31,3 +31,4 @@
 #include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/transition_table.hpp"
 #include "fuzzyq/version.hpp"
+#include "fuzzyq/warm_start.hpp"

@@ -18,7 +18,8 @@ nlohmann::json options_json(const SolverOptions& o) {
           {"delta", o.delta},
           {"max_iter", o.max_iter},
           {"threads", o.threads},
-          {"serial_order", std::string(to_string(o.serial_order))}};
+          {"serial_order", std::string(to_string(o.serial_order))},
+          {"bound", o.bound}};
 }
 
 nlohmann::json result_json(const SolveResult& r) {
@@ -52,6 +53,7 @@ SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Pro
   r.options.max_iter = o.at("max_iter").get<int>();
   r.options.threads = o.at("threads").get<int>();
   r.options.serial_order = parse_serial_order(o.at("serial_order").get<std::string>());
+  r.options.bound = o.at("bound").get<double>();
   validate(r.options);
   r.iterations = v.at("iterations").get<int>();
   r.deltas = v.at("deltas").get<std::vector<double>>();

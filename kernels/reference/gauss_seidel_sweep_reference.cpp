@@ -11,7 +11,7 @@ namespace fuzzyq::kernels {
 namespace {
 template <class Table>
 double gauss_seidel(const Table& table, std::size_t actions, double gamma, std::span<double> theta,
-                    const VisitOrder& order) {
+                    const VisitOrder& order, RowRule rule) {
   const std::size_t states = table.rows() / actions;
   double change = 0.0;
   for (std::size_t s = 0; s < states; ++s) {
@@ -19,7 +19,7 @@ double gauss_seidel(const Table& table, std::size_t actions, double gamma, std::
     for (std::size_t a = 0; a < actions; ++a) {
       const std::size_t j = order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a]);
       const std::size_t r = i * actions + j;
-      const double value = reference::row_value(table, actions, gamma, theta.data(), r);
+      const double value = reference::row_value(table, actions, gamma, theta.data(), r, rule);
       change = std::fmax(change, std::fabs(value - theta[r]));
       theta[r] = value;
     }
@@ -29,16 +29,19 @@ double gauss_seidel(const Table& table, std::size_t actions, double gamma, std::
 }  // namespace
 
 double gauss_seidel_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
-                                    std::span<double> theta, const VisitOrder& order) {
-  return gauss_seidel(t, actions, gamma, theta, order);
+                                    std::span<double> theta, const VisitOrder& order,
+                                    RowRule rule) {
+  return gauss_seidel(t, actions, gamma, theta, order, rule);
 }
 double gauss_seidel_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
-                                    std::span<double> theta, const VisitOrder& order) {
-  return gauss_seidel(t, actions, gamma, theta, order);
+                                    std::span<double> theta, const VisitOrder& order,
+                                    RowRule rule) {
+  return gauss_seidel(t, actions, gamma, theta, order, rule);
 }
 double gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
-                                    std::span<double> theta, const VisitOrder& order) {
-  return gauss_seidel(t, actions, gamma, theta, order);
+                                    std::span<double> theta, const VisitOrder& order,
+                                    RowRule rule) {
+  return gauss_seidel(t, actions, gamma, theta, order, rule);
 }
 
 }  // namespace fuzzyq::kernels

@@ -11,10 +11,10 @@ namespace fuzzyq::kernels {
 namespace {
 template <class Table>
 double jacobi(const Table& table, std::size_t actions, double gamma, std::span<const double> theta,
-              std::span<double> theta_next) {
+              std::span<double> theta_next, RowRule rule) {
   double change = 0.0;
   for (std::size_t r = 0; r < table.rows(); ++r) {
-    theta_next[r] = reference::row_value(table, actions, gamma, theta.data(), r);
+    theta_next[r] = reference::row_value(table, actions, gamma, theta.data(), r, rule);
     change = std::fmax(change, std::fabs(theta_next[r] - theta[r]));
   }
   return change;
@@ -22,16 +22,16 @@ double jacobi(const Table& table, std::size_t actions, double gamma, std::span<c
 }  // namespace
 
 double jacobi_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
-                              std::span<const double> theta, std::span<double> next) {
-  return jacobi(t, actions, gamma, theta, next);
+                              std::span<const double> theta, std::span<double> next, RowRule rule) {
+  return jacobi(t, actions, gamma, theta, next, rule);
 }
 double jacobi_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
-                              std::span<const double> theta, std::span<double> next) {
-  return jacobi(t, actions, gamma, theta, next);
+                              std::span<const double> theta, std::span<double> next, RowRule rule) {
+  return jacobi(t, actions, gamma, theta, next, rule);
 }
 double jacobi_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
-                              std::span<const double> theta, std::span<double> next) {
-  return jacobi(t, actions, gamma, theta, next);
+                              std::span<const double> theta, std::span<double> next, RowRule rule) {
+  return jacobi(t, actions, gamma, theta, next, rule);
 }
 
 }  // namespace fuzzyq::kernels

@@ -11,32 +11,33 @@ namespace fuzzyq::kernels {
 namespace {
 template <class Table>
 double jacobi_any(const Table& t, std::size_t actions, double gamma, std::span<const double> theta,
-                  std::span<double> next) {
+                  std::span<double> next, RowRule rule) {
   const auto sweep = [&](const auto& row) {
     return detail::jacobi_rows(t.rows(), actions, theta, next, row);
   };
   if constexpr (std::is_same_v<Table, StencilView>) {
-    return detail::with_stencil_row(t, actions, gamma, sweep);
+    return detail::with_stencil_row(t, actions, gamma, rule, sweep);
   } else {
-    return detail::with_csr_row(t, actions, gamma, sweep);
+    return detail::with_csr_row(t, actions, gamma, rule, sweep);
   }
 }
 }  // namespace
 
 double jacobi_sweep(const CsrView& t, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> next) {
-  return jacobi_any(t, actions, gamma, theta, next);
+                    std::span<const double> theta, std::span<double> next, RowRule rule) {
+  return jacobi_any(t, actions, gamma, theta, next, rule);
 }
 
 double jacobi_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> next) {
-  return jacobi_any(t, actions, gamma, theta, next);
+                    std::span<const double> theta, std::span<double> next, RowRule rule) {
+  return jacobi_any(t, actions, gamma, theta, next, rule);
 }
 
 double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> next, ThetaLayout layout) {
-  if (layout == ThetaLayout::row_major) return jacobi_any(t, actions, gamma, theta, next);
-  return detail::with_split9(t, actions, gamma, "jacobi_sweep", [&](const auto& body) {
+                    std::span<const double> theta, std::span<double> next, ThetaLayout layout,
+                    RowRule rule) {
+  if (layout == ThetaLayout::row_major) return jacobi_any(t, actions, gamma, theta, next, rule);
+  return detail::with_split9(t, actions, gamma, rule, "jacobi_sweep", [&](const auto& body) {
     return detail::jacobi_state_blocks(body.states(), [&](std::size_t begin, std::size_t end) {
       return body.states(theta.data(), begin, end, next.data());
     });

@@ -10,12 +10,15 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
 #include "fuzzyq/kernels/csr_view.hpp"
+#include "fuzzyq/kernels/row_rule.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
 #include "madd.hpp"
+#include "self_row.hpp"
 #include "simd9.hpp"
 
 namespace fuzzyq::kernels::detail {
@@ -61,8 +64,39 @@ struct Accumulators {
   }
 };
 
-// reward[r] + gamma * max_j' sum_k w_k theta[col_k * M + j'] for CSR row r.
-template <std::size_t M, class W>
+// The row's value from its per-action sums acc[0 .. m) by `Rule`; `own` is the weight of the row's
+// own state among its corners (used by the self rule only).
+template <RowRule Rule, std::size_t M>
+inline double finish_row(const double* acc, std::size_t m, double gamma, double reward,
+                         const double* theta, std::size_t r, double own) noexcept {
+  if constexpr (Rule == RowRule::paper) {
+    (void)theta, (void)r, (void)own;
+    return madd(gamma, best_of<M>(acc, m), reward);
+  } else {
+    const std::size_t j = r % m;
+    double other = -std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < m; ++a) other = a != j && acc[a] > other ? acc[a] : other;
+    return self_row_value(reward, gamma, acc[j], own, theta[r], other, m > 1);
+  }
+}
+
+// The same from the 8 + 1 lanes of Acc9.
+template <RowRule Rule, class Acc>
+inline double finish_row9(const Acc& acc, double gamma, double reward, const double* theta,
+                          std::size_t r, double own) noexcept {
+  if constexpr (Rule == RowRule::paper) {
+    (void)theta, (void)r, (void)own;
+    return madd(gamma, acc.best(), reward);
+  } else {
+    double q[9];
+    for (std::size_t a = 0; a < 8; ++a) q[a] = acc.lanes[a];
+    q[8] = acc.last;
+    return finish_row<Rule, 9>(q, 9, gamma, reward, theta, r, own);
+  }
+}
+
+// reward[r] + gamma * max_j' sum_k w_k theta[col_k * M + j'] for CSR row r (or its self value).
+template <std::size_t M, RowRule Rule, class W>
 inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, const double* theta,
                       std::size_t r, double* scratch) noexcept {
   if (t.terminal[r]) return t.reward[r];
@@ -71,12 +105,15 @@ inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, 
   double* acc = storage.data(scratch);
   for (std::size_t j = 0; j < m; ++j) acc[j] = 0.0;
   const std::uint64_t end = t.row_ptr[r + 1];
+  double own = 0.0;
   for (std::uint64_t k = t.row_ptr[r]; k < end; ++k) {
     const double w = static_cast<double>(t.weight[k]);
-    const double* row = theta + static_cast<std::size_t>(t.col[k]) * m;
+    const auto state = static_cast<std::size_t>(t.col[k]);
+    const double* row = theta + state * m;
     for (std::size_t j = 0; j < m; ++j) acc[j] = madd(w, row[j], acc[j]);
+    if constexpr (Rule == RowRule::self) own += state == r / m ? w : 0.0;
   }
-  return madd(gamma, best_of<M>(acc, m), t.reward[r]);
+  return finish_row<Rule, M>(acc, m, gamma, t.reward[r], theta, r, own);
 }
 
 // The 2^D corner states and weights of stencil row r, lexicographic with dimension 0 most
@@ -106,7 +143,16 @@ inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* i
   }
 }
 
-template <std::size_t D, std::size_t M, bool Wrap>
+// The weight of state i among the 2^D corners, added in corner order as the reference does.
+template <std::size_t kCorners>
+inline double own_weight(const std::int64_t* index, const double* weight, std::size_t i) noexcept {
+  double own = 0.0;
+  for (std::size_t c = 0; c < kCorners; ++c)
+    own += index[c] == static_cast<std::int64_t>(i) ? weight[c] : 0.0;
+  return own;
+}
+
+template <std::size_t D, std::size_t M, bool Wrap, RowRule Rule>
 inline double stencil_row(const StencilView& t, std::size_t actions, double gamma,
                           const double* theta, std::size_t r, double* scratch) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
@@ -122,24 +168,29 @@ inline double stencil_row(const StencilView& t, std::size_t actions, double gamm
     const double* row = theta + static_cast<std::size_t>(index[c]) * m;
     for (std::size_t j = 0; j < m; ++j) acc[j] = madd(weight[c], row[j], acc[j]);
   }
-  return madd(gamma, best_of<M>(acc, m), t.reward[r]);
+  const double own = Rule == RowRule::self ? own_weight<kCorners>(index, weight, r / m) : 0.0;
+  return finish_row<Rule, M>(acc, m, gamma, t.reward[r], theta, r, own);
 }
 
 // The same two row bodies for exactly 9 actions, through the 8 + 1 lane split of simd9.hpp. They
 // add in the same order as the generic ones, so they return the same bits.
-template <class Acc, class W>
+template <class Acc, RowRule Rule, class W>
 inline double csr_row9(const CsrViewOf<W>& t, double gamma, const double* theta,
                        std::size_t r) noexcept {
   if (t.terminal[r]) return t.reward[r];
   Acc acc;
   const std::uint64_t end = t.row_ptr[r + 1];
+  double own = 0.0;
   for (std::uint64_t k = t.row_ptr[r]; k < end; ++k) {
-    acc.add(static_cast<double>(t.weight[k]), theta + static_cast<std::size_t>(t.col[k]) * 9);
+    const double w = static_cast<double>(t.weight[k]);
+    const auto state = static_cast<std::size_t>(t.col[k]);
+    acc.add(w, theta + state * 9);
+    if constexpr (Rule == RowRule::self) own += state == r / 9 ? w : 0.0;
   }
-  return madd(gamma, acc.best(), t.reward[r]);
+  return finish_row9<Rule>(acc, gamma, t.reward[r], theta, r, own);
 }
 
-template <class Acc, std::size_t D, bool Wrap>
+template <class Acc, std::size_t D, bool Wrap, RowRule Rule>
 inline double stencil_row9(const StencilView& t, double gamma, const double* theta,
                            std::size_t r) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
@@ -151,7 +202,15 @@ inline double stencil_row9(const StencilView& t, double gamma, const double* the
   for (std::size_t c = 0; c < kCorners; ++c) {
     acc.add(weight[c], theta + static_cast<std::size_t>(index[c]) * 9);
   }
-  return madd(gamma, acc.best(), t.reward[r]);
+  const double own = Rule == RowRule::self ? own_weight<kCorners>(index, weight, r / 9) : 0.0;
+  return finish_row9<Rule>(acc, gamma, t.reward[r], theta, r, own);
+}
+
+// Calls f.template operator()<Rule>() for the rule.
+template <class F>
+inline decltype(auto) with_rule(RowRule rule, F&& f) {
+  if (rule == RowRule::self) return f.template operator()<RowRule::self>();
+  return f.template operator()<RowRule::paper>();
 }
 
 // Calls f.template operator()<M>() with M = 9 (the paper's action count) or 0 (run time).
@@ -185,42 +244,46 @@ inline decltype(auto) with_dims(std::size_t dims, F&& f) {
 }
 
 // The row body of a table, chosen once per sweep: f(row) is called with row(theta, r, scratch),
-// specialised for the paper's 9 actions where that pays. Both sweep drivers take their bodies from
-// here, so the choice is written once.
+// specialised for the paper's 9 actions where that pays, and for the rule. Both sweep drivers take
+// their bodies from here, so the choice is written once.
 template <class W, class F>
 inline decltype(auto) with_csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma,
-                                   F&& f) {
-  return with_actions(actions, [&]<std::size_t M>() {
-    return f([&](const double* theta, std::size_t r, double* scratch) {
-      if constexpr (M == 9) {
-        (void)scratch;
-        return csr_row9<Acc9>(t, gamma, theta, r);
-      } else {
-        return csr_row<M>(t, actions, gamma, theta, r, scratch);
-      }
+                                   RowRule rule, F&& f) {
+  return with_rule(rule, [&]<RowRule Rule>() {
+    return with_actions(actions, [&]<std::size_t M>() {
+      return f([&](const double* theta, std::size_t r, double* scratch) {
+        if constexpr (M == 9) {
+          (void)scratch;
+          return csr_row9<Acc9, Rule>(t, gamma, theta, r);
+        } else {
+          return csr_row<M, Rule>(t, actions, gamma, theta, r, scratch);
+        }
+      });
     });
   });
 }
 
 template <class F>
 inline decltype(auto) with_stencil_row(const StencilView& t, std::size_t actions, double gamma,
-                                       F&& f) {
-  const auto rows = [&]<bool Wrap>() {
+                                       RowRule rule, F&& f) {
+  const auto rows = [&]<bool Wrap, RowRule Rule>() {
     return with_dims(t.dims, [&]<std::size_t D>() {
       return with_actions(actions, [&]<std::size_t M>() {
         return f([&](const double* theta, std::size_t r, double* scratch) {
           if constexpr (M == 9) {
             (void)scratch;
-            return stencil_row9<Acc9, D, Wrap>(t, gamma, theta, r);
+            return stencil_row9<Acc9, D, Wrap, Rule>(t, gamma, theta, r);
           } else {
-            return stencil_row<D, M, Wrap>(t, actions, gamma, theta, r, scratch);
+            return stencil_row<D, M, Wrap, Rule>(t, actions, gamma, theta, r, scratch);
           }
         });
       });
     });
   };
-  if (t.wrap.empty()) return rows.template operator()<false>();
-  return rows.template operator()<true>();
+  return with_rule(rule, [&]<RowRule Rule>() {
+    if (t.wrap.empty()) return rows.template operator()<false, Rule>();
+    return rows.template operator()<true, Rule>();
+  });
 }
 
 }  // namespace fuzzyq::kernels::detail

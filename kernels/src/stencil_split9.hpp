@@ -27,6 +27,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -34,6 +35,7 @@
 #include "fuzzyq/kernels/theta_layout.hpp"
 #include "madd.hpp"
 #include "row_backup.hpp"
+#include "self_row.hpp"
 #include "simd9.hpp"
 
 namespace fuzzyq::kernels::detail {
@@ -61,7 +63,7 @@ inline v8d transpose_reduce(const v8d (&x)[8], Op op) noexcept {
             __builtin_shufflevector(z[0], z[1], 1, 9, 3, 11, 5, 13, 7, 15));
 }
 
-template <std::size_t D>
+template <std::size_t D, RowRule Rule = RowRule::paper>
 class StencilSplit9 {
  public:
   static_assert(D >= 3 && D <= kMaxStencilDims);
@@ -90,9 +92,22 @@ class StencilSplit9 {
   double operator()(const double* theta, std::size_t r) const noexcept {
     if (terminal_ != nullptr && terminal_[r] != 0) return reward_[r];
     v8d b, p;
-    sums(theta, r, b, p);
-    const double s = sum8(p), m = max8(b);
-    return madd(gamma_, s > m ? s : m, reward_[r]);
+    double own = 0.0;
+    sums(theta, r, b, p, own);
+    const double s = sum8(p);
+    if constexpr (Rule == RowRule::paper) {
+      const double m = max8(b);
+      return madd(gamma_, s > m ? s : m, reward_[r]);
+    } else {
+      const std::size_t i = r / 9, j = r % 9;
+      double q[9];
+      for (std::size_t a = 0; a < 8; ++a) q[a] = b[a];
+      q[8] = s;
+      double other = -std::numeric_limits<double>::infinity();
+      for (std::size_t a = 0; a < 9; ++a) other = a != j && q[a] > other ? q[a] : other;
+      const double mine = theta[j < 8 ? 8 * i + j : 8 * states_ + i];
+      return self_row_value(reward_[r], gamma_, q[j], own, mine, other, true);
+    }
   }
 
   // Computes the rows of states [begin, end) from theta into next (both split9) and returns the
@@ -111,16 +126,39 @@ class StencilSplit9 {
              double& change) const noexcept {
     const std::size_t r0 = 9 * i;
     v8d best[8], part[8];
+    alignas(64) double own[8];
     // Bit-reversed slots, so that the transposed reductions put row j in lane j.
     constexpr int kSlot[8] = {0, 4, 2, 6, 1, 5, 3, 7};
-    for (std::size_t j = 0; j < 8; ++j) sums(theta, r0 + j, best[kSlot[j]], part[kSlot[j]]);
+    for (std::size_t j = 0; j < 8; ++j) sums(theta, r0 + j, best[kSlot[j]], part[kSlot[j]], own[j]);
     const auto max_op = [](v8d a, v8d b) { return a > b ? a : b; };
     const auto add_op = [](v8d a, v8d b) { return a + b; };
-    const v8d m = transpose_reduce(best, max_op);
     const v8d a8 = transpose_reduce(part, add_op);
-    v8d value = gamma_ * (a8 > m ? a8 : m) + load8(reward_ + r0);
-    if (terminal_ != nullptr) value = terminal8(r0) ? load8(reward_ + r0) : value;
     const v8d old = load8(theta + 8 * i);
+    const v8d reward = load8(reward_ + r0);
+    v8d value;
+    if constexpr (Rule == RowRule::paper) {
+      const v8d m = transpose_reduce(best, max_op);
+      value = gamma_ * (a8 > m ? a8 : m) + reward;
+    } else {
+      // Row j's own value q_j is lane j of its sums, the best of the others the rest of its lanes
+      // and its action-8 sum: two more transposed reductions, over masked copies.
+      v8d mine[8], others[8];
+      const v8d ninf = splat8(-std::numeric_limits<double>::infinity());
+      for (std::size_t j = 0; j < 8; ++j) {
+        const v8l lane_j = kLane[j] == 0;  // all-ones in lane j
+        const int slot = kSlot[j];
+        mine[slot] = lane_j ? best[slot] : v8d{};
+        others[slot] = lane_j ? ninf : best[slot];
+      }
+      const v8d q = transpose_reduce(mine, add_op);
+      const v8d m = transpose_reduce(others, max_op);
+      const v8d c = a8 > m ? a8 : m;
+      const v8d w = load8(own);
+      const v8d self = (gamma_ * (q - w * old) + reward) / (1.0 - gamma_ * w);
+      const v8d rest = gamma_ * c + reward;
+      value = self > rest ? self : rest;
+    }
+    if (terminal_ != nullptr) value = terminal8(r0) ? reward : value;
     const v8d d = value > old ? value - old : old - value;
     change8 = change8 < d ? d : change8;
     store8(next + 8 * i, value);
@@ -140,9 +178,16 @@ class StencilSplit9 {
     return __builtin_convertvector(t, v8l) != 0;
   }
 
+  // Lane j minus j: zero exactly in lane j (for the per-lane masks of the self rule).
+  static constexpr v8l kLane[8] = {{0, 1, 2, 3, 4, 5, 6, 7},       {-1, 0, 1, 2, 3, 4, 5, 6},
+                                   {-2, -1, 0, 1, 2, 3, 4, 5},     {-3, -2, -1, 0, 1, 2, 3, 4},
+                                   {-4, -3, -2, -1, 0, 1, 2, 3},   {-5, -4, -3, -2, -1, 0, 1, 2},
+                                   {-6, -5, -4, -3, -2, -1, 0, 1}, {-7, -6, -5, -4, -3, -2, -1, 0}};
+
   // Row r's sums: best = per action 0-7 the weighted corner sum, part = per lane the weighted
-  // action-8 values (its lanes still to be added).
-  void sums(const double* theta, std::size_t r, v8d& best, v8d& part) const noexcept {
+  // action-8 values (its lanes still to be added); for the self rule, own = the weight of the row's
+  // own state among its corners.
+  void sums(const double* theta, std::size_t r, v8d& best, v8d& part, double& own) const noexcept {
     const double* f = frac_ + r * D;
     // Lane l of a weight vector is corner 8q + l: bit 0 of l is dimension D - 1, bit 1 D - 2,
     // bit 2 D - 3; bit (D - 4 - k) of the group q is dimension k < D - 3. The weight along a
@@ -172,6 +217,17 @@ class StencilSplit9 {
       acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(line + 8) + acc[(2 * p + 1) % 4];
     }
     best = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    if constexpr (Rule == RowRule::self) {
+      // The own state is corner 2p + bit where pair p starts at it, or one below it.
+      const std::int64_t at = static_cast<std::int64_t>(r / 9) - base;
+      own = 0.0;
+      for (std::size_t p = 0; p < kCorners / 2; ++p) {
+        own += pair_[p] == at ? w[2 * p] : 0.0;
+        own += pair_[p] + 1 == at ? w[2 * p + 1] : 0.0;
+      }
+    } else {
+      (void)own;
+    }
     // Action 8: corners 2p and 2p + 1 are adjacent doubles, 4 pairs per vector.
     part = v8d{};
     for (std::size_t q = 0; q < kGroups; ++q) {
@@ -189,23 +245,25 @@ class StencilSplit9 {
   std::int64_t pair_[kCorners / 2];
 };
 
-// Calls f(body) with the StencilSplit9<D> body of t; `who` names the sweep in the error thrown
-// when the table does not allow split9.
+// Calls f(body) with the StencilSplit9<D, Rule> body of t; `who` names the sweep in the error
+// thrown when the table does not allow split9.
 template <class F>
-inline double with_split9(const StencilView& t, std::size_t actions, double gamma, const char* who,
-                          F&& f) {
+inline double with_split9(const StencilView& t, std::size_t actions, double gamma, RowRule rule,
+                          const char* who, F&& f) {
   if (preferred_theta_layout(t, actions) != ThetaLayout::split9) {
     throw std::invalid_argument(
         std::string(who) +
         ": split9 needs 9 actions, 3 to 8 dimensions, a last stride of 1 and no row across a "
         "periodic seam");
   }
-  return with_dims(t.dims, [&]<std::size_t D>() {
-    if constexpr (D < 3) {
-      return 0.0;  // excluded above
-    } else {
-      return f(StencilSplit9<D>(t, gamma));
-    }
+  return with_rule(rule, [&]<RowRule Rule>() {
+    return with_dims(t.dims, [&]<std::size_t D>() {
+      if constexpr (D < 3) {
+        return 0.0;  // excluded above
+      } else {
+        return f(StencilSplit9<D, Rule>(t, gamma));
+      }
+    });
   });
 }
 

@@ -18,6 +18,7 @@
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
 #include "fuzzyq/transition_compiler.hpp"
+#include "fuzzyq/warm_start.hpp"
 #include "logging.hpp"
 #include "problem_args.hpp"
 
@@ -39,23 +40,99 @@ struct SolveArgs {
   std::optional<double> gamma;
   std::optional<double> delta;
   std::optional<int> max_iter;
+  double bound = 0.0;
   int threads = 0;
   std::string serial_order = "c";
   std::filesystem::path out = "fuzzyq-results";
   bool save_table = false;
-  std::filesystem::path table;  // load instead of compiling
+  std::filesystem::path table;       // load instead of compiling
+  std::string warm_grid;             // solve this coarser grid first and start from it
+  std::filesystem::path warm_start;  // or start from this saved solution, interpolated
 };
 
-std::vector<Variant> chosen_variants(const std::string& text) {
-  if (text == "both") return {Variant::parallel, Variant::serial};
+// Where a solve starts when not from theta_0 = 0, and what it cost to get there.
+struct WarmStart {
+  std::vector<double> theta0;
+  nlohmann::json record;
+  double seconds = 0.0;  // compile and solve of the coarse grid
+};
+
+// The problem on a coarser grid, compiled and solved with the same variant and settings, its theta
+// interpolated onto the problem's centers.
+WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Variant variant,
+                         const SolverOptions& options, CompileOptions compile_opts) {
+  const auto start = std::chrono::steady_clock::now();
+  Problem coarse =
+      with_uniform_grid(problem, parse_counts(grid, "--warm-grid", problem.partition.dims(), 2));
+  compile_opts.on_progress = {};
+  const CompiledModel table = compile_model(coarse, compile_opts);
+  const SolveResult r = solve(table, variant, options);
+  WarmStart w;
+  w.theta0 = interpolate_theta(coarse, r.theta, problem);
+  w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  w.record = {{"grid", grid},
+              {"rows", table.rows()},
+              {"iterations", r.iterations},
+              {"solve_seconds", r.seconds},
+              {"seconds", w.seconds}};
+  spdlog::info("warm start: {} on the {} grid in {} iterations, {:.3f} s", to_string(variant), grid,
+               r.iterations, w.seconds);
+  return w;
+}
+
+// A saved solution of the same model and actions (any grid), interpolated onto the problem.
+WarmStart warm_from_solution(const Problem& problem, const std::filesystem::path& dir) {
+  const ProblemDefinition saved = read_problem_file(dir / "results.json");
+  const Model& a = *saved.problem.model;
+  const Model& b = *problem.model;
+  if (a.name() != b.name() || a.parameters() != b.parameters() ||
+      a.definition() != b.definition()) {
+    throw UsageError(
+        fmt::format("--warm-start '{}' is a solution of model '{}', not of this "
+                    "problem's '{}' with its parameters",
+                    dir.string(), a.name(), b.name()));
+  }
   try {
-    return {parse_variant(text)};
-  } catch (const std::invalid_argument&) {
-    throw UsageError(fmt::format("--variant '{}' is not one of parallel, serial, both", text));
+    const Solution s = load_solution(dir, saved.problem);
+    WarmStart w;
+    w.theta0 = interpolate_theta(saved.problem, s.result().theta, problem);
+    w.record = {{"solution", dir.string()},
+                {"variant", std::string(to_string(s.result().variant))}};
+    return w;
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("--warm-start: {}", e.what()));
   }
 }
 
-void print_table(const std::vector<SolveResult>& results, double compile_s) {
+// "both" (the paper's two), "all", or a comma-separated list of variants.
+std::vector<Variant> chosen_variants(const std::string& text) {
+  if (text == "both") return {Variant::parallel, Variant::serial};
+  if (text == "all")
+    return {Variant::parallel, Variant::serial, Variant::parallel_self, Variant::serial_self};
+  std::vector<Variant> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    try {
+      const Variant v = parse_variant(item);
+      if (std::find(out.begin(), out.end(), v) != out.end()) {
+        throw UsageError(fmt::format("--variant '{}' names {} twice", text, item));
+      }
+      out.push_back(v);
+    } catch (const std::invalid_argument&) {
+      throw UsageError(fmt::format(
+          "--variant '{}': '{}' is not one of parallel, serial, parallel-self, serial-self (or "
+          "both, all)",
+          text, item));
+    }
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+void print_table(const std::vector<SolveResult>& results, const std::vector<WarmStart>& warm,
+                 double compile_s) {
   std::string head = fmt::format("{:<22}", "");
   for (const auto& r : results) head += fmt::format("{:>16}", to_string(r.variant));
   fmt::print("{}\n", head);
@@ -77,6 +154,11 @@ void print_table(const std::vector<SolveResult>& results, double compile_s) {
                       (static_cast<double>(r.iterations) * static_cast<double>(r.theta.size())));
   });
   row("solve seconds", [](const SolveResult& r) { return fmt::format("{:.4f}", r.seconds); });
+  if (!warm.empty() && warm.front().seconds > 0.0) {
+    std::size_t k = 0;
+    row("warm start seconds",
+        [&](const SolveResult&) { return fmt::format("{:.4f}", warm[k++].seconds); });
+  }
 }
 
 // The problem's solver settings with the command line's on top.
@@ -86,6 +168,7 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
   if (args.delta) o.delta = *args.delta;
   if (args.max_iter) o.max_iter = *args.max_iter;
   o.threads = args.threads;
+  o.bound = args.bound;
   try {
     o.serial_order = parse_serial_order(args.serial_order);
     validate(o);
@@ -123,21 +206,29 @@ void run_solve(const SolveArgs& args) {
   const double compile_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  if (!args.warm_grid.empty() && !args.warm_start.empty())
+    throw UsageError("give at most one of --warm-grid and --warm-start");
+  const WarmStart saved_start =
+      args.warm_start.empty() ? WarmStart{} : warm_from_solution(problem, args.warm_start);
+
   std::vector<SolveResult> results;
+  std::vector<WarmStart> warm;
   for (Variant v : variants) {
     spdlog::info("solving {} with {} fuzzy Q-iteration (gamma {}, delta {}{})", problem.name,
                  to_string(v), def.options.gamma, def.options.delta,
-                 v == Variant::serial
-                     ? fmt::format(", {} order", to_string(def.options.serial_order))
-                     : std::string());
-    results.push_back(solve(table, v, def.options, solve_progress_logger()));
+                 is_serial(v) ? fmt::format(", {} order", to_string(def.options.serial_order))
+                              : std::string());
+    warm.push_back(!args.warm_grid.empty()
+                       ? warm_from_grid(problem, args.warm_grid, v, def.options, compile_opts)
+                       : saved_start);
+    results.push_back(solve(table, v, def.options, solve_progress_logger(), warm.back().theta0));
     const SolveResult& r = results.back();
     if (!r.converged()) {
       spdlog::warn("{} stopped after {} iterations ({}) with delta {} > {}", to_string(v),
                    r.iterations, to_string(r.stop_reason), r.final_delta(), def.options.delta);
     }
   }
-  print_table(results, compile_s);
+  print_table(results, warm, compile_s);
   spdlog::info("compiled model {:.1f} MiB ({}), peak memory {:.1f} MiB", table.bytes() / 1048576.0,
                to_string(table.layout()), peak_rss_bytes() / 1048576.0);
 
@@ -157,6 +248,11 @@ void run_solve(const SolveArgs& args) {
     write_table(args.out / "table", problem, table, nlohmann::json{{"seconds", compile_s}}.dump());
     extra["table_dir"] = "table";
   }
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    if (!warm[k].record.is_null()) {
+      extra["warm_start"][std::string(to_string(results[k].variant))] = warm[k].record;
+    }
+  }
   extra["peak_rss_bytes"] = peak_rss_bytes();
   save_solution(args.out, problem, results, problem_file, extra.dump());
   spdlog::info("wrote {}", (args.out / "results.json").string());
@@ -168,17 +264,30 @@ void add_solve_command(CLI::App& app) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* cmd = app.add_subcommand("solve", "Compile a problem and run fuzzy Q-iteration");
   add_problem_options(*cmd, args->problem);
-  cmd->add_option("--variant", args->variant, "parallel, serial or both")->capture_default_str();
+  cmd->add_option("--variant", args->variant,
+                  "parallel, serial, parallel-self, serial-self, a comma-separated list of them, "
+                  "both (the paper's parallel and serial) or all")
+      ->capture_default_str();
   cmd->add_option("--gamma", args->gamma, "Discount factor in [0, 1) (default: the problem's)");
   cmd->add_option("--delta", args->delta,
                   "Stop when ||theta_tau - theta_tau-1||_inf <= delta (default: the problem's)");
   cmd->add_option("--max-iter", args->max_iter, "Most sweeps (default: the problem's)");
+  cmd->add_option("--bound", args->bound,
+                  "Stop when the certified error gamma delta / (1 - gamma) on ||theta - "
+                  "theta*||_inf is at most this, instead of on --delta (0: off)")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
       ->capture_default_str();
   cmd->add_option("--serial-order", args->serial_order,
                   "Row order of the serial variant: c (last dimension fastest) or matlab (first "
                   "dimension fastest, as the toolbox)")
       ->capture_default_str();
+  cmd->add_option("--warm-grid", args->warm_grid,
+                  "Solve this coarser grid first (e.g. 21,21,11,11) and start from its theta, "
+                  "interpolated onto the centers");
+  cmd->add_option("--warm-start", args->warm_start,
+                  "Start from a saved solution of the same model and actions on any grid, "
+                  "interpolated onto the centers");
   cmd->add_flag("--save-table", args->save_table,
                 "Also write the compiled model to DIR/table, for --table later");
   cmd->add_option("--table", args->table,

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -14,15 +15,23 @@
 namespace fuzzyq {
 
 enum class Variant {
-  parallel,  // Algorithm 1: Jacobi sweeps, every entry from theta_tau, rows split over threads
-  serial,    // Algorithm 2: Gauss-Seidel sweeps, in place, rows in index order
+  parallel,       // Algorithm 1: Jacobi sweeps, every entry from theta_tau, rows split over threads
+  serial,         // Algorithm 2: Gauss-Seidel sweeps, in place, rows in index order
+  parallel_self,  // Algorithm 1 with each row's own term solved exactly (kernels::RowRule::self)
+  serial_self,    // Algorithm 2 likewise
 };
+
+// Whether a variant sweeps in place (Gauss-Seidel) rather than from the previous iterate (Jacobi).
+[[nodiscard]] constexpr bool is_serial(Variant v) noexcept {
+  return v == Variant::serial || v == Variant::serial_self;
+}
 
 enum class StopReason { converged, max_iterations, stopped_by_observer };
 
 [[nodiscard]] std::string_view to_string(Variant v) noexcept;
 [[nodiscard]] std::string_view to_string(StopReason r) noexcept;
-// Throws std::invalid_argument naming the text when it is neither "parallel" nor "serial".
+// "parallel", "serial", "parallel-self" or "serial-self"; std::invalid_argument naming the text
+// otherwise.
 [[nodiscard]] Variant parse_variant(std::string_view text);
 
 // What an observer sees after each sweep.
@@ -30,7 +39,7 @@ struct IterationReport {
   Variant variant;
   int iteration;        // tau, counting from 1
   double delta;         // ||theta_tau - theta_tau-1||_inf
-  double target_delta;  // options.delta
+  double target_delta;  // options.delta, or the delta that options.bound amounts to
   double gamma;
   double seconds;      // since the solve started
   int max_iterations;  // options.max_iter: the solve ends at this iteration at the latest
@@ -63,16 +72,19 @@ struct SolveResult {
   }
 };
 
-// Fuzzy Q-iteration from theta_0 = 0 over a compiled model in any layout. Validates the options
-// first.
+// Fuzzy Q-iteration over a compiled model in any layout, from theta_0 = 0 (the paper's start) or
+// from the given theta_0 (states x actions, row-major: a warm start). Validates the options and
+// the size and finiteness of theta_0 first.
 [[nodiscard]] SolveResult solve(const CompiledModel& model, Variant variant,
                                 const SolverOptions& options,
-                                const IterationObserver& observer = {});
+                                const IterationObserver& observer = {},
+                                std::span<const double> theta0 = {});
 // The same over a bare CSR table. It knows no grid, so the serial variant's MATLAB order is refused
 // there (std::invalid_argument): solve a CompiledModel for that.
 [[nodiscard]] SolveResult solve(const TransitionTable& table, Variant variant,
                                 const SolverOptions& options,
-                                const IterationObserver& observer = {});
+                                const IterationObserver& observer = {},
+                                std::span<const double> theta0 = {});
 
 // The visiting order of `order` on a grid of this shape: the state and action indices in the order
 // the serial variant visits them (both empty for SerialOrder::c, which is index order).

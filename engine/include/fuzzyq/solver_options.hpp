@@ -24,6 +24,9 @@ struct SolverOptions {
   int max_iter = 1000;  // stop after this many sweeps at the latest; >= 1
   int threads = 0;      // oneTBB threads for the parallel variant; 0: all cores
   SerialOrder serial_order = SerialOrder::c;
+  // > 0: stop instead when the certified error, the a-posteriori bound gamma delta / (1 - gamma)
+  // on ||theta - theta*||_inf, is at most this (delta is then not used). 0: off.
+  double bound = 0.0;
 };
 
 // Throws std::invalid_argument naming the option and its value when one is out of range.

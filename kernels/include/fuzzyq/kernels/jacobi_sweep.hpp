@@ -5,6 +5,7 @@
 #include <span>
 
 #include "fuzzyq/kernels/csr_view.hpp"
+#include "fuzzyq/kernels/row_rule.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
 
@@ -15,22 +16,28 @@ namespace fuzzyq::kernels {
 // reading only theta (Jacobi). Returns ||theta_next - theta||_inf. Rows are split over oneTBB
 // threads of the calling arena; every row is computed by the same code in the same order, so the
 // result is bitwise identical for any thread count. theta and theta_next must not overlap.
+// RowRule::self forms each row's value by the self rule instead (row_rule.hpp).
 double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> theta_next);
+                    std::span<const double> theta, std::span<double> theta_next,
+                    RowRule rule = RowRule::paper);
 double jacobi_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> theta_next);
+                    std::span<const double> theta, std::span<double> theta_next,
+                    RowRule rule = RowRule::paper);
 // The stencil sweep also takes theta (both buffers) in the split9 layout, where it is fastest; see
 // preferred_theta_layout().
 double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next,
-                    ThetaLayout layout = ThetaLayout::row_major);
+                    ThetaLayout layout = ThetaLayout::row_major, RowRule rule = RowRule::paper);
 
 // The plain, single-threaded twins: the test oracles.
 double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
-                              std::span<const double> theta, std::span<double> theta_next);
+                              std::span<const double> theta, std::span<double> theta_next,
+                              RowRule rule = RowRule::paper);
 double jacobi_sweep_reference(const CsrViewFloat& table, std::size_t actions, double gamma,
-                              std::span<const double> theta, std::span<double> theta_next);
+                              std::span<const double> theta, std::span<double> theta_next,
+                              RowRule rule = RowRule::paper);
 double jacobi_sweep_reference(const StencilView& table, std::size_t actions, double gamma,
-                              std::span<const double> theta, std::span<double> theta_next);
+                              std::span<const double> theta, std::span<double> theta_next,
+                              RowRule rule = RowRule::paper);
 
 }  // namespace fuzzyq::kernels
