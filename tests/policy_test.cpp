@@ -8,6 +8,8 @@
 #include "fuzzyq/simulation.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
+#include "fuzzyq/warm_start.hpp"
+#include "random_problem.hpp"
 
 namespace {
 
@@ -100,4 +102,36 @@ TEST_CASE("a theta of the wrong size is refused", "[policy]") {
       fuzzyq::GreedyPolicy(p, std::vector<double>(10)),
       Contains(
           "theta has 10 entries but problem 'navigation-uniform' needs 729 states x 9 actions"));
+}
+
+TEST_CASE("a warm start interpolates a coarse theta onto the fine centers", "[policy][warm]") {
+  const auto fine = fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {9, 9, 5, 5});
+  const auto coarse = fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {5, 5, 3, 3});
+  // An affine function of the state per action is reproduced exactly on the fine centers.
+  const auto affine = [](const std::vector<double>& x, std::size_t j) {
+    return 1.0 + 0.5 * x[0] - 2.0 * x[1] + 0.25 * x[2] + x[3] + static_cast<double>(j);
+  };
+  std::vector<double> theta(coarse.partition.size() * 9);
+  for (std::size_t i = 0; i < coarse.partition.size(); ++i)
+    for (std::size_t j = 0; j < 9; ++j) theta[i * 9 + j] = affine(coarse.partition.center(i), j);
+  const auto warm = fuzzyq::interpolate_theta(coarse, theta, fine);
+  REQUIRE(warm.size() == fine.partition.size() * 9);
+  for (std::size_t i = 0; i < fine.partition.size(); ++i)
+    for (std::size_t j = 0; j < 9; ++j)
+      REQUIRE(warm[i * 9 + j] == Approx(affine(fine.partition.center(i), j)).margin(1e-12));
+  // Onto itself, theta comes back exactly: every center has degree 1 in its own set.
+  CHECK(fuzzyq::interpolate_theta(coarse, theta, coarse) == theta);
+  // Warm from the coarse solution, the fine solve reaches the same theta* in fewer sweeps.
+  const fuzzyq::SolverOptions o{0.9, 1e-3, 100000, 2};
+  const auto coarse_r = fuzzyq::solve(fuzzyq::compile_model(coarse), fuzzyq::Variant::parallel, o);
+  const auto table = fuzzyq::compile_model(fine);
+  const auto cold = fuzzyq::solve(table, fuzzyq::Variant::parallel, o);
+  const auto hot = fuzzyq::solve(table, fuzzyq::Variant::parallel, o, {},
+                                 fuzzyq::interpolate_theta(coarse, coarse_r.theta, fine));
+  CHECK(hot.iterations < cold.iterations);
+  CHECK(fuzzyq::test::max_abs_diff(hot.theta, cold.theta) <=
+        hot.error_bound() + cold.error_bound());
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(fuzzyq::interpolate_theta(coarse, std::vector<double>(5), fine),
+                    Contains("the warm start's theta has 5 entries"));
 }

@@ -69,3 +69,51 @@ TEST_CASE("the serial variant's MATLAB order visits the first dimension fastest"
   o.serial_order = fuzzyq::SerialOrder::matlab;
   CHECK_THROWS_WITH(fuzzyq::solve(t, Variant::serial, o), Contains("needs the grid's shape"));
 }
+
+TEST_CASE("a solve starts from any theta_0, and from theta* stops at once", "[solver][warm]") {
+  std::mt19937_64 rng(11);
+  const auto t = fuzzyq::test::random_table(rng, {});
+  const SolverOptions o{0.9, 1e-12, 100000, 1};
+  const auto star = fuzzyq::solve(t, Variant::parallel, o);
+  for (Variant v :
+       {Variant::parallel, Variant::serial, Variant::parallel_self, Variant::serial_self}) {
+    // theta* to 1e-12 moves by less than 1e-9 in a sweep.
+    const auto again = fuzzyq::solve(t, v, {0.9, 1e-9, 100000, 1}, {}, star.theta);
+    CHECK(again.iterations == 1);
+    CHECK(again.final_delta() <= 1e-10);
+    CHECK(fuzzyq::test::max_abs_diff(again.theta, star.theta) <= 1e-11);
+  }
+  // From anywhere else: the same fixed point.
+  const auto start = fuzzyq::test::random_vector(rng, t.rows(), -50, 50);
+  CHECK(fuzzyq::test::max_abs_diff(fuzzyq::solve(t, Variant::serial, o, {}, start).theta,
+                                   star.theta) <= 1e-9);
+  CHECK_THROWS_WITH(fuzzyq::solve(t, Variant::parallel, o, {}, std::vector<double>(3)),
+                    Contains("theta_0 has 3 entries"));
+  auto bad = star.theta;
+  bad[7] = NAN;
+  CHECK_THROWS_WITH(fuzzyq::solve(t, Variant::parallel, o, {}, bad),
+                    Contains("theta_0 entry 7 is nan"));
+}
+
+TEST_CASE("--bound stops on the certified error, at the first sweep that meets it",
+          "[solver][bound]") {
+  std::mt19937_64 rng(12);
+  const auto t = fuzzyq::test::random_table(rng, {});
+  for (double bound : {1.0, 0.1, 1e-4}) {
+    SolverOptions o{0.95, 1e-300, 100000, 1};
+    o.bound = bound;
+    for (Variant v : {Variant::parallel, Variant::serial_self}) {
+      const auto r = fuzzyq::solve(t, v, o);
+      REQUIRE(r.converged());
+      CHECK(r.error_bound() <= bound);
+      const double before = 0.95 * r.deltas[r.deltas.size() - 2] / 0.05;
+      CHECK(before > bound);
+      // And the bound holds against theta*.
+      const auto star = fuzzyq::solve(t, Variant::parallel, {0.95, 1e-12, 100000, 1});
+      CHECK(fuzzyq::test::max_abs_diff(r.theta, star.theta) <= r.error_bound() + 1e-9);
+    }
+  }
+  SolverOptions bad;
+  bad.bound = -1;
+  CHECK_THROWS_WITH(fuzzyq::validate(bad), Contains("bound = -1 must be a finite number >= 0"));
+}

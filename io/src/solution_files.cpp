@@ -150,9 +150,14 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
     const nlohmann::json& p = doc.at("problem_file");
     s.problem_file = p.is_null() ? std::string() : p.get<std::string>();
     const nlohmann::json& variants = doc.at("variants");
-    const std::string chosen = !variant.empty()              ? std::string(variant)
-                               : variants.contains("serial") ? "serial"
-                                                             : "parallel";
+    // Unless asked: the paper's serial variant, else its parallel one, else the first saved.
+    std::string chosen(variant);
+    if (chosen.empty()) {
+      chosen = variants.contains("serial")     ? "serial"
+               : variants.contains("parallel") ? "parallel"
+               : variants.empty()              ? "serial"
+                                               : variants.begin().key();
+    }
     if (!variants.contains(chosen)) throw bad(fmt::format("it holds no '{}' variant", chosen));
     for (const auto& [name, v] : variants.items()) {
       const Variant which = parse_variant(name);

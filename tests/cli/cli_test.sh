@@ -223,6 +223,33 @@ s = json.load(open("walk/eval.json"))["policies"]["crisp"]["summary"]
 assert s["fraction_reaching_goal"] == 1.0 and s["fraction_terminated"] == 1.0, s
 PY
     [ -s walk/figs/policy.png ] || fail "no policy figure for a one-state model" ;;
+  faster_variants)
+    # The self variants, a stop on the certified error, and warm starts.
+    "$fuzzyq" --quiet solve --variant all --bound 0.49 --out all | tee table.txt
+    grep -Eq '^iterations +343 +339 +106 +62$' table.txt || fail "counts of the four variants changed"
+    "$fuzzyq" --quiet solve --variant parallel-self --grid 13,13,5,5 --warm-grid 7,7,3,3 --out warm \
+      | tee warm.txt
+    grep -q '^warm start seconds' warm.txt || fail "no warm start reported"
+    "$fuzzyq" --quiet solve --variant serial --grid 13,13,5,5 --warm-start warm --out warm2 >/dev/null
+    "$python" - <<'PY'
+import json, numpy as np
+doc = json.load(open("all/results.json"))
+for name in ["parallel", "serial", "parallel-self", "serial-self"]:
+    v = doc["variants"][name]
+    assert v["options"]["bound"] == 0.49 and v["bound"] <= 0.49, (name, v["bound"])
+    assert np.load("all/" + v["theta_file"]).shape == (729, 9)
+# Every variant is within its bound of every other's fixed point.
+a, b = np.load("all/theta-parallel.npy"), np.load("all/theta-serial-self.npy")
+assert abs(a - b).max() <= doc["variants"]["parallel"]["bound"] + doc["variants"]["serial-self"]["bound"]
+w = json.load(open("warm/results.json"))["warm_start"]["parallel-self"]
+assert w["grid"] == "7,7,3,3" and w["iterations"] > 0, w
+w2 = json.load(open("warm2/results.json"))["warm_start"]["serial"]
+assert w2["solution"] == "warm" and w2["variant"] == "parallel-self", w2
+PY
+    expect_error "--variant 'parallel,fast': 'fast' is not one of" solve --variant parallel,fast --out out
+    expect_error "bound = -1 must be a finite number" solve --bound -1 --out out
+    expect_error "--warm-start 'warm' is a solution of model 'navigation-uniform', not of this problem's 'car-on-hill'" \
+      solve --problem car-on-hill --warm-start warm --out out ;;
   bad_problem_file)
     # A mistake in a file: exit 2, the file, line, key and value named, nothing written.
     sed 's/values = \[-4, 4\]/values = [-4, "four"]/' "$problems/car-on-hill.toml" > bad.toml

@@ -42,7 +42,7 @@ struct Solution {
 };
 
 // Loads dir/results.json for `problem` and the theta of `variant` ("": serial when present, else
-// parallel). std::invalid_argument, naming the file and the field, refuses a file of another format
+// parallel, else the first variant saved). std::invalid_argument, naming the file and the field, refuses a file of another format
 // or version, a problem whose model, parameters, definition, centers, periods or actions differ
 // from `problem`'s, a theta file outside dir, and a theta of the wrong shape.
 [[nodiscard]] Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
