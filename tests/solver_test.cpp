@@ -95,7 +95,7 @@ TEST_CASE("a solve starts from any theta_0, and from theta* stops at once", "[so
                     Contains("theta_0 entry 7 is nan"));
 }
 
-TEST_CASE("--bound stops on the certified error, at the first sweep that meets it",
+TEST_CASE("the bound stop ends at the first sweep whose certified error meets it",
           "[solver][bound]") {
   std::mt19937_64 rng(12);
   const auto t = fuzzyq::test::random_table(rng, {});
