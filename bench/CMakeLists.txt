@@ -22,3 +22,5 @@ target_link_libraries(fuzzyq_bench_iterations PRIVATE fuzzyq::fuzzyq benchmark::
 add_executable(fuzzyq_bench_compile compile_bench.cpp)
 target_link_libraries(fuzzyq_bench_compile PRIVATE fuzzyq::fuzzyq benchmark::benchmark_main fuzzyq_flags)
 target_compile_definitions(fuzzyq_bench_compile PRIVATE FUZZYQ_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
+add_executable(fuzzyq_bench_shapes shape_bench.cpp)
+target_link_libraries(fuzzyq_bench_shapes PRIVATE fuzzyq::fuzzyq benchmark::benchmark_main fuzzyq_flags)

@@ -117,21 +117,21 @@ inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, 
 }
 
 // The 2^D corner states and weights of stencil row r, lexicographic with dimension 0 most
-// significant; weight products are formed in dimension order, ((1 * a_0) * a_1) * ... Wrap: the
-// table has rows across a periodic seam, whose step along a dimension comes from the row's mask
-// (a template flag, so that tables without any pay nothing for them).
-template <std::size_t D, bool Wrap>
+// significant; weight products are formed in dimension order, ((1 * a_0) * a_1) * ... A row
+// across a periodic seam takes its step along a dimension from its wrap mask; a table without such
+// rows has no masks (the test is on a loop invariant, so the branch predicts perfectly).
+template <std::size_t D>
 inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* index,
                             double* weight) noexcept {
   const double* f = t.frac.data() + r * D;
-  const unsigned wrap = Wrap ? t.wrap[r] : 0U;
+  const unsigned wrap = t.wrap.empty() ? 0U : t.wrap[r];
   index[0] = t.base[r];
   weight[0] = 1.0;
   std::size_t n = 1;
   for (std::size_t k = 0; k < D; ++k) {
     const double hi = f[k];
     const double lo = 1.0 - hi;
-    const std::int64_t step = Wrap && ((wrap >> k) & 1U) != 0 ? t.wrap_strides[k] : t.strides[k];
+    const std::int64_t step = ((wrap >> k) & 1U) != 0 ? t.wrap_strides[k] : t.strides[k];
     for (std::size_t c = n;
          c-- > 0;) {  // backwards, so that 2c and 2c + 1 overwrite only done slots
       index[2 * c + 1] = index[c] + step;
@@ -152,14 +152,14 @@ inline double own_weight(const std::int64_t* index, const double* weight, std::s
   return own;
 }
 
-template <std::size_t D, std::size_t M, bool Wrap, RowRule Rule>
+template <std::size_t D, std::size_t M, RowRule Rule>
 inline double stencil_row(const StencilView& t, std::size_t actions, double gamma,
                           const double* theta, std::size_t r, double* scratch) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
   constexpr std::size_t kCorners = std::size_t{1} << D;
   std::int64_t index[kCorners];
   double weight[kCorners];
-  stencil_corners<D, Wrap>(t, r, index, weight);
+  stencil_corners<D>(t, r, index, weight);
   const std::size_t m = M == 0 ? actions : M;
   Accumulators<M> storage;
   double* acc = storage.data(scratch);
@@ -190,14 +190,14 @@ inline double csr_row9(const CsrViewOf<W>& t, double gamma, const double* theta,
   return finish_row9<Rule>(acc, gamma, t.reward[r], theta, r, own);
 }
 
-template <class Acc, std::size_t D, bool Wrap, RowRule Rule>
+template <class Acc, std::size_t D, RowRule Rule>
 inline double stencil_row9(const StencilView& t, double gamma, const double* theta,
                            std::size_t r) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
   constexpr std::size_t kCorners = std::size_t{1} << D;
   std::int64_t index[kCorners];
   double weight[kCorners];
-  stencil_corners<D, Wrap>(t, r, index, weight);
+  stencil_corners<D>(t, r, index, weight);
   Acc acc;
   for (std::size_t c = 0; c < kCorners; ++c) {
     acc.add(weight[c], theta + static_cast<std::size_t>(index[c]) * 9);
@@ -216,8 +216,32 @@ inline decltype(auto) with_rule(RowRule rule, F&& f) {
 // Calls f.template operator()<M>() with M = 9 (the paper's action count) or 0 (run time).
 template <class F>
 inline decltype(auto) with_actions(std::size_t actions, F&& f) {
-  if (actions == 9) return f.template operator()<9>();
-  return f.template operator()<0>();
+  // Every count up to 16 gets its own body: the per-action sums then live in registers and the
+  // action loops unroll (a run-time count keeps them in scratch memory, 3x slower at M = 2).
+  switch (actions) {
+#define FUZZYQ_ACTIONS_CASE(M) \
+  case M:                      \
+    return f.template operator()<M>();
+    FUZZYQ_ACTIONS_CASE(1)
+    FUZZYQ_ACTIONS_CASE(2)
+    FUZZYQ_ACTIONS_CASE(3)
+    FUZZYQ_ACTIONS_CASE(4)
+    FUZZYQ_ACTIONS_CASE(5)
+    FUZZYQ_ACTIONS_CASE(6)
+    FUZZYQ_ACTIONS_CASE(7)
+    FUZZYQ_ACTIONS_CASE(8)
+    FUZZYQ_ACTIONS_CASE(9)
+    FUZZYQ_ACTIONS_CASE(10)
+    FUZZYQ_ACTIONS_CASE(11)
+    FUZZYQ_ACTIONS_CASE(12)
+    FUZZYQ_ACTIONS_CASE(13)
+    FUZZYQ_ACTIONS_CASE(14)
+    FUZZYQ_ACTIONS_CASE(15)
+    FUZZYQ_ACTIONS_CASE(16)
+#undef FUZZYQ_ACTIONS_CASE
+    default:
+      return f.template operator()<0>();
+  }
 }
 
 // Calls f.template operator()<D>() for the stencil's dimension, 1 <= D <= kMaxStencilDims.
@@ -266,23 +290,19 @@ inline decltype(auto) with_csr_row(const CsrViewOf<W>& t, std::size_t actions, d
 template <class F>
 inline decltype(auto) with_stencil_row(const StencilView& t, std::size_t actions, double gamma,
                                        RowRule rule, F&& f) {
-  const auto rows = [&]<bool Wrap, RowRule Rule>() {
+  return with_rule(rule, [&]<RowRule Rule>() {
     return with_dims(t.dims, [&]<std::size_t D>() {
       return with_actions(actions, [&]<std::size_t M>() {
         return f([&](const double* theta, std::size_t r, double* scratch) {
           if constexpr (M == 9) {
             (void)scratch;
-            return stencil_row9<Acc9, D, Wrap, Rule>(t, gamma, theta, r);
+            return stencil_row9<Acc9, D, Rule>(t, gamma, theta, r);
           } else {
-            return stencil_row<D, M, Wrap, Rule>(t, actions, gamma, theta, r, scratch);
+            return stencil_row<D, M, Rule>(t, actions, gamma, theta, r, scratch);
           }
         });
       });
     });
-  };
-  return with_rule(rule, [&]<RowRule Rule>() {
-    if (t.wrap.empty()) return rows.template operator()<false, Rule>();
-    return rows.template operator()<true, Rule>();
   });
 }
 

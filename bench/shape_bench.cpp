@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+// One sweep of every problem shape: M actions in {2, 3, 5, 9, 15, 25} and d state dimensions in
+// {2, 4, 6}, about 5 M rows each, on stencil tables whose next states lie in a cell next to the
+// state's own (as a smooth model's do). Counters: ns per row and ns per row x corner x action
+// (2^d corners), the unit in which shapes compare.
+//   build/bench/fuzzyq_bench_shapes --benchmark_repetitions=3 --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+#include <tbb/task_arena.h>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <random>
+
+#include "aligned_vector.hpp"
+#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "fuzzyq/stencil_table.hpp"
+#include "random_theta.hpp"
+
+namespace {
+
+constexpr double kRows = 5e6;
+
+// A local stencil table of `dims` dimensions, n centers each, M actions.
+std::unique_ptr<fuzzyq::StencilTable> local_table(std::size_t dims, std::size_t actions) {
+  const auto n = static_cast<std::size_t>(std::max(
+      3.0,
+      std::round(std::pow(kRows / static_cast<double>(actions), 1.0 / static_cast<double>(dims)))));
+  std::vector<std::int64_t> strides(dims);
+  std::size_t states = 1;
+  for (std::size_t k = dims; k-- > 0;) {
+    strides[k] = static_cast<std::int64_t>(states);
+    states *= n;
+  }
+  const std::size_t rows = states * actions;
+  std::vector<std::int32_t> base(rows);
+  std::vector<double> frac(rows * dims), reward(rows);
+  std::mt19937_64 rng(20261215);
+  std::uniform_int_distribution<int> shift(-1, 1);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (std::size_t i = 0; i < states; ++i) {
+    for (std::size_t j = 0; j < actions; ++j) {
+      const std::size_t r = i * actions + j;
+      std::int64_t b = 0;
+      for (std::size_t k = 0; k < dims; ++k) {
+        const auto own = static_cast<std::int64_t>((i / static_cast<std::size_t>(strides[k])) % n);
+        const std::int64_t cell =
+            std::clamp<std::int64_t>(own + shift(rng), 0, static_cast<std::int64_t>(n) - 2);
+        b += cell * strides[k];
+        frac[r * dims + k] = unit(rng);
+      }
+      base[r] = static_cast<std::int32_t>(b);
+      reward[r] = unit(rng) < 0.01 ? 1.0 : 0.0;
+    }
+  }
+  return std::make_unique<fuzzyq::StencilTable>(states, actions, std::move(strides),
+                                                std::move(base), std::move(frac), std::move(reward),
+                                                std::vector<std::uint8_t>{});
+}
+
+// One table at a time stays in memory.
+const fuzzyq::StencilTable& table(std::size_t dims, std::size_t actions) {
+  static std::pair<std::size_t, std::size_t> key{0, 0};
+  static std::unique_ptr<fuzzyq::StencilTable> t;
+  if (!t || key != std::make_pair(dims, actions)) {
+    t.reset();
+    t = local_table(dims, actions);
+    key = {dims, actions};
+  }
+  return *t;
+}
+
+void counters(benchmark::State& state, const fuzzyq::StencilTable& t) {
+  const double rows = static_cast<double>(t.rows()) * static_cast<double>(state.iterations());
+  const double units =
+      rows * static_cast<double>(std::size_t{1} << t.dims()) * static_cast<double>(t.actions());
+  state.counters["rows"] = static_cast<double>(t.rows());
+  state.counters["ns_per_row"] =
+      benchmark::Counter(rows * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_corner_action"] =
+      benchmark::Counter(units * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_shape_jacobi(benchmark::State& state) {
+  const auto dims = static_cast<std::size_t>(state.range(0));
+  const auto actions = static_cast<std::size_t>(state.range(1));
+  const int threads = static_cast<int>(state.range(2));
+  const auto& t = table(dims, actions);
+  const auto layout = fuzzyq::kernels::preferred_theta_layout(t.view(), actions);
+  auto theta = fuzzyq::bench::random_theta(t.rows());
+  fuzzyq::bench::AlignedVector next(t.rows());
+  tbb::task_arena arena(threads);
+  for (auto _ : state) {
+    arena.execute([&] {
+      benchmark::DoNotOptimize(
+          fuzzyq::kernels::jacobi_sweep(t.view(), actions, 0.98, theta, next, layout));
+    });
+  }
+  counters(state, t);
+}
+
+void BM_shape_gauss_seidel(benchmark::State& state) {
+  const auto dims = static_cast<std::size_t>(state.range(0));
+  const auto actions = static_cast<std::size_t>(state.range(1));
+  const auto& t = table(dims, actions);
+  const auto layout = fuzzyq::kernels::preferred_theta_layout(t.view(), actions);
+  auto theta = fuzzyq::bench::random_theta(t.rows());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        fuzzyq::kernels::gauss_seidel_sweep(t.view(), actions, 0.98, theta, layout));
+  }
+  counters(state, t);
+}
+
+void shapes(benchmark::internal::Benchmark* b, bool threads) {
+  for (long d : {2, 4, 6}) {
+    for (long m : {2, 3, 5, 9, 15, 25}) {
+      if (threads) {
+        for (long t : {1, 2}) b->Args({d, m, t});
+      } else {
+        b->Args({d, m});
+      }
+    }
+  }
+}
+
+BENCHMARK(BM_shape_jacobi)
+    ->Apply([](auto* b) { shapes(b, true); }) -> ArgNames({"d", "M", "threads"})
+        -> Unit(benchmark::kMillisecond) -> UseRealTime();
+BENCHMARK(BM_shape_gauss_seidel)
+    ->Apply([](auto* b) { shapes(b, false); }) -> ArgNames({"d", "M"})
+        -> Unit(benchmark::kMillisecond) -> UseRealTime();
+
+}  // namespace
