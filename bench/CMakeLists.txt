@@ -24,3 +24,5 @@ target_link_libraries(fuzzyq_bench_compile PRIVATE fuzzyq::fuzzyq benchmark::ben
 target_compile_definitions(fuzzyq_bench_compile PRIVATE FUZZYQ_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
 add_executable(fuzzyq_bench_shapes shape_bench.cpp)
 target_link_libraries(fuzzyq_bench_shapes PRIVATE fuzzyq::fuzzyq benchmark::benchmark_main fuzzyq_flags)
+add_executable(fuzzyq_time_to_solution time_to_solution.cpp)
+target_link_libraries(fuzzyq_time_to_solution PRIVATE fuzzyq::fuzzyq fuzzyq_flags)
