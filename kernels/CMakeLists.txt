@@ -3,10 +3,12 @@
 # only through the declarations in include/fuzzyq/kernels/. reference/ holds the plain twins that the
 # tests use as the oracle.
 add_library(fuzzyq_kernels STATIC
+  src/block_gauss_seidel_sweep.cpp
   src/jacobi_sweep.cpp
   src/gauss_seidel_sweep.cpp
   src/greedy_actions.cpp
   src/theta_layout.cpp
+  reference/block_gauss_seidel_sweep_reference.cpp
   reference/jacobi_sweep_reference.cpp
   reference/gauss_seidel_sweep_reference.cpp
   reference/greedy_actions_reference.cpp)
@@ -16,5 +18,6 @@ target_include_directories(fuzzyq_kernels PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # simd9.hpp's vector FMAs: see the comment there. The reference twins keep contraction off.
 set_source_files_properties(src/jacobi_sweep.cpp src/gauss_seidel_sweep.cpp
+                            src/block_gauss_seidel_sweep.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 target_link_libraries(fuzzyq_kernels PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:fuzzyq_flags>)

@@ -5,6 +5,7 @@ include(Catch)
 add_executable(fuzzyq_tests
   test_main.cpp
   action_grid_test.cpp
+  block_gauss_seidel_test.cpp
   cli_parse_test.cpp
   evaluation_test.cpp
   solution_files_test.cpp

@@ -2,6 +2,7 @@
 #include "fuzzyq/solver.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -26,6 +27,10 @@ std::string_view to_string(Variant v) noexcept {
       return "parallel-self";
     case Variant::serial_self:
       return "serial-self";
+    case Variant::block_gs:
+      return "block-gs";
+    case Variant::block_gs_self:
+      return "block-gs-self";
   }
   return "unknown";
 }
@@ -43,12 +48,14 @@ std::string_view to_string(StopReason r) noexcept {
 }
 
 Variant parse_variant(std::string_view text) {
-  for (Variant v :
-       {Variant::parallel, Variant::serial, Variant::parallel_self, Variant::serial_self}) {
+  for (Variant v : {Variant::parallel, Variant::serial, Variant::parallel_self,
+                    Variant::serial_self, Variant::block_gs, Variant::block_gs_self}) {
     if (text == to_string(v)) return v;
   }
   throw std::invalid_argument(fmt::format(
-      "unknown variant '{}' (known: parallel, serial, parallel-self, serial-self)", text));
+      "unknown variant '{}' (known: parallel, serial, parallel-self, serial-self, block-gs, "
+      "block-gs-self)",
+      text));
 }
 
 namespace {
@@ -88,9 +95,11 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     }
   }
   const bool serial = is_serial(variant);
-  const kernels::RowRule rule = variant == Variant::parallel_self || variant == Variant::serial_self
-                                    ? kernels::RowRule::self
-                                    : kernels::RowRule::paper;
+  const bool block = is_block(variant);
+  const kernels::RowRule rule = is_self(variant) ? kernels::RowRule::self : kernels::RowRule::paper;
+  if (block && options.serial_order != SerialOrder::c) {
+    throw std::invalid_argument("block Gauss-Seidel sweeps its blocks in row order only (c)");
+  }
   SerialVisit visit;
   if (serial && options.serial_order != SerialOrder::c) {
     if (shape == nullptr) {
@@ -116,8 +125,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   // the stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to row-major at the
   // end. theta_0 = 0 (Algorithms 1 and 2, line 1) is the same in every layout.
   kernels::ThetaLayout layout = kernels::ThetaLayout::row_major;
-  if constexpr (std::is_same_v<Table, StencilTable>)
-    layout = kernels::preferred_theta_layout(view, m);
+  if constexpr (std::is_same_v<Table, StencilTable>) {
+    if (!block) layout = kernels::preferred_theta_layout(view, m);
+  }
+  // Block Gauss-Seidel has one block per thread, and at most one per state.
+  const std::size_t blocks =
+      std::min<std::size_t>(static_cast<std::size_t>(result.threads), table.states());
   detail::AlignedBuffer theta(table.rows());
   detail::AlignedBuffer spare(serial ? 0 : table.rows());
   if (!theta0.empty()) kernels::to_theta_layout(layout, m, theta0, theta.span());
@@ -125,6 +138,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   // One sweep of the chosen algorithm; the parallel one double-buffers theta.
   const auto sweep = [&]() -> double {
     double change = 0.0;
+    if (block) {
+      change = kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(), spare.span(),
+                                                 blocks, rule);
+      theta.swap(spare);
+      return change;
+    }
     if constexpr (std::is_same_v<Table, StencilTable>) {
       if (serial)
         return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, order,

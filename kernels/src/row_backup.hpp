@@ -37,6 +37,27 @@ class ActionScratch {
   double* data_;
 };
 
+// Where a row body reads theta (row-major). One buffer for the Jacobi and Gauss-Seidel sweeps; for
+// the block Gauss-Seidel sweep, the states of the row's own block from the buffer being updated
+// and every other state from the previous iterate.
+struct OneTheta {
+  const double* theta;
+  [[nodiscard]] const double* row(std::size_t state, std::size_t m) const noexcept {
+    return theta + state * m;
+  }
+  [[nodiscard]] double value(std::size_t r) const noexcept { return theta[r]; }
+};
+
+struct BlockTheta {
+  const double* previous;
+  const double* current;
+  std::size_t begin, end;  // the block's states
+  [[nodiscard]] const double* row(std::size_t state, std::size_t m) const noexcept {
+    return (state - begin < end - begin ? current : previous) + state * m;
+  }
+  [[nodiscard]] double value(std::size_t r) const noexcept { return current[r]; }
+};
+
 // |a - b| without a branch: b - a is exactly -(a - b), so this equals a > b ? a - b : b - a.
 inline double abs_diff(double a, double b) noexcept { return std::fabs(a - b); }
 
@@ -66,38 +87,38 @@ struct Accumulators {
 
 // The row's value from its per-action sums acc[0 .. m) by `Rule`; `own` is the weight of the row's
 // own state among its corners (used by the self rule only).
-template <RowRule Rule, std::size_t M>
+template <RowRule Rule, std::size_t M, class Src>
 inline double finish_row(const double* acc, std::size_t m, double gamma, double reward,
-                         const double* theta, std::size_t r, double own) noexcept {
+                         const Src& src, std::size_t r, double own) noexcept {
   if constexpr (Rule == RowRule::paper) {
-    (void)theta, (void)r, (void)own;
+    (void)src, (void)r, (void)own;
     return madd(gamma, best_of<M>(acc, m), reward);
   } else {
     const std::size_t j = r % m;
     double other = -std::numeric_limits<double>::infinity();
     for (std::size_t a = 0; a < m; ++a) other = a != j && acc[a] > other ? acc[a] : other;
-    return self_row_value(reward, gamma, acc[j], own, theta[r], other, m > 1);
+    return self_row_value(reward, gamma, acc[j], own, src.value(r), other, m > 1);
   }
 }
 
 // The same from the 8 + 1 lanes of Acc9.
-template <RowRule Rule, class Acc>
-inline double finish_row9(const Acc& acc, double gamma, double reward, const double* theta,
+template <RowRule Rule, class Acc, class Src>
+inline double finish_row9(const Acc& acc, double gamma, double reward, const Src& src,
                           std::size_t r, double own) noexcept {
   if constexpr (Rule == RowRule::paper) {
-    (void)theta, (void)r, (void)own;
+    (void)src, (void)r, (void)own;
     return madd(gamma, acc.best(), reward);
   } else {
     double q[9];
     for (std::size_t a = 0; a < 8; ++a) q[a] = acc.lanes[a];
     q[8] = acc.last;
-    return finish_row<Rule, 9>(q, 9, gamma, reward, theta, r, own);
+    return finish_row<Rule, 9>(q, 9, gamma, reward, src, r, own);
   }
 }
 
 // reward[r] + gamma * max_j' sum_k w_k theta[col_k * M + j'] for CSR row r (or its self value).
-template <std::size_t M, RowRule Rule, class W>
-inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, const double* theta,
+template <std::size_t M, RowRule Rule, class W, class Src>
+inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, const Src& src,
                       std::size_t r, double* scratch) noexcept {
   if (t.terminal[r]) return t.reward[r];
   const std::size_t m = M == 0 ? actions : M;
@@ -109,11 +130,11 @@ inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, 
   for (std::uint64_t k = t.row_ptr[r]; k < end; ++k) {
     const double w = static_cast<double>(t.weight[k]);
     const auto state = static_cast<std::size_t>(t.col[k]);
-    const double* row = theta + state * m;
+    const double* row = src.row(state, m);
     for (std::size_t j = 0; j < m; ++j) acc[j] = madd(w, row[j], acc[j]);
     if constexpr (Rule == RowRule::self) own += state == r / m ? w : 0.0;
   }
-  return finish_row<Rule, M>(acc, m, gamma, t.reward[r], theta, r, own);
+  return finish_row<Rule, M>(acc, m, gamma, t.reward[r], src, r, own);
 }
 
 // The 2^D corner states and weights of stencil row r, lexicographic with dimension 0 most
@@ -152,9 +173,9 @@ inline double own_weight(const std::int64_t* index, const double* weight, std::s
   return own;
 }
 
-template <std::size_t D, std::size_t M, RowRule Rule>
-inline double stencil_row(const StencilView& t, std::size_t actions, double gamma,
-                          const double* theta, std::size_t r, double* scratch) noexcept {
+template <std::size_t D, std::size_t M, RowRule Rule, class Src>
+inline double stencil_row(const StencilView& t, std::size_t actions, double gamma, const Src& src,
+                          std::size_t r, double* scratch) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
   constexpr std::size_t kCorners = std::size_t{1} << D;
   std::int64_t index[kCorners];
@@ -165,17 +186,17 @@ inline double stencil_row(const StencilView& t, std::size_t actions, double gamm
   double* acc = storage.data(scratch);
   for (std::size_t j = 0; j < m; ++j) acc[j] = 0.0;
   for (std::size_t c = 0; c < kCorners; ++c) {
-    const double* row = theta + static_cast<std::size_t>(index[c]) * m;
+    const double* row = src.row(static_cast<std::size_t>(index[c]), m);
     for (std::size_t j = 0; j < m; ++j) acc[j] = madd(weight[c], row[j], acc[j]);
   }
   const double own = Rule == RowRule::self ? own_weight<kCorners>(index, weight, r / m) : 0.0;
-  return finish_row<Rule, M>(acc, m, gamma, t.reward[r], theta, r, own);
+  return finish_row<Rule, M>(acc, m, gamma, t.reward[r], src, r, own);
 }
 
 // The same two row bodies for exactly 9 actions, through the 8 + 1 lane split of simd9.hpp. They
 // add in the same order as the generic ones, so they return the same bits.
-template <class Acc, RowRule Rule, class W>
-inline double csr_row9(const CsrViewOf<W>& t, double gamma, const double* theta,
+template <class Acc, RowRule Rule, class W, class Src>
+inline double csr_row9(const CsrViewOf<W>& t, double gamma, const Src& src,
                        std::size_t r) noexcept {
   if (t.terminal[r]) return t.reward[r];
   Acc acc;
@@ -184,14 +205,14 @@ inline double csr_row9(const CsrViewOf<W>& t, double gamma, const double* theta,
   for (std::uint64_t k = t.row_ptr[r]; k < end; ++k) {
     const double w = static_cast<double>(t.weight[k]);
     const auto state = static_cast<std::size_t>(t.col[k]);
-    acc.add(w, theta + state * 9);
+    acc.add(w, src.row(state, 9));
     if constexpr (Rule == RowRule::self) own += state == r / 9 ? w : 0.0;
   }
-  return finish_row9<Rule>(acc, gamma, t.reward[r], theta, r, own);
+  return finish_row9<Rule>(acc, gamma, t.reward[r], src, r, own);
 }
 
-template <class Acc, std::size_t D, RowRule Rule>
-inline double stencil_row9(const StencilView& t, double gamma, const double* theta,
+template <class Acc, std::size_t D, RowRule Rule, class Src>
+inline double stencil_row9(const StencilView& t, double gamma, const Src& src,
                            std::size_t r) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
   constexpr std::size_t kCorners = std::size_t{1} << D;
@@ -200,10 +221,10 @@ inline double stencil_row9(const StencilView& t, double gamma, const double* the
   stencil_corners<D>(t, r, index, weight);
   Acc acc;
   for (std::size_t c = 0; c < kCorners; ++c) {
-    acc.add(weight[c], theta + static_cast<std::size_t>(index[c]) * 9);
+    acc.add(weight[c], src.row(static_cast<std::size_t>(index[c]), 9));
   }
   const double own = Rule == RowRule::self ? own_weight<kCorners>(index, weight, r / 9) : 0.0;
-  return finish_row9<Rule>(acc, gamma, t.reward[r], theta, r, own);
+  return finish_row9<Rule>(acc, gamma, t.reward[r], src, r, own);
 }
 
 // Calls f.template operator()<Rule>() for the rule.
@@ -267,7 +288,8 @@ inline decltype(auto) with_dims(std::size_t dims, F&& f) {
   }
 }
 
-// The row body of a table, chosen once per sweep: f(row) is called with row(theta, r, scratch),
+// The row body of a table, chosen once per sweep: f(row) is called with row(src, r, scratch) for a
+// theta source src (OneTheta, BlockTheta),
 // specialised for the paper's 9 actions where that pays, and for the rule. Both sweep drivers take
 // their bodies from here, so the choice is written once.
 template <class W, class F>
@@ -275,12 +297,12 @@ inline decltype(auto) with_csr_row(const CsrViewOf<W>& t, std::size_t actions, d
                                    RowRule rule, F&& f) {
   return with_rule(rule, [&]<RowRule Rule>() {
     return with_actions(actions, [&]<std::size_t M>() {
-      return f([&](const double* theta, std::size_t r, double* scratch) {
+      return f([&](const auto& src, std::size_t r, double* scratch) {
         if constexpr (M == 9) {
           (void)scratch;
-          return csr_row9<Acc9, Rule>(t, gamma, theta, r);
+          return csr_row9<Acc9, Rule>(t, gamma, src, r);
         } else {
-          return csr_row<M, Rule>(t, actions, gamma, theta, r, scratch);
+          return csr_row<M, Rule>(t, actions, gamma, src, r, scratch);
         }
       });
     });
@@ -293,12 +315,12 @@ inline decltype(auto) with_stencil_row(const StencilView& t, std::size_t actions
   return with_rule(rule, [&]<RowRule Rule>() {
     return with_dims(t.dims, [&]<std::size_t D>() {
       return with_actions(actions, [&]<std::size_t M>() {
-        return f([&](const double* theta, std::size_t r, double* scratch) {
+        return f([&](const auto& src, std::size_t r, double* scratch) {
           if constexpr (M == 9) {
             (void)scratch;
-            return stencil_row9<Acc9, D, Rule>(t, gamma, theta, r);
+            return stencil_row9<Acc9, D, Rule>(t, gamma, src, r);
           } else {
-            return stencil_row<D, M, Rule>(t, actions, gamma, theta, r, scratch);
+            return stencil_row<D, M, Rule>(t, actions, gamma, src, r, scratch);
           }
         });
       });

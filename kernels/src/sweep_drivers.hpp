@@ -2,14 +2,17 @@
 #pragma once
 
 // The two ways of running a row body over a table: Jacobi (parallel blocks, reading theta, writing
-// theta_next) and Gauss-Seidel (all rows in order, in place). `row(theta, r, scratch)` returns the
-// new value of row r. The split9 forms below visit states instead of rows.
+// theta_next) and Gauss-Seidel (all rows in order, in place), and the block Gauss-Seidel sweep
+// between them. `row(src, r, scratch)` returns the new value of row r reading theta from src
+// (row_backup.hpp). The split9 forms below visit states instead of rows.
 
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <algorithm>
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "row_backup.hpp"
@@ -28,7 +31,7 @@ double jacobi_rows(std::size_t rows, std::size_t actions, std::span<const double
       [&](const tbb::blocked_range<std::size_t>& range, double change) {
         ActionScratch acc(actions);
         for (std::size_t r = range.begin(); r != range.end(); ++r) {
-          const double value = row(theta.data(), r, acc.data());
+          const double value = row(OneTheta{theta.data()}, r, acc.data());
           change = std::max(change, abs_diff(value, theta[r]));
           theta_next[r] = value;
         }
@@ -43,7 +46,7 @@ double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double
   ActionScratch acc(actions);
   double change = 0.0;
   const auto update = [&](std::size_t r) {
-    const double value = row(theta.data(), r, acc.data());
+    const double value = row(OneTheta{theta.data()}, r, acc.data());
     change = std::max(change, abs_diff(value, theta[r]));
     theta[r] = value;
   };
@@ -60,6 +63,36 @@ double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double
     }
   }
   return change;
+}
+
+// Block Gauss-Seidel: the states in `blocks` contiguous blocks of nearly equal size, each swept in
+// place in index order by one task, reading its own states from `current` (as they are updated)
+// and every other state from `previous`. A block's values depend only on `previous` and on
+// itself, so the result is the same whatever thread runs which block, and whatever runs first.
+template <class Row>
+double block_gauss_seidel_rows(std::size_t states, std::size_t actions, std::size_t blocks,
+                               std::span<const double> previous, std::span<double> current,
+                               const Row& row) {
+  std::vector<double> change(blocks, 0.0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      ActionScratch acc(actions);
+                      for (std::size_t b = range.begin(); b != range.end(); ++b) {
+                        const std::size_t lo = b * states / blocks, hi = (b + 1) * states / blocks;
+                        std::copy(previous.begin() + static_cast<std::ptrdiff_t>(lo * actions),
+                                  previous.begin() + static_cast<std::ptrdiff_t>(hi * actions),
+                                  current.begin() + static_cast<std::ptrdiff_t>(lo * actions));
+                        const BlockTheta src{previous.data(), current.data(), lo, hi};
+                        double c = 0.0;
+                        for (std::size_t r = lo * actions; r != hi * actions; ++r) {
+                          const double value = row(src, r, acc.data());
+                          c = std::max(c, abs_diff(value, previous[r]));
+                          current[r] = value;
+                        }
+                        change[b] = c;
+                      }
+                    });
+  return *std::max_element(change.begin(), change.end());
 }
 
 // Jacobi over blocks of states: block(begin, end) computes the rows of states [begin, end) and

@@ -226,7 +226,7 @@ PY
   faster_variants)
     # The self variants, a stop on the certified error, and warm starts.
     "$fuzzyq" --quiet solve --variant all --bound 0.49 --out all | tee table.txt
-    grep -Eq '^iterations +343 +339 +106 +62$' table.txt || fail "counts of the four variants changed"
+    grep -Eq '^iterations +343 +339 +106 +62 +339 +65$' table.txt || fail "counts of the six variants changed"
     "$fuzzyq" --quiet solve --variant parallel-self --grid 13,13,5,5 --warm-grid 7,7,3,3 --out warm \
       | tee warm.txt
     grep -q '^warm start seconds' warm.txt || fail "no warm start reported"
@@ -234,7 +234,7 @@ PY
     "$python" - <<'PY'
 import json, numpy as np
 doc = json.load(open("all/results.json"))
-for name in ["parallel", "serial", "parallel-self", "serial-self"]:
+for name in ["parallel", "serial", "parallel-self", "serial-self", "block-gs", "block-gs-self"]:
     v = doc["variants"][name]
     assert v["options"]["bound"] == 0.49 and v["bound"] <= 0.49, (name, v["bound"])
     assert np.load("all/" + v["theta_file"]).shape == (729, 9)

@@ -108,7 +108,8 @@ WarmStart warm_from_solution(const Problem& problem, const std::filesystem::path
 std::vector<Variant> chosen_variants(const std::string& text) {
   if (text == "both") return {Variant::parallel, Variant::serial};
   if (text == "all")
-    return {Variant::parallel, Variant::serial, Variant::parallel_self, Variant::serial_self};
+    return {Variant::parallel,    Variant::serial,   Variant::parallel_self,
+            Variant::serial_self, Variant::block_gs, Variant::block_gs_self};
   std::vector<Variant> out;
   std::size_t start = 0;
   while (true) {
@@ -122,8 +123,8 @@ std::vector<Variant> chosen_variants(const std::string& text) {
       out.push_back(v);
     } catch (const std::invalid_argument&) {
       throw UsageError(fmt::format(
-          "--variant '{}': '{}' is not one of parallel, serial, parallel-self, serial-self (or "
-          "both, all)",
+          "--variant '{}': '{}' is not one of parallel, serial, parallel-self, serial-self, "
+          "block-gs, block-gs-self (or both, all)",
           text, item));
     }
     if (comma == std::string::npos) return out;
@@ -265,8 +266,8 @@ void add_solve_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("solve", "Compile a problem and run fuzzy Q-iteration");
   add_problem_options(*cmd, args->problem);
   cmd->add_option("--variant", args->variant,
-                  "parallel, serial, parallel-self, serial-self, a comma-separated list of them, "
-                  "both (the paper's parallel and serial) or all")
+                  "parallel, serial, parallel-self, serial-self, block-gs, block-gs-self, a "
+                  "comma-separated list of them, both (the paper's parallel and serial) or all")
       ->capture_default_str();
   cmd->add_option("--gamma", args->gamma, "Discount factor in [0, 1) (default: the problem's)");
   cmd->add_option("--delta", args->delta,

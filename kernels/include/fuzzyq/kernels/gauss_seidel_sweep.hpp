@@ -35,6 +35,24 @@ double gauss_seidel_sweep(const StencilView& table, std::size_t actions, double 
                           std::span<double> theta, ThetaLayout layout = ThetaLayout::row_major,
                           const VisitOrder& order = {}, RowRule rule = RowRule::paper);
 
+// One sweep of block Gauss-Seidel, a parallel serial variant: the states in `blocks` contiguous
+// blocks of nearly equal size (block b: states [b N / blocks, (b + 1) N / blocks)), each swept in
+// place in index order on a thread of its own, reading its own states' rows from theta_next as
+// they are updated and every other state's from theta (Jacobi between the blocks). Returns
+// ||theta_next - theta||_inf. The result depends on the number of blocks and on nothing else: 1
+// block is the serial sweep, N blocks Jacobi across states (in place among a state's own rows).
+// theta_next's contents on entry do not matter; theta and theta_next must not overlap. Row-major
+// theta only.
+double block_gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> theta_next,
+                                std::size_t blocks, RowRule rule = RowRule::paper);
+double block_gauss_seidel_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> theta_next,
+                                std::size_t blocks, RowRule rule = RowRule::paper);
+double block_gauss_seidel_sweep(const StencilView& table, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> theta_next,
+                                std::size_t blocks, RowRule rule = RowRule::paper);
+
 // The plain twins: the test oracles.
 double gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
                                     std::span<double> theta, const VisitOrder& order = {},
@@ -45,5 +63,18 @@ double gauss_seidel_sweep_reference(const CsrViewFloat& table, std::size_t actio
 double gauss_seidel_sweep_reference(const StencilView& table, std::size_t actions, double gamma,
                                     std::span<double> theta, const VisitOrder& order = {},
                                     RowRule rule = RowRule::paper);
+
+double block_gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
+                                          std::span<const double> theta,
+                                          std::span<double> theta_next, std::size_t blocks,
+                                          RowRule rule = RowRule::paper);
+double block_gauss_seidel_sweep_reference(const CsrViewFloat& table, std::size_t actions,
+                                          double gamma, std::span<const double> theta,
+                                          std::span<double> theta_next, std::size_t blocks,
+                                          RowRule rule = RowRule::paper);
+double block_gauss_seidel_sweep_reference(const StencilView& table, std::size_t actions,
+                                          double gamma, std::span<const double> theta,
+                                          std::span<double> theta_next, std::size_t blocks,
+                                          RowRule rule = RowRule::paper);
 
 }  // namespace fuzzyq::kernels

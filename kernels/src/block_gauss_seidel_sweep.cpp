@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "sweep_drivers.hpp"
+
+namespace fuzzyq::kernels {
+
+namespace {
+template <class Table>
+double block_any(const Table& t, std::size_t actions, double gamma, std::span<const double> theta,
+                 std::span<double> next, std::size_t blocks, RowRule rule) {
+  const std::size_t states = t.rows() / actions;
+  if (blocks == 0 || blocks > states) {
+    throw std::invalid_argument("block_gauss_seidel_sweep: " + std::to_string(blocks) +
+                                " blocks for " + std::to_string(states) + " states");
+  }
+  const auto sweep = [&](const auto& row) {
+    return detail::block_gauss_seidel_rows(states, actions, blocks, theta, next, row);
+  };
+  if constexpr (std::is_same_v<Table, StencilView>) {
+    return detail::with_stencil_row(t, actions, gamma, rule, sweep);
+  } else {
+    return detail::with_csr_row(t, actions, gamma, rule, sweep);
+  }
+}
+}  // namespace
+
+double block_gauss_seidel_sweep(const CsrView& t, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> next,
+                                std::size_t blocks, RowRule rule) {
+  return block_any(t, actions, gamma, theta, next, blocks, rule);
+}
+
+double block_gauss_seidel_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> next,
+                                std::size_t blocks, RowRule rule) {
+  return block_any(t, actions, gamma, theta, next, blocks, rule);
+}
+
+double block_gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> next,
+                                std::size_t blocks, RowRule rule) {
+  return block_any(t, actions, gamma, theta, next, blocks, rule);
+}
+
+}  // namespace fuzzyq::kernels
