@@ -47,8 +47,8 @@ void run(const std::string& label, const fuzzyq::Problem& problem, fuzzyq::Solve
   exact.max_iter = 1000000;
   const auto star = fuzzyq::solve(table, Variant::serial_self, exact);
   std::vector<std::pair<Variant, bool>> runs;
-  for (Variant v :
-       {Variant::parallel, Variant::serial, Variant::parallel_self, Variant::serial_self}) {
+  for (Variant v : {Variant::parallel, Variant::serial, Variant::parallel_self,
+                    Variant::serial_self, Variant::block_gs, Variant::block_gs_self}) {
     runs.emplace_back(v, false);
     if (!warm_grid.empty()) runs.emplace_back(v, true);
   }
