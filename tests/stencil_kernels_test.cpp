@@ -188,3 +188,11 @@ TEST_CASE("Gauss-Seidel in a given visiting order equals its reference in that o
     }
   }
 }
+
+TEST_CASE("theta layouts refuse shapes they would write outside of", "[kernel]") {
+  std::vector<double> a(36), b(36), c(35);
+  CHECK_THROWS(fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 4, a, b));
+  CHECK_THROWS(fuzzyq::kernels::to_theta_layout(ThetaLayout::row_major, 9, a, c));
+  CHECK_THROWS(fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, c, c));
+  CHECK_NOTHROW(fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 9, a, b));
+}

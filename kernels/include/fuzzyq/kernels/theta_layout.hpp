@@ -32,6 +32,7 @@ enum class ThetaLayout { row_major, split9 };
 }
 
 // Copies a row-major table into `layout` and back; from and to must not overlap.
+// std::invalid_argument when the sizes disagree or split9 is asked for another count than 9.
 void to_theta_layout(ThetaLayout layout, std::size_t actions, std::span<const double> row_major,
                      std::span<double> out);
 void from_theta_layout(ThetaLayout layout, std::size_t actions, std::span<const double> in,
