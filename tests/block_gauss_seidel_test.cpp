@@ -10,6 +10,7 @@
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -34,8 +35,14 @@ void check_blocks(const View& view, std::size_t actions, std::size_t states,
       for (int threads : {1, 2, 4}) {
         std::vector<double> got(theta.size(), -1.0);
         const double change = tbb::task_arena(threads).execute([&] {
-          return fuzzyq::kernels::block_gauss_seidel_sweep(view, actions, 0.95, theta, got, blocks,
-                                                           rule);
+          if constexpr (std::is_same_v<View, fuzzyq::kernels::StencilView>) {
+            return fuzzyq::kernels::block_gauss_seidel_sweep(
+                view, actions, 0.95, theta, got, blocks, fuzzyq::kernels::ThetaLayout::row_major,
+                rule);
+          } else {
+            return fuzzyq::kernels::block_gauss_seidel_sweep(view, actions, 0.95, theta, got,
+                                                             blocks, rule);
+          }
         });
         CHECK(got == want);
         CHECK(change == want_change);
@@ -69,6 +76,40 @@ TEST_CASE("block Gauss-Seidel equals its reference bitwise for any thread count"
   for (std::size_t dims : {1, 2, 4}) {
     const auto s = fuzzyq::test::random_stencil(rng, dims, 9, 0.1, 5, dims == 2);
     check_blocks(s.view(), 9, s.states(), random_vector(rng, s.rows(), -20, 20));
+  }
+}
+
+TEST_CASE("block Gauss-Seidel over split9 matches its reference to rounding, any thread count",
+          "[kernel][block][stencil]") {
+  std::mt19937_64 rng(83);
+  using fuzzyq::kernels::ThetaLayout;
+  for (std::size_t dims : {3, 4, 5}) {
+    const auto s = fuzzyq::test::random_stencil(rng, dims, 9, dims == 4 ? 0.1 : 0.0, 4);
+    REQUIRE(fuzzyq::kernels::preferred_theta_layout(s.view(), 9) == ThetaLayout::split9);
+    const auto theta = random_vector(rng, s.rows(), -20, 20);
+    const double scale = fuzzyq::test::max_abs(theta);
+    std::vector<double> split(s.rows());
+    fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 9, theta, split);
+    for (RowRule rule : {RowRule::paper, RowRule::self}) {
+      for (std::size_t blocks : {1, 2, 5}) {
+        std::vector<double> want(s.rows());
+        fuzzyq::kernels::block_gauss_seidel_sweep_reference(s.view(), 9, 0.95, theta, want, blocks,
+                                                            rule);
+        std::vector<double> first;
+        for (int threads : {1, 2, 4}) {
+          std::vector<double> next(s.rows()), back(s.rows());
+          tbb::task_arena(threads).execute([&] {
+            fuzzyq::kernels::block_gauss_seidel_sweep(s.view(), 9, 0.95, split, next, blocks,
+                                                      ThetaLayout::split9, rule);
+          });
+          fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, next, back);
+          for (std::size_t r = 0; r < s.rows(); ++r)
+            REQUIRE(back[r] == Approx(want[r]).margin(1e-10 * scale));
+          if (first.empty()) first = back;
+          CHECK(back == first);
+        }
+      }
+    }
   }
 }
 

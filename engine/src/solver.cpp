@@ -125,9 +125,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   // the stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to row-major at the
   // end. theta_0 = 0 (Algorithms 1 and 2, line 1) is the same in every layout.
   kernels::ThetaLayout layout = kernels::ThetaLayout::row_major;
-  if constexpr (std::is_same_v<Table, StencilTable>) {
-    if (!block) layout = kernels::preferred_theta_layout(view, m);
-  }
+  if constexpr (std::is_same_v<Table, StencilTable>)
+    layout = kernels::preferred_theta_layout(view, m);
   // Block Gauss-Seidel has one block per thread, and at most one per state.
   const std::size_t blocks =
       std::min<std::size_t>(static_cast<std::size_t>(result.threads), table.states());
@@ -139,8 +138,13 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   const auto sweep = [&]() -> double {
     double change = 0.0;
     if (block) {
-      change = kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(), spare.span(),
-                                                 blocks, rule);
+      if constexpr (std::is_same_v<Table, StencilTable>) {
+        change = kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
+                                                   spare.span(), blocks, layout, rule);
+      } else {
+        change = kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
+                                                   spare.span(), blocks, rule);
+      }
       theta.swap(spare);
       return change;
     }

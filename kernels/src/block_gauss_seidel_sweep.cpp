@@ -4,6 +4,7 @@
 #include <type_traits>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "stencil_split9.hpp"
 #include "sweep_drivers.hpp"
 
 namespace fuzzyq::kernels {
@@ -42,8 +43,18 @@ double block_gauss_seidel_sweep(const CsrViewFloat& t, std::size_t actions, doub
 
 double block_gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> next,
-                                std::size_t blocks, RowRule rule) {
-  return block_any(t, actions, gamma, theta, next, blocks, rule);
+                                std::size_t blocks, ThetaLayout layout, RowRule rule) {
+  if (layout == ThetaLayout::row_major)
+    return block_any(t, actions, gamma, theta, next, blocks, rule);
+  const std::size_t states = t.rows() / actions;
+  if (blocks == 0 || blocks > states) {
+    throw std::invalid_argument("block_gauss_seidel_sweep: " + std::to_string(blocks) +
+                                " blocks for " + std::to_string(states) + " states");
+  }
+  return detail::with_split9(
+      t, actions, gamma, rule, "block_gauss_seidel_sweep", [&](const auto& body) {
+        return detail::block_gauss_seidel_states9(body.states(), blocks, theta, next, body);
+      });
 }
 
 }  // namespace fuzzyq::kernels

@@ -31,10 +31,10 @@ inline v2d load2(const double* p) noexcept {
   return v;
 }
 
-// Four pairs of adjacent doubles as one vector: 4 16-byte loads and 3 shuffles.
-inline v8d load_pairs(const double* a, const double* b, const double* c, const double* d) noexcept {
-  const v4d ab = __builtin_shufflevector(load2(a), load2(b), 0, 1, 2, 3);
-  const v4d cd = __builtin_shufflevector(load2(c), load2(d), 0, 1, 2, 3);
+// Four pairs of doubles as one vector: 3 shuffles (of 4 16-byte loads, for adjacent pairs).
+inline v8d join_pairs(v2d a, v2d b, v2d c, v2d d) noexcept {
+  const v4d ab = __builtin_shufflevector(a, b, 0, 1, 2, 3);
+  const v4d cd = __builtin_shufflevector(c, d, 0, 1, 2, 3);
   return __builtin_shufflevector(ab, cd, 0, 1, 2, 3, 4, 5, 6, 7);
 }
 

@@ -63,6 +63,36 @@ inline v8d transpose_reduce(const v8d (&x)[8], Op op) noexcept {
             __builtin_shufflevector(z[0], z[1], 1, 9, 3, 11, 5, 13, 7, 15));
 }
 
+// Where the split9 body reads theta: one buffer (Jacobi, Gauss-Seidel), or for block Gauss-Seidel
+// the block's own states from the buffer being updated and the others from the previous iterate.
+struct Split9One {
+  const double* theta;
+  std::size_t states;
+  [[nodiscard]] const double* line(std::int64_t s) const noexcept { return theta + 8 * s; }
+  [[nodiscard]] v2d last_pair(std::int64_t s) const noexcept {
+    return load2(theta + 8 * states + s);
+  }
+  [[nodiscard]] double at(std::size_t pos) const noexcept { return theta[pos]; }
+};
+
+struct Split9Block {
+  const double* previous;
+  const double* current;
+  std::size_t states, begin, end;
+  [[nodiscard]] bool in(std::int64_t s) const noexcept {
+    return static_cast<std::size_t>(s) - begin < end - begin;
+  }
+  [[nodiscard]] const double* line(std::int64_t s) const noexcept {
+    return (in(s) ? current : previous) + 8 * s;
+  }
+  // States s and s + 1 may lie either side of the block's edge.
+  [[nodiscard]] v2d last_pair(std::int64_t s) const noexcept {
+    const std::size_t at = 8 * states + static_cast<std::size_t>(s);
+    return v2d{(in(s) ? current : previous)[at], (in(s + 1) ? current : previous)[at + 1]};
+  }
+  [[nodiscard]] double at(std::size_t pos) const noexcept { return current[pos]; }
+};
+
 template <std::size_t D, RowRule Rule = RowRule::paper>
 class StencilSplit9 {
  public:
@@ -88,12 +118,13 @@ class StencilSplit9 {
 
   [[nodiscard]] std::size_t states() const noexcept { return states_; }
 
-  // Row r's new value (the Gauss-Seidel form).
-  double operator()(const double* theta, std::size_t r) const noexcept {
+  // Row r's new value (the Gauss-Seidel form), reading theta from src (Split9One, Split9Block).
+  template <class Src>
+  double operator()(const Src& src, std::size_t r) const noexcept {
     if (terminal_ != nullptr && terminal_[r] != 0) return reward_[r];
     v8d b, p;
     double own = 0.0;
-    sums(theta, r, b, p, own);
+    sums(src, r, b, p, own);
     const double s = sum8(p);
     if constexpr (Rule == RowRule::paper) {
       const double m = max8(b);
@@ -105,7 +136,7 @@ class StencilSplit9 {
       q[8] = s;
       double other = -std::numeric_limits<double>::infinity();
       for (std::size_t a = 0; a < 9; ++a) other = a != j && q[a] > other ? q[a] : other;
-      const double mine = theta[j < 8 ? 8 * i + j : 8 * states_ + i];
+      const double mine = src.at(j < 8 ? 8 * i + j : 8 * states_ + i);
       return self_row_value(reward_[r], gamma_, q[j], own, mine, other, true);
     }
   }
@@ -129,7 +160,8 @@ class StencilSplit9 {
     alignas(64) double own[8];
     // Bit-reversed slots, so that the transposed reductions put row j in lane j.
     constexpr int kSlot[8] = {0, 4, 2, 6, 1, 5, 3, 7};
-    for (std::size_t j = 0; j < 8; ++j) sums(theta, r0 + j, best[kSlot[j]], part[kSlot[j]], own[j]);
+    const Split9One src{theta, states_};
+    for (std::size_t j = 0; j < 8; ++j) sums(src, r0 + j, best[kSlot[j]], part[kSlot[j]], own[j]);
     const auto max_op = [](v8d a, v8d b) { return a > b ? a : b; };
     const auto add_op = [](v8d a, v8d b) { return a + b; };
     const v8d a8 = transpose_reduce(part, add_op);
@@ -163,7 +195,7 @@ class StencilSplit9 {
     change8 = change8 < d ? d : change8;
     store8(next + 8 * i, value);
 
-    const double v = (*this)(theta, r0 + 8);
+    const double v = (*this)(src, r0 + 8);
     const std::size_t at = 8 * states_ + i;
     const double dv = abs_diff(v, theta[at]);
     change = change < dv ? dv : change;
@@ -187,7 +219,8 @@ class StencilSplit9 {
   // Row r's sums: best = per action 0-7 the weighted corner sum, part = per lane the weighted
   // action-8 values (its lanes still to be added); for the self rule, own = the weight of the row's
   // own state among its corners.
-  void sums(const double* theta, std::size_t r, v8d& best, v8d& part, double& own) const noexcept {
+  template <class Src>
+  void sums(const Src& src, std::size_t r, v8d& best, v8d& part, double& own) const noexcept {
     const double* f = frac_ + r * D;
     // Lane l of a weight vector is corner 8q + l: bit 0 of l is dimension D - 1, bit 1 D - 2,
     // bit 2 D - 3; bit (D - 4 - k) of the group q is dimension k < D - 3. The weight along a
@@ -207,14 +240,12 @@ class StencilSplit9 {
     }
 
     const std::int64_t base = base_[r];
-    const double* lines = theta + 8 * base;           // actions 0-7 of the base state
-    const double* last = theta + 8 * states_ + base;  // action 8 of the base state
     // Actions 0-7: four independent chains of multiply-adds, one corner each in turn.
     v8d acc[4] = {};
     for (std::size_t p = 0; p < kCorners / 2; ++p) {
-      const double* line = lines + 8 * pair_[p];
-      acc[(2 * p) % 4] = splat8(w[2 * p]) * load8(line) + acc[(2 * p) % 4];
-      acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(line + 8) + acc[(2 * p + 1) % 4];
+      const std::int64_t s = base + pair_[p];
+      acc[(2 * p) % 4] = splat8(w[2 * p]) * load8(src.line(s)) + acc[(2 * p) % 4];
+      acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(src.line(s + 1)) + acc[(2 * p + 1) % 4];
     }
     best = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     if constexpr (Rule == RowRule::self) {
@@ -232,7 +263,9 @@ class StencilSplit9 {
     part = v8d{};
     for (std::size_t q = 0; q < kGroups; ++q) {
       const std::int64_t* o = pair_ + 4 * q;
-      part = wv[q] * load_pairs(last + o[0], last + o[1], last + o[2], last + o[3]) + part;
+      part = wv[q] * join_pairs(src.last_pair(base + o[0]), src.last_pair(base + o[1]),
+                                src.last_pair(base + o[2]), src.last_pair(base + o[3])) +
+             part;
     }
   }
 

@@ -16,6 +16,7 @@
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "row_backup.hpp"
+#include "stencil_split9.hpp"
 
 namespace fuzzyq::kernels::detail {
 
@@ -111,7 +112,7 @@ double jacobi_state_blocks(std::size_t states, const Block& block) {
 
 // Gauss-Seidel over the split9 layout: rows visited state by state, action by action, so that the
 // split position of row (i, j) is computed without a division: 8 i + j for j < 8, 8 N + i for
-// j = 8. `row(theta, r)` returns the new value of row r = 9 i + j.
+// j = 8. `row(src, r)` returns the new value of row r = 9 i + j.
 template <class Row>
 double gauss_seidel_states9(std::size_t states, std::span<double> theta, const Row& row,
                             const VisitOrder& order) {
@@ -120,13 +121,48 @@ double gauss_seidel_states9(std::size_t states, std::span<double> theta, const R
     const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
     for (std::size_t a = 0; a < 9; ++a) {
       const std::size_t j = order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a]);
-      const double value = row(theta.data(), 9 * i + j);
+      const double value = row(Split9One{theta.data(), states}, 9 * i + j);
       const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;
       change = std::max(change, abs_diff(value, theta[at]));
       theta[at] = value;
     }
   }
   return change;
+}
+
+// Block Gauss-Seidel over the split9 layout: as block_gauss_seidel_rows, state by state. Block b's
+// copy of the previous iterate is its lines [8 lo, 8 hi) and its action-8 values [8 N + lo,
+// 8 N + hi).
+template <class Row>
+double block_gauss_seidel_states9(std::size_t states, std::size_t blocks,
+                                  std::span<const double> previous, std::span<double> current,
+                                  const Row& row) {
+  std::vector<double> change(blocks, 0.0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t b = range.begin(); b != range.end(); ++b) {
+                        const std::size_t lo = b * states / blocks, hi = (b + 1) * states / blocks;
+                        const auto copy = [&](std::size_t from, std::size_t to) {
+                          std::copy(previous.begin() + static_cast<std::ptrdiff_t>(from),
+                                    previous.begin() + static_cast<std::ptrdiff_t>(to),
+                                    current.begin() + static_cast<std::ptrdiff_t>(from));
+                        };
+                        copy(8 * lo, 8 * hi);
+                        copy(8 * states + lo, 8 * states + hi);
+                        const Split9Block src{previous.data(), current.data(), states, lo, hi};
+                        double c = 0.0;
+                        for (std::size_t i = lo; i != hi; ++i) {
+                          for (std::size_t j = 0; j < 9; ++j) {
+                            const double value = row(src, 9 * i + j);
+                            const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;
+                            c = std::max(c, abs_diff(value, previous[at]));
+                            current[at] = value;
+                          }
+                        }
+                        change[b] = c;
+                      }
+                    });
+  return *std::max_element(change.begin(), change.end());
 }
 
 }  // namespace fuzzyq::kernels::detail

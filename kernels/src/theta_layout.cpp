@@ -22,11 +22,10 @@ void check_shape(ThetaLayout layout, std::size_t actions, std::size_t in, std::s
                  const char* who) {
   if (actions == 0 || in % actions != 0 || in != out ||
       (layout == ThetaLayout::split9 && actions != 9)) {
-    throw std::invalid_argument(std::string(who) + ": " + std::to_string(in) + " and " +
-                                std::to_string(out) + " entries for " + std::to_string(actions) +
-                                " actions" +
-                                (layout == ThetaLayout::split9 ? " in the split9 layout (9 only)"
-                                                               : ""));
+    throw std::invalid_argument(
+        std::string(who) + ": " + std::to_string(in) + " and " + std::to_string(out) +
+        " entries for " + std::to_string(actions) + " actions" +
+        (layout == ThetaLayout::split9 ? " in the split9 layout (9 only)" : ""));
   }
 }
 }  // namespace

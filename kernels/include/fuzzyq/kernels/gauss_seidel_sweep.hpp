@@ -41,8 +41,8 @@ double gauss_seidel_sweep(const StencilView& table, std::size_t actions, double 
 // they are updated and every other state's from theta (Jacobi between the blocks). Returns
 // ||theta_next - theta||_inf. The result depends on the number of blocks and on nothing else: 1
 // block is the serial sweep, N blocks Jacobi across states (in place among a state's own rows).
-// theta_next's contents on entry do not matter; theta and theta_next must not overlap. Row-major
-// theta only.
+// theta_next's contents on entry do not matter; theta and theta_next must not overlap. The
+// stencil's also runs over the split9 layout.
 double block_gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> theta_next,
                                 std::size_t blocks, RowRule rule = RowRule::paper);
@@ -51,7 +51,8 @@ double block_gauss_seidel_sweep(const CsrViewFloat& table, std::size_t actions, 
                                 std::size_t blocks, RowRule rule = RowRule::paper);
 double block_gauss_seidel_sweep(const StencilView& table, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> theta_next,
-                                std::size_t blocks, RowRule rule = RowRule::paper);
+                                std::size_t blocks, ThetaLayout layout = ThetaLayout::row_major,
+                                RowRule rule = RowRule::paper);
 
 // The plain twins: the test oracles.
 double gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
