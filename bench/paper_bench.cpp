@@ -83,4 +83,16 @@ void BM_paper_experiment(benchmark::State& state) {
 }
 BENCHMARK(BM_paper_experiment)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The experiment as `fuzzyq solve --variant both` runs it: compile_model (the stencil), then the
+// two variants side by side, one core each (solve_all).
+void BM_paper_experiment_side_by_side(benchmark::State& state) {
+  for (auto _ : state) {
+    const auto m = fuzzyq::compile_model(paper_problem());
+    const auto r = fuzzyq::solve_all(m, {fuzzyq::Variant::parallel, fuzzyq::Variant::serial}, {});
+    if (r[0].iterations != 343 || r[1].iterations != 339)
+      state.SkipWithError("iteration counts changed");
+  }
+}
+BENCHMARK(BM_paper_experiment_side_by_side)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include <atomic>
 #include <catch2/catch.hpp>
 #include <random>
 
@@ -116,4 +117,32 @@ TEST_CASE("the bound stop ends at the first sweep whose certified error meets it
   SolverOptions bad;
   bad.bound = -1;
   CHECK_THROWS_WITH(fuzzyq::validate(bad), Contains("bound = -1 must be a finite number >= 0"));
+}
+
+TEST_CASE("variants solved side by side give what each gives alone", "[solver][side-by-side]") {
+  std::mt19937_64 rng(13);
+  const auto table = fuzzyq::CompiledModel(fuzzyq::test::random_table(rng, {200, 4, 8}));
+  const std::vector<Variant> variants = {Variant::parallel,      Variant::serial,
+                                         Variant::parallel_self, Variant::serial_self,
+                                         Variant::block_gs,      Variant::block_gs_self};
+  std::atomic<int> reports{0};
+  const auto together = fuzzyq::solve_all(table, variants, {0.9, 1e-6, 100000, 4},
+                                          [&](const fuzzyq::IterationReport&) {
+                                            ++reports;
+                                            return fuzzyq::ObserverAction::proceed;
+                                          });
+  REQUIRE(together.size() == variants.size());
+  int sweeps = 0;
+  for (std::size_t k = 0; k < variants.size(); ++k) {
+    INFO(to_string(variants[k]));
+    CHECK(together[k].variant == variants[k]);
+    // Block Gauss-Seidel ran alone on all 4 threads, as 4 blocks; the others shared them.
+    const auto alone = fuzzyq::solve(table, variants[k], {0.9, 1e-6, 100000, 4});
+    CHECK(together[k].theta == alone.theta);
+    CHECK(together[k].iterations == alone.iterations);
+    if (fuzzyq::is_serial(variants[k])) CHECK(together[k].threads == 1);
+    if (fuzzyq::is_block(variants[k])) CHECK(together[k].threads == 4);
+    sweeps += together[k].iterations;
+  }
+  CHECK(reports == sweeps);  // every sweep of every variant reported, none lost to a race
 }

@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <optional>
 #include <stdexcept>
+#include <thread>
 #include <type_traits>
 #include <utility>
 
@@ -211,6 +214,61 @@ SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptio
 SolveResult solve(const TransitionTable& table, Variant variant, const SolverOptions& options,
                   const IterationObserver& observer, std::span<const double> theta0) {
   return solve_table(table, variant, options, observer, nullptr, theta0);
+}
+
+std::vector<SolveResult> solve_all(const CompiledModel& model, const std::vector<Variant>& variants,
+                                   const SolverOptions& options, const IterationObserver& observer,
+                                   const std::vector<std::vector<double>>& theta0) {
+  validate(options);
+  if (!theta0.empty() && theta0.size() != variants.size()) {
+    throw std::invalid_argument(
+        fmt::format("solve_all: {} theta_0 for {} variants", theta0.size(), variants.size()));
+  }
+  const auto start_of = [&](std::size_t k) {
+    return theta0.empty() ? std::span<const double>() : std::span<const double>(theta0[k]);
+  };
+  const int total = detail::resolve_threads(options.threads);
+  std::vector<std::size_t> together, alone;
+  for (std::size_t k = 0; k < variants.size(); ++k)
+    (is_block(variants[k]) ? alone : together).push_back(k);
+  std::vector<std::optional<SolveResult>> results(variants.size());
+  const auto serial_count = static_cast<int>(std::count_if(
+      together.begin(), together.end(), [&](std::size_t k) { return is_serial(variants[k]); }));
+  const int jacobi_count = static_cast<int>(together.size()) - serial_count;
+  if (together.size() >= 2 && total >= static_cast<int>(together.size())) {
+    // Serial variants take one thread each; the Jacobi ones share the others.
+    const int spare = total - serial_count;
+    std::vector<std::thread> workers;
+    std::vector<std::exception_ptr> errors(variants.size());
+    int jacobi_seen = 0;
+    for (std::size_t k : together) {
+      SolverOptions o = options;
+      if (is_serial(variants[k])) {
+        o.threads = 1;
+      } else {
+        o.threads = spare / jacobi_count + (jacobi_seen++ < spare % jacobi_count ? 1 : 0);
+      }
+      workers.emplace_back([&, k, o] {
+        try {
+          results[k] = solve(model, variants[k], o, observer, start_of(k));
+        } catch (...) {
+          errors[k] = std::current_exception();
+        }
+      });
+    }
+    for (std::thread& w : workers) w.join();
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  } else {
+    for (std::size_t k : together)
+      results[k] = solve(model, variants[k], options, observer, start_of(k));
+  }
+  for (std::size_t k : alone)
+    results[k] = solve(model, variants[k], options, observer, start_of(k));
+  std::vector<SolveResult> out;
+  for (auto& r : results) out.push_back(std::move(*r));
+  return out;
 }
 
 SerialVisit serial_visit(SerialOrder order, const GridShape& shape) {

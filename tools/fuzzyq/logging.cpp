@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <string>
 
 namespace fuzzyq::cli {
 
@@ -40,11 +43,19 @@ std::function<void(const CompileProgress&)> compile_progress_logger() {
 }
 
 IterationObserver solve_progress_logger() {
-  auto last = std::make_shared<double>(0.0);
-  // On a terminal one line is rewritten in place, 5 times a second; otherwise (a log file, CI) a
-  // log line every 2 seconds. Quiet runs show neither.
+  // Variants may run side by side (solve_all), so reports come from several threads: one state
+  // under a mutex, with each variant's latest report. On a terminal one line shows them all,
+  // rewritten in place 5 times a second; otherwise (a log file, CI) a log line per variant every 2
+  // seconds. Quiet runs show neither.
+  struct State {
+    std::mutex mutex;
+    std::map<Variant, std::string> status;
+    std::map<Variant, double> last_logged;
+    double last_drawn = -1.0;
+  };
+  auto state = std::make_shared<State>();
   const bool live = isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info;
-  return [last, live](const IterationReport& r) {
+  return [state, live](const IterationReport& r) {
     // The contraction gives delta_tau ~ delta_1 * gamma^tau, so reaching the target takes about
     // log(target / delta) / log(gamma) more sweeps.
     const double remaining = r.delta > r.target_delta && r.gamma > 0.0
@@ -52,23 +63,33 @@ IterationObserver solve_progress_logger() {
                                  : 0.0;
     spdlog::debug("{} iteration {}: delta {:.6g}", to_string(r.variant), r.iteration, r.delta);
     const bool done = r.delta <= r.target_delta || r.iteration >= r.max_iterations;
+    const std::lock_guard lock(state->mutex);
     if (live) {
-      if (r.seconds - *last >= 0.2 || done) {
-        *last = r.seconds;
-        fmt::print(
-            stderr, "\r{}: iteration {:>5}, delta {:<12.6g} about {:>5.0f} more  {:>7.1f} s{}",
-            to_string(r.variant), r.iteration, r.delta, remaining, r.seconds, done ? "\n" : "");
+      state->status[r.variant] = fmt::format("{} {:>5} (delta {:.3g}, ~{:.0f} more)",
+                                             to_string(r.variant), r.iteration, r.delta, remaining);
+      if (done)
+        state->status[r.variant] = fmt::format("{} done at {}", to_string(r.variant), r.iteration);
+      if (r.seconds - state->last_drawn >= 0.2 || done) {
+        state->last_drawn = r.seconds;
+        std::string line;
+        for (const auto& [v, text] : state->status) line += (line.empty() ? "" : " | ") + text;
+        fmt::print(stderr, "\r{:<100}", line);
         std::fflush(stderr);
       }
       return ObserverAction::proceed;
     }
-    if (r.seconds - *last >= 2.0) {
-      *last = r.seconds;
+    double& last = state->last_logged[r.variant];
+    if (r.seconds - last >= 2.0) {
+      last = r.seconds;
       spdlog::info("{}: iteration {}, delta {:.6g}, about {:.0f} more to reach {}",
                    to_string(r.variant), r.iteration, r.delta, remaining, r.target_delta);
     }
     return ObserverAction::proceed;
   };
+}
+
+void end_progress_line() {
+  if (isatty(STDERR_FILENO) && spdlog::get_level() <= spdlog::level::info) fmt::print(stderr, "\n");
 }
 
 }  // namespace fuzzyq::cli

@@ -2,6 +2,7 @@
 #include "solve_command.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <algorithm>
@@ -212,20 +213,29 @@ void run_solve(const SolveArgs& args) {
   const WarmStart saved_start =
       args.warm_start.empty() ? WarmStart{} : warm_from_solution(problem, args.warm_start);
 
-  std::vector<SolveResult> results;
   std::vector<WarmStart> warm;
+  std::vector<std::vector<double>> starts;
   for (Variant v : variants) {
-    spdlog::info("solving {} with {} fuzzy Q-iteration (gamma {}, delta {}{})", problem.name,
-                 to_string(v), def.options.gamma, def.options.delta,
-                 is_serial(v) ? fmt::format(", {} order", to_string(def.options.serial_order))
-                              : std::string());
     warm.push_back(!args.warm_grid.empty()
                        ? warm_from_grid(problem, args.warm_grid, v, def.options, compile_opts)
                        : saved_start);
-    results.push_back(solve(table, v, def.options, solve_progress_logger(), warm.back().theta0));
-    const SolveResult& r = results.back();
+    starts.push_back(warm.back().theta0);
+  }
+  std::vector<std::string> names;
+  for (Variant v : variants) names.emplace_back(to_string(v));
+  spdlog::info("solving {}: {} (gamma {}, {} {}{})", problem.name, fmt::join(names, ", "),
+               def.options.gamma, def.options.bound > 0 ? "bound" : "delta",
+               def.options.bound > 0 ? def.options.bound : def.options.delta,
+               std::any_of(variants.begin(), variants.end(), is_serial)
+                   ? fmt::format(", serial in {} order", to_string(def.options.serial_order))
+                   : std::string());
+  // Side by side where the threads allow (solve_all): the results are those of solving each alone.
+  const std::vector<SolveResult> results =
+      solve_all(table, variants, def.options, solve_progress_logger(), starts);
+  end_progress_line();
+  for (const SolveResult& r : results) {
     if (!r.converged()) {
-      spdlog::warn("{} stopped after {} iterations ({}) with delta {} > {}", to_string(v),
+      spdlog::warn("{} stopped after {} iterations ({}) with delta {} > {}", to_string(r.variant),
                    r.iterations, to_string(r.stop_reason), r.final_delta(), def.options.delta);
     }
   }

@@ -98,6 +98,19 @@ struct SolveResult {
                                 const IterationObserver& observer = {},
                                 std::span<const double> theta0 = {});
 
+// Several variants of one compiled model, side by side where the threads allow: with T threads
+// (options.threads, 0: all cores) and K >= 2 of the variants below to run, each serial variant
+// gets one thread and the Jacobi ones share the rest (at least one each), all at once when T >= K.
+// The results are those of solving each alone (a Jacobi sweep is bitwise the same on any thread
+// count, a serial one runs on one thread), recorded with the threads each ran on. Block
+// Gauss-Seidel, whose result depends on its thread count, runs afterwards with all T. theta0 is
+// empty or holds one theta_0 (possibly empty) per variant. The observer is called from the thread
+// solving each variant, concurrently when they run side by side, so it must be thread-safe.
+// Results come back in the order of `variants`.
+[[nodiscard]] std::vector<SolveResult> solve_all(
+    const CompiledModel& model, const std::vector<Variant>& variants, const SolverOptions& options,
+    const IterationObserver& observer = {}, const std::vector<std::vector<double>>& theta0 = {});
+
 // The visiting order of `order` on a grid of this shape: the state and action indices in the order
 // the serial variant visits them (both empty for SerialOrder::c, which is index order).
 struct SerialVisit {
