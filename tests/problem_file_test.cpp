@@ -146,26 +146,7 @@ TEST_CASE("the pendulum written as expressions gives the built-in pendulum's the
 
 TEST_CASE("a map model's next state, terminal and next-state reward",
           "[problem-file][expression]") {
-  // A walk on a line that ends past |x| > 2: reward 1 for leaving on the right, -1 on the left.
-  const auto def = parse(R"toml(
-[model]
-kind = "map"
-sample_time = 1
-next = ["x + u"]
-reward = "next_x > 2 ? 1 : (next_x < -2 ? -1 : 0)"
-terminal = "abs(next_x) > 2"
-goal = "x > 2"
-max_abs_reward = 1
-
-[[state]]
-name = "x"
-bounds = [-2, 2]
-linspace = 5
-
-[[action]]
-name = "u"
-values = [-1, 1]
-)toml");
+  const auto def = fuzzyq::load_problem_file(kProblems / ".." / "tests" / "data" / "walk.toml");
   const auto& m = *def.problem.model;
   double next[1];
   const double x[1] = {2.0}, right[1] = {1.0}, left[1] = {-1.0};

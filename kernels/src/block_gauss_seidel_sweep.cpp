@@ -10,14 +10,20 @@
 namespace fuzzyq::kernels {
 
 namespace {
-template <class Table>
-double block_any(const Table& t, std::size_t actions, double gamma, std::span<const double> theta,
-                 std::span<double> next, std::size_t blocks, RowRule rule) {
-  const std::size_t states = t.rows() / actions;
+// The number of states, after checking that `blocks` can split them.
+std::size_t checked_states(std::size_t rows, std::size_t actions, std::size_t blocks) {
+  const std::size_t states = rows / actions;
   if (blocks == 0 || blocks > states) {
     throw std::invalid_argument("block_gauss_seidel_sweep: " + std::to_string(blocks) +
                                 " blocks for " + std::to_string(states) + " states");
   }
+  return states;
+}
+
+template <class Table>
+double block_any(const Table& t, std::size_t actions, double gamma, std::span<const double> theta,
+                 std::span<double> next, std::size_t blocks, RowRule rule) {
+  const std::size_t states = checked_states(t.rows(), actions, blocks);
   const auto sweep = [&](const auto& row) {
     return detail::block_gauss_seidel_rows(states, actions, blocks, theta, next, row);
   };
@@ -46,11 +52,7 @@ double block_gauss_seidel_sweep(const StencilView& t, std::size_t actions, doubl
                                 std::size_t blocks, ThetaLayout layout, RowRule rule) {
   if (layout == ThetaLayout::row_major)
     return block_any(t, actions, gamma, theta, next, blocks, rule);
-  const std::size_t states = t.rows() / actions;
-  if (blocks == 0 || blocks > states) {
-    throw std::invalid_argument("block_gauss_seidel_sweep: " + std::to_string(blocks) +
-                                " blocks for " + std::to_string(states) + " states");
-  }
+  checked_states(t.rows(), actions, blocks);
   return detail::with_split9(
       t, actions, gamma, rule, "block_gauss_seidel_sweep", [&](const auto& body) {
         return detail::block_gauss_seidel_states9(body.states(), blocks, theta, next, body);

@@ -192,25 +192,7 @@ PY
     ;;
   one_state_model)
     # A map model of one state, written in a file: solved, evaluated against its goal, drawn.
-    cat > walk.toml <<'TOML'
-[model]
-kind = "map"
-sample_time = 1
-next = ["x + u"]
-reward = "next_x > 2 ? 1 : (next_x < -2 ? -1 : 0)"
-terminal = "abs(next_x) > 2"
-goal = "x > 2"
-max_abs_reward = 1
-
-[[state]]
-name = "x"
-bounds = [-2, 2]
-linspace = 5
-
-[[action]]
-name = "u"
-values = [-1, 1]
-TOML
+    cp "$problems/../tests/data/walk.toml" walk.toml
     "$fuzzyq" --quiet solve --problem-file walk.toml --gamma 0.9 --out walk >/dev/null
     "$fuzzyq" --quiet evaluate --solution walk --starts-grid 5 --out walk/eval.json >/dev/null
     "$fuzzyq" --quiet plot --solution walk --formats png --out walk/figs
