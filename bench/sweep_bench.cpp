@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "aligned_vector.hpp"
+#include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "grid_tables.hpp"
@@ -18,11 +19,13 @@ namespace {
 using fuzzyq::Layout;
 using fuzzyq::kernels::ThetaLayout;
 
-// Layout case: 0 csr, 1 csr-float, 2 stencil over row-major theta, 3 stencil over split9 theta.
+// Layout case: 0 csr, 1 csr-float, 2 stencil over row-major theta, 3 stencil over split9 theta,
+// 4 the stencil in cell-major order (Jacobi only).
 struct Case {
   Layout layout;
   ThetaLayout theta;
   const char* name;
+  bool cells = false;
 };
 
 Case layout_case(long arg) {
@@ -33,8 +36,10 @@ Case layout_case(long arg) {
       return {Layout::csr_float, ThetaLayout::row_major, "csr-float"};
     case 2:
       return {Layout::stencil, ThetaLayout::row_major, "stencil/row-major"};
-    default:
+    case 3:
       return {Layout::stencil, ThetaLayout::split9, "stencil/split9"};
+    default:
+      return {Layout::stencil, ThetaLayout::row_major, "stencil/cells", true};
   }
 }
 
@@ -80,6 +85,18 @@ void set_counters(benchmark::State& state, const fuzzyq::CompiledModel& m) {
   state.counters["bytes_per_row"] = static_cast<double>(m.bytes()) / static_cast<double>(m.rows());
 }
 
+// The cell-major form of the grid's stencil table, built on first use and kept beside it.
+const fuzzyq::kernels::CellTable& grid_cells(std::size_t grid, const fuzzyq::CompiledModel& m) {
+  static std::size_t built_grid = ~std::size_t{0};
+  static fuzzyq::kernels::CellTable cells;
+  if (built_grid != grid) {
+    cells = fuzzyq::kernels::build_cell_table(std::get<fuzzyq::StencilTable>(m.table()).view(),
+                                              m.actions());
+    built_grid = grid;
+  }
+  return cells;
+}
+
 void BM_jacobi(benchmark::State& state) {
   const auto grid = static_cast<std::size_t>(state.range(0));
   const Case c = layout_case(state.range(1));
@@ -87,8 +104,18 @@ void BM_jacobi(benchmark::State& state) {
   state.SetLabel(fuzzyq::bench::grid_name(grid) + " " + c.name);
   fuzzyq::bench::AlignedVector theta = fuzzyq::bench::random_theta(m.rows()), next(m.rows());
   tbb::task_arena arena(static_cast<int>(state.range(2)));
-  for (auto _ : state) {
-    arena.execute([&] { benchmark::DoNotOptimize(jacobi_any(m, c.theta, theta, next)); });
+  if (c.cells) {
+    const auto& cells = grid_cells(grid, m);
+    state.counters["rows_per_group"] = cells.rows_per_group();
+    for (auto _ : state) {
+      arena.execute([&] {
+        benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(cells, 0.98, theta, next));
+      });
+    }
+  } else {
+    for (auto _ : state) {
+      arena.execute([&] { benchmark::DoNotOptimize(jacobi_any(m, c.theta, theta, next)); });
+    }
   }
   set_counters(state, m);
 }
@@ -106,10 +133,11 @@ void BM_gauss_seidel(benchmark::State& state) {
 // Per grid: the Jacobi cases, then the Gauss-Seidel ones, so a grid's tables are built once.
 void register_all() {
   for (long grid = 0; grid < static_cast<long>(fuzzyq::bench::kGrids.size()); ++grid) {
-    for (long layout : {0, 1, 2, 3}) {
+    for (long layout : {0, 1, 2, 3, 4}) {
       auto* j = benchmark::RegisterBenchmark("BM_jacobi", BM_jacobi);
       j->ArgNames({"grid", "layout", "threads"})->UseRealTime();
       for (long threads : {1, 2}) j->Args({grid, layout, threads});
+      if (layout_case(layout).cells) continue;
       benchmark::RegisterBenchmark("BM_gauss_seidel", BM_gauss_seidel)
           ->ArgNames({"grid", "layout"})
           ->Args({grid, layout})

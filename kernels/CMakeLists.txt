@@ -4,6 +4,8 @@
 # tests use as the oracle.
 add_library(fuzzyq_kernels STATIC
   src/block_gauss_seidel_sweep.cpp
+  src/cell_sweep.cpp
+  src/cell_table.cpp
   src/jacobi_sweep.cpp
   src/gauss_seidel_sweep.cpp
   src/greedy_actions.cpp
@@ -17,7 +19,7 @@ target_include_directories(fuzzyq_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # simd9.hpp's vector FMAs: see the comment there. The reference twins keep contraction off.
-set_source_files_properties(src/jacobi_sweep.cpp src/gauss_seidel_sweep.cpp
+set_source_files_properties(src/cell_sweep.cpp src/jacobi_sweep.cpp src/gauss_seidel_sweep.cpp
                             src/block_gauss_seidel_sweep.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 target_link_libraries(fuzzyq_kernels PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:fuzzyq_flags>)

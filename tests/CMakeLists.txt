@@ -6,6 +6,7 @@ add_executable(fuzzyq_tests
   test_main.cpp
   action_grid_test.cpp
   block_gauss_seidel_test.cpp
+  cell_table_test.cpp
   cli_parse_test.cpp
   evaluation_test.cpp
   solution_files_test.cpp

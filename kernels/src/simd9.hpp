@@ -18,6 +18,11 @@ namespace fuzzyq::kernels::detail {
 using v8d = double __attribute__((vector_size(64)));
 using v4d = double __attribute__((vector_size(32)));
 using v2d = double __attribute__((vector_size(16)));
+using v8l = long long __attribute__((vector_size(64)));  // lane masks and indices
+
+inline v8d splat8(double x) noexcept { return v8d{x, x, x, x, x, x, x, x}; }
+
+inline void store8(double* p, v8d v) noexcept { __builtin_memcpy(p, &v, sizeof(v)); }
 
 inline v8d load8(const double* p) noexcept {
   v8d v;

@@ -40,12 +40,6 @@
 
 namespace fuzzyq::kernels::detail {
 
-using v8l = long long __attribute__((vector_size(64)));
-
-inline v8d splat8(double x) noexcept { return v8d{x, x, x, x, x, x, x, x}; }
-
-inline void store8(double* p, v8d v) noexcept { __builtin_memcpy(p, &v, sizeof(v)); }
-
 // r[j] = op over the lanes of x[bitrev(j)]: a transposed reduction of 8 vectors. Pass the rows in
 // bit-reversed order (0, 4, 2, 6, 1, 5, 3, 7) to get lane j = row j.
 template <class Op>

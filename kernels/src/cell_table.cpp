@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/kernels/cell_table.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace fuzzyq::kernels {
+
+std::size_t CellTable::bytes() const noexcept {
+  return (strides.size() + wrap_strides.size() + base.size() + first.size() + row.size()) *
+             sizeof(std::int64_t) +
+         (frac.size() + reward.size()) * sizeof(double) + action.size() * sizeof(std::int32_t) +
+         wrap.size() + terminal.size();
+}
+
+CellTable build_cell_table(const StencilView& t, std::size_t actions) {
+  const std::size_t rows = t.rows();
+  if (actions == 0 || rows % actions != 0) {
+    throw std::invalid_argument("build_cell_table: " + std::to_string(rows) +
+                                " rows are not a multiple of " + std::to_string(actions) +
+                                " actions");
+  }
+  if (t.dims < 1 || t.dims > kMaxStencilDims) {
+    throw std::invalid_argument("build_cell_table: dimension " + std::to_string(t.dims) +
+                                " outside 1 to " + std::to_string(kMaxStencilDims));
+  }
+  const std::size_t states = rows / actions;
+  const std::size_t d = t.dims;
+  if (rows == 0) {
+    CellTable empty;
+    empty.dims = d;
+    empty.actions = actions;
+    empty.first = {0};
+    return empty;
+  }
+
+  // Rows by base state (a counting sort, stable), then within a base by wrap mask.
+  std::vector<std::size_t> start(states + 1, 0);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const auto b = static_cast<std::size_t>(t.base[r]);
+    if (b >= states) {
+      throw std::invalid_argument("build_cell_table: row " + std::to_string(r) + " has base " +
+                                  std::to_string(t.base[r]) + " outside its " +
+                                  std::to_string(states) + " states");
+    }
+    ++start[b + 1];
+  }
+  for (std::size_t s = 0; s < states; ++s) start[s + 1] += start[s];
+  std::vector<std::size_t> order(rows);
+  {
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (std::size_t r = 0; r < rows; ++r) order[next[static_cast<std::size_t>(t.base[r])]++] = r;
+  }
+  if (!t.wrap.empty()) {
+    for (std::size_t s = 0; s < states; ++s) {
+      std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(start[s]),
+                       order.begin() + static_cast<std::ptrdiff_t>(start[s + 1]),
+                       [&](std::size_t a, std::size_t b) { return t.wrap[a] < t.wrap[b]; });
+    }
+  }
+
+  // Groups: each run of equal (base, wrap) in chunks of 8.
+  std::vector<std::size_t> group_start;
+  group_start.reserve(rows / 4 + 1);
+  for (std::size_t k = 0; k < rows;) {
+    const std::size_t r = order[k];
+    std::size_t end = k + 1;
+    while (end < rows && end - k < 8 && t.base[order[end]] == t.base[r] &&
+           t.wrap_mask(order[end]) == t.wrap_mask(r)) {
+      ++end;
+    }
+    group_start.push_back(k);
+    k = end;
+  }
+  const std::size_t groups = group_start.size();
+  group_start.push_back(rows);
+  if (actions > std::size_t{1} << 31) {
+    throw std::invalid_argument("build_cell_table: " + std::to_string(actions) +
+                                " actions do not fit the table's 32-bit action index");
+  }
+
+  CellTable c;
+  c.dims = d;
+  c.actions = actions;
+  c.rows = rows;
+  c.strides.assign(t.strides.begin(), t.strides.end());
+  c.wrap_strides.assign(t.wrap_strides.begin(), t.wrap_strides.end());
+  c.base.resize(groups);
+  if (!t.wrap.empty()) c.wrap.resize(groups);
+  c.first.assign(group_start.begin(), group_start.end());
+  const std::size_t n = rows + CellTable::kPadding;
+  c.frac.resize(d * n);
+  c.reward.resize(n);
+  c.row.resize(n);
+  c.action.resize(n);
+  if (!t.terminal.empty()) c.terminal.resize(n);
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t r = order[group_start[g]];
+    c.base[g] = t.base[r];
+    if (!c.wrap.empty()) c.wrap[g] = t.wrap[r];
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t p = range.begin(); p != range.end(); ++p) {
+                        const std::size_t r = order[std::min(p, rows - 1)];
+                        for (std::size_t k = 0; k < d; ++k) c.frac[k * n + p] = t.frac[r * d + k];
+                        c.reward[p] = t.reward[r];
+                        c.row[p] = static_cast<std::int64_t>(r);
+                        c.action[p] = static_cast<std::int32_t>(r % actions);
+                        if (!c.terminal.empty()) c.terminal[p] = t.is_terminal(r) ? 1 : 0;
+                      }
+                    });
+  return c;
+}
+
+}  // namespace fuzzyq::kernels
