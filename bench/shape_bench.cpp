@@ -12,6 +12,7 @@
 #include <random>
 
 #include "aligned_vector.hpp"
+#include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/stencil_table.hpp"
@@ -99,6 +100,25 @@ void BM_shape_jacobi(benchmark::State& state) {
   counters(state, t);
 }
 
+// The same sweep over the table's cell-major form (built once per table, not timed).
+void BM_shape_jacobi_cells(benchmark::State& state) {
+  const auto dims = static_cast<std::size_t>(state.range(0));
+  const auto actions = static_cast<std::size_t>(state.range(1));
+  const int threads = static_cast<int>(state.range(2));
+  const auto& t = table(dims, actions);
+  tbb::task_arena arena(threads);
+  const auto cells =
+      arena.execute([&] { return fuzzyq::kernels::build_cell_table(t.view(), actions); });
+  auto theta = fuzzyq::bench::random_theta(t.rows());
+  fuzzyq::bench::AlignedVector next(t.rows());
+  for (auto _ : state) {
+    arena.execute(
+        [&] { benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(cells, 0.98, theta, next)); });
+  }
+  counters(state, t);
+  state.counters["rows_per_group"] = cells.rows_per_group();
+}
+
 void BM_shape_gauss_seidel(benchmark::State& state) {
   const auto dims = static_cast<std::size_t>(state.range(0));
   const auto actions = static_cast<std::size_t>(state.range(1));
@@ -125,6 +145,9 @@ void shapes(benchmark::internal::Benchmark* b, bool threads) {
 }
 
 BENCHMARK(BM_shape_jacobi)
+    ->Apply([](auto* b) { shapes(b, true); }) -> ArgNames({"d", "M", "threads"})
+        -> Unit(benchmark::kMillisecond) -> UseRealTime();
+BENCHMARK(BM_shape_jacobi_cells)
     ->Apply([](auto* b) { shapes(b, true); }) -> ArgNames({"d", "M", "threads"})
         -> Unit(benchmark::kMillisecond) -> UseRealTime();
 BENCHMARK(BM_shape_gauss_seidel)

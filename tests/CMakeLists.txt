@@ -20,6 +20,7 @@ add_executable(fuzzyq_tests
   self_rule_test.cpp
   solver_test.cpp
   stencil_kernels_test.cpp
+  sweep_order_test.cpp
   layouts_test.cpp
   models_test.cpp
   theory_test.cpp

@@ -12,7 +12,10 @@
 #include <type_traits>
 #include <utility>
 
+#include <spdlog/spdlog.h>
+
 #include "aligned_buffer.hpp"
+#include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
@@ -116,10 +119,25 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   const auto start = Clock::now();
   const auto view = table.view();
   const std::size_t m = table.actions();
+  constexpr bool kStencil = std::is_same_v<Table, StencilTable>;
+  const bool jacobi = !serial && !block;
+  // The Gauss-Seidel variants keep their row order whatever is asked (their counts depend on it).
+  if (options.sweep_order == SweepOrder::cells && jacobi && !kStencil) {
+    throw std::invalid_argument(
+        "sweep order cells needs the stencil layout; this table is CSR (compile with --layout "
+        "stencil or auto)");
+  }
+  // Measured in docs/PERFORMANCE.md (issue 13): cells are faster from 5 actions on, slower below,
+  // where a cell holds too few rows to fill a vector.
+  constexpr std::size_t kCellsFromActions = 5;
+  const bool cells = kStencil && jacobi &&
+                     (options.sweep_order == SweepOrder::cells ||
+                      (options.sweep_order == SweepOrder::automatic && m >= kCellsFromActions));
 
   SolveResult result;
   result.variant = variant;
   result.options = options;
+  result.options.sweep_order = cells ? SweepOrder::cells : SweepOrder::rows;
   result.states = table.states();
   result.actions = m;
   result.threads = serial ? 1 : detail::resolve_threads(options.threads);
@@ -128,20 +146,33 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   // the stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to row-major at the
   // end. theta_0 = 0 (Algorithms 1 and 2, line 1) is the same in every layout.
   kernels::ThetaLayout layout = kernels::ThetaLayout::row_major;
-  if constexpr (std::is_same_v<Table, StencilTable>)
-    layout = kernels::preferred_theta_layout(view, m);
+  if constexpr (kStencil) {
+    if (!cells) layout = kernels::preferred_theta_layout(view, m);
+  }
   // Block Gauss-Seidel has one block per thread, and at most one per state.
   const std::size_t blocks =
       std::min<std::size_t>(static_cast<std::size_t>(result.threads), table.states());
   detail::AlignedBuffer theta(table.rows());
   detail::AlignedBuffer spare(serial ? 0 : table.rows());
   if (!theta0.empty()) kernels::to_theta_layout(layout, m, theta0, theta.span());
+  kernels::CellTable cell_table;
+  if constexpr (kStencil) {
+    if (cells) {
+      detail::run_with_threads(result.threads,
+                               [&] { cell_table = kernels::build_cell_table(view, m); });
+      spdlog::debug("{}: {} rows in {} cell groups ({:.2f} rows per group, {:.1f} MiB) in {:.3f} s",
+                    to_string(variant), cell_table.rows, cell_table.groups(),
+                    cell_table.rows_per_group(),
+                    static_cast<double>(cell_table.bytes()) / (1024.0 * 1024.0),
+                    std::chrono::duration<double>(Clock::now() - start).count());
+    }
+  }
 
   // One sweep of the chosen algorithm; the parallel one double-buffers theta.
   const auto sweep = [&]() -> double {
     double change = 0.0;
     if (block) {
-      if constexpr (std::is_same_v<Table, StencilTable>) {
+      if constexpr (kStencil) {
         change = kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
                                                    spare.span(), blocks, layout, rule);
       } else {
@@ -151,12 +182,14 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       theta.swap(spare);
       return change;
     }
-    if constexpr (std::is_same_v<Table, StencilTable>) {
+    if constexpr (kStencil) {
       if (serial)
         return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, order,
                                            rule);
       change =
-          kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), layout, rule);
+          cells ? kernels::jacobi_sweep(cell_table, options.gamma, theta.span(), spare.span(), rule)
+                : kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), layout,
+                                        rule);
     } else {
       if (serial)
         return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), order, rule);

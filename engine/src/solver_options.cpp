@@ -17,6 +17,26 @@ SerialOrder parse_serial_order(std::string_view text) {
   throw std::invalid_argument(fmt::format("unknown serial order '{}' (known: c, matlab)", text));
 }
 
+std::string_view to_string(SweepOrder order) noexcept {
+  switch (order) {
+    case SweepOrder::automatic:
+      return "auto";
+    case SweepOrder::rows:
+      return "rows";
+    case SweepOrder::cells:
+      return "cells";
+  }
+  return "unknown";
+}
+
+SweepOrder parse_sweep_order(std::string_view text) {
+  for (SweepOrder o : {SweepOrder::automatic, SweepOrder::rows, SweepOrder::cells}) {
+    if (text == to_string(o)) return o;
+  }
+  throw std::invalid_argument(
+      fmt::format("unknown sweep order '{}' (known: auto, rows, cells)", text));
+}
+
 void validate(const SolverOptions& o) {
   if (!(o.gamma >= 0.0 && o.gamma < 1.0)) {  // also refuses NaN
     throw std::invalid_argument(fmt::format("gamma = {} is outside [0, 1)", o.gamma));

@@ -19,6 +19,7 @@ nlohmann::json options_json(const SolverOptions& o) {
           {"max_iter", o.max_iter},
           {"threads", o.threads},
           {"serial_order", std::string(to_string(o.serial_order))},
+          {"sweep_order", std::string(to_string(o.sweep_order))},
           {"bound", o.bound}};
 }
 
@@ -54,6 +55,8 @@ SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Pro
   r.options.threads = o.at("threads").get<int>();
   r.options.serial_order = parse_serial_order(o.at("serial_order").get<std::string>());
   r.options.bound = o.at("bound").get<double>();
+  // Solutions written before the cell order existed were swept in row order.
+  r.options.sweep_order = parse_sweep_order(o.value("sweep_order", std::string("rows")));
   validate(r.options);
   r.iterations = v.at("iterations").get<int>();
   r.deltas = v.at("deltas").get<std::vector<double>>();

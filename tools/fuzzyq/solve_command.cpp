@@ -44,6 +44,7 @@ struct SolveArgs {
   double bound = 0.0;
   int threads = 0;
   std::string serial_order = "c";
+  std::string sweep_order = "auto";
   std::filesystem::path out = "fuzzyq-results";
   bool save_table = false;
   std::filesystem::path table;       // load instead of compiling
@@ -173,6 +174,7 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
   o.bound = args.bound;
   try {
     o.serial_order = parse_serial_order(args.serial_order);
+    o.sweep_order = parse_sweep_order(args.sweep_order);
     validate(o);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
@@ -292,6 +294,11 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--serial-order", args->serial_order,
                   "Row order of the serial variant: c (last dimension fastest) or matlab (first "
                   "dimension fastest, as the toolbox)")
+      ->capture_default_str();
+  cmd->add_option("--sweep-order", args->sweep_order,
+                  "How the parallel variants store the table's rows: auto (cells from 5 actions "
+                  "on), rows (row order) or cells (grouped by the cell of the next state; stencil "
+                  "layout)")
       ->capture_default_str();
   cmd->add_option("--warm-grid", args->warm_grid,
                   "Solve this coarser grid first (e.g. 21,21,11,11) and start from its theta, "

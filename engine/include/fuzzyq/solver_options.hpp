@@ -16,6 +16,20 @@ enum class SerialOrder {
 // "c" or "matlab"; std::invalid_argument naming the text otherwise.
 [[nodiscard]] SerialOrder parse_serial_order(std::string_view text);
 
+// How the Jacobi variants (parallel, parallel-self) store a stencil table's rows for their sweeps.
+// Their theta does not depend on it beyond rounding: cells computes every row exactly as the
+// reference twins do, rows with the row-order bodies (split9 for 9 actions sums in another order).
+// The Gauss-Seidel variants and CSR tables always sweep in row order.
+enum class SweepOrder {
+  automatic,  // cells where they measured faster (5 actions or more), else rows
+  rows,       // the table's own row order
+  cells,      // rows grouped by the grid cell of their next state (kernels/cell_table.hpp)
+};
+
+[[nodiscard]] std::string_view to_string(SweepOrder order) noexcept;
+// "auto", "rows" or "cells"; std::invalid_argument naming the text otherwise.
+[[nodiscard]] SweepOrder parse_sweep_order(std::string_view text);
+
 // The settings of a solve, as a plain record (the HiGHS habit): the same names serve the command
 // line, problem files and results.json. Defaults are the paper's (section 6.1).
 struct SolverOptions {
@@ -27,6 +41,8 @@ struct SolverOptions {
   // > 0: stop instead when the certified error, the a-posteriori bound gamma delta / (1 - gamma)
   // on ||theta - theta*||_inf, is at most this (delta is then not used). 0: off.
   double bound = 0.0;
+  // A solve's result records the order it used (rows or cells), never automatic.
+  SweepOrder sweep_order = SweepOrder::automatic;
 };
 
 // Throws std::invalid_argument naming the option and its value when one is out of range.
