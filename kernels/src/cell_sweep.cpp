@@ -23,9 +23,6 @@
 #include "fuzzyq/kernels/cell_table.hpp"
 #include "row_backup.hpp"
 #include "simd9.hpp"
-#ifndef FUZZYQ_MIN_LANES
-#define FUZZYQ_MIN_LANES 4
-#endif
 
 namespace fuzzyq::kernels {
 
@@ -70,7 +67,7 @@ class CellBody {
   static constexpr std::size_t kMaxChunk = 16;
   // Groups of fewer rows are computed a row at a time: a group's vector work is the same for 1 row
   // as for 8 (docs/PERFORMANCE.md).
-  static constexpr std::size_t kMinLanes = FUZZYQ_MIN_LANES;
+  static constexpr std::size_t kMinLanes = 4;
 
   CellBody(const CellTable& t, double gamma)
       : t_(t), gamma_(gamma), m_(t.actions), chunks_((t.actions + kMaxChunk - 1) / kMaxChunk) {
