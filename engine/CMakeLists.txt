@@ -8,6 +8,7 @@ add_library(fuzzyq_engine
   src/linear_system.cpp
   src/model.cpp
   src/npy.cpp
+  src/npy_header.cpp
   src/partition.cpp
   src/policy.cpp
   src/problem.cpp

@@ -75,3 +75,109 @@ TEST_CASE("an atomic write never replaces what is not a regular file", "[io]") {
   CHECK_THROWS_WITH(write(dir), Contains("is not a regular file"));
   CHECK(std::filesystem::is_directory(dir));
 }
+
+namespace {
+// A .npy file with the given header text (padded to a 64-byte boundary and ended by a newline, as
+// NumPy writes it) followed by `data_bytes` zero bytes.
+void write_with_header(const fs::path& path, std::string header, std::size_t data_bytes,
+                       bool pad = true) {
+  if (pad) {
+    header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
+    header.push_back('\n');
+  }
+  std::string bytes = "\x93NUMPY";
+  bytes += std::string{'\x01', '\x00'};
+  bytes.push_back(static_cast<char>(header.size() & 0xff));
+  bytes.push_back(static_cast<char>((header.size() >> 8) & 0xff));
+  bytes += header;
+  bytes.append(data_bytes, '\0');
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+}  // namespace
+
+TEST_CASE("the .npy header is parsed strictly: what NumPy writes passes, what it refuses fails",
+          "[io][npy]") {
+  using Catch::Matchers::Contains;
+  const auto path = scratch("header.npy");
+  // Accepted: NumPy's own spellings.
+  for (const std::string header :
+       {"{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), }",
+        "{\"descr\": \"<f8\", \"fortran_order\": False, \"shape\": (2, 3)}",
+        "{'shape': (2,3,), 'fortran_order': False, 'descr': '<f8'}"}) {
+    INFO(header);
+    write_with_header(path, header, 48);
+    const auto m = fuzzyq::read_npy(path);
+    CHECK(m.rows == 2);
+    CHECK(m.cols == 3);
+  }
+  // Refused, with the reason.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (-2, 3), }", "non-negative integer"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), 'x': 1}", "unknown key 'x'"},
+      {"{'descr': '<f8', 'fortran_order': False}", "lacks 'shape'"},
+      {"{'descr': '<f8', 'descr': '<f8', 'fortran_order': False, 'shape': (2, 3)}", "twice"},
+      {"{'descr': '<f8', 'fortran_order': 0, 'shape': (2, 3)}", "True or False"},
+      {"{'descr': '<f8', 'fortran_order': True, 'shape': (2, 3)}", "Fortran order"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (6)}", "not a tuple"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (02, 3)}", "leading zero"},
+      {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3)}", "dtype '<f4'"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3)} junk", "after the header"},
+      {"{'descr': '<f8\\n', 'fortran_order': False, 'shape': (2, 3)}", "plain printable"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (99999999999999999999, 3)}", "too large"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 4294967296, 4294967296)}",
+       "more bytes than any file"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3)", "expected '}'"},
+  };
+  for (const auto& [header, why] : bad) {
+    INFO(header);
+    write_with_header(path, header, 48);
+    CHECK_THROWS_WITH(fuzzyq::read_npy(path), Contains(why));
+  }
+  // A header of 40,000 spaces (a regex parser recursed until the stack ran out) is refused by size.
+  write_with_header(path,
+                    "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), }" +
+                        std::string(40000, ' ') + "\n",
+                    48, false);
+  CHECK_THROWS_WITH(fuzzyq::read_npy(path), Contains("more than the 10000 NumPy reads"));
+  // Not a regular file: refused before anything is read.
+  CHECK_THROWS_WITH(fuzzyq::read_npy("/dev/zero"), Contains("not a regular file"));
+  CHECK_THROWS_WITH(fuzzyq::read_npy(fs::temp_directory_path()), Contains("not a regular file"));
+}
+
+TEST_CASE("mutated .npy files are read back exactly or refused, never anything else", "[io][npy]") {
+  const auto path = scratch("mutated.npy");
+  const std::vector<double> v = {1.5, -2.0, 3.25, 4.0, 5.5, 6.75};
+  fuzzyq::write_npy(path, v, 2, 3);
+  std::ifstream in(path, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::mt19937_64 rng(90);
+  int refused = 0, read = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string bytes = good;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = rng() % 128 < 120 ? rng() % 128 : rng() % bytes.size();
+      switch (rng() % 3) {
+        case 0:
+          bytes[at % bytes.size()] = static_cast<char>(rng() % 256);
+          break;
+        case 1:
+          bytes.erase(at % bytes.size(), 1);
+          break;
+        default:
+          bytes.insert(at % (bytes.size() + 1), 1, static_cast<char>(rng() % 256));
+      }
+    }
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      const auto m = fuzzyq::read_npy(path);
+      ++read;
+      CHECK(m.data.size() == m.rows * m.cols);  // whatever shape it claims, it holds
+    } catch (const std::exception& e) {         // fuzzyq::InputError, or IoError
+      ++refused;
+      CHECK(std::string(e.what()).find("mutated.npy") != std::string::npos);
+    }
+  }
+  CHECK(refused > 2000);  // most mutations break the file
+  CHECK(read + refused == 3000);
+}

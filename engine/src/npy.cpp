@@ -7,12 +7,14 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
-#include <regex>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 
 #include "fuzzyq/atomic_file.hpp"
+#include "fuzzyq/errors.hpp"
+#include "npy_header.hpp"
 
 namespace fuzzyq {
 
@@ -92,104 +94,107 @@ namespace {
 struct NpyFile {
   std::string descr;
   std::vector<std::size_t> shape;
-  std::string bytes;
-  std::size_t data_offset = 0;
-
-  [[nodiscard]] std::size_t data_bytes() const { return bytes.size() - data_offset; }
+  std::string data;
 };
 
-std::runtime_error npy_error(const std::filesystem::path& path, const std::string& what) {
-  return std::runtime_error(fmt::format("'{}' is not a usable .npy file: {}", path.string(), what));
+InputError npy_error(const std::filesystem::path& path, const std::string& what) {
+  return InputError(fmt::format("'{}' is not a usable .npy file: {}", path.string(), what));
 }
 
-NpyFile parse_npy(const std::filesystem::path& path) {
+// Reads the header, checks that the file holds exactly the bytes its shape needs (so that nothing
+// larger than that is ever read: a device or a huge file named as theta is refused before any
+// allocation), then reads the data.
+NpyFile parse_npy(const std::filesystem::path& path, std::string_view descr,
+                  std::size_t element_size) {
   const auto fail = [&](const std::string& what) { return npy_error(path, what); };
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw IoError(
+        fmt::format("cannot open '{}': {}", path.string(),
+                    std::filesystem::exists(path, ec) ? "not a regular file" : "no such file"));
+  }
+  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
+  if (ec) throw IoError(fmt::format("cannot open '{}': {}", path.string(), ec.message()));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("cannot open '{}' for reading", path.string()));
-  NpyFile f;
-  f.bytes.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string& bytes = f.bytes;
-  if (bytes.size() < kMagicSize + 4 || bytes.compare(0, kMagicSize, kMagic, kMagicSize) != 0) {
+  if (!in) throw IoError(fmt::format("cannot open '{}' for reading", path.string()));
+  char preamble[12] = {};
+  in.read(preamble, 10);
+  if (in.gcount() != 10 || std::memcmp(preamble, kMagic, kMagicSize) != 0) {
     throw fail("it does not start with the .npy magic string");
   }
-  const auto major = static_cast<unsigned char>(bytes[6]);
-  std::size_t header_len = 0;
-  std::size_t header_start = 0;
-  if (major == 1) {
-    header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
-    header_start = 10;
-  } else if (major == 2 || major == 3) {
-    if (bytes.size() < 12) throw fail("truncated header");
-    for (int b = 3; b >= 0; --b) {
-      header_len = (header_len << 8) | static_cast<unsigned char>(bytes[8 + b]);
-    }
+  const auto major = static_cast<unsigned char>(preamble[6]);
+  const auto minor = static_cast<unsigned char>(preamble[7]);
+  if ((major != 1 && major != 2 && major != 3) || minor != 0) {
+    throw fail(
+        fmt::format("format version {}.{} is not one NumPy writes (1.0, 2.0, 3.0)", major, minor));
+  }
+  std::size_t header_len = static_cast<unsigned char>(preamble[8]) |
+                           (static_cast<std::size_t>(static_cast<unsigned char>(preamble[9])) << 8);
+  std::size_t header_start = 10;
+  if (major >= 2) {
+    in.read(preamble + 10, 2);
+    if (in.gcount() != 2) throw fail("truncated header");
+    header_len |= (static_cast<std::size_t>(static_cast<unsigned char>(preamble[10])) << 16) |
+                  (static_cast<std::size_t>(static_cast<unsigned char>(preamble[11])) << 24);
     header_start = 12;
-  } else {
-    throw fail(fmt::format("format version {} is not supported", major));
   }
-  if (bytes.size() < header_start + header_len) throw fail("truncated header");
-  const std::string header = bytes.substr(header_start, header_len);
-  f.data_offset = header_start + header_len;
-
-  std::smatch match;
-  if (!std::regex_search(header, match, std::regex(R"('descr'\s*:\s*'([^']*)')"))) {
-    throw fail("no 'descr' in the header");
+  if (header_len > detail::kMaxNpyHeader) {
+    throw fail(fmt::format("its header has {} bytes, more than the {} NumPy reads", header_len,
+                           detail::kMaxNpyHeader));
   }
-  f.descr = match[1];
-  if (!std::regex_search(header, match, std::regex(R"('fortran_order'\s*:\s*(True|False))"))) {
-    throw fail("no 'fortran_order' in the header");
+  if (file_size < header_start + header_len) throw fail("truncated header");
+  std::string header(header_len, '\0');
+  in.read(header.data(), static_cast<std::streamsize>(header_len));
+  if (static_cast<std::size_t>(in.gcount()) != header_len) throw fail("truncated header");
+  detail::NpyHeader h;
+  try {
+    h = detail::parse_npy_header(header);
+  } catch (const std::invalid_argument& e) {
+    throw fail(e.what());
   }
-  if (match[1] != "False") throw fail("the array is in Fortran order; C order is required");
-  if (!std::regex_search(header, match, std::regex(R"('shape'\s*:\s*\(([^)]*)\))"))) {
-    throw fail("no 'shape' in the header");
+  if (h.descr != descr) {
+    throw fail(fmt::format("dtype '{}' is not the expected '{}'", h.descr, descr));
   }
-  const std::string shape = match[1];
-  const std::regex number(R"(\d+)");
-  for (auto it = std::sregex_iterator(shape.begin(), shape.end(), number);
-       it != std::sregex_iterator(); ++it) {
-    f.shape.push_back(std::stoull(it->str()));
+  if (h.fortran_order) throw fail("the array is in Fortran order; C order is required");
+  std::size_t elements = 1;
+  for (std::size_t n : h.shape) {
+    if (n != 0 && elements > std::numeric_limits<std::size_t>::max() / element_size / n) {
+      throw fail("its shape holds more bytes than any file can");
+    }
+    elements *= n;
   }
+  const std::uintmax_t data_bytes = file_size - header_start - header_len;
+  if (data_bytes != elements * element_size) {
+    throw fail(fmt::format("its shape needs {} bytes of data, the file holds {}",
+                           elements * element_size, data_bytes));
+  }
+  NpyFile f{std::move(h.descr), std::move(h.shape), std::string(data_bytes, '\0')};
+  in.read(f.data.data(), static_cast<std::streamsize>(data_bytes));
+  if (static_cast<std::uintmax_t>(in.gcount()) != data_bytes) throw fail("truncated data");
   return f;
-}
-
-void check_size(const std::filesystem::path& path, const NpyFile& f, std::size_t elements,
-                std::size_t element_size) {
-  if (f.data_bytes() != elements * element_size) {
-    throw npy_error(path, fmt::format("its shape needs {} bytes of data, the file holds {}",
-                                      elements * element_size, f.data_bytes()));
-  }
 }
 
 }  // namespace
 
 NpyMatrix read_npy(const std::filesystem::path& path) {
-  const NpyFile f = parse_npy(path);
-  if (f.descr != "<f8") {
-    throw npy_error(path, fmt::format("dtype '{}' is not little-endian float64 ('<f8')", f.descr));
-  }
+  const NpyFile f = parse_npy(path, "<f8", sizeof(double));
   if (f.shape.size() != 2)
     throw npy_error(path, fmt::format("it has {} dimensions, not 2", f.shape.size()));
   NpyMatrix m;
   m.rows = f.shape[0];
   m.cols = f.shape[1];
-  check_size(path, f, m.rows * m.cols, sizeof(double));
   m.data.resize(m.rows * m.cols);
-  if (!m.data.empty()) std::memcpy(m.data.data(), f.bytes.data() + f.data_offset, f.data_bytes());
+  if (!m.data.empty()) std::memcpy(m.data.data(), f.data.data(), f.data.size());
   return m;
 }
 
 template <class T>
 std::vector<T> read_npy_vector(const std::filesystem::path& path) {
-  const NpyFile f = parse_npy(path);
-  if (f.descr != npy_descr<T>()) {
-    throw npy_error(path,
-                    fmt::format("dtype '{}' is not the expected '{}'", f.descr, npy_descr<T>()));
-  }
+  const NpyFile f = parse_npy(path, npy_descr<T>(), sizeof(T));
   if (f.shape.size() != 1)
     throw npy_error(path, fmt::format("it has {} dimensions, not 1", f.shape.size()));
-  check_size(path, f, f.shape[0], sizeof(T));
   std::vector<T> v(f.shape[0]);
-  if (!v.empty()) std::memcpy(v.data(), f.bytes.data() + f.data_offset, f.data_bytes());
+  if (!v.empty()) std::memcpy(v.data(), f.data.data(), f.data.size());
   return v;
 }
 
