@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/solver.hpp"
 #include "random_problem.hpp"
 
@@ -145,4 +146,16 @@ TEST_CASE("variants solved side by side give what each gives alone", "[solver][s
     sweeps += together[k].iterations;
   }
   CHECK(reports == sweeps);  // every sweep of every variant reported, none lost to a race
+}
+
+TEST_CASE("a solve whose theta stops being finite fails, never converges", "[solver][numerics]") {
+  // One state, one action, a self-loop rewarded with 1e308: theta overflows in the second sweep.
+  const fuzzyq::TransitionTable huge(1, 1, {0, 1}, {0}, {1.0}, {1e308}, {0});
+  for (Variant v :
+       {Variant::parallel, Variant::serial, Variant::parallel_self, Variant::block_gs}) {
+    INFO(to_string(v));
+    CHECK_THROWS_AS(fuzzyq::solve(huge, v, {0.9, 0.01, 100, 1}), fuzzyq::NumericalFailure);
+  }
+  CHECK_THROWS_WITH(fuzzyq::solve(huge, Variant::parallel, {0.9, 0.01, 100, 1}),
+                    Contains("parallel sweep 2") && Contains("is inf"));
 }

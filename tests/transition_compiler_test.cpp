@@ -79,4 +79,17 @@ TEST_CASE("a malformed transition table is refused", "[compiler]") {
                     Contains("row 0 has reward nan"));
   CHECK_THROWS_WITH(fuzzyq::TransitionTable(2, 1, {0, 1}, {0}, {1.0}, {0.0}, {0}),
                     Contains("sizes disagree"));
+  // Weights are memberships: >= 0, summing to 1 (empty only for a terminal row); flags 0 or 1.
+  CHECK_THROWS_WITH(
+      fuzzyq::TransitionTable(2, 1, {0, 2, 3}, {0, 1, 1}, {1.5, -0.5, 1.0}, {0.0, 0.0}, {0, 0}),
+      Contains("entry 1 has weight -0.5"));
+  CHECK_THROWS_WITH(
+      fuzzyq::TransitionTable(2, 1, {0, 2, 3}, {0, 1, 1}, {1.0, 1.0, 1.0}, {0.0, 0.0}, {0, 0}),
+      Contains("row 0: its weights sum to 2"));
+  CHECK_THROWS_WITH(fuzzyq::TransitionTable(2, 1, {0, 1, 1}, {0}, {1.0}, {0.0, 0.0}, {0, 0}),
+                    Contains("row 1: its weights sum to 0"));
+  CHECK_THROWS_WITH(fuzzyq::TransitionTable(1, 1, {0, 1}, {0}, {1.0}, {0.0}, {2}),
+                    Contains("terminal flag 2 (0 or 1)"));
+  CHECK_NOTHROW(fuzzyq::TransitionTable(2, 1, {0, 1, 1}, {0}, {1.0}, {0.0, 0.0}, {0, 1}));
+  CHECK_NOTHROW(fuzzyq::TransitionTable(1, 1, {0, 2}, {0, 0}, {0.5, 0.5 + 1e-12}, {0.0}, {0}));
 }

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "fuzzyq/errors.hpp"
+
 namespace fuzzyq {
 
 void write_file_atomically(const std::filesystem::path& path,
@@ -16,7 +18,7 @@ void write_file_atomically(const std::filesystem::path& path,
   std::error_code ec;
   const auto status = std::filesystem::symlink_status(path, ec);
   if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
-    throw std::runtime_error(fmt::format(
+    throw IoError(fmt::format(
         "could not write '{}': it exists and is not a regular file, so it is not replaced",
         path.string()));
   }
@@ -27,16 +29,16 @@ void write_file_atomically(const std::filesystem::path& path,
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error(fmt::format("cannot open '{}' for writing", tmp.string()));
+      if (!out) throw IoError(fmt::format("cannot open '{}' for writing", tmp.string()));
       write(out);
       out.flush();
-      if (!out) throw std::runtime_error(fmt::format("writing '{}' failed", tmp.string()));
+      if (!out) throw IoError(fmt::format("writing '{}' failed", tmp.string()));
     }
     std::filesystem::rename(tmp, path);
   } catch (const std::exception& e) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("could not write '{}': {}", path.string(), e.what()));
+    throw IoError(fmt::format("could not write '{}': {}", path.string(), e.what()));
   }
 }
 

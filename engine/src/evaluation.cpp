@@ -20,6 +20,15 @@ std::size_t horizon_for_precision(double epsilon, double gamma, double max_abs_r
   }
   if (gamma == 0.0 || max_abs_reward <= 0.0) return 1;
   const double k = std::log(epsilon * (1.0 - gamma) / max_abs_reward) / std::log(gamma);
+  // Every start simulates this many steps: beyond 10^7 an evaluation of a grid of starts takes
+  // hours, and a trajectory's states no longer fit in memory comfortably.
+  constexpr double kMaxHorizon = 1e7;
+  if (!(k <= kMaxHorizon)) {
+    throw std::invalid_argument(fmt::format(
+        "epsilon = {} and gamma = {} need a horizon of {:.3g} steps, more than the {:.0e} an "
+        "evaluation simulates (raise epsilon or lower gamma)",
+        epsilon, gamma, k, kMaxHorizon));
+  }
   return static_cast<std::size_t>(std::max(1.0, std::ceil(k)));
 }
 

@@ -2,6 +2,7 @@
 #include "fuzzyq/solver.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,9 +13,8 @@
 #include <type_traits>
 #include <utility>
 
-#include <spdlog/spdlog.h>
-
 #include "aligned_buffer.hpp"
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
@@ -207,6 +207,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     while (result.iterations < options.max_iter) {
       const double change = sweep();
       ++result.iterations;
+      if (!std::isfinite(change)) {
+        throw NumericalFailure(fmt::format(
+            "{} sweep {}: ||theta_k - theta_k-1||_inf is {}, so theta is no longer finite (a "
+            "reward or weight that lets it grow without bound?); nothing is reported",
+            to_string(variant), result.iterations, change));
+      }
       result.deltas.push_back(change);
       const bool converged = options.bound > 0.0
                                  ? options.gamma * change / (1.0 - options.gamma) <= options.bound
@@ -229,6 +235,15 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   });
   result.theta.resize(table.rows());
   kernels::from_theta_layout(layout, m, theta.span(), result.theta);
+  // A NaN leaves the sweeps' maximum change untouched (max(d, NaN) is d), so a theta gone NaN
+  // could otherwise stop as converged: the result is checked once, whole.
+  for (std::size_t r = 0; r < result.theta.size(); ++r) {
+    if (!std::isfinite(result.theta[r])) {
+      throw NumericalFailure(
+          fmt::format("{} after {} sweeps: theta entry ({}, {}) is {}; nothing is reported",
+                      to_string(variant), result.iterations, r / m, r % m, result.theta[r]));
+    }
+  }
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

@@ -46,8 +46,11 @@ void validate(const SolverOptions& o) {
   }
   if (o.max_iter < 1)
     throw std::invalid_argument(fmt::format("max_iter = {} must be >= 1", o.max_iter));
-  if (o.threads < 0)
-    throw std::invalid_argument(fmt::format("threads = {} must be >= 0", o.threads));
+  // The bound of thread_arena.hpp: oneTBB fails for arenas of tens of thousands of threads.
+  if (o.threads < 0 || o.threads > 1024) {
+    throw std::invalid_argument(
+        fmt::format("threads = {} is outside 0 to 1024 (0: all cores)", o.threads));
+  }
   if (!(o.bound >= 0.0) || !std::isfinite(o.bound)) {
     throw std::invalid_argument(
         fmt::format("bound = {} must be a finite number >= 0 (0: stop on delta)", o.bound));

@@ -10,9 +10,15 @@
 
 namespace fuzzyq::detail {
 
+// oneTBB fails inside its allocator for arenas of tens of thousands of threads (65,537 crashed);
+// 1024 is more than any one process of this library has cores for.
+inline constexpr int kMaxThreads = 1024;
+
 inline int resolve_threads(int threads) {
-  if (threads < 0)
-    throw std::invalid_argument(fmt::format("threads must be >= 0, got {}", threads));
+  if (threads < 0 || threads > kMaxThreads) {
+    throw std::invalid_argument(
+        fmt::format("threads = {} is outside 0 to {} (0: all cores)", threads, kMaxThreads));
+  }
   return threads == 0 ? tbb::this_task_arena::max_concurrency() : threads;
 }
 

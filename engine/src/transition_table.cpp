@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace fuzzyq {
 
@@ -49,9 +50,29 @@ CsrTable<Weight>::CsrTable(std::size_t states, std::size_t actions,
       throw std::invalid_argument(
           fmt::format("transition table entry {} names state {} of {}", k, col_[k], states_));
     }
-    if (!std::isfinite(static_cast<double>(weight_[k]))) {
+    if (!(static_cast<double>(weight_[k]) >= 0.0) ||
+        !std::isfinite(static_cast<double>(weight_[k]))) {
+      throw std::invalid_argument(fmt::format(
+          "transition table entry {} has weight {} (weights are memberships: finite, >= 0)", k,
+          weight_[k]));
+    }
+  }
+  // Each row's weights are the memberships of its next state, which sum to 1 (eq. 3); a terminal
+  // row may also have none. The tolerance covers the rounding of the products and of float weights.
+  const double tolerance = std::is_same_v<Weight, float> ? 1e-5 : 1e-9;
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (terminal_[r] > 1) {
       throw std::invalid_argument(
-          fmt::format("transition table entry {} has weight {}", k, weight_[k]));
+          fmt::format("transition table row {} has terminal flag {} (0 or 1)", r, terminal_[r]));
+    }
+    double sum = 0.0;
+    for (std::uint64_t k = row_ptr_[r]; k < row_ptr_[r + 1]; ++k)
+      sum += static_cast<double>(weight_[k]);
+    const bool empty_terminal = terminal_[r] == 1 && row_ptr_[r] == row_ptr_[r + 1];
+    if (!empty_terminal && std::abs(sum - 1.0) > tolerance) {
+      throw std::invalid_argument(
+          fmt::format("transition table row {}: its weights sum to {:.17g}, not 1 (to within {:g})",
+                      r, sum, tolerance));
     }
   }
 }

@@ -5,6 +5,7 @@
 #include "fuzzyq/action_grid.hpp"
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/compiled_model.hpp"
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/evaluation.hpp"
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/linear_system.hpp"

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fuzzyq/atomic_file.hpp"
+#include "fuzzyq/errors.hpp"
 
 namespace fuzzyq::detail {
 
@@ -57,9 +58,9 @@ void compare_identity(const nlohmann::json& doc, const Problem& problem, const s
   const nlohmann::json now = problem_identity(problem);
   const auto differs = [&](const std::string& what, const nlohmann::json& saved,
                            const nlohmann::json& here) {
-    return std::invalid_argument(fmt::format("'{}': its {} is {}, but problem '{}' has {}", file,
-                                             what, saved.dump().substr(0, 120), problem.name,
-                                             here.dump().substr(0, 120)));
+    return InputError(fmt::format("'{}': its {} is {}, but problem '{}' has {}", file, what,
+                                  saved.dump().substr(0, 120), problem.name,
+                                  here.dump().substr(0, 120)));
   };
   const nlohmann::json& model = doc.at("model");
   if (model.at("name") != now["model"]["name"]) {
@@ -70,7 +71,7 @@ void compare_identity(const nlohmann::json& doc, const Problem& problem, const s
   const nlohmann::json& params = now["model"]["parameters"];
   for (const auto& [name, value] : params.items()) {
     if (!saved_params.contains(name) || saved_params.at(name) != value) {
-      throw std::invalid_argument(
+      throw InputError(
           fmt::format("'{}': model parameter '{}' is {} there but {} in problem '{}'", file, name,
                       saved_params.contains(name) ? saved_params.at(name).dump() : "missing",
                       value.dump(), problem.name));
@@ -78,9 +79,8 @@ void compare_identity(const nlohmann::json& doc, const Problem& problem, const s
   }
   for (const auto& [name, value] : saved_params.items()) {
     if (!params.contains(name)) {
-      throw std::invalid_argument(
-          fmt::format("'{}': model parameter '{}' = {} is unknown to problem '{}'", file, name,
-                      value.dump(), problem.name));
+      throw InputError(fmt::format("'{}': model parameter '{}' = {} is unknown to problem '{}'",
+                                   file, name, value.dump(), problem.name));
     }
   }
   if (model.at("definition") != now["model"]["definition"]) {
@@ -99,18 +99,18 @@ void check_identity(const nlohmann::json& doc, const Problem& problem, const std
   try {
     compare_identity(doc, problem, file);
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("'{}': the problem's identity is missing or damaged ({})", file, e.what()));
   }
 }
 
 nlohmann::json read_json_file(const std::string& file) {
   std::ifstream in(file);
-  if (!in) throw std::invalid_argument(fmt::format("cannot open '{}'", file));
+  if (!in) throw IoError(fmt::format("cannot open '{}'", file));
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(fmt::format("'{}' is not valid JSON ({})", file, e.what()));
+    throw InputError(fmt::format("'{}' is not valid JSON ({})", file, e.what()));
   }
 }
 
@@ -119,9 +119,9 @@ void merge_json(nlohmann::json& doc, std::string_view extra) {
   try {
     e = nlohmann::json::parse(extra);
   } catch (const nlohmann::json::exception& ex) {
-    throw std::invalid_argument(fmt::format("extra metadata is not valid JSON ({})", ex.what()));
+    throw InputError(fmt::format("extra metadata is not valid JSON ({})", ex.what()));
   }
-  if (!e.is_object()) throw std::invalid_argument("extra metadata is not a JSON object");
+  if (!e.is_object()) throw InputError("extra metadata is not a JSON object");
   doc.update(e);
 }
 

@@ -2,9 +2,11 @@
 #include "fuzzyq/solution_files.hpp"
 
 #include <fmt/format.h>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
 #include "fuzzyq/version.hpp"
 #include "problem_identity.hpp"
@@ -42,7 +44,7 @@ StopReason parse_stop_reason(const std::string& text) {
        {StopReason::converged, StopReason::max_iterations, StopReason::stopped_by_observer}) {
     if (to_string(r) == text) return r;
   }
-  throw std::invalid_argument(fmt::format("unknown stop_reason '{}'", text));
+  throw InputError(fmt::format("unknown stop_reason '{}'", text));
 }
 
 SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Problem& problem) {
@@ -61,8 +63,7 @@ SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Pro
   r.iterations = v.at("iterations").get<int>();
   r.deltas = v.at("deltas").get<std::vector<double>>();
   if (r.deltas.size() != static_cast<std::size_t>(r.iterations)) {
-    throw std::invalid_argument(
-        fmt::format("{} deltas for {} iterations", r.deltas.size(), r.iterations));
+    throw InputError(fmt::format("{} deltas for {} iterations", r.deltas.size(), r.iterations));
   }
   r.stop_reason = parse_stop_reason(v.at("stop_reason").get<std::string>());
   r.seconds = v.at("seconds").at("solve").get<double>();
@@ -111,14 +112,14 @@ namespace {
 nlohmann::json read_results(const std::string& file) {
   nlohmann::json doc = detail::read_json_file(file);
   if (!doc.is_object() || !doc.contains("format") || doc.at("format") != kSolutionFormat) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("'{}': format is {}, not '{}'", file,
                     doc.is_object() && doc.contains("format") ? doc.at("format").dump() : "missing",
                     kSolutionFormat));
   }
   const nlohmann::json& v = doc.at("format_version");
   if (!v.is_number_integer() || v.get<int>() != kSolutionFormatVersion) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("'{}': format_version {} is not supported (this fuzzyq reads version {})", file,
                     v.dump(), kSolutionFormatVersion));
   }
@@ -134,7 +135,7 @@ std::string recorded_problem_file(const std::filesystem::path& dir) {
     const nlohmann::json& p = doc.at("problem_file");
     return p.is_null() ? std::string() : p.get<std::string>();
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(fmt::format("'{}': problem_file: {}", file, e.what()));
+    throw InputError(fmt::format("'{}': problem_file: {}", file, e.what()));
   }
 }
 
@@ -143,7 +144,7 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
   const std::string file = (dir / "results.json").string();
   const nlohmann::json doc = read_results(file);
   const auto bad = [&](const std::string& what) {
-    return std::invalid_argument(fmt::format("solution '{}': {}", file, what));
+    return InputError(fmt::format("solution '{}': {}", file, what));
   };
   detail::check_identity(doc, problem, file);
   try {
@@ -178,6 +179,12 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
           throw bad(fmt::format("'{}' has shape ({}, {}) but the problem needs ({}, {})",
                                 (dir / theta_file).string(), m.rows, m.cols, r.states, r.actions));
         }
+        for (std::size_t k = 0; k < m.data.size(); ++k) {
+          if (!std::isfinite(m.data[k])) {
+            throw bad(fmt::format("'{}': entry ({}, {}) is {}", (dir / theta_file).string(),
+                                  k / m.cols, k % m.cols, m.data[k]));
+          }
+        }
         r.theta = m.data;
         s.chosen = s.results.size();
       }
@@ -189,6 +196,8 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
   } catch (const std::invalid_argument& e) {
     if (std::string_view(e.what()).starts_with("solution '")) throw;
     throw bad(e.what());
+  } catch (const IoError& e) {
+    throw IoError(e.what());
   } catch (const std::runtime_error& e) {
     throw bad(e.what());
   }

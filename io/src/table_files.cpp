@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
 #include "fuzzyq/version.hpp"
 #include "problem_identity.hpp"
@@ -61,7 +62,7 @@ void write_table(const std::filesystem::path& dir, const Problem& problem,
 CompiledModel read_table(const std::filesystem::path& dir, const Problem& problem) {
   const std::string file = (dir / "table.json").string();
   const auto bad = [&](const std::string& what) {
-    return std::invalid_argument(fmt::format("table '{}': {}", file, what));
+    return InputError(fmt::format("table '{}': {}", file, what));
   };
   const nlohmann::json doc = detail::read_json_file(file);
   if (!doc.is_object() || !doc.contains("format") || doc.at("format") != kTableFormat ||
@@ -114,6 +115,8 @@ CompiledModel read_table(const std::filesystem::path& dir, const Problem& proble
   } catch (const std::invalid_argument& e) {
     if (std::string_view(e.what()).starts_with("table '")) throw;
     throw bad(e.what());
+  } catch (const IoError& e) {
+    throw IoError(e.what());
   } catch (const std::runtime_error& e) {
     throw bad(e.what());
   }

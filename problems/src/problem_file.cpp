@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/problems/expression_model.hpp"
 #include "fuzzyq/problems/registry.hpp"
 
@@ -29,13 +30,13 @@ class Reader {
  public:
   explicit Reader(std::string origin) : origin_(std::move(origin)) {}
 
-  [[nodiscard]] std::invalid_argument error(const toml::node* node, const std::string& key,
-                                            const std::string& what) const {
+  [[nodiscard]] InputError error(const toml::node* node, const std::string& key,
+                                 const std::string& what) const {
     const std::string where =
         node != nullptr && node->source().begin.line > 0
             ? fmt::format("problem file '{}', line {}", origin_, node->source().begin.line)
             : fmt::format("problem file '{}'", origin_);
-    return std::invalid_argument(fmt::format("{}: {}: {}", where, key, what));
+    return InputError(fmt::format("{}: {}: {}", where, key, what));
   }
 
   // Refuses any key of `table` not in `allowed`.
@@ -336,7 +337,23 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
 
 }  // namespace
 
+namespace {
+ProblemDefinition parse_problem_text(std::string_view text, const std::string& origin);
+}  // namespace
+
 ProblemDefinition parse_problem_file(std::string_view text, const std::string& origin) {
+  try {
+    return parse_problem_text(text, origin);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    // Whatever a model's factory or a check below the reader refuses is still this file's fault.
+    throw InputError(fmt::format("problem file '{}': {}", origin, e.what()));
+  }
+}
+
+namespace {
+ProblemDefinition parse_problem_text(std::string_view text, const std::string& origin) {
   const Reader r(origin);
   toml::table root;
   try {
@@ -543,10 +560,11 @@ ProblemDefinition parse_problem_file(std::string_view text, const std::string& o
   }
   return def;
 }
+}  // namespace
 
 ProblemDefinition load_problem_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(fmt::format("cannot open problem file '{}'", path.string()));
+  if (!in) throw IoError(fmt::format("cannot open problem file '{}'", path.string()));
   std::ostringstream text;
   text << in.rdbuf();
   return parse_problem_file(text.str(), path.string());

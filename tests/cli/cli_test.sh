@@ -233,16 +233,54 @@ PY
     expect_error "--warm-start 'warm' is a solution of model 'navigation-uniform', not of this problem's 'car-on-hill'" \
       solve --problem car-on-hill --warm-start warm --out out ;;
   bad_problem_file)
-    # A mistake in a file: exit 2, the file, line, key and value named, nothing written.
+    # A mistake in a file: exit 3 (invalid input), the file, line, key and value named, nothing
+    # written.
     sed 's/values = \[-4, 4\]/values = [-4, "four"]/' "$problems/car-on-hill.toml" > bad.toml
     expect_error "problem file 'bad.toml', line [0-9]+: action\[0\]\.values\[1\]: expected a number, got 'four'" \
       solve --problem-file bad.toml --out out
     status=0
     "$fuzzyq" solve --problem-file bad.toml --out out 2>/dev/null || status=$?
-    [ "$status" -eq 2 ] || fail "a bad problem file exits $status, not 2"
+    [ "$status" -eq 3 ] || fail "a bad problem file exits $status, not 3"
     expect_error "cannot open problem file 'missing.toml'" solve --problem-file missing.toml --out out
     expect_error "excludes --problem|--problem-file excludes" \
       solve --problem car-on-hill --problem-file "$problems/car-on-hill.toml" --out out ;;
+  exit_statuses)
+    # Each kind of failure has its own status (README): 2 bad usage, 3 invalid input, 4 numerical
+    # failure, 5 I/O; each names the value, and none leaves output behind.
+    expect_status() {
+      local want=$1 regex=$2
+      shift 2
+      local status=0
+      "$fuzzyq" "$@" >/dev/null 2>stderr.txt || status=$?
+      [ "$status" -eq "$want" ] || fail "exit $status, not $want, for: $* ($(cat stderr.txt))"
+      grep -Eq -- "$regex" stderr.txt || fail "stderr does not match /$regex/: $(cat stderr.txt)"
+      if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "output left behind: $(ls out)"; fi
+    }
+    expect_status 2 "threads = 5000 is outside 0 to 1024" solve --threads 5000 --out out
+    expect_status 2 "--grid is empty" solve --grid '' --out out
+    expect_status 2 "is the root directory" solve --out /
+    expect_status 2 "--gamma nan is outside" simulate --problem navigation-uniform --gamma nan \
+      --theta missing.npy --x0=0,0,0,0
+    solve_small
+    "$python" -c "
+import numpy as np
+t = np.load('solved/theta-serial.npy'); t[3, 4] = np.nan; np.save('nan.npy', t)"
+    expect_status 3 "entry \(3, 4\) is nan" evaluate --problem navigation-uniform --theta nan.npy
+    expect_status 2 "--gamma nan is outside" evaluate --problem navigation-uniform \
+      --theta solved/theta-serial.npy --gamma nan
+    expect_status 2 "need a horizon of" evaluate --problem navigation-uniform \
+      --theta solved/theta-serial.npy --gamma 0.9999999
+    "$fuzzyq" --quiet compile --layout csr --out table
+    "$python" -c "
+import numpy as np
+w = np.load('table/weight.npy'); np.save('table/weight.npy', 2 * w)"
+    expect_status 3 "weights sum to 2" solve --table table --out out
+    cp "$problems/../tests/data/walk.toml" walk.toml
+    sed 's/^reward = .*/reward = "1e308"/; s/^max_abs_reward = 1/max_abs_reward = 1e308/' walk.toml \
+      > huge.toml
+    expect_status 4 "theta is no longer finite" solve --problem-file huge.toml --variant parallel \
+      --out out
+    expect_status 5 "fuzzyq-out" solve --out /proc/fuzzyq-out ;;
   serial_order)
     "$fuzzyq" --quiet solve --problem car-on-hill --variant serial --serial-order matlab --out m | tee table.txt
     grep -Eq '^iterations +28$' table.txt || fail "the MATLAB order's count changed"

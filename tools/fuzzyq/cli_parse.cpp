@@ -2,10 +2,84 @@
 #include "cli_parse.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <ios>
+
+#include "fuzzyq/errors.hpp"
 
 namespace fuzzyq::cli {
+
+int exit_status(const std::exception& e) noexcept {
+  if (dynamic_cast<const UsageError*>(&e) != nullptr) return kExitUsage;
+  if (dynamic_cast<const InputError*>(&e) != nullptr) return kExitInput;
+  if (dynamic_cast<const NumericalFailure*>(&e) != nullptr) return kExitNumerical;
+  if (dynamic_cast<const IoError*>(&e) != nullptr) return kExitIo;
+  if (dynamic_cast<const std::filesystem::filesystem_error*>(&e) != nullptr) return kExitIo;
+  if (dynamic_cast<const std::ios_base::failure*>(&e) != nullptr) return kExitIo;
+  // A value the library refused that no command checked first: still a bad value given.
+  if (dynamic_cast<const std::invalid_argument*>(&e) != nullptr) return kExitUsage;
+  return kExitInternal;
+}
+
+void check_output_dir(const std::filesystem::path& dir, const std::string& flag) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) throw UsageError(fmt::format("{} is empty", flag));
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(dir, ec).lexically_normal();
+  if (ec) throw IoError(fmt::format("{} '{}': {}", flag, dir.string(), ec.message()));
+  if (absolute == absolute.root_path()) {
+    throw UsageError(fmt::format("{} '{}' is the root directory: give a directory of its own", flag,
+                                 dir.string()));
+  }
+  // The directory, or the nearest ancestor that exists (the rest is created when writing): it must
+  // be a directory this process may create files in. Nothing is created here, so that a command
+  // refused later leaves no trace.
+  fs::path existing = absolute;
+  while (!fs::exists(existing, ec) && existing.has_parent_path() &&
+         existing != existing.root_path())
+    existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec)) {
+    throw UsageError(fmt::format("{} '{}': '{}' exists and is not a directory", flag, dir.string(),
+                                 existing.string()));
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+    throw IoError(fmt::format("{} '{}': cannot write in '{}' ({})", flag, dir.string(),
+                              existing.string(), std::strerror(errno)));
+  }
+}
+
+CLI::Validator non_empty(const std::string& flag) {
+  return CLI::Validator(
+      [flag](std::string& value) {
+        return value.empty() ? fmt::format("{} is empty: give a value or leave it out", flag)
+                             : std::string();
+      },
+      "", "non-empty");
+}
+
+void rethrow_in(const std::string& context) {
+  const auto text = [&](const std::exception& e) {
+    return context.empty() ? std::string(e.what()) : fmt::format("{}: {}", context, e.what());
+  };
+  try {
+    throw;
+  } catch (const InputError& e) {
+    throw InputError(text(e));
+  } catch (const IoError& e) {
+    throw IoError(text(e));
+  } catch (const NumericalFailure& e) {
+    throw NumericalFailure(text(e));
+  } catch (const UsageError& e) {
+    throw UsageError(text(e));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(text(e));
+  }
+}
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& flag,
                                   std::size_t expected) {

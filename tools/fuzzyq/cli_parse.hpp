@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstddef>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,6 +16,26 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The exit statuses (README): 0 done, 1 an internal error, 2 bad usage (UsageError), 3 invalid
+// input (fuzzyq::InputError), 4 a numerical failure (fuzzyq::NumericalFailure), 5 an I/O failure
+// (fuzzyq::IoError).
+enum ExitStatus : int {
+  kExitOk = 0,
+  kExitInternal = 1,
+  kExitUsage = 2,
+  kExitInput = 3,
+  kExitNumerical = 4,
+  kExitIo = 5,
+};
+
+// The status for an exception caught by main().
+[[nodiscard]] int exit_status(const std::exception& e) noexcept;
+
+// Inside a catch block: the exception being handled again, its message prefixed with `context`
+// (an option such as "--theta", or nothing), and of the same kind, so that it keeps its exit
+// status; a plain std::invalid_argument (a value the library refused) becomes a UsageError.
+[[noreturn]] void rethrow_in(const std::string& context);
+
 // "1,-2.5,0,0" -> {1, -2.5, 0, 0}; with expected > 0 the count must match. Errors name the flag,
 // the text and the offending component.
 [[nodiscard]] std::vector<double> parse_numbers(const std::string& text, const std::string& flag,
@@ -23,5 +45,13 @@ class UsageError : public std::runtime_error {
 [[nodiscard]] std::vector<std::size_t> parse_counts(const std::string& text,
                                                     const std::string& flag, std::size_t expected,
                                                     std::size_t minimum);
+
+// Checks before any work that `dir` (the value of `flag`) can receive a command's output: not
+// empty, not the root, not an existing file; created if missing, and a probe file written and
+// removed in it. UsageError for the first three, fuzzyq::IoError when it cannot be written.
+void check_output_dir(const std::filesystem::path& dir, const std::string& flag);
+
+// A CLI11 check that refuses an empty value (`--grid ''` would otherwise mean "not given").
+[[nodiscard]] CLI::Validator non_empty(const std::string& flag);
 
 }  // namespace fuzzyq::cli

@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli_parse.hpp"
 #include "fuzzyq/table_files.hpp"
 #include "problem_args.hpp"
 
@@ -21,6 +22,7 @@ struct CompileArgs {
 };
 
 void run_compile(const CompileArgs& args) {
+  check_output_dir(args.out, "--out");
   const ProblemDefinition def = resolve_problem(args.problem.choice);
   const CompileOptions options = compile_options(args.problem, args.threads);
   const auto start = std::chrono::steady_clock::now();

@@ -60,7 +60,9 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
 void run_evaluate(const EvaluateArgs& args) {
   if (!(args.epsilon > 0.0))
     throw UsageError(fmt::format("--epsilon {} must be positive", args.epsilon));
-  if (args.threads < 0) throw UsageError(fmt::format("--threads {} must be >= 0", args.threads));
+  if (args.threads < 0 || args.threads > 1024) {
+    throw UsageError(fmt::format("--threads {} is outside 0 to 1024 (0: all cores)", args.threads));
+  }
   if (args.policy != "both" && args.policy != "crisp" && args.policy != "interpolated") {
     throw UsageError(
         fmt::format("--policy '{}' is not one of crisp, interpolated, both", args.policy));
@@ -70,6 +72,11 @@ void run_evaluate(const EvaluateArgs& args) {
   const double gamma = args.gamma.value_or(source.definition.options.gamma);
   if (!(gamma >= 0.0 && gamma < 1.0))
     throw UsageError(fmt::format("--gamma {} is outside [0, 1)", gamma));
+  try {
+    (void)horizon_for_precision(args.epsilon, gamma, problem.model->max_abs_reward());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("--epsilon/--gamma: {}", e.what()));
+  }
 
   std::vector<std::vector<double>> starts;
   for (const std::string& text : args.x0) {
@@ -130,7 +137,8 @@ void add_evaluate_command(CLI::App& app) {
   add_policy_source_options(*cmd, args->source);
   cmd->add_option("--starts-grid", args->starts_grid,
                   "Starts evenly spaced over the state bounds, a count per dimension (1: the "
-                  "middle; default 5 each)");
+                  "middle; default 5 each)")
+      ->check(non_empty("--starts-grid"));
   cmd->add_option("--x0", args->x0,
                   "Explicit starts instead of the grid, components comma-separated in the "
                   "problem's order");

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // fuzzyq: the command line over libfuzzyq. Subcommands are added by their own files; this one only
 // parses, sets up logging and turns exceptions into one clear line and an exit status
-// (2: bad usage, 1: a failure while working).
+// (cli_parse.hpp: 2 bad usage, 3 invalid input, 4 numerical failure, 5 I/O, 1 anything else).
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <exception>
@@ -37,13 +37,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // CLI11 prints the message (or the help) and has its own codes; ours are 0 and 2.
-    return app.exit(e) == 0 ? 0 : 2;
-  } catch (const fuzzyq::cli::UsageError& e) {
-    fmt::print(stderr, "fuzzyq: error: {}\n", e.what());
-    return 2;
+    return app.exit(e) == 0 ? fuzzyq::cli::kExitOk : fuzzyq::cli::kExitUsage;
   } catch (const std::exception& e) {
     fmt::print(stderr, "fuzzyq: error: {}\n", e.what());
-    return 1;
+    return fuzzyq::cli::exit_status(e);
   }
   return 0;
 }

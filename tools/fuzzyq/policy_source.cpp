@@ -2,8 +2,10 @@
 #include "policy_source.hpp"
 
 #include <fmt/format.h>
+#include <cmath>
 
 #include "cli_parse.hpp"
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
 
 namespace fuzzyq::cli {
@@ -31,22 +33,28 @@ PolicySource load_policy_source(const PolicySourceArgs& args) {
       def.options = s.result().options;
       std::vector<double> theta = std::move(s.results.at(s.chosen).theta);
       return {std::move(def), std::move(theta), std::move(s)};
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
+    } catch (const std::exception&) {
+      rethrow_in("--solution");
     }
   }
   ProblemDefinition def = resolve_problem(args.choice);
   NpyMatrix m;
   try {
     m = read_npy(args.theta);
-  } catch (const std::exception& e) {
-    throw UsageError(fmt::format("--theta: {}", e.what()));
+  } catch (const std::exception&) {
+    rethrow_in("--theta");
   }
   const Problem& p = def.problem;
   if (m.rows != p.partition.size() || m.cols != p.actions.size()) {
-    throw UsageError(fmt::format("--theta '{}' has shape ({}, {}) but problem '{}' needs ({}, {})",
+    throw InputError(fmt::format("--theta '{}' has shape ({}, {}) but problem '{}' needs ({}, {})",
                                  args.theta.string(), m.rows, m.cols, p.name, p.partition.size(),
                                  p.actions.size()));
+  }
+  for (std::size_t k = 0; k < m.data.size(); ++k) {
+    if (!std::isfinite(m.data[k])) {
+      throw InputError(fmt::format("--theta '{}': entry ({}, {}) is {}", args.theta.string(),
+                                   k / m.cols, k % m.cols, m.data[k]));
+    }
   }
   return {std::move(def), std::move(m.data), std::nullopt};
 }

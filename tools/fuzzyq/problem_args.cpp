@@ -23,7 +23,8 @@ void add_problem_choice(CLI::App& cmd, ProblemChoice& args) {
       ->excludes(name);
   cmd.add_option("--grid", args.grid,
                  "Replace the centers with N evenly spaced ones per state dimension, e.g. "
-                 "41,41,21,21");
+                 "41,41,21,21")
+      ->check(non_empty("--grid"));
 }
 
 ProblemDefinition read_problem_file(const std::filesystem::path& path) {
@@ -44,8 +45,8 @@ ProblemDefinition read_problem_file(const std::filesystem::path& path) {
       return parse_problem_file(text, path.string() + " (its problem_file)");
     }
     return load_problem_file(path);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+  } catch (const std::exception&) {
+    rethrow_in("");
   }
 }
 

@@ -69,8 +69,15 @@ void run_simulate(const SimulateArgs& args) {
     starts.push_back(parse_numbers(text, "--x0", problem.model->state_dim()));
   }
   const std::unique_ptr<Policy> policy = make_policy(args.policy, problem, source.theta);
-  const auto steps =
-      static_cast<std::size_t>(std::llround(args.seconds / problem.model->sample_time()));
+  // A trajectory is kept whole (and written to the CSV): 10^7 steps is about a gigabyte of text.
+  constexpr double kMaxSteps = 1e7;
+  const double step_count = args.seconds / problem.model->sample_time();
+  if (!(step_count <= kMaxSteps)) {
+    throw UsageError(
+        fmt::format("--seconds {} is {:.3g} steps of {} s; at most {:.0e} are simulated",
+                    args.seconds, step_count, problem.model->sample_time(), kMaxSteps));
+  }
+  const auto steps = static_cast<std::size_t>(std::llround(step_count));
 
   std::vector<Trajectory> runs;
   for (const auto& x0 : starts) {

@@ -101,8 +101,8 @@ WarmStart warm_from_solution(const Problem& problem, const std::filesystem::path
     w.record = {{"solution", dir.string()},
                 {"variant", std::string(to_string(s.result().variant))}};
     return w;
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(fmt::format("--warm-start: {}", e.what()));
+  } catch (const std::exception&) {
+    rethrow_in("--warm-start");
   }
 }
 
@@ -183,6 +183,7 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
 }
 
 void run_solve(const SolveArgs& args) {
+  check_output_dir(args.out, "--out");  // before minutes of work, not after
   const std::vector<Variant> variants = chosen_variants(args.variant);
   ProblemDefinition def = resolve_problem(args.problem.choice);
   def.options = solver_options(args, def);
@@ -202,8 +203,8 @@ void run_solve(const SolveArgs& args) {
     if (args.table.empty()) return compile_model(problem, compile_opts);
     try {
       return read_table(args.table, problem);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
+    } catch (const std::exception&) {
+      rethrow_in("--table");
     }
   }();
   if (!args.table.empty()) spdlog::info("loaded the compiled model from {}", args.table.string());
@@ -302,7 +303,8 @@ void add_solve_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--warm-grid", args->warm_grid,
                   "Solve this coarser grid first (e.g. 21,21,11,11) and start from its theta, "
-                  "interpolated onto the centers");
+                  "interpolated onto the centers")
+      ->check(non_empty("--warm-grid"));
   cmd->add_option("--warm-start", args->warm_start,
                   "Start from a saved solution of the same model and actions on any grid, "
                   "interpolated onto the centers");

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// The library's error classes, so that a caller (and the command line's exit status) can tell a
+// bad input from a failing disk or a solve gone non-finite. Each is-a standard exception, so code
+// that catches std::invalid_argument or std::runtime_error keeps working. Messages name the value
+// and where it came from (the file and key, or the option).
+#include <stdexcept>
+
+namespace fuzzyq {
+
+// A file's contents or a value that is not valid input: a malformed .npy, a table whose weights do
+// not sum to 1, a results.json of another problem, a theta with a NaN.
+class InputError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// Reading or writing failed: a missing or unreadable file, an unwritable directory, a full disk.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The iteration produced a value that is not finite (a table or start that lets theta grow
+// without bound): the solve stops instead of reporting garbage as converged.
+class NumericalFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace fuzzyq
