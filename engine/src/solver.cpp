@@ -84,6 +84,16 @@ std::vector<std::int32_t> first_fastest(const std::vector<std::size_t>& counts) 
   return order;
 }
 
+// 2^d x M for a stencil table: the multiply-adds of one row.
+template <class View>
+std::size_t view_terms(const View& view, std::size_t actions) {
+  if constexpr (std::is_same_v<View, kernels::StencilView>) {
+    return (std::size_t{1} << view.dims) * actions;
+  } else {
+    return 0;
+  }
+}
+
 template <class Table>
 SolveResult solve_table(const Table& table, Variant variant, const SolverOptions& options,
                         const IterationObserver& observer, const GridShape* shape,
@@ -127,12 +137,14 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
         "sweep order cells needs the stencil layout; this table is CSR (compile with --layout "
         "stencil or auto)");
   }
-  // Measured in docs/PERFORMANCE.md (issue 13): cells are faster from 5 actions on, slower below,
-  // where a cell holds too few rows to fill a vector.
-  constexpr std::size_t kCellsFromActions = 5;
-  const bool cells = kStencil && jacobi &&
-                     (options.sweep_order == SweepOrder::cells ||
-                      (options.sweep_order == SweepOrder::automatic && m >= kCellsFromActions));
+  // Measured over the shapes in docs/PERFORMANCE.md (issue 13): cells are faster wherever a row
+  // has 16 corner x action terms or more, slower below (2-D with 2 or 3 actions), where a group's
+  // fixed work is spread over too little arithmetic.
+  constexpr std::size_t kCellsFromTerms = 16;
+  const bool cells =
+      kStencil && jacobi &&
+      (options.sweep_order == SweepOrder::cells ||
+       (options.sweep_order == SweepOrder::automatic && view_terms(view, m) >= kCellsFromTerms));
 
   SolveResult result;
   result.variant = variant;

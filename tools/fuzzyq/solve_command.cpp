@@ -297,8 +297,9 @@ void add_solve_command(CLI::App& app) {
                   "dimension fastest, as the toolbox)")
       ->capture_default_str();
   cmd->add_option("--sweep-order", args->sweep_order,
-                  "How the parallel variants store the table's rows: auto (cells from 5 actions "
-                  "on), rows (row order) or cells (grouped by the cell of the next state; stencil "
+                  "How the parallel variants store the table's rows: auto (cells from 16 corner x "
+                  "action terms per row), rows (row order) or cells (grouped by the cell of the "
+                  "next state; stencil "
                   "layout)")
       ->capture_default_str();
   cmd->add_option("--warm-grid", args->warm_grid,

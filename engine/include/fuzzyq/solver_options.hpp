@@ -21,7 +21,7 @@ enum class SerialOrder {
 // reference twins do, rows with the row-order bodies (split9 for 9 actions sums in another order).
 // The Gauss-Seidel variants and CSR tables always sweep in row order.
 enum class SweepOrder {
-  automatic,  // cells where they measured faster (5 actions or more), else rows
+  automatic,  // cells where they measured faster (2^d x M >= 16 terms per row), else rows
   rows,       // the table's own row order
   cells,      // rows grouped by the grid cell of their next state (kernels/cell_table.hpp)
 };
