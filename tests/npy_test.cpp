@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/npy.hpp"
@@ -74,6 +75,52 @@ TEST_CASE("an atomic write never replaces what is not a regular file", "[io]") {
   std::filesystem::create_directories(dir);
   CHECK_THROWS_WITH(write(dir), Contains("is not a regular file"));
   CHECK(std::filesystem::is_directory(dir));
+}
+
+TEST_CASE("a directory is replaced as a whole, or not at all", "[io][artifact]") {
+  using Catch::Matchers::Contains;
+  const fs::path parent = scratch("replace");
+  fs::remove_all(parent);
+  fs::create_directories(parent);
+  const fs::path dir = parent / "out";
+  const auto ours = [](const fs::path& d) { return fs::exists(d / "marker"); };
+  const auto write = [](const fs::path& d, const std::string& name) {
+    std::ofstream(d / "marker") << "m";
+    std::ofstream(d / name) << name;
+  };
+  const auto names = [&] {
+    std::set<std::string> n;
+    for (const auto& e : fs::directory_iterator(parent)) n.insert(e.path().filename().string());
+    return n;
+  };
+  fuzzyq::replace_directory(dir, ours, [&](const fs::path& d) { write(d, "old"); });
+  fuzzyq::replace_directory(dir, ours, [&](const fs::path& d) { write(d, "new"); });
+  // The new contents only (no file of the old survives), and no temporary beside it.
+  CHECK(fs::exists(dir / "new"));
+  CHECK_FALSE(fs::exists(dir / "old"));
+  CHECK(names() == std::set<std::string>{"out"});
+  // A failing fill leaves the old directory as it was, and no temporary.
+  CHECK_THROWS_WITH(fuzzyq::replace_directory(dir, ours,
+                                              [&](const fs::path& d) {
+                                                write(d, "half");
+                                                throw std::runtime_error("disk full");
+                                              }),
+                    Contains("disk full"));
+  CHECK(fs::exists(dir / "new"));
+  CHECK_FALSE(fs::exists(dir / "half"));
+  CHECK(names() == std::set<std::string>{"out"});
+  // A temporary of a process that is gone (a killed run) is cleaned up by the next replacement;
+  // pid 2^22 + 1 is above Linux's pid limit, so it never runs.
+  fs::create_directories(parent / ".out.fuzzyq-tmp.4194305.0");
+  fuzzyq::replace_directory(dir, ours, [&](const fs::path& d) { write(d, "third"); });
+  CHECK(names() == std::set<std::string>{"out"});
+  // A directory that is not a previous output is never replaced.
+  const fs::path mine = parent / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "thesis.tex") << "years of work";
+  CHECK_THROWS_WITH(fuzzyq::replace_directory(mine, ours, [&](const fs::path&) {}),
+                    Contains("not a previous output"));
+  CHECK(fs::exists(mine / "thesis.tex"));
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
 #include "fuzzyq/version.hpp"
@@ -77,7 +78,21 @@ SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Pro
 
 void save_solution(const std::filesystem::path& dir, const Problem& problem,
                    const std::vector<SolveResult>& results, const std::string& problem_file,
-                   std::string_view extra_json) {
+                   std::string_view extra_json,
+                   const std::function<void(const std::filesystem::path&)>& also) {
+  if (results.empty()) throw std::invalid_argument("save_solution: no results to save");
+  replace_directory(
+      dir,
+      [](const std::filesystem::path& d) { return std::filesystem::exists(d / "results.json"); },
+      [&](const std::filesystem::path& tmp) {
+        write_solution_files(tmp, problem, results, problem_file, extra_json);
+        if (also) also(tmp);
+      });
+}
+
+void write_solution_files(const std::filesystem::path& dir, const Problem& problem,
+                          const std::vector<SolveResult>& results, const std::string& problem_file,
+                          std::string_view extra_json) {
   if (results.empty()) throw std::invalid_argument("save_solution: no results to save");
   nlohmann::json doc = detail::problem_identity(problem);
   doc["format"] = kSolutionFormat;

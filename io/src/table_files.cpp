@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
 #include "fuzzyq/version.hpp"
@@ -22,8 +23,18 @@ void write_array(const std::filesystem::path& dir, const char* name, const std::
 }
 }  // namespace
 
-void write_table(const std::filesystem::path& dir, const Problem& problem,
+void write_table(const std::filesystem::path& target, const Problem& problem,
                  const CompiledModel& model, std::string_view extra_json) {
+  replace_directory(
+      target,
+      [](const std::filesystem::path& d) { return std::filesystem::exists(d / "table.json"); },
+      [&](const std::filesystem::path& dir) {
+        write_table_files(dir, problem, model, extra_json);
+      });
+}
+
+void write_table_files(const std::filesystem::path& dir, const Problem& problem,
+                       const CompiledModel& model, std::string_view extra_json) {
   nlohmann::json doc = detail::problem_identity(problem);
   doc["format"] = kTableFormat;
   doc["format_version"] = kTableFormatVersion;

@@ -280,7 +280,16 @@ w = np.load('table/weight.npy'); np.save('table/weight.npy', 2 * w)"
       > huge.toml
     expect_status 4 "theta is no longer finite" solve --problem-file huge.toml --variant parallel \
       --out out
-    expect_status 5 "fuzzyq-out" solve --out /proc/fuzzyq-out ;;
+    expect_status 5 "fuzzyq-out" solve --out /proc/fuzzyq-out
+    # A solution is replaced as a whole: a parallel solve over a both solution leaves no serial
+    # theta behind, and a directory that is not a solution is not replaced.
+    "$fuzzyq" --quiet solve --variant parallel --out solved >/dev/null
+    [ -e solved/theta-parallel.npy ] && [ ! -e solved/theta-serial.npy ] ||
+      fail "the old solution's files survived: $(ls solved)"
+    [ -z "$(ls -A . | grep fuzzyq-tmp)" ] || fail "a temporary survived: $(ls -A .)"
+    mkdir mine && echo keep > mine/notes.txt
+    expect_status 3 "not a previous output" solve --out mine
+    [ -e mine/notes.txt ] || fail "a user's directory was replaced" ;;
   serial_order)
     "$fuzzyq" --quiet solve --problem car-on-hill --variant serial --serial-order matlab --out m | tee table.txt
     grep -Eq '^iterations +28$' table.txt || fail "the MATLAB order's count changed"

@@ -26,7 +26,8 @@ int exit_status(const std::exception& e) noexcept {
   return kExitInternal;
 }
 
-void check_output_dir(const std::filesystem::path& dir, const std::string& flag) {
+void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
+                      const std::string& marker) {
   namespace fs = std::filesystem;
   if (dir.empty()) throw UsageError(fmt::format("{} is empty", flag));
   std::error_code ec;
@@ -46,6 +47,12 @@ void check_output_dir(const std::filesystem::path& dir, const std::string& flag)
   if (!fs::is_directory(existing, ec)) {
     throw UsageError(fmt::format("{} '{}': '{}' exists and is not a directory", flag, dir.string(),
                                  existing.string()));
+  }
+  if (existing == absolute && !fs::is_empty(existing, ec) && !fs::exists(existing / marker, ec)) {
+    throw InputError(fmt::format(
+        "{} '{}' holds files that are not a previous output of this command (no {}); it is not "
+        "replaced: give a new or empty directory",
+        flag, dir.string(), marker));
   }
   if (::access(existing.c_str(), W_OK | X_OK) != 0) {
     throw IoError(fmt::format("{} '{}': cannot write in '{}' ({})", flag, dir.string(),

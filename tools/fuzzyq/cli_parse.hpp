@@ -46,10 +46,13 @@ enum ExitStatus : int {
                                                     const std::string& flag, std::size_t expected,
                                                     std::size_t minimum);
 
-// Checks before any work that `dir` (the value of `flag`) can receive a command's output: not
-// empty, not the root, not an existing file; created if missing, and a probe file written and
-// removed in it. UsageError for the first three, fuzzyq::IoError when it cannot be written.
-void check_output_dir(const std::filesystem::path& dir, const std::string& flag);
+// Checks before any work that `dir` (the value of `flag`) can receive a command's output, which
+// replaces it as a whole: not empty, not the root, not an existing file (UsageError); if it exists
+// and holds files, a previous output with `marker` among them (fuzzyq::InputError otherwise: a
+// user's directory is never replaced); it or its nearest existing ancestor writable
+// (fuzzyq::IoError). Nothing is created.
+void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
+                      const std::string& marker);
 
 // A CLI11 check that refuses an empty value (`--grid ''` would otherwise mean "not given").
 [[nodiscard]] CLI::Validator non_empty(const std::string& flag);

@@ -22,7 +22,7 @@ struct CompileArgs {
 };
 
 void run_compile(const CompileArgs& args) {
-  check_output_dir(args.out, "--out");
+  check_output_dir(args.out, "--out", "table.json");
   const ProblemDefinition def = resolve_problem(args.problem.choice);
   const CompileOptions options = compile_options(args.problem, args.threads);
   const auto start = std::chrono::steady_clock::now();

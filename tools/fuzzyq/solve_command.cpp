@@ -183,7 +183,7 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
 }
 
 void run_solve(const SolveArgs& args) {
-  check_output_dir(args.out, "--out");  // before minutes of work, not after
+  check_output_dir(args.out, "--out", "results.json");  // before minutes of work, not after
   const std::vector<Variant> variants = chosen_variants(args.variant);
   ProblemDefinition def = resolve_problem(args.problem.choice);
   def.options = solver_options(args, def);
@@ -258,17 +258,21 @@ void run_solve(const SolveArgs& args) {
         {"layout", std::string(to_string(table.layout()))},
         {"loaded_from",
          args.table.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.table.string())}}}};
-  if (args.save_table) {
-    write_table(args.out / "table", problem, table, nlohmann::json{{"seconds", compile_s}}.dump());
-    extra["table_dir"] = "table";
-  }
+  if (args.save_table) extra["table_dir"] = "table";
   for (std::size_t k = 0; k < results.size(); ++k) {
     if (!warm[k].record.is_null()) {
       extra["warm_start"][std::string(to_string(results[k].variant))] = warm[k].record;
     }
   }
   extra["peak_rss_bytes"] = peak_rss_bytes();
-  save_solution(args.out, problem, results, problem_file, extra.dump());
+  // One artifact: the table (when asked) and the solution replace the old directory together.
+  save_solution(args.out, problem, results, problem_file, extra.dump(),
+                [&](const std::filesystem::path& dir) {
+                  if (args.save_table) {
+                    write_table_files(dir / "table", problem, table,
+                                      nlohmann::json{{"seconds", compile_s}}.dump());
+                  }
+                });
   spdlog::info("wrote {}", (args.out / "results.json").string());
 }
 

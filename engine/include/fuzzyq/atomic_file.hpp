@@ -10,9 +10,24 @@ namespace fuzzyq {
 // Writes a file so that readers see either the old one or the complete new one: `write` fills a
 // temporary file beside `path`, which is renamed over `path` only once it is closed without error.
 // Missing parent directories are created. A path that exists and is not a regular file (a device,
-// a directory, a symbolic link) is refused before anything is written. On any failure the
-// temporary is removed and std::runtime_error names the path.
+// a directory, a symbolic link) is refused before anything is written. The file is flushed to disk
+// (fsync) before the rename. On any failure the temporary is removed and fuzzyq::IoError names the
+// path.
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write);
+
+// Replaces the directory `dir` as a whole: `fill(tmp)` writes the new contents into a fresh
+// temporary sibling directory, which is synced to disk and then exchanged with `dir` in one step
+// (Linux renameat2 RENAME_EXCHANGE; a plain rename when `dir` does not exist), so that at every
+// instant `dir` is either the complete old directory or the complete new one; the old contents are
+// removed afterwards. If `fill` throws, the temporary is removed and `dir` is untouched.
+// Temporaries left by killed runs (whose process is gone) are removed first.
+//
+// `is_ours(dir)` must say whether an existing, non-empty `dir` is a previous output that may be
+// replaced (for example: it holds a results.json); anything else is refused with a
+// fuzzyq::InputError, so that no user's directory is ever deleted. IoError for failures to write.
+void replace_directory(const std::filesystem::path& dir,
+                       const std::function<bool(const std::filesystem::path&)>& is_ours,
+                       const std::function<void(const std::filesystem::path&)>& fill);
 
 }  // namespace fuzzyq

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,14 +21,25 @@ namespace fuzzyq {
 inline constexpr const char* kSolutionFormat = "fuzzyq-solution";
 inline constexpr int kSolutionFormatVersion = 2;
 
-// Writes theta-<variant>.npy for every result and then dir/results.json (last: a directory that
-// has it is complete). `problem_file`, when not empty, is the resolved problem file that rebuilds
-// the problem, recorded verbatim so that the solution can be solved again from results.json alone.
-// `extra_json`, a JSON object's text, is merged into results.json (the command line's compile
-// statistics, say). std::runtime_error names the file on I/O failure.
+// Writes the solution as one artifact: theta-<variant>.npy for every result and results.json, in a
+// temporary directory that then replaces `dir` as a whole (replace_directory, atomic_file.hpp), so
+// that `dir` is always either the complete old solution or the complete new one, and no file of an
+// old solution (another variant's theta) survives. An existing `dir` must be empty or a solution.
+// `problem_file`, when not empty, is the resolved problem file that rebuilds the problem, recorded
+// verbatim so that the solution can be solved again from results.json alone. `extra_json`, a JSON
+// object's text, is merged into results.json (the command line's compile statistics, say).
+// `also(tmp)`, when given, writes more into the same artifact (the command line's compiled table).
+// fuzzyq::IoError names the file on I/O failure.
 void save_solution(const std::filesystem::path& dir, const Problem& problem,
                    const std::vector<SolveResult>& results, const std::string& problem_file = {},
-                   std::string_view extra_json = "{}");
+                   std::string_view extra_json = "{}",
+                   const std::function<void(const std::filesystem::path&)>& also = {});
+
+// The files of a solution written into an existing directory, one by one (each atomically,
+// results.json last), for composing a larger artifact.
+void write_solution_files(const std::filesystem::path& dir, const Problem& problem,
+                          const std::vector<SolveResult>& results,
+                          const std::string& problem_file = {}, std::string_view extra_json = "{}");
 
 struct Solution {
   std::filesystem::path dir;
@@ -42,9 +54,10 @@ struct Solution {
 };
 
 // Loads dir/results.json for `problem` and the theta of `variant` ("": serial when present, else
-// parallel, else the first variant saved). std::invalid_argument, naming the file and the field, refuses a file of another format
-// or version, a problem whose model, parameters, definition, centers, periods or actions differ
-// from `problem`'s, a theta file outside dir, and a theta of the wrong shape.
+// parallel, else the first variant saved). std::invalid_argument, naming the file and the field,
+// refuses a file of another format or version, a problem whose model, parameters, definition,
+// centers, periods or actions differ from `problem`'s, a theta file outside dir, and a theta of the
+// wrong shape.
 [[nodiscard]] Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
                                      std::string_view variant = {});
 
