@@ -2,6 +2,7 @@
 # Saved solutions and compiled tables on disk (docs/FORMATS.md). JSON stays in this target: the
 # engine and the kernels never see it.
 add_library(fuzzyq_io
+  src/checkpoint_files.cpp
   src/problem_identity.cpp
   src/solution_files.cpp
   src/table_files.cpp)

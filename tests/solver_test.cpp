@@ -159,3 +159,39 @@ TEST_CASE("a solve whose theta stops being finite fails, never converges", "[sol
   CHECK_THROWS_WITH(fuzzyq::solve(huge, Variant::parallel, {0.9, 0.01, 100, 1}),
                     Contains("parallel sweep 2") && Contains("is inf"));
 }
+
+TEST_CASE("a solve stopped and resumed ends bitwise where the uninterrupted one ends",
+          "[solver][resume]") {
+  std::mt19937_64 rng(14);
+  const auto table = fuzzyq::CompiledModel(fuzzyq::test::random_table(rng, {300, 4, 8}));
+  for (Variant v : {Variant::parallel, Variant::serial, Variant::parallel_self,
+                    Variant::serial_self, Variant::block_gs, Variant::block_gs_self}) {
+    INFO(to_string(v));
+    const SolverOptions o{0.9, 1e-6, 100000, 2};
+    const auto whole = fuzzyq::solve(table, v, o);
+    REQUIRE(whole.iterations > 20);
+    // Stopped by an observer at sweep 17 (as a signal does), the theta it saw saved.
+    std::vector<double> seen;
+    const auto stopped = fuzzyq::solve(table, v, o, [&](const fuzzyq::IterationReport& r) {
+      if (r.iteration < 17) return fuzzyq::ObserverAction::proceed;
+      seen = r.theta();
+      return fuzzyq::ObserverAction::stop;
+    });
+    CHECK(stopped.stop_reason == fuzzyq::StopReason::stopped_by_observer);
+    CHECK(stopped.iterations == 17);
+    CHECK(seen == stopped.theta);
+    const auto resumed = fuzzyq::solve(table, v, o, {}, fuzzyq::continue_from(stopped));
+    CHECK(resumed.theta == whole.theta);
+    CHECK(resumed.deltas == whole.deltas);
+    CHECK(resumed.iterations == whole.iterations);
+    CHECK(resumed.stop_reason == fuzzyq::StopReason::converged);
+    // Resuming a finished solve returns it as it was, without another sweep.
+    const auto again = fuzzyq::solve(table, v, o, {}, fuzzyq::continue_from(whole));
+    CHECK(again.theta == whole.theta);
+    CHECK(again.iterations == whole.iterations);
+    CHECK(again.converged());
+  }
+  CHECK_THROWS_WITH(fuzzyq::solve(table, Variant::parallel, {}, {},
+                                  fuzzyq::SolveStart{std::vector<double>(table.rows()), 3, {}}),
+                    Contains("one delta per sweep done"));
+}

@@ -97,8 +97,17 @@ std::size_t view_terms(const View& view, std::size_t actions) {
 template <class Table>
 SolveResult solve_table(const Table& table, Variant variant, const SolverOptions& options,
                         const IterationObserver& observer, const GridShape* shape,
-                        std::span<const double> theta0) {
+                        std::span<const double> theta0, int done = 0,
+                        std::span<const double> done_deltas = {}) {
   validate(options);
+  if (done < 0 || static_cast<std::size_t>(done) != done_deltas.size()) {
+    throw std::invalid_argument(
+        fmt::format("a resumed solve needs one delta per sweep done: {} sweeps, {} deltas", done,
+                    done_deltas.size()));
+  }
+  if (done > 0 && theta0.empty()) {
+    throw std::invalid_argument("a resumed solve needs the theta it stopped at");
+  }
   if (!theta0.empty()) {
     if (theta0.size() != table.rows()) {
       throw std::invalid_argument(
@@ -181,6 +190,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   }
 
   // One sweep of the chosen algorithm; the parallel one double-buffers theta.
+  // The iterate in the caller's layout, for observers (checkpoints).
+  const auto current_theta = [&] {
+    std::vector<double> out(table.rows());
+    kernels::from_theta_layout(layout, m, theta.span(), out);
+    return out;
+  };
   const auto sweep = [&]() -> double {
     double change = 0.0;
     if (block) {
@@ -215,7 +230,18 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   const double target_delta = options.bound > 0.0 && options.gamma > 0.0
                                   ? options.bound * (1.0 - options.gamma) / options.gamma
                                   : options.delta;
+  const auto converged_at = [&](double change) {
+    return options.bound > 0.0 ? options.gamma * change / (1.0 - options.gamma) <= options.bound
+                               : change <= options.delta;
+  };
+  result.iterations = done;
+  result.deltas.assign(done_deltas.begin(), done_deltas.end());
+  const bool finished = done > 0 && converged_at(done_deltas.back());
   detail::run_with_threads(result.threads, [&] {
+    if (finished) {
+      result.stop_reason = StopReason::converged;
+      return;
+    }
     while (result.iterations < options.max_iter) {
       const double change = sweep();
       ++result.iterations;
@@ -226,13 +252,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
             to_string(variant), result.iterations, change));
       }
       result.deltas.push_back(change);
-      const bool converged = options.bound > 0.0
-                                 ? options.gamma * change / (1.0 - options.gamma) <= options.bound
-                                 : change <= options.delta;
+      const bool converged = converged_at(change);
       if (observer) {
         const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-        const ObserverAction action = observer({variant, result.iterations, change, target_delta,
-                                                options.gamma, seconds, options.max_iter});
+        const ObserverAction action =
+            observer({variant, result.iterations, change, target_delta, options.gamma, seconds,
+                      options.max_iter, current_theta});
         if (action == ObserverAction::stop && !converged) {
           result.stop_reason = StopReason::stopped_by_observer;
           return;
@@ -262,6 +287,18 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
 
 }  // namespace
 
+SolveStart continue_from(const SolveResult& r) { return {r.theta, r.iterations, r.deltas}; }
+
+SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptions& options,
+                  const IterationObserver& observer, const SolveStart& start) {
+  return std::visit(
+      [&](const auto& table) {
+        return solve_table(table, variant, options, observer, &model.shape(), start.theta,
+                           start.iterations, start.deltas);
+      },
+      model.table());
+}
+
 SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptions& options,
                   const IterationObserver& observer, std::span<const double> theta0) {
   return std::visit(
@@ -279,13 +316,22 @@ SolveResult solve(const TransitionTable& table, Variant variant, const SolverOpt
 std::vector<SolveResult> solve_all(const CompiledModel& model, const std::vector<Variant>& variants,
                                    const SolverOptions& options, const IterationObserver& observer,
                                    const std::vector<std::vector<double>>& theta0) {
+  std::vector<SolveStart> starts;
+  for (const auto& t : theta0) starts.push_back({t, 0, {}});
+  return solve_all(model, variants, options, observer, starts);
+}
+
+std::vector<SolveResult> solve_all(const CompiledModel& model, const std::vector<Variant>& variants,
+                                   const SolverOptions& options, const IterationObserver& observer,
+                                   const std::vector<SolveStart>& starts) {
   validate(options);
-  if (!theta0.empty() && theta0.size() != variants.size()) {
+  if (!starts.empty() && starts.size() != variants.size()) {
     throw std::invalid_argument(
-        fmt::format("solve_all: {} theta_0 for {} variants", theta0.size(), variants.size()));
+        fmt::format("solve_all: {} theta_0 for {} variants", starts.size(), variants.size()));
   }
-  const auto start_of = [&](std::size_t k) {
-    return theta0.empty() ? std::span<const double>() : std::span<const double>(theta0[k]);
+  const SolveStart none;
+  const auto start_of = [&](std::size_t k) -> const SolveStart& {
+    return starts.empty() ? none : starts[k];
   };
   const int total = detail::resolve_threads(options.threads);
   std::vector<std::size_t> together, alone;

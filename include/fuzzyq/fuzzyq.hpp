@@ -4,6 +4,7 @@
 // Everything of libfuzzyq's public API in one include (the target fuzzyq::fuzzyq).
 #include "fuzzyq/action_grid.hpp"
 #include "fuzzyq/atomic_file.hpp"
+#include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/evaluation.hpp"

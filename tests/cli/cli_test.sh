@@ -290,6 +290,54 @@ w = np.load('table/weight.npy'); np.save('table/weight.npy', 2 * w)"
     mkdir mine && echo keep > mine/notes.txt
     expect_status 3 "not a previous output" solve --out mine
     [ -e mine/notes.txt ] || fail "a user's directory was replaced" ;;
+  checkpoint_resume)
+    # A solve capped by --max-iter, then resumed with the default cap, ends bitwise where the
+    # uninterrupted solve ends; so does one stopped by SIGINT. Checkpoints of other options or
+    # problems are refused.
+    "$fuzzyq" --quiet solve --grid 13,13,5,5 --variant parallel,serial --out full >/dev/null
+    "$fuzzyq" --quiet solve --grid 13,13,5,5 --variant parallel,serial --max-iter 40 \
+      --checkpoint ck --out capped >/dev/null
+    "$fuzzyq" --quiet solve --grid 13,13,5,5 --variant parallel,serial --resume ck \
+      --out resumed >/dev/null
+    "$python" - <<'PY' || fail "the resumed solve differs from the uninterrupted one"
+import json, numpy as np
+full = json.load(open("full/results.json"))["variants"]
+res = json.load(open("resumed/results.json"))["variants"]
+for v in ("parallel", "serial"):
+    assert (np.load(f"full/theta-{v}.npy") == np.load(f"resumed/theta-{v}.npy")).all(), v
+    assert full[v]["deltas"] == res[v]["deltas"] and full[v]["iterations"] == res[v]["iterations"], v
+PY
+    expect_status() {
+      local want=$1 regex=$2
+      shift 2
+      local status=0
+      "$fuzzyq" "$@" >/dev/null 2>stderr.txt || status=$?
+      [ "$status" -eq "$want" ] || fail "exit $status, not $want, for: $* ($(cat stderr.txt))"
+      grep -Eq -- "$regex" stderr.txt || fail "stderr does not match /$regex/: $(cat stderr.txt)"
+    }
+    expect_status 3 "solved with gamma = 0.98, this solve asks 0.9" \
+      solve --grid 13,13,5,5 --variant parallel,serial --gamma 0.9 --resume ck --out out
+    expect_status 3 "centers" solve --grid 13,13,7,7 --variant parallel,serial --resume ck --out out
+    expect_status 3 "holds no state of variant parallel-self" \
+      solve --grid 13,13,5,5 --variant parallel-self --resume ck --out out
+    # SIGINT: stops after the sweep, keeps a checkpoint, exits 130 and says how to resume.
+    "$fuzzyq" --quiet solve --grid 21,21,11,11 --variant parallel --threads 1 --out full21 >/dev/null
+    "$fuzzyq" solve --grid 21,21,11,11 --variant parallel --threads 1 --checkpoint ck21 \
+      --checkpoint-every 0.05 --out part21 >/dev/null 2>interrupted.txt &
+    pid=$!
+    sleep 0.8
+    kill -INT "$pid"
+    status=0
+    wait "$pid" || status=$?
+    [ "$status" -eq 130 ] || fail "an interrupted solve exits $status, not 130 (did it end first?)"
+    grep -q "Resume with:" interrupted.txt || fail "no resume hint: $(cat interrupted.txt)"
+    [ ! -e part21 ] || fail "an interrupted solve wrote a solution"
+    "$fuzzyq" --quiet solve --grid 21,21,11,11 --variant parallel --threads 1 --resume ck21 \
+      --out resumed21 >/dev/null
+    "$python" -c "
+import numpy as np
+assert (np.load('full21/theta-parallel.npy') == np.load('resumed21/theta-parallel.npy')).all()
+" || fail "the solve resumed after SIGINT differs from the uninterrupted one" ;;
   serial_order)
     "$fuzzyq" --quiet solve --problem car-on-hill --variant serial --serial-order matlab --out m | tee table.txt
     grep -Eq '^iterations +28$' table.txt || fail "the MATLAB order's count changed"

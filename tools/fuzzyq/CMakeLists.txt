@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # The command line's own pieces (file formats, option parsing) are a library, so the tests reach them.
 add_library(fuzzyq_cli_lib STATIC
+  checkpointer.cpp
   cli_parse.cpp
   logging.cpp
   policy_source.cpp

@@ -10,11 +10,13 @@
 #include <filesystem>
 #include <ios>
 
+#include "checkpointer.hpp"
 #include "fuzzyq/errors.hpp"
 
 namespace fuzzyq::cli {
 
 int exit_status(const std::exception& e) noexcept {
+  if (const auto* i = dynamic_cast<const Interrupted*>(&e)) return 128 + i->signal();
   if (dynamic_cast<const UsageError*>(&e) != nullptr) return kExitUsage;
   if (dynamic_cast<const InputError*>(&e) != nullptr) return kExitInput;
   if (dynamic_cast<const NumericalFailure*>(&e) != nullptr) return kExitNumerical;

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 
+#include "checkpointer.hpp"
 #include "cli_parse.hpp"
 #include "compile_command.hpp"
 #include "evaluate_command.hpp"
@@ -17,6 +18,7 @@
 #include "solve_command.hpp"
 
 int main(int argc, char** argv) {
+  fuzzyq::cli::set_command_line(argc, argv);
   CLI::App app{"fuzzyq: fuzzy Q-iteration for continuous-state control (libfuzzyq)"};
   app.set_version_flag("--version", fuzzyq::version());
   bool verbose = false;

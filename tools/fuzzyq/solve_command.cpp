@@ -5,8 +5,10 @@
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
+#include <tbb/task_arena.h>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -14,7 +16,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "checkpointer.hpp"
 #include "cli_parse.hpp"
+#include "fuzzyq/checkpoint_files.hpp"
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/solution_files.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
@@ -50,6 +55,9 @@ struct SolveArgs {
   std::filesystem::path table;       // load instead of compiling
   std::string warm_grid;             // solve this coarser grid first and start from it
   std::filesystem::path warm_start;  // or start from this saved solution, interpolated
+  std::filesystem::path checkpoint;  // write checkpoints here
+  double checkpoint_every = 60.0;    // seconds between them
+  std::filesystem::path resume;      // continue from this checkpoint
 };
 
 // Where a solve starts when not from theta_0 = 0, and what it cost to get there.
@@ -182,8 +190,51 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
   return o;
 }
 
+// Where each variant continues from the checkpoint --resume names: InputError when it is of
+// another problem or options, lacks a variant, or ran a block variant on other threads.
+std::vector<SolveStart> resume_starts(const SolveArgs& args, const Problem& problem,
+                                      const SolverOptions& options,
+                                      const std::vector<Variant>& variants,
+                                      const std::vector<int>& threads) {
+  if (!args.warm_grid.empty() || !args.warm_start.empty()) {
+    throw UsageError("--resume continues a solve: give no --warm-grid or --warm-start with it");
+  }
+  std::vector<CheckpointEntry> entries;
+  try {
+    entries = read_checkpoint(args.resume, problem, options);
+  } catch (const std::exception&) {
+    rethrow_in("--resume");
+  }
+  std::vector<SolveStart> starts;
+  for (std::size_t k = 0; k < variants.size(); ++k) {
+    const auto it = std::find_if(entries.begin(), entries.end(), [&](const CheckpointEntry& e) {
+      return e.variant == variants[k];
+    });
+    if (it == entries.end()) {
+      throw InputError(fmt::format("--resume '{}' holds no state of variant {}",
+                                   args.resume.string(), to_string(variants[k])));
+    }
+    if (is_block(variants[k]) && it->threads != threads[k]) {
+      throw InputError(fmt::format(
+          "--resume '{}': {} ran on {} threads (its blocks) and must resume on as many "
+          "(--threads {}), not {}",
+          args.resume.string(), to_string(variants[k]), it->threads, it->threads, threads[k]));
+    }
+    spdlog::info("{} resumes after sweep {}", to_string(variants[k]), it->start.iterations);
+    starts.push_back(it->start);
+  }
+  return starts;
+}
+
 void run_solve(const SolveArgs& args) {
   check_output_dir(args.out, "--out", "results.json");  // before minutes of work, not after
+  if (!args.checkpoint.empty()) {
+    check_output_dir(args.checkpoint, "--checkpoint", "checkpoint.json");
+    if (!(args.checkpoint_every > 0.0) || !std::isfinite(args.checkpoint_every)) {
+      throw UsageError(
+          fmt::format("--checkpoint-every {} must be a positive number", args.checkpoint_every));
+    }
+  }
   const std::vector<Variant> variants = chosen_variants(args.variant);
   ProblemDefinition def = resolve_problem(args.problem.choice);
   def.options = solver_options(args, def);
@@ -217,13 +268,20 @@ void run_solve(const SolveArgs& args) {
       args.warm_start.empty() ? WarmStart{} : warm_from_solution(problem, args.warm_start);
 
   std::vector<WarmStart> warm;
-  std::vector<std::vector<double>> starts;
+  std::vector<SolveStart> starts;
   for (Variant v : variants) {
     warm.push_back(!args.warm_grid.empty()
                        ? warm_from_grid(problem, args.warm_grid, v, def.options, compile_opts)
                        : saved_start);
-    starts.push_back(warm.back().theta0);
+    starts.push_back({warm.back().theta0, 0, {}});
   }
+  // The threads each variant runs on (solve_all): a block variant's are its blocks, which a
+  // resume must keep.
+  const int all_threads =
+      def.options.threads == 0 ? tbb::this_task_arena::max_concurrency() : def.options.threads;
+  std::vector<int> threads;
+  for (Variant v : variants) threads.push_back(is_block(v) ? all_threads : 1);
+  if (!args.resume.empty()) starts = resume_starts(args, problem, def.options, variants, threads);
   std::vector<std::string> names;
   for (Variant v : variants) names.emplace_back(to_string(v));
   spdlog::info("solving {}: {} (gamma {}, {} {}{})", problem.name, fmt::join(names, ", "),
@@ -233,9 +291,19 @@ void run_solve(const SolveArgs& args) {
                    ? fmt::format(", serial in {} order", to_string(def.options.serial_order))
                    : std::string());
   // Side by side where the threads allow (solve_all): the results are those of solving each alone.
+  const SignalStop signals;
+  Checkpointer checkpoints(args.checkpoint, args.checkpoint_every, problem, def.options, variants,
+                           starts, threads);
   const std::vector<SolveResult> results =
-      solve_all(table, variants, def.options, solve_progress_logger(), starts);
+      solve_all(table, variants, def.options, checkpoints.observe(solve_progress_logger()), starts);
   end_progress_line();
+  if (const int signal = SignalStop::received();
+      signal != 0 && std::any_of(results.begin(), results.end(), [](const SolveResult& r) {
+        return r.stop_reason == StopReason::stopped_by_observer;
+      })) {
+    checkpoints.interrupted(signal);  // throws: no solution is written
+  }
+  checkpoints.finish();
   for (const SolveResult& r : results) {
     if (!r.converged()) {
       spdlog::warn("{} stopped after {} iterations ({}) with delta {} > {}", to_string(r.variant),
@@ -306,6 +374,15 @@ void add_solve_command(CLI::App& app) {
                   "next state; stencil "
                   "layout)")
       ->capture_default_str();
+  cmd->add_option("--checkpoint", args->checkpoint,
+                  "Keep the solve's state in this directory every --checkpoint-every seconds, and "
+                  "when SIGINT or SIGTERM stops it; --resume continues from it");
+  cmd->add_option("--checkpoint-every", args->checkpoint_every, "Seconds between checkpoints")
+      ->capture_default_str();
+  cmd->add_option("--resume", args->resume,
+                  "Continue the solve a checkpoint holds (the same problem and options; a raised "
+                  "--max-iter continues a capped solve): it ends as the uninterrupted one would")
+      ->check(non_empty("--resume"));
   cmd->add_option("--warm-grid", args->warm_grid,
                   "Solve this coarser grid first (e.g. 21,21,11,11) and start from its theta, "
                   "interpolated onto the centers")

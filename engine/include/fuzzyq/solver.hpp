@@ -55,6 +55,9 @@ struct IterationReport {
   double gamma;
   double seconds;      // since the solve started
   int max_iterations;  // options.max_iter: the solve ends at this iteration at the latest
+  // The current theta_tau (states x actions, row-major), computed when called: for observers that
+  // save checkpoints. Valid only during the call.
+  std::function<std::vector<double>()> theta;
 };
 
 enum class ObserverAction { proceed, stop };
@@ -84,6 +87,20 @@ struct SolveResult {
   }
 };
 
+// Where a solve starts: theta_0 = 0 (the paper's start: theta empty), a given theta_0 (a warm
+// start), or the state of an earlier solve of the same table and options to continue (a resume:
+// the sweeps already done and their deltas). A resumed solve ends bitwise where the uninterrupted
+// one would have: each sweep depends only on the theta before it (and, for block Gauss-Seidel, on
+// the thread count), and the stop rule only on the deltas.
+struct SolveStart {
+  std::vector<double> theta;   // states x actions, row-major; empty: all zero
+  int iterations = 0;          // sweeps already done
+  std::vector<double> deltas;  // their deltas, one per sweep done
+};
+
+// The start that continues `r` (its theta, iterations and deltas).
+[[nodiscard]] SolveStart continue_from(const SolveResult& r);
+
 // Fuzzy Q-iteration over a compiled model in any layout, from theta_0 = 0 (the paper's start) or
 // from the given theta_0 (states x actions, row-major: a warm start). Validates the options and
 // the size and finiteness of theta_0 first.
@@ -91,6 +108,11 @@ struct SolveResult {
                                 const SolverOptions& options,
                                 const IterationObserver& observer = {},
                                 std::span<const double> theta0 = {});
+// The same from a SolveStart (a warm start, or a resume). A start whose deltas already meet the
+// stop rule, or whose iterations reach max_iter, returns at once with that stop reason.
+[[nodiscard]] SolveResult solve(const CompiledModel& model, Variant variant,
+                                const SolverOptions& options, const IterationObserver& observer,
+                                const SolveStart& start);
 // The same over a bare CSR table. It knows no grid, so the serial variant's MATLAB order is refused
 // there (std::invalid_argument): solve a CompiledModel for that.
 [[nodiscard]] SolveResult solve(const TransitionTable& table, Variant variant,
@@ -110,6 +132,12 @@ struct SolveResult {
 [[nodiscard]] std::vector<SolveResult> solve_all(
     const CompiledModel& model, const std::vector<Variant>& variants, const SolverOptions& options,
     const IterationObserver& observer = {}, const std::vector<std::vector<double>>& theta0 = {});
+// The same with a SolveStart per variant (empty: all from theta_0 = 0).
+[[nodiscard]] std::vector<SolveResult> solve_all(const CompiledModel& model,
+                                                 const std::vector<Variant>& variants,
+                                                 const SolverOptions& options,
+                                                 const IterationObserver& observer,
+                                                 const std::vector<SolveStart>& starts);
 
 // The visiting order of `order` on a grid of this shape: the state and action indices in the order
 // the serial variant visits them (both empty for SerialOrder::c, which is index order).
