@@ -10,6 +10,7 @@
 #include "fuzzyq/evaluation.hpp"
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/linear_system.hpp"
+#include "fuzzyq/memory.hpp"
 #include "fuzzyq/model.hpp"
 #include "fuzzyq/npy.hpp"
 #include "fuzzyq/partition.hpp"

@@ -281,6 +281,11 @@ w = np.load('table/weight.npy'); np.save('table/weight.npy', 2 * w)"
     expect_status 4 "theta is no longer finite" solve --problem-file huge.toml --variant parallel \
       --out out
     expect_status 5 "fuzzyq-out" solve --out /proc/fuzzyq-out
+    # 6: refused for memory before anything large is allocated.
+    expect_status 6 "needs about 41.9. GiB .*more than --max-memory 20G" \
+      solve --grid 3000,3000,2,2 --max-memory 20G --out out
+    expect_status 6 "more than --max-memory 100K" solve --max-memory 100K --out out
+    expect_status 2 "--max-memory '12Q' is not a size" solve --max-memory 12Q --out out
     # A solution is replaced as a whole: a parallel solve over a both solution leaves no serial
     # theta behind, and a directory that is not a solution is not replaced.
     "$fuzzyq" --quiet solve --variant parallel --out solved >/dev/null

@@ -12,6 +12,7 @@
 
 #include "checkpointer.hpp"
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/memory.hpp"
 
 namespace fuzzyq::cli {
 
@@ -21,6 +22,7 @@ int exit_status(const std::exception& e) noexcept {
   if (dynamic_cast<const InputError*>(&e) != nullptr) return kExitInput;
   if (dynamic_cast<const NumericalFailure*>(&e) != nullptr) return kExitNumerical;
   if (dynamic_cast<const IoError*>(&e) != nullptr) return kExitIo;
+  if (dynamic_cast<const ResourceError*>(&e) != nullptr) return kExitMemory;
   if (dynamic_cast<const std::filesystem::filesystem_error*>(&e) != nullptr) return kExitIo;
   if (dynamic_cast<const std::ios_base::failure*>(&e) != nullptr) return kExitIo;
   // A value the library refused that no command checked first: still a bad value given.
@@ -59,6 +61,49 @@ void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
   if (::access(existing.c_str(), W_OK | X_OK) != 0) {
     throw IoError(fmt::format("{} '{}': cannot write in '{}' ({})", flag, dir.string(),
                               existing.string(), std::strerror(errno)));
+  }
+}
+
+std::size_t parse_bytes(const std::string& text, const std::string& flag) {
+  std::size_t end = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &end);
+  } catch (const std::exception&) {
+    end = 0;
+  }
+  std::string suffix = text.substr(end);
+  double scale = 1.0;
+  if (suffix == "K" || suffix == "KiB") scale = 1024.0;
+  if (suffix == "M" || suffix == "MiB") scale = 1024.0 * 1024.0;
+  if (suffix == "G" || suffix == "GiB") scale = 1024.0 * 1024.0 * 1024.0;
+  if (suffix == "T" || suffix == "TiB") scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  const bool known = suffix.empty() || scale > 1.0;
+  if (end == 0 || !known || !(value > 0.0) || !std::isfinite(value * scale) ||
+      value * scale > 1e18) {
+    throw UsageError(
+        fmt::format("{} '{}' is not a size (a positive number of bytes, or with K, M, G or T: 8G)",
+                    flag, text));
+  }
+  return static_cast<std::size_t>(value * scale);
+}
+
+void check_memory(std::size_t need, const std::string& detail, const std::string& max_memory) {
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  if (!max_memory.empty()) {
+    const std::size_t limit = parse_bytes(max_memory, "--max-memory");
+    if (need > limit) {
+      throw ResourceError(fmt::format("this needs about {:.2f} GiB ({}), more than --max-memory {}",
+                                      static_cast<double>(need) / gib, detail, max_memory));
+    }
+    return;
+  }
+  const std::size_t available = available_memory_bytes();
+  if (available > 0 && need > available) {
+    throw ResourceError(fmt::format(
+        "this needs about {:.2f} GiB ({}), more than the {:.2f} GiB of memory available; use a "
+        "smaller grid, or --max-memory to set the limit yourself",
+        static_cast<double>(need) / gib, detail, static_cast<double>(available) / gib));
   }
 }
 

@@ -18,7 +18,7 @@ class UsageError : public std::runtime_error {
 
 // The exit statuses (README): 0 done, 1 an internal error, 2 bad usage (UsageError), 3 invalid
 // input (fuzzyq::InputError), 4 a numerical failure (fuzzyq::NumericalFailure), 5 an I/O failure
-// (fuzzyq::IoError).
+// (fuzzyq::IoError), 6 refused for memory (fuzzyq::ResourceError), 128 + N stopped by signal N.
 enum ExitStatus : int {
   kExitOk = 0,
   kExitInternal = 1,
@@ -26,6 +26,7 @@ enum ExitStatus : int {
   kExitInput = 3,
   kExitNumerical = 4,
   kExitIo = 5,
+  kExitMemory = 6,
 };
 
 // The status for an exception caught by main().
@@ -53,6 +54,14 @@ enum ExitStatus : int {
 // (fuzzyq::IoError). Nothing is created.
 void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
                       const std::string& marker);
+
+// "8G", "512M", "64K", "1000000" (bytes; K, M, G, T are powers of 1024) -> bytes. UsageError naming
+// the flag and the text otherwise.
+[[nodiscard]] std::size_t parse_bytes(const std::string& text, const std::string& flag);
+
+// Refuses (fuzzyq::ResourceError) a job whose estimate exceeds --max-memory, or the memory
+// available when that is empty; both numbers and the estimate's parts in the message.
+void check_memory(std::size_t need, const std::string& detail, const std::string& max_memory);
 
 // A CLI11 check that refuses an empty value (`--grid ''` would otherwise mean "not given").
 [[nodiscard]] CLI::Validator non_empty(const std::string& flag);

@@ -20,6 +20,7 @@
 #include "cli_parse.hpp"
 #include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/memory.hpp"
 #include "fuzzyq/solution_files.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
@@ -58,6 +59,7 @@ struct SolveArgs {
   std::filesystem::path checkpoint;  // write checkpoints here
   double checkpoint_every = 60.0;    // seconds between them
   std::filesystem::path resume;      // continue from this checkpoint
+  std::string max_memory;            // empty: the memory available
 };
 
 // Where a solve starts when not from theta_0 = 0, and what it cost to get there.
@@ -249,6 +251,12 @@ void run_solve(const SolveArgs& args) {
     spdlog::warn("{}; the solution will not record a problem file", e.what());
   }
 
+  // Refused before anything large is allocated (the warm grid's smaller solve aside).
+  const MemoryNeed need = solve_memory_need(
+      problem, compile_opts.layout.value_or(auto_layout(problem)), variants, def.options);
+  check_memory(need.bytes, need.detail, args.max_memory);
+  spdlog::debug("memory: about {:.1f} MiB ({})", need.bytes / 1048576.0, need.detail);
+
   const auto start = std::chrono::steady_clock::now();
   const CompiledModel table = [&] {
     if (args.table.empty()) return compile_model(problem, compile_opts);
@@ -374,6 +382,9 @@ void add_solve_command(CLI::App& app) {
                   "next state; stencil "
                   "layout)")
       ->capture_default_str();
+  cmd->add_option("--max-memory", args->max_memory,
+                  "Refuse a solve estimated to need more than this (8G, 512M; default: the "
+                  "memory available)");
   cmd->add_option("--checkpoint", args->checkpoint,
                   "Keep the solve's state in this directory every --checkpoint-every seconds, and "
                   "when SIGINT or SIGTERM stops it; --resume continues from it");

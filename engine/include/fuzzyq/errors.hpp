@@ -29,4 +29,11 @@ class NumericalFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A job that would not fit: its memory estimate exceeds what the machine has (or what the caller
+// allows); refused before anything large is allocated, with both numbers.
+class ResourceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace fuzzyq

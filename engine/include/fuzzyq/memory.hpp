@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// What a solve will hold in memory, estimated before anything is allocated, and what the machine
+// has: so that a grid too large is refused up front with both numbers, instead of growing until
+// the kernel kills the process.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "fuzzyq/problem.hpp"
+#include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+
+namespace fuzzyq {
+
+// The memory this process may still take: Linux's MemAvailable (/proc/meminfo), or the free
+// physical pages elsewhere; 0 when neither is known.
+[[nodiscard]] std::size_t available_memory_bytes();
+
+// The peak bytes of compiling `problem` in `layout` and solving it with `variants` side by side
+// (each holds two theta buffers and its result, a Jacobi variant in cell order its cell form),
+// with the parts named in `detail` ("table 1.2 GiB, samples 0.8 GiB, ...").
+struct MemoryNeed {
+  std::size_t bytes = 0;
+  std::string detail;
+};
+[[nodiscard]] MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
+                                           const std::vector<Variant>& variants,
+                                           const SolverOptions& options);
+
+}  // namespace fuzzyq
