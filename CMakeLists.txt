@@ -16,6 +16,26 @@ option(FUZZYQ_BUILD_BENCH "Build the Google Benchmark suites" OFF)
 option(FUZZYQ_BUILD_TOOLS "Build the fuzzyq command line" ON)
 option(FUZZYQ_WERROR "Treat warnings as errors" OFF)
 option(FUZZYQ_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(FUZZYQ_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; sanitizers address,undefined)"
+       OFF)
+set(FUZZYQ_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, as -fsanitize= takes them: address,undefined or thread")
+
+# Sanitizers and fuzzing instrument every target of ours, so they are set before the layers.
+if(FUZZYQ_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FUZZYQ_FUZZ needs clang's libFuzzer: configure with CXX=clang++-14")
+  endif()
+  if(NOT FUZZYQ_SANITIZE)
+    set(FUZZYQ_SANITIZE address,undefined)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(FUZZYQ_SANITIZE)
+  add_compile_options(-fsanitize=${FUZZYQ_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${FUZZYQ_SANITIZE})
+endif()
 
 include(GNUInstallDirs)
 
@@ -71,6 +91,10 @@ endif()
 
 if(FUZZYQ_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(FUZZYQ_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installation: `find_package(fuzzyq)` then link `fuzzyq::fuzzyq`.

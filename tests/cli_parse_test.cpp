@@ -13,3 +13,16 @@ TEST_CASE("comma-separated numbers parse, and bad ones are named", "[cli]") {
   CHECK_THROWS_WITH(parse_numbers("1,,3,4", "--x0", 4), Contains("component 2 ('')"));
   CHECK_THROWS_WITH(parse_numbers("1,2,3,inf", "--x0", 4), Contains("not a finite number"));
 }
+
+TEST_CASE("sizes parse with binary suffixes; nothing below one byte", "[cli]") {
+  using fuzzyq::cli::parse_bytes;
+  CHECK(parse_bytes("8G", "--max-memory") == std::size_t{8} << 30);
+  CHECK(parse_bytes("512M", "--max-memory") == std::size_t{512} << 20);
+  CHECK(parse_bytes("1.5K", "--max-memory") == 1536);
+  CHECK(parse_bytes("100", "--max-memory") == 100);
+  // Found by fuzz_cli_parse: ".3" was 0 bytes.
+  for (const char* bad : {".3", "0", "-1G", "12Q", "G", "", "nan", "inf", "1e30"}) {
+    INFO(bad);
+    CHECK_THROWS_WITH(parse_bytes(bad, "--max-memory"), Catch::Contains("is not a size"));
+  }
+}

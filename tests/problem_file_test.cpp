@@ -280,6 +280,12 @@ TEST_CASE("every mistake in a problem file is refused with the file, the key and
   refused(replaced(kExpression, "name = \"u\"", "name = \"x\""), "the name 'x' is used twice");
   refused(replaced(kExpression, "sample_time = 0.1", "sample_time = 0.1\nsubsteps = 0"),
           "model.substeps: 0 is below the least allowed, 1");
+  // Found by fuzz_problem_file: a name muParser keeps for itself escaped as mu::ParserError (an
+  // abort), and a huge linspace as std::bad_alloc.
+  refused(replaced(kExpression, "name = \"x\"", "name = \"_pi\""),
+          "the name '_pi' cannot be a variable");
+  refused(replaced(kExpression, "linspace = 5", "linspace = 2222222222222221"),
+          "more than the 2147483647 states a partition may have");
   // Line numbers point at the mistake.
   CHECK_THROWS_WITH(parse(replaced(kBuiltin, "gamma = 0.9", "gamma = \"x\"")),
                     Contains("line 20: solver.gamma"));

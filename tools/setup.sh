@@ -10,6 +10,8 @@ packages=(
   libeigen3-dev libtomlplusplus-dev libmuparser-dev
   catch2 libbenchmark-dev
   python3 python3-numpy python3-scipy python3-matplotlib
+  # The fuzzing job of .ci/run (tests/fuzz): clang 14 and its libFuzzer and sanitizer runtimes.
+  clang-14 libclang-rt-14-dev
 )
 
 sudo=""

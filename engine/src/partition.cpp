@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/partition.hpp"
+#include "fuzzyq/product_partition.hpp"
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -93,6 +94,13 @@ double TriangularPartition::degree(std::size_t i, double x) const {
 
 std::vector<double> linspace(double a, double b, std::size_t n) {
   if (n < 2) throw std::invalid_argument(fmt::format("linspace needs n >= 2, got {}", n));
+  // Before allocating (fuzz_problem_file found `linspace = 2222222222222221` ending in
+  // std::bad_alloc): a product partition holds at most kMaxStates sets, so no dimension has more.
+  if (n > ProductPartition::kMaxStates) {
+    throw std::invalid_argument(
+        fmt::format("linspace of {} centers: more than the {} states a partition may have", n,
+                    ProductPartition::kMaxStates));
+  }
   if (!std::isfinite(a) || !std::isfinite(b) || !(b > a)) {
     throw std::invalid_argument(
         fmt::format("linspace needs finite a < b, got a = {}, b = {}", a, b));
@@ -112,9 +120,10 @@ std::vector<double> linspace(double a, double b, std::size_t n) {
 
 std::vector<double> symmetric_log_grid(std::size_t n, double bound, double start_power,
                                        double end_power) {
-  if (n < 3 || n % 2 == 0) {
-    throw std::invalid_argument(
-        fmt::format("a symmetric logarithmic grid needs an odd number of centers >= 3, got {}", n));
+  if (n < 3 || n % 2 == 0 || n > ProductPartition::kMaxStates) {
+    throw std::invalid_argument(fmt::format(
+        "a symmetric logarithmic grid needs an odd number of centers from 3 to {}, got {}",
+        ProductPartition::kMaxStates, n));
   }
   if (!(bound > 0.0) || !std::isfinite(bound)) {
     throw std::invalid_argument(

@@ -9,9 +9,6 @@
 namespace fuzzyq {
 
 namespace {
-// Memberships are stored as 32-bit state indices (half the bytes of 64-bit ones in the hot loop).
-constexpr std::size_t kMaxStates =
-    static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
 constexpr std::size_t kMaxDims = 20;  // 2^20 corners per point is already far past useful
 }  // namespace
 

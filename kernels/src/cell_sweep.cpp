@@ -150,7 +150,7 @@ class CellBody {
     const v8l lane{0, 1, 2, 3, 4, 5, 6, 7};
     const v8d d = value > old ? value - old : old - value;
     const v8l used = lane < splat8l(static_cast<std::int64_t>(n));
-    change = used & (d > change) ? d : change;
+    change = (used & (d > change)) ? d : change;
     store_lanes(next, row, value, used, n);
     return change;
   }
@@ -271,7 +271,7 @@ class CellBody {
       } else {
         const v8l mine = action == splat8l(static_cast<std::int64_t>(a));
         fold.mine = mine ? acc[j] : fold.mine;
-        fold.other = (~mine & (acc[j] > fold.other)) ? acc[j] : fold.other;
+        fold.other = ((~mine) & (acc[j] > fold.other)) ? acc[j] : fold.other;
       }
     }
   }

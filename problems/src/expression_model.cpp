@@ -37,6 +37,18 @@ const char* to_string(ExpressionModel::AfterStep after) noexcept {
 
 namespace {
 
+// muParser's DefineVar, its refusals (a name that is one of its functions or constants, such as
+// sin or _pi: fuzz_problem_file found one escaping as mu::ParserError) as std::invalid_argument.
+void define_variable(mu::Parser& p, const std::string& name, double* where) {
+  try {
+    p.DefineVar(name, where);
+  } catch (const mu::Parser::exception_type& e) {
+    throw std::invalid_argument(fmt::format(
+        "the name '{}' cannot be a variable: {} (muParser's functions and constants are taken)",
+        name, e.GetMsg()));
+  }
+}
+
 bool is_identifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
@@ -84,7 +96,7 @@ struct ExpressionModel::Evaluator {
     auto p = std::make_unique<mu::Parser>();
     std::vector<std::string> known;
     const auto define = [&](const std::string& name, double* where) {
-      p->DefineVar(name, where);
+      define_variable(*p, name, where);
       known.push_back(name);
     };
     if (scope & kState) {
@@ -188,7 +200,7 @@ ExpressionModel::ExpressionModel(Spec spec)
     mu::Parser p;
     std::vector<std::string> known;
     for (std::size_t j = 0; j < i; ++j) {
-      p.DefineVar(s.constants[j].first, &constant_values_[j]);
+      define_variable(p, s.constants[j].first, &constant_values_[j]);
       known.push_back(s.constants[j].first);
     }
     const auto& [name, text] = s.constants[i];

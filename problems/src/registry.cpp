@@ -39,7 +39,10 @@ const BuiltinProblem& builtin_problem(std::string_view name) {
 ParameterValues resolve_parameters(const BuiltinProblem& entry, const ParameterValues& overrides) {
   ParameterValues values;
   for (const ParameterSpec& s : entry.parameters) values[s.name] = s.value;
-  for (const auto& [name, value] : overrides) {
+  for (const auto& item : overrides) {
+    // Not a structured binding: clang 14 (the fuzzing build's) cannot capture one in a lambda.
+    const std::string& name = item.first;
+    const double value = item.second;
     const auto spec = std::find_if(entry.parameters.begin(), entry.parameters.end(),
                                    [&](const ParameterSpec& s) { return s.name == name; });
     if (spec == entry.parameters.end()) {

@@ -79,7 +79,8 @@ std::size_t parse_bytes(const std::string& text, const std::string& flag) {
   if (suffix == "G" || suffix == "GiB") scale = 1024.0 * 1024.0 * 1024.0;
   if (suffix == "T" || suffix == "TiB") scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
   const bool known = suffix.empty() || scale > 1.0;
-  if (end == 0 || !known || !(value > 0.0) || !std::isfinite(value * scale) ||
+  // At least one byte (fuzz_cli_parse found ".3" read as 0 bytes) and at most an exabyte.
+  if (end == 0 || !known || !(value * scale >= 1.0) || !std::isfinite(value * scale) ||
       value * scale > 1e18) {
     throw UsageError(
         fmt::format("{} '{}' is not a size (a positive number of bytes, or with K, M, G or T: 8G)",

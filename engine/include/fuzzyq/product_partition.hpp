@@ -16,6 +16,10 @@ namespace fuzzyq {
 // also the row order of theta.
 class ProductPartition {
  public:
+  // Memberships are stored as 32-bit state indices (half the bytes of 64-bit ones in the hot
+  // loop), so a partition has at most 2^31 - 1 sets.
+  static constexpr std::size_t kMaxStates = 2147483647;
+
   explicit ProductPartition(std::vector<TriangularPartition> dims);
 
   [[nodiscard]] std::size_t dims() const noexcept { return dims_.size(); }
