@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
 #include "fuzzyq/solution_files.hpp"
@@ -127,7 +128,11 @@ TEST_CASE("damaged or mismatched solutions are refused with a message", "[io][so
   CHECK_THROWS_WITH(load_solution(dir, p, "parallel"), Contains("holds no 'parallel' variant"));
   rewrite("\"format_version\": 2", "\"format_version\": 1");
   CHECK_THROWS_WITH(load_solution(dir, p), Contains("format_version 1 is not supported"));
-  rewrite("\"format_version\": 1", "\"format_version\": 2");
+  rewrite("\"format_version\": 1", "\"formut_version\": 2");
+  // Found by fuzz_solution: a missing format_version escaped as nlohmann's out_of_range.
+  CHECK_THROWS_AS(load_solution(dir, p), fuzzyq::InputError);
+  CHECK_THROWS_WITH(load_solution(dir, p), Contains("format_version is missing"));
+  rewrite("\"formut_version\": 2", "\"format_version\": 2");
   rewrite("\"goal_reward\": 10.0", "\"goal_reward\": 11.0");
   CHECK_THROWS_WITH(load_solution(dir, p), Contains("model parameter 'goal_reward' is 11.0 there"));
   rewrite("\"goal_reward\": 11.0", "\"goal_reward\": 10.0");

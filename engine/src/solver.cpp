@@ -189,13 +189,13 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     }
   }
 
-  // One sweep of the chosen algorithm; the parallel one double-buffers theta.
   // The iterate in the caller's layout, for observers (checkpoints).
   const auto current_theta = [&] {
     std::vector<double> out(table.rows());
     kernels::from_theta_layout(layout, m, theta.span(), out);
     return out;
   };
+  // One sweep of the chosen algorithm; the parallel one double-buffers theta.
   const auto sweep = [&]() -> double {
     double change = 0.0;
     if (block) {

@@ -132,6 +132,11 @@ nlohmann::json read_results(const std::string& file) {
                     doc.is_object() && doc.contains("format") ? doc.at("format").dump() : "missing",
                     kSolutionFormat));
   }
+  // Checked before it is read: fuzz_solution found a results.json without it escaping as
+  // nlohmann's out_of_range.
+  if (!doc.contains("format_version")) {
+    throw InputError(fmt::format("'{}': format_version is missing", file));
+  }
   const nlohmann::json& v = doc.at("format_version");
   if (!v.is_number_integer() || v.get<int>() != kSolutionFormatVersion) {
     throw InputError(

@@ -25,6 +25,18 @@ expect_error() {
   if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "output left behind: $(ls out)"; fi
 }
 
+# expect_status STATUS REGEX ARGS...: exactly that exit status, REGEX on stderr, nothing written
+# to out/.
+expect_status() {
+  local want=$1 regex=$2
+  shift 2
+  local status=0
+  "$fuzzyq" "$@" >/dev/null 2>stderr.txt || status=$?
+  [ "$status" -eq "$want" ] || fail "exit $status, not $want, for: $* ($(cat stderr.txt))"
+  grep -Eq -- "$regex" stderr.txt || fail "stderr does not match /$regex/: $(cat stderr.txt)"
+  if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "output left behind: $(ls out)"; fi
+}
+
 solve_small() {
   "$fuzzyq" --quiet solve --problem navigation-uniform --variant both --out solved >/dev/null
 }
@@ -247,15 +259,6 @@ PY
   exit_statuses)
     # Each kind of failure has its own status (README): 2 bad usage, 3 invalid input, 4 numerical
     # failure, 5 I/O; each names the value, and none leaves output behind.
-    expect_status() {
-      local want=$1 regex=$2
-      shift 2
-      local status=0
-      "$fuzzyq" "$@" >/dev/null 2>stderr.txt || status=$?
-      [ "$status" -eq "$want" ] || fail "exit $status, not $want, for: $* ($(cat stderr.txt))"
-      grep -Eq -- "$regex" stderr.txt || fail "stderr does not match /$regex/: $(cat stderr.txt)"
-      if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "output left behind: $(ls out)"; fi
-    }
     expect_status 2 "threads = 5000 is outside 0 to 1024" solve --threads 5000 --out out
     expect_status 2 "--grid is empty" solve --grid '' --out out
     expect_status 2 "is the root directory" solve --out /
@@ -312,14 +315,6 @@ for v in ("parallel", "serial"):
     assert (np.load(f"full/theta-{v}.npy") == np.load(f"resumed/theta-{v}.npy")).all(), v
     assert full[v]["deltas"] == res[v]["deltas"] and full[v]["iterations"] == res[v]["iterations"], v
 PY
-    expect_status() {
-      local want=$1 regex=$2
-      shift 2
-      local status=0
-      "$fuzzyq" "$@" >/dev/null 2>stderr.txt || status=$?
-      [ "$status" -eq "$want" ] || fail "exit $status, not $want, for: $* ($(cat stderr.txt))"
-      grep -Eq -- "$regex" stderr.txt || fail "stderr does not match /$regex/: $(cat stderr.txt)"
-    }
     expect_status 3 "solved with gamma = 0.98, this solve asks 0.9" \
       solve --grid 13,13,5,5 --variant parallel,serial --gamma 0.9 --resume ck --out out
     expect_status 3 "centers" solve --grid 13,13,7,7 --variant parallel,serial --resume ck --out out

@@ -3,11 +3,14 @@
 # Runs every libFuzzer target of a FUZZYQ_FUZZ build for SECONDS each (default 60), from its seeds
 # (tests/fuzz/seeds/<target>, and for the problem-file parser every shipped problem file) into a
 # scratch corpus, and prints what each ran. Fails on the first finding, with the input's bytes.
+# The mutations follow a fixed seed (FUZZYQ_FUZZ_SEED, default 1), so that a run repeats the
+# first part of any longer run with the same seed; other seeds explore elsewhere.
 #   tests/fuzz/run.sh BUILD_DIR [SECONDS]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=$1
 seconds=${2:-60}
+seed=${FUZZYQ_FUZZ_SEED:-1}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir "$work/toml"
@@ -19,7 +22,7 @@ for target in npy problem_file solution cli_parse; do
   if [ -d "$root/tests/fuzz/seeds/$target" ]; then seeds+=("$root/tests/fuzz/seeds/$target"); fi
   if [ "$target" = problem_file ]; then seeds+=("$work/toml"); fi
   log="$work/$target.log"
-  if ! "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
+  if ! "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -seed="$seed" \
       -print_final_stats=1 -artifact_prefix="$work/" "$corpus" "${seeds[@]}" >"$log" 2>&1; then
     tail -n 80 "$log"
     for f in "$work"/crash-* "$work"/leak-* "$work"/timeout-* "$work"/oom-*; do

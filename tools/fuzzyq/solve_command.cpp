@@ -379,8 +379,7 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--sweep-order", args->sweep_order,
                   "How the parallel variants store the table's rows: auto (cells from 16 corner x "
                   "action terms per row), rows (row order) or cells (grouped by the cell of the "
-                  "next state; stencil "
-                  "layout)")
+                  "next state; stencil layout)")
       ->capture_default_str();
   cmd->add_option("--max-memory", args->max_memory,
                   "Refuse a solve estimated to need more than this (8G, 512M; default: the "
