@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -186,6 +187,15 @@ NpyMatrix read_npy(const std::filesystem::path& path) {
   m.data.resize(m.rows * m.cols);
   if (!m.data.empty()) std::memcpy(m.data.data(), f.data.data(), f.data.size());
   return m;
+}
+
+void require_finite(const NpyMatrix& m, const std::filesystem::path& path) {
+  for (std::size_t k = 0; k < m.data.size(); ++k) {
+    if (!std::isfinite(m.data[k])) {
+      throw InputError(fmt::format("'{}': entry ({}, {}) is {}", path.string(), k / m.cols,
+                                   k % m.cols, m.data[k]));
+    }
+  }
 }
 
 template <class T>

@@ -46,10 +46,9 @@ void validate(const SolverOptions& o) {
   }
   if (o.max_iter < 1)
     throw std::invalid_argument(fmt::format("max_iter = {} must be >= 1", o.max_iter));
-  // The bound of thread_arena.hpp: oneTBB fails for arenas of tens of thousands of threads.
-  if (o.threads < 0 || o.threads > 1024) {
+  if (o.threads < 0 || o.threads > kMaxThreads) {
     throw std::invalid_argument(
-        fmt::format("threads = {} is outside 0 to 1024 (0: all cores)", o.threads));
+        fmt::format("threads = {} is outside 0 to {} (0: all cores)", o.threads, kMaxThreads));
   }
   if (!(o.bound >= 0.0) || !std::isfinite(o.bound)) {
     throw std::invalid_argument(

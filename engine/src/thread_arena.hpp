@@ -8,11 +8,9 @@
 #include <stdexcept>
 #include <utility>
 
-namespace fuzzyq::detail {
+#include "fuzzyq/solver_options.hpp"
 
-// oneTBB fails inside its allocator for arenas of tens of thousands of threads (65,537 crashed);
-// 1024 is more than any one process of this library has cores for.
-inline constexpr int kMaxThreads = 1024;
+namespace fuzzyq::detail {
 
 inline int resolve_threads(int threads) {
   if (threads < 0 || threads > kMaxThreads) {

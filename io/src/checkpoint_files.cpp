@@ -118,12 +118,7 @@ std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
           throw bad(fmt::format("'{}' has shape ({}, {}), the problem needs ({}, {})", theta_file,
                                 m.rows, m.cols, problem.partition.size(), problem.actions.size()));
         }
-        for (std::size_t k = 0; k < m.data.size(); ++k) {
-          if (!std::isfinite(m.data[k])) {
-            throw bad(fmt::format("'{}': entry ({}, {}) is {}", theta_file, k / m.cols, k % m.cols,
-                                  m.data[k]));
-          }
-        }
+        require_finite(m, dir / theta_file);
         e.start.theta = m.data;
       }
       entries.push_back(std::move(e));

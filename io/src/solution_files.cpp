@@ -2,7 +2,6 @@
 #include "fuzzyq/solution_files.hpp"
 
 #include <fmt/format.h>
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -199,12 +198,7 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
           throw bad(fmt::format("'{}' has shape ({}, {}) but the problem needs ({}, {})",
                                 (dir / theta_file).string(), m.rows, m.cols, r.states, r.actions));
         }
-        for (std::size_t k = 0; k < m.data.size(); ++k) {
-          if (!std::isfinite(m.data[k])) {
-            throw bad(fmt::format("'{}': entry ({}, {}) is {}", (dir / theta_file).string(),
-                                  k / m.cols, k % m.cols, m.data[k]));
-          }
-        }
+        require_finite(m, dir / theta_file);
         r.theta = m.data;
         s.chosen = s.results.size();
       }

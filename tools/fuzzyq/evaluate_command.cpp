@@ -13,6 +13,7 @@
 #include "cli_parse.hpp"
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/evaluation.hpp"
+#include "fuzzyq/solver_options.hpp"
 #include "policy_source.hpp"
 #include "results_json.hpp"
 
@@ -60,8 +61,9 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
 void run_evaluate(const EvaluateArgs& args) {
   if (!(args.epsilon > 0.0))
     throw UsageError(fmt::format("--epsilon {} must be positive", args.epsilon));
-  if (args.threads < 0 || args.threads > 1024) {
-    throw UsageError(fmt::format("--threads {} is outside 0 to 1024 (0: all cores)", args.threads));
+  if (args.threads < 0 || args.threads > kMaxThreads) {
+    throw UsageError(
+        fmt::format("--threads {} is outside 0 to {} (0: all cores)", args.threads, kMaxThreads));
   }
   if (args.policy != "both" && args.policy != "crisp" && args.policy != "interpolated") {
     throw UsageError(

@@ -2,7 +2,6 @@
 #include "policy_source.hpp"
 
 #include <fmt/format.h>
-#include <cmath>
 
 #include "cli_parse.hpp"
 #include "fuzzyq/errors.hpp"
@@ -50,11 +49,10 @@ PolicySource load_policy_source(const PolicySourceArgs& args) {
                                  args.theta.string(), m.rows, m.cols, p.name, p.partition.size(),
                                  p.actions.size()));
   }
-  for (std::size_t k = 0; k < m.data.size(); ++k) {
-    if (!std::isfinite(m.data[k])) {
-      throw InputError(fmt::format("--theta '{}': entry ({}, {}) is {}", args.theta.string(),
-                                   k / m.cols, k % m.cols, m.data[k]));
-    }
+  try {
+    require_finite(m, args.theta);
+  } catch (const std::exception&) {
+    rethrow_in("--theta");
   }
   return {std::move(def), std::move(m.data), std::nullopt};
 }

@@ -28,6 +28,10 @@ void write_npy_vector(const std::filesystem::path& path, std::span<const T> data
 // std::runtime_error naming the file and what is wrong with it.
 [[nodiscard]] NpyMatrix read_npy(const std::filesystem::path& path);
 
+// fuzzyq::InputError naming `path` and the first entry (row, column) that is NaN or infinite: for
+// theta files, which must be finite wherever they are read.
+void require_finite(const NpyMatrix& m, const std::filesystem::path& path);
+
 // Reads a 1-D array written by write_npy_vector<T> (or numpy.save) whose dtype is T's.
 template <class T>
 [[nodiscard]] std::vector<T> read_npy_vector(const std::filesystem::path& path);

@@ -30,6 +30,10 @@ enum class SweepOrder {
 // "auto", "rows" or "cells"; std::invalid_argument naming the text otherwise.
 [[nodiscard]] SweepOrder parse_sweep_order(std::string_view text);
 
+// The most threads any call takes: oneTBB fails inside its allocator for arenas of tens of
+// thousands of threads (65,537 crashed), and no process of this library has more cores than this.
+inline constexpr int kMaxThreads = 1024;
+
 // The settings of a solve, as a plain record (the HiGHS habit): the same names serve the command
 // line, problem files and results.json. Defaults are the paper's (section 6.1).
 struct SolverOptions {
