@@ -142,7 +142,7 @@ TEST_CASE("variants solved side by side give what each gives alone", "[solver][s
     CHECK(together[k].theta == alone.theta);
     CHECK(together[k].iterations == alone.iterations);
     if (fuzzyq::is_serial(variants[k])) CHECK(together[k].threads == 1);
-    if (fuzzyq::is_block(variants[k])) CHECK(together[k].threads == 4);
+    if (fuzzyq::is_block(variants[k])) CHECK(together[k].blocks == 4);
     sweeps += together[k].iterations;
   }
   CHECK(reports == sweeps);  // every sweep of every variant reported, none lost to a race

@@ -64,33 +64,49 @@ void remove_stale_temporaries(const std::filesystem::path& dir) {
 
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write) {
+  write_files_atomically({{path, write}});
+}
+
+void write_files_atomically(const std::vector<FileWriter>& files) {
+  namespace fs = std::filesystem;
+  if (files.empty()) return;
   // Renaming over a device, a directory or a pipe would replace it with a plain file (a run with
   // --out /dev/null once did that to /dev/null): only plain files are replaced.
-  std::error_code ec;
-  const auto status = std::filesystem::symlink_status(path, ec);
-  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
-    throw IoError(fmt::format(
-        "could not write '{}': it exists and is not a regular file, so it is not replaced",
-        path.string()));
+  for (const auto& [path, write] : files) {
+    std::error_code ec;
+    const auto status = fs::symlink_status(path, ec);
+    if (!ec && fs::exists(status) && !fs::is_regular_file(status)) {
+      throw IoError(fmt::format(
+          "could not write '{}': it exists and is not a regular file, so it is not replaced",
+          path.string()));
+    }
   }
   static std::atomic<unsigned> counter{0};
-  std::filesystem::path tmp = path;
-  tmp += fmt::format(".tmp.{}.{}", static_cast<long>(::getpid()), counter.fetch_add(1));
+  std::vector<fs::path> temps;
+  std::size_t at = 0, renamed = 0;  // the file being written; the files renamed into place
   try {
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw IoError(fmt::format("cannot open '{}' for writing", tmp.string()));
+    for (; at < files.size(); ++at) {
+      const auto& [path, write] = files[at];
+      const fs::path file = fs::absolute(path).lexically_normal();
+      fs::create_directories(file.parent_path());
+      remove_stale_temporaries(file);
+      temps.push_back(file.parent_path() / fmt::format("{}{}.{}", temp_prefix(file),
+                                                       static_cast<long>(::getpid()),
+                                                       counter.fetch_add(1)));
+      std::ofstream out(temps.back(), std::ios::binary | std::ios::trunc);
+      if (!out) throw IoError(fmt::format("cannot open '{}' for writing", temps.back().string()));
       write(out);
-      out.flush();
-      if (!out) throw IoError(fmt::format("writing '{}' failed", tmp.string()));
+      out.close();
+      if (!out) throw IoError(fmt::format("writing '{}' failed", temps.back().string()));
+      sync_path(temps.back(), false);
     }
-    sync_path(tmp, false);
-    std::filesystem::rename(tmp, path);
+    for (at = 0; at < files.size(); ++at, ++renamed) fs::rename(temps[at], files[at].first);
+    at = files.size() - 1;  // a failure to sync the directories is reported for the last file
+    for (const fs::path& tmp : temps) sync_path(tmp.parent_path(), true);
   } catch (const std::exception& e) {
     std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw IoError(fmt::format("could not write '{}': {}", path.string(), e.what()));
+    for (std::size_t k = renamed; k < temps.size(); ++k) fs::remove(temps[k], ignored);
+    throw IoError(fmt::format("could not write '{}': {}", files[at].first.string(), e.what()));
   }
 }
 

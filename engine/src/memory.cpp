@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace fuzzyq {
@@ -52,6 +53,28 @@ MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
       gib(compile.peak_bytes), gib(compile.table_bytes), gib(solving), gib(thetas), variants.size(),
       variants.size() == 1 ? "" : "s",
       cells > 0 ? fmt::format(", {:.2f} GiB of cell-order tables", gib(cells)) : std::string());
+  return need;
+}
+
+MemoryNeed evaluation_memory_need(std::size_t starts, std::size_t state_dim, std::size_t policies) {
+  // Bytes per start: the start itself (a vector, with the allocator's 16), and per policy its
+  // outcome, its JSON object (nlohmann's nodes), the JSON text dumped from it and its CSV line.
+  // Checked against a run: 160,000 starts of the 4-D navigation with both policies peaked at
+  // 608 MiB, against 721 MiB estimated.
+  const std::size_t start_bytes = 40 + 8 * state_dim;
+  const std::size_t outcome_bytes = 96 + 8 * state_dim;
+  const std::size_t json_bytes = 1000 + 150 * state_dim + 300 + 40 * state_dim;
+  const std::size_t csv_bytes = 40 + 25 * state_dim;
+  const std::size_t per_start = start_bytes + policies * (outcome_bytes + json_bytes + csv_bytes);
+  MemoryNeed need;
+  need.bytes = starts > std::numeric_limits<std::size_t>::max() / per_start
+                   ? std::numeric_limits<std::size_t>::max()
+                   : starts * per_start;
+  const std::string count = starts == std::numeric_limits<std::size_t>::max()
+                                ? std::string("more than 1.8e19 (the grid's product overflows)")
+                                : fmt::format("{}", starts);
+  need.detail =
+      fmt::format("{} starts x {} policies, about {} bytes per start", count, policies, per_start);
   return need;
 }
 

@@ -161,7 +161,10 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   result.options.sweep_order = cells ? SweepOrder::cells : SweepOrder::rows;
   result.states = table.states();
   result.actions = m;
-  result.threads = serial ? 1 : detail::resolve_threads(options.threads);
+  // Recorded: the threads that run. Block Gauss-Seidel's blocks are the threads asked for, so
+  // that its result does not depend on the machine's cores.
+  const int asked = serial ? 1 : detail::resolve_threads(options.threads);
+  result.threads = serial ? 1 : detail::threads_that_run(options.threads);
 
   // The sweeps work on 64-byte aligned buffers in the kernel's preferred theta layout (split9 for
   // the stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to row-major at the
@@ -170,9 +173,9 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   if constexpr (kStencil) {
     if (!cells) layout = kernels::preferred_theta_layout(view, m);
   }
-  // Block Gauss-Seidel has one block per thread, and at most one per state.
-  const std::size_t blocks =
-      std::min<std::size_t>(static_cast<std::size_t>(result.threads), table.states());
+  // Block Gauss-Seidel has one block per thread asked for, and at most one per state.
+  const std::size_t blocks = std::min<std::size_t>(static_cast<std::size_t>(asked), table.states());
+  if (is_block(variant)) result.blocks = static_cast<int>(blocks);
   detail::AlignedBuffer theta(table.rows());
   detail::AlignedBuffer spare(serial ? 0 : table.rows());
   if (!theta0.empty()) kernels::to_theta_layout(layout, m, theta0, theta.span());

@@ -36,6 +36,7 @@ nlohmann::json result_json(const SolveResult& r) {
       {"deltas", r.deltas},
       {"seconds", {{"solve", r.seconds}}},
       {"threads", r.threads},
+      {"blocks", r.blocks},
   };
 }
 
@@ -68,6 +69,7 @@ SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Pro
   r.stop_reason = parse_stop_reason(v.at("stop_reason").get<std::string>());
   r.seconds = v.at("seconds").at("solve").get<double>();
   r.threads = v.at("threads").get<int>();
+  r.blocks = v.value("blocks", 0);  // absent in solutions older than the field
   r.states = problem.partition.size();
   r.actions = problem.actions.size();
   return r;

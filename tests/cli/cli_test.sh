@@ -148,6 +148,19 @@ rows = list(csv.DictReader(open("out/eval.csv")))
 assert len(rows) == 18 and rows[0]["policy"] == "crisp"
 print("evaluation JSON and CSV parse")
 PY
+    # Both files or neither: an unwritable --csv is found before the work, and the old pair stays.
+    mv out ev && cp ev/eval.json old.json
+    expect_status 5 "--csv '/proc/eval.csv': cannot write" evaluate --solution solved \
+      --starts-grid 3,3,1,1 --out out/new.json --csv /proc/eval.csv
+    expect_status 2 "--csv 'ev/eval.json' is the --out file too" evaluate --solution solved \
+      --out ev/eval.json --csv ev/eval.json
+    cmp -s old.json ev/eval.json || fail "a refused evaluation changed the old output"
+    # A start grid too large is refused for memory before it is built.
+    expect_status 6 "more than 1.8e19 \(the grid.s product overflows\) starts x 2 policies" evaluate --solution solved \
+      --starts-grid 100000,100000,100000,100000 --out out/new.json
+    expect_status 6 "more than --max-memory 1M" evaluate --solution solved \
+      --starts-grid 40,40,5,5 --max-memory 1M --out out/new.json
+    [ ! -e out/new.json ] || fail "a refused evaluation wrote out/new.json"
     ;;
   plot_outputs)
     solve_small
@@ -159,6 +172,19 @@ PY
     done
     head -c 8 figs/policy.png | od -c | grep -q 'P   N   G' || fail "policy.png is not a PNG"
     grep -q '<svg' figs/policy.svg || fail "policy.svg is not an SVG"
+    # The figures are one artifact: a drawing that fails halfway leaves the old figures whole and
+    # no temporary behind.
+    cp figs/policy.png old.png
+    printf 'import sys, os\nopen(os.path.join(sys.argv[2], "policy.png"), "w").write("half")\nsys.exit(3)\n' > broken.py
+    status=0
+    "$fuzzyq" --quiet plot --solution solved --out figs --script broken.py 2>/dev/null || status=$?
+    [ "$status" -ne 0 ] || fail "a failed drawing exits 0"
+    cmp -s old.png figs/policy.png || fail "a failed drawing changed the old figures"
+    [ -z "$(ls -A . | grep fuzzyq-tmp)" ] || fail "a temporary survived: $(ls -A .)"
+    mkdir mine && echo keep > mine/notes.txt
+    expect_status 3 "not a previous output" plot --solution solved --out mine
+    expect_status 6 "more than --max-memory 1M" plot --solution solved --samples 1000 \
+      --max-memory 1M --out out
     ;;
   bad_solution)
     solve_small
@@ -338,6 +364,91 @@ PY
 import numpy as np
 assert (np.load('full21/theta-parallel.npy') == np.load('resumed21/theta-parallel.npy')).all()
 " || fail "the solve resumed after SIGINT differs from the uninterrupted one" ;;
+  kill_artifacts)
+    # SIGKILL at random instants (a fixed seed), many times: the output directory is always the
+    # complete old solution or the complete new one, never a mix; the next run clears the killed
+    # runs' temporaries; and a chain of killed, checkpointed solves resumes to bitwise the
+    # uninterrupted result. FUZZYQ_KILLS sets the number of kills (default 24).
+    kills=${FUZZYQ_KILLS:-24}
+    RANDOM=11
+    old=(--grid 13,13,5,5 --variant parallel,serial)
+    new=(--grid 17,17,7,7 --variant parallel --threads 1)  # other files, other numbers
+    "$fuzzyq" --quiet solve "${old[@]}" --out ref-old >/dev/null
+    t0=$(date +%s%N)
+    "$fuzzyq" --quiet solve "${new[@]}" --out ref-new >/dev/null
+    span_us=$((($(date +%s%N) - t0) / 1000))
+    cat >same.py <<'PY'
+import json, os, sys
+def volatile(key):
+    return any(w in key for w in ("seconds", "memory", "time", "per_second", "rss"))
+def clean(doc):
+    if isinstance(doc, dict):
+        return {k: clean(v) for k, v in doc.items() if not volatile(k)}
+    if isinstance(doc, list):
+        return [clean(v) for v in doc]
+    return doc
+def files(root):
+    return sorted(os.path.relpath(os.path.join(d, f), root) for d, _, fs in os.walk(root) for f in fs)
+def same(out, ref):
+    if files(out) != files(ref):
+        return False
+    for name in files(ref):
+        a, b = (open(os.path.join(r, name), "rb").read() for r in (out, ref))
+        if name.endswith(".json"):
+            if clean(json.loads(a)) != clean(json.loads(b)):
+                return False
+        elif a != b:
+            return False
+    return True
+out, refs = sys.argv[1], sys.argv[2:]
+hits = [r for r in refs if same(out, r)]
+print(hits[0] if hits else "neither: " + " ".join(files(out)))
+sys.exit(0 if hits else 1)
+PY
+    olds=0 news=0
+    for i in $(seq "$kills"); do
+      rm -rf out && cp -a ref-old out
+      "$fuzzyq" --quiet solve "${new[@]}" --out out >/dev/null 2>&1 &
+      pid=$!
+      # Anywhere from the start to just past the end of a run, weighted to its last half, where
+      # the solution is written.
+      at_us=$((span_us / 4 + ((RANDOM << 15) | RANDOM) % span_us))
+      sleep "$(awk -v us="$at_us" 'BEGIN { printf "%.6f", us / 1e6 }')"
+      kill -KILL "$pid" 2>/dev/null || true
+      wait "$pid" 2>/dev/null || true
+      which=$("$python" same.py out ref-old ref-new) || fail "kill $i at ${at_us} us: $which"
+      if [ "$which" = ref-old ]; then olds=$((olds + 1)); else news=$((news + 1)); fi
+    done
+    echo "kills: $kills; old solution left $olds times, new $news times"
+    [ "$olds" -gt 0 ] && [ "$news" -gt 0 ] || fail "the kills never landed on both sides"
+    "$fuzzyq" --quiet solve "${new[@]}" --out out >/dev/null
+    [ -z "$(ls -A . | grep fuzzyq-tmp)" ] || fail "a killed run's temporary survived: $(ls -A .)"
+    # A chain of SIGKILLed solves, each resuming from the last checkpoint (none yet: from the
+    # start), then one that finishes: bitwise the uninterrupted solve.
+    chain=(--grid 17,17,7,7 --variant parallel,serial --threads 1)
+    "$fuzzyq" --quiet solve "${chain[@]}" --out full >/dev/null
+    for i in $(seq 6); do
+      resume=()
+      [ -e ck ] && resume=(--resume ck)
+      "$fuzzyq" --quiet solve "${chain[@]}" "${resume[@]}" --checkpoint ck \
+        --checkpoint-every 0.01 --out chained >/dev/null 2>&1 &
+      pid=$!
+      sleep "0.$((RANDOM % 3 + 1))"
+      kill -KILL "$pid" 2>/dev/null || true
+      wait "$pid" 2>/dev/null || true
+    done
+    rm -rf chained
+    [ -e ck ] || fail "no checkpoint survived six kills"
+    "$fuzzyq" --quiet solve "${chain[@]}" --resume ck --out chained >/dev/null
+    "$python" - <<'PY' || fail "the chain of killed solves differs from the uninterrupted one"
+import json, numpy as np
+full = json.load(open("full/results.json"))["variants"]
+res = json.load(open("chained/results.json"))["variants"]
+for v in ("parallel", "serial"):
+    assert (np.load(f"full/theta-{v}.npy") == np.load(f"chained/theta-{v}.npy")).all(), v
+    assert full[v]["deltas"] == res[v]["deltas"], v
+PY
+    ;;
   serial_order)
     "$fuzzyq" --quiet solve --problem car-on-hill --variant serial --serial-order matlab --out m | tee table.txt
     grep -Eq '^iterations +28$' table.txt || fail "the MATLAB order's count changed"

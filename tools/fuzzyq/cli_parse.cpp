@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "cli_parse.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 #include <cerrno>
@@ -13,6 +14,7 @@
 #include "checkpointer.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/memory.hpp"
+#include "fuzzyq/solver_options.hpp"
 
 namespace fuzzyq::cli {
 
@@ -30,38 +32,77 @@ int exit_status(const std::exception& e) noexcept {
   return kExitInternal;
 }
 
-void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
-                      const std::string& marker) {
+namespace {
+
+// The nearest existing ancestor of `absolute` (itself when it exists), which must be a directory
+// this process may create files in; the rest of the path is created when writing.
+std::filesystem::path writable_ancestor(const std::filesystem::path& absolute,
+                                        const std::string& flag, const std::string& value) {
   namespace fs = std::filesystem;
-  if (dir.empty()) throw UsageError(fmt::format("{} is empty", flag));
   std::error_code ec;
-  const fs::path absolute = fs::absolute(dir, ec).lexically_normal();
-  if (ec) throw IoError(fmt::format("{} '{}': {}", flag, dir.string(), ec.message()));
-  if (absolute == absolute.root_path()) {
-    throw UsageError(fmt::format("{} '{}' is the root directory: give a directory of its own", flag,
-                                 dir.string()));
-  }
-  // The directory, or the nearest ancestor that exists (the rest is created when writing): it must
-  // be a directory this process may create files in. Nothing is created here, so that a command
-  // refused later leaves no trace.
   fs::path existing = absolute;
   while (!fs::exists(existing, ec) && existing.has_parent_path() &&
          existing != existing.root_path())
     existing = existing.parent_path();
   if (!fs::is_directory(existing, ec)) {
-    throw UsageError(fmt::format("{} '{}': '{}' exists and is not a directory", flag, dir.string(),
-                                 existing.string()));
+    throw UsageError(
+        fmt::format("{} '{}': '{}' exists and is not a directory", flag, value, existing.string()));
   }
+  // access() says yes to root everywhere, and nothing about file systems that refuse new files
+  // (/proc, a read-only mount): a file is created there and removed at once, which is the test.
+  const fs::path probe = existing / fmt::format(".fuzzyq-write-probe.{}", ::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    throw IoError(fmt::format("{} '{}': cannot write in '{}' ({})", flag, value, existing.string(),
+                              std::strerror(errno)));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return existing;
+}
+
+std::filesystem::path absolute_output(const std::filesystem::path& path, const std::string& flag) {
+  if (path.empty()) throw UsageError(fmt::format("{} is empty", flag));
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(path, ec).lexically_normal();
+  if (ec) throw IoError(fmt::format("{} '{}': {}", flag, path.string(), ec.message()));
+  if (absolute == absolute.root_path()) {
+    throw UsageError(fmt::format("{} '{}' is the root directory: give a directory of its own", flag,
+                                 path.string()));
+  }
+  return absolute;
+}
+
+}  // namespace
+
+void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
+                      const std::string& marker) {
+  namespace fs = std::filesystem;
+  const fs::path absolute = absolute_output(dir, flag);
+  // Nothing is created here, so that a command refused later leaves no trace.
+  std::error_code ec;
+  if (fs::exists(absolute, ec) && !fs::is_directory(absolute, ec)) {
+    throw UsageError(fmt::format("{} '{}' exists and is not a directory", flag, dir.string()));
+  }
+  const fs::path existing = writable_ancestor(absolute, flag, dir.string());
   if (existing == absolute && !fs::is_empty(existing, ec) && !fs::exists(existing / marker, ec)) {
     throw InputError(fmt::format(
         "{} '{}' holds files that are not a previous output of this command (no {}); it is not "
         "replaced: give a new or empty directory",
         flag, dir.string(), marker));
   }
-  if (::access(existing.c_str(), W_OK | X_OK) != 0) {
-    throw IoError(fmt::format("{} '{}': cannot write in '{}' ({})", flag, dir.string(),
-                              existing.string(), std::strerror(errno)));
+}
+
+void check_output_file(const std::filesystem::path& file, const std::string& flag) {
+  namespace fs = std::filesystem;
+  const fs::path absolute = absolute_output(file, flag);
+  std::error_code ec;
+  const auto status = fs::symlink_status(absolute, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    throw UsageError(fmt::format("{} '{}' exists and is not a regular file: it is not replaced",
+                                 flag, file.string()));
   }
+  (void)writable_ancestor(absolute.parent_path(), flag, file.string());
 }
 
 std::size_t parse_bytes(const std::string& text, const std::string& flag) {
@@ -106,6 +147,14 @@ void check_memory(std::size_t need, const std::string& detail, const std::string
         "smaller grid, or --max-memory to set the limit yourself",
         static_cast<double>(need) / gib, detail, static_cast<double>(available) / gib));
   }
+}
+
+std::unique_ptr<tbb::global_control> raise_thread_cap(int threads) {
+  const auto cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  if (threads <= 0 || threads > kMaxThreads || static_cast<std::size_t>(threads) <= cap)
+    return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<std::size_t>(threads));
 }
 
 CLI::Validator non_empty(const std::string& flag) {

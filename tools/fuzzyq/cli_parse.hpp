@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,6 +57,11 @@ enum ExitStatus : int {
 void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
                       const std::string& marker);
 
+// The same for a file that a command writes (evaluate's --out and --csv): not empty, not an
+// existing directory or device (UsageError), its directory or nearest existing ancestor writable
+// (fuzzyq::IoError). Nothing is created.
+void check_output_file(const std::filesystem::path& file, const std::string& flag);
+
 // "8G", "512M", "64K", "1000000" (bytes; K, M, G, T are powers of 1024) -> bytes. UsageError naming
 // the flag and the text otherwise.
 [[nodiscard]] std::size_t parse_bytes(const std::string& text, const std::string& flag);
@@ -62,6 +69,12 @@ void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
 // Refuses (fuzzyq::ResourceError) a job whose estimate exceeds --max-memory, or the memory
 // available when that is empty; both numbers and the estimate's parts in the message.
 void check_memory(std::size_t need, const std::string& detail, const std::string& max_memory);
+
+// oneTBB runs no more threads than cores, whatever an arena asks, unless its process-wide cap is
+// raised: the commands hold this for their duration, so that `--threads N` runs (and records) N
+// threads even above the cores. Null when N is 0 or within the cap. Out-of-range N is left to the
+// library's check.
+[[nodiscard]] std::unique_ptr<tbb::global_control> raise_thread_cap(int threads);
 
 // A CLI11 check that refuses an empty value (`--grid ''` would otherwise mean "not given").
 [[nodiscard]] CLI::Validator non_empty(const std::string& flag);

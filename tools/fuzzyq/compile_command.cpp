@@ -24,6 +24,7 @@ struct CompileArgs {
 };
 
 void run_compile(const CompileArgs& args) {
+  const auto thread_cap = raise_thread_cap(args.threads);
   check_output_dir(args.out, "--out", "table.json");
   const ProblemDefinition def = resolve_problem(args.problem.choice);
   const CompileOptions options = compile_options(args.problem, args.threads);

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "cli_parse.hpp"
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/evaluation.hpp"
+#include "fuzzyq/memory.hpp"
 #include "fuzzyq/solver_options.hpp"
 #include "policy_source.hpp"
 #include "results_json.hpp"
@@ -31,6 +33,7 @@ struct EvaluateArgs {
   int threads = 0;
   std::filesystem::path out = "evaluation.json";
   std::filesystem::path csv;
+  std::string max_memory;  // empty: the memory available
 };
 
 nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
@@ -59,6 +62,7 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
 }
 
 void run_evaluate(const EvaluateArgs& args) {
+  const auto thread_cap = raise_thread_cap(args.threads);
   if (!(args.epsilon > 0.0))
     throw UsageError(fmt::format("--epsilon {} must be positive", args.epsilon));
   if (args.threads < 0 || args.threads > kMaxThreads) {
@@ -68,6 +72,15 @@ void run_evaluate(const EvaluateArgs& args) {
   if (args.policy != "both" && args.policy != "crisp" && args.policy != "interpolated") {
     throw UsageError(
         fmt::format("--policy '{}' is not one of crisp, interpolated, both", args.policy));
+  }
+  // Before any work: the outputs can be written, and are not the same file.
+  check_output_file(args.out, "--out");
+  if (!args.csv.empty()) {
+    check_output_file(args.csv, "--csv");
+    if (std::filesystem::absolute(args.csv).lexically_normal() ==
+        std::filesystem::absolute(args.out).lexically_normal()) {
+      throw UsageError(fmt::format("--csv '{}' is the --out file too", args.csv.string()));
+    }
   }
   const PolicySource source = load_policy_source(args.source);
   const Problem& problem = source.definition.problem;
@@ -80,20 +93,26 @@ void run_evaluate(const EvaluateArgs& args) {
     throw UsageError(fmt::format("--epsilon/--gamma: {}", e.what()));
   }
 
-  std::vector<std::vector<double>> starts;
-  for (const std::string& text : args.x0) {
-    starts.push_back(parse_numbers(text, "--x0", problem.model->state_dim()));
-  }
-  if (starts.empty()) {
-    const std::size_t d = problem.model->state_dim();
-    const std::vector<std::size_t> counts =
-        args.starts_grid.empty() ? std::vector<std::size_t>(d, 5)
-                                 : parse_counts(args.starts_grid, "--starts-grid", d, 1);
-    starts = grid_of_starts(problem.model->state_bounds(), counts);
-  }
   const std::vector<std::string> kinds = args.policy == "both"
                                              ? std::vector<std::string>{"crisp", "interpolated"}
                                              : std::vector<std::string>{args.policy};
+  const std::size_t d = problem.model->state_dim();
+  std::vector<std::vector<double>> starts;
+  for (const std::string& text : args.x0) starts.push_back(parse_numbers(text, "--x0", d));
+  if (starts.empty()) {
+    const std::vector<std::size_t> counts =
+        args.starts_grid.empty() ? std::vector<std::size_t>(d, 5)
+                                 : parse_counts(args.starts_grid, "--starts-grid", d, 1);
+    // The grid's size, saturating: refused below for memory before it is built.
+    std::size_t total = 1;
+    for (std::size_t c : counts)
+      total = total > std::numeric_limits<std::size_t>::max() / c
+                  ? std::numeric_limits<std::size_t>::max()
+                  : total * c;
+    const MemoryNeed need = evaluation_memory_need(total, d, kinds.size());
+    check_memory(need.bytes, need.detail, args.max_memory);
+    starts = grid_of_starts(problem.model->state_bounds(), counts);
+  }
 
   nlohmann::json doc = problem_json(problem);
   doc["gamma"] = gamma;
@@ -123,12 +142,11 @@ void run_evaluate(const EvaluateArgs& args) {
     }
     spdlog::info("{}: horizon {} steps for precision {}", kind, ev.horizon, args.epsilon);
   }
-  write_json(args.out, doc);
-  spdlog::info("wrote {}", args.out.string());
-  if (!args.csv.empty()) {
-    write_file_atomically(args.csv, [&](std::ostream& out) { out << csv.str(); });
-    spdlog::info("wrote {}", args.csv.string());
-  }
+  // Both files, or neither: each is written whole before either replaces an old one.
+  std::vector<FileWriter> files{{args.out, [&](std::ostream& o) { o << doc.dump(2) << '\n'; }}};
+  if (!args.csv.empty()) files.push_back({args.csv, [&](std::ostream& o) { o << csv.str(); }});
+  write_files_atomically(files);
+  for (const FileWriter& f : files) spdlog::info("wrote {}", f.first.string());
 }
 
 }  // namespace
@@ -153,6 +171,9 @@ void add_evaluate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", args->out, "JSON file to write")->capture_default_str();
   cmd->add_option("--csv", args->csv, "CSV file to write, one row per policy and start");
+  cmd->add_option("--max-memory", args->max_memory,
+                  "Refuse a start grid whose outcomes need more than this (8G, 512M; default: the "
+                  "memory available)");
   cmd->callback([args] { run_evaluate(*args); });
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli_parse.hpp"
+#include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/simulation.hpp"
 #include "policy_source.hpp"
 #include "results_json.hpp"
@@ -31,7 +32,8 @@ struct PlotArgs {
   double seconds = 0.0;  // 0: the model's drawing says
   std::string formats = "png,svg";
   std::string python = "/usr/bin/python3";
-  std::string script;  // default: $FUZZYQ_PLOT_SCRIPT, else the source tree's tools/plot.py
+  std::string script;      // default: $FUZZYQ_PLOT_SCRIPT, else the source tree's tools/plot.py
+  std::string max_memory;  // empty: the memory available
 };
 
 std::vector<double> evenly(double a, double b, std::size_t n) {
@@ -102,6 +104,8 @@ void run_plot(const PlotArgs& args) {
     throw UsageError(fmt::format("--samples {} must be between 2 and 1000", args.samples));
   if (args.seconds < 0.0 || !std::isfinite(args.seconds))
     throw UsageError(fmt::format("--seconds {} must be a positive number", args.seconds));
+  const std::filesystem::path out = args.out.empty() ? args.solution / "figures" : args.out;
+  check_output_dir(out, "--out", "plot-data.json");  // before the work, not after
   PolicySourceArgs src;
   src.solution = args.solution;
   src.variant = args.variant;
@@ -142,7 +146,17 @@ void run_plot(const PlotArgs& args) {
     throw UsageError(fmt::format("--seconds {} is {} steps of {} s; at most 1e6 are drawn", seconds,
                                  steps, model.sample_time()));
   }
-  const std::filesystem::path out = args.out.empty() ? args.solution / "figures" : args.out;
+  // The figure data is held whole as JSON, then as its text: nlohmann takes about 400 bytes per
+  // sample or center object (three keys and an array) and 24 per number in an array, for the
+  // policy samples, the 101 x 101 background and every trajectory's states, actions and rewards.
+  const std::size_t numbers_per_step = d + model.action_dim() + 1;
+  const std::size_t json_bytes =
+      2 * (400 * (args.samples * args.samples + p.partition.size()) + 24 * 101 * 101 +
+           24 * starts.size() * (steps + 1) * numbers_per_step);
+  check_memory(json_bytes,
+               fmt::format("{0} x {0} policy samples, {1} trajectories of {2} steps", args.samples,
+                           starts.size(), steps),
+               args.max_memory);
 
   const InterpolatedPolicy interp(p, source.theta);
   const GreedyPolicy crisp(p, source.theta);
@@ -236,19 +250,27 @@ void run_plot(const PlotArgs& args) {
         {"bounds", {box.lower[ax], box.upper[ax], box.lower[ay], box.upper[ay]}}}},
       {"trajectories", trajectories},
       {"convergence", convergence}};
-  std::filesystem::create_directories(out);
-  const auto data_file = out / "plot-data.json";
-  write_json(data_file, data);
-
+  // The figures directory is one artifact: drawn into a temporary sibling and exchanged with the
+  // old one only when the script succeeded, so a failed drawing leaves the old figures whole.
   const char* env = std::getenv("FUZZYQ_PLOT_SCRIPT");
   const std::string script = !args.script.empty() ? args.script : env ? env : FUZZYQ_PLOT_SCRIPT;
-  const std::string cmd = fmt::format("'{}' '{}' '{}' '{}' --formats '{}'", args.python, script,
-                                      data_file.string(), out.string(), args.formats);
-  spdlog::info("drawing: {}", cmd);
-  const int status = std::system(cmd.c_str());
-  if (status != 0) {
-    throw std::runtime_error(fmt::format("the plot script failed (status {}): {}", status, cmd));
-  }
+  replace_directory(
+      out,
+      [](const std::filesystem::path& dir) {
+        return std::filesystem::exists(dir / "plot-data.json");
+      },
+      [&](const std::filesystem::path& tmp) {
+        const auto data_file = tmp / "plot-data.json";
+        write_json(data_file, data);
+        const std::string cmd = fmt::format("'{}' '{}' '{}' '{}' --formats '{}'", args.python,
+                                            script, data_file.string(), tmp.string(), args.formats);
+        spdlog::info("drawing: {}", cmd);
+        const int status = std::system(cmd.c_str());
+        if (status != 0) {
+          throw std::runtime_error(
+              fmt::format("the plot script failed (status {}): {}", status, cmd));
+        }
+      });
   spdlog::info("figures in {}", out.string());
 }
 
@@ -269,6 +291,8 @@ void add_plot_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--python", args->python, "Interpreter with matplotlib")->capture_default_str();
   cmd->add_option("--script", args->script, "The drawing script (default tools/plot.py)");
+  cmd->add_option("--max-memory", args->max_memory,
+                  "Refuse figure data larger than this (8G, 512M; default: the memory available)");
   cmd->callback([args] { run_plot(*args); });
 }
 

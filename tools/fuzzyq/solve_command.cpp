@@ -229,6 +229,7 @@ std::vector<SolveStart> resume_starts(const SolveArgs& args, const Problem& prob
 }
 
 void run_solve(const SolveArgs& args) {
+  const auto thread_cap = raise_thread_cap(args.threads);
   check_output_dir(args.out, "--out", "results.json");  // before minutes of work, not after
   if (!args.checkpoint.empty()) {
     check_output_dir(args.checkpoint, "--checkpoint", "checkpoint.json");

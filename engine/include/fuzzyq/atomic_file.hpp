@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <functional>
 #include <ostream>
+#include <utility>
+#include <vector>
 
 namespace fuzzyq {
 
@@ -12,9 +14,19 @@ namespace fuzzyq {
 // Missing parent directories are created. A path that exists and is not a regular file (a device,
 // a directory, a symbolic link) is refused before anything is written. The file is flushed to disk
 // (fsync) before the rename. On any failure the temporary is removed and fuzzyq::IoError names the
-// path.
+// path. Temporaries are hidden siblings (".NAME.fuzzyq-tmp.PID.N"); those of killed runs are
+// removed by the next write of the same file.
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write);
+
+// Several files written as one step of a command (evaluate's JSON and CSV): every file is written
+// in full and synced to disk as a temporary before the first is renamed into place, so a failure
+// while writing any of them (a full disk, an unwritable directory, a throwing writer) leaves none
+// of them changed. The renames themselves are one system call each; only a kill between two of
+// them can leave the new first file beside the old second one, which is why outputs that must be
+// consistent go into one directory (replace_directory) instead.
+using FileWriter = std::pair<std::filesystem::path, std::function<void(std::ostream&)>>;
+void write_files_atomically(const std::vector<FileWriter>& files);
 
 // Replaces the directory `dir` as a whole: `fill(tmp)` writes the new contents into a fresh
 // temporary sibling directory, which is synced to disk and then exchanged with `dir` in one step

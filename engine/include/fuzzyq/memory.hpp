@@ -29,4 +29,11 @@ struct MemoryNeed {
                                            const std::vector<Variant>& variants,
                                            const SolverOptions& options);
 
+// The peak bytes of evaluating `policies` policies from `starts` starts of a `state_dim`-D model
+// and keeping every start's outcome (evaluate's JSON and CSV hold one entry per start and policy).
+// `starts` may be the unchecked product of a start grid's counts: SIZE_MAX means it overflowed,
+// and the need is then SIZE_MAX too.
+[[nodiscard]] MemoryNeed evaluation_memory_need(std::size_t starts, std::size_t state_dim,
+                                                std::size_t policies);
+
 }  // namespace fuzzyq

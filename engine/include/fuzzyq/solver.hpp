@@ -76,7 +76,8 @@ struct SolveResult {
   std::vector<double> deltas;  // one per iteration
   StopReason stop_reason = StopReason::max_iterations;
   double seconds = 0.0;  // wall time of the sweeps
-  int threads = 1;       // threads the sweeps ran on
+  int threads = 1;       // threads the sweeps ran on: at most oneTBB's process-wide cap
+  int blocks = 0;        // block Gauss-Seidel's blocks (the threads asked for); 0 for the others
 
   [[nodiscard]] bool converged() const noexcept { return stop_reason == StopReason::converged; }
   [[nodiscard]] double final_delta() const noexcept { return deltas.empty() ? 0.0 : deltas.back(); }
