@@ -16,6 +16,7 @@ option(FUZZYQ_BUILD_BENCH "Build the Google Benchmark suites" OFF)
 option(FUZZYQ_BUILD_TOOLS "Build the fuzzyq command line" ON)
 option(FUZZYQ_WERROR "Treat warnings as errors" OFF)
 option(FUZZYQ_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(FUZZYQ_WITH_MPI "Build the distributed solver and `mpirun fuzzyq solve` (Open MPI)" OFF)
 option(FUZZYQ_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; sanitizers address,undefined)"
        OFF)
 set(FUZZYQ_SANITIZE "" CACHE STRING
@@ -67,6 +68,10 @@ add_subdirectory(kernels)
 add_subdirectory(engine)
 add_subdirectory(io)
 add_subdirectory(problems)
+if(FUZZYQ_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_subdirectory(distributed)
+endif()
 
 # What users link: the whole library.
 add_library(fuzzyq INTERFACE)

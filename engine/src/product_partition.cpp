@@ -42,6 +42,19 @@ std::vector<double> ProductPartition::center(std::size_t i) const {
   return x;
 }
 
+ProductPartition::Cell ProductPartition::cell(std::span<const double> x,
+                                              std::span<double> frac) const {
+  assert(x.size() == dims_.size() && frac.size() >= dims_.size());
+  Cell c;
+  for (std::size_t k = 0; k < dims_.size(); ++k) {
+    const Bracket b = dims_[k].bracket(x[k]);
+    c.base += b.lower * strides_[k];
+    frac[k] = b.upper_weight;
+    if (b.upper < b.lower) c.wrap |= 1U << k;
+  }
+  return c;
+}
+
 std::size_t ProductPartition::membership(std::span<const double> x, std::span<std::int32_t> index,
                                          std::span<double> degree) const {
   assert(x.size() == dims_.size());

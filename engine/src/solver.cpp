@@ -230,13 +230,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   };
 
   // The delta the stop rule amounts to, for observers' progress estimates.
-  const double target_delta = options.bound > 0.0 && options.gamma > 0.0
-                                  ? options.bound * (1.0 - options.gamma) / options.gamma
-                                  : options.delta;
-  const auto converged_at = [&](double change) {
-    return options.bound > 0.0 ? options.gamma * change / (1.0 - options.gamma) <= options.bound
-                               : change <= options.delta;
-  };
+  const double target_delta = stop_delta(options);
+  const auto converged_at = [&](double change) { return meets_stop_rule(options, change); };
   result.iterations = done;
   result.deltas.assign(done_deltas.begin(), done_deltas.end());
   const bool finished = done > 0 && converged_at(done_deltas.back());

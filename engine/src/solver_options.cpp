@@ -56,4 +56,15 @@ void validate(const SolverOptions& o) {
   }
 }
 
+bool meets_stop_rule(const SolverOptions& options, double delta) noexcept {
+  return options.bound > 0.0 ? options.gamma * delta / (1.0 - options.gamma) <= options.bound
+                             : delta <= options.delta;
+}
+
+double stop_delta(const SolverOptions& options) noexcept {
+  return options.bound > 0.0 && options.gamma > 0.0
+             ? options.bound * (1.0 - options.gamma) / options.gamma
+             : options.delta;
+}
+
 }  // namespace fuzzyq

@@ -37,14 +37,35 @@ void parallel_rows(int threads, std::size_t rows, const Body& body) {
   });
 }
 
+// A table holds every state's rows: samples of a state range (a distributed solve's) cannot make
+// one.
+void require_whole(const ModelSamples& s, const ProductPartition& part) {
+  if (s.first_state != 0 || s.states != part.size()) {
+    throw std::invalid_argument(
+        fmt::format("a table needs the samples of all {} states, not of states [{}, {})",
+                    part.size(), s.first_state, s.first_state + s.states));
+  }
+}
+
 }  // namespace
 
 ModelSamples sample_model(const Problem& problem, const CompileOptions& options) {
+  return sample_model(problem, options, 0, problem.partition.size());
+}
+
+ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
+                          std::size_t first_state, std::size_t end_state) {
   validate(problem);
   const Model& model = *problem.model;
   const ProductPartition& part = problem.partition;
+  if (first_state > end_state || end_state > part.size()) {
+    throw std::invalid_argument(
+        fmt::format("states [{}, {}) are not within the {} of the partition", first_state,
+                    end_state, part.size()));
+  }
   ModelSamples s;
-  s.states = part.size();
+  s.first_state = first_state;
+  s.states = end_state - first_state;
   s.actions = problem.actions.size();
   s.dims = part.dims();
   const std::size_t rows = s.states * s.actions;
@@ -71,7 +92,8 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options)
   parallel_rows(options.threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<double> x(d), u(problem.actions.dims());
     for (std::size_t r = range.begin(); r != range.end(); ++r) {
-      part.center(r / s.actions, x);
+      const std::size_t state = first_state + r / s.actions;
+      part.center(state, x);
       problem.actions.action(r % s.actions, u);
       const std::span<double> next(s.next.data() + r * d, d);
       const StepOutcome out = model.step(x, u, next);
@@ -80,7 +102,7 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options)
         throw std::runtime_error(fmt::format(
             "model '{}' returned next state [{}] and reward {} for state {} (center [{}]) and "
             "action {} ([{}])",
-            problem.name, fmt::join(next, ", "), out.reward, r / s.actions, fmt::join(x, ", "),
+            problem.name, fmt::join(next, ", "), out.reward, state, fmt::join(x, ", "),
             r % s.actions, fmt::join(u, ", ")));
       }
       s.reward[r] = out.reward;
@@ -96,6 +118,7 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options)
 
 template <class Weight>
 CsrTable<Weight> build_csr(const ModelSamples& s, const ProductPartition& part, int threads) {
+  require_whole(s, part);
   const std::size_t rows = s.rows();
   const std::size_t d = s.dims;
   const std::size_t width = part.max_nonzeros();
@@ -135,6 +158,7 @@ template CsrTable<double> build_csr<double>(const ModelSamples&, const ProductPa
 template CsrTable<float> build_csr<float>(const ModelSamples&, const ProductPartition&, int);
 
 StencilTable build_stencil(const ModelSamples& s, const ProductPartition& part, int threads) {
+  require_whole(s, part);
   const std::size_t d = s.dims;
   if (d > kernels::kMaxStencilDims) {
     throw std::invalid_argument(fmt::format(
@@ -160,17 +184,11 @@ StencilTable build_stencil(const ModelSamples& s, const ProductPartition& part, 
   parallel_rows(threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
     bool wrapped = false;
     for (std::size_t r = range.begin(); r != range.end(); ++r) {
-      std::size_t b = 0;
-      unsigned mask = 0;
-      for (std::size_t k = 0; k < d; ++k) {
-        const Bracket br = part.dim(k).bracket(s.next[r * d + k]);
-        b += br.lower * part.stride(k);
-        frac[r * d + k] = br.upper_weight;
-        if (br.upper < br.lower) mask |= 1U << k;
-      }
-      base[r] = static_cast<std::int32_t>(b);
-      if (periodic) wrap[r] = static_cast<std::uint8_t>(mask);
-      wrapped = wrapped || mask != 0;
+      const auto cell = part.cell(std::span<const double>(s.next.data() + r * d, d),
+                                  std::span<double>(frac.data() + r * d, d));
+      base[r] = static_cast<std::int32_t>(cell.base);
+      if (periodic) wrap[r] = static_cast<std::uint8_t>(cell.wrap);
+      wrapped = wrapped || cell.wrap != 0;
     }
     if (wrapped) any_wrap = true;
   });

@@ -16,6 +16,7 @@
 
 #include "fuzzyq/kernels/csr_view.hpp"
 #include "fuzzyq/kernels/row_rule.hpp"
+#include "fuzzyq/kernels/stencil_corners.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
 #include "madd.hpp"
 #include "self_row.hpp"
@@ -135,33 +136,6 @@ inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, 
     if constexpr (Rule == RowRule::self) own += state == r / m ? w : 0.0;
   }
   return finish_row<Rule, M>(acc, m, gamma, t.reward[r], src, r, own);
-}
-
-// The 2^D corner states and weights of stencil row r, lexicographic with dimension 0 most
-// significant; weight products are formed in dimension order, ((1 * a_0) * a_1) * ... A row
-// across a periodic seam takes its step along a dimension from its wrap mask; a table without such
-// rows has no masks (the test is on a loop invariant, so the branch predicts perfectly).
-template <std::size_t D>
-inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* index,
-                            double* weight) noexcept {
-  const double* f = t.frac.data() + r * D;
-  const unsigned wrap = t.wrap.empty() ? 0U : t.wrap[r];
-  index[0] = t.base[r];
-  weight[0] = 1.0;
-  std::size_t n = 1;
-  for (std::size_t k = 0; k < D; ++k) {
-    const double hi = f[k];
-    const double lo = 1.0 - hi;
-    const std::int64_t step = ((wrap >> k) & 1U) != 0 ? t.wrap_strides[k] : t.strides[k];
-    for (std::size_t c = n;
-         c-- > 0;) {  // backwards, so that 2c and 2c + 1 overwrite only done slots
-      index[2 * c + 1] = index[c] + step;
-      index[2 * c] = index[c];
-      weight[2 * c + 1] = weight[c] * hi;
-      weight[2 * c] = weight[c] * lo;
-    }
-    n *= 2;
-  }
 }
 
 // The weight of state i among the 2^D corners, added in corner order as the reference does.

@@ -21,14 +21,14 @@
 namespace fuzzyq::kernels::detail {
 
 template <class Row>
-double jacobi_rows(std::size_t rows, std::size_t actions, std::span<const double> theta,
-                   std::span<double> theta_next, const Row& row) {
+double jacobi_rows(std::size_t begin, std::size_t end, std::size_t actions,
+                   std::span<const double> theta, std::span<double> theta_next, const Row& row) {
   // 4096 rows per block: large enough that scheduling is noise, small enough to balance two cores
   // on the paper's 6561-row table. The max reduction is exact, so the order in which blocks combine
   // does not change the result: any thread count gives the same bits.
   constexpr std::size_t kGrain = 4096;
   return tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, rows, kGrain), 0.0,
+      tbb::blocked_range<std::size_t>(begin, end, kGrain), 0.0,
       [&](const tbb::blocked_range<std::size_t>& range, double change) {
         ActionScratch acc(actions);
         for (std::size_t r = range.begin(); r != range.end(); ++r) {

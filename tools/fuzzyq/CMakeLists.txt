@@ -21,6 +21,12 @@ add_executable(fuzzyq_cli
   solve_command.cpp)
 set_target_properties(fuzzyq_cli PROPERTIES OUTPUT_NAME fuzzyq)
 target_link_libraries(fuzzyq_cli PRIVATE fuzzyq_cli_lib fuzzyq_flags)
+# Under mpirun, `fuzzyq solve` runs distributed (solve_distributed.cpp).
+if(FUZZYQ_WITH_MPI)
+  target_sources(fuzzyq_cli PRIVATE solve_distributed.cpp)
+  target_link_libraries(fuzzyq_cli PRIVATE fuzzyq::distributed)
+  target_compile_definitions(fuzzyq_cli PRIVATE FUZZYQ_WITH_MPI=1)
+endif()
 # Where `fuzzyq plot` finds its drawing script unless --script or $FUZZYQ_PLOT_SCRIPT says.
 target_compile_definitions(fuzzyq_cli PRIVATE FUZZYQ_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
 install(TARGETS fuzzyq_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

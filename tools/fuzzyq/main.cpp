@@ -16,8 +16,19 @@
 #include "problems_command.hpp"
 #include "simulate_command.hpp"
 #include "solve_command.hpp"
+#ifdef FUZZYQ_WITH_MPI
+#include "solve_distributed.hpp"
+#endif
 
 int main(int argc, char** argv) {
+#ifdef FUZZYQ_WITH_MPI
+  // Under mpirun every rank runs this same command line; errors are printed by rank 0 only (each
+  // rank's reaches it through on_every_rank), and every rank exits with the same status.
+  const fuzzyq::cli::MpiSession mpi(argc, argv);
+  const bool speaks = fuzzyq::cli::MpiSession::rank() == 0;
+#else
+  const bool speaks = true;
+#endif
   fuzzyq::cli::set_command_line(argc, argv);
   CLI::App app{"fuzzyq: fuzzy Q-iteration for continuous-state control (libfuzzyq)"};
   app.set_version_flag("--version", fuzzyq::version());
@@ -41,7 +52,7 @@ int main(int argc, char** argv) {
     // CLI11 prints the message (or the help) and has its own codes; ours are 0 and 2.
     return app.exit(e) == 0 ? fuzzyq::cli::kExitOk : fuzzyq::cli::kExitUsage;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "fuzzyq: error: {}\n", e.what());
+    if (speaks) fmt::print(stderr, "fuzzyq: error: {}\n", e.what());
     return fuzzyq::cli::exit_status(e);
   }
   return 0;

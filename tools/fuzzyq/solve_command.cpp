@@ -28,6 +28,9 @@
 #include "fuzzyq/warm_start.hpp"
 #include "logging.hpp"
 #include "problem_args.hpp"
+#ifdef FUZZYQ_WITH_MPI
+#include "solve_distributed.hpp"
+#endif
 
 namespace fuzzyq::cli {
 
@@ -228,6 +231,53 @@ std::vector<SolveStart> resume_starts(const SolveArgs& args, const Problem& prob
   return starts;
 }
 
+#ifdef FUZZYQ_WITH_MPI
+// Under mpirun: every rank solves its block of the states (fuzzyq::distributed); rank 0 prints the
+// table and writes the solution, as one artifact, and any rank's failure stops all of them with
+// its message.
+void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
+                           const std::vector<Variant>& variants, const std::string& problem_file) {
+  const auto refuse = [](bool given, const char* flag) {
+    if (given) {
+      throw UsageError(fmt::format(
+          "{} is not available under mpirun yet (docs/DISTRIBUTED.md): run without it", flag));
+    }
+  };
+  refuse(!args.checkpoint.empty(), "--checkpoint");
+  refuse(!args.resume.empty(), "--resume");
+  refuse(!args.table.empty(), "--table");
+  refuse(args.save_table, "--save-table");
+  refuse(!args.warm_grid.empty(), "--warm-grid");
+  refuse(!args.warm_start.empty(), "--warm-start");
+  refuse(def.options.sweep_order == SweepOrder::cells, "--sweep-order cells");
+  const int rank = MpiSession::rank();
+  if (rank != 0) spdlog::set_level(spdlog::level::warn);  // one log, rank 0's
+  const CompileOptions compile_opts = compile_options(args.problem, args.threads);
+  spdlog::info("solving {} on {} ranks", def.problem.name, MpiSession::ranks());
+  const DistributedSolve solved =
+      solve_distributed(def.problem, variants, def.options, compile_opts.layout, args.threads);
+  on_every_rank([&] {
+    if (rank != 0) return;
+    double compile_s = 0.0;
+    for (const auto& [name, record] : solved.record.items()) {
+      for (const auto& r : record.at("ranks"))
+        compile_s = std::max(compile_s, r.at("seconds").at("compile").get<double>());
+    }
+    print_table(solved.results, {}, compile_s);
+    const nlohmann::json extra = {
+        {"threads_requested", args.threads},
+        {"distributed",
+         {{"ranks", MpiSession::ranks()},
+          {"layout",
+           std::string(to_string(compile_opts.layout.value_or(auto_layout(def.problem))))},
+          {"variants", solved.record}}},
+        {"peak_rss_bytes", peak_rss_bytes()}};
+    save_solution(args.out, def.problem, solved.results, problem_file, extra.dump());
+    spdlog::info("wrote {}", (args.out / "results.json").string());
+  });
+}
+#endif
+
 void run_solve(const SolveArgs& args) {
   const auto thread_cap = raise_thread_cap(args.threads);
   check_output_dir(args.out, "--out", "results.json");  // before minutes of work, not after
@@ -252,6 +302,12 @@ void run_solve(const SolveArgs& args) {
     spdlog::warn("{}; the solution will not record a problem file", e.what());
   }
 
+#ifdef FUZZYQ_WITH_MPI
+  if (MpiSession::active()) {
+    run_solve_distributed(args, def, variants, problem_file);
+    return;
+  }
+#endif
   // Refused before anything large is allocated (the warm grid's smaller solve aside).
   const MemoryNeed need = solve_memory_need(
       problem, compile_opts.layout.value_or(auto_layout(problem)), variants, def.options);

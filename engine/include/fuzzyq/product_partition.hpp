@@ -41,6 +41,16 @@ class ProductPartition {
   std::size_t membership(std::span<const double> x, std::span<std::int32_t> index,
                          std::span<double> degree) const;
 
+  // The grid cell holding x, as the stencil layout stores it (kernels/stencil_view.hpp): the index
+  // of its lower corner, and per dimension the upper corner's 1-D degree, written to frac (size
+  // d); bit k of `wrap` is set when the cell is the seam of periodic dimension k (its upper corner
+  // is center 0 again).
+  struct Cell {
+    std::size_t base = 0;
+    unsigned wrap = 0;
+  };
+  Cell cell(std::span<const double> x, std::span<double> frac) const;
+
  private:
   std::vector<TriangularPartition> dims_;
   std::vector<std::size_t> strides_;

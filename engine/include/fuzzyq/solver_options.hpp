@@ -52,4 +52,11 @@ struct SolverOptions {
 // Throws std::invalid_argument naming the option and its value when one is out of range.
 void validate(const SolverOptions& options);
 
+// The stop rule: whether a sweep that changed theta by `delta` (the infinity norm) ends the solve.
+// With options.bound > 0, when the certified error gamma delta / (1 - gamma) is at most the bound;
+// else when delta <= options.delta.
+[[nodiscard]] bool meets_stop_rule(const SolverOptions& options, double delta) noexcept;
+// The delta the stop rule amounts to (for progress estimates).
+[[nodiscard]] double stop_delta(const SolverOptions& options) noexcept;
+
 }  // namespace fuzzyq

@@ -29,6 +29,7 @@ struct CompileOptions {
 // f(x_i, u_j), rho(x_i, u_j) and the terminal flag for every row r = i * actions + j: the model's
 // part of compiling, kept apart so that one sampling can feed several layouts.
 struct ModelSamples {
+  std::size_t first_state = 0;  // row r is state first_state + r / actions
   std::size_t states = 0;
   std::size_t actions = 0;
   std::size_t dims = 0;
@@ -44,6 +45,10 @@ struct ModelSamples {
 // std::runtime_error naming the state and action when the model returns a non-finite next state or
 // reward.
 [[nodiscard]] ModelSamples sample_model(const Problem& problem, const CompileOptions& options = {});
+// The same for the states [first_state, end_state) only: the rows one process of a distributed
+// solve compiles (std::invalid_argument for a range outside the partition).
+[[nodiscard]] ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
+                                        std::size_t first_state, std::size_t end_state);
 
 // The layouts built from samples (memberships are computed in parallel).
 template <class Weight>

@@ -23,6 +23,20 @@ double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
 double jacobi_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next,
                     RowRule rule = RowRule::paper);
+// The same over rows [begin, end) of the table only, returning their largest change; the other
+// rows of theta_next are left as they are. theta may hold more states than the table has rows
+// (the ghost states a distributed solve appends after its own). A distributed solve sweeps the
+// rows that read no ghost while the ghosts are in flight, then the others.
+struct RowRange {
+  std::size_t begin = 0;
+  std::size_t end = 0;
+};
+double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next, RowRange rows,
+                    RowRule rule = RowRule::paper);
+double jacobi_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next, RowRange rows,
+                    RowRule rule = RowRule::paper);
 // The stencil sweep also takes theta (both buffers) in the split9 layout, where it is fastest; see
 // preferred_theta_layout().
 double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// Fuzzy Q-iteration over MPI (docs/DISTRIBUTED.md). The states are split into contiguous blocks,
+// one per rank; each rank compiles only its own rows, keeps only its own theta rows and those of
+// its ghost states (the states its rows read that another rank owns), sweeps its rows on oneTBB
+// threads, and per sweep receives the full theta rows (all actions) of its ghosts: the maximum
+// over actions comes after the membership-weighted sum, so nothing smaller would do.
+#include <mpi.h>
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "fuzzyq/compiled_model.hpp"
+#include "fuzzyq/problem.hpp"
+#include "fuzzyq/solver.hpp"
+
+namespace fuzzyq::distributed {
+
+// The states [begin, end) of rank `rank` of `ranks`: contiguous blocks of nearly equal size in
+// state order (the first grid dimension slowest), so balanced by rows; the blocks block
+// Gauss-Seidel takes when it has `ranks` blocks.
+struct StateBlock {
+  std::size_t begin = 0;
+  std::size_t end = 0;
+  [[nodiscard]] std::size_t size() const noexcept { return end - begin; }
+};
+[[nodiscard]] StateBlock state_block(std::size_t states, int ranks, int rank) noexcept;
+
+struct DistributedOptions {
+  std::optional<Layout> layout;  // how the rows are compiled; empty: auto_layout(problem)
+  int threads = 0;               // oneTBB threads per rank; 0: the node's cores over its ranks
+};
+
+// What one rank held and did, for the benchmark tables and results.json.
+struct RankReport {
+  int rank = 0;
+  std::size_t states = 0;        // its own
+  std::size_t ghost_states = 0;  // read from other ranks
+  std::size_t rows = 0;
+  std::size_t interior_rows = 0;   // swept while the ghosts are in flight
+  std::size_t table_bytes = 0;     // its local table
+  std::size_t theta_bytes = 0;     // its theta buffers (own and ghost rows, two copies)
+  std::size_t halo_bytes = 0;      // sent and received per sweep
+  std::size_t messages = 0;        // sent and received per sweep
+  double compile_seconds = 0.0;    // sampling its rows and building its local table
+  double compute_seconds = 0.0;    // in the row sweeps
+  double exchange_seconds = 0.0;   // packing, posting and completing the halo exchange
+  double wait_seconds = 0.0;       // of which blocked waiting for it
+  double reduce_seconds = 0.0;     // in the delta's allreduce
+  int threads = 0;                 // oneTBB threads that ran its sweeps
+  std::size_t peak_rss_bytes = 0;  // the process's peak resident memory
+};
+
+struct DistributedResult {
+  // On every rank: variant, options, iterations, deltas, stop reason. theta (states x actions,
+  // row-major) on rank 0 only. The Jacobi variants keep their names; serial ones become
+  // block_gs / block_gs_self with one block per rank when there are several ranks.
+  SolveResult result;
+  std::vector<RankReport> ranks;  // on rank 0: one per rank
+};
+
+// Solves `variant` of `problem` on every rank of `comm` (a collective call).
+//  - parallel, parallel_self: Jacobi sweeps, theta bitwise identical to solve() on one process in
+//    the same layout, for any number of ranks and threads (each row is summed by the same code in
+//    the same order; the maximum reductions are exact).
+//  - serial, serial_self, block_gs, block_gs_self: block Gauss-Seidel with one block per rank (in
+//    place within a rank, Jacobi across ranks), bitwise identical to solve(block_gs) with as many
+//    blocks; on one rank, serial is the serial variant in C order.
+// A failure on any rank (bad input, a non-finite model value, a non-finite theta) ends every rank
+// with the same error, named by the rank where it happened (on_every_rank).
+[[nodiscard]] DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem,
+                                                  Variant variant, const SolverOptions& options,
+                                                  const DistributedOptions& how = {});
+
+// Runs `work` on every rank of `comm`, then agrees: if it threw on any rank, every rank throws the
+// error of the lowest such rank, of the same kind (fuzzyq::InputError, NumericalFailure, IoError,
+// ResourceError, std::invalid_argument, else std::runtime_error), its message prefixed
+// "rank R of K: ". Collective: every rank must call it at the same point.
+void on_every_rank(MPI_Comm comm, const std::function<void()>& work);
+
+}  // namespace fuzzyq::distributed

@@ -1,0 +1,235 @@
+// SPDX-License-Identifier: MIT
+// The distributed sweep loop: compile the rank's rows, plan the halo, then per sweep exchange the
+// ghost rows (Jacobi: while the rows that read no ghost are swept), sweep, and agree on delta
+// with one allreduce. The stop rule and the failure checks are the single-process solver's.
+#include <fmt/format.h>
+#include <mpi.h>
+#include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "fuzzyq/distributed.hpp"
+#include "fuzzyq/errors.hpp"
+#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+#include "halo_exchange.hpp"
+#include "local_table.hpp"
+
+namespace fuzzyq::distributed {
+
+StateBlock state_block(std::size_t states, int ranks, int rank) noexcept {
+  const auto k = static_cast<std::size_t>(rank), n = static_cast<std::size_t>(ranks);
+  return {k * states / n, (k + 1) * states / n};
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::size_t peak_rss_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;
+}
+
+// The threads of each rank when none are given: the node's cores shared by its ranks.
+int default_threads(MPI_Comm comm) {
+  MPI_Comm node;
+  MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int on_node = 1;
+  MPI_Comm_size(node, &on_node);
+  MPI_Comm_free(&node);
+  const int cores = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  return std::max(1, cores / on_node);
+}
+
+}  // namespace
+
+DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Variant variant,
+                                    const SolverOptions& options, const DistributedOptions& how) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  const std::size_t states = problem.partition.size(), m = problem.actions.size();
+  const bool jacobi = !is_serial(variant) && !is_block(variant);
+  const kernels::RowRule rule = is_self(variant) ? kernels::RowRule::self : kernels::RowRule::paper;
+  int threads = 1;
+  Layout layout = Layout::csr;
+  // Every rank checks the same things and so refuses together.
+  validate(options);
+  if (states < static_cast<std::size_t>(ranks)) {
+    throw std::invalid_argument(
+        fmt::format("{} ranks for {} states: every rank needs at least one state", ranks, states));
+  }
+  if (!jacobi && is_serial(variant) && options.serial_order != SerialOrder::c) {
+    throw std::invalid_argument(
+        "the distributed serial variant sweeps in C order only (its blocks are contiguous in it)");
+  }
+  if (how.threads < 0 || how.threads > kMaxThreads) {
+    throw std::invalid_argument(
+        fmt::format("threads = {} is outside 0 to {} (0: all cores)", how.threads, kMaxThreads));
+  }
+  threads = how.threads == 0 ? default_threads(comm) : how.threads;
+  layout = how.layout.value_or(auto_layout(problem));
+
+  std::vector<StateBlock> blocks;
+  for (int k = 0; k < ranks; ++k) blocks.push_back(state_block(states, ranks, k));
+  const StateBlock own = blocks[static_cast<std::size_t>(rank)];
+  // oneTBB runs as many threads as asked, even above the cores (as the command line does).
+  const tbb::global_control cap(tbb::global_control::max_allowed_parallelism,
+                                static_cast<std::size_t>(threads));
+  tbb::task_arena arena(threads);
+
+  RankReport report;
+  report.rank = rank;
+  report.threads = threads;
+  auto t0 = Clock::now();
+  detail::LocalTable table;
+  on_every_rank(comm, [&] {
+    arena.execute([&] { table = detail::compile_local(problem, layout, own, threads); });
+  });
+  report.compile_seconds = since(t0);
+  detail::HaloExchange halo(comm, table, blocks);
+  report.states = own.size();
+  report.ghost_states = table.ghosts.size();
+  report.rows = table.rows();
+  report.interior_rows = table.interior_end - table.interior_begin;
+  report.table_bytes = table.bytes();
+  report.halo_bytes = halo.bytes_per_exchange();
+  report.messages = halo.messages_per_exchange();
+  if (rank == 0) {
+    spdlog::info(
+        "distributed over {} ranks x {} threads: rank 0 holds {} states and {} ghosts, "
+        "{} rows ({:.1f} MiB), {} halo bytes per sweep",
+        ranks, threads, own.size(), table.ghosts.size(), table.rows(),
+        static_cast<double>(table.bytes()) / 1048576.0, halo.bytes_per_exchange());
+  }
+
+  std::vector<double> theta(table.local_states() * m, 0.0), next(theta.size(), 0.0);
+  report.theta_bytes = 2 * theta.size() * sizeof(double);
+  const bool float_weights = layout == Layout::csr_float;
+  const auto view = table.view();
+  const auto view_float = table.view_float();
+  const auto jacobi_rows = [&](kernels::RowRange rows) {
+    return float_weights
+               ? kernels::jacobi_sweep(view_float, m, options.gamma, theta, next, rows, rule)
+               : kernels::jacobi_sweep(view, m, options.gamma, theta, next, rows, rule);
+  };
+  const auto sweep = [&]() -> double {
+    halo.start(theta);
+    double change = 0.0;
+    if (jacobi) {
+      // The rows that read no ghost while the ghosts are in flight, then the rest.
+      auto c0 = Clock::now();
+      change = jacobi_rows({table.interior_begin, table.interior_end});
+      report.compute_seconds += since(c0);
+      report.wait_seconds += halo.finish();
+      c0 = Clock::now();
+      change = std::max({change, jacobi_rows({0, table.interior_begin}),
+                         jacobi_rows({table.interior_end, table.rows()})});
+      report.compute_seconds += since(c0);
+      theta.swap(next);
+    } else {
+      // In place within the rank, reading the ghosts as the last exchange left them.
+      report.wait_seconds += halo.finish();
+      const auto c0 = Clock::now();
+      change = float_weights
+                   ? kernels::gauss_seidel_sweep(view_float, m, options.gamma, theta, {}, rule)
+                   : kernels::gauss_seidel_sweep(view, m, options.gamma, theta, {}, rule);
+      report.compute_seconds += since(c0);
+    }
+    return change;
+  };
+
+  DistributedResult out;
+  SolveResult& result = out.result;
+  result.variant = jacobi || ranks == 1 ? variant
+                   : is_self(variant)   ? Variant::block_gs_self
+                                        : Variant::block_gs;
+  result.options = options;
+  result.options.threads = how.threads;
+  result.options.sweep_order = SweepOrder::rows;
+  result.states = states;
+  result.actions = m;
+  result.threads = threads;
+  result.blocks = is_block(result.variant) ? ranks : 0;
+  const auto solve_start = Clock::now();
+  double last_log = 0.0;
+  result.stop_reason = StopReason::max_iterations;
+  arena.execute([&] {
+    while (result.iterations < options.max_iter) {
+      double local = sweep();
+      if (!std::isfinite(local)) local = std::numeric_limits<double>::infinity();
+      double change = 0.0;
+      const auto r0 = Clock::now();
+      MPI_Allreduce(&local, &change, 1, MPI_DOUBLE, MPI_MAX, comm);
+      report.reduce_seconds += since(r0);
+      ++result.iterations;
+      if (!std::isfinite(change)) {
+        throw NumericalFailure(fmt::format(
+            "{} sweep {}: ||theta_k - theta_k-1||_inf is {}, so theta is no longer finite (a "
+            "reward or weight that lets it grow without bound?); nothing is reported",
+            to_string(result.variant), result.iterations, change));
+      }
+      result.deltas.push_back(change);
+      if (rank == 0 && since(solve_start) - last_log >= 2.0) {
+        last_log = since(solve_start);
+        spdlog::info("{}: sweep {}, delta {:.3e}", to_string(result.variant), result.iterations,
+                     change);
+      }
+      if (meets_stop_rule(options, change)) {
+        result.stop_reason = StopReason::converged;
+        return;
+      }
+    }
+  });
+  result.seconds = since(solve_start);
+  // Everything that was neither sweeping nor reducing: packing, posting and waiting.
+  report.exchange_seconds =
+      std::max(0.0, result.seconds - report.compute_seconds - report.reduce_seconds);
+  // As the single-process solver: a NaN leaves the maximum change untouched, so theta is checked
+  // whole; here each rank its own rows, and the first failing rank speaks for all.
+  on_every_rank(comm, [&] {
+    for (std::size_t r = 0; r < own.size() * m; ++r) {
+      if (!std::isfinite(theta[r])) {
+        throw NumericalFailure(fmt::format(
+            "{} after {} sweeps: theta entry ({}, {}) is {}; nothing "
+            "is reported",
+            to_string(result.variant), result.iterations, own.begin + r / m, r % m, theta[r]));
+      }
+    }
+  });
+
+  // theta and the reports to rank 0.
+  std::vector<int> counts(static_cast<std::size_t>(ranks)), displs(static_cast<std::size_t>(ranks));
+  for (int k = 0; k < ranks; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    counts[i] = static_cast<int>(blocks[i].size() * m);
+    displs[i] = static_cast<int>(blocks[i].begin * m);
+  }
+  if (rank == 0) result.theta.resize(states * m);
+  MPI_Gatherv(theta.data(), counts[static_cast<std::size_t>(rank)], MPI_DOUBLE, result.theta.data(),
+              counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
+  report.peak_rss_bytes = peak_rss_bytes();
+  if (rank == 0) out.ranks.resize(static_cast<std::size_t>(ranks));
+  MPI_Gather(&report, sizeof(RankReport), MPI_BYTE, out.ranks.data(), sizeof(RankReport), MPI_BYTE,
+             0, comm);
+  return out;
+}
+
+}  // namespace fuzzyq::distributed

@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// `mpirun -np K fuzzyq solve ...`: the same command line, solved by fuzzyq::distributed on K
+// ranks (docs/DISTRIBUTED.md). Only in an MPI build (FUZZYQ_WITH_MPI).
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "fuzzyq/compiled_model.hpp"
+#include "fuzzyq/problem.hpp"
+#include "fuzzyq/solver.hpp"
+
+namespace fuzzyq::cli {
+
+// MPI for the process's lifetime when it was started by mpirun (Open MPI's, PMIx's or MPICH's
+// environment says so); nothing otherwise, so that a plain `fuzzyq` never touches MPI.
+class MpiSession {
+ public:
+  MpiSession(int& argc, char**& argv);
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  [[nodiscard]] static bool active() noexcept;
+  [[nodiscard]] static int rank() noexcept;   // 0 when not active
+  [[nodiscard]] static int ranks() noexcept;  // 1 when not active
+};
+
+// Runs work() on every rank; the lowest failing rank's error is thrown on all of them.
+void on_every_rank(const std::function<void()>& work);
+
+struct DistributedSolve {
+  std::vector<SolveResult> results;  // theta on rank 0 only
+  nlohmann::json record;             // per variant and rank: what each held, sent and spent
+};
+[[nodiscard]] DistributedSolve solve_distributed(const Problem& problem,
+                                                 const std::vector<Variant>& variants,
+                                                 const SolverOptions& options,
+                                                 std::optional<Layout> layout, int threads);
+
+}  // namespace fuzzyq::cli
