@@ -49,6 +49,18 @@ if(FUZZYQ_BUILD_TOOLS)
   endforeach()
 endif()
 
+# The distributed solver against one process: mpirun as root, more ranks than cores.
+if(FUZZYQ_WITH_MPI AND FUZZYQ_BUILD_TOOLS)
+  foreach(case paper_bitwise larger_bitwise rank_failure rank_memory)
+    add_test(NAME mpi.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh ${case}
+                     $<TARGET_FILE:fuzzyq_cli> ${MPIEXEC_EXECUTABLE} ${DEBIAN_PYTHON}
+                     ${CMAKE_CURRENT_BINARY_DIR}/mpi-work/${case})
+    # Each starts up to 4 ranks on the machine's cores: one at a time.
+    set_tests_properties(mpi.${case} PROPERTIES LABELS mpi RUN_SERIAL TRUE)
+  endforeach()
+endif()
+
 # Packaging: install, then build a consumer with find_package(fuzzyq) (Ginkgo's test_install), the
 # custom-model example, and the consumer again with pkg-config.
 add_test(NAME install.find_package

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "fuzzyq/errors.hpp"
 #include "thread_arena.hpp"
 
 namespace fuzzyq {
@@ -99,7 +100,7 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
       const StepOutcome out = model.step(x, u, next);
       if (!std::all_of(next.begin(), next.end(), [](double v) { return std::isfinite(v); }) ||
           !std::isfinite(out.reward)) {
-        throw std::runtime_error(fmt::format(
+        throw InputError(fmt::format(
             "model '{}' returned next state [{}] and reward {} for state {} (center [{}]) and "
             "action {} ([{}])",
             problem.name, fmt::join(next, ", "), out.reward, state, fmt::join(x, ", "),

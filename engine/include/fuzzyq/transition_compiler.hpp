@@ -42,8 +42,8 @@ struct ModelSamples {
 };
 
 // Calls the model once for every (center, action), in parallel on oneTBB. Throws
-// std::runtime_error naming the state and action when the model returns a non-finite next state or
-// reward.
+// fuzzyq::InputError naming the state and action when the model returns a non-finite next state or
+// reward (the problem is not defined there).
 [[nodiscard]] ModelSamples sample_model(const Problem& problem, const CompileOptions& options = {});
 // The same for the states [first_state, end_state) only: the rows one process of a distributed
 // solve compiles (std::invalid_argument for a range outside the partition).

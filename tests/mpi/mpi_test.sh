@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# `mpirun -np K fuzzyq solve` against one process, one case per ctest test:
+#   mpi_test.sh CASE FUZZYQ MPIEXEC PYTHON WORKDIR
+# As root and with more ranks than cores (this machine has 2), as the issue's tests run.
+set -euo pipefail
+case_name=$1 fuzzyq=$2 mpiexec=$3 python=$4 work=$5
+data=$(cd "$(dirname "${BASH_SOURCE[0]}")/../data" && pwd)
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+# One thread per rank unless a case says otherwise: K ranks on 2 cores.
+mpi() {
+  local k=$1
+  shift
+  "$mpiexec" --allow-run-as-root --oversubscribe --bind-to none -np "$k" "$fuzzyq" --quiet "$@"
+}
+single() { "$fuzzyq" --quiet "$@"; }
+
+# same A B VARIANT [VARIANT_B]: theta-VARIANT of A equals theta-VARIANT_B of B bitwise, and the
+# deltas agree; prints the iterations.
+same() {
+  "$python" - "$@" <<'PY' || fail "$1/$3 differs from $2/${4:-$3}"
+import json, sys, numpy as np
+a, b, va = sys.argv[1], sys.argv[2], sys.argv[3]
+vb = sys.argv[4] if len(sys.argv) > 4 else va
+ta, tb = np.load(f"{a}/theta-{va}.npy"), np.load(f"{b}/theta-{vb}.npy")
+ra = json.load(open(f"{a}/results.json"))["variants"][va]
+rb = json.load(open(f"{b}/results.json"))["variants"][vb]
+assert ta.shape == tb.shape and (ta == tb).all(), f"max difference {abs(ta - tb).max()}"
+assert ra["deltas"] == rb["deltas"], "deltas differ"
+print(f"{a}/{va} == {b}/{vb}: {ra['iterations']} sweeps, bitwise")
+PY
+}
+
+iterations() {
+  "$python" -c "import json, sys; print(json.load(open('$1/results.json'))['variants']['$2']['iterations'])"
+}
+
+case "$case_name" in
+  paper_bitwise)
+    # The paper's problem on K = 1, 2, 3, 4 ranks: Jacobi bitwise one process's in the stencil
+    # layout (the default: the cell order) and in CSR; the serial variant on one rank bitwise the
+    # serial one; on K ranks bitwise block Gauss-Seidel with K blocks, its counts pinned and never
+    # more than Jacobi's (the paper's Proposition 3, from theta_0 = 0).
+    single solve --variant parallel,parallel-self --out one >/dev/null
+    single solve --layout csr --variant parallel,parallel-self,serial,serial-self --out one-csr \
+      >/dev/null
+    declare -A gs=([2]=339 [3]=339 [4]=339) gs_self=([2]=65 [3]=68 [4]=69)
+    for k in 1 2 3 4; do
+      mpi "$k" solve --variant parallel,parallel-self,serial,serial-self --threads 1 --out d$k \
+        >/dev/null
+      mpi "$k" solve --layout csr --variant parallel,serial,serial-self --threads 1 --out c$k \
+        >/dev/null
+      same d$k one parallel
+      same d$k one parallel-self
+      same c$k one-csr parallel
+      [ "$(iterations d$k parallel)" -eq 343 ] || fail "K=$k: the paper's 343 changed"
+      if [ "$k" -eq 1 ]; then
+        same c1 one-csr serial
+        same c1 one-csr serial-self
+      else
+        single solve --layout csr --variant block-gs,block-gs-self --threads "$k" --out b$k \
+          >/dev/null
+        same c$k b$k block-gs
+        same c$k b$k block-gs-self
+        [ "$(iterations c$k block-gs)" -eq "${gs[$k]}" ] || fail "K=$k: block-gs count changed"
+        [ "$(iterations c$k block-gs-self)" -eq "${gs_self[$k]}" ] ||
+          fail "K=$k: block-gs-self count changed: $(iterations c$k block-gs-self)"
+        [ "$(iterations c$k block-gs)" -le "$(iterations c$k parallel)" ] ||
+          fail "K=$k: block Gauss-Seidel slower than Jacobi"
+        [ "$(iterations d$k block-gs-self)" -le "$(iterations d$k parallel-self)" ] ||
+          fail "K=$k: block Gauss-Seidel (self) slower than Jacobi"
+        "$python" -c "
+import json; v = json.load(open('c$k/results.json'))['variants']['block-gs']
+assert v['blocks'] == $k, v['blocks']" || fail "K=$k: the block count is not recorded"
+      fi
+    done ;;
+  larger_bitwise)
+    # 21 x 21 x 11 x 11 (48,741 states): Jacobi bitwise for K = 1 to 4, and with 2 threads per rank.
+    grid=(--grid 21,21,11,11 --variant parallel)
+    single solve "${grid[@]}" --out one >/dev/null
+    for k in 1 2 3 4; do
+      mpi "$k" solve "${grid[@]}" --threads 1 --out d$k >/dev/null
+      same d$k one parallel
+    done
+    mpi 2 solve "${grid[@]}" --threads 2 --out h2 >/dev/null
+    same h2 one parallel ;;
+  rank_failure)
+    # A model that is NaN only for x > 1.5, the last rank's states: every rank stops, with one
+    # message naming that rank, the input error's status, and no solution written.
+    sed 's/^reward = .*/reward = "x > 1.5 ? sqrt(-1) : (next_x > 2 ? 1 : (next_x < -2 ? -1 : 0))"/;
+         s/^linspace = 5/linspace = 41/' "$data/walk.toml" >bad.toml
+    status=0
+    mpi 4 solve --problem-file bad.toml --threads 1 --out out >/dev/null 2>err.txt || status=$?
+    cat err.txt
+    [ "$status" -eq 3 ] || fail "exit $status, not 3"
+    [ "$(grep -c 'fuzzyq: error:' err.txt)" -eq 1 ] || fail "not exactly one error line"
+    grep -q "fuzzyq: error: rank 3 of 4: model 'expression' returned .* reward -\?nan" err.txt ||
+      fail "the error does not name rank 3 and the value"
+    [ ! -e out ] || fail "a failed distributed solve wrote out/"
+    # Options every rank refuses alike: one message, the usage status.
+    status=0
+    mpi 2 solve --resume nowhere --threads 1 --out out >/dev/null 2>err.txt || status=$?
+    [ "$status" -eq 2 ] || fail "exit $status, not 2, for --resume"
+    grep -q "is not available under mpirun" err.txt || fail "$(cat err.txt)" ;;
+  rank_memory)
+    # Per-rank memory falls with K: the local table and theta of each of 4 ranks against 1 rank's.
+    grid=(--grid 21,21,11,11 --variant parallel --threads 1)
+    mpi 1 solve "${grid[@]}" --out d1 >/dev/null
+    mpi 4 solve "${grid[@]}" --out d4 >/dev/null
+    "$python" - <<'PY'
+import json
+def ranks(d):
+    return json.load(open(f"{d}/results.json"))["distributed"]["variants"]["parallel"]["ranks"]
+one, four = ranks("d1"), ranks("d4")
+held = lambda r: r["table_bytes"] + r["theta_bytes"]
+assert len(one) == 1 and len(four) == 4
+assert sum(r["states"] for r in four) == one[0]["states"] == 21 * 21 * 11 * 11
+worst = max(held(r) for r in four)
+print(f"K=1: {held(one[0]) / 2**20:.1f} MiB held; K=4: at most {worst / 2**20:.1f} MiB per rank;"
+      f" peak RSS {one[0]['peak_rss_bytes'] / 2**20:.0f} / "
+      f"{max(r['peak_rss_bytes'] for r in four) / 2**20:.0f} MiB")
+assert worst < 0.4 * held(one[0]), "per-rank memory does not fall with K"
+assert all(r["halo_bytes_per_sweep"] > 0 for r in four) and one[0]["halo_bytes_per_sweep"] == 0
+PY
+    ;;
+  *) fail "unknown case $case_name" ;;
+esac
