@@ -37,6 +37,17 @@ expect_status() {
   if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "output left behind: $(ls out)"; fi
 }
 
+# wait_for FILE PID: until FILE exists, or fail when PID ends first or after 120 s.
+wait_for() {
+  local file=$1 pid=$2 n=0
+  until [ -e "$file" ]; do
+    kill -0 "$pid" 2>/dev/null || fail "the process ended before $file appeared"
+    n=$((n + 1))
+    [ "$n" -lt 12000 ] || fail "$file did not appear in 120 s"
+    sleep 0.01
+  done
+}
+
 solve_small() {
   "$fuzzyq" --quiet solve --problem navigation-uniform --variant both --out solved >/dev/null
 }
@@ -351,7 +362,9 @@ PY
     "$fuzzyq" solve --grid 21,21,11,11 --variant parallel --threads 1 --checkpoint ck21 \
       --checkpoint-every 0.05 --out part21 >/dev/null 2>interrupted.txt &
     pid=$!
-    sleep 0.8
+    # Once the first checkpoint exists the sweeps run and SIGINT is handled (before that, a
+    # background job of a script ignores it, as the shell set it up).
+    wait_for ck21/checkpoint.json "$pid"
     kill -INT "$pid"
     status=0
     wait "$pid" || status=$?
@@ -433,7 +446,12 @@ PY
       "$fuzzyq" --quiet solve "${chain[@]}" "${resume[@]}" --checkpoint ck \
         --checkpoint-every 0.01 --out chained >/dev/null 2>&1 &
       pid=$!
-      sleep "0.$((RANDOM % 3 + 1))"
+      # Killed a random 0 to 0.2 s after this run's first checkpoint (sweeps under way, on any
+      # build's speed), unless it ends first.
+      before=$(stat -c %i ck/checkpoint.json 2>/dev/null || echo none)
+      until [ "$(stat -c %i ck/checkpoint.json 2>/dev/null || echo none)" != "$before" ] ||
+        ! kill -0 "$pid" 2>/dev/null; do sleep 0.01; done
+      sleep "$(printf "0.%03d" $((RANDOM % 200)))"
       kill -KILL "$pid" 2>/dev/null || true
       wait "$pid" 2>/dev/null || true
     done
