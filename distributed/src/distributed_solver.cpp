@@ -68,8 +68,6 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   const std::size_t states = problem.partition.size(), m = problem.actions.size();
   const bool jacobi = !is_serial(variant) && !is_block(variant);
   const kernels::RowRule rule = is_self(variant) ? kernels::RowRule::self : kernels::RowRule::paper;
-  int threads = 1;
-  Layout layout = Layout::csr;
   // Every rank checks the same things and so refuses together.
   validate(options);
   if (states < static_cast<std::size_t>(ranks)) {
@@ -84,8 +82,8 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
     throw std::invalid_argument(
         fmt::format("threads = {} is outside 0 to {} (0: all cores)", how.threads, kMaxThreads));
   }
-  threads = how.threads == 0 ? default_threads(comm) : how.threads;
-  layout = how.layout.value_or(auto_layout(problem));
+  const int threads = how.threads == 0 ? default_threads(comm) : how.threads;
+  const Layout layout = how.layout.value_or(auto_layout(problem));
 
   std::vector<StateBlock> blocks;
   for (int k = 0; k < ranks; ++k) blocks.push_back(state_block(states, ranks, k));
