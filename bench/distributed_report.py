@@ -124,7 +124,7 @@ print("\n(each cell: without overlap / with the interior rows overlapping the ex
 
 print("### The largest problem K nodes of 24 GiB hold\n")
 print("Bytes per row measured at K = 1 (local table and two theta copies); 90% of each node's "
-      "memory for them; rank 0 also gathers the whole theta (8 bytes per row) at the end.\n")
+      "memory for them.\n")
 print("| problem | bytes per row | K=1 | K=4 | K=16 | K=64 |")
 print("|---|---|---|---|---|---|")
 for key in problems:
@@ -132,6 +132,5 @@ for key in problems:
     cells = []
     for k in (1, 4, 16, 64):
         rows = 0.9 * k * 24 * 2**30 / bpr
-        rows = min(rows, 0.9 * 24 * 2**30 / 8)  # rank 0's gathered theta
         cells.append(f"{rows / 1e6:.0f} M rows")
     print(f"| {key} | {bpr:.0f} | " + " | ".join(cells) + " |")

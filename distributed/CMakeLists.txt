@@ -5,11 +5,12 @@ add_library(fuzzyq_distributed
   src/distributed_solver.cpp
   src/halo_exchange.cpp
   src/local_table.cpp
-  src/rank_errors.cpp)
+  src/rank_errors.cpp
+  src/solution_writer.cpp)
 add_library(fuzzyq::distributed ALIAS fuzzyq_distributed)
 target_include_directories(fuzzyq_distributed PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(fuzzyq_distributed
-  PUBLIC fuzzyq_engine MPI::MPI_CXX
+  PUBLIC fuzzyq_engine fuzzyq_io MPI::MPI_CXX
   PRIVATE spdlog::spdlog $<BUILD_INTERFACE:fuzzyq_flags>)

@@ -213,21 +213,30 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
     }
   });
 
-  // theta and the reports to rank 0.
-  std::vector<int> counts(static_cast<std::size_t>(ranks)), displs(static_cast<std::size_t>(ranks));
-  for (int k = 0; k < ranks; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    counts[i] = static_cast<int>(blocks[i].size() * m);
-    displs[i] = static_cast<int>(blocks[i].begin * m);
-  }
-  if (rank == 0) result.theta.resize(states * m);
-  MPI_Gatherv(theta.data(), counts[static_cast<std::size_t>(rank)], MPI_DOUBLE, result.theta.data(),
-              counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
+  out.own = own;
+  out.own_theta.assign(theta.begin(), theta.begin() + static_cast<std::ptrdiff_t>(own.size() * m));
   report.peak_rss_bytes = peak_rss_bytes();
   if (rank == 0) out.ranks.resize(static_cast<std::size_t>(ranks));
   MPI_Gather(&report, sizeof(RankReport), MPI_BYTE, out.ranks.data(), sizeof(RankReport), MPI_BYTE,
              0, comm);
   return out;
+}
+
+std::vector<double> gather_theta(MPI_Comm comm, const DistributedResult& solved) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  const std::size_t m = solved.result.actions, states = solved.result.states;
+  std::vector<int> counts(static_cast<std::size_t>(ranks)), displs(static_cast<std::size_t>(ranks));
+  for (int k = 0; k < ranks; ++k) {
+    const StateBlock b = state_block(states, ranks, k);
+    counts[static_cast<std::size_t>(k)] = static_cast<int>(b.size() * m);
+    displs[static_cast<std::size_t>(k)] = static_cast<int>(b.begin * m);
+  }
+  std::vector<double> theta(rank == 0 ? states * m : 0);
+  MPI_Gatherv(solved.own_theta.data(), static_cast<int>(solved.own_theta.size()), MPI_DOUBLE,
+              theta.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
+  return theta;
 }
 
 }  // namespace fuzzyq::distributed

@@ -31,21 +31,26 @@ namespace {
 
 // Format 1.0: magic (6) + version (2) + header length (2) + header, padded with spaces and ended
 // by a newline so that the data starts on a 64-byte boundary.
-void write_npy_raw(const std::filesystem::path& path, const std::string& descr,
-                   const std::string& shape, const void* data, std::size_t bytes) {
+std::string npy_prefix(const std::string& descr, const std::string& shape) {
   std::string header =
       fmt::format("{{'descr': '{}', 'fortran_order': False, 'shape': {}, }}", descr, shape);
   const std::size_t unpadded = kMagicSize + 4 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
   header.push_back('\n');
   if (header.size() > 65535) throw std::invalid_argument("write_npy: header too long");
+  std::string prefix(kMagic, kMagicSize);
+  prefix.push_back(1);
+  prefix.push_back(0);
+  prefix.push_back(static_cast<char>(header.size() & 0xff));
+  prefix.push_back(static_cast<char>(header.size() >> 8));
+  return prefix + header;
+}
+
+void write_npy_raw(const std::filesystem::path& path, const std::string& descr,
+                   const std::string& shape, const void* data, std::size_t bytes) {
+  const std::string prefix = npy_prefix(descr, shape);
   write_file_atomically(path, [&](std::ostream& out) {
-    out.write(kMagic, kMagicSize);
-    const unsigned char version_and_length[4] = {1, 0,
-                                                 static_cast<unsigned char>(header.size() & 0xff),
-                                                 static_cast<unsigned char>(header.size() >> 8)};
-    out.write(reinterpret_cast<const char*>(version_and_length), 4);
-    out.write(header.data(), static_cast<std::streamsize>(header.size()));
+    out.write(prefix.data(), static_cast<std::streamsize>(prefix.size()));
     out.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
   });
 }
@@ -61,6 +66,10 @@ constexpr const char* npy_descr() {
 }
 
 }  // namespace
+
+std::string npy_matrix_prefix(std::size_t rows, std::size_t cols) {
+  return npy_prefix("<f8", fmt::format("({}, {})", rows, cols));
+}
 
 void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
                std::size_t cols) {

@@ -93,7 +93,7 @@ void save_solution(const std::filesystem::path& dir, const Problem& problem,
 
 void write_solution_files(const std::filesystem::path& dir, const Problem& problem,
                           const std::vector<SolveResult>& results, const std::string& problem_file,
-                          std::string_view extra_json) {
+                          std::string_view extra_json, const ThetaWriter& write_theta) {
   if (results.empty()) throw std::invalid_argument("save_solution: no results to save");
   nlohmann::json doc = detail::problem_identity(problem);
   doc["format"] = kSolutionFormat;
@@ -110,13 +110,17 @@ void write_solution_files(const std::filesystem::path& dir, const Problem& probl
   std::filesystem::create_directories(dir);
   for (const SolveResult& r : results) {
     const std::string name(to_string(r.variant));
-    if (r.theta.size() != problem.partition.size() * problem.actions.size()) {
+    if (!write_theta && r.theta.size() != problem.partition.size() * problem.actions.size()) {
       throw std::invalid_argument(
           fmt::format("save_solution: the {} theta has {} entries, the problem needs {} x {}", name,
                       r.theta.size(), problem.partition.size(), problem.actions.size()));
     }
     const auto npy = dir / fmt::format("theta-{}.npy", name);
-    write_npy(npy, r.theta, r.states, r.actions);
+    if (write_theta) {
+      write_theta(npy, r);
+    } else {
+      write_npy(npy, r.theta, r.states, r.actions);
+    }
     doc["variants"][name] = result_json(r);
     doc["variants"][name]["theta_file"] = npy.filename().string();
   }

@@ -104,7 +104,19 @@ assert v['blocks'] == $k, v['blocks']" || fail "K=$k: the block count is not rec
     status=0
     mpi 2 solve --resume nowhere --threads 1 --out out >/dev/null 2>err.txt || status=$?
     [ "$status" -eq 2 ] || fail "exit $status, not 2, for --resume"
-    grep -q "is not available under mpirun" err.txt || fail "$(cat err.txt)" ;;
+    grep -q "is not available under mpirun" err.txt || fail "$(cat err.txt)"
+    # The solution is one artifact, written by every rank into rank 0's temporary directory: a
+    # user's directory is refused by all, an old solution is replaced whole.
+    mkdir mine && echo keep >mine/notes.txt
+    status=0
+    mpi 2 solve --threads 1 --out mine >/dev/null 2>err.txt || status=$?
+    [ "$status" -eq 3 ] || fail "exit $status, not 3, over a user's directory"
+    [ -e mine/notes.txt ] || fail "a user's directory was replaced"
+    single solve --variant both --out old >/dev/null
+    mpi 2 solve --variant parallel --threads 1 --out old >/dev/null
+    [ -e old/theta-parallel.npy ] && [ ! -e old/theta-serial.npy ] ||
+      fail "the old solution's files survived: $(ls old)"
+    [ -z "$(ls -A . | grep fuzzyq-tmp)" ] || fail "a temporary survived: $(ls -A .)" ;;
   rank_memory)
     # Per-rank memory falls with K: the local table and theta of each of 4 ranks against 1 rank's.
     grid=(--grid 21,21,11,11 --variant parallel --threads 1)

@@ -165,9 +165,9 @@ void print_table(const std::vector<SolveResult>& results, const std::vector<Warm
   row("threads", [](const SolveResult& r) { return fmt::format("{}", r.threads); });
   row("compile seconds", [&](const SolveResult&) { return fmt::format("{:.4f}", compile_s); });
   row("solve ns per row", [](const SolveResult& r) {
-    return fmt::format(
-        "{:.2f}", 1e9 * r.seconds /
-                      (static_cast<double>(r.iterations) * static_cast<double>(r.theta.size())));
+    return fmt::format("{:.2f}", 1e9 * r.seconds /
+                                     (static_cast<double>(r.iterations) *
+                                      static_cast<double>(r.states * r.actions)));
   });
   row("solve seconds", [](const SolveResult& r) { return fmt::format("{:.4f}", r.seconds); });
   if (!warm.empty() && warm.front().seconds > 0.0) {
@@ -256,25 +256,24 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   spdlog::info("solving {} on {} ranks", def.problem.name, MpiSession::ranks());
   const DistributedSolve solved =
       solve_distributed(def.problem, variants, def.options, compile_opts.layout, args.threads);
-  on_every_rank([&] {
-    if (rank != 0) return;
+  nlohmann::json extra;
+  if (rank == 0) {
     double compile_s = 0.0;
     for (const auto& [name, record] : solved.record.items()) {
       for (const auto& r : record.at("ranks"))
         compile_s = std::max(compile_s, r.at("seconds").at("compile").get<double>());
     }
     print_table(solved.results, {}, compile_s);
-    const nlohmann::json extra = {
-        {"threads_requested", args.threads},
-        {"distributed",
-         {{"ranks", MpiSession::ranks()},
-          {"layout",
-           std::string(to_string(compile_opts.layout.value_or(auto_layout(def.problem))))},
-          {"variants", solved.record}}},
-        {"peak_rss_bytes", peak_rss_bytes()}};
-    save_solution(args.out, def.problem, solved.results, problem_file, extra.dump());
-    spdlog::info("wrote {}", (args.out / "results.json").string());
-  });
+    extra = {{"threads_requested", args.threads},
+             {"distributed",
+              {{"ranks", MpiSession::ranks()},
+               {"layout",
+                std::string(to_string(compile_opts.layout.value_or(auto_layout(def.problem))))},
+               {"variants", solved.record}}},
+             {"peak_rss_bytes", peak_rss_bytes()}};
+  }
+  save_distributed(args.out, def.problem, solved, problem_file, extra.dump());
+  spdlog::info("wrote {}", (args.out / "results.json").string());
 }
 #endif
 

@@ -85,9 +85,17 @@ DistributedSolve solve_distributed(const Problem& problem, const std::vector<Var
                        {"peak_rss_bytes", k.peak_rss_bytes}});
     }
     out.record[std::string(to_string(r.result.variant))] = {{"ranks", ranks}};
-    out.results.push_back(std::move(r.result));
+    out.results.push_back(r.result);
+    out.solved.push_back(std::move(r));
   }
   return out;
+}
+
+void save_distributed(const std::filesystem::path& dir, const Problem& problem,
+                      const DistributedSolve& solve, const std::string& problem_file,
+                      std::string_view extra_json) {
+  distributed::save_distributed_solution(MPI_COMM_WORLD, dir, problem, solve.solved, problem_file,
+                                         extra_json);
 }
 
 }  // namespace fuzzyq::cli

@@ -3,12 +3,16 @@
 
 // `mpirun -np K fuzzyq solve ...`: the same command line, solved by fuzzyq::distributed on K
 // ranks (docs/DISTRIBUTED.md). Only in an MPI build (FUZZYQ_WITH_MPI).
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "fuzzyq/compiled_model.hpp"
+#include "fuzzyq/distributed.hpp"
 #include "fuzzyq/problem.hpp"
 #include "fuzzyq/solver.hpp"
 
@@ -31,12 +35,18 @@ class MpiSession {
 void on_every_rank(const std::function<void()>& work);
 
 struct DistributedSolve {
-  std::vector<SolveResult> results;  // theta on rank 0 only
-  nlohmann::json record;             // per variant and rank: what each held, sent and spent
+  std::vector<SolveResult> results;  // without theta: each rank holds its own rows only
+  std::vector<distributed::DistributedResult> solved;
+  nlohmann::json record;  // on rank 0, per variant and rank: what each held, sent and spent
 };
 [[nodiscard]] DistributedSolve solve_distributed(const Problem& problem,
                                                  const std::vector<Variant>& variants,
                                                  const SolverOptions& options,
                                                  std::optional<Layout> layout, int threads);
+
+// Writes the solution as one artifact, each rank its own theta rows (collective).
+void save_distributed(const std::filesystem::path& dir, const Problem& problem,
+                      const DistributedSolve& solve, const std::string& problem_file,
+                      std::string_view extra_json);
 
 }  // namespace fuzzyq::cli

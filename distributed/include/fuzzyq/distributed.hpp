@@ -9,8 +9,11 @@
 #include <mpi.h>
 
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "fuzzyq/compiled_model.hpp"
@@ -55,10 +58,12 @@ struct RankReport {
 };
 
 struct DistributedResult {
-  // On every rank: variant, options, iterations, deltas, stop reason. theta (states x actions,
-  // row-major) on rank 0 only. The Jacobi variants keep their names; serial ones become
-  // block_gs / block_gs_self with one block per rank when there are several ranks.
+  // On every rank: variant, options, iterations, deltas, stop reason; theta stays empty (no rank
+  // holds all of it). The Jacobi variants keep their names; serial ones become block_gs /
+  // block_gs_self with one block per rank when there are several ranks.
   SolveResult result;
+  StateBlock own;                 // this rank's states
+  std::vector<double> own_theta;  // their theta rows, own.size() x actions, row-major
   std::vector<RankReport> ranks;  // on rank 0: one per rank
 };
 
@@ -74,6 +79,19 @@ struct DistributedResult {
 [[nodiscard]] DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem,
                                                   Variant variant, const SolverOptions& options,
                                                   const DistributedOptions& how = {});
+
+// The whole theta on rank 0 (empty elsewhere): a full-size array, for callers that want it there.
+[[nodiscard]] std::vector<double> gather_theta(MPI_Comm comm, const DistributedResult& solved);
+
+// Writes the solution of `solved` (one result per variant) to `dir` as save_solution does, one
+// artifact replaced atomically, without any rank holding all of theta: rank 0 makes the
+// temporary directory and writes results.json, every rank writes its own rows into each
+// theta-<variant>.npy at their offsets (MPI-IO; the directory must be on a file system all ranks
+// share). Collective; a failure on any rank is every rank's (on_every_rank).
+void save_distributed_solution(MPI_Comm comm, const std::filesystem::path& dir,
+                               const Problem& problem, const std::vector<DistributedResult>& solved,
+                               const std::string& problem_file = {},
+                               std::string_view extra_json = "{}");
 
 // Runs `work` on every rank of `comm`, then agrees: if it threw on any rank, every rank throws the
 // error of the lowest such rank, of the same kind (fuzzyq::InputError, NumericalFailure, IoError,

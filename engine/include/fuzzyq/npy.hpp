@@ -20,6 +20,10 @@ struct NpyMatrix {
 void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
                std::size_t cols);
 
+// The bytes write_npy puts before the data of a rows x cols array (a multiple of 64): for writers
+// that place the data themselves (a distributed solve's ranks, each its own rows).
+[[nodiscard]] std::string npy_matrix_prefix(std::size_t rows, std::size_t cols);
+
 // A 1-D array of float64, float32, int32, int64, uint64 or uint8 (for exporting compiled tables).
 template <class T>
 void write_npy_vector(const std::filesystem::path& path, std::span<const T> data);

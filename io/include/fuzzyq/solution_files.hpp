@@ -36,10 +36,14 @@ void save_solution(const std::filesystem::path& dir, const Problem& problem,
                    const std::function<void(const std::filesystem::path&)>& also = {});
 
 // The files of a solution written into an existing directory, one by one (each atomically,
-// results.json last), for composing a larger artifact.
+// results.json last), for composing a larger artifact. `write_theta(path, result)`, when given,
+// writes each theta file instead of write_npy from result.theta (which may then be empty): a
+// distributed solve's ranks write their own rows of it.
+using ThetaWriter = std::function<void(const std::filesystem::path&, const SolveResult&)>;
 void write_solution_files(const std::filesystem::path& dir, const Problem& problem,
                           const std::vector<SolveResult>& results,
-                          const std::string& problem_file = {}, std::string_view extra_json = "{}");
+                          const std::string& problem_file = {}, std::string_view extra_json = "{}",
+                          const ThetaWriter& write_theta = {});
 
 struct Solution {
   std::filesystem::path dir;
