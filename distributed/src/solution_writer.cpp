@@ -79,8 +79,11 @@ void save_distributed_solution(MPI_Comm comm, const std::filesystem::path& dir,
       const std::string tmp = share_path({});
       if (tmp.empty()) return;  // rank 0's error reaches everyone through on_every_rank
       for (std::size_t k = 0; k < solved.size(); ++k) {
-        write_theta_file(
-            comm, tmp + "/theta-" + std::string(to_string(results[k].variant)) + ".npy", solved[k]);
+        write_theta_file(comm,
+                         (std::filesystem::path(tmp) /
+                          fmt::format("theta-{}.npy", to_string(results[k].variant)))
+                             .string(),
+                         solved[k]);
       }
       return;
     }
@@ -94,11 +97,16 @@ void save_distributed_solution(MPI_Comm comm, const std::filesystem::path& dir,
           [&](const std::filesystem::path& tmp) {
             shared = true;
             (void)share_path(tmp.string());
-            std::size_t k = 0;
+            // The collective writes first, in the very loop the other ranks run, so that
+            // nothing rank 0 alone does can leave them waiting in one; then results.json, whose
+            // theta files are already there.
+            for (std::size_t k = 0; k < solved.size(); ++k) {
+              write_theta_file(
+                  comm, (tmp / fmt::format("theta-{}.npy", to_string(results[k].variant))).string(),
+                  solved[k]);
+            }
             write_solution_files(tmp, problem, results, problem_file, extra_json,
-                                 [&](const std::filesystem::path& npy, const SolveResult&) {
-                                   write_theta_file(comm, npy.string(), solved[k++]);
-                                 });
+                                 [](const std::filesystem::path&, const SolveResult&) {});
           });
     } catch (...) {
       if (!shared) (void)share_path({});

@@ -37,8 +37,8 @@ void save_solution(const std::filesystem::path& dir, const Problem& problem,
 
 // The files of a solution written into an existing directory, one by one (each atomically,
 // results.json last), for composing a larger artifact. `write_theta(path, result)`, when given,
-// writes each theta file instead of write_npy from result.theta (which may then be empty): a
-// distributed solve's ranks write their own rows of it.
+// stands in for write_npy from result.theta (which may then be empty) for each theta file: a
+// distributed solve's ranks have written their rows of it themselves.
 using ThetaWriter = std::function<void(const std::filesystem::path&, const SolveResult&)>;
 void write_solution_files(const std::filesystem::path& dir, const Problem& problem,
                           const std::vector<SolveResult>& results,
