@@ -131,6 +131,26 @@ TEST_CASE("RK4 integrates an exponential to fourth order", "[model]") {
   CHECK(error(20) / error(40) == Approx(16.0).epsilon(0.05));
 }
 
+TEST_CASE("Dormand-Prince over a run-time state takes the steps its tolerances need", "[model]") {
+  // x' = -x/2 + 1 over one 0.1 s step: smooth and slow, so the first trial step passes at once.
+  // Each try costs 6 right-hand-side calls after the first (FSAL); a stepper that shrank the step
+  // for phantom components would make hundreds of thousands.
+  for (const std::size_t d : {std::size_t{1}, std::size_t{3}, std::size_t{16}}) {
+    std::vector<double> x(d, 0.0);
+    std::size_t calls = 0;
+    fuzzyq::dormand_prince(
+        [&](std::span<const double> y, std::span<double> dy) {
+          ++calls;
+          REQUIRE(y.size() == d);
+          REQUIRE(dy.size() == d);
+          for (std::size_t i = 0; i < d; ++i) dy[i] = -y[i] / 2 + 1;
+        },
+        std::span<double>(x), 0.1, 1e-6, 1e-9);
+    CHECK(calls == 7);
+    for (double xi : x) CHECK(xi == Approx(2.0 - 2.0 * std::exp(-0.05)).epsilon(1e-9));
+  }
+}
+
 TEST_CASE("zero_order_hold of a double integrator is the textbook one", "[model]") {
   const double a[] = {0, 1, 0, 0}, b[] = {0, 1};
   const auto d = fuzzyq::zero_order_hold(a, b, 2, 1, 0.1);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "fuzzyq/integrators.hpp"
 #include "fuzzyq/problems/expression_model.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
 #include "fuzzyq/problems/registry.hpp"
@@ -163,6 +164,35 @@ TEST_CASE("a map model's next state, terminal and next-state reward",
       fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::serial, {0.9, 1e-9, 1000});
   CHECK(r.theta[4 * 2 + 1] == 1.0);
   CHECK(r.theta[0 * 2 + 0] == -1.0);
+}
+
+TEST_CASE("a dopri5 expression model steps as the library's Dormand-Prince, the same every time",
+          "[problem-file][expression]") {
+  // The van der Pol oscillator: the step must be the library call on exactly these 2 states.
+  const auto def = parse(replaced(
+      replaced(kExpression, "sample_time = 0.1", "sample_time = 0.1\nintegrator = \"dopri5\""),
+      "\"u - c*v\"", "\"c*(1 - x*x)*v - x + u\""));
+  const auto& m = *def.problem.model;
+  const double x[2] = {0.7, -0.4}, u[1] = {1.0};
+  double next[2];
+  m.step(x, u, next);
+  double want[2] = {0.7, -0.4};
+  fuzzyq::dormand_prince(
+      [](std::span<const double> y, std::span<double> dy) {
+        dy[0] = y[1];
+        dy[1] = 0.5 * (1 - y[0] * y[0]) * y[1] - y[0] + 1.0;
+      },
+      std::span<double>(want), 0.1, 1e-3, 1e-6);  // ode45's defaults
+  CHECK(next[0] == Approx(want[0]).epsilon(1e-12));
+  CHECK(next[1] == Approx(want[1]).epsilon(1e-12));
+  // Compiled eight times: the same table, bit for bit.
+  const auto t0 = fuzzyq::compile_transitions(def.problem);
+  for (int k = 0; k < 7; ++k) {
+    const auto t = fuzzyq::compile_transitions(def.problem);
+    REQUIRE(t.weight() == t0.weight());
+    REQUIRE(t.col() == t0.col());
+    REQUIRE(t.reward() == t0.reward());
+  }
 }
 
 TEST_CASE("the resolved problem file rebuilds the problem bit for bit", "[problem-file]") {

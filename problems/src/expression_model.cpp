@@ -283,15 +283,8 @@ StepOutcome ExpressionModel::step(std::span<const double> x, std::span<const dou
       std::copy(x.begin(), x.end(), next.begin());
       runge_kutta4(rhs, next, s.sample_time, s.substeps);
     } else {
-      using State = std::array<double, kMaxIntegratorDim>;
-      State y{};
-      std::copy(x.begin(), x.end(), y.begin());
-      dormand_prince(
-          [&](const State& a, State& da, double) {
-            rhs(std::span<const double>(a.data(), d), std::span<double>(da.data(), d));
-          },
-          y, s.sample_time, s.rel_tol, s.abs_tol);
-      std::copy_n(y.begin(), d, next.begin());
+      std::copy(x.begin(), x.end(), next.begin());
+      dormand_prince(rhs, next, s.sample_time, s.rel_tol, s.abs_tol);
     }
   }
   for (std::size_t k = 0; k < d; ++k) {

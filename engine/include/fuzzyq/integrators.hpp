@@ -4,6 +4,7 @@
 // The integrators models share for one sample interval of a continuous-time system x' = f(x, u)
 // (u held constant): the toolbox's fixed-step Runge-Kutta 4 and the adaptive Dormand-Prince 5(4)
 // of MATLAB's ode45. A model supplies the right-hand side; nothing here knows a model.
+#include <algorithm>
 #include <array>
 #include <boost/numeric/odeint/integrate/integrate_adaptive.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
@@ -11,6 +12,7 @@
 #include <cassert>
 #include <cstddef>
 #include <span>
+#include <vector>
 
 namespace fuzzyq {
 
@@ -53,6 +55,26 @@ void dormand_prince(const Rhs& rhs, std::array<double, N>& x, double ts, double 
   auto stepper = odeint::make_controlled(abs_tol, rel_tol,
                                          odeint::runge_kutta_dopri5<std::array<double, N>>());
   odeint::integrate_adaptive(stepper, rhs, x, 0.0, ts, ts);
+}
+
+// The same for a state whose size is known only at run time: f(x, dx) as runge_kutta4 takes it.
+// The stepper works on exactly x.size() components. (Over a fixed array larger than the state,
+// the components past it would enter the error estimate uninitialised, or as 0 / abs_tol, and the
+// controller would shrink the step for nothing: 10^5 times the right-hand-side calls.)
+template <class Rhs>
+void dormand_prince(const Rhs& f, std::span<double> x, double ts, double rel_tol, double abs_tol) {
+  namespace odeint = boost::numeric::odeint;
+  using State = std::vector<double>;
+  State y(x.begin(), x.end());
+  auto stepper = odeint::make_controlled(abs_tol, rel_tol, odeint::runge_kutta_dopri5<State>());
+  odeint::integrate_adaptive(
+      stepper,
+      [&](const State& s, State& ds, double) {
+        ds.resize(s.size());
+        f(std::span<const double>(s), std::span<double>(ds));
+      },
+      y, 0.0, ts, ts);
+  std::copy(y.begin(), y.end(), x.begin());
 }
 
 }  // namespace fuzzyq
