@@ -87,7 +87,9 @@ void BM_shape_jacobi(benchmark::State& state) {
   const auto actions = static_cast<std::size_t>(state.range(1));
   const int threads = static_cast<int>(state.range(2));
   const auto& t = table(dims, actions);
-  const auto layout = fuzzyq::kernels::preferred_theta_layout(t.view(), actions);
+  const auto layout = state.range(3) != 0
+                          ? fuzzyq::kernels::preferred_theta_layout(t.view(), actions)
+                          : fuzzyq::kernels::ThetaLayout::row_major;
   auto theta = fuzzyq::bench::random_theta(t.rows());
   fuzzyq::bench::AlignedVector next(t.rows());
   tbb::task_arena arena(threads);
@@ -132,11 +134,17 @@ void BM_shape_gauss_seidel(benchmark::State& state) {
   counters(state, t);
 }
 
-void shapes(benchmark::internal::Benchmark* b, bool threads) {
+void shapes(benchmark::internal::Benchmark* b, bool threads, bool layout = true) {
   for (long d : {2, 4, 6}) {
     for (long m : {2, 3, 5, 9, 15, 25}) {
       if (threads) {
-        for (long t : {1, 2}) b->Args({d, m, t});
+        for (long t : {1, 2}) {
+          if (layout) {
+            b->Args({d, m, t, 1});
+          } else {
+            b->Args({d, m, t});
+          }
+        }
       } else {
         b->Args({d, m});
       }
@@ -145,10 +153,13 @@ void shapes(benchmark::internal::Benchmark* b, bool threads) {
 }
 
 BENCHMARK(BM_shape_jacobi)
-    ->Apply([](auto* b) { shapes(b, true); }) -> ArgNames({"d", "M", "threads"})
-        -> Unit(benchmark::kMillisecond) -> UseRealTime();
+    ->Apply([](auto* b) {
+      shapes(b, true);
+      for (long d : {4, 6}) b->Args({d, 9, 2, 0});
+    }) -> ArgNames({"d", "M", "threads", "split9"}) -> Unit(benchmark::kMillisecond)
+        -> UseRealTime();
 BENCHMARK(BM_shape_jacobi_cells)
-    ->Apply([](auto* b) { shapes(b, true); }) -> ArgNames({"d", "M", "threads"})
+    ->Apply([](auto* b) { shapes(b, true, false); }) -> ArgNames({"d", "M", "threads"})
         -> Unit(benchmark::kMillisecond) -> UseRealTime();
 BENCHMARK(BM_shape_gauss_seidel)
     ->Apply([](auto* b) { shapes(b, false); }) -> ArgNames({"d", "M"})

@@ -145,7 +145,7 @@ TEST_CASE("self-rule sweeps equal their reference bitwise: CSR, float CSR and st
   }
 }
 
-TEST_CASE("the split9 self body matches the reference to rounding, bitwise across threads",
+TEST_CASE("the split9 self Jacobi body equals the reference bitwise on any thread count",
           "[kernel][self][stencil]") {
   std::mt19937_64 rng(71);
   for (std::size_t dims = 3; dims <= 6; ++dims) {
@@ -155,7 +155,7 @@ TEST_CASE("the split9 self body matches the reference to rounding, bitwise acros
     const double scale = fuzzyq::test::max_abs(theta);
     std::vector<double> want(s.rows());
     fuzzyq::kernels::jacobi_sweep_reference(s.view(), 9, 0.95, theta, want, RowRule::self);
-    std::vector<double> split(s.rows()), first;
+    std::vector<double> split(s.rows());
     fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 9, theta, split);
     for (int threads : {1, 2, 4}) {
       std::vector<double> next(s.rows()), back(s.rows());
@@ -164,10 +164,7 @@ TEST_CASE("the split9 self body matches the reference to rounding, bitwise acros
                                       RowRule::self);
       });
       fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, next, back);
-      for (std::size_t r = 0; r < s.rows(); ++r)
-        REQUIRE(back[r] == Approx(want[r]).margin(1e-11 * scale));
-      if (first.empty()) first = back;
-      CHECK(back == first);
+      REQUIRE(back == want);
     }
     auto gs_ref = theta;
     fuzzyq::kernels::gauss_seidel_sweep_reference(s.view(), 9, 0.95, gs_ref, {}, RowRule::self);

@@ -88,8 +88,10 @@ TEST_CASE("the stencil reference equals CSR rows built from the same cells", "[k
   }
 }
 
-TEST_CASE("split9 stencil sweeps match the reference to rounding, bitwise across threads",
-          "[kernel][stencil]") {
+TEST_CASE(
+    "split9 Jacobi sweeps equal the reference bitwise on any thread count; Gauss-Seidel to "
+    "rounding",
+    "[kernel][stencil]") {
   std::mt19937_64 rng(53);
   // Every dimension the split9 body is compiled for (3 to kMaxStencilDims = 8: 1 to 32 weight
   // vectors per row), small grids beyond 6 so that the 256-corner reference stays quick.
@@ -102,7 +104,7 @@ TEST_CASE("split9 stencil sweeps match the reference to rounding, bitwise across
     std::vector<double> want(s.rows());
     fuzzyq::kernels::jacobi_sweep_reference(s.view(), 9, 0.95, theta, want);
 
-    std::vector<double> split(s.rows()), first;
+    std::vector<double> split(s.rows());
     fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 9, theta, split);
     for (int threads : {1, 2, 4}) {
       std::vector<double> next(s.rows()), back(s.rows());
@@ -110,10 +112,7 @@ TEST_CASE("split9 stencil sweeps match the reference to rounding, bitwise across
         fuzzyq::kernels::jacobi_sweep(s.view(), 9, 0.95, split, next, ThetaLayout::split9);
       });
       fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, next, back);
-      for (std::size_t r = 0; r < s.rows(); ++r)
-        REQUIRE(back[r] == Approx(want[r]).margin(1e-12 * scale));
-      if (first.empty()) first = back;
-      CHECK(back == first);
+      REQUIRE(back == want);
     }
     // Gauss-Seidel: the same in-place order, so the same values to rounding.
     auto gs_ref = theta;

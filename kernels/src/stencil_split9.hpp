@@ -15,15 +15,17 @@
 //    its weight broadcast;
 //  - action 8 is the weight vectors times the corners' action-8 values, 4 pairs of adjacent
 //    states (one 16-byte load each) per vector, left unsummed.
-// In the Jacobi form, rows 0-7 of a state are then reduced together: their 8 maxima over actions
-// 0-7 and their 8 action-8 sums come out as two vectors through a transposition (3 levels of
-// shuffles and operations for 8 rows instead of 8 horizontal reductions each), and the state's
-// new line is one vector multiply-add, one compare and one store, without a branch. Row 8 is
-// reduced alone, as every row is in the Gauss-Seidel form.
-//
-// Sums are formed in another order than the reference's corner loop, so this body matches the
-// reference to rounding (tested to 1e-12 relative), not bitwise; it is still the same for any
-// thread count, since every row is computed alike.
+// The Gauss-Seidel form sums a row's corners in four interleaved chains (the rows come one at a
+// time, so a single chain would wait on the FMA latency), which matches the reference to rounding
+// only. The Jacobi form forms the 9 rows of a state side by side instead: each row's weights in
+// the reference's product order (stencil_corners) and each per-action sum as one chain over the
+// corners in order, exactly as the reference row does, with the 9 rows' chains interleaved so that
+// they cover the latency together. So the Jacobi form equals the reference bitwise, as every body
+// the solver may choose between must (docs/DESIGN.md, the sweep plan). Rows 0-7 of a state are
+// then reduced together: their 8 maxima over actions 0-7 come out as one vector through a
+// transposition (3 levels of shuffles and operations for 8 rows instead of 8 horizontal
+// reductions each), and the state's new line is one vector multiply-add, one compare and one
+// store, without a branch. Row 8 is finished alone. Either form is the same for any thread count.
 
 #include <cstddef>
 #include <cstdint>
@@ -119,20 +121,9 @@ class StencilSplit9 {
     v8d b, p;
     double own = 0.0;
     sums(src, r, b, p, own);
-    const double s = sum8(p);
-    if constexpr (Rule == RowRule::paper) {
-      const double m = max8(b);
-      return madd(gamma_, s > m ? s : m, reward_[r]);
-    } else {
-      const std::size_t i = r / 9, j = r % 9;
-      double q[9];
-      for (std::size_t a = 0; a < 8; ++a) q[a] = b[a];
-      q[8] = s;
-      double other = -std::numeric_limits<double>::infinity();
-      for (std::size_t a = 0; a < 9; ++a) other = a != j && q[a] > other ? q[a] : other;
-      const double mine = src.at(j < 8 ? 8 * i + j : 8 * states_ + i);
-      return self_row_value(reward_[r], gamma_, q[j], own, mine, other, true);
-    }
+    const std::size_t i = r / 9, j = r % 9;
+    return finish(r, b, sum8(p), own,
+                  Rule == RowRule::self ? src.at(j < 8 ? 8 * i + j : 8 * states_ + i) : 0.0);
   }
 
   // Computes the rows of states [begin, end) from theta into next (both split9) and returns the
@@ -147,18 +138,63 @@ class StencilSplit9 {
   }
 
  private:
+  // Row r's value from its sums over actions 0-7 (b) and action 8 (s), the weight of its own state
+  // among its corners and its old value (both for the self rule only), as the reference forms it.
+  [[nodiscard]] double finish(std::size_t r, v8d b, double s, double own,
+                              double mine) const noexcept {
+    if constexpr (Rule == RowRule::paper) {
+      (void)own, (void)mine;
+      const double m = max8(b);
+      return madd(gamma_, s > m ? s : m, reward_[r]);
+    } else {
+      const std::size_t j = r % 9;
+      double q[9];
+      for (std::size_t a = 0; a < 8; ++a) q[a] = b[a];
+      q[8] = s;
+      double other = -std::numeric_limits<double>::infinity();
+      for (std::size_t a = 0; a < 9; ++a) other = a != j && q[a] > other ? q[a] : other;
+      return self_row_value(reward_[r], gamma_, q[j], own, mine, other, true);
+    }
+  }
+
   void state(const double* theta, std::size_t i, double* next, v8d& change8,
              double& change) const noexcept {
     const std::size_t r0 = 9 * i;
-    v8d best[8], part[8];
-    alignas(64) double own[8];
+    const double* theta8 = theta + 8 * states_;
+    // The 9 rows' corner weights and their sums: one chain per row and action, in corner order.
+    alignas(64) double w[9][kCorners];
+    std::int64_t base[9];
+    for (std::size_t j = 0; j < 9; ++j) {
+      weights(r0 + j, w[j]);
+      base[j] = base_[r0 + j];
+    }
+    v8d sum[9] = {};
+    double last[9] = {};
+    for (std::size_t c = 0; c < kCorners; ++c) {
+      const std::int64_t o = pair_[c / 2] + static_cast<std::int64_t>(c % 2);
+#pragma GCC unroll 9
+      for (std::size_t j = 0; j < 9; ++j) {
+        const std::int64_t at = base[j] + o;
+        sum[j] = splat8(w[j][c]) * load8(theta + 8 * at) + sum[j];
+        last[j] = madd(w[j][c], theta8[at], last[j]);
+      }
+    }
+    alignas(64) double own[9] = {};
+    if constexpr (Rule == RowRule::self) {
+      // In corner order, as own_weight() adds them.
+      for (std::size_t j = 0; j < 9; ++j) {
+        const std::int64_t at = static_cast<std::int64_t>(i) - base[j];
+        for (std::size_t c = 0; c < kCorners; ++c)
+          own[j] += pair_[c / 2] + static_cast<std::int64_t>(c % 2) == at ? w[j][c] : 0.0;
+      }
+    }
+    v8d best[8];
     // Bit-reversed slots, so that the transposed reductions put row j in lane j.
     constexpr int kSlot[8] = {0, 4, 2, 6, 1, 5, 3, 7};
-    const Split9One src{theta, states_};
-    for (std::size_t j = 0; j < 8; ++j) sums(src, r0 + j, best[kSlot[j]], part[kSlot[j]], own[j]);
+    for (std::size_t j = 0; j < 8; ++j) best[kSlot[j]] = sum[j];
+    const v8d a8 = load8(last);
     const auto max_op = [](v8d a, v8d b) { return a > b ? a : b; };
     const auto add_op = [](v8d a, v8d b) { return a + b; };
-    const v8d a8 = transpose_reduce(part, add_op);
     const v8d old = load8(theta + 8 * i);
     const v8d reward = load8(reward_ + r0);
     v8d value;
@@ -189,8 +225,10 @@ class StencilSplit9 {
     change8 = change8 < d ? d : change8;
     store8(next + 8 * i, value);
 
-    const double v = (*this)(src, r0 + 8);
     const std::size_t at = 8 * states_ + i;
+    const double v = terminal_ != nullptr && terminal_[r0 + 8] != 0
+                         ? reward_[r0 + 8]
+                         : finish(r0 + 8, sum[8], last[8], own[8], theta[at]);
     const double dv = abs_diff(v, theta[at]);
     change = change < dv ? dv : change;
     next[at] = v;
@@ -209,6 +247,24 @@ class StencilSplit9 {
                                    {-2, -1, 0, 1, 2, 3, 4, 5},     {-3, -2, -1, 0, 1, 2, 3, 4},
                                    {-4, -3, -2, -1, 0, 1, 2, 3},   {-5, -4, -3, -2, -1, 0, 1, 2},
                                    {-6, -5, -4, -3, -2, -1, 0, 1}, {-7, -6, -5, -4, -3, -2, -1, 0}};
+
+  // Row r's corner weights in the reference's product order, ((1 * a_0) * a_1) * ... * a_(D-1)
+  // (stencil_corners), corner 8q + l in w[8q + l]: the weight over dimensions 0 to D - 4 first
+  // (lane-invariant within a group), then one vector product per remaining dimension.
+  void weights(std::size_t r, double* w) const noexcept {
+    const double* f = frac_ + r * D;
+    const v8d c0_1{1, 0, 1, 0, 1, 0, 1, 0}, c1_1{-1, 1, -1, 1, -1, 1, -1, 1};
+    const v8d c0_2{1, 1, 0, 0, 1, 1, 0, 0}, c1_2{-1, -1, 1, 1, -1, -1, 1, 1};
+    const v8d c0_3{1, 1, 1, 1, 0, 0, 0, 0}, c1_3{-1, -1, -1, -1, 1, 1, 1, 1};
+    const v8d a3 = c1_3 * splat8(f[D - 3]) + c0_3;
+    const v8d a2 = c1_2 * splat8(f[D - 2]) + c0_2;
+    const v8d a1 = c1_1 * splat8(f[D - 1]) + c0_1;
+    for (std::size_t q = 0; q < kGroups; ++q) {
+      double g = 1.0;
+      for (std::size_t k = 0; k + 3 < D; ++k) g *= ((q >> (D - 4 - k)) & 1U) ? f[k] : 1.0 - f[k];
+      store8(w + 8 * q, ((splat8(g) * a3) * a2) * a1);
+    }
+  }
 
   // Row r's sums: best = per action 0-7 the weighted corner sum, part = per lane the weighted
   // action-8 values (its lanes still to be added); for the self rule, own = the weight of the row's
