@@ -9,6 +9,7 @@ add_library(fuzzyq_kernels STATIC
   src/jacobi_sweep.cpp
   src/gauss_seidel_sweep.cpp
   src/greedy_actions.cpp
+  src/huge_pages.cpp
   src/theta_layout.cpp
   reference/block_gauss_seidel_sweep_reference.cpp
   reference/jacobi_sweep_reference.cpp

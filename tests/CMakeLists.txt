@@ -27,7 +27,9 @@ add_executable(fuzzyq_tests
   theory_test.cpp
   transition_compiler_test.cpp
 )
-target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The engine's internal headers, for the tests of its decisions (sweep_planner.hpp).
+target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                ${PROJECT_SOURCE_DIR}/engine/src)
 target_compile_definitions(fuzzyq_tests PRIVATE FUZZYQ_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
 target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2::Catch2 TBB::tbb fuzzyq_flags)
 catch_discover_tests(fuzzyq_tests)

@@ -65,7 +65,9 @@ TEST_CASE("a saved solution round-trips: theta bitwise, results and options equa
   const auto p = fuzzyq::with_uniform_grid(fuzzyq::navigation_varying_problem(), {7, 7, 3, 3});
   const auto model = fuzzyq::compile_model(p);
   fuzzyq::SolverOptions o{0.95, 0.05, 1000, 2};
+  o.plan = fuzzyq::PlanMode::measure;
   std::vector<fuzzyq::SolveResult> results = {fuzzyq::solve(model, fuzzyq::Variant::parallel, o)};
+  REQUIRE(results[0].plan.decided_by == "measure");
   o.serial_order = fuzzyq::SerialOrder::matlab;
   results.push_back(fuzzyq::solve(model, fuzzyq::Variant::serial, o));
   const auto dir = fresh_dir("roundtrip");
@@ -81,6 +83,17 @@ TEST_CASE("a saved solution round-trips: theta bitwise, results and options equa
     CHECK(l.options.gamma == 0.95);
     CHECK(l.options.delta == 0.05);
     CHECK(l.options.serial_order == r.options.serial_order);
+    CHECK(l.options.sweep_order == r.options.sweep_order);
+    CHECK(l.options.plan == r.options.plan);
+    CHECK(l.plan.body == r.plan.body);
+    CHECK(l.plan.layout == r.plan.layout);
+    CHECK(l.plan.decided_by == r.plan.decided_by);
+    CHECK(l.plan.why == r.plan.why);
+    REQUIRE(l.plan.measured.size() == r.plan.measured.size());
+    for (std::size_t k = 0; k < l.plan.measured.size(); ++k) {
+      CHECK(l.plan.measured[k].body == r.plan.measured[k].body);
+      CHECK(l.plan.measured[k].seconds == r.plan.measured[k].seconds);
+    }
     CHECK(l.error_bound() == r.error_bound());
     CHECK(s.results.size() == 2);
     CHECK(s.problem_file.empty());

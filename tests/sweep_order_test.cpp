@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// SolverOptions::sweep_order: the Jacobi variants over a stencil table's cell-major form give the
-// row order's solution (bitwise where the row bodies sum as the reference does, to rounding for
-// the split9 body), bitwise across thread counts, with the paper's count; the choice is recorded.
+// The sweep plan (fuzzyq/sweep_plan.hpp): the Jacobi variants give the same bits in every sweep
+// order, plan mode and thread count, with the paper's count; the plan is recorded and replays.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <random>
 
 #include "fuzzyq/problems/navigation.hpp"
@@ -10,11 +10,12 @@
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "random_problem.hpp"
+#include "sweep_planner.hpp"
 
+using fuzzyq::PlanMode;
 using fuzzyq::SolverOptions;
 using fuzzyq::SweepOrder;
 using fuzzyq::Variant;
-using fuzzyq::test::max_abs_diff;
 
 namespace {
 fuzzyq::CompileOptions stencil_layout() {
@@ -30,43 +31,115 @@ SolverOptions with_order(SolverOptions o, SweepOrder order, int threads) {
 }
 }  // namespace
 
-TEST_CASE("the paper's problem in cell order: its counts, theta to rounding, any thread count",
-          "[solver][cells]") {
+TEST_CASE("every sweep plan gives the same bits: the paper's problem, any order, mode and threads",
+          "[solver][cells][plan]") {
+  // 4-D with 9 actions: the row order is the split9 body, the cell order the cell sweep.
   const auto model = fuzzyq::compile_model(fuzzyq::navigation_uniform_problem(), stencil_layout());
   for (Variant v : {Variant::parallel, Variant::parallel_self}) {
     INFO(to_string(v));
     const auto rows = fuzzyq::solve(model, v, with_order({}, SweepOrder::rows, 2));
-    const auto cells = fuzzyq::solve(model, v, with_order({}, SweepOrder::cells, 2));
     CHECK(rows.options.sweep_order == SweepOrder::rows);
-    CHECK(cells.options.sweep_order == SweepOrder::cells);
-    CHECK(cells.iterations == rows.iterations);
-    if (v == Variant::parallel) CHECK(cells.iterations == 343);
-    CHECK(max_abs_diff(cells.theta, rows.theta) < 1e-9);
-    for (int threads : {1, 4}) {
-      const auto again = fuzzyq::solve(model, v, with_order({}, SweepOrder::cells, threads));
-      CHECK(again.theta == cells.theta);
-      CHECK(again.deltas == cells.deltas);
+    CHECK(rows.plan.body == "rows");
+    CHECK(rows.plan.layout == "split9");
+    CHECK(rows.plan.decided_by == "option");
+    if (v == Variant::parallel) CHECK(rows.iterations == 343);
+    for (int threads : {1, 2, 4}) {
+      const auto cells = fuzzyq::solve(model, v, with_order({}, SweepOrder::cells, threads));
+      CHECK(cells.plan.body == "cells");
+      CHECK(cells.plan.layout == "row-major");
+      CHECK(cells.theta == rows.theta);
+      CHECK(cells.deltas == rows.deltas);
+      for (PlanMode mode : {PlanMode::automatic, PlanMode::estimate, PlanMode::measure}) {
+        SolverOptions o = with_order({}, SweepOrder::automatic, threads);
+        o.plan = mode;
+        const auto planned = fuzzyq::solve(model, v, o);
+        CHECK(planned.theta == rows.theta);
+        CHECK(planned.deltas == rows.deltas);
+        CHECK(planned.options.sweep_order != SweepOrder::automatic);
+        CHECK(planned.plan.body == to_string(planned.options.sweep_order));
+        if (mode == PlanMode::estimate) CHECK(planned.plan.decided_by == "estimate");
+        if (mode == PlanMode::measure) {
+          // Both orders timed on the solve's own sweeps, the winner the faster by its best.
+          REQUIRE(planned.plan.decided_by == "measure");
+          REQUIRE(planned.plan.measured.size() == 2);
+          double best[2];
+          for (int k = 0; k < 2; ++k) {
+            const auto& t = planned.plan.measured[static_cast<std::size_t>(k)];
+            CHECK(t.body == (k == 0 ? "rows" : "cells"));
+            REQUIRE_FALSE(t.seconds.empty());
+            best[k] = *std::min_element(t.seconds.begin(), t.seconds.end());
+            CHECK(best[k] > 0.0);
+          }
+          CHECK(planned.plan.body == (best[1] < best[0] ? "cells" : "rows"));
+        }
+        // Replayed: the recorded order gives the recorded body and the same bits.
+        const auto replay = fuzzyq::solve(model, v, planned.options);
+        CHECK(replay.plan.body == planned.plan.body);
+        CHECK(replay.plan.decided_by == "option");
+        CHECK(replay.theta == rows.theta);
+      }
     }
-    // 9 actions: automatic takes the cells.
-    CHECK(fuzzyq::solve(model, v, with_order({}, SweepOrder::automatic, 2)).options.sweep_order ==
-          SweepOrder::cells);
   }
 }
 
-TEST_CASE("cell order equals row order bitwise where the row body sums as the reference",
-          "[solver][cells]") {
-  // The car on the hill: 2 actions, terminal rows; automatic keeps the row order there.
+TEST_CASE("every sweep plan gives the same bits: 2 actions with terminal rows, row-major",
+          "[solver][cells][plan]") {
+  // The car on the hill: the row order is the generic row-major body.
   const auto model = fuzzyq::compile_model(fuzzyq::make_problem("car-on-hill"), stencil_layout());
   SolverOptions o;
   o.gamma = 0.95;
   for (Variant v : {Variant::parallel, Variant::parallel_self}) {
     INFO(to_string(v));
-    const auto automatic = fuzzyq::solve(model, v, with_order(o, SweepOrder::automatic, 2));
+    const auto rows = fuzzyq::solve(model, v, with_order(o, SweepOrder::rows, 2));
     const auto cells = fuzzyq::solve(model, v, with_order(o, SweepOrder::cells, 2));
-    CHECK(automatic.options.sweep_order == SweepOrder::rows);
-    CHECK(cells.theta == automatic.theta);
-    CHECK(cells.deltas == automatic.deltas);
+    SolverOptions m = with_order(o, SweepOrder::automatic, 2);
+    m.plan = PlanMode::measure;
+    const auto measured = fuzzyq::solve(model, v, m);
+    CHECK(rows.plan.layout == "row-major");
+    CHECK(cells.theta == rows.theta);
+    CHECK(cells.deltas == rows.deltas);
+    CHECK(measured.theta == rows.theta);
+    CHECK(measured.plan.decided_by == "measure");
+    // 8 terms per row: the estimate keeps the row order on any machine.
+    m.plan = PlanMode::estimate;
+    CHECK(fuzzyq::solve(model, v, m).plan.body == "rows");
   }
+}
+
+TEST_CASE("the planner: the estimate's rule, the sweeps left, the trials' schedule", "[plan]") {
+  using fuzzyq::detail::kCells;
+  using fuzzyq::detail::kRows;
+  CHECK(fuzzyq::detail::estimated_body(144, true) == kCells);
+  CHECK(fuzzyq::detail::estimated_body(144, false) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(8, true) == kRows);
+  // delta_k <= gamma^(k-1) delta_1: from 1 to 0.01 at gamma 0.98 in ceil(log 0.01 / log 0.98).
+  CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.98, 1000) == 228);
+  CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.98, 50) == 50);
+  CHECK(fuzzyq::detail::estimated_sweeps_left(0.001, 0.01, 0.98, 1000) == 0);
+  CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.0, 1000) == 1);
+
+  // A clearly slower other body is timed once; a close one twice.
+  fuzzyq::detail::PlanTrials clear(kRows);
+  REQUIRE(clear.next() == kRows);
+  clear.record(1.0);
+  REQUIRE(clear.next() == kCells);
+  clear.record(1.3);
+  CHECK(clear.decided());
+  CHECK_FALSE(clear.next());
+  CHECK(clear.winner() == kRows);
+
+  fuzzyq::detail::PlanTrials close(kCells);
+  for (const double t : {1.0, 0.95, 1.1, 0.97}) {
+    REQUIRE_FALSE(close.decided());
+    close.record(t);  // cells, rows, cells, rows
+  }
+  CHECK(close.decided());
+  CHECK(close.winner() == kRows);
+  const auto timings = close.timings();
+  REQUIRE(timings.size() == 2);
+  CHECK(timings[0].body == "rows");
+  CHECK(timings[0].seconds == std::vector<double>{0.95, 0.97});
+  CHECK(timings[1].seconds == std::vector<double>{1.0, 1.1});
 }
 
 TEST_CASE("the Gauss-Seidel variants keep row order; CSR tables have no cell order",

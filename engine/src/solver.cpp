@@ -19,6 +19,7 @@
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
+#include "sweep_planner.hpp"
 #include "thread_arena.hpp"
 
 namespace fuzzyq {
@@ -146,19 +147,10 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
         "sweep order cells needs the stencil layout; this table is CSR (compile with --layout "
         "stencil or auto)");
   }
-  // Measured over the shapes in docs/PERFORMANCE.md (issue 13): cells are faster wherever a row
-  // has 16 corner x action terms or more, slower below (2-D with 2 or 3 actions), where a group's
-  // fixed work is spread over too little arithmetic.
-  constexpr std::size_t kCellsFromTerms = 16;
-  const bool cells =
-      kStencil && jacobi &&
-      (options.sweep_order == SweepOrder::cells ||
-       (options.sweep_order == SweepOrder::automatic && view_terms(view, m) >= kCellsFromTerms));
 
   SolveResult result;
   result.variant = variant;
   result.options = options;
-  result.options.sweep_order = cells ? SweepOrder::cells : SweepOrder::rows;
   result.states = table.states();
   result.actions = m;
   // Recorded: the threads that run. Block Gauss-Seidel's blocks are the threads asked for, so
@@ -166,13 +158,40 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   const int asked = serial ? 1 : detail::resolve_threads(options.threads);
   result.threads = serial ? 1 : detail::threads_that_run(options.threads);
 
-  // The sweeps work on 64-byte aligned buffers in the kernel's preferred theta layout (split9 for
-  // the stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to row-major at the
-  // end. theta_0 = 0 (Algorithms 1 and 2, line 1) is the same in every layout.
-  kernels::ThetaLayout layout = kernels::ThetaLayout::row_major;
-  if constexpr (kStencil) {
-    if (!cells) layout = kernels::preferred_theta_layout(view, m);
+  // The sweep plan (fuzzyq/sweep_plan.hpp). Only a Jacobi variant over a stencil table has two
+  // bodies to choose from; both give the same bits, so the choice is free to follow the clock.
+  SweepPlan& plan = result.plan;
+  const bool choice = kStencil && jacobi;
+  int body = detail::kRows;
+  std::optional<detail::PlanTrials> trials;
+  bool may_measure = false;
+  if (!choice) {
+    plan.body = serial ? "gauss-seidel" : block ? "block-gauss-seidel" : "rows";
+    plan.decided_by = "only";
+    plan.why = kStencil ? "one body for this variant" : "one body for a CSR table";
+  } else if (options.sweep_order != SweepOrder::automatic) {
+    body = options.sweep_order == SweepOrder::cells ? detail::kCells : detail::kRows;
+    plan.decided_by = "option";
+    plan.why = fmt::format("sweep_order = {}", to_string(options.sweep_order));
+  } else {
+    const bool wide = kernels::cell_sweep_is_wide();
+    body = detail::estimated_body(view_terms(view, m), wide);
+    plan.decided_by = "estimate";
+    plan.why = fmt::format("{} corner x action terms per row, cell sweep {}", view_terms(view, m),
+                           wide ? "with AVX-512" : "without AVX-512");
+    may_measure = options.plan != PlanMode::estimate;
   }
+
+  // The sweeps work on 64-byte aligned buffers in the body's theta layout (split9 for the row
+  // order over a stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to
+  // row-major at the end. theta_0 = 0 (Algorithms 1 and 2, line 1) is the same in every layout.
+  const auto layout_of = [&](int b) {
+    if constexpr (kStencil) {
+      if (b == detail::kRows) return kernels::preferred_theta_layout(view, m);
+    }
+    return kernels::ThetaLayout::row_major;
+  };
+  kernels::ThetaLayout layout = layout_of(body);
   // Block Gauss-Seidel has one block per thread asked for, and at most one per state.
   const std::size_t blocks = std::min<std::size_t>(static_cast<std::size_t>(asked), table.states());
   if (is_block(variant)) result.blocks = static_cast<int>(blocks);
@@ -180,17 +199,32 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   detail::AlignedBuffer spare(serial ? 0 : table.rows());
   if (!theta0.empty()) kernels::to_theta_layout(layout, m, theta0, theta.span());
   kernels::CellTable cell_table;
-  if constexpr (kStencil) {
-    if (cells) {
-      detail::run_with_threads(result.threads,
-                               [&] { cell_table = kernels::build_cell_table(view, m); });
-      spdlog::debug("{}: {} rows in {} cell groups ({:.2f} rows per group, {:.1f} MiB) in {:.3f} s",
-                    to_string(variant), cell_table.rows, cell_table.groups(),
-                    cell_table.rows_per_group(),
-                    static_cast<double>(cell_table.bytes()) / (1024.0 * 1024.0),
-                    std::chrono::duration<double>(Clock::now() - start).count());
+  // Makes body b the one that sweeps: its cell table built, theta moved into its layout.
+  const auto use_body = [&](int b) {
+    if constexpr (kStencil) {
+      if (b == detail::kCells && cell_table.rows == 0) {
+        const auto built = Clock::now();
+        cell_table = kernels::build_cell_table(view, m);
+        spdlog::debug(
+            "{}: {} rows in {} cell groups ({:.2f} rows per group, {:.1f} MiB) in {:.3f} s",
+            to_string(variant), cell_table.rows, cell_table.groups(),
+            cell_table.rows_per_group(),
+            static_cast<double>(cell_table.bytes()) / (1024.0 * 1024.0),
+            std::chrono::duration<double>(Clock::now() - built).count());
+      }
+      const kernels::ThetaLayout to = layout_of(b);
+      if (to != layout) {
+        if (to == kernels::ThetaLayout::row_major) {
+          kernels::from_theta_layout(layout, m, theta.span(), spare.span());
+        } else {
+          kernels::to_theta_layout(to, m, theta.span(), spare.span());
+        }
+        theta.swap(spare);
+        layout = to;
+      }
     }
-  }
+    body = b;
+  };
 
   // The iterate in the caller's layout, for observers (checkpoints).
   const auto current_theta = [&] {
@@ -216,10 +250,11 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       if (serial)
         return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, order,
                                            rule);
-      change =
-          cells ? kernels::jacobi_sweep(cell_table, options.gamma, theta.span(), spare.span(), rule)
-                : kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), layout,
-                                        rule);
+      change = body == detail::kCells
+                   ? kernels::jacobi_sweep(cell_table, options.gamma, theta.span(), spare.span(),
+                                           rule)
+                   : kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(),
+                                           layout, rule);
     } else {
       if (serial)
         return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), order, rule);
@@ -240,9 +275,17 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       result.stop_reason = StopReason::converged;
       return;
     }
+    use_body(body);
+    int swept = 0;  // sweeps in this call (a resumed solve plans anew)
     while (result.iterations < options.max_iter) {
+      if (trials) {
+        if (const auto next = trials->next()) use_body(*next);
+      }
+      const auto began = Clock::now();
       const double change = sweep();
+      const double took = std::chrono::duration<double>(Clock::now() - began).count();
       ++result.iterations;
+      ++swept;
       if (!std::isfinite(change)) {
         throw NumericalFailure(fmt::format(
             "{} sweep {}: ||theta_k - theta_k-1||_inf is {}, so theta is no longer finite (a "
@@ -251,6 +294,31 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       }
       result.deltas.push_back(change);
       const bool converged = converged_at(change);
+      if (trials && trials->next()) {
+        trials->record(took);
+        if (trials->decided()) {
+          use_body(trials->winner());
+          if (body != detail::kCells) cell_table = {};  // its memory back
+          plan.decided_by = "measure";
+          plan.why = "the faster by its best sweep, timed on the solve's own sweeps 2 to " +
+                     std::to_string(result.iterations);
+          plan.measured = trials->timings();
+        }
+      } else if (may_measure && swept == 1 && !converged) {
+        // After the first sweep (untimed: it touches the buffers first) the candidates are timed
+        // when the solve is long enough to pay for it.
+        const int left = detail::estimated_sweeps_left(change, target_delta, options.gamma,
+                                               options.max_iter - result.iterations);
+        const int needed = body == detail::kCells ? detail::kMeasureRowsFromSweeps
+                                                  : detail::kMeasureCellsFromSweeps;
+        if (options.plan == PlanMode::measure || left >= needed) {
+          trials.emplace(body);
+        } else {
+          plan.why += fmt::format("; not measured: about {} sweeps left, fewer than the {} that "
+                                  "would pay for timing the other order",
+                                  left, needed);
+        }
+      }
       if (observer) {
         const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
         const ObserverAction action =
@@ -268,6 +336,15 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     }
     result.stop_reason = StopReason::max_iterations;
   });
+  if (trials && !trials->decided()) {
+    plan.decided_by = "measure";
+    plan.why = "the solve ended during the trials; the body of its last sweep";
+    plan.measured = trials->timings();
+  }
+  plan.body = choice ? (body == detail::kCells ? "cells" : "rows") : plan.body;
+  plan.layout = layout == kernels::ThetaLayout::split9 ? "split9" : "row-major";
+  result.options.sweep_order =
+      choice && body == detail::kCells ? SweepOrder::cells : SweepOrder::rows;
   result.theta.resize(table.rows());
   kernels::from_theta_layout(layout, m, theta.span(), result.theta);
   // A NaN leaves the sweeps' maximum change untouched (max(d, NaN) is d), so a theta gone NaN

@@ -37,6 +37,26 @@ SweepOrder parse_sweep_order(std::string_view text) {
       fmt::format("unknown sweep order '{}' (known: auto, rows, cells)", text));
 }
 
+std::string_view to_string(PlanMode mode) noexcept {
+  switch (mode) {
+    case PlanMode::automatic:
+      return "auto";
+    case PlanMode::estimate:
+      return "estimate";
+    case PlanMode::measure:
+      return "measure";
+  }
+  return "unknown";
+}
+
+PlanMode parse_plan_mode(std::string_view text) {
+  for (PlanMode m : {PlanMode::automatic, PlanMode::estimate, PlanMode::measure}) {
+    if (text == to_string(m)) return m;
+  }
+  throw std::invalid_argument(
+      fmt::format("unknown plan mode '{}' (known: auto, estimate, measure)", text));
+}
+
 void validate(const SolverOptions& o) {
   if (!(o.gamma >= 0.0 && o.gamma < 1.0)) {  // also refuses NaN
     throw std::invalid_argument(fmt::format("gamma = {} is outside [0, 1)", o.gamma));

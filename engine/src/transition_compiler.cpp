@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/kernels/huge_pages.hpp"
 #include "thread_arena.hpp"
 
 namespace fuzzyq {
@@ -71,9 +72,9 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
   s.dims = part.dims();
   const std::size_t rows = s.states * s.actions;
   const std::size_t d = s.dims;
-  s.next.resize(rows * d);
-  s.reward.resize(rows);
-  s.terminal.resize(rows);
+  kernels::resize_on_huge_pages(s.next, rows * d);
+  kernels::resize_on_huge_pages(s.reward, rows);
+  kernels::resize_on_huge_pages(s.terminal, rows);
 
   const auto start = Clock::now();
   // Progress from whichever worker finishes a block, at most twice a second, one at a time.
@@ -138,8 +139,10 @@ CsrTable<Weight> build_csr(const ModelSamples& s, const ProductPartition& part, 
     }
   });
   for (std::size_t r = 0; r < rows; ++r) row_ptr[r + 1] += row_ptr[r];
-  std::vector<std::int32_t> col(row_ptr[rows]);
-  std::vector<Weight> weight(row_ptr[rows]);
+  std::vector<std::int32_t> col;
+  std::vector<Weight> weight;
+  kernels::resize_on_huge_pages(col, row_ptr[rows]);
+  kernels::resize_on_huge_pages(weight, row_ptr[rows]);
   parallel_rows(threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<std::int32_t> idx(width);
     std::vector<double> deg(width);
@@ -178,8 +181,10 @@ StencilTable build_stencil(const ModelSamples& s, const ProductPartition& part, 
       wrap_strides.push_back(-static_cast<std::int64_t>(part.dim(k).size() - 1) * strides[k]);
     }
   }
-  std::vector<std::int32_t> base(rows);
-  std::vector<double> frac(rows * d);
+  std::vector<std::int32_t> base;
+  std::vector<double> frac;
+  kernels::resize_on_huge_pages(base, rows);
+  kernels::resize_on_huge_pages(frac, rows * d);
   std::vector<std::uint8_t> wrap(periodic ? rows : 0);
   std::atomic<bool> any_wrap{false};
   parallel_rows(threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {

@@ -22,7 +22,29 @@ nlohmann::json options_json(const SolverOptions& o) {
           {"threads", o.threads},
           {"serial_order", std::string(to_string(o.serial_order))},
           {"sweep_order", std::string(to_string(o.sweep_order))},
+          {"plan", std::string(to_string(o.plan))},
           {"bound", o.bound}};
+}
+
+nlohmann::json plan_json(const SweepPlan& p) {
+  nlohmann::json measured = nlohmann::json::array();
+  for (const PlanTiming& t : p.measured) measured.push_back({{"body", t.body}, {"seconds", t.seconds}});
+  return {{"body", p.body},
+          {"layout", p.layout},
+          {"decided_by", p.decided_by},
+          {"why", p.why},
+          {"measured", measured}};
+}
+
+SweepPlan plan_from_json(const nlohmann::json& v) {
+  SweepPlan p;
+  p.body = v.at("body").get<std::string>();
+  p.layout = v.at("layout").get<std::string>();
+  p.decided_by = v.at("decided_by").get<std::string>();
+  p.why = v.at("why").get<std::string>();
+  for (const auto& t : v.at("measured"))
+    p.measured.push_back({t.at("body").get<std::string>(), t.at("seconds").get<std::vector<double>>()});
+  return p;
 }
 
 nlohmann::json result_json(const SolveResult& r) {
@@ -37,6 +59,7 @@ nlohmann::json result_json(const SolveResult& r) {
       {"seconds", {{"solve", r.seconds}}},
       {"threads", r.threads},
       {"blocks", r.blocks},
+      {"plan", plan_json(r.plan)},
   };
 }
 
@@ -60,6 +83,7 @@ SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Pro
   r.options.bound = o.at("bound").get<double>();
   // Solutions written before the cell order existed were swept in row order.
   r.options.sweep_order = parse_sweep_order(o.value("sweep_order", std::string("rows")));
+  r.options.plan = parse_plan_mode(o.value("plan", std::string("auto")));
   validate(r.options);
   r.iterations = v.at("iterations").get<int>();
   r.deltas = v.at("deltas").get<std::vector<double>>();
@@ -70,6 +94,7 @@ SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Pro
   r.seconds = v.at("seconds").at("solve").get<double>();
   r.threads = v.at("threads").get<int>();
   r.blocks = v.value("blocks", 0);  // absent in solutions older than the field
+  if (v.contains("plan")) r.plan = plan_from_json(v.at("plan"));  // likewise
   r.states = problem.partition.size();
   r.actions = problem.actions.size();
   return r;

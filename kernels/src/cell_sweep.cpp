@@ -336,4 +336,12 @@ double jacobi_sweep(const CellTable& t, double gamma, std::span<const double> th
   });
 }
 
+bool cell_sweep_is_wide() noexcept {
+#if defined(__AVX512F__)
+  return true;
+#else
+  return false;
+#endif
+}
+
 }  // namespace fuzzyq::kernels

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/kernels/cell_table.hpp"
 
+#include "fuzzyq/kernels/huge_pages.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <algorithm>
@@ -49,34 +51,6 @@ CellTable build_cell_table(const StencilView& t, std::size_t actions) {
     ++start[b + 1];
   }
   for (std::size_t s = 0; s < states; ++s) start[s + 1] += start[s];
-  std::vector<std::size_t> order(rows);
-  {
-    std::vector<std::size_t> next(start.begin(), start.end() - 1);
-    for (std::size_t r = 0; r < rows; ++r) order[next[static_cast<std::size_t>(t.base[r])]++] = r;
-  }
-  if (!t.wrap.empty()) {
-    for (std::size_t s = 0; s < states; ++s) {
-      std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(start[s]),
-                       order.begin() + static_cast<std::ptrdiff_t>(start[s + 1]),
-                       [&](std::size_t a, std::size_t b) { return t.wrap[a] < t.wrap[b]; });
-    }
-  }
-
-  // Groups: each run of equal (base, wrap) in chunks of 8.
-  std::vector<std::size_t> group_start;
-  group_start.reserve(rows / 4 + 1);
-  for (std::size_t k = 0; k < rows;) {
-    const std::size_t r = order[k];
-    std::size_t end = k + 1;
-    while (end < rows && end - k < 8 && t.base[order[end]] == t.base[r] &&
-           t.wrap_mask(order[end]) == t.wrap_mask(r)) {
-      ++end;
-    }
-    group_start.push_back(k);
-    k = end;
-  }
-  const std::size_t groups = group_start.size();
-  group_start.push_back(rows);
   if (actions > std::size_t{1} << 31) {
     throw std::invalid_argument("build_cell_table: " + std::to_string(actions) +
                                 " actions do not fit the table's 32-bit action index");
@@ -88,31 +62,69 @@ CellTable build_cell_table(const StencilView& t, std::size_t actions) {
   c.rows = rows;
   c.strides.assign(t.strides.begin(), t.strides.end());
   c.wrap_strides.assign(t.wrap_strides.begin(), t.wrap_strides.end());
-  c.base.resize(groups);
-  if (!t.wrap.empty()) c.wrap.resize(groups);
-  c.first.assign(group_start.begin(), group_start.end());
   const std::size_t n = rows + CellTable::kPadding;
-  c.frac.resize(d * n);
-  c.reward.resize(n);
-  c.row.resize(n);
-  c.action.resize(n);
-  if (!t.terminal.empty()) c.terminal.resize(n);
-  for (std::size_t g = 0; g < groups; ++g) {
-    const std::size_t r = order[group_start[g]];
-    c.base[g] = t.base[r];
-    if (!c.wrap.empty()) c.wrap[g] = t.wrap[r];
+  resize_on_huge_pages(c.frac, d * n);
+  resize_on_huge_pages(c.reward, n);
+  resize_on_huge_pages(c.row, n);
+  resize_on_huge_pages(c.action, n);
+  if (!t.terminal.empty()) resize_on_huge_pages(c.terminal, n);
+  // Row r of the stencil table at position p of the cell-major one.
+  const auto place = [&](std::size_t p, std::size_t r) {
+    for (std::size_t k = 0; k < d; ++k) c.frac[k * n + p] = t.frac[r * d + k];
+    c.reward[p] = t.reward[r];
+    c.row[p] = static_cast<std::int64_t>(r);
+    c.action[p] = static_cast<std::int32_t>(r % actions);
+    if (!c.terminal.empty()) c.terminal[p] = t.is_terminal(r) ? 1 : 0;
+  };
+  // Groups: each run of equal (base, wrap) in chunks of 8.
+  std::vector<std::size_t> group_start;
+  group_start.reserve(rows / 4 + 1);
+  if (t.wrap.empty()) {
+    // Rows in row order, each written to its place (a stable counting sort by base): the reads
+    // are sequential and only the writes scatter, several times faster than gathering the rows
+    // in cell order. A base's rows are then one run.
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (std::size_t r = 0; r < rows; ++r) place(next[static_cast<std::size_t>(t.base[r])]++, r);
+    for (std::size_t s = 0; s < states; ++s) {
+      for (std::size_t k = start[s]; k < start[s + 1]; k += 8) {
+        group_start.push_back(k);
+        c.base.push_back(static_cast<std::int64_t>(s));
+      }
+    }
+  } else {
+    std::vector<std::size_t> order(rows);
+    {
+      std::vector<std::size_t> next(start.begin(), start.end() - 1);
+      for (std::size_t r = 0; r < rows; ++r)
+        order[next[static_cast<std::size_t>(t.base[r])]++] = r;
+    }
+    for (std::size_t s = 0; s < states; ++s) {
+      std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(start[s]),
+                       order.begin() + static_cast<std::ptrdiff_t>(start[s + 1]),
+                       [&](std::size_t a, std::size_t b) { return t.wrap[a] < t.wrap[b]; });
+    }
+    for (std::size_t k = 0; k < rows;) {
+      const std::size_t r = order[k];
+      std::size_t end = k + 1;
+      while (end < rows && end - k < 8 && t.base[order[end]] == t.base[r] &&
+             t.wrap_mask(order[end]) == t.wrap_mask(r)) {
+        ++end;
+      }
+      group_start.push_back(k);
+      c.base.push_back(t.base[r]);
+      c.wrap.push_back(t.wrap[r]);
+      k = end;
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 16384),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t p = range.begin(); p != range.end(); ++p)
+                          place(p, order[p]);
+                      });
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t p = range.begin(); p != range.end(); ++p) {
-                        const std::size_t r = order[std::min(p, rows - 1)];
-                        for (std::size_t k = 0; k < d; ++k) c.frac[k * n + p] = t.frac[r * d + k];
-                        c.reward[p] = t.reward[r];
-                        c.row[p] = static_cast<std::int64_t>(r);
-                        c.action[p] = static_cast<std::int32_t>(r % actions);
-                        if (!c.terminal.empty()) c.terminal[p] = t.is_terminal(r) ? 1 : 0;
-                      }
-                    });
+  group_start.push_back(rows);
+  c.first.assign(group_start.begin(), group_start.end());
+  // The padding: copies of the last row, so that 8-lane loads stay inside the arrays.
+  for (std::size_t p = rows; p < n; ++p) place(p, static_cast<std::size_t>(c.row[rows - 1]));
   return c;
 }
 

@@ -393,7 +393,9 @@ assert (np.load('full21/theta-parallel.npy') == np.load('resumed21/theta-paralle
     cat >same.py <<'PY'
 import json, os, sys
 def volatile(key):
-    return any(w in key for w in ("seconds", "memory", "time", "per_second", "rss"))
+    # The sweep plan follows the clock (which order was faster this time), theta never does.
+    return key in ("plan", "sweep_order") or any(
+        w in key for w in ("seconds", "memory", "time", "per_second", "rss"))
 def clean(doc):
     if isinstance(doc, dict):
         return {k: clean(v) for k, v in doc.items() if not volatile(k)}

@@ -54,6 +54,7 @@ struct SolveArgs {
   int threads = 0;
   std::string serial_order = "c";
   std::string sweep_order = "auto";
+  std::string plan = "auto";
   std::filesystem::path out = "fuzzyq-results";
   bool save_table = false;
   std::filesystem::path table;       // load instead of compiling
@@ -188,6 +189,7 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
   try {
     o.serial_order = parse_serial_order(args.serial_order);
     o.sweep_order = parse_sweep_order(args.sweep_order);
+    o.plan = parse_plan_mode(args.plan);
     validate(o);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
@@ -433,9 +435,15 @@ void add_solve_command(CLI::App& app) {
                   "dimension fastest, as the toolbox)")
       ->capture_default_str();
   cmd->add_option("--sweep-order", args->sweep_order,
-                  "How the parallel variants store the table's rows: auto (cells from 16 corner x "
-                  "action terms per row), rows (row order) or cells (grouped by the cell of the "
-                  "next state; stencil layout)")
+                  "How the parallel variants store the table's rows: auto (the planner's "
+                  "choice, --plan), rows (row order) or cells (grouped by the cell of the next "
+                  "state; stencil layout). Either gives the same theta, bit for bit")
+      ->capture_default_str();
+  cmd->add_option("--plan", args->plan,
+                  "How --sweep-order auto chooses: auto (time both orders on the solve's own "
+                  "sweeps when it is long enough, else estimate), estimate (a rule from the "
+                  "table's shape and the CPU; nothing timed) or measure (always time them). "
+                  "results.json records the plan")
       ->capture_default_str();
   cmd->add_option("--max-memory", args->max_memory,
                   "Refuse a solve estimated to need more than this (8G, 512M; default: the "

@@ -10,6 +10,7 @@
 
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/solver_options.hpp"
+#include "fuzzyq/sweep_plan.hpp"
 #include "fuzzyq/transition_table.hpp"
 
 namespace fuzzyq {
@@ -78,6 +79,7 @@ struct SolveResult {
   double seconds = 0.0;  // wall time of the sweeps
   int threads = 1;       // threads the sweeps ran on: at most oneTBB's process-wide cap
   int blocks = 0;        // block Gauss-Seidel's blocks (the threads asked for); 0 for the others
+  SweepPlan plan;        // how the sweeps ran, and why (sweep_plan.hpp)
 
   [[nodiscard]] bool converged() const noexcept { return stop_reason == StopReason::converged; }
   [[nodiscard]] double final_delta() const noexcept { return deltas.empty() ? 0.0 : deltas.back(); }

@@ -17,14 +17,24 @@ enum class SerialOrder {
 [[nodiscard]] SerialOrder parse_serial_order(std::string_view text);
 
 // How the Jacobi variants (parallel, parallel-self) store a stencil table's rows for their sweeps.
-// Their theta does not depend on it beyond rounding: cells computes every row exactly as the
-// reference twins do, rows with the row-order bodies (split9 for 9 actions sums in another order).
-// The Gauss-Seidel variants and CSR tables always sweep in row order.
+// Their theta does not depend on it: both orders compute every row exactly as the reference twins
+// do (sweep_plan.hpp). The Gauss-Seidel variants and CSR tables always sweep in row order.
 enum class SweepOrder {
-  automatic,  // cells where they measured faster (2^d x M >= 16 terms per row), else rows
+  automatic,  // the planner's choice (PlanMode)
   rows,       // the table's own row order
   cells,      // rows grouped by the grid cell of their next state (kernels/cell_table.hpp)
 };
+
+// How the planner chooses the sweep order when it is automatic (sweep_plan.hpp).
+enum class PlanMode {
+  automatic,  // measure when the solve is long enough to pay for it, else estimate
+  estimate,   // a rule from the table's shape and the kernels' instruction set; nothing timed
+  measure,    // time each candidate on the solve's own sweeps, keep the fastest
+};
+
+[[nodiscard]] std::string_view to_string(PlanMode mode) noexcept;
+// "auto", "estimate" or "measure"; std::invalid_argument naming the text otherwise.
+[[nodiscard]] PlanMode parse_plan_mode(std::string_view text);
 
 [[nodiscard]] std::string_view to_string(SweepOrder order) noexcept;
 // "auto", "rows" or "cells"; std::invalid_argument naming the text otherwise.
@@ -45,8 +55,10 @@ struct SolverOptions {
   // > 0: stop instead when the certified error, the a-posteriori bound gamma delta / (1 - gamma)
   // on ||theta - theta*||_inf, is at most this (delta is then not used). 0: off.
   double bound = 0.0;
-  // A solve's result records the order it used (rows or cells), never automatic.
+  // A solve's result records the order it used (rows or cells), never automatic, so that passing
+  // its options again replays its plan.
   SweepOrder sweep_order = SweepOrder::automatic;
+  PlanMode plan = PlanMode::automatic;
 };
 
 // Throws std::invalid_argument naming the option and its value when one is out of range.

@@ -72,4 +72,8 @@ struct CellTable {
 double jacobi_sweep(const CellTable& table, double gamma, std::span<const double> theta,
                     std::span<double> theta_next, RowRule rule = RowRule::paper);
 
+// Whether the cell sweep was built with 8-lane vector registers and scatters (AVX-512): without
+// them its lanes are emulated, and the row order is the better estimate (sweep_plan.hpp).
+[[nodiscard]] bool cell_sweep_is_wide() noexcept;
+
 }  // namespace fuzzyq::kernels
