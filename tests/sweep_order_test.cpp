@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The sweep plan (fuzzyq/sweep_plan.hpp): the Jacobi variants give the same bits in every sweep
 // order, plan mode and thread count, with the paper's count; the plan is recorded and replays.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <random>
 
 #include "fuzzyq/problems/navigation.hpp"

@@ -207,8 +207,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
         cell_table = kernels::build_cell_table(view, m);
         spdlog::debug(
             "{}: {} rows in {} cell groups ({:.2f} rows per group, {:.1f} MiB) in {:.3f} s",
-            to_string(variant), cell_table.rows, cell_table.groups(),
-            cell_table.rows_per_group(),
+            to_string(variant), cell_table.rows, cell_table.groups(), cell_table.rows_per_group(),
             static_cast<double>(cell_table.bytes()) / (1024.0 * 1024.0),
             std::chrono::duration<double>(Clock::now() - built).count());
       }
@@ -250,11 +249,10 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       if (serial)
         return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, order,
                                            rule);
-      change = body == detail::kCells
-                   ? kernels::jacobi_sweep(cell_table, options.gamma, theta.span(), spare.span(),
-                                           rule)
-                   : kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(),
-                                           layout, rule);
+      change = body == detail::kCells ? kernels::jacobi_sweep(cell_table, options.gamma,
+                                                              theta.span(), spare.span(), rule)
+                                      : kernels::jacobi_sweep(view, m, options.gamma, theta.span(),
+                                                              spare.span(), layout, rule);
     } else {
       if (serial)
         return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), order, rule);
@@ -308,15 +306,16 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
         // After the first sweep (untimed: it touches the buffers first) the candidates are timed
         // when the solve is long enough to pay for it.
         const int left = detail::estimated_sweeps_left(change, target_delta, options.gamma,
-                                               options.max_iter - result.iterations);
+                                                       options.max_iter - result.iterations);
         const int needed = body == detail::kCells ? detail::kMeasureRowsFromSweeps
                                                   : detail::kMeasureCellsFromSweeps;
         if (options.plan == PlanMode::measure || left >= needed) {
           trials.emplace(body);
         } else {
-          plan.why += fmt::format("; not measured: about {} sweeps left, fewer than the {} that "
-                                  "would pay for timing the other order",
-                                  left, needed);
+          plan.why += fmt::format(
+              "; not measured: about {} sweeps left, fewer than the {} that "
+              "would pay for timing the other order",
+              left, needed);
         }
       }
       if (observer) {

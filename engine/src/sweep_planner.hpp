@@ -68,7 +68,9 @@ class PlanTrials {
   }
 
   [[nodiscard]] bool decided() const noexcept { return decided_; }
-  [[nodiscard]] int winner() const noexcept { return best_[kCells] < best_[kRows] ? kCells : kRows; }
+  [[nodiscard]] int winner() const noexcept {
+    return best_[kCells] < best_[kRows] ? kCells : kRows;
+  }
   [[nodiscard]] std::vector<PlanTiming> timings() const {
     std::vector<PlanTiming> out;
     for (int body : {kRows, kCells}) {

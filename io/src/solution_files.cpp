@@ -28,7 +28,8 @@ nlohmann::json options_json(const SolverOptions& o) {
 
 nlohmann::json plan_json(const SweepPlan& p) {
   nlohmann::json measured = nlohmann::json::array();
-  for (const PlanTiming& t : p.measured) measured.push_back({{"body", t.body}, {"seconds", t.seconds}});
+  for (const PlanTiming& t : p.measured)
+    measured.push_back({{"body", t.body}, {"seconds", t.seconds}});
   return {{"body", p.body},
           {"layout", p.layout},
           {"decided_by", p.decided_by},
@@ -43,7 +44,8 @@ SweepPlan plan_from_json(const nlohmann::json& v) {
   p.decided_by = v.at("decided_by").get<std::string>();
   p.why = v.at("why").get<std::string>();
   for (const auto& t : v.at("measured"))
-    p.measured.push_back({t.at("body").get<std::string>(), t.at("seconds").get<std::vector<double>>()});
+    p.measured.push_back(
+        {t.at("body").get<std::string>(), t.at("seconds").get<std::vector<double>>()});
   return p;
 }
 

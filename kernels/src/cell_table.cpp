@@ -95,8 +95,7 @@ CellTable build_cell_table(const StencilView& t, std::size_t actions) {
     std::vector<std::size_t> order(rows);
     {
       std::vector<std::size_t> next(start.begin(), start.end() - 1);
-      for (std::size_t r = 0; r < rows; ++r)
-        order[next[static_cast<std::size_t>(t.base[r])]++] = r;
+      for (std::size_t r = 0; r < rows; ++r) order[next[static_cast<std::size_t>(t.base[r])]++] = r;
     }
     for (std::size_t s = 0; s < states; ++s) {
       std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(start[s]),
