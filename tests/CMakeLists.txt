@@ -19,6 +19,7 @@ add_executable(fuzzyq_tests
   reproduction_test.cpp
   self_rule_test.cpp
   solver_test.cpp
+  row_bodies_test.cpp
   stencil_kernels_test.cpp
   sweep_order_test.cpp
   determinism_test.cpp

@@ -209,7 +209,7 @@ class CellBody {
           const auto first = static_cast<std::int64_t>(r - r % m_);
           for (std::size_t c = 0; c < kCorners; ++c) own += at[c] == first ? w[c] : 0.0;
         }
-        value = detail::finish_row<Rule, 0>(q, m_, gamma_, value, detail::OneTheta{theta}, r, own);
+        value = detail::finish_row<Rule>(q, m_, gamma_, value, detail::OneTheta{theta}, r, own);
       }
       change = std::max(change, detail::abs_diff(value, theta[r]));
       next[r] = value;

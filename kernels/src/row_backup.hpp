@@ -2,16 +2,19 @@
 #pragma once
 
 // The row bodies that both sweeps share (the oneTBB serial/parallel pattern): the Jacobi sweep runs
-// them over blocks of rows on many threads, the Gauss-Seidel sweep over all rows in order. Each is
-// a template on the number of actions M (0: known only at run time) so that the paper's M = 9 gets
-// loops of fixed length that the compiler unrolls and vectorizes; sums run over the corners in
-// stored order and use madd(), exactly as the reference twins do.
+// them over blocks of rows on many threads, the Gauss-Seidel sweep over all rows in order. There
+// are two: one for any action count, whose per-action sums are formed in chunks of 8, 4, 2 and 1
+// actions kept in registers (a chunk's width is known at compile time, so one body serves every
+// count without a specialisation per count), and one for exactly 9 actions (simd9.hpp's 8 + 1
+// lanes, the paper's count). Sums run over the corners in stored order and use madd(), exactly as
+// the reference twins do, so every body returns the reference's bits.
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "fuzzyq/kernels/csr_view.hpp"
@@ -62,38 +65,20 @@ struct BlockTheta {
 // |a - b| without a branch: b - a is exactly -(a - b), so this equals a > b ? a - b : b - a.
 inline double abs_diff(double a, double b) noexcept { return std::fabs(a - b); }
 
-template <std::size_t M>
-inline double best_of(const double* acc, std::size_t actions) noexcept {
-  const std::size_t m = M == 0 ? actions : M;
+inline double best_of(const double* acc, std::size_t m) noexcept {
   double best = acc[0];
   for (std::size_t j = 1; j < m; ++j) best = acc[j] > best ? acc[j] : best;
   return best;
 }
 
-// Accumulators for the per-action sums: a local array when M is known at compile time, so that
-// the compiler keeps them in vector registers (through the caller's scratch, every update would be
-// a store and a reload, and the sweep would run at store-forwarding latency), else the scratch.
-template <std::size_t M>
-struct Accumulators {
-  double local[M == 0 ? 1 : M];
-  double* data(double* scratch) noexcept {
-    if constexpr (M == 0) {
-      return scratch;
-    } else {
-      (void)scratch;
-      return local;
-    }
-  }
-};
-
 // The row's value from its per-action sums acc[0 .. m) by `Rule`; `own` is the weight of the row's
 // own state among its corners (used by the self rule only).
-template <RowRule Rule, std::size_t M, class Src>
+template <RowRule Rule, class Src>
 inline double finish_row(const double* acc, std::size_t m, double gamma, double reward,
                          const Src& src, std::size_t r, double own) noexcept {
   if constexpr (Rule == RowRule::paper) {
     (void)src, (void)r, (void)own;
-    return madd(gamma, best_of<M>(acc, m), reward);
+    return madd(gamma, best_of(acc, m), reward);
   } else {
     const std::size_t j = r % m;
     double other = -std::numeric_limits<double>::infinity();
@@ -113,29 +98,83 @@ inline double finish_row9(const Acc& acc, double gamma, double reward, const Src
     double q[9];
     for (std::size_t a = 0; a < 8; ++a) q[a] = acc.lanes[a];
     q[8] = acc.last;
-    return finish_row<Rule, 9>(q, 9, gamma, reward, src, r, own);
+    return finish_row<Rule>(q, 9, gamma, reward, src, r, own);
   }
 }
 
-// reward[r] + gamma * max_j' sum_k w_k theta[col_k * M + j'] for CSR row r (or its self value).
+// The per-action sums of actions [a0, a0 + W) over a row's n corners, each one chain in corner
+// order, into q[a0 .. a0 + W): corner c is (index(c), weight(c)).
+template <std::size_t W, class Corner, class Src>
+inline void chunk_sums(std::size_t n, const Corner& corner, const Src& src, std::size_t m,
+                       std::size_t a0, double* q) noexcept {
+  double acc[W];
+  for (std::size_t j = 0; j < W; ++j) acc[j] = 0.0;
+  for (std::size_t c = 0; c < n; ++c) {
+    const auto [state, w] = corner(c);
+    const double* row = src.row(state, m) + a0;
+    for (std::size_t j = 0; j < W; ++j) acc[j] = madd(w, row[j], acc[j]);
+  }
+  for (std::size_t j = 0; j < W; ++j) q[a0 + j] = acc[j];
+}
+
+// All m per-action sums of a row into q: chunks of 8 actions, then one of 4, 2 and 1 for the rest
+// (m = 5 is 4 + 1, m = 15 is 8 + 4 + 2 + 1), each pass over the corners keeping its sums in
+// registers. The corners' theta lines stay in L1 between passes.
+template <class Corner, class Src>
+inline void action_sums(std::size_t n, const Corner& corner, const Src& src, std::size_t m,
+                        double* q) noexcept {
+  std::size_t a0 = 0;
+  for (; m - a0 >= 8; a0 += 8) chunk_sums<8>(n, corner, src, m, a0, q);
+  if ((m - a0) & 4U) {
+    chunk_sums<4>(n, corner, src, m, a0, q);
+    a0 += 4;
+  }
+  if ((m - a0) & 2U) {
+    chunk_sums<2>(n, corner, src, m, a0, q);
+    a0 += 2;
+  }
+  if ((m - a0) & 1U) chunk_sums<1>(n, corner, src, m, a0, q);
+}
+
+// reward[r] + gamma * max_j' sum_k w_k theta[col_k * m + j'] for CSR row r (or its self value);
+// q: scratch for m sums.
+// Where a row's m sums live: a local array when M (the count, 0: known at run time) is known, so
+// that the compiler keeps them in registers through the maximum, else the caller's scratch.
+template <std::size_t M>
+struct Sums {
+  double local[M == 0 ? 1 : M];
+  double* data(double* scratch) noexcept {
+    if constexpr (M == 0) {
+      return scratch;
+    } else {
+      (void)scratch;
+      return local;
+    }
+  }
+};
+
 template <std::size_t M, RowRule Rule, class W, class Src>
 inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, const Src& src,
                       std::size_t r, double* scratch) noexcept {
   if (t.terminal[r]) return t.reward[r];
   const std::size_t m = M == 0 ? actions : M;
-  Accumulators<M> storage;
-  double* acc = storage.data(scratch);
-  for (std::size_t j = 0; j < m; ++j) acc[j] = 0.0;
-  const std::uint64_t end = t.row_ptr[r + 1];
+  Sums<M> sums;
+  double* q = sums.data(scratch);
+  const std::uint64_t begin = t.row_ptr[r];
+  const auto corner = [&](std::size_t c) {
+    return std::pair{static_cast<std::size_t>(t.col[begin + c]),
+                     static_cast<double>(t.weight[begin + c])};
+  };
+  const auto n = static_cast<std::size_t>(t.row_ptr[r + 1] - begin);
+  action_sums(n, corner, src, m, q);
   double own = 0.0;
-  for (std::uint64_t k = t.row_ptr[r]; k < end; ++k) {
-    const double w = static_cast<double>(t.weight[k]);
-    const auto state = static_cast<std::size_t>(t.col[k]);
-    const double* row = src.row(state, m);
-    for (std::size_t j = 0; j < m; ++j) acc[j] = madd(w, row[j], acc[j]);
-    if constexpr (Rule == RowRule::self) own += state == r / m ? w : 0.0;
+  if constexpr (Rule == RowRule::self) {
+    for (std::size_t c = 0; c < n; ++c) {
+      const auto [state, w] = corner(c);
+      own += state == r / m ? w : 0.0;
+    }
   }
-  return finish_row<Rule, M>(acc, m, gamma, t.reward[r], src, r, own);
+  return finish_row<Rule>(q, m, gamma, t.reward[r], src, r, own);
 }
 
 // The weight of state i among the 2^D corners, added in corner order as the reference does.
@@ -151,20 +190,19 @@ template <std::size_t D, std::size_t M, RowRule Rule, class Src>
 inline double stencil_row(const StencilView& t, std::size_t actions, double gamma, const Src& src,
                           std::size_t r, double* scratch) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
+  const std::size_t m = M == 0 ? actions : M;
+  Sums<M> sums;
+  double* q = sums.data(scratch);
   constexpr std::size_t kCorners = std::size_t{1} << D;
   std::int64_t index[kCorners];
   double weight[kCorners];
   stencil_corners<D>(t, r, index, weight);
-  const std::size_t m = M == 0 ? actions : M;
-  Accumulators<M> storage;
-  double* acc = storage.data(scratch);
-  for (std::size_t j = 0; j < m; ++j) acc[j] = 0.0;
-  for (std::size_t c = 0; c < kCorners; ++c) {
-    const double* row = src.row(static_cast<std::size_t>(index[c]), m);
-    for (std::size_t j = 0; j < m; ++j) acc[j] = madd(weight[c], row[j], acc[j]);
-  }
+  const auto corner = [&](std::size_t c) {
+    return std::pair{static_cast<std::size_t>(index[c]), weight[c]};
+  };
+  action_sums(kCorners, corner, src, m, q);
   const double own = Rule == RowRule::self ? own_weight<kCorners>(index, weight, r / m) : 0.0;
-  return finish_row<Rule, M>(acc, m, gamma, t.reward[r], src, r, own);
+  return finish_row<Rule>(q, m, gamma, t.reward[r], src, r, own);
 }
 
 // The same two row bodies for exactly 9 actions, through the 8 + 1 lane split of simd9.hpp. They
@@ -208,35 +246,26 @@ inline decltype(auto) with_rule(RowRule rule, F&& f) {
   return f.template operator()<RowRule::paper>();
 }
 
-// Calls f.template operator()<M>() with M = 9 (the paper's action count) or 0 (run time).
-template <class F>
+// Calls f.template operator()<M>() with M = 9 (the paper's action count, simd9.hpp); with M = 2, 3
+// or 5 where kFewCorners (CSR rows and stencils of 1 or 2 dimensions), since there a body for
+// the count measured 1.4 to 1.9x faster than the chunked one (docs/DESIGN.md, the kernel
+// surface); else with 0, the chunked body for any count.
+template <bool kFewCorners, class F>
 inline decltype(auto) with_actions(std::size_t actions, F&& f) {
-  // Every count up to 16 gets its own body: the per-action sums then live in registers and the
-  // action loops unroll (a run-time count keeps them in scratch memory, 3x slower at M = 2).
-  switch (actions) {
-#define FUZZYQ_ACTIONS_CASE(M) \
-  case M:                      \
-    return f.template operator()<M>();
-    FUZZYQ_ACTIONS_CASE(1)
-    FUZZYQ_ACTIONS_CASE(2)
-    FUZZYQ_ACTIONS_CASE(3)
-    FUZZYQ_ACTIONS_CASE(4)
-    FUZZYQ_ACTIONS_CASE(5)
-    FUZZYQ_ACTIONS_CASE(6)
-    FUZZYQ_ACTIONS_CASE(7)
-    FUZZYQ_ACTIONS_CASE(8)
-    FUZZYQ_ACTIONS_CASE(9)
-    FUZZYQ_ACTIONS_CASE(10)
-    FUZZYQ_ACTIONS_CASE(11)
-    FUZZYQ_ACTIONS_CASE(12)
-    FUZZYQ_ACTIONS_CASE(13)
-    FUZZYQ_ACTIONS_CASE(14)
-    FUZZYQ_ACTIONS_CASE(15)
-    FUZZYQ_ACTIONS_CASE(16)
-#undef FUZZYQ_ACTIONS_CASE
-    default:
-      return f.template operator()<0>();
+  if constexpr (kFewCorners) {
+    switch (actions) {
+      case 2:
+        return f.template operator()<2>();
+      case 3:
+        return f.template operator()<3>();
+      case 5:
+        return f.template operator()<5>();
+      default:
+        break;
+    }
   }
+  if (actions == 9) return f.template operator()<9>();
+  return f.template operator()<0>();
 }
 
 // Calls f.template operator()<D>() for the stencil's dimension, 1 <= D <= kMaxStencilDims.
@@ -270,7 +299,7 @@ template <class W, class F>
 inline decltype(auto) with_csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma,
                                    RowRule rule, F&& f) {
   return with_rule(rule, [&]<RowRule Rule>() {
-    return with_actions(actions, [&]<std::size_t M>() {
+    return with_actions<true>(actions, [&]<std::size_t M>() {
       return f([&](const auto& src, std::size_t r, double* scratch) {
         if constexpr (M == 9) {
           (void)scratch;
@@ -288,7 +317,7 @@ inline decltype(auto) with_stencil_row(const StencilView& t, std::size_t actions
                                        RowRule rule, F&& f) {
   return with_rule(rule, [&]<RowRule Rule>() {
     return with_dims(t.dims, [&]<std::size_t D>() {
-      return with_actions(actions, [&]<std::size_t M>() {
+      return with_actions<D <= 2>(actions, [&]<std::size_t M>() {
         return f([&](const auto& src, std::size_t r, double* scratch) {
           if constexpr (M == 9) {
             (void)scratch;
