@@ -22,7 +22,7 @@ inline constexpr int kCells = 1;
 // The estimate: cells where a row has at least 16 corner x action terms, and only when the cell
 // sweep has real 8-lane vectors (AVX-512). Below 16 terms a group's fixed work is spread over too
 // little arithmetic; without AVX-512 the emulated lanes and scalar scatters made the cell order
-// 2.5 to 8 times slower than the row order on an AVX2 machine (docs/PERFORMANCE.md).
+// 1.8 to 8 times slower than the row order on an AMD Zen 3 (docs/DESIGN.md, the sweep plan).
 [[nodiscard]] inline int estimated_body(std::size_t terms, bool wide_cells) noexcept {
   return wide_cells && terms >= 16 ? kCells : kRows;
 }
