@@ -6,6 +6,7 @@ add_library(fuzzyq_engine
   src/compiled_model.cpp
   src/evaluation.cpp
   src/linear_system.cpp
+  src/log.cpp
   src/memory.cpp
   src/model.cpp
   src/npy.cpp

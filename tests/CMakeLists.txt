@@ -24,6 +24,7 @@ add_executable(fuzzyq_tests
   sweep_order_test.cpp
   determinism_test.cpp
   layouts_test.cpp
+  log_test.cpp
   models_test.cpp
   theory_test.cpp
   transition_compiler_test.cpp
@@ -32,7 +33,8 @@ add_executable(fuzzyq_tests
 target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                 ${PROJECT_SOURCE_DIR}/engine/src)
 target_compile_definitions(fuzzyq_tests PRIVATE FUZZYQ_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
-target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2::Catch2 TBB::tbb fuzzyq_flags)
+target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2::Catch2 TBB::tbb spdlog::spdlog
+                                           fuzzyq_flags)
 catch_discover_tests(fuzzyq_tests)
 
 # The command line, end to end: exit codes, messages, and files that numpy and json parse.

@@ -22,6 +22,7 @@
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "fuzzyq/log.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "halo_exchange.hpp"
 #include "local_table.hpp"
@@ -111,7 +112,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   report.halo_bytes = halo.bytes_per_exchange();
   report.messages = halo.messages_per_exchange();
   if (rank == 0) {
-    spdlog::info(
+    logger()->info(
         "distributed over {} ranks x {} threads: rank 0 holds {} states and {} ghosts, "
         "{} rows ({:.1f} MiB), {} halo bytes per sweep",
         ranks, threads, own.size(), table.ghosts.size(), table.rows(),
@@ -187,8 +188,8 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
       result.deltas.push_back(change);
       if (rank == 0 && since(solve_start) - last_log >= 2.0) {
         last_log = since(solve_start);
-        spdlog::info("{}: sweep {}, delta {:.3e}", to_string(result.variant), result.iterations,
-                     change);
+        logger()->info("{}: sweep {}, delta {:.3e}", to_string(result.variant), result.iterations,
+                       change);
       }
       if (meets_stop_rule(options, change)) {
         result.stop_reason = StopReason::converged;

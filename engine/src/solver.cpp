@@ -19,6 +19,7 @@
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
+#include "fuzzyq/log.hpp"
 #include "sweep_planner.hpp"
 #include "thread_arena.hpp"
 
@@ -205,7 +206,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       if (b == detail::kCells && cell_table.rows == 0) {
         const auto built = Clock::now();
         cell_table = kernels::build_cell_table(view, m);
-        spdlog::debug(
+        logger()->debug(
             "{}: {} rows in {} cell groups ({:.2f} rows per group, {:.1f} MiB) in {:.3f} s",
             to_string(variant), cell_table.rows, cell_table.groups(), cell_table.rows_per_group(),
             static_cast<double>(cell_table.bytes()) / (1024.0 * 1024.0),

@@ -15,6 +15,7 @@
 
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/kernels/huge_pages.hpp"
+#include "fuzzyq/log.hpp"
 #include "thread_arena.hpp"
 
 namespace fuzzyq {
@@ -233,7 +234,7 @@ CompiledModel compile_model(const Problem& problem, const CompileOptions& option
   const Layout layout = options.layout.value_or(auto_layout(problem));
   const std::size_t rows = problem.partition.size() * problem.actions.size();
   const MemoryEstimate mem = estimate_memory(problem, layout);
-  spdlog::info(
+  logger()->info(
       "compiling {}: {} states x {} actions = {} rows, layout {}, at most {:.1f} MiB ({:.1f} "
       "MiB peak while compiling)",
       problem.name, problem.partition.size(), problem.actions.size(), rows, to_string(layout),
@@ -253,7 +254,7 @@ CompiledModel compile_model(const Problem& problem, const CompileOptions& option
     }
     return CompiledModel(build_stencil(samples, problem.partition, options.threads), shape);
   }();
-  spdlog::info(
+  logger()->info(
       "compiled {} rows into {:.1f} MiB ({:.1f} bytes per row) in {:.3f} s ({:.3f} s in the "
       "model)",
       rows, mib(compiled.bytes()),

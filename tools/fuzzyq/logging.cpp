@@ -13,12 +13,15 @@
 #include <mutex>
 #include <string>
 
+#include "fuzzyq/log.hpp"
+
 namespace fuzzyq::cli {
 
 void configure_logging(bool verbose, bool quiet) {
   auto logger = spdlog::stderr_color_mt("fuzzyq");
   logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   spdlog::set_default_logger(logger);
+  fuzzyq::set_logger(logger);  // the library's lines in the same log, at the same level
   spdlog::set_level(quiet     ? spdlog::level::warn
                     : verbose ? spdlog::level::debug
                               : spdlog::level::info);
