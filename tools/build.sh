@@ -21,5 +21,5 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 elif [ $# -gt 0 ] || [ "$werror" = ON ]; then
   cmake "$build" -DFUZZYQ_WERROR=$werror "$@"
 fi
-# FUZZYQ_BUILD_TARGET builds one target only (CI's portable stage builds just the tests).
+# FUZZYQ_BUILD_TARGET builds one target only.
 cmake --build "$build" --parallel "$(nproc)" ${FUZZYQ_BUILD_TARGET:+--target "$FUZZYQ_BUILD_TARGET"}
