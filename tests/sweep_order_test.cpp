@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <random>
+#include <string>
 
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/problems/registry.hpp"
@@ -33,16 +34,22 @@ SolverOptions with_order(SolverOptions o, SweepOrder order, int threads) {
 
 TEST_CASE("every sweep plan gives the same bits: the paper's problem, any order, mode and threads",
           "[solver][cells][plan]") {
-  // 4-D with 9 actions: the row order is the split9 body, the cell order the cell sweep.
+  // 4-D with 9 actions: three bodies, the row order over row-major and split9 theta and the cells.
   const auto model = fuzzyq::compile_model(fuzzyq::navigation_uniform_problem(), stencil_layout());
   for (Variant v : {Variant::parallel, Variant::parallel_self}) {
     INFO(to_string(v));
     const auto rows = fuzzyq::solve(model, v, with_order({}, SweepOrder::rows, 2));
     CHECK(rows.options.sweep_order == SweepOrder::rows);
     CHECK(rows.plan.body == "rows");
-    CHECK(rows.plan.layout == "split9");
+    CHECK(rows.plan.layout == "row-major");
     CHECK(rows.plan.decided_by == "option");
     if (v == Variant::parallel) CHECK(rows.iterations == 343);
+    const auto split = fuzzyq::solve(model, v, with_order({}, SweepOrder::split9, 2));
+    CHECK(split.plan.body == "split9");
+    CHECK(split.plan.layout == "split9");
+    CHECK(split.options.sweep_order == SweepOrder::split9);
+    CHECK(split.theta == rows.theta);
+    CHECK(split.deltas == rows.deltas);
     for (int threads : {1, 2, 4}) {
       const auto cells = fuzzyq::solve(model, v, with_order({}, SweepOrder::cells, threads));
       CHECK(cells.plan.body == "cells");
@@ -59,18 +66,22 @@ TEST_CASE("every sweep plan gives the same bits: the paper's problem, any order,
         CHECK(planned.plan.body == to_string(planned.options.sweep_order));
         if (mode == PlanMode::estimate) CHECK(planned.plan.decided_by == "estimate");
         if (mode == PlanMode::measure) {
-          // Both orders timed on the solve's own sweeps, the winner the faster by its best.
+          // Every body timed on the solve's own sweeps, the winner the fastest by its best.
           REQUIRE(planned.plan.decided_by == "measure");
-          REQUIRE(planned.plan.measured.size() == 2);
-          double best[2];
-          for (int k = 0; k < 2; ++k) {
-            const auto& t = planned.plan.measured[static_cast<std::size_t>(k)];
-            CHECK(t.body == (k == 0 ? "rows" : "cells"));
+          REQUIRE(planned.plan.measured.size() == 3);
+          const char* names[3] = {"rows", "split9", "cells"};
+          std::string fastest;
+          double fastest_seconds = 1e300;
+          for (std::size_t k = 0; k < 3; ++k) {
+            const auto& t = planned.plan.measured[k];
+            CHECK(t.body == names[k]);
             REQUIRE_FALSE(t.seconds.empty());
-            best[k] = *std::min_element(t.seconds.begin(), t.seconds.end());
-            CHECK(best[k] > 0.0);
+            CHECK(t.seconds.size() <= 2);
+            const double best = *std::min_element(t.seconds.begin(), t.seconds.end());
+            CHECK(best > 0.0);
+            if (best < fastest_seconds) fastest = t.body, fastest_seconds = best;
           }
-          CHECK(planned.plan.body == (best[1] < best[0] ? "cells" : "rows"));
+          CHECK(planned.plan.body == fastest);
         }
         // Replayed: the recorded order gives the recorded body and the same bits.
         const auto replay = fuzzyq::solve(model, v, planned.options);
@@ -100,6 +111,7 @@ TEST_CASE("every sweep plan gives the same bits: 2 actions with terminal rows, r
     CHECK(cells.deltas == rows.deltas);
     CHECK(measured.theta == rows.theta);
     CHECK(measured.plan.decided_by == "measure");
+    CHECK(measured.plan.measured.size() == 2);  // no split9 for 2 actions
     // 8 terms per row: the estimate keeps the row order on any machine.
     m.plan = PlanMode::estimate;
     CHECK(fuzzyq::solve(model, v, m).plan.body == "rows");
@@ -109,37 +121,46 @@ TEST_CASE("every sweep plan gives the same bits: 2 actions with terminal rows, r
 TEST_CASE("the planner: the estimate's rule, the sweeps left, the trials' schedule", "[plan]") {
   using fuzzyq::detail::kCells;
   using fuzzyq::detail::kRows;
-  CHECK(fuzzyq::detail::estimated_body(144, true) == kCells);
-  CHECK(fuzzyq::detail::estimated_body(144, false) == kRows);
-  CHECK(fuzzyq::detail::estimated_body(8, true) == kRows);
+  using fuzzyq::detail::kSplit9;
+  CHECK(fuzzyq::detail::estimated_body(144, true, true) == kCells);
+  CHECK(fuzzyq::detail::estimated_body(144, false, true) == kSplit9);
+  CHECK(fuzzyq::detail::estimated_body(144, false, false) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(8, true, false) == kRows);
   // delta_k <= gamma^(k-1) delta_1: from 1 to 0.01 at gamma 0.98 in ceil(log 0.01 / log 0.98).
   CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.98, 1000) == 228);
   CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.98, 50) == 50);
   CHECK(fuzzyq::detail::estimated_sweeps_left(0.001, 0.01, 0.98, 1000) == 0);
   CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.0, 1000) == 1);
 
-  // A clearly slower other body is timed once; a close one twice.
-  fuzzyq::detail::PlanTrials clear(kRows);
+  // Each body once, then those within 25% of the best once more.
+  fuzzyq::detail::PlanTrials clear(kRows, {kRows, kCells});
   REQUIRE(clear.next() == kRows);
   clear.record(1.0);
   REQUIRE(clear.next() == kCells);
   clear.record(1.3);
-  CHECK(clear.decided());
+  CHECK(clear.decided());  // cells clearly slower, rows alone within 25%: no second round
   CHECK_FALSE(clear.next());
   CHECK(clear.winner() == kRows);
 
-  fuzzyq::detail::PlanTrials close(kCells);
-  for (const double t : {1.0, 0.95, 1.1, 0.97}) {
-    REQUIRE_FALSE(close.decided());
-    close.record(t);  // cells, rows, cells, rows
+  fuzzyq::detail::PlanTrials close(kCells, {kRows, kSplit9, kCells});
+  for (const int body : {kCells, kRows, kSplit9}) {
+    REQUIRE(close.next() == body);
+    close.record(body == kCells ? 1.0 : body == kRows ? 0.95 : 2.0);
   }
+  // split9 is out; cells and rows again.
+  REQUIRE(close.next() == kCells);
+  close.record(1.1);
+  REQUIRE(close.next() == kRows);
+  close.record(0.97);
   CHECK(close.decided());
   CHECK(close.winner() == kRows);
   const auto timings = close.timings();
-  REQUIRE(timings.size() == 2);
+  REQUIRE(timings.size() == 3);
   CHECK(timings[0].body == "rows");
   CHECK(timings[0].seconds == std::vector<double>{0.95, 0.97});
-  CHECK(timings[1].seconds == std::vector<double>{1.0, 1.1});
+  CHECK(timings[1].body == "split9");
+  CHECK(timings[1].seconds == std::vector<double>{2.0});
+  CHECK(timings[2].seconds == std::vector<double>{1.0, 1.1});
 }
 
 TEST_CASE("the Gauss-Seidel variants keep row order; CSR tables have no cell order",
@@ -156,7 +177,13 @@ TEST_CASE("the Gauss-Seidel variants keep row order; CSR tables have no cell ord
     const auto r = fuzzyq::solve(stencil, v, with_order({}, SweepOrder::cells, 2));
     CHECK(r.options.sweep_order == SweepOrder::rows);
   }
+  CHECK_THROWS_WITH(fuzzyq::solve(csr, Variant::parallel, with_order({}, SweepOrder::split9, 1)),
+                    Catch::Contains("needs the stencil layout"));
+  const auto car = fuzzyq::compile_model(fuzzyq::make_problem("car-on-hill"), stencil_layout());
+  CHECK_THROWS_WITH(fuzzyq::solve(car, Variant::parallel, with_order({}, SweepOrder::split9, 1)),
+                    Catch::Contains("split9 needs 9 actions"));
   CHECK(fuzzyq::parse_sweep_order("auto") == SweepOrder::automatic);
+  CHECK(fuzzyq::parse_sweep_order("split9") == SweepOrder::split9);
   CHECK_THROWS_WITH(fuzzyq::parse_sweep_order("diagonal"),
                     Catch::Contains("unknown sweep order 'diagonal'"));
 }

@@ -40,7 +40,8 @@ MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
     const bool jacobi = !is_serial(v) && !is_block(v);
     // The cell form, where the solve may take it (kernels/cell_table.hpp: about 52 bytes per row
     // at 4 dimensions; 8 per dimension, reward, row and action indices, flags).
-    if (jacobi && layout == Layout::stencil && options.sweep_order != SweepOrder::rows) {
+    if (jacobi && layout == Layout::stencil && (options.sweep_order == SweepOrder::automatic ||
+                                                     options.sweep_order == SweepOrder::cells)) {
       cells += rows * (problem.partition.dims() * sizeof(double) + 2 * sizeof(double) + 4 + 1);
     }
   }

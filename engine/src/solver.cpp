@@ -143,10 +143,21 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   constexpr bool kStencil = std::is_same_v<Table, StencilTable>;
   const bool jacobi = !serial && !block;
   // The Gauss-Seidel variants keep their row order whatever is asked (their counts depend on it).
-  if (options.sweep_order == SweepOrder::cells && jacobi && !kStencil) {
+  if ((options.sweep_order == SweepOrder::cells || options.sweep_order == SweepOrder::split9) &&
+      jacobi && !kStencil) {
+    throw std::invalid_argument(fmt::format(
+        "sweep order {} needs the stencil layout; this table is CSR (compile with --layout "
+        "stencil or auto)",
+        to_string(options.sweep_order)));
+  }
+  bool split9_fits = false;
+  if constexpr (kStencil) {
+    split9_fits = kernels::preferred_theta_layout(view, m) == kernels::ThetaLayout::split9;
+  }
+  if (options.sweep_order == SweepOrder::split9 && jacobi && !split9_fits) {
     throw std::invalid_argument(
-        "sweep order cells needs the stencil layout; this table is CSR (compile with --layout "
-        "stencil or auto)");
+        "sweep order split9 needs 9 actions, 3 to 8 dimensions, a last stride of 1 and no row "
+        "across a periodic seam");
   }
 
   SolveResult result;
@@ -159,8 +170,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   const int asked = serial ? 1 : detail::resolve_threads(options.threads);
   result.threads = serial ? 1 : detail::threads_that_run(options.threads);
 
-  // The sweep plan (fuzzyq/sweep_plan.hpp). Only a Jacobi variant over a stencil table has two
-  // bodies to choose from; both give the same bits, so the choice is free to follow the clock.
+  // The sweep plan (fuzzyq/sweep_plan.hpp). Only a Jacobi variant over a stencil table has
+  // bodies to choose from; all give the same bits, so the choice is free to follow the clock.
   SweepPlan& plan = result.plan;
   const bool choice = kStencil && jacobi;
   int body = detail::kRows;
@@ -171,24 +182,28 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     plan.decided_by = "only";
     plan.why = kStencil ? "one body for this variant" : "one body for a CSR table";
   } else if (options.sweep_order != SweepOrder::automatic) {
-    body = options.sweep_order == SweepOrder::cells ? detail::kCells : detail::kRows;
+    body = options.sweep_order == SweepOrder::cells    ? detail::kCells
+           : options.sweep_order == SweepOrder::split9 ? detail::kSplit9
+                                                       : detail::kRows;
     plan.decided_by = "option";
     plan.why = fmt::format("sweep_order = {}", to_string(options.sweep_order));
   } else {
     const bool wide = kernels::cell_sweep_is_wide();
-    body = detail::estimated_body(view_terms(view, m), wide);
+    body = detail::estimated_body(view_terms(view, m), wide, split9_fits);
     plan.decided_by = "estimate";
     plan.why = fmt::format("{} corner x action terms per row, cell sweep {}", view_terms(view, m),
                            wide ? "with AVX-512" : "without AVX-512");
     may_measure = options.plan != PlanMode::estimate;
   }
 
-  // The sweeps work on 64-byte aligned buffers in the body's theta layout (split9 for the row
-  // order over a stencil with 9 actions: docs/PERFORMANCE.md); the result is converted to
-  // row-major at the end. theta_0 = 0 (Algorithms 1 and 2, line 1) is the same in every layout.
+  // The sweeps work on 64-byte aligned buffers in the body's theta layout (split9 for the split9
+  // body, and for the Gauss-Seidel variants over a stencil with 9 actions: docs/PERFORMANCE.md);
+  // the result is converted to row-major at the end. theta_0 = 0 (Algorithms 1 and 2, line 1) is
+  // the same in every layout.
   const auto layout_of = [&](int b) {
     if constexpr (kStencil) {
-      if (b == detail::kRows) return kernels::preferred_theta_layout(view, m);
+      if (!choice) return kernels::preferred_theta_layout(view, m);
+      if (b == detail::kSplit9) return kernels::ThetaLayout::split9;
     }
     return kernels::ThetaLayout::row_major;
   };
@@ -299,8 +314,10 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
           use_body(trials->winner());
           if (body != detail::kCells) cell_table = {};  // its memory back
           plan.decided_by = "measure";
-          plan.why = "the faster by its best sweep, timed on the solve's own sweeps 2 to " +
-                     std::to_string(result.iterations);
+          const auto untried = plan.why.find("; cells not tried");
+          plan.why = "the fastest by its best sweep, timed on the solve's own sweeps 2 to " +
+                     std::to_string(result.iterations) +
+                     (untried == std::string::npos ? std::string() : plan.why.substr(untried));
           plan.measured = trials->timings();
         }
       } else if (may_measure && swept == 1 && !converged) {
@@ -308,15 +325,27 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
         // when the solve is long enough to pay for it.
         const int left = detail::estimated_sweeps_left(change, target_delta, options.gamma,
                                                        options.max_iter - result.iterations);
-        const int needed = body == detail::kCells ? detail::kMeasureRowsFromSweeps
-                                                  : detail::kMeasureCellsFromSweeps;
-        if (options.plan == PlanMode::measure || left >= needed) {
-          trials.emplace(body);
-        } else {
+        const bool always = options.plan == PlanMode::measure;
+        std::vector<int> others;
+        if (always || left >= detail::kMeasureRowsFromSweeps) {
+          others.push_back(detail::kRows);
+          if (split9_fits) others.push_back(detail::kSplit9);
+        }
+        if (always || body == detail::kCells || left >= detail::kMeasureCellsFromSweeps)
+          others.push_back(detail::kCells);
+        if (others.empty() || (others.size() == 1 && others[0] == body)) {
           plan.why += fmt::format(
               "; not measured: about {} sweeps left, fewer than the {} that "
-              "would pay for timing the other order",
-              left, needed);
+              "would pay for timing another order",
+              left, detail::kMeasureRowsFromSweeps);
+        } else {
+          if (!always && body != detail::kCells && left < detail::kMeasureCellsFromSweeps) {
+            plan.why += fmt::format(
+                "; cells not tried: about {} sweeps left, fewer than the {} "
+                "that would pay for building them",
+                left, detail::kMeasureCellsFromSweeps);
+          }
+          trials.emplace(body, others);
         }
       }
       if (observer) {
@@ -341,10 +370,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     plan.why = "the solve ended during the trials; the body of its last sweep";
     plan.measured = trials->timings();
   }
-  plan.body = choice ? (body == detail::kCells ? "cells" : "rows") : plan.body;
+  plan.body = choice ? detail::body_name(body) : plan.body;
   plan.layout = layout == kernels::ThetaLayout::split9 ? "split9" : "row-major";
-  result.options.sweep_order =
-      choice && body == detail::kCells ? SweepOrder::cells : SweepOrder::rows;
+  result.options.sweep_order = !choice                   ? SweepOrder::rows
+                               : body == detail::kCells  ? SweepOrder::cells
+                               : body == detail::kSplit9 ? SweepOrder::split9
+                                                         : SweepOrder::rows;
   result.theta.resize(table.rows());
   kernels::from_theta_layout(layout, m, theta.span(), result.theta);
   // A NaN leaves the sweeps' maximum change untouched (max(d, NaN) is d), so a theta gone NaN

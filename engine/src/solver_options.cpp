@@ -23,6 +23,8 @@ std::string_view to_string(SweepOrder order) noexcept {
       return "auto";
     case SweepOrder::rows:
       return "rows";
+    case SweepOrder::split9:
+      return "split9";
     case SweepOrder::cells:
       return "cells";
   }
@@ -30,11 +32,12 @@ std::string_view to_string(SweepOrder order) noexcept {
 }
 
 SweepOrder parse_sweep_order(std::string_view text) {
-  for (SweepOrder o : {SweepOrder::automatic, SweepOrder::rows, SweepOrder::cells}) {
+  for (SweepOrder o :
+       {SweepOrder::automatic, SweepOrder::rows, SweepOrder::split9, SweepOrder::cells}) {
     if (text == to_string(o)) return o;
   }
   throw std::invalid_argument(
-      fmt::format("unknown sweep order '{}' (known: auto, rows, cells)", text));
+      fmt::format("unknown sweep order '{}' (known: auto, rows, split9, cells)", text));
 }
 
 std::string_view to_string(PlanMode mode) noexcept {

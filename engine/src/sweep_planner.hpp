@@ -16,15 +16,25 @@
 
 namespace fuzzyq::detail {
 
-inline constexpr int kRows = 0;
-inline constexpr int kCells = 1;
+// The candidate bodies of a Jacobi sweep over a stencil table.
+inline constexpr int kRows = 0;    // row order, theta row-major
+inline constexpr int kSplit9 = 1;  // row order, theta split9 (9 actions, 3 to 8 dimensions)
+inline constexpr int kCells = 2;   // the cell-major form
+inline constexpr int kBodies = 3;
+
+[[nodiscard]] inline const char* body_name(int body) noexcept {
+  return body == kCells ? "cells" : body == kSplit9 ? "split9" : "rows";
+}
 
 // The estimate: cells where a row has at least 16 corner x action terms, and only when the cell
-// sweep has real 8-lane vectors (AVX-512). Below 16 terms a group's fixed work is spread over too
-// little arithmetic; without AVX-512 the emulated lanes and scalar scatters made the cell order
-// 1.8 to 8 times slower than the row order on an AMD Zen 3 (docs/DESIGN.md, the sweep plan).
-[[nodiscard]] inline int estimated_body(std::size_t terms, bool wide_cells) noexcept {
-  return wide_cells && terms >= 16 ? kCells : kRows;
+// sweep has real 8-lane vectors (AVX-512); else split9 where the table allows it; else rows.
+// Below 16 terms a group's fixed work is spread over too little arithmetic; without AVX-512 the
+// emulated lanes and scalar scatters made the cell order 1.8 to 8 times slower than the row order
+// on an AMD Zen 3 (docs/DESIGN.md, the sweep plan).
+[[nodiscard]] inline int estimated_body(std::size_t terms, bool wide_cells,
+                                        bool split9_fits) noexcept {
+  if (wide_cells && terms >= 16) return kCells;
+  return split9_fits ? kSplit9 : kRows;
 }
 
 // Sweeps left before the stop rule, estimated from the first sweep's delta: Jacobi sweeps contract
@@ -38,23 +48,28 @@ inline constexpr int kCells = 1;
 }
 
 // The automatic plan measures when enough sweeps are left after the first for the trials to cost
-// at most 3% of the solve. Trying the row order costs at most one slower sweep (its layout is a
-// copy of theta); trying the cell order first builds its table, measured at about 10 sweeps of
-// the 41 x 41 x 21 x 21 grid (0.6 s against 62 to 80 ms per sweep, AMD EPYC with AVX-512).
+// at most 3% of the solve. Trying a row order costs at most one slower sweep (its layout is a copy
+// of theta); trying the cell order first builds its table, measured at about 10 sweeps of the
+// 41 x 41 x 21 x 21 grid (0.6 s against 62 to 80 ms per sweep, AMD EPYC with AVX-512).
 inline constexpr int kMeasureRowsFromSweeps = 100;
 inline constexpr int kMeasureCellsFromSweeps = 400;
 
-// The timed trials between the estimate's body and the other one. Sweep 1 of the solve has run
-// with the estimate (untimed: it touches the buffers first). Then the estimate, the other, and,
-// unless the other was clearly slower (by over 25%), both once more; the body with the lower
-// best time wins. Every trial sweep is a real iteration of the solve.
+// The timed trials among the candidates, the estimate's first. Sweep 1 of the solve has run with
+// the estimate (untimed: it touches the buffers first). Then each candidate once, and those within
+// 25% of the best once more; the lowest best time wins. Every trial sweep is a real iteration.
 class PlanTrials {
  public:
-  explicit PlanTrials(int first) : order_{first, 1 - first, first, 1 - first} {}
+  PlanTrials(int first, const std::vector<int>& others) {
+    order_.push_back(first);
+    for (int b : others) {
+      if (b != first) order_.push_back(b);
+    }
+    round_ = order_.size();
+  }
 
   // The body of the next trial sweep, or nullopt once decided.
   [[nodiscard]] std::optional<int> next() const {
-    if (decided_) return std::nullopt;
+    if (decided()) return std::nullopt;
     return order_[done_];
   }
 
@@ -62,30 +77,38 @@ class PlanTrials {
     const int body = order_[done_];
     best_[body] = std::min(best_[body], seconds);
     times_[body].push_back(seconds);
-    ++done_;
-    const bool clear = done_ == 2 && best_[order_[1]] > 1.25 * best_[order_[0]];
-    if (clear || done_ == 4) decided_ = true;
+    if (++done_ == round_) {
+      // The second round: the close ones again.
+      const double best = best_[winner()];
+      for (std::size_t k = 0; k < round_; ++k) {
+        if (best_[order_[k]] <= 1.25 * best) order_.push_back(order_[k]);
+      }
+      if (order_.size() == round_ + 1) order_.pop_back();  // the winner alone: decided
+    }
   }
 
-  [[nodiscard]] bool decided() const noexcept { return decided_; }
+  [[nodiscard]] bool decided() const noexcept { return done_ >= round_ && done_ == order_.size(); }
   [[nodiscard]] int winner() const noexcept {
-    return best_[kCells] < best_[kRows] ? kCells : kRows;
+    int w = order_[0];
+    for (int b = 0; b < kBodies; ++b) w = best_[b] < best_[w] ? b : w;
+    return w;
   }
   [[nodiscard]] std::vector<PlanTiming> timings() const {
     std::vector<PlanTiming> out;
-    for (int body : {kRows, kCells}) {
-      if (!times_[body].empty()) out.push_back({body == kCells ? "cells" : "rows", times_[body]});
+    for (int b = 0; b < kBodies; ++b) {
+      if (!times_[b].empty()) out.push_back({body_name(b), times_[b]});
     }
     return out;
   }
 
  private:
-  int order_[4];
-  int done_ = 0;
-  bool decided_ = false;
-  double best_[2] = {std::numeric_limits<double>::infinity(),
-                     std::numeric_limits<double>::infinity()};
-  std::vector<double> times_[2];
+  std::vector<int> order_;
+  std::size_t round_ = 0;
+  std::size_t done_ = 0;
+  double best_[kBodies] = {std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::infinity()};
+  std::vector<double> times_[kBodies];
 };
 
 }  // namespace fuzzyq::detail

@@ -252,6 +252,7 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   refuse(!args.warm_grid.empty(), "--warm-grid");
   refuse(!args.warm_start.empty(), "--warm-start");
   refuse(def.options.sweep_order == SweepOrder::cells, "--sweep-order cells");
+  refuse(def.options.sweep_order == SweepOrder::split9, "--sweep-order split9");
   const int rank = MpiSession::rank();
   if (rank != 0) spdlog::set_level(spdlog::level::warn);  // one log, rank 0's
   const CompileOptions compile_opts = compile_options(args.problem, args.threads);
@@ -435,12 +436,13 @@ void add_solve_command(CLI::App& app) {
                   "dimension fastest, as the toolbox)")
       ->capture_default_str();
   cmd->add_option("--sweep-order", args->sweep_order,
-                  "How the parallel variants store the table's rows: auto (the planner's "
-                  "choice, --plan), rows (row order) or cells (grouped by the cell of the next "
-                  "state; stencil layout). Either gives the same theta, bit for bit")
+                  "How the parallel variants sweep the table: auto (the planner's choice, "
+                  "--plan), rows (row order), split9 (row order, theta split for 9 actions) or "
+                  "cells (rows grouped by the cell of the next state); stencil layout. Every "
+                  "order gives the same theta, bit for bit")
       ->capture_default_str();
   cmd->add_option("--plan", args->plan,
-                  "How --sweep-order auto chooses: auto (time both orders on the solve's own "
+                  "How --sweep-order auto chooses: auto (time the orders on the solve's own "
                   "sweeps when it is long enough, else estimate), estimate (a rule from the "
                   "table's shape and the CPU; nothing timed) or measure (always time them). "
                   "results.json records the plan")

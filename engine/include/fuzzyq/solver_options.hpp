@@ -16,12 +16,13 @@ enum class SerialOrder {
 // "c" or "matlab"; std::invalid_argument naming the text otherwise.
 [[nodiscard]] SerialOrder parse_serial_order(std::string_view text);
 
-// How the Jacobi variants (parallel, parallel-self) store a stencil table's rows for their sweeps.
-// Their theta does not depend on it: both orders compute every row exactly as the reference twins
-// do (sweep_plan.hpp). The Gauss-Seidel variants and CSR tables always sweep in row order.
+// How the Jacobi variants (parallel, parallel-self) sweep a stencil table. Their theta does not
+// depend on it: every order computes each row exactly as the reference twins do (sweep_plan.hpp).
+// The Gauss-Seidel variants and CSR tables always sweep in row order.
 enum class SweepOrder {
   automatic,  // the planner's choice (PlanMode)
-  rows,       // the table's own row order
+  rows,       // the table's own row order, theta row-major
+  split9,     // row order, theta in the split9 layout (9 actions, 3 to 8 dimensions, no seam)
   cells,      // rows grouped by the grid cell of their next state (kernels/cell_table.hpp)
 };
 
@@ -37,7 +38,7 @@ enum class PlanMode {
 [[nodiscard]] PlanMode parse_plan_mode(std::string_view text);
 
 [[nodiscard]] std::string_view to_string(SweepOrder order) noexcept;
-// "auto", "rows" or "cells"; std::invalid_argument naming the text otherwise.
+// "auto", "rows", "split9" or "cells"; std::invalid_argument naming the text otherwise.
 [[nodiscard]] SweepOrder parse_sweep_order(std::string_view text);
 
 // The most threads any call takes: oneTBB fails inside its allocator for arenas of tens of
@@ -55,7 +56,7 @@ struct SolverOptions {
   // > 0: stop instead when the certified error, the a-posteriori bound gamma delta / (1 - gamma)
   // on ||theta - theta*||_inf, is at most this (delta is then not used). 0: off.
   double bound = 0.0;
-  // A solve's result records the order it used (rows or cells), never automatic, so that passing
+  // A solve's result records the order it used (rows, split9 or cells), never automatic, so that passing
   // its options again replays its plan.
   SweepOrder sweep_order = SweepOrder::automatic;
   PlanMode plan = PlanMode::automatic;

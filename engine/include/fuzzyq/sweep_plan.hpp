@@ -2,18 +2,19 @@
 #pragma once
 
 // What a solve decided about how to sweep, and why: the record of its plan (as FFTW's planner
-// records its choice). A Jacobi variant over a stencil table has two bodies to choose from, the
-// row order and the cell order (SweepOrder); both compute every row exactly as the reference twin
-// does, so the choice changes the speed and never a bit of theta. The planner makes it once per
-// solve, on the machine it runs on:
-//  - an explicit SweepOrder (rows, cells) is taken as it is;
+// records its choice). A Jacobi variant over a stencil table has up to three bodies to choose
+// from: the row order over row-major theta, the row order over split9 theta (9 actions) and the
+// cell order (SweepOrder). All compute every row exactly as the reference twin does, so the choice
+// changes the speed and never a bit of theta. The planner makes it once per solve, on the machine
+// it runs on:
+//  - an explicit SweepOrder (rows, split9, cells) is taken as it is;
 //  - PlanMode::estimate takes a rule from the table's shape and the instruction set the kernels
 //    were built for, without timing anything;
-//  - PlanMode::measure times the candidates on the real table: the solve's own sweeps 2 and on
-//    are run alternately with each body (they are real iterations, since every body gives the
-//    same bits), and the fastest runs the rest;
+//  - PlanMode::measure times the candidates on the real table: from the solve's sweep 2 on, each
+//    body in turn (they are real iterations, since every body gives the same bits), the close ones
+//    twice, and the fastest runs the rest;
 //  - PlanMode::automatic measures when the solve is long enough for the trials to cost under 3% of
-//    it (estimated from its first sweep's delta and time), and estimates otherwise.
+//    it (estimated from its first sweep's delta), and estimates otherwise.
 // The other variants (Gauss-Seidel, block Gauss-Seidel) and CSR tables have one body each.
 
 #include <string>
@@ -23,12 +24,12 @@ namespace fuzzyq {
 
 // The seconds of the sweeps a candidate body was timed on, in the order they ran.
 struct PlanTiming {
-  std::string body;  // "rows" or "cells"
+  std::string body;  // "rows", "split9" or "cells"
   std::vector<double> seconds;
 };
 
 struct SweepPlan {
-  std::string body;    // the body that ran the sweeps: "rows", "cells", "gauss-seidel", ...
+  std::string body;    // the body that ran the sweeps: "rows", "split9", "cells", "gauss-seidel"...
   std::string layout;  // theta's layout during the sweeps: "row-major" or "split9"
   // How the body was chosen: "only" (one candidate), "option" (SolverOptions::sweep_order),
   // "estimate" (the shape rule) or "measure" (timed); `why` says more in words.
