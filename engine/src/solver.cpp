@@ -334,10 +334,16 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
         if (always || body == detail::kCells || left >= detail::kMeasureCellsFromSweeps)
           others.push_back(detail::kCells);
         if (others.empty() || (others.size() == 1 && others[0] == body)) {
-          plan.why += fmt::format(
-              "; not measured: about {} sweeps left, fewer than the {} that "
-              "would pay for timing another order",
-              left, detail::kMeasureRowsFromSweeps);
+          plan.why += left >= detail::kMeasureRowsFromSweeps
+                          ? fmt::format(
+                                "; not measured: the only other order is the cells, and about {} "
+                                "sweeps left are fewer than the {} that would pay for building "
+                                "them",
+                                left, detail::kMeasureCellsFromSweeps)
+                          : fmt::format(
+                                "; not measured: about {} sweeps left, fewer than the {} that "
+                                "would pay for timing another order",
+                                left, detail::kMeasureRowsFromSweeps);
         } else {
           if (!always && body != detail::kCells && left < detail::kMeasureCellsFromSweeps) {
             plan.why += fmt::format(
