@@ -78,3 +78,34 @@ TEST_CASE("evaluation follows the model's goal set and stops at terminal states"
   CHECK_FALSE(none.starts[0].terminated);
   CHECK(none.starts[0].steps == none.horizon);
 }
+
+TEST_CASE("a run whose reward leaves the declared bound is refused, not evaluated",
+          "[evaluation][validation]") {
+  // |reward| = |sin(2 pi x)| is 0 at every center, so the compiler's check passes; a start between
+  // centers meets 1, above the declared 0.5, and the horizon resting on 0.5 would be too short.
+  const auto def = fuzzyq::parse_problem_file(R"toml(
+[model]
+kind = "map"
+sample_time = 1
+next = ["x"]
+reward = "sin(2*_pi*x)"
+max_abs_reward = 0.5
+[[state]]
+name = "x"
+bounds = [-1, 1]
+linspace = 5
+[[action]]
+name = "u"
+values = [0, 1]
+)toml",
+                                              "bounded.toml");
+  const auto theta =
+      fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::serial, {}).theta;
+  const fuzzyq::GreedyPolicy crisp(def.problem, theta);
+  CHECK_NOTHROW(fuzzyq::evaluate_policy(*def.problem.model, crisp, {{0.5}}, {0.9, 0.01, 1}));
+  CHECK_THROWS_WITH(
+      fuzzyq::evaluate_policy(*def.problem.model, crisp, {{0.25}}, {0.9, 0.01, 1}),
+      Catch::Matchers::Contains("declares max_abs_reward = 0.5, but its reward is 1 at step 0 "
+                                "of the run from [0.25]") &&
+          Catch::Matchers::Contains("declare at least 1"));
+}

@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Problem files: the shipped ones rebuild the built-in problems exactly, the resolved file of any
 // problem rebuilds it, and every mistake is refused with the file, the key and the value.
+#include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
+#include <random>
 #include <string>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/problems/expression_model.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
@@ -292,10 +297,11 @@ TEST_CASE("every mistake in a problem file is refused with the file, the key and
   refused("[solver]\ngamma = 0.9\n", "the [model] section is missing");
   // Expression models.
   refused(replaced(kExpression, "\"u - c*v\"", "\"u - c*(v\""),
-          "expression dynamics[1] = \"u - c*(v\" does not parse");
-  refused(replaced(kExpression, "\"u - c*v\"", "\"u - k*v\""),
-          "expression dynamics[1] = \"u - k*v\" names 'k', which is not known there (known: x, v, "
-          "u, c");
+          "model.derivatives[1]: expression derivatives[1] = \"u - c*(v\" does not parse");
+  refused(
+      replaced(kExpression, "\"u - c*v\"", "\"u - k*v\""),
+      "expression derivatives[1] = \"u - k*v\" names 'k', which is not known there (known: x, v, "
+      "u, c");
   refused(replaced(kExpression, "\"-(x*x + v*v)\"", "\"-(x*x + w*v)\""), "names 'w'");
   refused(replaced(kExpression, "[\"v\", \"u - c*v\"]", "[\"v\"]"),
           "model.derivatives: 1 expressions for 2 states (x, v): one per state, in order");
@@ -316,9 +322,167 @@ TEST_CASE("every mistake in a problem file is refused with the file, the key and
           "the name '_pi' cannot be a variable");
   refused(replaced(kExpression, "linspace = 5", "linspace = 2222222222222221"),
           "more than the 2147483647 states a partition may have");
-  // Line numbers point at the mistake.
+  refused(replaced(kExpression, "c = 0.5", "c = \"x + 1\""),
+          "an expression of the states or actions is a variable, [model.variables]");
+  refused(replaced(kExpression, "\"u - c*v\"", "\"v = 1\""),
+          "expression derivatives[1] = \"v = 1\" assigns with '='");
+  refused(replaced(kExpression, "\"u - c*v\"", "\"u, v\""),
+          "expression derivatives[1] = \"u, v\" gives 2 values, not one");
+  refused(replaced(kExpression, "c = 0.5", "c = \"1, 2\""), "is not one value");
+  refused(
+      replaced(kExpression, "[model.constants]",
+               "[model.variables]\nf = \"g + 1\"\ng = \"x\"\n[model.constants]"),
+      "model.variables.f: expression variable f = \"g + 1\" names 'g', a variable defined later");
+  refused(replaced(kExpression, "[model.constants]", "[model.variables]\nf = 2\n[model.constants]"),
+          "model.variables.f: expected a string");
+  refused(
+      replaced(kExpression, "[model.constants]", "[model.variables]\nc = \"x\"\n[model.constants]"),
+      "the name 'c' is used twice");
+  refused(
+      replaced(kExpression, "reward = ", "goal = \"push > 0\"\nreward = ") +
+          "\n[model.variables]\npush = \"u*x\"\n",
+      "model.goal: expression goal = \"push > 0\" names 'push', a variable that uses an action");
+  refused(replaced(kBuiltin, "gamma = 0.9", "gamma = 0.9\nserial_order = \"fortran\""),
+          "solver.serial_order: unknown serial order 'fortran'");
+  refused(replaced(kBuiltin, "gamma = 0.9", "gamma = 0.9\nvariant = \"parallel,jacobi\""),
+          "solver.variant: 'parallel,jacobi': 'jacobi' is not one of parallel");
+  refused(replaced(kBuiltin, "gamma = 0.9", "gamma = 0.9\nbound = -1"),
+          "solver.bound: -1 is negative");
+  // Line numbers point at the mistake: the key's own line, also for an expression.
   CHECK_THROWS_WITH(parse(replaced(kBuiltin, "gamma = 0.9", "gamma = \"x\"")),
                     Contains("line 20: solver.gamma"));
+  CHECK_THROWS_WITH(parse(replaced(kExpression, "c = 0.5", "c = 0.5\nd = \"c +\"")),
+                    Contains("line 11: model.constants.d: constant d"));
+  CHECK_THROWS_WITH(
+      parse(replaced(kExpression, "reward = \"-(x*x + v*v)\"", "reward = \"-(x*x + w)\"")),
+      Contains("line 6: model.reward"));
+}
+
+TEST_CASE("variables are evaluated in order at every stage, and the goal sees the state's",
+          "[problem-file][expression]") {
+  // The same dynamics with and without variables: the same steps, bit for bit.
+  const std::string with_variables = replaced(
+      replaced(kExpression, "derivatives = [\"v\", \"u - c*v\"]",
+               "derivatives = [\"v\", \"force - drag\"]\ngoal = \"near\""),
+      "[model.constants]",
+      "[model.variables]\ndrag = \"c*v\"\nforce = \"u + 0*drag\"\nnear = \"abs(x) < 0.3\"\n"
+      "[model.constants]");
+  const auto plain = parse(kExpression);
+  const auto named = parse(with_variables);
+  const auto& a = *plain.problem.model;
+  const auto& b = *named.problem.model;
+  std::vector<double> x(2), u(1), na(2), nb(2);
+  for (double x0 : {-1.0, -0.25, 0.5}) {
+    for (double v0 : {-0.5, 0.0, 0.75}) {
+      for (double u0 : {-1.0, 1.0}) {
+        x = {x0, v0};
+        u = {u0};
+        const auto ra = a.step(x, u, na);
+        const auto rb = b.step(x, u, nb);
+        CHECK(na == nb);
+        CHECK(ra.reward == rb.reward);
+      }
+      CHECK(b.in_goal(std::vector<double>{x0, v0}) == (std::abs(x0) < 0.3));
+    }
+  }
+  // The definition records the variables (a solution of another set is refused), and the
+  // resolved file rebuilds them.
+  CHECK_THAT(b.definition(), Contains("variables = [drag = c*v; force = u + 0*drag;"));
+  CHECK(a.definition().find("variables") == std::string::npos);
+  const auto again = fuzzyq::parse_problem_file(fuzzyq::to_problem_file(named), "resolved");
+  CHECK(again.problem.model->definition() == b.definition());
+}
+
+TEST_CASE("the robot arm file steps as the toolbox's rarm equations",
+          "[problem-file][expression]") {
+  const auto def = fuzzyq::load_problem_file(kProblems / "robot-arm.toml");
+  CHECK(def.problem.partition.size() == 13 * 7 * 13 * 7);
+  CHECK(def.problem.actions.size() == 9);
+  CHECK(def.options.serial_order == fuzzyq::SerialOrder::matlab);
+  // rarm_transstandalone transcribed: M, C and the 2 x 2 solve by Cramer's rule, RK4 of Ts = 0.05
+  // in 5 steps (ode4), angles wrapped into [-pi, pi), velocities clipped to +-2 pi.
+  const double l1 = 0.4, l2 = 0.4, m1 = 1.25, m2 = 0.8, b1 = 0.08, b2 = 0.02;
+  const double I1 = m1 * l1 * l1 / 3, I2 = m2 * l2 * l2 / 3, c1 = l1 / 2, c2 = l2 / 2;
+  const double P1 = m1 * c1 * c1 + m2 * l1 * l1 + I1, P2 = m2 * c2 * c2 + I2, P3 = m2 * l1 * c2;
+  const auto f = [&](const std::array<double, 4>& x, const std::array<double, 2>& tau) {
+    const double s = std::sin(x[2]), c = std::cos(x[2]);
+    const double M[2][2] = {{P1 + P2 + 2 * P3 * c, P2 + P3 * c}, {P2 + P3 * c, P2}};
+    const double C[2][2] = {{b1 - P3 * x[3] * s, -P3 * (x[1] + x[3]) * s}, {P3 * x[1] * s, b2}};
+    const double r[2] = {tau[0] - (C[0][0] * x[1] + C[0][1] * x[3]),
+                         tau[1] - (C[1][0] * x[1] + C[1][1] * x[3])};
+    const double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+    return std::array<double, 4>{x[1], (M[1][1] * r[0] - M[0][1] * r[1]) / det, x[3],
+                                 (M[0][0] * r[1] - M[1][0] * r[0]) / det};
+  };
+  const double pi = std::acos(-1.0);
+  std::mt19937_64 rng(19);
+  const auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  std::vector<double> next(4);
+  double worst = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<double, 4> x{uniform(-pi, pi), uniform(-2 * pi, 2 * pi), uniform(-pi, pi),
+                            uniform(-2 * pi, 2 * pi)};
+    const std::array<double, 2> tau{1.5 * (trial % 3 - 1), 1.0 * (trial / 3 % 3 - 1)};
+    const auto out = def.problem.model->step(std::vector<double>(x.begin(), x.end()),
+                                             std::vector<double>(tau.begin(), tau.end()), next);
+    CHECK(out.reward ==
+          Approx(-(x[0] * x[0] + 0.05 * x[1] * x[1] + x[2] * x[2] + 0.05 * x[3] * x[3]))
+              .epsilon(1e-14));
+    std::array<double, 4> y = x;
+    const double h = 0.05 / 5;
+    for (int k = 0; k < 5; ++k) {
+      const auto k1 = f(y, tau);
+      std::array<double, 4> t{};
+      for (int i = 0; i < 4; ++i) t[i] = y[i] + h / 2 * k1[i];
+      const auto k2 = f(t, tau);
+      for (int i = 0; i < 4; ++i) t[i] = y[i] + h / 2 * k2[i];
+      const auto k3 = f(t, tau);
+      for (int i = 0; i < 4; ++i) t[i] = y[i] + h * k3[i];
+      const auto k4 = f(t, tau);
+      for (int i = 0; i < 4; ++i) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    }
+    for (int i : {0, 2}) y[i] = std::fmod(std::fmod(y[i] + pi, 2 * pi) + 2 * pi, 2 * pi) - pi;
+    for (int i : {1, 3}) y[i] = std::clamp(y[i], -2 * pi, 2 * pi);
+    for (int i = 0; i < 4; ++i) worst = std::max(worst, std::abs(next[i] - y[i]));
+  }
+  CHECK(worst < 1e-12);
+  // Its derivatives read like the equations: none longer than the mass-matrix solve.
+  const auto* expr = dynamic_cast<const fuzzyq::ExpressionModel*>(def.problem.model.get());
+  REQUIRE(expr != nullptr);
+  for (const auto& e : expr->spec().dynamics) CHECK(e.size() <= 24);
+}
+
+TEST_CASE("a model that understates max_abs_reward is refused with the largest reward named",
+          "[problem-file][validation]") {
+  const auto def = parse(replaced(kExpression, "max_abs_reward = 10", "max_abs_reward = 1"));
+  // |reward| = x^2 + v^2 reaches 2 at the corners of the 5 x 5 grid.
+  CHECK_THROWS_WITH(fuzzyq::compile_model(def.problem),
+                    Contains("declares max_abs_reward = 1, but |reward| reaches 2 at state 0 "
+                             "(center [-1, -1]) with action 0 ([-1])") &&
+                        Contains("declare at least 2"));
+  CHECK_THROWS_AS(fuzzyq::compile_model(def.problem), fuzzyq::InputError);
+  // An exact bound passes.
+  const auto exact = parse(replaced(kExpression, "max_abs_reward = 10", "max_abs_reward = 2"));
+  CHECK_NOTHROW(fuzzyq::compile_model(exact.problem));
+}
+
+TEST_CASE("[solver] sets the serial order, the bound and the variants, and writes them back",
+          "[problem-file]") {
+  const auto def = parse(replaced(kBuiltin, "gamma = 0.9",
+                                  "gamma = 0.9\nserial_order = \"matlab\"\nbound = 0.5\n"
+                                  "variant = \"serial-self,parallel\""));
+  CHECK(def.options.serial_order == fuzzyq::SerialOrder::matlab);
+  CHECK(def.options.bound == 0.5);
+  CHECK(def.variants ==
+        std::vector<fuzzyq::Variant>{fuzzyq::Variant::serial_self, fuzzyq::Variant::parallel});
+  const auto again = fuzzyq::parse_problem_file(fuzzyq::to_problem_file(def), "resolved");
+  CHECK(again.options.serial_order == def.options.serial_order);
+  CHECK(again.options.bound == def.options.bound);
+  CHECK(again.variants == def.variants);
+  CHECK(parse(kBuiltin).variants.empty());
+  CHECK(parse(kBuiltin).options.serial_order == fuzzyq::SerialOrder::c);
 }
 
 TEST_CASE("a file without [[state]] or [[action]] takes the built-in problem's", "[problem-file]") {

@@ -120,7 +120,7 @@ TEST_CASE("a user's own C++ model saves, loads, and is refused once its paramete
   fuzzyq::Problem finer = fuzzyq::with_uniform_grid(point_mass(1.0), {9, 7});
   CHECK_THROWS_WITH(fuzzyq::load_solution(dir, finer), Contains("'centers'"));
   // Its model cannot be written as a problem file: the library says so rather than guessing.
-  CHECK_THROWS_WITH(fuzzyq::to_problem_file({p, {}, ""}),
+  CHECK_THROWS_WITH(fuzzyq::to_problem_file({p, {}, "", {}}),
                     Contains("neither a built-in problem nor a model of expressions"));
 }
 

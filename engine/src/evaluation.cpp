@@ -2,11 +2,13 @@
 #include "fuzzyq/evaluation.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/simulation.hpp"
 #include "thread_arena.hpp"
 
@@ -32,6 +34,30 @@ std::size_t horizon_for_precision(double epsilon, double gamma, double max_abs_r
   return static_cast<std::size_t>(std::max(1.0, std::ceil(k)));
 }
 
+namespace {
+
+// The horizon is exact only while |reward| stays within the model's declared bound: a run that
+// leaves it makes the evaluation's precision a false claim, so it is refused with the step named.
+void check_rewards(const Model& model, const Trajectory& t, std::size_t horizon) {
+  const double bound = model.max_abs_reward();
+  for (std::size_t k = 0; k < t.steps(); ++k) {
+    if (!(std::abs(t.rewards[k]) <= bound * (1.0 + 1e-12))) {
+      const std::size_t d = t.state_dim;
+      std::vector<double> x(t.states.begin() + static_cast<long>(k * d),
+                            t.states.begin() + static_cast<long>((k + 1) * d));
+      throw InputError(fmt::format(
+          "model '{}' declares max_abs_reward = {}, but its reward is {} at step {} of the run "
+          "from [{}] (state [{}]): the evaluation's horizon of {} steps rests on that bound; "
+          "declare at least {}",
+          model.name(), bound, t.rewards[k], k,
+          fmt::join(t.states.begin(), t.states.begin() + static_cast<long>(d), ", "),
+          fmt::join(x, ", "), horizon, std::abs(t.rewards[k])));
+    }
+  }
+}
+
+}  // namespace
+
 PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
                                  const std::vector<std::vector<double>>& starts,
                                  const EvaluationOptions& options) {
@@ -42,6 +68,7 @@ PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
   detail::run_with_threads(options.threads, [&] {
     tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t s) {
       const Trajectory t = simulate(model, policy, starts[s], ev.horizon, options.gamma);
+      check_rewards(model, t, ev.horizon);
       StartOutcome& out = ev.starts[s];
       out.x0 = starts[s];
       out.discounted_return = t.discounted_return;

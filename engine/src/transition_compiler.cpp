@@ -50,6 +50,27 @@ void require_whole(const ModelSamples& s, const ProductPartition& part) {
   }
 }
 
+// Refuses a model whose declared bound on |reward| is below a reward it returned (the largest,
+// `largest`, at sample row `row` counted from `first_state`): evaluation sets its horizon from the
+// bound, so an understated one cuts returns short without a word. A relative slack of 1e-12 lets a
+// bound computed by a formula differ from the reward in the last bits.
+void check_reward_bound(const Problem& problem, std::size_t first_state, double largest,
+                        std::size_t row) {
+  const double bound = problem.model->max_abs_reward();
+  if (largest <= bound * (1.0 + 1e-12)) return;
+  const std::size_t actions = problem.actions.size();
+  const std::size_t state = first_state + row / actions;
+  std::vector<double> x(problem.partition.dims()), u(problem.actions.dims());
+  problem.partition.center(state, x);
+  problem.actions.action(row % actions, u);
+  throw InputError(fmt::format(
+      "model '{}' declares max_abs_reward = {}, but |reward| reaches {} at state {} (center "
+      "[{}]) with action {} ([{}]), the largest over the compiled samples: max_abs_reward bounds "
+      "|reward| everywhere, and evaluation sets its horizon from it; declare at least {}",
+      problem.name, bound, largest, state, fmt::join(x, ", "), row % actions, fmt::join(u, ", "),
+      largest));
+}
+
 }  // namespace
 
 ModelSamples sample_model(const Problem& problem, const CompileOptions& options) {
@@ -92,8 +113,14 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
     options.on_progress({rows_done, rows, now});
   };
 
+  // The largest |reward| seen and its row, for the check of the model's declared bound below.
+  std::mutex largest_mutex;
+  double largest = -1.0;
+  std::size_t largest_row = 0;
   parallel_rows(options.threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<double> x(d), u(problem.actions.dims());
+    double block_largest = -1.0;
+    std::size_t block_row = 0;
     for (std::size_t r = range.begin(); r != range.end(); ++r) {
       const std::size_t state = first_state + r / s.actions;
       part.center(state, x);
@@ -110,9 +137,22 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
       }
       s.reward[r] = out.reward;
       s.terminal[r] = out.terminal ? 1 : 0;
+      if (std::abs(out.reward) > block_largest) {
+        block_largest = std::abs(out.reward);
+        block_row = r;
+      }
+    }
+    {
+      const std::lock_guard lock(largest_mutex);
+      // The lowest row among equals, so that the message does not depend on the threads.
+      if (block_largest > largest || (block_largest == largest && block_row < largest_row)) {
+        largest = block_largest;
+        largest_row = block_row;
+      }
     }
     report(done.fetch_add(range.size()) + range.size());
   });
+  check_reward_bound(problem, first_state, largest, largest_row);
   s.any_terminal =
       std::any_of(s.terminal.begin(), s.terminal.end(), [](std::uint8_t t) { return t != 0; });
   if (options.on_progress) options.on_progress({rows, rows, seconds_since(start)});

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/state_limits.hpp"
@@ -57,42 +58,101 @@ bool is_identifier(const std::string& s) {
 }
 
 // Which names an expression may use.
-enum Scope : unsigned { kState = 1, kAction = 2, kNext = 4, kConstant = 8 };
+enum Scope : unsigned {
+  kState = 1,
+  kAction = 2,
+  kNext = 4,
+  kConstant = 8,
+  kVariable = 16,           // every variable before the expression (or all of them)
+  kStateOnlyVariable = 32,  // only the variables that use no action (the goal's)
+};
 
 std::string next_name(const std::string& state) { return "next_" + state; }
 
+// Whether `text` holds muParser's assignment operator: an '=' that is not part of ==, <=, >= or
+// !=. An assignment would overwrite a state or a constant from inside an expression.
+bool has_assignment(std::string_view text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '=') continue;
+    const char before = i > 0 ? text[i - 1] : ' ';
+    const char after = i + 1 < text.size() ? text[i + 1] : ' ';
+    if (after == '=') {
+      ++i;  // ==
+      continue;
+    }
+    if (before != '<' && before != '>' && before != '!') return true;
+  }
+  return false;
+}
+
+// The key a problem file gives the i-th expression of the dynamics.
+std::string dynamics_key(ExpressionModel::Kind kind, std::size_t i) {
+  return fmt::format("{}[{}]", kind == ExpressionModel::Kind::ode ? "derivatives" : "next", i);
+}
+
 }  // namespace
 
-// One thread's parsers, bound by pointer to its own variables: x, u, next x, constants.
+// One thread's parsers, bound by pointer to its own slots: x, u, next x, constants, variables.
 struct ExpressionModel::Evaluator {
   std::vector<double> vars;
-  std::size_t d, m;
+  std::size_t d, m, c;
+  std::vector<std::unique_ptr<mu::Parser>> variables;
+  std::vector<bool> variable_uses_action;
   std::vector<std::unique_ptr<mu::Parser>> dynamics;
   std::unique_ptr<mu::Parser> reward, terminal, goal;
 
   Evaluator(const Spec& s, const std::vector<double>& constants)
-      : vars(2 * s.state_names.size() + s.action_names.size() + constants.size()),
+      : vars(2 * s.state_names.size() + s.action_names.size() + constants.size() +
+             s.variables.size()),
         d(s.state_names.size()),
-        m(s.action_names.size()) {
+        m(s.action_names.size()),
+        c(constants.size()) {
     std::copy(constants.begin(), constants.end(), vars.begin() + static_cast<long>(2 * d + m));
-    for (std::size_t i = 0; i < s.dynamics.size(); ++i) {
-      dynamics.push_back(
-          make(s, fmt::format("dynamics[{}]", i), s.dynamics[i], kState | kAction | kConstant));
+    for (std::size_t i = 0; i < s.variables.size(); ++i) {
+      const auto& [name, text] = s.variables[i];
+      variables.push_back(
+          make(s, "variables." + name, text, kState | kAction | kConstant | kVariable, i));
+      // A variable uses the actions when it names one, or a variable that does.
+      bool uses = false;
+      for (const auto& [used, where] : variables.back()->GetUsedVar()) {
+        (void)where;
+        for (const auto& a : s.action_names) uses = uses || used == a;
+        for (std::size_t j = 0; j < i; ++j)
+          uses = uses || (used == s.variables[j].first && variable_uses_action[j]);
+      }
+      variable_uses_action.push_back(uses);
     }
-    reward = make(s, "reward", s.reward, kState | kAction | kNext | kConstant);
-    if (!s.terminal.empty())
-      terminal = make(s, "terminal", s.terminal, kState | kAction | kNext | kConstant);
-    if (!s.goal.empty()) goal = make(s, "goal", s.goal, kState | kConstant);
+    const std::size_t all = s.variables.size();
+    for (std::size_t i = 0; i < s.dynamics.size(); ++i) {
+      dynamics.push_back(make(s, dynamics_key(s.kind, i), s.dynamics[i],
+                              kState | kAction | kConstant | kVariable, all));
+    }
+    reward = make(s, "reward", s.reward, kState | kAction | kNext | kConstant | kVariable, all);
+    if (!s.terminal.empty()) {
+      terminal =
+          make(s, "terminal", s.terminal, kState | kAction | kNext | kConstant | kVariable, all);
+    }
+    if (!s.goal.empty())
+      goal = make(s, "goal", s.goal, kState | kConstant | kStateOnlyVariable, all);
   }
 
   double* x() { return vars.data(); }
   double* u() { return vars.data() + d; }
   double* next() { return vars.data() + d + m; }
+  double* variable(std::size_t i) { return vars.data() + 2 * d + m + c + i; }
 
-  // A parser of `text` that sees the names in `scope`; the first evaluation parses it, so that a
-  // syntax error or an unknown name shows here, once, with the expression named.
+  // The variables at the current x and u, in order; only those without actions for the goal.
+  void update_variables(bool with_actions) {
+    for (std::size_t i = 0; i < variables.size(); ++i) {
+      if (with_actions || !variable_uses_action[i]) *variable(i) = variables[i]->Eval();
+    }
+  }
+
+  // A parser of `text` that sees the names in `scope` (the variables before `variables_seen`);
+  // the first evaluation parses it, so that a syntax error or an unknown name shows here, once,
+  // with the expression named.
   std::unique_ptr<mu::Parser> make(const Spec& s, const std::string& what, const std::string& text,
-                                   unsigned scope) {
+                                   unsigned scope, std::size_t variables_seen) {
     auto p = std::make_unique<mu::Parser>();
     std::vector<std::string> known;
     const auto define = [&](const std::string& name, double* where) {
@@ -112,18 +172,45 @@ struct ExpressionModel::Evaluator {
       for (std::size_t i = 0; i < s.constants.size(); ++i)
         define(s.constants[i].first, vars.data() + 2 * d + m + i);
     }
+    if (scope & (kVariable | kStateOnlyVariable)) {
+      for (std::size_t i = 0; i < variables_seen; ++i) {
+        if ((scope & kVariable) || !variable_uses_action[i])
+          define(s.variables[i].first, variable(i));
+      }
+    }
+    const auto shown = [&] {
+      return what.starts_with("variables.") ? "variable " + what.substr(10) : what;
+    };
     try {
       p->SetExpr(text);
       (void)p->Eval();
     } catch (const mu::Parser::exception_type& e) {
       if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN || e.GetCode() == mu::ecUNEXPECTED_VAR) {
-        throw std::invalid_argument(
-            fmt::format("expression {} = \"{}\" names '{}', which is not known there (known: {}; "
-                        "and muParser's functions and _pi, _e)",
-                        what, text, e.GetToken(), fmt::join(known, ", ")));
+        std::string why = "which is not known there";
+        for (std::size_t i = 0; i < s.variables.size(); ++i) {
+          if (s.variables[i].first != e.GetToken()) continue;
+          why = i >= variables_seen
+                    ? "a variable defined later (a variable sees those above it)"
+                    : "a variable that uses an action (the goal is a set of states)";
+        }
+        throw ExpressionError(
+            what, fmt::format("expression {} = \"{}\" names '{}', {} (known: {}; and muParser's "
+                              "functions and _pi, _e)",
+                              shown(), text, e.GetToken(), why, fmt::join(known, ", ")));
       }
-      throw std::invalid_argument(
-          fmt::format("expression {} = \"{}\" does not parse: {}", what, text, e.GetMsg()));
+      throw ExpressionError(what, fmt::format("expression {} = \"{}\" does not parse: {}", shown(),
+                                              text, e.GetMsg()));
+    }
+    // muParser takes "a = 1" (an assignment to a variable) and "a, b" (several results) as one
+    // expression: neither is a value.
+    if (p->GetNumResults() != 1) {
+      throw ExpressionError(what, fmt::format("expression {} = \"{}\" gives {} values, not one",
+                                              shown(), text, p->GetNumResults()));
+    }
+    if (has_assignment(text)) {
+      throw ExpressionError(
+          what, fmt::format("expression {} = \"{}\" assigns with '=' (compare with '==')", shown(),
+                            text));
     }
     return p;
   }
@@ -171,6 +258,7 @@ ExpressionModel::ExpressionModel(Spec spec)
   for (const auto& n : s.action_names) claim(n, "action");
   for (const auto& n : s.state_names) claim(next_name(n), "next state");
   for (const auto& [n, text] : s.constants) claim(n, "constant");
+  for (const auto& [n, text] : s.variables) claim(n, "variable");
   for (std::size_t k = 0; k < d; ++k) {
     if (!std::isfinite(s.bounds.lower[k]) || !std::isfinite(s.bounds.upper[k]) ||
         !(s.bounds.lower[k] < s.bounds.upper[k])) {
@@ -204,18 +292,27 @@ ExpressionModel::ExpressionModel(Spec spec)
       known.push_back(s.constants[j].first);
     }
     const auto& [name, text] = s.constants[i];
+    const std::string key = "constants." + name;
     double v = 0.0;
     try {
       p.SetExpr(text);
       v = p.Eval();
     } catch (const mu::Parser::exception_type& e) {
-      throw std::invalid_argument(fmt::format(
-          "constant {} = \"{}\": {} (a constant may use the constants before it: {})", name, text,
-          e.GetMsg(), known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+      throw ExpressionError(
+          key, fmt::format("constant {} = \"{}\": {} (a constant is a number or an expression in "
+                           "the constants before it: {}; an expression of the states or actions "
+                           "is a variable, [model.variables])",
+                           name, text, e.GetMsg(),
+                           known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+    }
+    if (p.GetNumResults() != 1 || has_assignment(text)) {
+      throw ExpressionError(
+          key, fmt::format("constant {} = \"{}\" is not one value (an assignment or a list)", name,
+                           text));
     }
     if (!std::isfinite(v)) {
-      throw std::invalid_argument(
-          fmt::format("constant {} = \"{}\" is {}, not a finite number", name, text, v));
+      throw ExpressionError(
+          key, fmt::format("constant {} = \"{}\" is {}, not a finite number", name, text, v));
     }
     constant_values_.push_back(v);
   }
@@ -239,9 +336,11 @@ std::string ExpressionModel::definition() const {
     after.push_back(to_string(s.after_step[k]));
     bounds.push_back(fmt::format("[{}, {}]", s.bounds.lower[k], s.bounds.upper[k]));
   }
-  std::vector<std::string> constants;
+  std::vector<std::string> constants, variables;
   for (const auto& [name, text] : s.constants)
     constants.push_back(fmt::format("{} = {}", name, text));
+  for (const auto& [name, text] : s.variables)
+    variables.push_back(fmt::format("{} = {}", name, text));
   std::string out = fmt::format("kind = {}\nsample_time = {}\n", to_string(s.kind), s.sample_time);
   if (s.kind == Kind::ode) {
     out += fmt::format("integrator = {}\n", to_string(s.integrator));
@@ -254,6 +353,9 @@ std::string ExpressionModel::definition() const {
   out += fmt::format("states = [{}]\nactions = [{}]\nbounds = [{}]\nafter_step = [{}]\n",
                      fmt::join(s.state_names, ", "), fmt::join(s.action_names, ", "),
                      fmt::join(bounds, ", "), fmt::join(after, ", "));
+  // Written only when there are variables, so that the definition of a model without them (and
+  // the solutions recorded against it) stays what it was.
+  if (!variables.empty()) out += fmt::format("variables = [{}]\n", fmt::join(variables, "; "));
   out += fmt::format(
       "constants = [{}]\ndynamics = [{}]\nreward = {}\nterminal = {}\ngoal = {}\n"
       "max_abs_reward = {}\n",
@@ -273,10 +375,12 @@ StepOutcome ExpressionModel::step(std::span<const double> x, std::span<const dou
   std::copy(u.begin(), u.end(), e.u());
   if (s.kind == Kind::map) {
     std::copy(x.begin(), x.end(), e.x());
+    e.update_variables(true);
     for (std::size_t i = 0; i < d; ++i) next[i] = e.dynamics[i]->Eval();
   } else {
     const auto rhs = [&](std::span<const double> y, std::span<double> dy) {
       std::copy(y.begin(), y.end(), e.x());
+      e.update_variables(true);
       for (std::size_t i = 0; i < d; ++i) dy[i] = e.dynamics[i]->Eval();
     };
     if (s.integrator == Integrator::rk4) {
@@ -293,6 +397,7 @@ StepOutcome ExpressionModel::step(std::span<const double> x, std::span<const dou
     if (s.after_step[k] == AfterStep::wrap) next[k] = wrap_into(next[k], lo, hi);
   }
   std::copy(x.begin(), x.end(), e.x());
+  e.update_variables(true);
   std::copy(next.begin(), next.end(), e.next());
   const double reward = e.reward->Eval();
   const bool terminal = e.terminal && e.terminal->Eval() != 0.0;
@@ -304,6 +409,7 @@ bool ExpressionModel::in_goal(std::span<const double> x) const {
   auto& slot = per_thread_->local.local();
   if (!slot) slot = std::make_unique<Evaluator>(spec_, constant_values_);
   std::copy(x.begin(), x.end(), slot->x());
+  slot->update_variables(false);
   return slot->goal->Eval() != 0.0;
 }
 

@@ -19,7 +19,7 @@ namespace fuzzyq {
 
 ProblemDefinition builtin_definition(std::string_view name) {
   const BuiltinProblem& entry = builtin_problem(name);
-  return {make_problem(name), entry.defaults, entry.description};
+  return {make_problem(name), entry.defaults, entry.description, {}};
 }
 
 namespace {
@@ -252,20 +252,43 @@ TriangularPartition read_partition(const Reader& r, const toml::table& t, const 
   }
 }
 
+// The node of the expression an ExpressionError names ("constants.J", "derivatives[1]", "reward"),
+// or the [model] table when the file has no such node.
+const toml::node* expression_node(const toml::table& m, const std::string& key) {
+  const std::size_t dot = key.find('.');
+  const std::size_t bracket = key.find('[');
+  if (dot != std::string::npos) {
+    if (const toml::table* t =
+            m.get(key.substr(0, dot)) ? m.get(key.substr(0, dot))->as_table() : nullptr) {
+      if (const toml::node* n = t->get(key.substr(dot + 1))) return n;
+    }
+  } else if (bracket != std::string::npos) {
+    if (const toml::array* a =
+            m.get(key.substr(0, bracket)) ? m.get(key.substr(0, bracket))->as_array() : nullptr) {
+      const std::size_t i = std::stoul(key.substr(bracket + 1));
+      if (i < a->size()) return a->get(i);
+    }
+  } else if (const toml::node* n = m.get(key)) {
+    return n;
+  }
+  return &m;
+}
+
 ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& m,
                                             ExpressionModel::Kind kind) {
   ExpressionModel::Spec spec;
   spec.kind = kind;
   const char* dyn_key = kind == ExpressionModel::Kind::ode ? "derivatives" : "next";
-  r.only(m, "model",
-         kind == ExpressionModel::Kind::ode
-             ? std::initializer_list<std::string_view>{"kind", "name", "sample_time", "integrator",
-                                                       "substeps", "rel_tol", "abs_tol",
-                                                       "constants", "derivatives", "reward",
-                                                       "terminal", "goal", "max_abs_reward"}
-             : std::initializer_list<std::string_view>{"kind", "name", "sample_time", "constants",
-                                                       "next", "reward", "terminal", "goal",
-                                                       "max_abs_reward"});
+  r.only(
+      m, "model",
+      kind == ExpressionModel::Kind::ode
+          ? std::initializer_list<std::string_view>{"kind", "name", "sample_time", "integrator",
+                                                    "substeps", "rel_tol", "abs_tol", "constants",
+                                                    "variables", "derivatives", "reward",
+                                                    "terminal", "goal", "max_abs_reward"}
+          : std::initializer_list<std::string_view>{"kind", "name", "sample_time", "constants",
+                                                    "variables", "next", "reward", "terminal",
+                                                    "goal", "max_abs_reward"});
   const auto required = [&](const char* key) -> const toml::node& {
     const toml::node* n = m.get(key);
     if (n == nullptr) {
@@ -306,9 +329,13 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
       (std::string_view(key) == "rel_tol" ? spec.rel_tol : spec.abs_tol) = v;
     }
   }
-  if (const toml::node* n = m.get("constants")) {
-    // In the order written: a constant may use those above it.
-    const toml::table& c = r.table(*n, "model.constants");
+  // Constants and variables in the order written: each may use those above it.
+  const auto ordered_table = [&](const char* key) {
+    std::vector<std::pair<std::string, std::string>> out;
+    const toml::node* n = m.get(key);
+    if (n == nullptr) return out;
+    const std::string path = fmt::format("model.{}", key);
+    const toml::table& c = r.table(*n, path);
     std::vector<std::pair<const toml::node*, std::string>> ordered;
     for (auto&& [k, v] : c) ordered.emplace_back(&v, std::string(k.str()));
     std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) {
@@ -317,12 +344,16 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
       return x.line != y.line ? x.line < y.line : x.column < y.column;
     });
     for (const auto& [v, name] : ordered) {
-      const std::string key = "model.constants." + name;
+      const std::string item = path + "." + name;
+      const bool number_ok = std::string_view(key) == "constants";
       const std::string text =
-          v->is_string() ? r.string(*v, key) : fmt::format("{}", r.number(*v, key));
-      spec.constants.emplace_back(name, text);
+          v->is_string() || !number_ok ? r.string(*v, item) : fmt::format("{}", r.number(*v, item));
+      out.emplace_back(name, text);
     }
-  }
+    return out;
+  };
+  spec.constants = ordered_table("constants");
+  spec.variables = ordered_table("variables");
   spec.dynamics = r.strings(required(dyn_key), fmt::format("model.{}", dyn_key));
   spec.reward = r.string(required("reward"), "model.reward");
   if (const toml::node* n = m.get("terminal")) spec.terminal = r.string(*n, "model.terminal");
@@ -365,6 +396,7 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
   }
   r.only(root, "", {"description", "model", "state", "action", "solver"});
   SolverOptions options;
+  std::vector<Variant> variants;
   std::string description;
   if (const toml::node* n = root.get("description")) description = r.string(*n, "description");
   const toml::node* model_node = root.get("model");
@@ -426,6 +458,8 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
     }
     try {
       model = std::make_shared<ExpressionModel>(std::move(spec));
+    } catch (const ExpressionError& e) {
+      throw r.error(expression_node(m, e.key()), "model." + e.key(), e.what());
     } catch (const std::invalid_argument& e) {
       throw r.error(model_node, "model", e.what());
     }
@@ -537,13 +571,38 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
   // Solver settings: the built-in problem's unless the file says.
   if (const toml::node* n = root.get("solver")) {
     const toml::table& s = r.table(*n, "solver");
-    r.only(s, "solver", {"gamma", "delta", "max_iter"});
+    r.only(s, "solver", {"gamma", "delta", "max_iter", "bound", "serial_order", "variant"});
     if (const toml::node* g = s.get("gamma")) options.gamma = r.number(*g, "solver.gamma");
     if (const toml::node* g = s.get("delta")) options.delta = r.number(*g, "solver.delta");
     if (const toml::node* g = s.get("max_iter")) {
       const std::int64_t it = r.integer(*g, "solver.max_iter", 1);
       if (it > 100000000) throw r.error(g, "solver.max_iter", fmt::format("{} is above 1e8", it));
       options.max_iter = static_cast<int>(it);
+    }
+    if (const toml::node* g = s.get("bound")) {
+      options.bound = r.number(*g, "solver.bound");
+      if (options.bound < 0.0) {
+        throw r.error(g, "solver.bound",
+                      fmt::format("{} is negative (0 turns the bound off)", options.bound));
+      }
+    }
+    if (const toml::node* g = s.get("serial_order")) {
+      try {
+        options.serial_order = parse_serial_order(r.string(*g, "solver.serial_order"));
+      } catch (const InputError&) {
+        throw;
+      } catch (const std::invalid_argument& e) {
+        throw r.error(g, "solver.serial_order", e.what());
+      }
+    }
+    if (const toml::node* g = s.get("variant")) {
+      try {
+        variants = parse_variants(r.string(*g, "solver.variant"));
+      } catch (const InputError&) {
+        throw;
+      } catch (const std::invalid_argument& e) {
+        throw r.error(g, "solver.variant", e.what());
+      }
     }
     try {
       validate(options);
@@ -552,7 +611,7 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
     }
   }
   ProblemDefinition def{Problem{model->name(), model, std::move(*partition), std::move(*grid)},
-                        options, std::move(description)};
+                        options, std::move(description), std::move(variants)};
   try {
     validate(def.problem);
   } catch (const std::invalid_argument& e) {
@@ -645,6 +704,11 @@ std::string to_problem_file(const ProblemDefinition& def) {
       for (const auto& [name, text] : s.constants)
         out += fmt::format("{} = {}\n", name, toml_string(text));
     }
+    if (!s.variables.empty()) {
+      out += "\n[model.variables]\n";
+      for (const auto& [name, text] : s.variables)
+        out += fmt::format("{} = {}\n", name, toml_string(text));
+    }
   } else {
     const BuiltinProblem* entry = nullptr;
     for (const BuiltinProblem& b : builtin_problems()) {
@@ -689,9 +753,12 @@ std::string to_problem_file(const ProblemDefinition& def) {
     if (!action_units[j].empty()) out += fmt::format("unit = {}\n", toml_string(action_units[j]));
     out += fmt::format("values = {}\n", numbers_text(p.actions.values()[j]));
   }
-  out += fmt::format("\n[solver]\ngamma = {}\ndelta = {}\nmax_iter = {}\n",
-                     number_text(def.options.gamma), number_text(def.options.delta),
-                     def.options.max_iter);
+  out += fmt::format(
+      "\n[solver]\ngamma = {}\ndelta = {}\nmax_iter = {}\nbound = {}\nserial_order = {}\n",
+      number_text(def.options.gamma), number_text(def.options.delta), def.options.max_iter,
+      number_text(def.options.bound), toml_string(to_string(def.options.serial_order)));
+  if (!def.variants.empty())
+    out += fmt::format("variant = {}\n", toml_string(variants_text(def.variants)));
   return out;
 }
 

@@ -45,14 +45,14 @@ std::size_t peak_rss_bytes() {
 
 struct SolveArgs {
   ProblemArgs problem;
-  std::string variant = "both";
+  std::optional<std::string> variant;  // unset: the problem file's, else both
   // Unset: the problem's own (the file's, or the built-in problem's defaults).
   std::optional<double> gamma;
   std::optional<double> delta;
   std::optional<int> max_iter;
-  double bound = 0.0;
+  std::optional<double> bound;
   int threads = 0;
-  std::string serial_order = "c";
+  std::optional<std::string> serial_order;
   std::string sweep_order = "auto";
   std::string plan = "auto";
   std::filesystem::path out = "fuzzyq-results";
@@ -120,31 +120,14 @@ WarmStart warm_from_solution(const Problem& problem, const std::filesystem::path
   }
 }
 
-// "both" (the paper's two), "all", or a comma-separated list of variants.
-std::vector<Variant> chosen_variants(const std::string& text) {
-  if (text == "both") return {Variant::parallel, Variant::serial};
-  if (text == "all")
-    return {Variant::parallel,    Variant::serial,   Variant::parallel_self,
-            Variant::serial_self, Variant::block_gs, Variant::block_gs_self};
-  std::vector<Variant> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
-    try {
-      const Variant v = parse_variant(item);
-      if (std::find(out.begin(), out.end(), v) != out.end()) {
-        throw UsageError(fmt::format("--variant '{}' names {} twice", text, item));
-      }
-      out.push_back(v);
-    } catch (const std::invalid_argument&) {
-      throw UsageError(fmt::format(
-          "--variant '{}': '{}' is not one of parallel, serial, parallel-self, serial-self, "
-          "block-gs, block-gs-self (or both, all)",
-          text, item));
-    }
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
+// The variants to solve: --variant's, else the problem file's, else the paper's two.
+std::vector<Variant> chosen_variants(const std::optional<std::string>& flag,
+                                     const ProblemDefinition& def) {
+  if (!flag) return def.variants.empty() ? parse_variants("both") : def.variants;
+  try {
+    return parse_variants(*flag);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("--variant {}", e.what()));
   }
 }
 
@@ -185,9 +168,9 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
   if (args.delta) o.delta = *args.delta;
   if (args.max_iter) o.max_iter = *args.max_iter;
   o.threads = args.threads;
-  o.bound = args.bound;
+  if (args.bound) o.bound = *args.bound;
   try {
-    o.serial_order = parse_serial_order(args.serial_order);
+    if (args.serial_order) o.serial_order = parse_serial_order(*args.serial_order);
     o.sweep_order = parse_sweep_order(args.sweep_order);
     o.plan = parse_plan_mode(args.plan);
     validate(o);
@@ -290,9 +273,10 @@ void run_solve(const SolveArgs& args) {
           fmt::format("--checkpoint-every {} must be a positive number", args.checkpoint_every));
     }
   }
-  const std::vector<Variant> variants = chosen_variants(args.variant);
   ProblemDefinition def = resolve_problem(args.problem.choice);
+  const std::vector<Variant> variants = chosen_variants(args.variant, def);
   def.options = solver_options(args, def);
+  def.variants = variants;
   const Problem& problem = def.problem;
   const CompileOptions compile_opts = compile_options(args.problem, args.threads);
   // What rebuilds this problem later, from results.json alone (empty for a model no file can
@@ -419,22 +403,21 @@ void add_solve_command(CLI::App& app) {
   add_problem_options(*cmd, args->problem);
   cmd->add_option("--variant", args->variant,
                   "parallel, serial, parallel-self, serial-self, block-gs, block-gs-self, a "
-                  "comma-separated list of them, both (the paper's parallel and serial) or all")
-      ->capture_default_str();
+                  "comma-separated list of them, both (the paper's parallel and serial) or all "
+                  "(default: the problem file's [solver] variant, else both)");
   cmd->add_option("--gamma", args->gamma, "Discount factor in [0, 1) (default: the problem's)");
   cmd->add_option("--delta", args->delta,
                   "Stop when ||theta_tau - theta_tau-1||_inf <= delta (default: the problem's)");
   cmd->add_option("--max-iter", args->max_iter, "Most sweeps (default: the problem's)");
   cmd->add_option("--bound", args->bound,
                   "Stop when the certified error gamma delta / (1 - gamma) on ||theta - "
-                  "theta*||_inf is at most this, instead of on --delta (0: off)")
-      ->capture_default_str();
+                  "theta*||_inf is at most this, instead of on --delta (0: off; default: the "
+                  "problem's)");
   cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
       ->capture_default_str();
   cmd->add_option("--serial-order", args->serial_order,
                   "Row order of the serial variant: c (last dimension fastest) or matlab (first "
-                  "dimension fastest, as the toolbox)")
-      ->capture_default_str();
+                  "dimension fastest, as the toolbox; default: the problem's, else c)");
   cmd->add_option("--sweep-order", args->sweep_order,
                   "How the parallel variants sweep the table: auto (the planner's choice, "
                   "--plan), rows (row order), split9 (row order, theta split for 9 actions) or "

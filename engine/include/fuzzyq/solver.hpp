@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -46,6 +47,11 @@ enum class StopReason { converged, max_iterations, stopped_by_observer };
 // "parallel", "serial", "parallel-self", "serial-self", "block-gs" or "block-gs-self";
 // std::invalid_argument naming the text otherwise.
 [[nodiscard]] Variant parse_variant(std::string_view text);
+// "both" (the paper's parallel and serial), "all", or a comma-separated list of variants, each
+// once; std::invalid_argument naming the item otherwise.
+[[nodiscard]] std::vector<Variant> parse_variants(std::string_view text);
+// The text parse_variants reads back as `variants`: a comma-separated list.
+[[nodiscard]] std::string variants_text(const std::vector<Variant>& variants);
 
 // What an observer sees after each sweep.
 struct IterationReport {

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,12 +18,31 @@ namespace fuzzyq {
 //   time by Runge-Kutta 4 (`substeps` steps) or adaptive Dormand-Prince 5(4);
 // - map: the next state directly, x_{k+1} = f(x_k, u_k).
 // After the step each component may be wrapped into its bounds [lower, upper) or clipped to them.
-// The expressions name the state and action components and the constants; reward and terminal
-// also see the next state as next_<name>. Terminal is true where its expression is nonzero; the
-// goal (a set of states, for evaluation) likewise.
+// The expressions name the state and action components, the constants and the variables; reward
+// and terminal also see the next state as next_<name>. Terminal is true where its expression is
+// nonzero; the goal (a set of states, for evaluation) likewise.
+//
+// Variables are named intermediate quantities of the states and actions (a mass matrix's entries,
+// its determinant), each an expression in the states, actions, constants and the variables before
+// it, evaluated in order wherever the state changes: at every stage of the integrator for the
+// derivatives, and at (x, u) for the reward and the terminal test. The goal sees the variables
+// that use no action.
 //
 // Each thread evaluates with parsers of its own (muParser's parsers are not reentrant), made on the
 // thread's first step.
+// A mistake in one expression: `key` names it as a problem file does ("constants.J",
+// "variables.det", "derivatives[1]", "next[0]", "reward", "terminal", "goal"), so that a reader can
+// point at its line.
+class ExpressionError : public std::invalid_argument {
+ public:
+  ExpressionError(std::string key, const std::string& what)
+      : std::invalid_argument(what), key_(std::move(key)) {}
+  [[nodiscard]] const std::string& key() const noexcept { return key_; }
+
+ private:
+  std::string key_;
+};
+
 class ExpressionModel final : public Model {
  public:
   enum class Kind { ode, map };
@@ -45,6 +65,8 @@ class ExpressionModel final : public Model {
     double abs_tol = 1e-6;
     // Named constants in the order given; each is a number or an expression in earlier ones.
     std::vector<std::pair<std::string, std::string>> constants;
+    // Named intermediate expressions in the order given (see above).
+    std::vector<std::pair<std::string, std::string>> variables;
     std::vector<std::string> dynamics;  // derivatives (ode) or next states (map)
     std::string reward;
     std::string terminal;  // empty: never
@@ -52,9 +74,10 @@ class ExpressionModel final : public Model {
     double max_abs_reward = 0.0;
   };
 
-  // Parses every expression once and evaluates the constants; std::invalid_argument names the
+  // Parses every expression once and evaluates the constants; ExpressionError names the
   // expression, its text and what is wrong (a syntax error, or a name that is not a state, action,
-  // next state or constant, with the known names), or the field of the spec that is inconsistent.
+  // next state, constant or variable there, with the known names); std::invalid_argument names the
+  // field of the spec that is inconsistent.
   explicit ExpressionModel(Spec spec);
   ~ExpressionModel() override;
 

@@ -4,18 +4,21 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fuzzyq/problem.hpp"
+#include "fuzzyq/solver.hpp"
 #include "fuzzyq/solver_options.hpp"
 
 namespace fuzzyq {
 
 // A problem as a user states it: the problem itself (model, partition, actions) and the solver
-// settings it asks for (gamma, delta, max_iter).
+// settings it asks for (gamma, delta, max_iter, bound, serial order, and the variants to solve).
 struct ProblemDefinition {
   Problem problem;
   SolverOptions options;
   std::string description;
+  std::vector<Variant> variants;  // empty: the caller's default
 };
 
 // A built-in problem with its default partition, actions and solver settings; std::invalid_argument
