@@ -473,7 +473,18 @@ PY
     "$fuzzyq" --quiet solve --problem car-on-hill --variant serial --serial-order matlab --out m | tee table.txt
     grep -Eq '^iterations +28$' table.txt || fail "the MATLAB order's count changed"
     "$python" -c "import json; v = json.load(open('m/results.json'))['variants']['serial']; assert v['options']['serial_order'] == 'matlab', v['options']"
-    expect_error "unknown serial order 'fortran'" solve --serial-order fortran --out out ;;
+    expect_error "unknown serial order 'fortran'" solve --serial-order fortran --out out
+    # A problem file's [solver] sets the variants and the order; the command line overrides them.
+    sed 's/^gamma = 0.95$/gamma = 0.95\nserial_order = "matlab"\nvariant = "serial"/' \
+      "$problems/car-on-hill.toml" > file.toml
+    grep -q 'variant = "serial"' file.toml || fail "car-on-hill.toml has no 'gamma = 0.95' line"
+    "$fuzzyq" --quiet solve --problem-file file.toml --out f | tee table.txt
+    grep -Eq '^ +serial$' table.txt || fail "the file's variant was not the one solved"
+    grep -Eq '^iterations +28$' table.txt || fail "the file's serial order was not used"
+    "$fuzzyq" --quiet solve --problem-file file.toml --serial-order c --variant parallel,serial \
+      --out g | tee table.txt
+    grep -Eq '^ +parallel +serial$' table.txt || fail "--variant did not override the file"
+    ! grep -Eq '^iterations +[0-9]+ +28$' table.txt || fail "--serial-order did not override" ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"
