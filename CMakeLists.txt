@@ -112,6 +112,9 @@ install(TARGETS fuzzyq fuzzyq_engine fuzzyq_io fuzzyq_problems fuzzyq_kernels
 install(DIRECTORY include/fuzzyq engine/include/fuzzyq kernels/include/fuzzyq io/include/fuzzyq
                   problems/include/fuzzyq
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The drawing script of fuzzyq plot and fuzzyq::draw_figures (found as ../share/fuzzyq/plot.py
+# from the program, so an installed prefix draws with the source tree gone).
+install(PROGRAMS tools/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/fuzzyq)
 # The shipped problem files, for `fuzzyq solve --problem-file` after an install.
 install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fuzzyq/problems
         FILES_MATCHING PATTERN "*.toml")

@@ -9,6 +9,7 @@ add_executable(fuzzyq_tests
   cell_table_test.cpp
   cli_parse_test.cpp
   evaluation_test.cpp
+  figures_test.cpp
   solution_files_test.cpp
   kernels_test.cpp
   navigation_test.cpp
@@ -34,6 +35,7 @@ target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                 ${PROJECT_SOURCE_DIR}/engine/src)
 target_compile_definitions(fuzzyq_tests PRIVATE FUZZYQ_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
 target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2::Catch2 TBB::tbb spdlog::spdlog
+                                           nlohmann_json::nlohmann_json
                                            fuzzyq_flags)
 catch_discover_tests(fuzzyq_tests)
 
@@ -73,7 +75,7 @@ add_test(NAME install.find_package
                  ${CMAKE_CURRENT_BINARY_DIR}/install-work "${CMAKE_CXX_FLAGS}"
                  "${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(install.find_package PROPERTIES LABELS install
-  PASS_REGULAR_EXPRESSION "ok  : the policy brings the cart to rest.*pkg-config build: libfuzzyq [0-9.]+: parallel 343, serial 339")
+  PASS_REGULAR_EXPRESSION "ok  : the policy brings the cart to rest.*ok  : the figures of the solution are drawn.*pkg-config build: libfuzzyq [0-9.]+: parallel 343, serial 339.*installed plot: drew with")
 
 # An independent implementation: the SciPy sweep over the table fuzzyq exports must take the
 # paper's 343 parallel iterations too.

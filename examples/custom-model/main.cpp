@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Your own system in C++ with libfuzzyq: a cart on a frictionless track (a double integrator,
 // x'' = u / m), to be brought to rest at the origin. The model is a small class; the library
-// compiles it, solves it with both of the paper's algorithms, saves and reloads the solution, and
-// evaluates the policy from a grid of starts. Exit status 0 only if every step checks out.
+// compiles it, solves it with both of the paper's algorithms, saves and reloads the solution,
+// evaluates the policy from a grid of starts and draws the figures of the solution. Exit status 0
+// only if every step checks out.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -101,5 +102,22 @@ int main(int argc, char** argv) {
               ev.starts.size(), ev.mean_return, 100.0 * ev.fraction_reaching_goal);
   ok &= check(ev.fraction_reaching_goal == 1.0,
               "the policy brings the cart to rest from every start");
+
+  // The figures: the library computes their data from the model and theta; plot.py draws them.
+  fuzzyq::FigureOptions figures;
+  figures.gamma = eo.gamma;
+  figures.variant = "serial";
+  figures.starts = {{-1.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}};
+  fuzzyq::DrawOptions draw;
+#ifdef FUZZYQ_PLOT_SCRIPT
+  draw.script = FUZZYQ_PLOT_SCRIPT;  // this installation's, wherever it was moved
+#endif
+  draw.formats = "png";
+  fuzzyq::draw_figures(dir / "figures",
+                       fuzzyq::figure_data(problem, loaded.result().theta, loaded.results, figures),
+                       draw);
+  ok &= check(std::filesystem::exists(dir / "figures" / "policy.png") &&
+                  std::filesystem::exists(dir / "figures" / "convergence.png"),
+              "the figures of the solution are drawn");
   return ok ? 0 : 1;
 }

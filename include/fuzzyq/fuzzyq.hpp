@@ -8,6 +8,7 @@
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/evaluation.hpp"
+#include "fuzzyq/figures.hpp"
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/linear_system.hpp"
 #include "fuzzyq/log.hpp"

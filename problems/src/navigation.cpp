@@ -8,8 +8,8 @@
 #include <limits>
 #include <memory>
 
-#include "fuzzyq/integrators.hpp"
 #include "builtin_helpers.hpp"
+#include "fuzzyq/integrators.hpp"
 
 namespace fuzzyq {
 
@@ -104,6 +104,7 @@ Drawing NavigationModel::drawing() const {
               {-1, 4, 0, 0},  {3, 0.5, 0, 0}, {0, -4, 0, 0}, {-3.5, -1, 0, 0}};
   d.seconds = 15.0;
   d.background_label = "damping b(cx, cy)";
+  d.actions_as_arrows = true;
   return d;
 }
 

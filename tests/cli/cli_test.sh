@@ -186,7 +186,7 @@ PY
     # The figures are one artifact: a drawing that fails halfway leaves the old figures whole and
     # no temporary behind.
     cp figs/policy.png old.png
-    printf 'import sys, os\nopen(os.path.join(sys.argv[2], "policy.png"), "w").write("half")\nsys.exit(3)\n' > broken.py
+    printf 'import sys, os\nif sys.argv[1:] == ["--check"]: sys.exit(0)\nopen(os.path.join(sys.argv[2], "policy.png"), "w").write("half")\nsys.exit(3)\n' > broken.py
     status=0
     "$fuzzyq" --quiet plot --solution solved --out figs --script broken.py 2>/dev/null || status=$?
     [ "$status" -ne 0 ] || fail "a failed drawing exits 0"
@@ -196,6 +196,19 @@ PY
     expect_status 3 "not a previous output" plot --solution solved --out mine
     expect_status 6 "more than --max-memory 1M" plot --solution solved --samples 1000 \
       --max-memory 1M --out out
+    # Another slice of the 4-D problem, by names and by indices; a bad axis is named.
+    "$fuzzyq" --quiet plot --solution solved --out slice --axes vx,vy --at 1,-1,0,0 --samples 11 \
+      --formats png
+    "$python" -c "import json; s = json.load(open('slice/plot-data.json'))['slice']; assert (s['x_axis'], s['y_axis'], s['at']) == (2, 3, [1, -1, 0, 0]), s"
+    expect_status 2 "--axes: 'speed' is not a state component" plot --solution solved --axes 0,speed \
+      --out out
+    # An interpreter that is missing, or lacks numpy, is named with what it lacks; nothing drawn.
+    expect_error "cannot run the Python interpreter 'no-such-python'" plot --solution solved \
+      --python no-such-python --out out
+    mkdir shadow && echo 'raise ImportError("hidden for the test")' > shadow/numpy.py
+    printf '#!/bin/sh\nPYTHONPATH=%s/shadow exec %s "$@"\n' "$PWD" "$python" > nonumpy && chmod +x nonumpy
+    expect_error "lacks numpy .*apt install python3-numpy" plot --solution solved \
+      --python ./nonumpy --out out
     ;;
   bad_solution)
     solve_small

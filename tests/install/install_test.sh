@@ -5,7 +5,9 @@
 # build links):
 #   - tests/install, a consumer found by find_package(fuzzyq), which must print 343 / 339;
 #   - examples/custom-model, a user's own C++ model solved, saved, reloaded and evaluated;
-#   - the same consumer compiled with pkg-config's flags alone (fuzzyq.pc), no CMake.
+#   - the same consumer compiled with pkg-config's flags alone (fuzzyq.pc), no CMake;
+#   - the installed fuzzyq plot, from a copy of the prefix elsewhere: it must draw with that copy's
+#     share/fuzzyq/plot.py, not with the source tree's.
 set -euo pipefail
 build=$1 work=$2 cxx_flags=${3:-} linker_flags=${4:-}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -26,3 +28,11 @@ pc_flags=$(PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags --li
 # shellcheck disable=SC2086
 g++ -O1 $cxx_flags "$here/consumer.cpp" -o "$work/consumer-pkgconfig" $pc_flags $linker_flags
 "$work/consumer-pkgconfig" | sed 's/^/pkg-config build: /'
+# fuzzyq plot from the installed prefix, moved: the script it draws with is the moved copy's.
+cp -a "$work/prefix" "$work/moved"
+"$work/moved/bin/fuzzyq" -q solve --problem car-on-hill --out "$work/plotted" >/dev/null
+"$work/moved/bin/fuzzyq" plot --solution "$work/plotted" --formats png 2>"$work/plot.log"
+grep -q "drawing: .* $work/moved/share/fuzzyq/plot.py " "$work/plot.log" ||
+  { echo "the installed fuzzyq plot did not draw with its own plot.py:"; cat "$work/plot.log"; exit 1; }
+[ -f "$work/plotted/figures/policy.png" ] || { echo "the installed fuzzyq plot drew nothing"; exit 1; }
+echo "installed plot: drew with $work/moved/share/fuzzyq/plot.py"

@@ -27,6 +27,4 @@ if(FUZZYQ_WITH_MPI)
   target_link_libraries(fuzzyq_cli PRIVATE fuzzyq::distributed)
   target_compile_definitions(fuzzyq_cli PRIVATE FUZZYQ_WITH_MPI=1)
 endif()
-# Where `fuzzyq plot` finds its drawing script unless --script or $FUZZYQ_PLOT_SCRIPT says.
-target_compile_definitions(fuzzyq_cli PRIVATE FUZZYQ_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot.py")
 install(TARGETS fuzzyq_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,7 +11,9 @@ namespace fuzzyq::cli {
 
 void add_policy_source_options(CLI::App& cmd, PolicySourceArgs& args) {
   cmd.add_option("--solution", args.solution, "Directory written by fuzzyq solve");
-  cmd.add_option("--variant", args.variant, "Which theta of the solution: parallel or serial");
+  cmd.add_option("--variant", args.variant,
+                 "Which variant's theta of the solution (parallel, serial, parallel-self, ...; "
+                 "default: serial when it has one, else parallel, else its first)");
   cmd.add_option("--theta", args.theta,
                  "Instead of --solution: a theta .npy file, with --problem or --problem-file");
   add_problem_choice(cmd, args.choice);
@@ -26,7 +28,7 @@ PolicySource load_policy_source(const PolicySourceArgs& args) {
       throw UsageError("--solution records its problem: give no --problem-file or --grid with it");
     }
     // The problem comes from the solution itself: its recorded problem file.
-    ProblemDefinition def = read_problem_file(args.solution / "results.json");
+    ProblemDefinition def = read_problem_file(args.solution / "results.json", "--solution");
     try {
       Solution s = load_solution(args.solution, def.problem, args.variant);
       def.options = s.result().options;

@@ -27,20 +27,23 @@ void add_problem_choice(CLI::App& cmd, ProblemChoice& args) {
       ->check(non_empty("--grid"));
 }
 
-ProblemDefinition read_problem_file(const std::filesystem::path& path) {
+ProblemDefinition read_problem_file(const std::filesystem::path& path, const std::string& flag) {
   try {
     if (path.extension() == ".json") {
-      const std::string text = recorded_problem_file(path.parent_path());
       if (path.filename() != "results.json") {
-        throw UsageError(fmt::format(
-            "--problem-file '{}': a .json problem source must be a solution's results.json",
-            path.string()));
+        throw UsageError(
+            fmt::format("{} '{}': a .json problem source must be a solution's results.json", flag,
+                        path.string()));
       }
+      const std::string text = recorded_problem_file(path.parent_path());
       if (text.empty()) {
         throw UsageError(fmt::format(
-            "--problem-file '{}' records no problem file (its model is not built in and not "
-            "made of expressions)",
-            path.string()));
+            "{} '{}': the solution records no problem file: its model is a C++ class of your "
+            "own (neither built in nor made of expressions), which only your program can "
+            "rebuild. Evaluate and draw it there, through the library: fuzzyq::load_solution, "
+            "fuzzyq::evaluate_policy, fuzzyq::figure_data and fuzzyq::draw_figures "
+            "(examples/custom-model does)",
+            flag, flag == "--problem-file" ? path.string() : path.parent_path().string()));
       }
       return parse_problem_file(text, path.string() + " (its problem_file)");
     }

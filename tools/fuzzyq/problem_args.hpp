@@ -23,9 +23,11 @@ void add_problem_choice(CLI::App& cmd, ProblemChoice& args);
 // The chosen problem, with --grid applied; UsageError naming the flag or the file on a bad value.
 [[nodiscard]] ProblemDefinition resolve_problem(const ProblemChoice& args);
 
-// The problem file behind a --problem-file path: the file itself, or the problem_file recorded in
-// a results.json. UsageError when a results.json recorded none.
-[[nodiscard]] ProblemDefinition read_problem_file(const std::filesystem::path& path);
+// The problem file behind a path that `flag` gave (--problem-file, --solution, --warm-start): the
+// file itself, or the problem_file recorded in a results.json. UsageError when a results.json
+// recorded none (its model is the user's own C++ class), saying how such a solution is used.
+[[nodiscard]] ProblemDefinition read_problem_file(const std::filesystem::path& path,
+                                                  const std::string& flag = "--problem-file");
 
 // The options that compile a problem: a choice as above, and the layout.
 struct ProblemArgs {

@@ -98,7 +98,7 @@ WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Varian
 
 // A saved solution of the same model and actions (any grid), interpolated onto the problem.
 WarmStart warm_from_solution(const Problem& problem, const std::filesystem::path& dir) {
-  const ProblemDefinition saved = read_problem_file(dir / "results.json");
+  const ProblemDefinition saved = read_problem_file(dir / "results.json", "--warm-start");
   const Model& a = *saved.problem.model;
   const Model& b = *problem.model;
   if (a.name() != b.name() || a.parameters() != b.parameters() ||

@@ -31,6 +31,9 @@ struct Drawing {
   std::vector<std::vector<double>> starts;  // trajectory starts; empty: the slice's corners
   double seconds = 0.0;                     // trajectory length; 0: 100 sample times
   std::string background_label;             // empty: no background field
+  // The actions are a vector in the drawing's plane (the navigation's accelerations in x and y):
+  // drawn as arrows there. Otherwise each action component is drawn as a map of its own.
+  bool actions_as_arrows = false;
 };
 
 // A deterministic control problem in discrete time: x_{k+1} = f(x_k, u_k), with a reward and a
