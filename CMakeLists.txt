@@ -48,6 +48,9 @@ find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(muparser CONFIG REQUIRED)
+# matio (solutions as .mat files) has no CMake package on Debian: pkg-config finds it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
 # One place for the flags every target of ours shares.
 add_library(fuzzyq_flags INTERFACE)

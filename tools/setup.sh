@@ -8,6 +8,8 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libtbb-dev libspdlog-dev libfmt-dev libboost-dev libcli11-dev nlohmann-json3-dev
   libeigen3-dev libtomlplusplus-dev libmuparser-dev
+  # Solutions as MATLAB / Octave .mat files (fuzzyq solve --mat).
+  libmatio-dev
   catch2 libbenchmark-dev
   python3 python3-numpy python3-scipy python3-matplotlib
   # The fuzzing job of .ci/run (tests/fuzz): clang 14 and its libFuzzer and sanitizer runtimes.

@@ -12,6 +12,7 @@
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/linear_system.hpp"
 #include "fuzzyq/log.hpp"
+#include "fuzzyq/mat_file.hpp"
 #include "fuzzyq/memory.hpp"
 #include "fuzzyq/model.hpp"
 #include "fuzzyq/npy.hpp"

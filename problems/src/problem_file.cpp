@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -662,6 +663,20 @@ std::string toml_string(std::string_view s) {
 // accepts as a number.
 std::string number_text(double v) { return fmt::format("{}", v); }
 
+// A constant as the file gave it: a number as a TOML number (the reader keeps a number as its
+// shortest text, so the text reads back as the same constant), an expression as a string.
+std::string constant_text(const std::string& text) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  bool number = ec == std::errc() && end == text.data() + text.size() && std::isfinite(v) &&
+                number_text(v) == text;
+  // Without '.' or an exponent TOML reads an integer: "-0" would come back as "0".
+  if (number && text.find_first_of(".eE") == std::string::npos)
+    number =
+        std::abs(v) < 1e15 && number_text(static_cast<double>(static_cast<long long>(v))) == text;
+  return number ? text : toml_string(text);
+}
+
 std::string numbers_text(const std::vector<double>& v) {
   std::vector<std::string> parts;
   for (double x : v) parts.push_back(number_text(x));
@@ -702,7 +717,7 @@ std::string to_problem_file(const ProblemDefinition& def) {
     if (!s.constants.empty()) {
       out += "\n[model.constants]\n";
       for (const auto& [name, text] : s.constants)
-        out += fmt::format("{} = {}\n", name, toml_string(text));
+        out += fmt::format("{} = {}\n", name, constant_text(text));
     }
     if (!s.variables.empty()) {
       out += "\n[model.variables]\n";

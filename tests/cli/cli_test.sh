@@ -498,6 +498,36 @@ PY
       --out g | tee table.txt
     grep -Eq '^ +parallel +serial$' table.txt || fail "--variant did not override the file"
     ! grep -Eq '^iterations +[0-9]+ +28$' table.txt || fail "--serial-order did not override" ;;
+  mat_output)
+    # solution.mat as SciPy's loadmat reads it (as MATLAB and Octave would): theta in the toolbox's
+    # order, first dimension fastest, against the .npy theta in C order.
+    "$fuzzyq" --quiet solve --problem-file "$problems/robot-arm.toml" --variant serial,parallel-self \
+      --mat --out solved >/dev/null
+    "$python" - <<'PY'
+import json, numpy as np, scipy.io
+m = scipy.io.loadmat("solved/solution.mat")
+doc = json.load(open("solved/results.json"))
+n = [len(c) for c in doc["centers"]]
+k = [len(v) for v in doc["action_values"]]
+assert [g.ravel().tolist() for g in m["xgrids"][0]] == doc["centers"]
+assert [g.ravel().tolist() for g in m["ugrids"][0]] == doc["action_values"]
+assert str(m["problem"][0]) == "robot-arm" and float(m["gamma"][0, 0]) == doc["gamma"]
+for variant, key in [("serial", "serial"), ("parallel-self", "parallel_self")]:
+    theta = np.load(f"solved/theta-{variant}.npy")            # C order: last dimension fastest
+    t = theta.reshape(n + k)                                   # (k1, .., kd, j1, .., jk)
+    mat = m["theta_" + key]
+    assert mat.shape == theta.shape, mat.shape
+    for s in [0, 1, 7, 13 * 7, 8280]:
+        idx = np.unravel_index(s, n, order="F")  # MATLAB's row s + 1: the first dimension fastest
+        for j in range(np.prod(k)):
+            jdx = np.unravel_index(j, k, order="F")
+            assert mat[s, j] == t[idx + jdx], (variant, s, j)
+    v = doc["variants"][variant]
+    assert int(m["iterations_" + key][0, 0]) == v["iterations"]
+    assert m["deltas_" + key].ravel().tolist() == v["deltas"]
+print("solution.mat agrees with the .npy theta in the toolbox's order")
+PY
+    ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"

@@ -20,6 +20,7 @@
 #include "cli_parse.hpp"
 #include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/mat_file.hpp"
 #include "fuzzyq/memory.hpp"
 #include "fuzzyq/solution_files.hpp"
 #include "fuzzyq/solver.hpp"
@@ -57,6 +58,7 @@ struct SolveArgs {
   std::string plan = "auto";
   std::filesystem::path out = "fuzzyq-results";
   bool save_table = false;
+  bool mat = false;                  // also DIR/solution.mat
   std::filesystem::path table;       // load instead of compiling
   std::string warm_grid;             // solve this coarser grid first and start from it
   std::filesystem::path warm_start;  // or start from this saved solution, interpolated
@@ -232,6 +234,7 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   refuse(!args.resume.empty(), "--resume");
   refuse(!args.table.empty(), "--table");
   refuse(args.save_table, "--save-table");
+  refuse(args.mat, "--mat");
   refuse(!args.warm_grid.empty(), "--warm-grid");
   refuse(!args.warm_start.empty(), "--warm-start");
   refuse(def.options.sweep_order == SweepOrder::cells, "--sweep-order cells");
@@ -391,6 +394,7 @@ void run_solve(const SolveArgs& args) {
                     write_table_files(dir / "table", problem, table,
                                       nlohmann::json{{"seconds", compile_s}}.dump());
                   }
+                  if (args.mat) write_solution_mat(dir / "solution.mat", problem, results);
                 });
   spdlog::info("wrote {}", (args.out / "results.json").string());
 }
@@ -449,6 +453,9 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--warm-start", args->warm_start,
                   "Start from a saved solution of the same model and actions on any grid, "
                   "interpolated onto the centers");
+  cmd->add_flag("--mat", args->mat,
+                "Also write DIR/solution.mat for MATLAB and Octave: theta in the toolbox's index "
+                "order (docs/FORMATS.md)");
   cmd->add_flag("--save-table", args->save_table,
                 "Also write the compiled model to DIR/table, for --table later");
   cmd->add_option("--table", args->table,
