@@ -107,7 +107,17 @@ endif()
 
 # Installation: `find_package(fuzzyq)` then link `fuzzyq::fuzzyq`.
 include(CMakePackageConfigHelpers)
-install(TARGETS fuzzyq fuzzyq_engine fuzzyq_io fuzzyq_problems fuzzyq_kernels
+# Exported as fuzzyq::engine, fuzzyq::io, ... (the names the build tree's aliases have).
+foreach(layer kernels engine io problems)
+  set_target_properties(fuzzyq_${layer} PROPERTIES EXPORT_NAME ${layer})
+endforeach()
+set(fuzzyq_installed_targets fuzzyq fuzzyq_engine fuzzyq_io fuzzyq_problems fuzzyq_kernels)
+if(FUZZYQ_WITH_MPI)
+  set_target_properties(fuzzyq_distributed PROPERTIES EXPORT_NAME distributed)
+  list(APPEND fuzzyq_installed_targets fuzzyq_distributed)
+  install(DIRECTORY distributed/include/fuzzyq DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
+install(TARGETS ${fuzzyq_installed_targets}
         EXPORT fuzzyqTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
