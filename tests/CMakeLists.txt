@@ -56,6 +56,14 @@ if(FUZZYQ_BUILD_TOOLS)
   endforeach()
 endif()
 
+# Every fuzzyq command line the docs show parses, and every flag a synopsis names exists.
+if(FUZZYQ_BUILD_TOOLS)
+  add_test(NAME docs.commands
+           COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_doc_commands.py
+                   $<TARGET_FILE:fuzzyq_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs.commands PROPERTIES LABELS docs)
+endif()
+
 # The distributed solver against one process: mpirun as root, more ranks than cores.
 if(FUZZYQ_WITH_MPI AND FUZZYQ_BUILD_TOOLS)
   foreach(case paper_bitwise larger_bitwise rank_failure rank_memory)

@@ -4,6 +4,7 @@
 // (cli_parse.hpp: 2 bad usage, 3 invalid input, 4 numerical failure, 5 I/O, 1 anything else).
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <exception>
 
 #include "checkpointer.hpp"
@@ -39,7 +40,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   // -v and -q also after the subcommand: `fuzzyq solve -q` is how people type it.
   app.fallthrough();
-  app.parse_complete_callback([&] { fuzzyq::cli::configure_logging(verbose, quiet); });
+  // FUZZYQ_PARSE_ONLY=1: check a command line and stop before it runs (tests/docs check every
+  // command the docs show this way).
+  const bool parse_only = std::getenv("FUZZYQ_PARSE_ONLY") != nullptr;
+  app.parse_complete_callback([&] {
+    if (parse_only) throw CLI::Success();
+    fuzzyq::cli::configure_logging(verbose, quiet);
+  });
   fuzzyq::cli::add_solve_command(app);
   fuzzyq::cli::add_compile_command(app);
   fuzzyq::cli::add_evaluate_command(app);
