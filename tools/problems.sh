@@ -18,10 +18,10 @@ for file in "$root"/problems/*.toml; do
   "$fuzzyq" -q solve --problem-file "$file" --variant both --out "$dir" >/dev/null
   "$fuzzyq" -q solve --problem-file "$file" --variant serial --serial-order matlab \
     --out "$dir/matlab" >/dev/null
-  # Starts: a 9-point grid over each position-like dimension; the paper's navigation starts at rest.
-  dims=$(/usr/bin/python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['centers']))" \
+  # Starts: a 9 x 9 grid over the first two state components, the others at the middle of their
+  # bounds (the paper's navigation starts at rest).
+  starts=$(/usr/bin/python3 -c "import json,sys; d = len(json.load(open(sys.argv[1]))['centers']); print(','.join(['9'] * min(d, 2) + ['1'] * (d - 2)))" \
     "$dir/results.json")
-  starts=$([ "$dims" -eq 4 ] && echo 9,9,1,1 || echo 9,9)
   "$fuzzyq" -q evaluate --solution "$dir" --starts-grid "$starts" --out "$dir/evaluation.json" \
     >/dev/null
   "$fuzzyq" -q plot --solution "$dir" --out "$dir/figures" --formats png
