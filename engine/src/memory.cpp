@@ -8,6 +8,8 @@
 #include <limits>
 #include <sstream>
 
+#include "sweep_planner.hpp"
+
 namespace fuzzyq {
 
 namespace {
@@ -39,9 +41,14 @@ MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
     thetas += (is_serial(v) ? 2 : 3) * rows * sizeof(double);
     const bool jacobi = !is_serial(v) && !is_block(v);
     // The cell form, where the solve may take it (kernels/cell_table.hpp: about 52 bytes per row
-    // at 4 dimensions; 8 per dimension, reward, row and action indices, flags).
-    if (jacobi && layout == Layout::stencil && (options.sweep_order == SweepOrder::automatic ||
-                                                     options.sweep_order == SweepOrder::cells)) {
+    // at 4 dimensions; 8 per dimension, reward, row and action indices, flags): asked for, or
+    // possible under the automatic plan (sweep_planner.hpp: never below kCellsFromMaxIter sweeps
+    // unless every order is measured).
+    const bool automatic_may =
+        options.sweep_order == SweepOrder::automatic &&
+        (options.plan == PlanMode::measure || options.max_iter >= detail::kCellsFromMaxIter);
+    if (jacobi && layout == Layout::stencil &&
+        (automatic_may || options.sweep_order == SweepOrder::cells)) {
       cells += rows * (problem.partition.dims() * sizeof(double) + 2 * sizeof(double) + 4 + 1);
     }
   }

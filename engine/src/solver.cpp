@@ -227,10 +227,14 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     plan.why = fmt::format("sweep_order = {}", to_string(options.sweep_order));
   } else {
     const bool wide = kernels::cell_sweep_is_wide();
-    body = detail::estimated_body(view_terms(view, m), wide, split9_fits);
+    body = detail::estimated_body(view_terms(view, m), wide, split9_fits, options.max_iter);
     plan.decided_by = "estimate";
-    plan.why = fmt::format("{} corner x action terms per row, cell sweep {}", view_terms(view, m),
-                           wide ? "with AVX-512" : "without AVX-512");
+    plan.why = fmt::format("{} corner x action terms per row, cell sweep {}{}", view_terms(view, m),
+                           wide ? "with AVX-512" : "without AVX-512",
+                           options.max_iter < detail::kCellsFromMaxIter
+                               ? fmt::format(", at most {} sweeps (the cells pay from {})",
+                                             options.max_iter, detail::kCellsFromMaxIter)
+                               : std::string());
     may_measure = options.plan != PlanMode::estimate;
   }
 

@@ -31,9 +31,14 @@ inline constexpr int kBodies = 3;
 // Below 16 terms a group's fixed work is spread over too little arithmetic; without AVX-512 the
 // emulated lanes and scalar scatters made the cell order 1.8 to 8 times slower than the row order
 // on an AMD Zen 3 (docs/DESIGN.md, the sweep plan).
-[[nodiscard]] inline int estimated_body(std::size_t terms, bool wide_cells,
-                                        bool split9_fits) noexcept {
-  if (wide_cells && terms >= 16) return kCells;
+// The cell order's table costs about 10 sweeps of the row order to build (below), and the cell
+// sweep has measured at most about 2x the row order's speed: it cannot pay for itself in fewer
+// than about 20 sweeps, so a solve capped below that never estimates it.
+inline constexpr int kCellsFromMaxIter = 20;
+
+[[nodiscard]] inline int estimated_body(std::size_t terms, bool wide_cells, bool split9_fits,
+                                        int max_iter = kCellsFromMaxIter) noexcept {
+  if (wide_cells && terms >= 16 && max_iter >= kCellsFromMaxIter) return kCells;
   return split9_fits ? kSplit9 : kRows;
 }
 
