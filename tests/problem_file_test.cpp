@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -321,7 +322,7 @@ TEST_CASE("every mistake in a problem file is refused with the file, the key and
   refused(replaced(kExpression, "name = \"x\"", "name = \"_pi\""),
           "the name '_pi' cannot be a variable");
   refused(replaced(kExpression, "linspace = 5", "linspace = 2222222222222221"),
-          "more than the 2147483647 states a partition may have");
+          "centers are more than the 16777216 a dimension may have");
   refused(replaced(kExpression, "c = 0.5", "c = \"x + 1\""),
           "an expression of the states or actions is a variable, [model.variables]");
   refused(replaced(kExpression, "\"u - c*v\"", "\"v = 1\""),
@@ -483,6 +484,21 @@ TEST_CASE("[solver] sets the serial order, the bound and the variants, and write
   CHECK(again.variants == def.variants);
   CHECK(parse(kBuiltin).variants.empty());
   CHECK(parse(kBuiltin).options.serial_order == fuzzyq::SerialOrder::c);
+}
+
+TEST_CASE("a problem file must be a regular file of at most 16 MiB", "[problem-file][validation]") {
+  CHECK_THROWS_WITH(fuzzyq::load_problem_file("/dev/zero"),
+                    Contains("problem file '/dev/zero' is not a regular file"));
+  CHECK_THROWS_AS(fuzzyq::load_problem_file("/dev/zero"), fuzzyq::InputError);
+  const fs::path big = fs::temp_directory_path() / "fuzzyq-big-problem.toml";
+  {
+    std::ofstream out(big);
+    out << "# " << std::string((16u << 20) + 10, 'x') << "\n";
+  }
+  CHECK_THROWS_WITH(fuzzyq::load_problem_file(big),
+                    Contains("more than the 16777216 a problem file may have"));
+  fs::remove(big);
+  CHECK_THROWS_AS(fuzzyq::load_problem_file("/no/such/problem.toml"), fuzzyq::IoError);
 }
 
 TEST_CASE("a file without [[state]] or [[action]] takes the built-in problem's", "[problem-file]") {

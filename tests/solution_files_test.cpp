@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/npy.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
 #include "fuzzyq/solution_files.hpp"
@@ -160,6 +163,51 @@ TEST_CASE("damaged or mismatched solutions are refused with a message", "[io][so
   std::ofstream(dir / "results.json") << "{ not json";
   CHECK_THROWS_WITH(load_solution(dir, p), Contains("not valid JSON"));
   CHECK_THROWS_WITH(load_solution(fresh_dir("nothing"), p), Contains("cannot open"));
+}
+
+TEST_CASE("a table's grid arrays are derived from the problem and compared, never believed",
+          "[io][table][validation]") {
+  // A periodic dimension, so that the wrap strides and seam bits are there to break too.
+  const auto def = fuzzyq::parse_problem_file(R"toml(
+[model]
+name = "pendulum-swingup"
+[[state]]
+name = "angle"
+periodic = true
+linspace = 8
+[[state]]
+linspace = 5
+)toml",
+                                              "periodic.toml");
+  const auto& p = def.problem;
+  fuzzyq::CompileOptions co;
+  co.layout = fuzzyq::Layout::stencil;
+  const auto model = fuzzyq::compile_model(p, co);
+  const auto dir = fresh_dir("table-grid");
+  fuzzyq::write_table(dir, p, model);
+  CHECK_NOTHROW(fuzzyq::read_table(dir, p));
+  const auto edited = [&](const char* array, auto values, const std::string& what) {
+    INFO(array);
+    const auto file = dir / (std::string(array) + ".npy");
+    const auto original = fuzzyq::read_npy_vector<typename decltype(values)::value_type>(file);
+    fuzzyq::write_npy_vector<typename decltype(values)::value_type>(file, std::span(values));
+    CHECK_THROWS_WITH(fuzzyq::read_table(dir, p), Contains(what));
+    CHECK_THROWS_AS(fuzzyq::read_table(dir, p), fuzzyq::InputError);
+    fuzzyq::write_npy_vector<typename decltype(values)::value_type>(file, std::span(original));
+  };
+  edited("strides", std::vector<std::int64_t>{0, 0}, "strides[0] is 0; the problem's grid has 5");
+  edited("wrap_strides", std::vector<std::int64_t>{-35, 0},
+         "wrap_strides[1] is 0; the problem's grid has -4");
+  // A row off the seam whose lower corner moves to center 4 of 5 in the clamped dimension: every
+  // corner is still a state, but the cell does not exist.
+  auto base = fuzzyq::read_npy_vector<std::int32_t>(dir / "base.npy");
+  const auto wrap = fuzzyq::read_npy_vector<std::uint8_t>(dir / "wrap.npy");
+  std::size_t r = 0;
+  while (r < wrap.size() && wrap[r] != 0) ++r;
+  REQUIRE(r < base.size());
+  base[r] = 4;
+  edited("base", base, fmt::format("row {}: base state 4 has center 4 of 5 in dimension 1", r));
+  CHECK_NOTHROW(fuzzyq::read_table(dir, p));
 }
 
 TEST_CASE("a saved compiled table solves to the same bits", "[io][table]") {

@@ -70,6 +70,63 @@ void write_table_files(const std::filesystem::path& dir, const Problem& problem,
   detail::write_json_file((dir / "table.json").string(), doc);
 }
 
+namespace {
+
+// What a stencil table's grid arrays must be, derived from the partition and compared, never
+// believed: strides of 0 would solve another model and call it converged. The strides are the
+// grid's (last dimension fastest), the wrap strides -(n - 1) strides where any dimension is
+// periodic, and every row's lower corner a center whose upper neighbour exists in each dimension,
+// or, on a periodic one, the last center exactly when the row's seam bit says so.
+void check_against_grid(const StencilTable& t, const ProductPartition& part) {
+  const std::size_t d = part.dims();
+  if (t.dims() != d) {
+    throw std::invalid_argument(
+        fmt::format("the table has {} dimensions, the problem {}", t.dims(), d));
+  }
+  bool periodic = false;
+  for (std::size_t k = 0; k < d; ++k) {
+    const auto want = static_cast<std::int64_t>(part.stride(k));
+    if (t.strides()[k] != want) {
+      throw std::invalid_argument(fmt::format(
+          "strides[{}] is {}; the problem's grid has {}", k, t.strides()[k], want));
+    }
+    periodic = periodic || part.dim(k).is_periodic();
+  }
+  if (t.wrap_strides().size() != (periodic ? d : 0)) {
+    throw std::invalid_argument(fmt::format("{} wrap strides for a grid that needs {}",
+                                            t.wrap_strides().size(), periodic ? d : 0));
+  }
+  for (std::size_t k = 0; periodic && k < d; ++k) {
+    const auto want = -static_cast<std::int64_t>(part.dim(k).size() - 1) * t.strides()[k];
+    if (t.wrap_strides()[k] != want) {
+      throw std::invalid_argument(fmt::format(
+          "wrap_strides[{}] is {}; the problem's grid has {}", k, t.wrap_strides()[k], want));
+    }
+  }
+  const kernels::StencilView v = t.view();
+  const std::size_t rows = v.base.size();
+  for (std::size_t r = 0; r < rows; ++r) {
+    auto rest = static_cast<std::size_t>(v.base[r]);
+    const unsigned mask = v.wrap.empty() ? 0u : v.wrap[r];
+    for (std::size_t k = 0; k < d; ++k) {
+      const std::size_t stride = part.stride(k), n = part.dim(k).size();
+      const std::size_t i = rest / stride;
+      rest %= stride;
+      const bool seam = ((mask >> k) & 1u) != 0;
+      const bool ok = part.dim(k).is_periodic() ? (i < n - 1 && !seam) || (i == n - 1 && seam)
+                                                : i < n - 1 && !seam;
+      if (!ok) {
+        throw std::invalid_argument(fmt::format(
+            "row {}: base state {} has center {} of {} in dimension {}{}, which is no cell's lower "
+            "corner there",
+            r, v.base[r], i, n, k, seam ? " with the seam bit set" : ""));
+      }
+    }
+  }
+}
+
+}  // namespace
+
 CompiledModel read_table(const std::filesystem::path& dir, const Problem& problem) {
   const std::string file = (dir / "table.json").string();
   const auto bad = [&](const std::string& what) {
@@ -113,14 +170,15 @@ CompiledModel read_table(const std::filesystem::path& dir, const Problem& proble
       case Layout::stencil:
         break;
     }
-    return CompiledModel(
-        StencilTable(states, actions, read_npy_vector<std::int64_t>(path("strides")),
-                     read_npy_vector<std::int32_t>(path("base")),
-                     read_npy_vector<double>(path("frac")), read_npy_vector<double>(path("reward")),
-                     read_npy_vector<std::uint8_t>(path("terminal")),
-                     read_npy_vector<std::int64_t>(path("wrap_strides")),
-                     read_npy_vector<std::uint8_t>(path("wrap"))),
-        shape);
+    StencilTable table(states, actions, read_npy_vector<std::int64_t>(path("strides")),
+                       read_npy_vector<std::int32_t>(path("base")),
+                       read_npy_vector<double>(path("frac")),
+                       read_npy_vector<double>(path("reward")),
+                       read_npy_vector<std::uint8_t>(path("terminal")),
+                       read_npy_vector<std::int64_t>(path("wrap_strides")),
+                       read_npy_vector<std::uint8_t>(path("wrap")));
+    check_against_grid(table, problem.partition);
+    return CompiledModel(std::move(table), shape);
   } catch (const nlohmann::json::exception& e) {
     throw bad(fmt::format("a field is missing or of the wrong type ({})", e.what()));
   } catch (const std::invalid_argument& e) {

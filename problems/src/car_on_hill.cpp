@@ -5,8 +5,8 @@
 #include <cmath>
 #include <memory>
 
-#include "fuzzyq/integrators.hpp"
 #include "builtin_helpers.hpp"
+#include "fuzzyq/integrators.hpp"
 
 namespace fuzzyq {
 

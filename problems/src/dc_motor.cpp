@@ -6,8 +6,8 @@
 #include <memory>
 #include <numbers>
 
-#include "fuzzyq/state_limits.hpp"
 #include "builtin_helpers.hpp"
+#include "fuzzyq/state_limits.hpp"
 
 namespace fuzzyq {
 

@@ -201,6 +201,12 @@ struct ExpressionModel::Evaluator {
       throw ExpressionError(what, fmt::format("expression {} = \"{}\" does not parse: {}", shown(),
                                               text, e.GetMsg()));
     }
+    // An expression that names nothing is the same number everywhere: NaN there ("0/0" as a
+    // terminal test) would be NaN at every state.
+    if (p->GetUsedVar().empty() && std::isnan(p->Eval())) {
+      throw ExpressionError(
+          what, fmt::format("expression {} = \"{}\" is NaN for every state", shown(), text));
+    }
     // muParser takes "a = 1" (an assignment to a variable) and "a, b" (several results) as one
     // expression: neither is a value.
     if (p->GetNumResults() != 1) {
@@ -272,10 +278,16 @@ ExpressionModel::ExpressionModel(Spec spec)
     throw std::invalid_argument(
         fmt::format("expression model: sample_time {} must be a positive number", s.sample_time));
   }
-  if (s.substeps < 1) throw std::invalid_argument("expression model: substeps must be >= 1");
-  if (!(s.rel_tol > 0.0) || !(s.abs_tol > 0.0)) {
+  if (s.substeps < 1 || s.substeps > kMaxRk4Substeps) {
+    throw std::invalid_argument(fmt::format("expression model: substeps = {} is outside [1, {}]",
+                                            s.substeps, kMaxRk4Substeps));
+  }
+  if (!(s.rel_tol >= kMinRelTol) || !(s.abs_tol >= kMinAbsTol) || !std::isfinite(s.rel_tol) ||
+      !std::isfinite(s.abs_tol)) {
     throw std::invalid_argument(fmt::format(
-        "expression model: rel_tol {} and abs_tol {} must be positive", s.rel_tol, s.abs_tol));
+        "expression model: rel_tol = {} and abs_tol = {} must be at least {:.3g} and {:.0e} "
+        "(what double precision can honour)",
+        s.rel_tol, s.abs_tol, kMinRelTol, kMinAbsTol));
   }
   if (!(s.max_abs_reward > 0.0) || !std::isfinite(s.max_abs_reward)) {
     throw std::invalid_argument(fmt::format(

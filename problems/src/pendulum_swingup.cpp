@@ -6,9 +6,9 @@
 #include <cmath>
 #include <memory>
 
+#include "builtin_helpers.hpp"
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/state_limits.hpp"
-#include "builtin_helpers.hpp"
 
 namespace fuzzyq {
 

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/integrators.hpp"
 #include "fuzzyq/problems/expression_model.hpp"
 #include "fuzzyq/problems/registry.hpp"
 
@@ -138,6 +139,10 @@ class Reader {
   std::string origin_;
 };
 
+// The most centers a file may ask of one dimension: 2^24 (128 MiB of centers), far beyond any grid
+// that solves, and refused before a linspace of a billion allocates gigabytes.
+constexpr std::size_t kMaxCentersPerDimension = std::size_t{1} << 24;
+
 // What a [[state]] section says about one dimension.
 struct StateSection {
   std::string name, unit;
@@ -214,6 +219,11 @@ TriangularPartition read_partition(const Reader& r, const toml::table& t, const 
       c = r.numbers(*centers, key);
     } else if (lin != nullptr) {
       const auto n = static_cast<std::size_t>(r.integer(*lin, key, 2));
+      if (n > kMaxCentersPerDimension) {
+        throw r.error(lin, key,
+                      fmt::format("{} centers are more than the {} a dimension may have", n,
+                                  kMaxCentersPerDimension));
+      }
       if (periodic) {
         c = linspace(lower, lower + period, n + 1);
         c.pop_back();  // lower + period is lower again: the seam is one center
@@ -234,7 +244,13 @@ TriangularPartition read_partition(const Reader& r, const toml::table& t, const 
             sym, key,
             fmt::format("a symmetric grid needs bounds [-b, b], got [{}, {}]", lower, upper));
       }
-      c = symmetric_log_grid(static_cast<std::size_t>(r.integer(*n, key + ".n", 3)), upper, sp, ep);
+      const std::int64_t count = r.integer(*n, key + ".n", 3);
+      if (count > static_cast<std::int64_t>(kMaxCentersPerDimension)) {
+        throw r.error(n, key + ".n",
+                      fmt::format("{} centers are more than the {} a dimension may have", count,
+                                  kMaxCentersPerDimension));
+      }
+      c = symmetric_log_grid(static_cast<std::size_t>(count), upper, sp, ep);
     }
     for (std::size_t i = 0; i < c.size(); ++i) {
       const bool inside =
@@ -317,6 +333,11 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
     if (spec.integrator != ExpressionModel::Integrator::rk4)
       throw r.error(n, "model.substeps", "substeps belong to integrator = \"rk4\"");
     spec.substeps = static_cast<std::size_t>(r.integer(*n, "model.substeps", 1));
+    if (spec.substeps > kMaxRk4Substeps) {
+      throw r.error(n, "model.substeps",
+                    fmt::format("{} is above the {} steps per sample time an integration may take",
+                                spec.substeps, kMaxRk4Substeps));
+    }
   }
   for (const char* key : {"rel_tol", "abs_tol"}) {
     if (const toml::node* n = m.get(key)) {
@@ -325,8 +346,12 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
                       "tolerances belong to integrator = \"dopri5\"");
       }
       const double v = r.number(*n, fmt::format("model.{}", key));
-      if (!(v > 0.0))
-        throw r.error(n, fmt::format("model.{}", key), fmt::format("{} is not positive", v));
+      const double least = std::string_view(key) == "rel_tol" ? kMinRelTol : kMinAbsTol;
+      if (!(v >= least)) {
+        throw r.error(
+            n, fmt::format("model.{}", key),
+            fmt::format("{} is below {:.3g}, the finest double precision can honour", v, least));
+      }
       (std::string_view(key) == "rel_tol" ? spec.rel_tol : spec.abs_tol) = v;
     }
   }
@@ -623,11 +648,38 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
 }  // namespace
 
 ProblemDefinition load_problem_file(const std::filesystem::path& path) {
+  // A regular file of at most 16 MiB (a problem file with every center written out is kilobytes):
+  // /dev/zero or a huge file must not be read whole into memory.
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw IoError(fmt::format("cannot open problem file '{}': it does not exist", path.string()));
+  if (!std::filesystem::is_regular_file(status)) {
+    throw InputError(
+        fmt::format("problem file '{}' is not a regular file (a device, a directory or "
+                    "a pipe)",
+                    path.string()));
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxBytes) {
+    throw InputError(
+        fmt::format("problem file '{}' is {} bytes, more than the {} a problem file "
+                    "may have",
+                    path.string(), size, kMaxBytes));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(fmt::format("cannot open problem file '{}'", path.string()));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_problem_file(text.str(), path.string());
+  std::string text(static_cast<std::size_t>(ec ? kMaxBytes : std::min(size, kMaxBytes)) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxBytes) {  // it grew while being read
+    throw InputError(
+        fmt::format("problem file '{}' is more than the {} bytes a problem file may "
+                    "have",
+                    path.string(), kMaxBytes));
+  }
+  return parse_problem_file(text, path.string());
 }
 
 namespace {

@@ -498,6 +498,17 @@ PY
       --out g | tee table.txt
     grep -Eq '^ +parallel +serial$' table.txt || fail "--variant did not override the file"
     ! grep -Eq '^iterations +[0-9]+ +28$' table.txt || fail "--serial-order did not override" ;;
+  bounded_inputs)
+    # Values a user types are checked against what they can mean, before any work.
+    solve_small
+    expect_status 2 "--x0 '1e308,0,0,0': cx = 1e\+308 lies outside the model's bounds \[-5, 5\]" \
+      simulate --solution solved --x0=1e308,0,0,0
+    "$fuzzyq" --quiet solve --problem navigation-uniform --variant parallel --threads 1024 \
+      --out many 2>stderr.txt >/dev/null
+    grep -q "more than the .* cores here: using" stderr.txt || fail "--threads 1024 was not capped"
+    "$python" -c "import json, os; t = json.load(open('many/results.json'))['variants']['parallel']['threads']; assert t <= os.cpu_count(), t"
+    expect_status 3 "not a regular file" solve --problem-file /dev/zero --out out
+    ;;
   mat_output)
     # solution.mat as SciPy's loadmat reads it (as MATLAB and Octave would): theta in the toolbox's
     # order, first dimension fastest, against the .npy theta in C order.

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "cli_parse.hpp"
 
+#include <spdlog/spdlog.h>
+#include <tbb/info.h>
+
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -149,6 +152,24 @@ void check_memory(std::size_t need, const std::string& detail, const std::string
   }
 }
 
+int usable_threads(int requested, bool blocks) {
+  const int cores = tbb::info::default_concurrency();
+  if (requested <= cores || requested > kMaxThreads)
+    return requested;  // the range is checked later
+  if (blocks) {
+    spdlog::warn(
+        "--threads {} is more than the {} cores here: block Gauss-Seidel keeps {} blocks (its "
+        "result depends on their number), and the cores are oversubscribed",
+        requested, cores, requested);
+    return requested;
+  }
+  spdlog::warn(
+      "--threads {} is more than the {} cores here: using {} (more threads than cores only "
+      "slow the work down; every result is the same)",
+      requested, cores, cores);
+  return cores;
+}
+
 std::unique_ptr<tbb::global_control> raise_thread_cap(int threads) {
   const auto cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
   if (threads <= 0 || threads > kMaxThreads || static_cast<std::size_t>(threads) <= cap)
@@ -183,6 +204,23 @@ void rethrow_in(const std::string& context) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(text(e));
   }
+}
+
+std::vector<double> parse_state(const std::string& text, const std::string& flag,
+                                const Problem& problem) {
+  std::vector<double> x = parse_numbers(text, flag, problem.model->state_dim());
+  const Box box = problem.model->state_bounds();
+  const auto names = problem.model->state_names();
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (problem.partition.dim(k).is_periodic()) continue;
+    if (!(x[k] >= box.lower[k] && x[k] <= box.upper[k])) {
+      throw UsageError(fmt::format(
+          "{} '{}': {} = {} lies outside the model's bounds [{}, {}] (the model would clip it "
+          "there)",
+          flag, text, names[k], x[k], box.lower[k], box.upper[k]));
+    }
+  }
+  return x;
 }
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& flag,

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "fuzzyq/problem.hpp"
+
 namespace fuzzyq::cli {
 
 // A bad command-line value: main() prints it and exits with status 2.
@@ -44,6 +46,13 @@ enum ExitStatus : int {
 [[nodiscard]] std::vector<double> parse_numbers(const std::string& text, const std::string& flag,
                                                 std::size_t expected = 0);
 
+// A state given on the command line (--x0, --at): parse_numbers with the problem's state size, and
+// every component within the model's bounds, except on a periodic dimension (an angle may be given
+// as any value). UsageError naming the flag, the component, its value and the bounds otherwise: a
+// start outside the box would be clipped into it by the model without a word.
+[[nodiscard]] std::vector<double> parse_state(const std::string& text, const std::string& flag,
+                                              const Problem& problem);
+
 // "41,41,21,21" -> {41, 41, 21, 21}: whole numbers >= minimum, `expected` of them when > 0.
 [[nodiscard]] std::vector<std::size_t> parse_counts(const std::string& text,
                                                     const std::string& flag, std::size_t expected,
@@ -69,6 +78,12 @@ void check_output_file(const std::filesystem::path& file, const std::string& fla
 // Refuses (fuzzyq::ResourceError) a job whose estimate exceeds --max-memory, or the memory
 // available when that is empty; both numbers and the estimate's parts in the message.
 void check_memory(std::size_t need, const std::string& detail, const std::string& max_memory);
+
+// The threads a command runs on for `--threads requested`: at most the cores oneTBB sees (more
+// only slow a compute-bound sweep down: 70x on a small solve at 1024), with a warning when capped;
+// except where `blocks` (block Gauss-Seidel's blocks are its threads, and its result depends on
+// their number), which keeps the request and warns that it oversubscribes. 0 stays 0 (all cores).
+[[nodiscard]] int usable_threads(int requested, bool blocks);
 
 // oneTBB runs no more threads than cores, whatever an arena asks, unless its process-wide cap is
 // raised: the commands hold this for their duration, so that `--threads N` runs (and records) N

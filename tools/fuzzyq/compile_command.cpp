@@ -24,10 +24,11 @@ struct CompileArgs {
 };
 
 void run_compile(const CompileArgs& args) {
-  const auto thread_cap = raise_thread_cap(args.threads);
+  const int threads = usable_threads(args.threads, false);
+  const auto thread_cap = raise_thread_cap(threads);
   check_output_dir(args.out, "--out", "table.json");
   const ProblemDefinition def = resolve_problem(args.problem.choice);
-  const CompileOptions options = compile_options(args.problem, args.threads);
+  const CompileOptions options = compile_options(args.problem, threads);
   const MemoryNeed need = solve_memory_need(
       def.problem, options.layout.value_or(auto_layout(def.problem)), {}, SolverOptions{});
   check_memory(need.bytes, need.detail, args.max_memory);

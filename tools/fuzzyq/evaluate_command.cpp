@@ -62,7 +62,8 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
 }
 
 void run_evaluate(const EvaluateArgs& args) {
-  const auto thread_cap = raise_thread_cap(args.threads);
+  const int threads = usable_threads(args.threads, false);
+  const auto thread_cap = raise_thread_cap(threads);
   if (!(args.epsilon > 0.0))
     throw UsageError(fmt::format("--epsilon {} must be positive", args.epsilon));
   if (args.threads < 0 || args.threads > kMaxThreads) {
@@ -98,7 +99,7 @@ void run_evaluate(const EvaluateArgs& args) {
                                              : std::vector<std::string>{args.policy};
   const std::size_t d = problem.model->state_dim();
   std::vector<std::vector<double>> starts;
-  for (const std::string& text : args.x0) starts.push_back(parse_numbers(text, "--x0", d));
+  for (const std::string& text : args.x0) starts.push_back(parse_state(text, "--x0", problem));
   if (starts.empty()) {
     const std::vector<std::size_t> counts =
         args.starts_grid.empty() ? std::vector<std::size_t>(d, 5)
@@ -126,7 +127,7 @@ void run_evaluate(const EvaluateArgs& args) {
   for (const std::string& kind : kinds) {
     const auto policy = make_policy(kind, problem, source.theta);
     const PolicyEvaluation ev =
-        evaluate_policy(*problem.model, *policy, starts, {gamma, args.epsilon, args.threads});
+        evaluate_policy(*problem.model, *policy, starts, {gamma, args.epsilon, threads});
     doc["policies"][kind] = evaluation_json(ev, problem.model->sample_time());
     fmt::print("{:<14}{:>10}{:>14.4f}{:>14.4f}{:>14.4f}{:>16}\n", kind, ev.starts.size(),
                ev.mean_return, ev.min_return, ev.max_return,

@@ -57,9 +57,8 @@ void run_plot(const PlotArgs& args) {
   fo.seconds = args.seconds;
   fo.gamma = source.definition.options.gamma;
   fo.variant = source.solution ? std::string(to_string(source.solution->result().variant)) : "";
-  for (const std::string& text : args.x0)
-    fo.starts.push_back(parse_numbers(text, "--x0", model.state_dim()));
-  if (!args.at.empty()) fo.at = parse_numbers(args.at, "--at", model.state_dim());
+  for (const std::string& text : args.x0) fo.starts.push_back(parse_state(text, "--x0", p));
+  if (!args.at.empty()) fo.at = parse_state(args.at, "--at", p);
   if (!args.axes.empty()) {
     const auto comma = args.axes.find(',');
     if (comma == std::string::npos)

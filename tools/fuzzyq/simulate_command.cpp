@@ -66,7 +66,7 @@ void run_simulate(const SimulateArgs& args) {
   const double gamma = args.gamma.value_or(source.definition.options.gamma);
   std::vector<std::vector<double>> starts;
   for (const std::string& text : args.x0) {
-    starts.push_back(parse_numbers(text, "--x0", problem.model->state_dim()));
+    starts.push_back(parse_state(text, "--x0", problem));
   }
   const std::unique_ptr<Policy> policy = make_policy(args.policy, problem, source.theta);
   // A trajectory is kept whole (and written to the CSV): 10^7 steps is about a gigabyte of text.

@@ -266,18 +266,21 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
 }
 #endif
 
-void run_solve(const SolveArgs& args) {
-  const auto thread_cap = raise_thread_cap(args.threads);
-  check_output_dir(args.out, "--out", "results.json");  // before minutes of work, not after
-  if (!args.checkpoint.empty()) {
-    check_output_dir(args.checkpoint, "--checkpoint", "checkpoint.json");
-    if (!(args.checkpoint_every > 0.0) || !std::isfinite(args.checkpoint_every)) {
+void run_solve(const SolveArgs& given) {
+  check_output_dir(given.out, "--out", "results.json");  // before minutes of work, not after
+  if (!given.checkpoint.empty()) {
+    check_output_dir(given.checkpoint, "--checkpoint", "checkpoint.json");
+    if (!(given.checkpoint_every > 0.0) || !std::isfinite(given.checkpoint_every)) {
       throw UsageError(
-          fmt::format("--checkpoint-every {} must be a positive number", args.checkpoint_every));
+          fmt::format("--checkpoint-every {} must be a positive number", given.checkpoint_every));
     }
   }
-  ProblemDefinition def = resolve_problem(args.problem.choice);
-  const std::vector<Variant> variants = chosen_variants(args.variant, def);
+  ProblemDefinition def = resolve_problem(given.problem.choice);
+  const std::vector<Variant> variants = chosen_variants(given.variant, def);
+  SolveArgs args = given;
+  args.threads =
+      usable_threads(given.threads, std::any_of(variants.begin(), variants.end(), is_block));
+  const auto thread_cap = raise_thread_cap(args.threads);
   def.options = solver_options(args, def);
   def.variants = variants;
   const Problem& problem = def.problem;
@@ -370,7 +373,7 @@ void run_solve(const SolveArgs& args) {
 
   // Everything is computed; only now touch the output directory.
   nlohmann::json extra = {
-      {"threads_requested", args.threads},
+      {"threads_requested", given.threads},
       {"compile",
        {{"seconds", compile_s},
         {"rows", table.rows()},

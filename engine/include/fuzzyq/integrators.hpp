@@ -9,15 +9,28 @@
 #include <boost/numeric/odeint/integrate/integrate_adaptive.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+#include <boost/numeric/odeint/util/odeint_error.hpp>
 #include <cassert>
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
+
+#include "fuzzyq/errors.hpp"
 
 namespace fuzzyq {
 
 // The largest state the span form of runge_kutta4 takes (its stages live on the stack).
 inline constexpr std::size_t kMaxIntegratorDim = 16;
+
+// Bounds on what a model may ask of the integrators, so that a setting cannot make one step run
+// for minutes: at most 100,000 Runge-Kutta 4 steps per sample time (an accuracy no problem of
+// this kind needs; an adaptive integrator is the tool for stiff dynamics), and Dormand-Prince
+// tolerances no finer than double precision can honour: a relative tolerance of at least 100
+// machine epsilons (MATLAB's ode45 raises a finer one to that), an absolute one of at least 1e-15.
+inline constexpr std::size_t kMaxRk4Substeps = 100000;
+inline constexpr double kMinRelTol = 100 * 2.220446049250313e-16;
+inline constexpr double kMinAbsTol = 1e-15;
 
 // Classical Runge-Kutta 4 over one sample time ts in `substeps` steps of h = ts / substeps:
 //   f1 = f(x), f2 = f(x + h/2 f1), f3 = f(x + h/2 f2), f4 = f(x + h f3),
@@ -61,19 +74,31 @@ void dormand_prince(const Rhs& rhs, std::array<double, N>& x, double ts, double 
 // The stepper works on exactly x.size() components. (Over a fixed array larger than the state,
 // the components past it would enter the error estimate uninitialised, or as 0 / abs_tol, and the
 // controller would shrink the step for nothing: 10^5 times the right-hand-side calls.)
+// When the controller cannot meet the tolerances (Odeint gives up after 500 rejected steps), a
+// NumericalFailure names the start and the tolerances.
 template <class Rhs>
 void dormand_prince(const Rhs& f, std::span<double> x, double ts, double rel_tol, double abs_tol) {
   namespace odeint = boost::numeric::odeint;
   using State = std::vector<double>;
   State y(x.begin(), x.end());
   auto stepper = odeint::make_controlled(abs_tol, rel_tol, odeint::runge_kutta_dopri5<State>());
-  odeint::integrate_adaptive(
-      stepper,
-      [&](const State& s, State& ds, double) {
-        ds.resize(s.size());
-        f(std::span<const double>(s), std::span<double>(ds));
-      },
-      y, 0.0, ts, ts);
+  try {
+    odeint::integrate_adaptive(
+        stepper,
+        [&](const State& s, State& ds, double) {
+          ds.resize(s.size());
+          f(std::span<const double>(s), std::span<double>(ds));
+        },
+        y, 0.0, ts, ts);
+  } catch (const odeint::odeint_error& e) {
+    std::string start;
+    for (double v : x) start += (start.empty() ? "" : ", ") + std::to_string(v);
+    throw NumericalFailure("Dormand-Prince could not integrate " + std::to_string(ts) +
+                           " s from [" + start + "] within rel_tol " + std::to_string(rel_tol) +
+                           " and abs_tol " + std::to_string(abs_tol) + ": " + e.what() +
+                           " (the dynamics may be stiff or blow up there; loosen the tolerances "
+                           "or shorten the sample time)");
+  }
   std::copy(y.begin(), y.end(), x.begin());
 }
 
