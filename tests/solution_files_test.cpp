@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-#include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <catch2/catch.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +9,7 @@
 #include "fuzzyq/npy.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
+#include "fuzzyq/problems/registry.hpp"
 #include "fuzzyq/solution_files.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
@@ -142,22 +143,39 @@ TEST_CASE("damaged or mismatched solutions are refused with a message", "[io][so
   };
   using fuzzyq::load_solution;
   CHECK_THROWS_WITH(load_solution(dir, p, "parallel"), Contains("holds no 'parallel' variant"));
-  rewrite("\"format_version\": 2", "\"format_version\": 1");
+  rewrite("\"format_version\": 3", "\"format_version\": 1");
   CHECK_THROWS_WITH(load_solution(dir, p), Contains("format_version 1 is not supported"));
-  rewrite("\"format_version\": 1", "\"formut_version\": 2");
+  rewrite("\"format_version\": 1", "\"formut_version\": 3");
   // Found by fuzz_solution: a missing format_version escaped as nlohmann's out_of_range.
   CHECK_THROWS_AS(load_solution(dir, p), fuzzyq::InputError);
   CHECK_THROWS_WITH(load_solution(dir, p), Contains("format_version is missing"));
-  rewrite("\"formut_version\": 2", "\"format_version\": 2");
-  rewrite("\"goal_reward\": 10.0", "\"goal_reward\": 11.0");
-  CHECK_THROWS_WITH(load_solution(dir, p), Contains("model parameter 'goal_reward' is 11.0 there"));
-  rewrite("\"goal_reward\": 11.0", "\"goal_reward\": 10.0");
+  rewrite("\"formut_version\": 3", "\"format_version\": 3");
+  CHECK_NOTHROW(load_solution(dir, p));
+  // No recorded value is believed: an edit of any field is refused by the checksum.
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"\"goal_reward\": 10.0", "\"goal_reward\": 11.0"},
+           {"\"gamma\": 0.98", "\"gamma\": 0.5"},
+           {"\"theta_file\": \"theta-serial.npy\"", "\"theta_file\": \"../theta-serial.npy\""},
+           {"\"content_fnv1a\": \"", "\"content_fnv1a\": \"0"}}) {
+    INFO(from);
+    rewrite(from, to);
+    CHECK_THROWS_WITH(load_solution(dir, p), Contains("does not match its checksum"));
+    CHECK_THROWS_AS(load_solution(dir, p), fuzzyq::InputError);
+    rewrite(to, from);
+    CHECK_NOTHROW(load_solution(dir, p));
+  }
+  // Another problem is refused by what identifies it, naming the field.
+  const auto heavier = fuzzyq::make_problem("navigation-uniform", {{"goal_reward", 11.0}});
+  CHECK_THROWS_WITH(load_solution(dir, heavier), Contains("model parameter 'goal_reward'"));
   CHECK_THROWS_WITH(load_solution(dir, fuzzyq::navigation_varying_problem()),
                     Contains("model name"));
+  // A theta file replaced by another of the right shape.
+  const std::string kept = bytes(dir / "theta-serial.npy");
+  fuzzyq::write_npy(dir / "theta-serial.npy", std::vector<double>(r.theta.size(), 1.0), r.states,
+                    r.actions);
+  CHECK_THROWS_WITH(load_solution(dir, p), Contains("does not match its checksum theta_fnv1a"));
+  std::ofstream(dir / "theta-serial.npy", std::ios::binary) << kept;
   CHECK_NOTHROW(load_solution(dir, p));
-  rewrite("\"theta_file\": \"theta-serial.npy\"", "\"theta_file\": \"../theta-serial.npy\"");
-  CHECK_THROWS_WITH(load_solution(dir, p), Contains("is not a file name inside the solution"));
-  rewrite("\"theta_file\": \"../theta-serial.npy\"", "\"theta_file\": \"theta-serial.npy\"");
   fs::resize_file(dir / "theta-serial.npy", 1000);
   CHECK_THROWS_WITH(load_solution(dir, p), Contains("bytes of data"));
   std::ofstream(dir / "results.json") << "{ not json";
@@ -186,28 +204,36 @@ linspace = 5
   const auto dir = fresh_dir("table-grid");
   fuzzyq::write_table(dir, p, model);
   CHECK_NOTHROW(fuzzyq::read_table(dir, p));
-  const auto edited = [&](const char* array, auto values, const std::string& what) {
-    INFO(array);
-    const auto file = dir / (std::string(array) + ".npy");
-    const auto original = fuzzyq::read_npy_vector<typename decltype(values)::value_type>(file);
-    fuzzyq::write_npy_vector<typename decltype(values)::value_type>(file, std::span(values));
-    CHECK_THROWS_WITH(fuzzyq::read_table(dir, p), Contains(what));
-    CHECK_THROWS_AS(fuzzyq::read_table(dir, p), fuzzyq::InputError);
-    fuzzyq::write_npy_vector<typename decltype(values)::value_type>(file, std::span(original));
+  const auto& good = std::get<fuzzyq::StencilTable>(model.table());
+  // A table whose arrays disagree with the grid, written with valid checksums (as another writer
+  // might): the derived checks refuse it.
+  const auto written = [&](std::vector<std::int64_t> strides, std::vector<std::int32_t> base,
+                           std::vector<std::int64_t> wrap_strides, const std::string& what) {
+    INFO(what);
+    const fuzzyq::StencilTable bad(p.partition.size(), p.actions.size(), std::move(strides),
+                                   std::move(base), good.frac(), good.reward(), good.terminal(),
+                                   std::move(wrap_strides), good.wrap());
+    const auto bad_dir = fresh_dir("table-grid-bad");
+    fuzzyq::write_table(bad_dir, p, fuzzyq::CompiledModel(bad, fuzzyq::grid_shape(p)));
+    CHECK_THROWS_WITH(fuzzyq::read_table(bad_dir, p), Contains(what));
+    CHECK_THROWS_AS(fuzzyq::read_table(bad_dir, p), fuzzyq::InputError);
   };
-  edited("strides", std::vector<std::int64_t>{0, 0}, "strides[0] is 0; the problem's grid has 5");
-  edited("wrap_strides", std::vector<std::int64_t>{-35, 0},
-         "wrap_strides[1] is 0; the problem's grid has -4");
+  written({0, 0}, good.base(), good.wrap_strides(), "strides[0] is 0; the problem's grid has 5");
+  written(good.strides(), good.base(), {-35, 0}, "wrap_strides[1] is 0; the problem's grid has -4");
   // A row off the seam whose lower corner moves to center 4 of 5 in the clamped dimension: every
   // corner is still a state, but the cell does not exist.
-  auto base = fuzzyq::read_npy_vector<std::int32_t>(dir / "base.npy");
-  const auto wrap = fuzzyq::read_npy_vector<std::uint8_t>(dir / "wrap.npy");
+  auto base = good.base();
   std::size_t r = 0;
-  while (r < wrap.size() && wrap[r] != 0) ++r;
+  while (r < good.wrap().size() && good.wrap()[r] != 0) ++r;
   REQUIRE(r < base.size());
   base[r] = 4;
-  edited("base", base, fmt::format("row {}: base state 4 has center 4 of 5 in dimension 1", r));
-  CHECK_NOTHROW(fuzzyq::read_table(dir, p));
+  written(good.strides(), base, good.wrap_strides(),
+          fmt::format("row {}: base state 4 has center 4 of 5 in dimension 1", r));
+  // An array file edited in place is refused by its checksum.
+  fuzzyq::write_npy_vector<std::int64_t>(
+      dir / "strides.npy", std::span<const std::int64_t>(std::vector<std::int64_t>{0, 0}));
+  CHECK_THROWS_WITH(fuzzyq::read_table(dir, p),
+                    Contains("array 'strides' does not match its checksum"));
 }
 
 TEST_CASE("a saved compiled table solves to the same bits", "[io][table]") {

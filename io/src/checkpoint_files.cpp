@@ -61,8 +61,12 @@ void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
           doc["variants"][name] = {{"iterations", e.start.iterations},
                                    {"deltas", e.start.deltas},
                                    {"threads", e.threads},
-                                   {"theta_file", e.start.theta.empty() ? "" : file}};
+                                   {"theta_file", e.start.theta.empty() ? "" : file},
+                                   {"theta_fnv1a", detail::theta_hash(e.start.theta)}};
         }
+        // The checksum of everything recorded: a delta or an iteration count edited by hand
+        // would make a resume stop early and report it converged.
+        doc["content_fnv1a"] = detail::content_hash(doc, "content_fnv1a");
         detail::write_json_file((tmp / "checkpoint.json").string(), doc);
       });
 }
@@ -90,6 +94,11 @@ std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
     }
     if (doc.at("hash") != fmt::format("{:016x}", checkpoint_hash(problem, options))) {
       throw bad("its hash differs from this problem's and options' (damaged?)");
+    }
+    if (doc.at("content_fnv1a") != detail::content_hash(doc, "content_fnv1a")) {
+      throw bad(
+          "its content does not match its checksum content_fnv1a: it was edited or "
+          "damaged, and none of its values is believed (start the solve again)");
     }
     std::vector<CheckpointEntry> entries;
     for (const auto& [name, v] : doc.at("variants").items()) {
@@ -119,6 +128,12 @@ std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
                                 m.rows, m.cols, problem.partition.size(), problem.actions.size()));
         }
         require_finite(m, dir / theta_file);
+        if (detail::theta_hash(m.data) != v.at("theta_fnv1a").get<std::string>()) {
+          throw bad(
+              fmt::format("{}: '{}' does not match its checksum theta_fnv1a: it was edited, "
+                          "damaged or swapped with another variant's",
+                          name, theta_file));
+        }
         e.start.theta = m.data;
       }
       entries.push_back(std::move(e));

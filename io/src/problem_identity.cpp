@@ -129,4 +129,24 @@ void write_json_file(const std::string& file, const nlohmann::json& doc) {
   write_file_atomically(file, [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
 }
 
+std::string fnv1a_hex(std::string_view bytes) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+std::string theta_hash(std::span<const double> theta) {
+  return fnv1a_hex(
+      std::string_view(reinterpret_cast<const char*>(theta.data()), theta.size_bytes()));
+}
+
+std::string content_hash(const nlohmann::json& doc, const std::string& key) {
+  nlohmann::json copy = doc;
+  copy.erase(key);
+  return fnv1a_hex(copy.dump());
+}
+
 }  // namespace fuzzyq::detail

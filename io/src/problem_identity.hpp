@@ -5,7 +5,9 @@
 // definition, the partition (centers and periods) and the actions, with the names and units that
 // readers need. Not the problem's own name, which is only a label.
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
+#include <string_view>
 
 #include "fuzzyq/problem.hpp"
 
@@ -22,6 +24,14 @@ void check_identity(const nlohmann::json& doc, const Problem& problem, const std
 
 // The JSON object's text `extra` merged into doc; std::invalid_argument when it is not an object.
 void merge_json(nlohmann::json& doc, std::string_view extra);
+
+// FNV-1a, 64 bits, as 16 hex digits: of `bytes`, of a theta's doubles (their bytes in memory, as a
+// .npy file holds them), and of a JSON document without its `key` field (nlohmann's dump is
+// canonical: keys sorted, numbers printed to round-trip, so a document read back hashes the same).
+// It detects damage and edits, not a forger who recomputes it.
+[[nodiscard]] std::string fnv1a_hex(std::string_view bytes);
+[[nodiscard]] std::string theta_hash(std::span<const double> theta);
+[[nodiscard]] std::string content_hash(const nlohmann::json& doc, const std::string& key);
 
 // Pretty-printed, written atomically.
 void write_json_file(const std::string& file, const nlohmann::json& doc);

@@ -143,14 +143,20 @@ void write_solution_files(const std::filesystem::path& dir, const Problem& probl
                       r.theta.size(), problem.partition.size(), problem.actions.size()));
     }
     const auto npy = dir / fmt::format("theta-{}.npy", name);
+    std::string hash;
     if (write_theta) {
-      write_theta(npy, r);
+      write_theta(npy, r);  // written whole (collectively, by the distributed solver): read back
+      hash = detail::theta_hash(read_npy(npy).data);
     } else {
       write_npy(npy, r.theta, r.states, r.actions);
+      hash = detail::theta_hash(r.theta);
     }
     doc["variants"][name] = result_json(r);
     doc["variants"][name]["theta_file"] = npy.filename().string();
+    doc["variants"][name]["theta_fnv1a"] = hash;
   }
+  // Last: the checksum of everything above, so that no recorded value is believed unchecked.
+  doc["content_fnv1a"] = detail::content_hash(doc, "content_fnv1a");
   detail::write_json_file((dir / "results.json").string(), doc);
 }
 
@@ -171,9 +177,20 @@ nlohmann::json read_results(const std::string& file) {
   }
   const nlohmann::json& v = doc.at("format_version");
   if (!v.is_number_integer() || v.get<int>() != kSolutionFormatVersion) {
-    throw InputError(
-        fmt::format("'{}': format_version {} is not supported (this fuzzyq reads version {})", file,
-                    v.dump(), kSolutionFormatVersion));
+    throw InputError(fmt::format(
+        "'{}': format_version {} is not supported (this fuzzyq reads version {}; a solution of "
+        "version 2, written before solutions carried a checksum, is solved again)",
+        file, v.dump(), kSolutionFormatVersion));
+  }
+  // Every recorded value (gamma, the options, the deltas, the problem file) is checked against
+  // the checksum before any is used.
+  const auto recorded = doc.find("content_fnv1a");
+  if (recorded == doc.end() || !recorded->is_string() ||
+      *recorded != detail::content_hash(doc, "content_fnv1a")) {
+    throw InputError(fmt::format(
+        "'{}': its content does not match its checksum content_fnv1a{}: the file was edited or "
+        "damaged, and none of its values is believed (solve again)",
+        file, recorded == doc.end() ? " (missing)" : ""));
   }
   return doc;
 }
@@ -232,6 +249,12 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
                                 (dir / theta_file).string(), m.rows, m.cols, r.states, r.actions));
         }
         require_finite(m, dir / theta_file);
+        if (detail::theta_hash(m.data) != v.at("theta_fnv1a").get<std::string>()) {
+          throw bad(
+              fmt::format("'{}' does not match its checksum theta_fnv1a: it was edited, "
+                          "damaged or swapped with another variant's",
+                          (dir / theta_file).string()));
+        }
         r.theta = m.data;
         s.chosen = s.results.size();
       }

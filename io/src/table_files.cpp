@@ -16,10 +16,17 @@ namespace fuzzyq {
 
 namespace {
 template <class T>
+std::string array_hash(const std::vector<T>& v) {
+  return detail::fnv1a_hex(
+      std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T)));
+}
+
+template <class T>
 void write_array(const std::filesystem::path& dir, const char* name, const std::vector<T>& v,
-                 nlohmann::json& files) {
+                 nlohmann::json& files, nlohmann::json& hashes) {
   write_npy_vector<T>(dir / fmt::format("{}.npy", name), v);
   files[name] = fmt::format("{}.npy", name);
+  hashes[name] = array_hash(v);
 }
 }  // namespace
 
@@ -45,27 +52,29 @@ void write_table_files(const std::filesystem::path& dir, const Problem& problem,
   doc["bytes"] = model.bytes();
   detail::merge_json(doc, extra_json);
   std::filesystem::create_directories(dir);
-  nlohmann::json files = nlohmann::json::object();
+  nlohmann::json files = nlohmann::json::object(), hashes = nlohmann::json::object();
   std::visit(
       [&](const auto& t) {
         using Table = std::decay_t<decltype(t)>;
         if constexpr (std::is_same_v<Table, StencilTable>) {
-          write_array(dir, "strides", t.strides(), files);
-          write_array(dir, "base", t.base(), files);
-          write_array(dir, "frac", t.frac(), files);
-          write_array(dir, "terminal", t.terminal(), files);
-          write_array(dir, "wrap_strides", t.wrap_strides(), files);
-          write_array(dir, "wrap", t.wrap(), files);
+          write_array(dir, "strides", t.strides(), files, hashes);
+          write_array(dir, "base", t.base(), files, hashes);
+          write_array(dir, "frac", t.frac(), files, hashes);
+          write_array(dir, "terminal", t.terminal(), files, hashes);
+          write_array(dir, "wrap_strides", t.wrap_strides(), files, hashes);
+          write_array(dir, "wrap", t.wrap(), files, hashes);
         } else {
-          write_array(dir, "row_ptr", t.row_ptr(), files);
-          write_array(dir, "col", t.col(), files);
-          write_array(dir, "weight", t.weight(), files);
-          write_array(dir, "terminal", t.terminal(), files);
+          write_array(dir, "row_ptr", t.row_ptr(), files, hashes);
+          write_array(dir, "col", t.col(), files, hashes);
+          write_array(dir, "weight", t.weight(), files, hashes);
+          write_array(dir, "terminal", t.terminal(), files, hashes);
         }
-        write_array(dir, "reward", t.reward(), files);
+        write_array(dir, "reward", t.reward(), files, hashes);
       },
       model.table());
   doc["files"] = files;
+  doc["fnv1a"] = hashes;  // of each array's data, checked when it is read back
+  doc["content_fnv1a"] = detail::content_hash(doc, "content_fnv1a");
   // table.json last: a directory without it is not a table.
   detail::write_json_file((dir / "table.json").string(), doc);
 }
@@ -87,8 +96,8 @@ void check_against_grid(const StencilTable& t, const ProductPartition& part) {
   for (std::size_t k = 0; k < d; ++k) {
     const auto want = static_cast<std::int64_t>(part.stride(k));
     if (t.strides()[k] != want) {
-      throw std::invalid_argument(fmt::format(
-          "strides[{}] is {}; the problem's grid has {}", k, t.strides()[k], want));
+      throw std::invalid_argument(
+          fmt::format("strides[{}] is {}; the problem's grid has {}", k, t.strides()[k], want));
     }
     periodic = periodic || part.dim(k).is_periodic();
   }
@@ -99,8 +108,8 @@ void check_against_grid(const StencilTable& t, const ProductPartition& part) {
   for (std::size_t k = 0; periodic && k < d; ++k) {
     const auto want = -static_cast<std::int64_t>(part.dim(k).size() - 1) * t.strides()[k];
     if (t.wrap_strides()[k] != want) {
-      throw std::invalid_argument(fmt::format(
-          "wrap_strides[{}] is {}; the problem's grid has {}", k, t.wrap_strides()[k], want));
+      throw std::invalid_argument(fmt::format("wrap_strides[{}] is {}; the problem's grid has {}",
+                                              k, t.wrap_strides()[k], want));
     }
   }
   const kernels::StencilView v = t.view();
@@ -137,8 +146,24 @@ CompiledModel read_table(const std::filesystem::path& dir, const Problem& proble
       !doc.contains("format_version") || doc.at("format_version") != kTableFormatVersion) {
     throw bad(fmt::format("not a '{}' of version {}", kTableFormat, kTableFormatVersion));
   }
+  if (!doc.contains("content_fnv1a") ||
+      doc.at("content_fnv1a") != detail::content_hash(doc, "content_fnv1a")) {
+    throw bad(
+        "its content does not match its checksum content_fnv1a: table.json was edited or "
+        "damaged, and none of its values is believed (compile again)");
+  }
   detail::check_identity(doc, problem, file);
   try {
+    // Each array, checked against the checksum table.json records for it.
+    const auto checked = [&](const char* name, auto v) {
+      if (array_hash(v) != doc.at("fnv1a").at(name).template get<std::string>()) {
+        throw bad(
+            fmt::format("array '{}' does not match its checksum: its file was edited, "
+                        "damaged or replaced",
+                        name));
+      }
+      return v;
+    };
     const auto path = [&](const char* name) {
       const std::string f = doc.at("files").at(name).get<std::string>();
       if (f.empty() || f.find('/') != std::string::npos || f == "." || f == "..") {
@@ -153,30 +178,34 @@ CompiledModel read_table(const std::filesystem::path& dir, const Problem& proble
     switch (layout) {
       case Layout::csr:
         return CompiledModel(
-            TransitionTable(states, actions, read_npy_vector<std::uint64_t>(path("row_ptr")),
-                            read_npy_vector<std::int32_t>(path("col")),
-                            read_npy_vector<double>(path("weight")),
-                            read_npy_vector<double>(path("reward")),
-                            read_npy_vector<std::uint8_t>(path("terminal"))),
+            TransitionTable(states, actions,
+                            checked("row_ptr", read_npy_vector<std::uint64_t>(path("row_ptr"))),
+                            checked("col", read_npy_vector<std::int32_t>(path("col"))),
+                            checked("weight", read_npy_vector<double>(path("weight"))),
+                            checked("reward", read_npy_vector<double>(path("reward"))),
+                            checked("terminal", read_npy_vector<std::uint8_t>(path("terminal")))),
             shape);
       case Layout::csr_float:
         return CompiledModel(
-            TransitionTableFloat(states, actions, read_npy_vector<std::uint64_t>(path("row_ptr")),
-                                 read_npy_vector<std::int32_t>(path("col")),
-                                 read_npy_vector<float>(path("weight")),
-                                 read_npy_vector<double>(path("reward")),
-                                 read_npy_vector<std::uint8_t>(path("terminal"))),
+            TransitionTableFloat(
+                states, actions,
+                checked("row_ptr", read_npy_vector<std::uint64_t>(path("row_ptr"))),
+                checked("col", read_npy_vector<std::int32_t>(path("col"))),
+                checked("weight", read_npy_vector<float>(path("weight"))),
+                checked("reward", read_npy_vector<double>(path("reward"))),
+                checked("terminal", read_npy_vector<std::uint8_t>(path("terminal")))),
             shape);
       case Layout::stencil:
         break;
     }
-    StencilTable table(states, actions, read_npy_vector<std::int64_t>(path("strides")),
-                       read_npy_vector<std::int32_t>(path("base")),
-                       read_npy_vector<double>(path("frac")),
-                       read_npy_vector<double>(path("reward")),
-                       read_npy_vector<std::uint8_t>(path("terminal")),
-                       read_npy_vector<std::int64_t>(path("wrap_strides")),
-                       read_npy_vector<std::uint8_t>(path("wrap")));
+    StencilTable table(states, actions,
+                       checked("strides", read_npy_vector<std::int64_t>(path("strides"))),
+                       checked("base", read_npy_vector<std::int32_t>(path("base"))),
+                       checked("frac", read_npy_vector<double>(path("frac"))),
+                       checked("reward", read_npy_vector<double>(path("reward"))),
+                       checked("terminal", read_npy_vector<std::uint8_t>(path("terminal"))),
+                       checked("wrap_strides", read_npy_vector<std::int64_t>(path("wrap_strides"))),
+                       checked("wrap", read_npy_vector<std::uint8_t>(path("wrap"))));
     check_against_grid(table, problem.partition);
     return CompiledModel(std::move(table), shape);
   } catch (const nlohmann::json::exception& e) {

@@ -212,7 +212,7 @@ PY
     ;;
   bad_solution)
     solve_small
-    sed -i 's/"format_version": 2/"format_version": 99/' solved/results.json
+    sed -i 's/"format_version": 3/"format_version": 99/' solved/results.json
     expect_error "format_version 99 is not supported" evaluate --solution solved --out out/e.json ;;
   bad_solution_mismatch)
     solve_small
@@ -221,7 +221,13 @@ import json
 d = json.load(open("solved/results.json")); d["centers"][0][1] = -2.5
 json.dump(d, open("solved/results.json", "w"))
 PY
-    expect_error "its 'centers' is \[\[-5.0,-2.5,.*but problem 'navigation-uniform' has \[\[-5.0,-2.0," \
+    # An edited value is never believed: the checksum over results.json refuses it, exit 3.
+    expect_status 3 "does not match its checksum content_fnv1a: the file was edited" \
+      simulate --solution solved --x0 1,1,0,0 --out out/t.csv
+    # Nor a theta file swapped with another variant's.
+    solve_small
+    cp solved/theta-parallel.npy solved/theta-serial.npy
+    expect_status 3 "theta-serial.npy' does not match its checksum theta_fnv1a" \
       simulate --solution solved --x0 1,1,0,0 --out out/t.csv ;;
   table_reuse)
     "$fuzzyq" --quiet solve --save-table --out first >/dev/null
@@ -327,7 +333,7 @@ t = np.load('solved/theta-serial.npy'); t[3, 4] = np.nan; np.save('nan.npy', t)"
     "$python" -c "
 import numpy as np
 w = np.load('table/weight.npy'); np.save('table/weight.npy', 2 * w)"
-    expect_status 3 "weights sum to 2" solve --table table --out out
+    expect_status 3 "array .weight. does not match its checksum" solve --table table --out out
     cp "$problems/../tests/data/walk.toml" walk.toml
     sed 's/^reward = .*/reward = "1e308"/; s/^max_abs_reward = 1/max_abs_reward = 1e308/' walk.toml \
       > huge.toml
@@ -370,6 +376,22 @@ PY
     expect_status 3 "centers" solve --grid 13,13,7,7 --variant parallel,serial --resume ck --out out
     expect_status 3 "holds no state of variant parallel-self" \
       solve --grid 13,13,5,5 --variant parallel-self --resume ck --out out
+    # A checkpoint's recorded values are checked, not believed: a delta edited down would make the
+    # resume stop at once and call it converged; swapped theta files would resume the wrong one.
+    cp -r ck ck-edited
+    "$python" - <<'PY'
+import json
+d = json.load(open("ck-edited/checkpoint.json"))
+d["variants"]["parallel"]["deltas"][-1] = 0.001
+json.dump(d, open("ck-edited/checkpoint.json", "w"))
+PY
+    expect_status 3 "does not match its checksum content_fnv1a" \
+      solve --grid 13,13,5,5 --variant parallel,serial --resume ck-edited --out out
+    cp -r ck ck-swapped
+    cp ck/theta-serial.npy ck-swapped/theta-parallel.npy
+    cp ck/theta-parallel.npy ck-swapped/theta-serial.npy
+    expect_status 3 "'theta-parallel.npy' does not match its checksum theta_fnv1a" \
+      solve --grid 13,13,5,5 --variant parallel,serial --resume ck-swapped --out out
     # SIGINT: stops after the sweep, keeps a checkpoint, exits 130 and says how to resume.
     "$fuzzyq" --quiet solve --grid 21,21,11,11 --variant parallel --threads 1 --out full21 >/dev/null
     "$fuzzyq" solve --grid 21,21,11,11 --variant parallel --threads 1 --checkpoint ck21 \
@@ -407,7 +429,8 @@ assert (np.load('full21/theta-parallel.npy') == np.load('resumed21/theta-paralle
 import json, os, sys
 def volatile(key):
     # The sweep plan follows the clock (which order was faster this time), theta never does.
-    return key in ("plan", "sweep_order") or any(
+    # The checksum covers those timings too.
+    return key in ("plan", "sweep_order", "content_fnv1a") or any(
         w in key for w in ("seconds", "memory", "time", "per_second", "rss"))
 def clean(doc):
     if isinstance(doc, dict):

@@ -15,7 +15,7 @@ namespace fuzzyq {
 // their deltas and its threads) and theta-<variant>.npy, replaced as a whole at each write
 // (replace_directory), so that a kill at any instant leaves the previous checkpoint or the new one.
 inline constexpr const char* kCheckpointFormat = "fuzzyq-checkpoint";
-inline constexpr int kCheckpointFormatVersion = 1;
+inline constexpr int kCheckpointFormatVersion = 2;
 
 struct CheckpointEntry {
   Variant variant = Variant::parallel;

@@ -19,7 +19,7 @@ namespace fuzzyq {
 // Any problem whose model reports the same is the same problem, whatever it is called; a built-in
 // model, a model from a problem file and a user's own C++ model are saved and loaded alike.
 inline constexpr const char* kSolutionFormat = "fuzzyq-solution";
-inline constexpr int kSolutionFormatVersion = 2;
+inline constexpr int kSolutionFormatVersion = 3;
 
 // Writes the solution as one artifact: theta-<variant>.npy for every result and results.json, in a
 // temporary directory that then replaces `dir` as a whole (replace_directory, atomic_file.hpp), so

@@ -10,7 +10,7 @@
 namespace fuzzyq {
 
 inline constexpr const char* kTableFormat = "fuzzyq-table";
-inline constexpr int kTableFormatVersion = 2;
+inline constexpr int kTableFormatVersion = 3;
 
 // A compiled model on disk (docs/FORMATS.md): dir/table.json (the problem's identity, as in a
 // solution, plus layout, rows, states, bytes) and one .npy file per array, so that changing gamma
