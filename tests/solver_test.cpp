@@ -4,7 +4,9 @@
 #include <random>
 
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
 #include "random_problem.hpp"
 
 using Catch::Matchers::Contains;
@@ -194,4 +196,22 @@ TEST_CASE("a solve stopped and resumed ends bitwise where the uninterrupted one 
   CHECK_THROWS_WITH(fuzzyq::solve(table, Variant::parallel, {}, {},
                                   fuzzyq::SolveStart{std::vector<double>(table.rows()), 3, {}}),
                     Contains("one delta per sweep done"));
+}
+
+TEST_CASE("a table whose sweep is above max_sweep_terms is refused before it runs",
+          "[solver][validation]") {
+  const auto p = fuzzyq::navigation_uniform_problem();
+  const auto model = fuzzyq::compile_model(p);  // 6,561 rows x 16 corners x 9 actions
+  fuzzyq::SolverOptions o;
+  o.max_sweep_terms = 6561.0 * 16 * 9 - 1;
+  CHECK_THROWS_AS(fuzzyq::solve(model, fuzzyq::Variant::parallel, o), fuzzyq::ResourceError);
+  CHECK_THROWS_WITH(fuzzyq::solve(model, fuzzyq::Variant::parallel, o),
+                    Catch::Matchers::Contains("(6561 rows x 16 corners x 9 actions)"));
+  o.max_sweep_terms = 6561.0 * 16 * 9;
+  CHECK(fuzzyq::solve(model, fuzzyq::Variant::parallel, o).iterations == 343);
+  o.max_sweep_terms = 0.0;  // no limit
+  CHECK(fuzzyq::solve(model, fuzzyq::Variant::parallel, o).iterations == 343);
+  o.max_sweep_terms = -1.0;
+  CHECK_THROWS_WITH(fuzzyq::solve(model, fuzzyq::Variant::parallel, o),
+                    Catch::Matchers::Contains("max_sweep_terms = -1 must be"));
 }

@@ -134,12 +134,24 @@ std::size_t view_terms(const View& view, std::size_t actions) {
   }
 }
 
+// The most entries (corners) a row of the table has.
+std::size_t table_corners(const StencilTable& t) { return std::size_t{1} << t.dims(); }
+template <class Table>
+std::size_t table_corners(const Table& t) {
+  std::size_t most = 0;
+  const auto& ptr = t.row_ptr();
+  for (std::size_t r = 0; r + 1 < ptr.size(); ++r)
+    most = std::max<std::size_t>(most, static_cast<std::size_t>(ptr[r + 1] - ptr[r]));
+  return most;
+}
+
 template <class Table>
 SolveResult solve_table(const Table& table, Variant variant, const SolverOptions& options,
                         const IterationObserver& observer, const GridShape* shape,
                         std::span<const double> theta0, int done = 0,
                         std::span<const double> done_deltas = {}) {
   validate(options);
+  check_sweep_terms(table.rows(), table_corners(table), table.actions(), options);
   if (done < 0 || static_cast<std::size_t>(done) != done_deltas.size()) {
     throw std::invalid_argument(
         fmt::format("a resumed solve needs one delta per sweep done: {} sweeps, {} deltas", done,

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fuzzyq/errors.hpp"
+
 namespace fuzzyq {
 
 std::string_view to_string(SerialOrder order) noexcept {
@@ -76,6 +78,23 @@ void validate(const SolverOptions& o) {
   if (!(o.bound >= 0.0) || !std::isfinite(o.bound)) {
     throw std::invalid_argument(
         fmt::format("bound = {} must be a finite number >= 0 (0: stop on delta)", o.bound));
+  }
+  if (!(o.max_sweep_terms >= 0.0) || !std::isfinite(o.max_sweep_terms)) {
+    throw std::invalid_argument(fmt::format(
+        "max_sweep_terms = {} must be a finite number >= 0 (0: no limit)", o.max_sweep_terms));
+  }
+}
+
+void check_sweep_terms(std::size_t rows, std::size_t corners, std::size_t actions,
+                       const SolverOptions& options) {
+  const double terms =
+      static_cast<double>(rows) * static_cast<double>(corners) * static_cast<double>(actions);
+  if (options.max_sweep_terms > 0.0 && terms > options.max_sweep_terms) {
+    throw ResourceError(fmt::format(
+        "one sweep is {:.3g} corner x action terms ({} rows x {} corners x {} actions), more than "
+        "the {:.3g} a solve may take per sweep (max_sweep_terms, --max-sweep-terms; 0: no "
+        "limit): at a few 10^9 terms a second that is {:.0f} s per sweep",
+        terms, rows, corners, actions, options.max_sweep_terms, terms / 3e9));
   }
 }
 

@@ -531,6 +531,17 @@ PY
     grep -q "more than the .* cores here: using" stderr.txt || fail "--threads 1024 was not capped"
     "$python" -c "import json, os; t = json.load(open('many/results.json'))['variants']['parallel']['threads']; assert t <= os.cpu_count(), t"
     expect_status 3 "not a regular file" solve --problem-file /dev/zero --out out
+    expect_status 2 "--warm-grid '81,9,3,3': 81 centers in dimension 0 are more than the problem's 9" \
+      solve --warm-grid 81,9,3,3 --out out
+    expect_status 2 "are one directory" solve --checkpoint out --out ./out/
+    # 200,000 actions: every sweep would take minutes; refused before the compile, exit 6.
+    "$python" -c "
+import re
+text = open('$problems/../tests/data/walk.toml').read()
+values = ', '.join(str(i) for i in range(200000))
+open('many-actions.toml', 'w').write(re.sub(r'values = \[[^]]*\]', 'values = [' + values + ']', text))"
+    expect_status 6 "one sweep is .* corner x action terms .*200000 actions" \
+      solve --problem-file many-actions.toml --out out
     ;;
   mat_output)
     # solution.mat as SciPy's loadmat reads it (as MATLAB and Octave would): theta in the toolbox's

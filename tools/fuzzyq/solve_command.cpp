@@ -66,6 +66,7 @@ struct SolveArgs {
   double checkpoint_every = 60.0;    // seconds between them
   std::filesystem::path resume;      // continue from this checkpoint
   std::string max_memory;            // empty: the memory available
+  std::optional<double> max_sweep_terms;
 };
 
 // Where a solve starts when not from theta_0 = 0, and what it cost to get there.
@@ -80,8 +81,18 @@ struct WarmStart {
 WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Variant variant,
                          const SolverOptions& options, CompileOptions compile_opts) {
   const auto start = std::chrono::steady_clock::now();
-  Problem coarse =
-      with_uniform_grid(problem, parse_counts(grid, "--warm-grid", problem.partition.dims(), 2));
+  const std::vector<std::size_t> counts =
+      parse_counts(grid, "--warm-grid", problem.partition.dims(), 2);
+  // A warm start is a coarser solve: one finer than the problem costs more than it saves.
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    if (counts[k] > problem.partition.dim(k).size()) {
+      throw UsageError(fmt::format(
+          "--warm-grid '{}': {} centers in dimension {} are more than the problem's {}: a warm "
+          "start solves a coarser grid first",
+          grid, counts[k], k, problem.partition.dim(k).size()));
+    }
+  }
+  Problem coarse = with_uniform_grid(problem, counts);
   compile_opts.on_progress = {};
   const CompiledModel table = compile_model(coarse, compile_opts);
   const SolveResult r = solve(table, variant, options);
@@ -171,6 +182,7 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
   if (args.max_iter) o.max_iter = *args.max_iter;
   o.threads = args.threads;
   if (args.bound) o.bound = *args.bound;
+  if (args.max_sweep_terms) o.max_sweep_terms = *args.max_sweep_terms;
   try {
     if (args.serial_order) o.serial_order = parse_serial_order(*args.serial_order);
     o.sweep_order = parse_sweep_order(args.sweep_order);
@@ -267,6 +279,18 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
 #endif
 
 void run_solve(const SolveArgs& given) {
+  if (!given.checkpoint.empty()) {
+    const auto same_place = [](const std::filesystem::path& p) {
+      std::filesystem::path c = std::filesystem::weakly_canonical(std::filesystem::absolute(p));
+      return c.has_filename() ? c : c.parent_path();  // "out/" is "out"
+    };
+    if (same_place(given.checkpoint) == same_place(given.out)) {
+      throw UsageError(fmt::format(
+          "--checkpoint '{}' and --out '{}' are one directory: the solution would replace the "
+          "checkpoint it resumes from; give two",
+          given.checkpoint.string(), given.out.string()));
+    }
+  }
   check_output_dir(given.out, "--out", "results.json");  // before minutes of work, not after
   if (!given.checkpoint.empty()) {
     check_output_dir(given.checkpoint, "--checkpoint", "checkpoint.json");
@@ -294,6 +318,9 @@ void run_solve(const SolveArgs& given) {
     spdlog::warn("{}; the solution will not record a problem file", e.what());
   }
 
+  // Before the compile: a table whose every sweep would take minutes is refused, not started.
+  check_sweep_terms(problem.partition.size() * problem.actions.size(),
+                    problem.partition.max_nonzeros(), problem.actions.size(), def.options);
 #ifdef FUZZYQ_WITH_MPI
   if (MpiSession::active()) {
     run_solve_distributed(args, def, variants, problem_file);
@@ -440,6 +467,10 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--max-memory", args->max_memory,
                   "Refuse a solve estimated to need more than this (8G, 512M; default: the "
                   "memory available)");
+  cmd->add_option("--max-sweep-terms", args->max_sweep_terms,
+                  "Refuse a table whose one sweep is more than this many corner x action terms "
+                  "(rows x corners x actions; default 1e11, tens of seconds per sweep; 0: no "
+                  "limit)");
   cmd->add_option("--checkpoint", args->checkpoint,
                   "Keep the solve's state in this directory every --checkpoint-every seconds, and "
                   "when SIGINT or SIGTERM stops it; --resume continues from it");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <cstddef>
 #include <string_view>
 
 namespace fuzzyq {
@@ -56,11 +57,22 @@ struct SolverOptions {
   // > 0: stop instead when the certified error, the a-posteriori bound gamma delta / (1 - gamma)
   // on ||theta - theta*||_inf, is at most this (delta is then not used). 0: off.
   double bound = 0.0;
-  // A solve's result records the order it used (rows, split9 or cells), never automatic, so that passing
-  // its options again replays its plan.
+  // A solve's result records the order it used (rows, split9 or cells), never automatic, so that
+  // passing its options again replays its plan.
   SweepOrder sweep_order = SweepOrder::automatic;
   PlanMode plan = PlanMode::automatic;
+  // Refuse (ResourceError, before anything is allocated) a table whose one sweep is more than
+  // this many corner x action terms (rows x corners per row x actions): 10^11 is tens of seconds
+  // per sweep on 2 cores, and hours for a solve; a problem of 100,000 actions is 10^12. 0: no
+  // limit. Not recorded with a solution: it changes no result.
+  double max_sweep_terms = 1e11;
 };
+
+// The corner x action terms of one sweep over a table of `rows` rows of `corners` entries each
+// (at most) and `actions` actions; ResourceError naming them, their product and the limit when it
+// is above options.max_sweep_terms.
+void check_sweep_terms(std::size_t rows, std::size_t corners, std::size_t actions,
+                       const SolverOptions& options);
 
 // Throws std::invalid_argument naming the option and its value when one is out of range.
 void validate(const SolverOptions& options);
