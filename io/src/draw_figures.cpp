@@ -5,10 +5,14 @@
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
+#include <string_view>
 #include <system_error>
 
 #include "fuzzyq/atomic_file.hpp"
@@ -79,6 +83,25 @@ int run(const std::vector<std::string>& args, std::string* captured = nullptr) {
 
 }  // namespace
 
+void check_formats(const std::string& formats) {
+  static constexpr std::array<std::string_view, 5> kKnown = {"png", "svg", "pdf", "eps", "ps"};
+  std::size_t start = 0;
+  bool any = false;
+  while (start <= formats.size()) {
+    const std::size_t comma = std::min(formats.find(',', start), formats.size());
+    const std::string_view f = std::string_view(formats).substr(start, comma - start);
+    if (std::find(kKnown.begin(), kKnown.end(), f) == kKnown.end()) {
+      throw std::invalid_argument(fmt::format(
+          "formats '{}': '{}' is not one of png, svg, pdf, eps, ps (matplotlib's vector and PNG "
+          "writers)",
+          formats, f));
+    }
+    any = true;
+    start = comma + 1;
+  }
+  if (!any) throw std::invalid_argument("formats is empty: give png, svg, pdf, eps or ps");
+}
+
 std::filesystem::path find_plot_script(const std::filesystem::path& given) {
   if (!given.empty()) {
     if (!std::filesystem::is_regular_file(given))
@@ -114,6 +137,7 @@ std::filesystem::path find_plot_script(const std::filesystem::path& given) {
 
 void draw_figures(const std::filesystem::path& out, const std::string& data,
                   const DrawOptions& options) {
+  check_formats(options.formats);
   const std::filesystem::path script = find_plot_script(options.script);
   // Before the directory is touched: an interpreter that is missing or lacks numpy or matplotlib
   // is named with what it lacks (plot.py --check prints it). Unless told, PATH's python3 (a venv's

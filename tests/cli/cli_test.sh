@@ -202,6 +202,8 @@ PY
     "$python" -c "import json; s = json.load(open('slice/plot-data.json'))['slice']; assert (s['x_axis'], s['y_axis'], s['at']) == (2, 3, [1, -1, 0, 0]), s"
     expect_status 2 "--axes: 'speed' is not a state component" plot --solution solved --axes 0,speed \
       --out out
+    expect_status 2 "--formats 'png,gif': 'gif' is not one of png, svg, pdf" plot --solution solved \
+      --formats png,gif --out out
     # An interpreter that is missing, or lacks numpy, is named with what it lacks; nothing drawn.
     expect_error "cannot run the Python interpreter 'no-such-python'" plot --solution solved \
       --python no-such-python --out out

@@ -44,6 +44,11 @@ std::size_t state_axis(const std::string& text, const Model& model) {
 }
 
 void run_plot(const PlotArgs& args) {
+  try {
+    check_formats(args.formats);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("--{}", e.what()));
+  }
   const std::filesystem::path out = args.out.empty() ? args.solution / "figures" : args.out;
   check_output_dir(out, "--out", "plot-data.json");  // before the work, not after
   PolicySourceArgs src;

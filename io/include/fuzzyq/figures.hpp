@@ -56,6 +56,10 @@ struct DrawOptions {
 // it looked when none exists.
 [[nodiscard]] std::filesystem::path find_plot_script(const std::filesystem::path& given = {});
 
+// A comma-separated list of png, svg, pdf, eps and ps; std::invalid_argument naming the first
+// other, before any drawing starts.
+void check_formats(const std::string& formats);
+
 // Writes `data` (figure_data's text) as out/plot-data.json and draws the figures beside it. The
 // directory is one artifact: drawn into a temporary sibling that replaces `out` only when the
 // script succeeded. IoError saying what is missing when the interpreter cannot be run or lacks
