@@ -56,6 +56,14 @@ if(FUZZYQ_BUILD_TOOLS)
   endforeach()
 endif()
 
+# The cases of issue 20's probe, each with its expected status under a time limit.
+if(FUZZYQ_BUILD_TOOLS)
+  add_test(NAME probe.cases
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/probe/probe.sh $<TARGET_FILE:fuzzyq_cli>
+                   ${DEBIAN_PYTHON} ${CMAKE_CURRENT_BINARY_DIR}/probe-work)
+  set_tests_properties(probe.cases PROPERTIES LABELS probe)
+endif()
+
 # Every fuzzyq command line the docs show parses, and every flag a synopsis names exists.
 if(FUZZYQ_BUILD_TOOLS)
   add_test(NAME docs.commands

@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# The probe of issue 20, replayed: inputs that once ran without bound, were believed, or crashed.
+#   probe.sh FUZZYQ PYTHON WORKDIR
+# Each case runs under a 30 s time limit (and, outside the sanitizer builds, a 2 GiB address-space
+# limit) and must exit with its expected status, naming the value, and leave no output behind.
+set -euo pipefail
+fuzzyq=$1 python=$2 work=$3
+problems=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../problems" && pwd)
+rm -rf "$work" && mkdir -p "$work" && cd "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+limit() {  # the address-space cap breaks ASan's and TSan's shadow memory: only without them
+  if [ -z "${ASAN_OPTIONS:-}${TSAN_OPTIONS:-}" ]; then ulimit -v 2097152; fi
+  timeout 30 "$@"
+}
+cases=0
+# expect STATUS REGEX ARGS...
+expect() {
+  local want=$1 regex=$2 status=0
+  shift 2
+  cases=$((cases + 1))
+  (limit "$fuzzyq" "$@") >/dev/null 2>stderr.txt || status=$?
+  [ "$status" -ne 124 ] || fail "case $cases ran past 30 s: $*"
+  [ "$status" -eq "$want" ] || fail "case $cases exits $status, not $want: $* ($(tail -1 stderr.txt))"
+  grep -Eq -- "$regex" stderr.txt || fail "case $cases: stderr does not match /$regex/: $(tail -1 stderr.txt)"
+  if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "case $cases left output behind: $(ls out)"; fi
+}
+
+# base.toml: a 2-state map model on 5 x 5 centers with 3 actions, and variations of one line.
+cat > base.toml <<'TOML'
+[model]
+kind = "map"
+sample_time = 1
+next = ["x", "v"]
+reward = "-(x*x + v*v)"
+max_abs_reward = 2
+[[state]]
+name = "x"
+bounds = [-1, 1]
+linspace = 5
+[[state]]
+name = "v"
+bounds = [-1, 1]
+linspace = 5
+[[action]]
+name = "u"
+values = [-1, 0, 1]
+TOML
+variant() {  # variant FILE SED-EXPRESSION
+  sed "$2" base.toml > "$1"
+}
+
+# Unbounded memory and time.
+expect 3 "not a regular file" solve --problem-file /dev/zero --out out
+expect 3 "not a regular file" solve --problem-file /dev/urandom --out out
+variant lin.toml 's/^linspace = 5$/linspace = 1000000000/'
+expect 3 "1000000000 centers are more than the 16777216" solve --problem-file lin.toml --out out
+"$python" -c "
+text = open('base.toml').read().replace('values = [-1, 0, 1]', 'values = [' + ', '.join(str(i) for i in range(100000)) + ']')
+open('actions.toml', 'w').write(text)"
+expect 6 "one sweep is 1e\+12 corner x action terms" solve --problem-file actions.toml --out out
+sed 's/^kind = "map"$/kind = "ode"/; s/^next = \["x", "v"\]$/derivatives = ["v", "u"]\nsubsteps = 1000000000/' \
+  base.toml > substeps.toml
+expect 3 "substeps: 1000000000 is above the 100000" solve --problem-file substeps.toml --out out
+sed 's/^kind = "map"$/kind = "ode"/; s/^next = \["x", "v"\]$/derivatives = ["v", "u"]\nintegrator = "dopri5"\nrel_tol = 1e-300\nabs_tol = 1e-300/' \
+  base.toml > tol.toml
+expect 3 "rel_tol: 1e-300 is below" solve --problem-file tol.toml --out out
+# More threads than cores: capped, with a warning, and the same answer.
+"$fuzzyq" -q solve --problem-file base.toml --variant parallel --threads 1024 --out many \
+  2>stderr.txt >/dev/null
+grep -q "using" stderr.txt || fail "--threads 1024 was not capped: $(cat stderr.txt)"
+
+# Values believed.
+"$fuzzyq" -q solve --problem-file base.toml --variant parallel,serial --save-table --out solved \
+  >/dev/null
+"$python" - <<'PY'
+import json, numpy as np
+np.save("solved/table/strides.npy", np.zeros(2, dtype=np.int64))
+d = json.load(open("solved/results.json")); d["variants"]["serial"]["options"]["gamma"] = 0.5
+json.dump(d, open("edited-results.json", "w"))
+PY
+expect 3 "array 'strides' does not match its checksum" solve --problem-file base.toml \
+  --table solved/table --out out
+cp edited-results.json solved/results.json
+expect 3 "does not match its checksum content_fnv1a" evaluate --solution solved --out out/e.json
+"$fuzzyq" -q solve --problem-file base.toml --variant parallel,serial --max-iter 5 \
+  --checkpoint ck --out capped >/dev/null 2>&1
+"$python" - <<'PY'
+import json
+d = json.load(open("ck/checkpoint.json")); d["variants"]["parallel"]["deltas"][-1] = 0.001
+json.dump(d, open("ck/checkpoint.json", "w"))
+PY
+expect 3 "does not match its checksum content_fnv1a" solve --problem-file base.toml \
+  --variant parallel,serial --resume ck --out out
+variant tiny.toml 's/^max_abs_reward = 2$/max_abs_reward = 1e-300/'
+expect 3 "declares max_abs_reward = 1e-300, but \|reward\| reaches 2" solve --problem-file tiny.toml --out out
+variant assign.toml 's/^next = \["x", "v"\]$/next = ["x = 1", "v"]/'
+expect 3 "assigns with '='" solve --problem-file assign.toml --out out
+variant comma.toml 's/^next = \["x", "v"\]$/next = ["x, v", "v"]/'
+expect 3 "gives 2 values, not one" solve --problem-file comma.toml --out out
+variant nan.toml 's/^reward = /terminal = "0\/0"\nreward = /'
+expect 3 "is NaN for every state" solve --problem-file nan.toml --out out
+expect 2 "lies outside the model's bounds" simulate --solution capped --x0=1e308,0 --out out/t.csv
+
+# Smaller ones.
+expect 2 "more than the problem's 5" solve --problem-file base.toml --warm-grid 41,41 --out out
+expect 2 "are one directory" solve --problem-file base.toml --checkpoint out --out out
+expect 2 "'gif' is not one of" plot --solution capped --formats gif --out out
+echo "PASS: $cases probe cases, each within 30 s and with its status"
