@@ -14,6 +14,8 @@ machine with the shipped command line, the CPU named:
 - the compile's rows per second at that size;
 - the floors of the same run: the FMA rate and the row skeleton (bench/limits_bench.cpp).
 
+FUZZYQ_CPU=avx2 (or baseline) measures that copy of the kernels on a machine with more.
+
 About 2 minutes on 2 cores. Prints a Markdown table; --out keeps every figure as JSON.
 """
 import argparse
@@ -75,6 +77,7 @@ def main():
             best[m["body"]] = min([best.get(m["body"], 1e9)] + list(m["seconds"]))
         r["sweep_ns_per_row"] = {k: 1e9 * s / rows for k, s in best.items()}
         r["sweep_chosen"] = p["body"]
+        r["cpu_target"] = p.get("cpu_target", "?")
         r["compile_rows_per_s"] = d["compile"]["rows_per_second"]
         scipy = os.path.join(work, "scipy.json")
         subprocess.run(["/usr/bin/python3", os.path.join(here, "scipy_baseline.py"), "--fuzzyq",
@@ -108,7 +111,8 @@ def main():
     s = r["sweep_ns_per_row"]
     fastest = min(s.values())
     print(f"CPU: {c['model']}, {c['cores']} cores, {c['vector']}"
-          f"{' and FMA' if c['fma'] else ''} (/proc/cpuinfo); `bench/headline.py`\n")
+          f"{' and FMA' if c['fma'] else ''} (/proc/cpuinfo); the kernels' {r['cpu_target']} copy; "
+          f"`bench/headline.py`\n")
     print("| measure | value |\n|---|---|")
     print(f"| the paper's experiment end to end (compile + parallel and serial side by side; "
           f"{r['paper_iterations'][0]} / {r['paper_iterations'][1]} iterations) | "

@@ -10,25 +10,38 @@
 #include <chrono>
 #include <vector>
 
+// This file is compiled once per CPU target of the kernels, into a namespace of its own, so that
+// the probes run the instructions the kernels run (machine_limits_dispatch.cpp picks the copy).
+#include "target.hpp"  // kernels/src, after every other include
+
 #include "stencil_split9.hpp"  // kernels/src: the body whose floor BM_row_floor measures
 
-namespace fuzzyq::bench {
+namespace fuzzyq::bench::FUZZYQ_KERNEL_TARGET {
 
 namespace {
 using v8d = double __attribute__((vector_size(64)));
 using Clock = std::chrono::steady_clock;
 
+// The FMA probe's registers: 8 lanes with AVX-512, else 4, so that its 12 accumulators and two
+// constants stay in registers (16 of 4 lanes with AVX2; 12 of 8 lanes would spill there).
+#if FUZZYQ_KERNEL_WIDE
+constexpr int kFmaLanes = 8;
+#else
+constexpr int kFmaLanes = 4;
+#endif
+using vfma = double __attribute__((vector_size(8 * kFmaLanes)));
+
 // 12 independent accumulators cover the FMA latency (4 cycles) times two FMA pipes with room.
 double fma_chains(long iterations, double seed) {
-  v8d acc[12];
-  for (int k = 0; k < 12; ++k) acc[k] = v8d{} + seed * (k + 1);
-  const v8d mul = v8d{} + 0.999999, add = v8d{} + 1e-9;
+  vfma acc[12];
+  for (int k = 0; k < 12; ++k) acc[k] = vfma{} + seed * (k + 1);
+  const vfma mul = vfma{} + 0.999999, add = vfma{} + 1e-9;
   for (long i = 0; i < iterations; ++i) {
     for (auto& a : acc) a = a * mul + add;  // fused: this file is built with -ffp-contract=fast
   }
   double sum = 0.0;
   for (const auto& a : acc) {
-    for (int l = 0; l < 8; ++l) sum += a[l];
+    for (int l = 0; l < kFmaLanes; ++l) sum += a[l];
   }
   return sum;
 }
@@ -57,9 +70,9 @@ double seconds_on_threads(int threads, const Work& work) {
 
 // The skeleton below reduces, loads and broadcasts with the split9 body's own helpers, so that it
 // stays the body's floor if they change.
-using kernels::detail::load8;
-using kernels::detail::splat8;
-using kernels::detail::transpose_reduce;
+using kernels::FUZZYQ_KERNEL_TARGET::detail::load8;
+using kernels::FUZZYQ_KERNEL_TARGET::detail::splat8;
+using kernels::FUZZYQ_KERNEL_TARGET::detail::transpose_reduce;
 
 // The data of the row-floor skeleton: rings small enough to stay in L1 (20 KB in all).
 struct FloorData {
@@ -191,7 +204,7 @@ double measure_peak_fma(int threads) {
   constexpr long kIterations = 20'000'000;
   const double seconds =
       seconds_on_threads(threads, [](int t) { return fma_chains(kIterations, 1.0 + t); });
-  return 12.0 * 8.0 * kIterations * threads / seconds;
+  return 12.0 * kFmaLanes * kIterations * threads / seconds;
 }
 
 double measure_triad_bandwidth(int threads, std::size_t bytes) {
@@ -214,4 +227,4 @@ double measure_triad_bandwidth(int threads, std::size_t bytes) {
   return 3.0 * static_cast<double>(bytes) / best;
 }
 
-}  // namespace fuzzyq::bench
+}  // namespace fuzzyq::bench::FUZZYQ_KERNEL_TARGET

@@ -3,7 +3,8 @@
 
 // Probes of this machine's limits, run in the same binary as the sweeps so that every sweep
 // figure can be read as a fraction of them:
-//  - peak FMA: independent chains of 8-lane fused multiply-adds in registers, per thread;
+//  - peak FMA: independent chains of fused multiply-adds in registers (8 lanes with AVX-512, 4
+//    with AVX2: the copy of the CPU target the kernels run), per thread;
 //  - STREAM-like triad a[i] = b[i] + s * c[i] over arrays far larger than the caches;
 //  - L1 loads: 8-lane loads from a buffer in L1;
 //  - the row floor: what the split9 Jacobi row costs when it does nothing but its corner work.

@@ -2,25 +2,64 @@
 # The hot loops over flat arrays. They know nothing of models or partitions; the engine reaches them
 # only through the declarations in include/fuzzyq/kernels/. reference/ holds the plain twins that the
 # tests use as the oracle.
-add_library(fuzzyq_kernels STATIC
+#
+# The sweeps and their twins are compiled once per CPU target into a namespace of their own
+# (src/target.hpp), and src/dispatch.cpp runs the best copy the CPU has (cpu_target.hpp): one
+# library is fast on every x86-64. A build for one CPU (FUZZYQ_NATIVE) or another compiler
+# than g++ or another architecture holds the baseline copy only.
+set(fuzzyq_kernel_target_sources
   src/block_gauss_seidel_sweep.cpp
   src/cell_sweep.cpp
-  src/cell_table.cpp
   src/jacobi_sweep.cpp
   src/gauss_seidel_sweep.cpp
-  src/greedy_actions.cpp
-  src/huge_pages.cpp
-  src/theta_layout.cpp
   reference/block_gauss_seidel_sweep_reference.cpp
   reference/jacobi_sweep_reference.cpp
-  reference/gauss_seidel_sweep_reference.cpp
-  reference/greedy_actions_reference.cpp)
-add_library(fuzzyq::kernels ALIAS fuzzyq_kernels)
-target_include_directories(fuzzyq_kernels PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  reference/gauss_seidel_sweep_reference.cpp)
 # simd9.hpp's vector FMAs: see the comment there. The reference twins keep contraction off.
 set_source_files_properties(src/cell_sweep.cpp src/jacobi_sweep.cpp src/gauss_seidel_sweep.cpp
                             src/block_gauss_seidel_sweep.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
+
+set(fuzzyq_kernel_targets baseline)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+   AND NOT FUZZYQ_NATIVE)
+  list(APPEND fuzzyq_kernel_targets avx2 avx512)
+endif()
+set(FUZZYQ_KERNEL_TARGETS ${fuzzyq_kernel_targets} PARENT_SCOPE)
+
+set(fuzzyq_kernel_objects)
+set(fuzzyq_kernel_have)
+foreach(target IN LISTS fuzzyq_kernel_targets)
+  set(id 0)  # target.hpp's FUZZYQ_KERNEL_TARGET_ID
+  if(target STREQUAL "avx2")
+    set(id 1)
+  elseif(target STREQUAL "avx512")
+    set(id 2)
+  endif()
+  add_library(fuzzyq_kernels_${target} OBJECT ${fuzzyq_kernel_target_sources})
+  target_compile_definitions(fuzzyq_kernels_${target} PRIVATE FUZZYQ_KERNEL_TARGET_ID=${id})
+  target_include_directories(fuzzyq_kernels_${target} PRIVATE
+                             ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(fuzzyq_kernels_${target} PRIVATE TBB::tbb fuzzyq_flags)
+  list(APPEND fuzzyq_kernel_objects $<TARGET_OBJECTS:fuzzyq_kernels_${target}>)
+  if(NOT target STREQUAL "baseline")
+    string(TOUPPER ${target} upper)
+    list(APPEND fuzzyq_kernel_have FUZZYQ_KERNELS_HAVE_${upper})
+  endif()
+endforeach()
+
+add_library(fuzzyq_kernels STATIC
+  src/dispatch.cpp
+  src/cell_table.cpp
+  src/greedy_actions.cpp
+  src/huge_pages.cpp
+  src/theta_layout.cpp
+  reference/greedy_actions_reference.cpp
+  ${fuzzyq_kernel_objects})
+add_library(fuzzyq::kernels ALIAS fuzzyq_kernels)
+target_include_directories(fuzzyq_kernels PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_source_files_properties(src/dispatch.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "${fuzzyq_kernel_have}")
 target_link_libraries(fuzzyq_kernels PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:fuzzyq_flags>)

@@ -38,6 +38,20 @@ target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2:
                                            nlohmann_json::nlohmann_json
                                            fuzzyq_flags)
 catch_discover_tests(fuzzyq_tests)
+# The whole suite once more on each CPU target's copy of the kernels (the entries above run the
+# best one this CPU has); a target the CPU lacks is skipped.
+foreach(target IN LISTS FUZZYQ_KERNEL_TARGETS)
+  add_test(NAME cpu.${target} COMMAND fuzzyq_tests)
+  set_tests_properties(cpu.${target} PROPERTIES ENVIRONMENT FUZZYQ_TEST_CPU_TARGET=${target}
+                       SKIP_RETURN_CODE 4 LABELS cpu)
+endforeach()
+# The copies' own instructions stay in their own namespaces (kernels/src/target.hpp).
+if(TARGET fuzzyq_kernels_avx2)
+  add_test(NAME kernels.target_symbols
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kernels/check_targets.sh
+                   $<TARGET_OBJECTS:fuzzyq_kernels_avx2> $<TARGET_OBJECTS:fuzzyq_kernels_avx512>
+           COMMAND_EXPAND_LISTS)
+endif()
 
 # The command line, end to end: exit codes, messages, and files that numpy and json parse.
 if(FUZZYQ_BUILD_TOOLS)

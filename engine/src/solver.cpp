@@ -223,6 +223,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   // The sweep plan (fuzzyq/sweep_plan.hpp). Only a Jacobi variant over a stencil table has
   // bodies to choose from; all give the same bits, so the choice is free to follow the clock.
   SweepPlan& plan = result.plan;
+  plan.cpu_target = kernels_cpu_target();
   const bool choice = kStencil && jacobi;
   int body = detail::kRows;
   std::optional<detail::PlanTrials> trials;

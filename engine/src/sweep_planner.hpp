@@ -26,11 +26,12 @@ inline constexpr int kBodies = 3;
   return body == kCells ? "cells" : body == kSplit9 ? "split9" : "rows";
 }
 
-// The estimate: cells where a row has at least 16 corner x action terms, and only when the cell
-// sweep has real 8-lane vectors (AVX-512); else split9 where the table allows it; else rows.
-// Below 16 terms a group's fixed work is spread over too little arithmetic; without AVX-512 the
-// emulated lanes and scalar scatters made the cell order 1.8 to 8 times slower than the row order
-// on an AMD Zen 3 (docs/DESIGN.md, the sweep plan).
+// The estimate: with 8-lane vectors (the kernels' AVX-512 copy), cells where a row has at least
+// 16 corner x action terms, else split9 where the table allows it; without them (the avx2 and
+// baseline copies), rows. Below 16 terms a group's fixed work is spread over too little
+// arithmetic; without AVX-512 the emulated lanes and scalar scatters made the cell order 1.8 to 8
+// times slower than the row order on an AMD Zen 3, and the avx2 copy on the Zen 5 ran the 41
+// grid's rows at 19 ns, split9 at 31 and cells at 43 (docs/DESIGN.md, the sweep plan).
 // The cell order's table costs about 10 sweeps of the row order to build (below), and the cell
 // sweep has measured at most about 2x the row order's speed: it cannot pay for itself in fewer
 // than about 20 sweeps, so a solve capped below that never estimates it.
@@ -38,7 +39,8 @@ inline constexpr int kCellsFromMaxIter = 20;
 
 [[nodiscard]] inline int estimated_body(std::size_t terms, bool wide_cells, bool split9_fits,
                                         int max_iter = kCellsFromMaxIter) noexcept {
-  if (wide_cells && terms >= 16 && max_iter >= kCellsFromMaxIter) return kCells;
+  if (!wide_cells) return kRows;
+  if (terms >= 16 && max_iter >= kCellsFromMaxIter) return kCells;
   return split9_fits ? kSplit9 : kRows;
 }
 

@@ -30,15 +30,13 @@ nlohmann::json plan_json(const SweepPlan& p) {
   nlohmann::json measured = nlohmann::json::array();
   for (const PlanTiming& t : p.measured)
     measured.push_back({{"body", t.body}, {"seconds", t.seconds}});
-  return {{"body", p.body},
-          {"layout", p.layout},
-          {"decided_by", p.decided_by},
-          {"why", p.why},
-          {"measured", measured}};
+  return {{"cpu_target", p.cpu_target}, {"body", p.body}, {"layout", p.layout},
+          {"decided_by", p.decided_by}, {"why", p.why},   {"measured", measured}};
 }
 
 SweepPlan plan_from_json(const nlohmann::json& v) {
   SweepPlan p;
+  p.cpu_target = v.value("cpu_target", std::string());  // absent before the kernels dispatched
   p.body = v.at("body").get<std::string>();
   p.layout = v.at("layout").get<std::string>();
   p.decided_by = v.at("decided_by").get<std::string>();

@@ -1,14 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Block Gauss-Seidel as its definition says: the blocks one after another, each copied from the
 // previous iterate and then swept in place, reading the other blocks from the previous iterate.
-#include <algorithm>
-#include <cmath>
-#include <vector>
+#include "../src/target.hpp"  // first: what the kernels include, then this copy's CPU target
 
-#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "../src/entry_points.hpp"
 #include "row_value_reference.hpp"
 
-namespace fuzzyq::kernels {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET {
 
 namespace {
 template <class Table>
@@ -51,4 +49,4 @@ double block_gauss_seidel_sweep_reference(const StencilView& t, std::size_t acti
   return block_gauss_seidel(t, actions, gamma, theta, next, blocks, rule);
 }
 
-}  // namespace fuzzyq::kernels
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Algorithm 2's loop as written: each entry is overwritten as soon as it is computed, in the
 // given order of states and actions.
-#include <cmath>
+#include "../src/target.hpp"  // first: what the kernels include, then this copy's CPU target
 
-#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "../src/entry_points.hpp"
 #include "row_value_reference.hpp"
 
-namespace fuzzyq::kernels {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET {
 
 namespace {
 template <class Table>
@@ -44,4 +44,4 @@ double gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, d
   return gauss_seidel(t, actions, gamma, theta, order, rule);
 }
 
-}  // namespace fuzzyq::kernels
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

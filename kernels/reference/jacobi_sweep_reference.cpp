@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The obvious loop of Algorithm 1: no blocking, no threads, no shared row body. This is the oracle
 // the fast kernels are compared with, so it stays as plain as the paper's formula.
-#include <cmath>
+#include "../src/target.hpp"  // first: what the kernels include, then this copy's CPU target
 
-#include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "../src/entry_points.hpp"
 #include "row_value_reference.hpp"
 
-namespace fuzzyq::kernels {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET {
 
 namespace {
 template <class Table>
@@ -34,4 +34,4 @@ double jacobi_sweep_reference(const StencilView& t, std::size_t actions, double 
   return jacobi(t, actions, gamma, theta, next, rule);
 }
 
-}  // namespace fuzzyq::kernels
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

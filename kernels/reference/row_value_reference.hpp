@@ -16,7 +16,7 @@
 #include "fuzzyq/kernels/row_rule.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
 
-namespace fuzzyq::kernels::reference {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::reference {
 
 using detail::madd;
 
@@ -80,4 +80,4 @@ inline double row_value(const StencilView& table, std::size_t actions, double ga
   return row_value_from(index, weight, table.reward[r], actions, gamma, theta, r, rule);
 }
 
-}  // namespace fuzzyq::kernels::reference
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::reference

@@ -1,13 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include <stdexcept>
-#include <string>
-#include <type_traits>
+#include "target.hpp"  // first: what the kernels include, then this copy's CPU target
 
-#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "entry_points.hpp"
 #include "stencil_split9.hpp"
 #include "sweep_drivers.hpp"
 
-namespace fuzzyq::kernels {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET {
 
 namespace {
 // The number of states, after checking that `blocks` can split them.
@@ -59,4 +57,4 @@ double block_gauss_seidel_sweep(const StencilView& t, std::size_t actions, doubl
       });
 }
 
-}  // namespace fuzzyq::kernels
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

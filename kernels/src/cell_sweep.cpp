@@ -11,20 +11,13 @@
 //  - the rule's value, the change against the old theta, and one scattered store per row.
 // Compiled with -ffp-contract=fast so that `w * x + acc` on vectors fuses exactly where madd()
 // does on scalars (simd9.hpp): every lane rounds as the reference row does.
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
-#include <algorithm>
-#include <limits>
-#include <stdexcept>
+#include "target.hpp"  // first: what the kernels include, then this copy's CPU target
 
-#include "fuzzyq/kernels/cell_table.hpp"
+#include "entry_points.hpp"
 #include "row_backup.hpp"
 #include "simd9.hpp"
 
-namespace fuzzyq::kernels {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET {
 
 namespace {
 
@@ -157,7 +150,7 @@ class CellBody {
 
   // next[row[l]] = value[l] for the lanes in use.
   static void store_lanes(double* next, v8l row, v8d value, v8l used, std::size_t n) noexcept {
-#if defined(__AVX512F__)
+#if FUZZYQ_KERNEL_WIDE
     (void)n;
     const __mmask8 mask =
         _mm512_cmpneq_epi64_mask(reinterpret_cast<__m512i>(used), _mm512_setzero_si512());
@@ -337,11 +330,11 @@ double jacobi_sweep(const CellTable& t, double gamma, std::span<const double> th
 }
 
 bool cell_sweep_is_wide() noexcept {
-#if defined(__AVX512F__)
+#if FUZZYQ_KERNEL_WIDE
   return true;
 #else
   return false;
 #endif
 }
 
-}  // namespace fuzzyq::kernels
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

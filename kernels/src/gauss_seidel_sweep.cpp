@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "target.hpp"  // first: what the kernels include, then this copy's CPU target
 
-#include <type_traits>
-
+#include "entry_points.hpp"
 #include "stencil_split9.hpp"
 #include "sweep_drivers.hpp"
 
-namespace fuzzyq::kernels {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET {
 
 namespace {
 template <class Table>
@@ -43,4 +42,4 @@ double gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamm
   });
 }
 
-}  // namespace fuzzyq::kernels
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "target.hpp"  // first: what the kernels include, then this copy's CPU target
 
-#include <type_traits>
-
+#include "entry_points.hpp"
 #include "stencil_split9.hpp"
 #include "sweep_drivers.hpp"
 
-namespace fuzzyq::kernels {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET {
 
 namespace {
 template <class Table>
@@ -22,16 +21,6 @@ double jacobi_any(const Table& t, std::size_t actions, double gamma, std::span<c
   }
 }
 }  // namespace
-
-double jacobi_sweep(const CsrView& t, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> next, RowRule rule) {
-  return jacobi_any(t, actions, gamma, theta, next, rule, {0, t.rows()});
-}
-
-double jacobi_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> next, RowRule rule) {
-  return jacobi_any(t, actions, gamma, theta, next, rule, {0, t.rows()});
-}
 
 double jacobi_sweep(const CsrView& t, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> next, RowRange rows,
@@ -57,4 +46,4 @@ double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
   });
 }
 
-}  // namespace fuzzyq::kernels
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

@@ -2,18 +2,17 @@
 #pragma once
 
 // a * b + c, fused where the target has FMA. The fast kernels and their reference twins both call
-// this, so they round identically in either build: with -march=native on an FMA machine both fuse,
-// without it neither does (and std::fma is not called, which would be a slow libm routine there).
-#include <cmath>
+// this, so they round identically in every copy: the avx2 and avx512 copies both fuse, the
+// baseline's does not unless its flags have FMA (and no libm fma is called, which would be a slow
+// software routine there). target.hpp defines FUZZYQ_KERNEL_FMA.
+#include "target.hpp"
 
-namespace fuzzyq::kernels::detail {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 
-#if defined(__FMA__)
-inline constexpr bool kFusedMultiplyAdd = true;
-inline double madd(double a, double b, double c) noexcept { return std::fma(a, b, c); }
+#if FUZZYQ_KERNEL_FMA
+inline double madd(double a, double b, double c) noexcept { return __builtin_fma(a, b, c); }
 #else
-inline constexpr bool kFusedMultiplyAdd = false;
 inline double madd(double a, double b, double c) noexcept { return a * b + c; }
 #endif
 
-}  // namespace fuzzyq::kernels::detail
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail

@@ -25,7 +25,7 @@
 #include "self_row.hpp"
 #include "simd9.hpp"
 
-namespace fuzzyq::kernels::detail {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 
 // Scratch for the per-action sums of one row; on the stack for the usual small action sets.
 class ActionScratch {
@@ -331,4 +331,4 @@ inline decltype(auto) with_stencil_row(const StencilView& t, std::size_t actions
   });
 }
 
-}  // namespace fuzzyq::kernels::detail
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail

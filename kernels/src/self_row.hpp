@@ -6,7 +6,7 @@
 // w), rho + gamma c), or the first branch alone when the row has no other action.
 #include "madd.hpp"
 
-namespace fuzzyq::kernels::detail {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 
 inline double self_row_value(double rho, double gamma, double q_own, double w, double theta_own,
                              double c_other, bool has_other) noexcept {
@@ -17,4 +17,4 @@ inline double self_row_value(double rho, double gamma, double q_own, double w, d
   return own > other ? own : other;
 }
 
-}  // namespace fuzzyq::kernels::detail
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail

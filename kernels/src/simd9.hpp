@@ -13,7 +13,7 @@
 
 #include "madd.hpp"
 
-namespace fuzzyq::kernels::detail {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 
 using v8d = double __attribute__((vector_size(64)));
 using v4d = double __attribute__((vector_size(32)));
@@ -76,4 +76,4 @@ struct Acc9 {
   }
 };
 
-}  // namespace fuzzyq::kernels::detail
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail

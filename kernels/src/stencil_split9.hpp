@@ -40,7 +40,7 @@
 #include "self_row.hpp"
 #include "simd9.hpp"
 
-namespace fuzzyq::kernels::detail {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 
 // r[j] = op over the lanes of x[bitrev(j)]: a transposed reduction of 8 vectors. Pass the rows in
 // bit-reversed order (0, 4, 2, 6, 1, 5, 3, 7) to get lane j = row j.
@@ -350,4 +350,4 @@ inline double with_split9(const StencilView& t, std::size_t actions, double gamm
   });
 }
 
-}  // namespace fuzzyq::kernels::detail
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail

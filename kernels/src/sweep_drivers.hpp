@@ -18,7 +18,7 @@
 #include "row_backup.hpp"
 #include "stencil_split9.hpp"
 
-namespace fuzzyq::kernels::detail {
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 
 template <class Row>
 double jacobi_rows(std::size_t begin, std::size_t end, std::size_t actions,
@@ -165,4 +165,4 @@ double block_gauss_seidel_states9(std::size_t states, std::size_t blocks,
   return *std::max_element(change.begin(), change.end());
 }
 
-}  // namespace fuzzyq::kernels::detail
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail

@@ -3,6 +3,7 @@
 // parses, sets up logging and turns exceptions into one clear line and an exit status
 // (cli_parse.hpp: 2 bad usage, 3 invalid input, 4 numerical failure, 5 I/O, 1 anything else).
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <exception>
@@ -11,6 +12,7 @@
 #include "cli_parse.hpp"
 #include "compile_command.hpp"
 #include "evaluate_command.hpp"
+#include "fuzzyq/sweep_plan.hpp"
 #include "fuzzyq/version.hpp"
 #include "logging.hpp"
 #include "plot_command.hpp"
@@ -46,6 +48,8 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] {
     if (parse_only) throw CLI::Success();
     fuzzyq::cli::configure_logging(verbose, quiet);
+    // A bad FUZZYQ_CPU stops the command here, before any work, not at its first sweep.
+    spdlog::debug("kernels: the {} copy", fuzzyq::kernels_cpu_target());
   });
   fuzzyq::cli::add_solve_command(app);
   fuzzyq::cli::add_compile_command(app);

@@ -29,6 +29,9 @@ struct PlanTiming {
 };
 
 struct SweepPlan {
+  // The CPU target whose copy of the kernels ran the sweeps (fuzzyq/kernels/cpu_target.hpp):
+  // "avx512", "avx2" or "baseline".
+  std::string cpu_target;
   std::string body;    // the body that ran the sweeps: "rows", "split9", "cells", "gauss-seidel"...
   std::string layout;  // theta's layout during the sweeps: "row-major" or "split9"
   // How the body was chosen: "only" (one candidate), "option" (SolverOptions::sweep_order),
@@ -37,5 +40,10 @@ struct SweepPlan {
   std::string why;
   std::vector<PlanTiming> measured;  // when decided_by is "measure": every candidate timed
 };
+
+// The name of the CPU target the kernels run on this machine: the best one the library holds and
+// the CPU has, capped by the environment variable FUZZYQ_CPU. InputError when FUZZYQ_CPU names
+// no target.
+[[nodiscard]] std::string kernels_cpu_target();
 
 }  // namespace fuzzyq

@@ -1,0 +1,272 @@
+// SPDX-License-Identifier: MIT
+// The public kernels: each forwards to the copy of the active CPU target (target.hpp). One switch
+// per call, over a value read once: nothing next to a sweep.
+#include <atomic>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "fuzzyq/kernels/cell_table.hpp"
+#include "fuzzyq/kernels/cpu_target.hpp"
+#include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "fuzzyq/kernels/jacobi_sweep.hpp"
+
+#define FUZZYQ_KERNEL_TARGET baseline
+#include "entry_points.hpp"
+#undef FUZZYQ_KERNEL_TARGET
+#if defined(FUZZYQ_KERNELS_HAVE_AVX2)
+#define FUZZYQ_KERNEL_TARGET avx2
+#include "entry_points.hpp"
+#undef FUZZYQ_KERNEL_TARGET
+#define FUZZYQ_IF_AVX2(x) x
+#else
+#define FUZZYQ_IF_AVX2(x)
+#endif
+#if defined(FUZZYQ_KERNELS_HAVE_AVX512)
+#define FUZZYQ_KERNEL_TARGET avx512
+#include "entry_points.hpp"
+#undef FUZZYQ_KERNEL_TARGET
+#define FUZZYQ_IF_AVX512(x) x
+#else
+#define FUZZYQ_IF_AVX512(x)
+#endif
+
+namespace fuzzyq::kernels {
+
+namespace {
+
+bool compiled(CpuTarget target) noexcept {
+  switch (target) {
+    case CpuTarget::baseline:
+      return true;
+    case CpuTarget::avx2:
+      FUZZYQ_IF_AVX2(return true;)
+      break;
+    case CpuTarget::avx512:
+      FUZZYQ_IF_AVX512(return true;)
+      break;
+  }
+  return false;
+}
+
+bool cpu_runs(CpuTarget target) noexcept {
+#if defined(__x86_64__) && defined(__GNUC__)
+  // libgcc's checks include the operating system's support of the wider registers (XGETBV).
+  __builtin_cpu_init();
+  switch (target) {
+    case CpuTarget::baseline:
+      return true;
+    case CpuTarget::avx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case CpuTarget::avx512:
+      return cpu_runs(CpuTarget::avx2) && __builtin_cpu_supports("avx512f") &&
+             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+             __builtin_cpu_supports("avx512bw");
+  }
+  return false;
+#else
+  return target == CpuTarget::baseline;
+#endif
+}
+
+bool runnable(CpuTarget target) noexcept { return compiled(target) && cpu_runs(target); }
+
+constexpr CpuTarget kAll[] = {CpuTarget::baseline, CpuTarget::avx2, CpuTarget::avx512};
+
+// The best runnable target at or below FUZZYQ_CPU's cap.
+CpuTarget default_target() {
+  CpuTarget cap = CpuTarget::avx512;
+  if (const char* text = std::getenv("FUZZYQ_CPU"); text != nullptr && *text != '\0') {
+    const auto parsed = parse_cpu_target(text);
+    if (!parsed) {
+      throw std::invalid_argument(std::string("FUZZYQ_CPU=") + text +
+                                  " is not a CPU target: baseline, avx2 or avx512");
+    }
+    cap = *parsed;
+  }
+  CpuTarget best = CpuTarget::baseline;
+  for (const CpuTarget t : kAll) {
+    if (static_cast<int>(t) <= static_cast<int>(cap) && runnable(t)) best = t;
+  }
+  return best;
+}
+
+// -1 until the first kernel call resolves it.
+std::atomic<int> g_active{-1};
+
+CpuTarget active() {
+  const int known = g_active.load(std::memory_order_relaxed);
+  if (known >= 0) return static_cast<CpuTarget>(known);
+  const CpuTarget target = default_target();
+  int expected = -1;
+  g_active.compare_exchange_strong(expected, static_cast<int>(target));
+  return static_cast<CpuTarget>(g_active.load(std::memory_order_relaxed));
+}
+
+}  // namespace
+
+#define FUZZYQ_DISPATCH(call)                                       \
+  switch (active()) {                                               \
+    FUZZYQ_IF_AVX512(case CpuTarget::avx512 : return avx512::call;) \
+    FUZZYQ_IF_AVX2(case CpuTarget::avx2 : return avx2::call;)       \
+    default:                                                        \
+      return baseline::call;                                        \
+  }
+
+std::string_view cpu_target_name(CpuTarget target) noexcept {
+  switch (target) {
+    case CpuTarget::baseline:
+      return "baseline";
+    case CpuTarget::avx2:
+      return "avx2";
+    case CpuTarget::avx512:
+      return "avx512";
+  }
+  return "baseline";
+}
+
+std::optional<CpuTarget> parse_cpu_target(std::string_view text) noexcept {
+  for (const CpuTarget t : kAll) {
+    if (text == cpu_target_name(t)) return t;
+  }
+  return std::nullopt;
+}
+
+std::vector<CpuTarget> compiled_cpu_targets() {
+  std::vector<CpuTarget> out;
+  for (const CpuTarget t : kAll) {
+    if (compiled(t)) out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<CpuTarget> runnable_cpu_targets() {
+  std::vector<CpuTarget> out;
+  for (const CpuTarget t : kAll) {
+    if (runnable(t)) out.push_back(t);
+  }
+  return out;
+}
+
+CpuTarget active_cpu_target() { return active(); }
+
+CpuTarget set_active_cpu_target(CpuTarget target) {
+  if (!runnable(target)) {
+    throw std::invalid_argument(
+        std::string("CPU target ") + std::string(cpu_target_name(target)) + " is not " +
+        (compiled(target) ? "supported by this CPU" : "compiled into this build"));
+  }
+  const CpuTarget before = active();
+  g_active.store(static_cast<int>(target), std::memory_order_relaxed);
+  return before;
+}
+
+bool cell_sweep_is_wide() noexcept {
+  try {
+    FUZZYQ_DISPATCH(cell_sweep_is_wide())
+  } catch (const std::invalid_argument&) {
+    return false;  // a bad FUZZYQ_CPU: the first sweep reports it
+  }
+}
+
+double jacobi_sweep(const CsrView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, RowRange{0, t.rows()}, rule))
+}
+double jacobi_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, RowRange{0, t.rows()}, rule))
+}
+double jacobi_sweep(const CsrView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, RowRange rows,
+                    RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, rows, rule))
+}
+double jacobi_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, RowRange rows,
+                    RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, rows, rule))
+}
+double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, ThetaLayout layout,
+                    RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, layout, rule))
+}
+double jacobi_sweep(const CellTable& t, double gamma, std::span<const double> theta,
+                    std::span<double> next, RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep(t, gamma, theta, next, rule))
+}
+double jacobi_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> next, RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep_reference(t, actions, gamma, theta, next, rule))
+}
+double jacobi_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> next, RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep_reference(t, actions, gamma, theta, next, rule))
+}
+double jacobi_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> next, RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep_reference(t, actions, gamma, theta, next, rule))
+}
+
+double gauss_seidel_sweep(const CsrView& t, std::size_t actions, double gamma,
+                          std::span<double> theta, const VisitOrder& order, RowRule rule) {
+  FUZZYQ_DISPATCH(gauss_seidel_sweep(t, actions, gamma, theta, order, rule))
+}
+double gauss_seidel_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
+                          std::span<double> theta, const VisitOrder& order, RowRule rule) {
+  FUZZYQ_DISPATCH(gauss_seidel_sweep(t, actions, gamma, theta, order, rule))
+}
+double gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamma,
+                          std::span<double> theta, ThetaLayout layout, const VisitOrder& order,
+                          RowRule rule) {
+  FUZZYQ_DISPATCH(gauss_seidel_sweep(t, actions, gamma, theta, layout, order, rule))
+}
+double gauss_seidel_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
+                                    std::span<double> theta, const VisitOrder& order,
+                                    RowRule rule) {
+  FUZZYQ_DISPATCH(gauss_seidel_sweep_reference(t, actions, gamma, theta, order, rule))
+}
+double gauss_seidel_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
+                                    std::span<double> theta, const VisitOrder& order,
+                                    RowRule rule) {
+  FUZZYQ_DISPATCH(gauss_seidel_sweep_reference(t, actions, gamma, theta, order, rule))
+}
+double gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
+                                    std::span<double> theta, const VisitOrder& order,
+                                    RowRule rule) {
+  FUZZYQ_DISPATCH(gauss_seidel_sweep_reference(t, actions, gamma, theta, order, rule))
+}
+
+double block_gauss_seidel_sweep(const CsrView& t, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> next,
+                                std::size_t blocks, RowRule rule) {
+  FUZZYQ_DISPATCH(block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, rule))
+}
+double block_gauss_seidel_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> next,
+                                std::size_t blocks, RowRule rule) {
+  FUZZYQ_DISPATCH(block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, rule))
+}
+double block_gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> next,
+                                std::size_t blocks, ThetaLayout layout, RowRule rule) {
+  FUZZYQ_DISPATCH(block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, layout, rule))
+}
+double block_gauss_seidel_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
+                                          std::span<const double> theta, std::span<double> next,
+                                          std::size_t blocks, RowRule rule) {
+  FUZZYQ_DISPATCH(block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
+}
+double block_gauss_seidel_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
+                                          std::span<const double> theta, std::span<double> next,
+                                          std::size_t blocks, RowRule rule) {
+  FUZZYQ_DISPATCH(block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
+}
+double block_gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
+                                          std::span<const double> theta, std::span<double> next,
+                                          std::size_t blocks, RowRule rule) {
+  FUZZYQ_DISPATCH(block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
+}
+
+}  // namespace fuzzyq::kernels

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+// No include guard: dispatch.cpp includes this once per compiled target, with
+// FUZZYQ_KERNEL_TARGET naming it, and each target's kernel files include it for their own.
+//
+// What each target's copy of the kernels defines: the public sweeps of jacobi_sweep.hpp,
+// gauss_seidel_sweep.hpp and cell_table.hpp with the same meaning, in the target's namespace.
+// The public functions forward to the active target's (dispatch.cpp).
+
+namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET {
+
+double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next, RowRange rows,
+                    RowRule rule);
+double jacobi_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next, RowRange rows,
+                    RowRule rule);
+double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next, ThetaLayout layout,
+                    RowRule rule);
+double jacobi_sweep(const CellTable& table, double gamma, std::span<const double> theta,
+                    std::span<double> theta_next, RowRule rule);
+double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> theta_next,
+                              RowRule rule);
+double jacobi_sweep_reference(const CsrViewFloat& table, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> theta_next,
+                              RowRule rule);
+double jacobi_sweep_reference(const StencilView& table, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> theta_next,
+                              RowRule rule);
+
+double gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamma,
+                          std::span<double> theta, const VisitOrder& order, RowRule rule);
+double gauss_seidel_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
+                          std::span<double> theta, const VisitOrder& order, RowRule rule);
+double gauss_seidel_sweep(const StencilView& table, std::size_t actions, double gamma,
+                          std::span<double> theta, ThetaLayout layout, const VisitOrder& order,
+                          RowRule rule);
+double gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
+                                    std::span<double> theta, const VisitOrder& order, RowRule rule);
+double gauss_seidel_sweep_reference(const CsrViewFloat& table, std::size_t actions, double gamma,
+                                    std::span<double> theta, const VisitOrder& order, RowRule rule);
+double gauss_seidel_sweep_reference(const StencilView& table, std::size_t actions, double gamma,
+                                    std::span<double> theta, const VisitOrder& order, RowRule rule);
+
+double block_gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> theta_next,
+                                std::size_t blocks, RowRule rule);
+double block_gauss_seidel_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> theta_next,
+                                std::size_t blocks, RowRule rule);
+double block_gauss_seidel_sweep(const StencilView& table, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> theta_next,
+                                std::size_t blocks, ThetaLayout layout, RowRule rule);
+double block_gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
+                                          std::span<const double> theta,
+                                          std::span<double> theta_next, std::size_t blocks,
+                                          RowRule rule);
+double block_gauss_seidel_sweep_reference(const CsrViewFloat& table, std::size_t actions,
+                                          double gamma, std::span<const double> theta,
+                                          std::span<double> theta_next, std::size_t blocks,
+                                          RowRule rule);
+double block_gauss_seidel_sweep_reference(const StencilView& table, std::size_t actions,
+                                          double gamma, std::span<const double> theta,
+                                          std::span<double> theta_next, std::size_t blocks,
+                                          RowRule rule);
+
+// Whether this copy's cell sweep has 8-lane registers and scatters (cell_table.hpp).
+bool cell_sweep_is_wide() noexcept;
+
+}  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET
