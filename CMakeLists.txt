@@ -15,7 +15,9 @@ option(FUZZYQ_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(FUZZYQ_BUILD_BENCH "Build the Google Benchmark suites" OFF)
 option(FUZZYQ_BUILD_TOOLS "Build the fuzzyq command line" ON)
 option(FUZZYQ_WERROR "Treat warnings as errors" OFF)
-option(FUZZYQ_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(FUZZYQ_NATIVE "Compile for this machine's CPU (-march=native) instead of dispatching" OFF)
+option(FUZZYQ_CPU_DISPATCH
+       "Kernels compiled per CPU target (baseline, AVX2, AVX-512), the best run (g++, x86-64)" ON)
 option(FUZZYQ_WITH_MPI "Build the distributed solver and `mpirun fuzzyq solve` (Open MPI)" OFF)
 option(FUZZYQ_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; sanitizers address,undefined)"
        OFF)

@@ -5,8 +5,9 @@
 #
 # The sweeps and their twins are compiled once per CPU target into a namespace of their own
 # (src/target.hpp), and src/dispatch.cpp runs the best copy the CPU has (cpu_target.hpp): one
-# library is fast on every x86-64. A build for one CPU (FUZZYQ_NATIVE) or another compiler
-# than g++ or another architecture holds the baseline copy only.
+# library is fast on every x86-64. A build for one CPU (FUZZYQ_NATIVE), without dispatch
+# (FUZZYQ_CPU_DISPATCH=OFF: the sanitizer presets, which test the source paths once), with another
+# compiler than g++ or for another architecture holds the baseline copy only.
 set(fuzzyq_kernel_target_sources
   src/block_gauss_seidel_sweep.cpp
   src/cell_sweep.cpp
@@ -22,7 +23,7 @@ set_source_files_properties(src/cell_sweep.cpp src/jacobi_sweep.cpp src/gauss_se
 
 set(fuzzyq_kernel_targets baseline)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
-   AND NOT FUZZYQ_NATIVE)
+   AND FUZZYQ_CPU_DISPATCH AND NOT FUZZYQ_NATIVE)
   list(APPEND fuzzyq_kernel_targets avx2 avx512)
 endif()
 set(FUZZYQ_KERNEL_TARGETS ${fuzzyq_kernel_targets} PARENT_SCOPE)

@@ -39,8 +39,12 @@ target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2:
                                            fuzzyq_flags)
 catch_discover_tests(fuzzyq_tests)
 # The whole suite once more on each CPU target's copy of the kernels (the entries above run the
-# best one this CPU has); a target the CPU lacks is skipped.
+# best one this CPU has); a target the CPU lacks is skipped. One copy alone needs no more runs.
+list(LENGTH FUZZYQ_KERNEL_TARGETS copies)
 foreach(target IN LISTS FUZZYQ_KERNEL_TARGETS)
+  if(copies EQUAL 1)
+    break()
+  endif()
   add_test(NAME cpu.${target} COMMAND fuzzyq_tests)
   set_tests_properties(cpu.${target} PROPERTIES ENVIRONMENT FUZZYQ_TEST_CPU_TARGET=${target}
                        SKIP_RETURN_CODE 4 LABELS cpu)

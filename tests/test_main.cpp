@@ -1,12 +1,20 @@
 // SPDX-License-Identifier: MIT
-// The suite's main: Catch2's, after choosing the kernels' CPU target when FUZZYQ_TEST_CPU_TARGET
-// names one (ctest's cpu.<target> entries run the whole suite once per compiled target). A target
-// this CPU cannot run ends the run with status 4, which ctest reports as skipped.
+// The suite's main: Catch2's, after two things.
+//  - Each run gets a scratch directory of its own as TMPDIR (what std::filesystem's
+//    temp_directory_path() returns), removed at the end: ctest runs cases and whole suites side by
+//    side, and two runs writing one fixed path read each other's half-written files.
+//  - The kernels' CPU target, when FUZZYQ_TEST_CPU_TARGET names one (ctest's cpu.<target> entries
+//    run the whole suite once per compiled target). A target this CPU cannot run ends the run
+//    with status 4, which ctest reports as skipped.
 #define CATCH_CONFIG_RUNNER
+#include <stdlib.h>  // mkdtemp, setenv
+
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
+#include <system_error>
 
 #include "fuzzyq/kernels/cpu_target.hpp"
 
@@ -25,5 +33,13 @@ int main(int argc, char* argv[]) {
     }
     std::fprintf(stderr, "kernels: the %s copy\n", name);
   }
-  return Catch::Session().run(argc, argv);
+  std::string scratch = (std::filesystem::temp_directory_path() / "fuzzyq-tests-XXXXXX").string();
+  if (mkdtemp(scratch.data()) == nullptr || setenv("TMPDIR", scratch.c_str(), 1) != 0) {
+    std::perror("fuzzyq_tests: a scratch directory");
+    return 2;
+  }
+  const int status = Catch::Session().run(argc, argv);
+  std::error_code ignored;
+  std::filesystem::remove_all(scratch, ignored);
+  return status;
 }

@@ -55,9 +55,11 @@ class CellBody {
  public:
   static constexpr std::size_t kCorners = std::size_t{1} << D;
 
-  // Up to 16 sums per chunk: 16 chains of multiply-adds in flight cover the FMA latency, and with
-  // the weights they still fit in 32 vector registers.
-  static constexpr std::size_t kMaxChunk = 16;
+  // Up to 16 sums per chunk with AVX-512: 16 chains of multiply-adds in flight cover the FMA
+  // latency, and with the weights they still fit in 32 vector registers. Without it an 8-lane sum
+  // is two registers or more: 4 sums per chunk, so that the copies without AVX-512, where the
+  // planner never estimates this order (sweep_planner.hpp), build in a quarter of the time.
+  static constexpr std::size_t kMaxChunk = FUZZYQ_KERNEL_WIDE ? 16 : 4;
   // Groups of fewer rows are computed a row at a time: a group's vector work is the same for 1 row
   // as for 8 (docs/PERFORMANCE.md).
   static constexpr std::size_t kMinLanes = 4;
@@ -269,31 +271,14 @@ class CellBody {
     }
   }
 
-  // Calls f.template operator()<K>() for 1 <= k <= kMaxChunk.
-  template <class F>
+  // Calls f.template operator()<k>() for 1 <= k <= kMaxChunk (widths above it are never built).
+  template <std::size_t K = 1, class F>
   static void with_width(std::size_t k, F&& f) {
-    switch (k) {
-#define FUZZYQ_WIDTH_CASE(K) \
-  case K:                    \
-    return f.template operator()<K>();
-      FUZZYQ_WIDTH_CASE(1)
-      FUZZYQ_WIDTH_CASE(2)
-      FUZZYQ_WIDTH_CASE(3)
-      FUZZYQ_WIDTH_CASE(4)
-      FUZZYQ_WIDTH_CASE(5)
-      FUZZYQ_WIDTH_CASE(6)
-      FUZZYQ_WIDTH_CASE(7)
-      FUZZYQ_WIDTH_CASE(8)
-      FUZZYQ_WIDTH_CASE(9)
-      FUZZYQ_WIDTH_CASE(10)
-      FUZZYQ_WIDTH_CASE(11)
-      FUZZYQ_WIDTH_CASE(12)
-      FUZZYQ_WIDTH_CASE(13)
-      FUZZYQ_WIDTH_CASE(14)
-      FUZZYQ_WIDTH_CASE(15)
-      default:
-        return f.template operator()<kMaxChunk>();
-#undef FUZZYQ_WIDTH_CASE
+    if constexpr (K < kMaxChunk) {
+      if (k == K) return f.template operator()<K>();
+      return with_width<K + 1>(k, f);
+    } else {
+      return f.template operator()<kMaxChunk>();
     }
   }
 
