@@ -69,6 +69,7 @@ target_compile_options(fuzzyq_flags INTERFACE
   $<$<BOOL:${FUZZYQ_NATIVE}>:-march=native>)
 
 # The layers, each a target of its own: kernels <- engine <- io, problems <- tools.
+include(cmake/FuzzyqCpuTargets.cmake)  # the kernels' copies per CPU target
 add_subdirectory(kernels)
 add_subdirectory(engine)
 add_subdirectory(io)

@@ -7,28 +7,10 @@ target_link_libraries(fuzzyq_bench_sweep PRIVATE fuzzyq::fuzzyq benchmark::bench
 # The probes are compiled once per CPU target of the kernels, as the sweeps are, and run the copy
 # of the active target. The row-floor probe uses the split9 body's private helpers (kernels/src),
 # so that it measures that body's own loads and reductions.
-set(limits_objects)
-set(limits_have)
-foreach(target IN LISTS FUZZYQ_KERNEL_TARGETS)
-  set(id 0)
-  if(target STREQUAL "avx2")
-    set(id 1)
-  elseif(target STREQUAL "avx512")
-    set(id 2)
-  endif()
-  add_library(fuzzyq_bench_limits_${target} OBJECT machine_limits.cpp)
-  target_compile_definitions(fuzzyq_bench_limits_${target} PRIVATE FUZZYQ_KERNEL_TARGET_ID=${id})
-  target_include_directories(fuzzyq_bench_limits_${target} PRIVATE
-                             ${PROJECT_SOURCE_DIR}/kernels/src)
-  target_link_libraries(fuzzyq_bench_limits_${target} PRIVATE fuzzyq_kernels fuzzyq_flags)
-  list(APPEND limits_objects $<TARGET_OBJECTS:fuzzyq_bench_limits_${target}>)
-  if(NOT target STREQUAL "baseline")
-    string(TOUPPER ${target} upper)
-    list(APPEND limits_have FUZZYQ_KERNELS_HAVE_${upper})
-  endif()
-endforeach()
-add_library(fuzzyq_bench_limits STATIC machine_limits_dispatch.cpp ${limits_objects})
-target_compile_definitions(fuzzyq_bench_limits PRIVATE ${limits_have})
+fuzzyq_cpu_target_copies(fuzzyq_bench_limits SOURCES machine_limits.cpp
+                         LINK fuzzyq_kernels fuzzyq_flags)
+add_library(fuzzyq_bench_limits STATIC machine_limits_dispatch.cpp ${fuzzyq_bench_limits_OBJECTS})
+target_compile_definitions(fuzzyq_bench_limits PRIVATE ${fuzzyq_bench_limits_HAVE})
 target_link_libraries(fuzzyq_bench_limits PUBLIC TBB::tbb fuzzyq_kernels PRIVATE fuzzyq_flags)
 set_source_files_properties(machine_limits.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 target_link_libraries(fuzzyq_bench_sweep PRIVATE fuzzyq_bench_limits)

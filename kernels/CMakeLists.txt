@@ -26,28 +26,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQ
    AND FUZZYQ_CPU_DISPATCH AND NOT FUZZYQ_NATIVE)
   list(APPEND fuzzyq_kernel_targets avx2 avx512)
 endif()
+set(FUZZYQ_KERNEL_TARGETS ${fuzzyq_kernel_targets})
 set(FUZZYQ_KERNEL_TARGETS ${fuzzyq_kernel_targets} PARENT_SCOPE)
 
-set(fuzzyq_kernel_objects)
-set(fuzzyq_kernel_have)
-foreach(target IN LISTS fuzzyq_kernel_targets)
-  set(id 0)  # target.hpp's FUZZYQ_KERNEL_TARGET_ID
-  if(target STREQUAL "avx2")
-    set(id 1)
-  elseif(target STREQUAL "avx512")
-    set(id 2)
-  endif()
-  add_library(fuzzyq_kernels_${target} OBJECT ${fuzzyq_kernel_target_sources})
-  target_compile_definitions(fuzzyq_kernels_${target} PRIVATE FUZZYQ_KERNEL_TARGET_ID=${id})
-  target_include_directories(fuzzyq_kernels_${target} PRIVATE
-                             ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(fuzzyq_kernels_${target} PRIVATE TBB::tbb fuzzyq_flags)
-  list(APPEND fuzzyq_kernel_objects $<TARGET_OBJECTS:fuzzyq_kernels_${target}>)
-  if(NOT target STREQUAL "baseline")
-    string(TOUPPER ${target} upper)
-    list(APPEND fuzzyq_kernel_have FUZZYQ_KERNELS_HAVE_${upper})
-  endif()
-endforeach()
+fuzzyq_cpu_target_copies(fuzzyq_kernels SOURCES ${fuzzyq_kernel_target_sources}
+                         LINK TBB::tbb fuzzyq_flags)
 
 add_library(fuzzyq_kernels STATIC
   src/dispatch.cpp
@@ -56,11 +39,11 @@ add_library(fuzzyq_kernels STATIC
   src/huge_pages.cpp
   src/theta_layout.cpp
   reference/greedy_actions_reference.cpp
-  ${fuzzyq_kernel_objects})
+  ${fuzzyq_kernels_OBJECTS})
 add_library(fuzzyq::kernels ALIAS fuzzyq_kernels)
 target_include_directories(fuzzyq_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_source_files_properties(src/dispatch.cpp PROPERTIES COMPILE_DEFINITIONS
-                            "${fuzzyq_kernel_have}")
+                            "${fuzzyq_kernels_HAVE}")
 target_link_libraries(fuzzyq_kernels PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:fuzzyq_flags>)
