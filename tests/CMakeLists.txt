@@ -38,8 +38,9 @@ target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2:
                                            nlohmann_json::nlohmann_json
                                            fuzzyq_flags)
 catch_discover_tests(fuzzyq_tests)
-# The whole suite once more on each CPU target's copy of the kernels (the entries above run the
-# best one this CPU has); a target the CPU lacks is skipped. One copy alone needs no more runs.
+# The whole suite once more on each CPU target's copy of the kernels other than the one the
+# entries above run (the best this CPU has); that one, and a target the CPU lacks, are skipped.
+# One copy alone needs no more runs.
 list(LENGTH FUZZYQ_KERNEL_TARGETS copies)
 foreach(target IN LISTS FUZZYQ_KERNEL_TARGETS)
   if(copies EQUAL 1)

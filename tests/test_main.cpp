@@ -4,8 +4,9 @@
 //    temp_directory_path() returns), removed at the end: ctest runs cases and whole suites side by
 //    side, and two runs writing one fixed path read each other's half-written files.
 //  - The kernels' CPU target, when FUZZYQ_TEST_CPU_TARGET names one (ctest's cpu.<target> entries
-//    run the whole suite once per compiled target). A target this CPU cannot run ends the run
-//    with status 4, which ctest reports as skipped.
+//    run the whole suite once per compiled target). A target this CPU cannot run, or the one it
+//    runs anyway (the other entries test that one), ends the run with status 4, which ctest
+//    reports as skipped.
 #define CATCH_CONFIG_RUNNER
 #include <stdlib.h>  // mkdtemp, setenv
 
@@ -24,6 +25,10 @@ int main(int argc, char* argv[]) {
     if (!target) {
       std::fprintf(stderr, "FUZZYQ_TEST_CPU_TARGET=%s: not baseline, avx2 or avx512\n", name);
       return 2;
+    }
+    if (*target == fuzzyq::kernels::active_cpu_target()) {
+      std::fprintf(stderr, "skipped: the %s copy is the one every other entry runs\n", name);
+      return 4;
     }
     try {
       fuzzyq::kernels::set_active_cpu_target(*target);

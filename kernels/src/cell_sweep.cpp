@@ -252,12 +252,34 @@ class CellBody {
   template <std::size_t K>
   void chunk(const double* theta, const std::int64_t* at, const v8d* w, std::size_t a0, v8l action,
              Fold& fold) const noexcept {
-    v8d acc[K] = {};
+    v8d acc[K];
+#if FUZZYQ_KERNEL_WIDE
+    for (std::size_t j = 0; j < K; ++j) acc[j] = v8d{};
     for (std::size_t c = 0; c < kCorners; ++c) {
       const double* x = theta + at[c] + static_cast<std::int64_t>(a0);
       const v8d wc = w[c];
       for (std::size_t j = 0; j < K; ++j) acc[j] = wc * splat8(x[j]) + acc[j];
     }
+#else
+    // 4-lane registers: the same multiply-adds per lane on two halves held apart, each broadcast
+    // formed once for both (g++ lowers a whole 8-lane vector through the stack here: 2x slower).
+    using v4d = detail::v4d;
+    v4d lo[K], hi[K];
+    for (std::size_t j = 0; j < K; ++j) lo[j] = hi[j] = v4d{};
+    for (std::size_t c = 0; c < kCorners; ++c) {
+      const double* x = theta + at[c] + static_cast<std::int64_t>(a0);
+      v4d wl, wh;
+      __builtin_memcpy(&wl, &w[c], sizeof(wl));
+      __builtin_memcpy(&wh, reinterpret_cast<const char*>(&w[c]) + sizeof(wl), sizeof(wh));
+      for (std::size_t j = 0; j < K; ++j) {
+        const v4d b = v4d{x[j], x[j], x[j], x[j]};
+        lo[j] = wl * b + lo[j];
+        hi[j] = wh * b + hi[j];
+      }
+    }
+    for (std::size_t j = 0; j < K; ++j)
+      acc[j] = __builtin_shufflevector(lo[j], hi[j], 0, 1, 2, 3, 4, 5, 6, 7);
+#endif
     for (std::size_t j = 0; j < K; ++j) {
       const std::size_t a = a0 + j;
       if constexpr (Rule == RowRule::paper) {
