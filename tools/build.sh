@@ -4,8 +4,9 @@
 # Under CI (CI=true) warnings are errors. The build is the portable one a plain `cmake` gives: the
 # kernels hold a copy per CPU target (baseline, AVX2, AVX-512) and run the best one the CPU has,
 # which measured as fast as -march=native (docs/DESIGN.md, build flavours); FUZZYQ_NATIVE=ON builds
-# for this machine's CPU alone. Extra arguments go to the configure step. With Open MPI installed (tools/setup.sh installs it) the distributed solver and
-# `mpirun fuzzyq solve` are built too (FUZZYQ_WITH_MPI); FUZZYQ_WITH_MPI=OFF leaves them out.
+# for this machine's CPU alone. Extra arguments go to the configure step. With Open MPI installed
+# (tools/setup.sh installs it) the distributed solver and `mpirun fuzzyq solve` are built too
+# (FUZZYQ_WITH_MPI); FUZZYQ_WITH_MPI=OFF leaves them out.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${FUZZYQ_BUILD_DIR:-$root/build}

@@ -30,8 +30,8 @@ inline constexpr int kBodies = 3;
 // 16 corner x action terms, else split9 where the table allows it; without them (the avx2 and
 // baseline copies), rows. Below 16 terms a group's fixed work is spread over too little
 // arithmetic; without AVX-512 the emulated lanes and scalar scatters made the cell order 1.8 to 8
-// times slower than the row order on an AMD Zen 3, and the avx2 copy on the Zen 5 ran the 41
-// grid's rows at 19 ns, split9 at 31 and cells at 43 (docs/DESIGN.md, the sweep plan).
+// times slower than the row order on an AMD Zen 3, and the avx2 copy on the Zen 5 runs the 41
+// grid's rows at 21 ns/row, split9 at 35 and cells level with rows at 22 (docs/PERFORMANCE.md).
 // The cell order's table costs about 10 sweeps of the row order to build (below), and the cell
 // sweep has measured at most about 2x the row order's speed: it cannot pay for itself in fewer
 // than about 20 sweeps, so a solve capped below that never estimates it.
