@@ -424,9 +424,15 @@ assert (np.load('full21/theta-parallel.npy') == np.load('resumed21/theta-paralle
     old=(--grid 13,13,5,5 --variant parallel,serial)
     new=(--grid 17,17,7,7 --variant parallel --threads 1)  # other files, other numbers
     "$fuzzyq" --quiet solve "${old[@]}" --out ref-old >/dev/null
-    t0=$(date +%s%N)
-    "$fuzzyq" --quiet solve "${new[@]}" --out ref-new >/dev/null
-    span_us=$((($(date +%s%N) - t0) / 1000))
+    # The span of one run: the shortest of three, since the first pays for a cold page cache
+    # (under ASan the first run was long enough that every kill landed after the end).
+    span_us=0
+    for i in 1 2 3; do
+      t0=$(date +%s%N)
+      "$fuzzyq" --quiet solve "${new[@]}" --out ref-new >/dev/null
+      took=$((($(date +%s%N) - t0) / 1000))
+      [ "$span_us" -eq 0 ] || [ "$took" -lt "$span_us" ] && span_us=$took
+    done
     cat >same.py <<'PY'
 import json, os, sys
 def volatile(key):
@@ -463,9 +469,11 @@ PY
       rm -rf out && cp -a ref-old out
       "$fuzzyq" --quiet solve "${new[@]}" --out out >/dev/null 2>&1 &
       pid=$!
-      # Anywhere from the start to just past the end of a run, weighted to its last half, where
-      # the solution is written.
-      at_us=$((span_us / 4 + ((RANDOM << 15) | RANDOM) % span_us))
+      # Kill i lands at a random instant within the i-th of equal strata spanning a tenth of a
+      # run to a quarter past its end: both sides are reached with any number of kills, and the
+      # later strata cover the end of the run, where the solution is written.
+      lo_us=$((span_us / 10)) width_us=$((span_us * 115 / 100 / kills))
+      at_us=$((lo_us + (i - 1) * width_us + ((RANDOM << 15) | RANDOM) % (width_us + 1)))
       sleep "$(awk -v us="$at_us" 'BEGIN { printf "%.6f", us / 1e6 }')"
       kill -KILL "$pid" 2>/dev/null || true
       wait "$pid" 2>/dev/null || true
