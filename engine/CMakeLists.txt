@@ -17,6 +17,7 @@ add_library(fuzzyq_engine
   src/product_partition.cpp
   src/simulation.cpp
   src/solver.cpp
+  src/sweep_loop.cpp
   src/sweep_plan.cpp
   src/solver_options.cpp
   src/stencil_table.cpp

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The distributed sweep loop: compile the rank's rows, plan the halo, then per sweep exchange the
-// ghost rows (Jacobi: while the rows that read no ghost are swept), sweep, and agree on delta
-// with one allreduce. The stop rule and the failure checks are the single-process solver's.
+// The distributed solver: compile the rank's rows, plan the halo, then run the single-process
+// solver's iteration loop (fuzzyq/sweep_loop.hpp) over a sweep that exchanges the ghost rows
+// (Jacobi: while the rows that read no ghost are swept), sweeps, and agrees on delta with one
+// allreduce.
 #include <fmt/format.h>
 #include <mpi.h>
 #include <spdlog/spdlog.h>
@@ -23,6 +24,8 @@
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/log.hpp"
+#include "fuzzyq/sweep_loop.hpp"
+#include "fuzzyq/sweep_plan.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "halo_exchange.hpp"
 #include "local_table.hpp"
@@ -62,22 +65,28 @@ int default_threads(MPI_Comm comm) {
 }  // namespace
 
 DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Variant variant,
-                                    const SolverOptions& options, const DistributedOptions& how) {
+                                    const SolverOptions& options, const DistributedOptions& how,
+                                    const IterationObserver& observer, const SolveStart& start) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &ranks);
   const std::size_t states = problem.partition.size(), m = problem.actions.size();
   const bool jacobi = !is_serial(variant) && !is_block(variant);
   const kernels::RowRule rule = is_self(variant) ? kernels::RowRule::self : kernels::RowRule::paper;
-  // Every rank checks the same things and so refuses together.
+  // Every rank checks the same things and so refuses together (the start is checked after the
+  // compile, with the other checks that may fail on one rank only).
   validate(options);
   if (states < static_cast<std::size_t>(ranks)) {
     throw std::invalid_argument(
         fmt::format("{} ranks for {} states: every rank needs at least one state", ranks, states));
   }
-  if (!jacobi && is_serial(variant) && options.serial_order != SerialOrder::c) {
+  if (is_serial(variant) && options.serial_order != SerialOrder::c && ranks > 1) {
     throw std::invalid_argument(
-        "the distributed serial variant sweeps in C order only (its blocks are contiguous in it)");
+        "the serial variant on several ranks sweeps in C order only (its blocks are contiguous "
+        "in it); its MATLAB order runs on one rank");
+  }
+  if (is_block(variant) && options.serial_order != SerialOrder::c) {
+    throw std::invalid_argument("block Gauss-Seidel sweeps its blocks in row order only (c)");
   }
   if (how.threads < 0 || how.threads > kMaxThreads) {
     throw std::invalid_argument(
@@ -100,6 +109,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   auto t0 = Clock::now();
   detail::LocalTable table;
   on_every_rank(comm, [&] {
+    check_start(start, own.size() * m);
     arena.execute([&] { table = detail::compile_local(problem, layout, own, threads); });
   });
   report.compile_seconds = since(t0);
@@ -119,39 +129,55 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
         static_cast<double>(table.bytes()) / 1048576.0, halo.bytes_per_exchange());
   }
 
+  // The own rows first, then the ghosts' (which every sweep's exchange fills before they are
+  // read), so a start gives the own rows only.
   std::vector<double> theta(table.local_states() * m, 0.0), next(theta.size(), 0.0);
+  std::copy(start.theta.begin(), start.theta.end(), theta.begin());
   report.theta_bytes = 2 * theta.size() * sizeof(double);
   const bool float_weights = layout == Layout::csr_float;
   const auto view = table.view();
   const auto view_float = table.view_float();
+  // On one rank the local table is the whole one, in global state order: the serial variant's
+  // MATLAB order applies as on one process.
+  const SerialVisit visit = is_serial(variant) && ranks == 1
+                                ? serial_visit(options.serial_order, grid_shape(problem))
+                                : SerialVisit{};
+  const kernels::VisitOrder order{visit.states, visit.actions};
   const auto jacobi_rows = [&](kernels::RowRange rows) {
     return float_weights
                ? kernels::jacobi_sweep(view_float, m, options.gamma, theta, next, rows, rule)
                : kernels::jacobi_sweep(view, m, options.gamma, theta, next, rows, rule);
   };
+  // One sweep of the rank's rows, then one allreduce for the change over all ranks (a rank whose
+  // change is not finite sends infinity, so every rank fails together in the loop).
   const auto sweep = [&]() -> double {
     halo.start(theta);
-    double change = 0.0;
+    double local = 0.0;
     if (jacobi) {
       // The rows that read no ghost while the ghosts are in flight, then the rest.
       auto c0 = Clock::now();
-      change = jacobi_rows({table.interior_begin, table.interior_end});
+      local = jacobi_rows({table.interior_begin, table.interior_end});
       report.compute_seconds += since(c0);
       report.wait_seconds += halo.finish();
       c0 = Clock::now();
-      change = std::max({change, jacobi_rows({0, table.interior_begin}),
-                         jacobi_rows({table.interior_end, table.rows()})});
+      local = std::max({local, jacobi_rows({0, table.interior_begin}),
+                        jacobi_rows({table.interior_end, table.rows()})});
       report.compute_seconds += since(c0);
       theta.swap(next);
     } else {
       // In place within the rank, reading the ghosts as the last exchange left them.
       report.wait_seconds += halo.finish();
       const auto c0 = Clock::now();
-      change = float_weights
-                   ? kernels::gauss_seidel_sweep(view_float, m, options.gamma, theta, {}, rule)
-                   : kernels::gauss_seidel_sweep(view, m, options.gamma, theta, {}, rule);
+      local = float_weights
+                  ? kernels::gauss_seidel_sweep(view_float, m, options.gamma, theta, order, rule)
+                  : kernels::gauss_seidel_sweep(view, m, options.gamma, theta, order, rule);
       report.compute_seconds += since(c0);
     }
+    if (!std::isfinite(local)) local = std::numeric_limits<double>::infinity();
+    double change = 0.0;
+    const auto r0 = Clock::now();
+    MPI_Allreduce(&local, &change, 1, MPI_DOUBLE, MPI_MAX, comm);
+    report.reduce_seconds += since(r0);
     return change;
   };
 
@@ -167,51 +193,34 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   result.actions = m;
   result.threads = threads;
   result.blocks = is_block(result.variant) ? ranks : 0;
+  result.plan.body = jacobi ? "rows" : ranks == 1 ? "gauss-seidel" : "block-gauss-seidel";
+  result.plan.layout = "row-major";
+  result.plan.decided_by = "only";
+  result.plan.why = "the distributed solver sweeps its local CSR rows";
+  result.plan.cpu_target = kernels_cpu_target();
+
+  SweepLoop loop;
+  loop.sweep = sweep;
+  loop.theta = [&] {
+    return std::vector<double>(theta.begin(),
+                               theta.begin() + static_cast<std::ptrdiff_t>(own.size() * m));
+  };
+  // A stop asked on any rank (a signal reaches the ranks at different sweeps) stops all of them
+  // after the same sweep.
+  loop.agree_stop = [&](bool mine) {
+    int wish = mine ? 1 : 0, any = 0;
+    MPI_Allreduce(&wish, &any, 1, MPI_INT, MPI_MAX, comm);
+    return any != 0;
+  };
   const auto solve_start = Clock::now();
-  double last_log = 0.0;
-  result.stop_reason = StopReason::max_iterations;
-  arena.execute([&] {
-    while (result.iterations < options.max_iter) {
-      double local = sweep();
-      if (!std::isfinite(local)) local = std::numeric_limits<double>::infinity();
-      double change = 0.0;
-      const auto r0 = Clock::now();
-      MPI_Allreduce(&local, &change, 1, MPI_DOUBLE, MPI_MAX, comm);
-      report.reduce_seconds += since(r0);
-      ++result.iterations;
-      if (!std::isfinite(change)) {
-        throw NumericalFailure(fmt::format(
-            "{} sweep {}: ||theta_k - theta_k-1||_inf is {}, so theta is no longer finite (a "
-            "reward or weight that lets it grow without bound?); nothing is reported",
-            to_string(result.variant), result.iterations, change));
-      }
-      result.deltas.push_back(change);
-      if (rank == 0 && since(solve_start) - last_log >= 2.0) {
-        last_log = since(solve_start);
-        logger()->info("{}: sweep {}, delta {:.3e}", to_string(result.variant), result.iterations,
-                       change);
-      }
-      if (meets_stop_rule(options, change)) {
-        result.stop_reason = StopReason::converged;
-        return;
-      }
-    }
-  });
+  arena.execute([&] { run_sweep_loop(result, start, observer, loop, solve_start); });
   result.seconds = since(solve_start);
   // Everything that was neither sweeping nor reducing: packing, posting and waiting.
   report.exchange_seconds =
       std::max(0.0, result.seconds - report.compute_seconds - report.reduce_seconds);
-  // As the single-process solver: a NaN leaves the maximum change untouched, so theta is checked
-  // whole; here each rank its own rows, and the first failing rank speaks for all.
+  // Each rank checks its own rows; the first failing rank speaks for all.
   on_every_rank(comm, [&] {
-    for (std::size_t r = 0; r < own.size() * m; ++r) {
-      if (!std::isfinite(theta[r])) {
-        throw NumericalFailure(fmt::format(
-            "{} after {} sweeps: theta entry ({}, {}) is {}; nothing "
-            "is reported",
-            to_string(result.variant), result.iterations, own.begin + r / m, r % m, theta[r]));
-      }
-    }
+    check_finite_theta(result, std::span<const double>(theta).first(own.size() * m), own.begin);
   });
 
   out.own = own;

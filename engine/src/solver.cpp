@@ -20,6 +20,7 @@
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/log.hpp"
+#include "fuzzyq/sweep_loop.hpp"
 #include "sweep_planner.hpp"
 #include "thread_arena.hpp"
 
@@ -148,29 +149,10 @@ std::size_t table_corners(const Table& t) {
 template <class Table>
 SolveResult solve_table(const Table& table, Variant variant, const SolverOptions& options,
                         const IterationObserver& observer, const GridShape* shape,
-                        std::span<const double> theta0, int done = 0,
-                        std::span<const double> done_deltas = {}) {
+                        const StartView& start) {
   validate(options);
   check_sweep_terms(table.rows(), table_corners(table), table.actions(), options);
-  if (done < 0 || static_cast<std::size_t>(done) != done_deltas.size()) {
-    throw std::invalid_argument(
-        fmt::format("a resumed solve needs one delta per sweep done: {} sweeps, {} deltas", done,
-                    done_deltas.size()));
-  }
-  if (done > 0 && theta0.empty()) {
-    throw std::invalid_argument("a resumed solve needs the theta it stopped at");
-  }
-  if (!theta0.empty()) {
-    if (theta0.size() != table.rows()) {
-      throw std::invalid_argument(
-          fmt::format("theta_0 has {} entries, the table {} rows", theta0.size(), table.rows()));
-    }
-    for (std::size_t r = 0; r < theta0.size(); ++r) {
-      if (!std::isfinite(theta0[r])) {
-        throw std::invalid_argument(fmt::format("theta_0 entry {} is {}", r, theta0[r]));
-      }
-    }
-  }
+  check_start(start, table.rows());
   const bool serial = is_serial(variant);
   const bool block = is_block(variant);
   const kernels::RowRule rule = is_self(variant) ? kernels::RowRule::self : kernels::RowRule::paper;
@@ -187,7 +169,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   }
   const kernels::VisitOrder order{visit.states, visit.actions};
   using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
+  const auto began = Clock::now();
   const auto view = table.view();
   const std::size_t m = table.actions();
   constexpr bool kStencil = std::is_same_v<Table, StencilTable>;
@@ -268,7 +250,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   if (is_block(variant)) result.blocks = static_cast<int>(blocks);
   detail::AlignedBuffer theta(table.rows());
   detail::AlignedBuffer spare(serial ? 0 : table.rows());
-  if (!theta0.empty()) kernels::to_theta_layout(layout, m, theta0, theta.span());
+  if (!start.theta.empty()) kernels::to_theta_layout(layout, m, start.theta, theta.span());
   kernels::CellTable cell_table;
   // Makes body b the one that sweeps: its cell table built, theta moved into its layout.
   const auto use_body = [&](int b) {
@@ -333,99 +315,65 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     return change;
   };
 
-  // The delta the stop rule amounts to, for observers' progress estimates.
-  const double target_delta = stop_delta(options);
-  const auto converged_at = [&](double change) { return meets_stop_rule(options, change); };
-  result.iterations = done;
-  result.deltas.assign(done_deltas.begin(), done_deltas.end());
-  const bool finished = done > 0 && converged_at(done_deltas.back());
-  detail::run_with_threads(result.threads, [&] {
-    if (finished) {
-      result.stop_reason = StopReason::converged;
-      return;
+  SweepLoop loop;
+  loop.sweep = sweep;
+  loop.theta = current_theta;
+  loop.before_sweep = [&](int swept) {
+    if (swept == 0) use_body(body);
+    if (trials) {
+      if (const auto next = trials->next()) use_body(*next);
     }
-    use_body(body);
-    int swept = 0;  // sweeps in this call (a resumed solve plans anew)
-    while (result.iterations < options.max_iter) {
-      if (trials) {
-        if (const auto next = trials->next()) use_body(*next);
+  };
+  loop.after_sweep = [&](int swept, double change, double took, bool converged) {
+    if (trials && trials->next()) {
+      trials->record(took);
+      if (trials->decided()) {
+        use_body(trials->winner());
+        if (body != detail::kCells) cell_table = {};  // its memory back
+        plan.decided_by = "measure";
+        const auto untried = plan.why.find("; cells not tried");
+        plan.why = "the fastest by its best sweep, timed on the solve's own sweeps 2 to " +
+                   std::to_string(result.iterations) +
+                   (untried == std::string::npos ? std::string() : plan.why.substr(untried));
+        plan.measured = trials->timings();
       }
-      const auto began = Clock::now();
-      const double change = sweep();
-      const double took = std::chrono::duration<double>(Clock::now() - began).count();
-      ++result.iterations;
-      ++swept;
-      if (!std::isfinite(change)) {
-        throw NumericalFailure(fmt::format(
-            "{} sweep {}: ||theta_k - theta_k-1||_inf is {}, so theta is no longer finite (a "
-            "reward or weight that lets it grow without bound?); nothing is reported",
-            to_string(variant), result.iterations, change));
+    } else if (may_measure && swept == 1 && !converged) {
+      // After the first sweep (untimed: it touches the buffers first) the candidates are timed
+      // when the solve is long enough to pay for it.
+      const int left = detail::estimated_sweeps_left(change, stop_delta(options), options.gamma,
+                                                     options.max_iter - result.iterations);
+      const bool always = options.plan == PlanMode::measure;
+      std::vector<int> others;
+      if (always || left >= detail::kMeasureRowsFromSweeps) {
+        others.push_back(detail::kRows);
+        if (split9_fits) others.push_back(detail::kSplit9);
       }
-      result.deltas.push_back(change);
-      const bool converged = converged_at(change);
-      if (trials && trials->next()) {
-        trials->record(took);
-        if (trials->decided()) {
-          use_body(trials->winner());
-          if (body != detail::kCells) cell_table = {};  // its memory back
-          plan.decided_by = "measure";
-          const auto untried = plan.why.find("; cells not tried");
-          plan.why = "the fastest by its best sweep, timed on the solve's own sweeps 2 to " +
-                     std::to_string(result.iterations) +
-                     (untried == std::string::npos ? std::string() : plan.why.substr(untried));
-          plan.measured = trials->timings();
+      if (always || body == detail::kCells || left >= detail::kMeasureCellsFromSweeps)
+        others.push_back(detail::kCells);
+      if (others.empty() || (others.size() == 1 && others[0] == body)) {
+        plan.why += left >= detail::kMeasureRowsFromSweeps
+                        ? fmt::format(
+                              "; not measured: the only other order is the cells, and about {} "
+                              "sweeps left are fewer than the {} that would pay for building "
+                              "them",
+                              left, detail::kMeasureCellsFromSweeps)
+                        : fmt::format(
+                              "; not measured: about {} sweeps left, fewer than the {} that "
+                              "would pay for timing another order",
+                              left, detail::kMeasureRowsFromSweeps);
+      } else {
+        if (!always && body != detail::kCells && left < detail::kMeasureCellsFromSweeps) {
+          plan.why += fmt::format(
+              "; cells not tried: about {} sweeps left, fewer than the {} "
+              "that would pay for building them",
+              left, detail::kMeasureCellsFromSweeps);
         }
-      } else if (may_measure && swept == 1 && !converged) {
-        // After the first sweep (untimed: it touches the buffers first) the candidates are timed
-        // when the solve is long enough to pay for it.
-        const int left = detail::estimated_sweeps_left(change, target_delta, options.gamma,
-                                                       options.max_iter - result.iterations);
-        const bool always = options.plan == PlanMode::measure;
-        std::vector<int> others;
-        if (always || left >= detail::kMeasureRowsFromSweeps) {
-          others.push_back(detail::kRows);
-          if (split9_fits) others.push_back(detail::kSplit9);
-        }
-        if (always || body == detail::kCells || left >= detail::kMeasureCellsFromSweeps)
-          others.push_back(detail::kCells);
-        if (others.empty() || (others.size() == 1 && others[0] == body)) {
-          plan.why += left >= detail::kMeasureRowsFromSweeps
-                          ? fmt::format(
-                                "; not measured: the only other order is the cells, and about {} "
-                                "sweeps left are fewer than the {} that would pay for building "
-                                "them",
-                                left, detail::kMeasureCellsFromSweeps)
-                          : fmt::format(
-                                "; not measured: about {} sweeps left, fewer than the {} that "
-                                "would pay for timing another order",
-                                left, detail::kMeasureRowsFromSweeps);
-        } else {
-          if (!always && body != detail::kCells && left < detail::kMeasureCellsFromSweeps) {
-            plan.why += fmt::format(
-                "; cells not tried: about {} sweeps left, fewer than the {} "
-                "that would pay for building them",
-                left, detail::kMeasureCellsFromSweeps);
-          }
-          trials.emplace(body, others);
-        }
-      }
-      if (observer) {
-        const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-        const ObserverAction action =
-            observer({variant, result.iterations, change, target_delta, options.gamma, seconds,
-                      options.max_iter, current_theta});
-        if (action == ObserverAction::stop && !converged) {
-          result.stop_reason = StopReason::stopped_by_observer;
-          return;
-        }
-      }
-      if (converged) {
-        result.stop_reason = StopReason::converged;
-        return;
+        trials.emplace(body, others);
       }
     }
-    result.stop_reason = StopReason::max_iterations;
-  });
+  };
+  detail::run_with_threads(result.threads,
+                           [&] { run_sweep_loop(result, start, observer, loop, began); });
   if (trials && !trials->decided()) {
     plan.decided_by = "measure";
     plan.why = "the solve ended during the trials; the body of its last sweep";
@@ -439,16 +387,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
                                                          : SweepOrder::rows;
   result.theta.resize(table.rows());
   kernels::from_theta_layout(layout, m, theta.span(), result.theta);
-  // A NaN leaves the sweeps' maximum change untouched (max(d, NaN) is d), so a theta gone NaN
-  // could otherwise stop as converged: the result is checked once, whole.
-  for (std::size_t r = 0; r < result.theta.size(); ++r) {
-    if (!std::isfinite(result.theta[r])) {
-      throw NumericalFailure(
-          fmt::format("{} after {} sweeps: theta entry ({}, {}) is {}; nothing is reported",
-                      to_string(variant), result.iterations, r / m, r % m, result.theta[r]));
-    }
-  }
-  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  check_finite_theta(result, result.theta);
+  result.seconds = std::chrono::duration<double>(Clock::now() - began).count();
   return result;
 }
 
@@ -460,8 +400,7 @@ SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptio
                   const IterationObserver& observer, const SolveStart& start) {
   return std::visit(
       [&](const auto& table) {
-        return solve_table(table, variant, options, observer, &model.shape(), start.theta,
-                           start.iterations, start.deltas);
+        return solve_table(table, variant, options, observer, &model.shape(), start);
       },
       model.table());
 }

@@ -73,12 +73,23 @@ struct DistributedResult {
 //    the same order; the maximum reductions are exact).
 //  - serial, serial_self, block_gs, block_gs_self: block Gauss-Seidel with one block per rank (in
 //    place within a rank, Jacobi across ranks), bitwise identical to solve(block_gs) with as many
-//    blocks; on one rank, serial is the serial variant in C order.
+//    blocks; on one rank, serial is the serial variant (in C or MATLAB order).
+// The iteration loop is the single-process one (fuzzyq/sweep_loop.hpp): the same stop rules and
+// failure checks, and
+//  - `observer`, called on every rank after every sweep (give it on every rank or on none), its
+//    IterationReport::theta the rank's own rows; a stop asked on any rank stops every rank after
+//    the same sweep;
+//  - `start`, a warm start or a resume: its theta is this rank's own rows (state_block's, states
+//    x actions row-major; empty: theta_0 = 0), its iterations and deltas those of the whole
+//    solve. A resume from the state a stopped solve left on the same ranks ends bitwise where the
+//    uninterrupted one would have.
 // A failure on any rank (bad input, a non-finite model value, a non-finite theta) ends every rank
 // with the same error, named by the rank where it happened (on_every_rank).
 [[nodiscard]] DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem,
                                                   Variant variant, const SolverOptions& options,
-                                                  const DistributedOptions& how = {});
+                                                  const DistributedOptions& how = {},
+                                                  const IterationObserver& observer = {},
+                                                  const SolveStart& start = {});
 
 // The whole theta on rank 0 (empty elsewhere): a full-size array, for callers that want it there.
 [[nodiscard]] std::vector<double> gather_theta(MPI_Comm comm, const DistributedResult& solved);

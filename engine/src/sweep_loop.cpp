@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/sweep_loop.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "fuzzyq/errors.hpp"
+
+namespace fuzzyq {
+
+void check_start(const StartView& start, std::size_t rows) {
+  if (start.iterations < 0 || static_cast<std::size_t>(start.iterations) != start.deltas.size()) {
+    throw std::invalid_argument(
+        fmt::format("a resumed solve needs one delta per sweep done: {} sweeps, {} deltas",
+                    start.iterations, start.deltas.size()));
+  }
+  if (start.iterations > 0 && start.theta.empty()) {
+    throw std::invalid_argument("a resumed solve needs the theta it stopped at");
+  }
+  if (start.theta.empty()) return;
+  if (start.theta.size() != rows) {
+    throw std::invalid_argument(
+        fmt::format("theta_0 has {} entries, the table {} rows", start.theta.size(), rows));
+  }
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (!std::isfinite(start.theta[r])) {
+      throw std::invalid_argument(fmt::format("theta_0 entry {} is {}", r, start.theta[r]));
+    }
+  }
+}
+
+void run_sweep_loop(SolveResult& result, const StartView& start, const IterationObserver& observer,
+                    const SweepLoop& loop, std::chrono::steady_clock::time_point began) {
+  using Clock = std::chrono::steady_clock;
+  const SolverOptions& options = result.options;
+  // The delta the stop rule amounts to, for observers' progress estimates.
+  const double target_delta = stop_delta(options);
+  result.iterations = start.iterations;
+  result.deltas.assign(start.deltas.begin(), start.deltas.end());
+  if (!start.deltas.empty() && meets_stop_rule(options, start.deltas.back())) {
+    result.stop_reason = StopReason::converged;
+    return;
+  }
+  int swept = 0;
+  while (result.iterations < options.max_iter) {
+    if (loop.before_sweep) loop.before_sweep(swept);
+    const auto sweep_began = Clock::now();
+    const double change = loop.sweep();
+    const double took = std::chrono::duration<double>(Clock::now() - sweep_began).count();
+    ++result.iterations;
+    ++swept;
+    if (!std::isfinite(change)) {
+      throw NumericalFailure(fmt::format(
+          "{} sweep {}: ||theta_k - theta_k-1||_inf is {}, so theta is no longer finite (a "
+          "reward or weight that lets it grow without bound?); nothing is reported",
+          to_string(result.variant), result.iterations, change));
+    }
+    result.deltas.push_back(change);
+    const bool converged = meets_stop_rule(options, change);
+    if (loop.after_sweep) loop.after_sweep(swept, change, took, converged);
+    if (observer) {
+      const double seconds = std::chrono::duration<double>(Clock::now() - began).count();
+      bool stop = observer({result.variant, result.iterations, change, target_delta, options.gamma,
+                            seconds, options.max_iter, loop.theta}) == ObserverAction::stop;
+      if (loop.agree_stop) stop = loop.agree_stop(stop);
+      if (stop && !converged) {
+        result.stop_reason = StopReason::stopped_by_observer;
+        return;
+      }
+    }
+    if (converged) {
+      result.stop_reason = StopReason::converged;
+      return;
+    }
+  }
+  result.stop_reason = StopReason::max_iterations;
+}
+
+void check_finite_theta(const SolveResult& result, std::span<const double> theta,
+                        std::size_t first_state) {
+  const std::size_t m = result.actions;
+  for (std::size_t r = 0; r < theta.size(); ++r) {
+    if (!std::isfinite(theta[r])) {
+      throw NumericalFailure(fmt::format(
+          "{} after {} sweeps: theta entry ({}, {}) is {}; nothing is reported",
+          to_string(result.variant), result.iterations, first_state + r / m, r % m, theta[r]));
+    }
+  }
+}
+
+}  // namespace fuzzyq
