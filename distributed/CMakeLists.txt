@@ -2,6 +2,8 @@
 # The distributed solver over MPI (FUZZYQ_WITH_MPI): a library of its own, so that libfuzzyq has no
 # MPI dependency unless asked for.
 add_library(fuzzyq_distributed
+  src/checkpoint_writer.cpp
+  src/collective_files.cpp
   src/distributed_solver.cpp
   src/halo_exchange.cpp
   src/local_table.cpp

@@ -22,6 +22,7 @@ add_executable(fuzzyq_tests
   solver_test.cpp
   row_bodies_test.cpp
   stencil_kernels_test.cpp
+  sweep_loop_test.cpp
   sweep_order_test.cpp
   determinism_test.cpp
   layouts_test.cpp
@@ -93,7 +94,7 @@ endif()
 
 # The distributed solver against one process: mpirun as root, more ranks than cores.
 if(FUZZYQ_WITH_MPI AND FUZZYQ_BUILD_TOOLS)
-  foreach(case paper_bitwise larger_bitwise rank_failure rank_memory)
+  foreach(case paper_bitwise larger_bitwise rank_failure rank_memory checkpoint_resume warm_starts)
     add_test(NAME mpi.${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh ${case}
                      $<TARGET_FILE:fuzzyq_cli> ${MPIEXEC_EXECUTABLE} ${DEBIAN_PYTHON}

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +9,7 @@
 #include <set>
 
 #include "fuzzyq/atomic_file.hpp"
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
 
 namespace fs = std::filesystem;
@@ -227,4 +230,35 @@ TEST_CASE("mutated .npy files are read back exactly or refused, never anything e
   }
   CHECK(refused > 2000);  // most mutations break the file
   CHECK(read + refused == 3000);
+}
+
+TEST_CASE("rows of a .npy file read alone are those of the whole", "[io]") {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> d;
+  const std::size_t rows = 13, cols = 4;
+  std::vector<double> v(rows * cols);
+  for (double& x : v) x = d(rng);
+  const auto path = scratch("rows.npy");
+  fuzzyq::write_npy(path, v, rows, cols);
+  for (std::size_t first = 0; first <= rows; ++first) {
+    for (std::size_t count = 0; first + count <= rows; ++count) {
+      const fuzzyq::NpyMatrix m = fuzzyq::read_npy_rows(path, rows, cols, first, count);
+      REQUIRE(m.rows == count);
+      REQUIRE(m.cols == cols);
+      REQUIRE(m.first_row == first);
+      REQUIRE(std::equal(m.data.begin(), m.data.end(), v.begin() + first * cols));
+    }
+  }
+  // Another shape than the caller's is an input error naming both; rows past the end are refused.
+  REQUIRE_THROWS_AS(fuzzyq::read_npy_rows(path, rows + 1, cols, 0, 1), fuzzyq::InputError);
+  REQUIRE_THROWS_WITH(fuzzyq::read_npy_rows(path, rows + 1, cols, 0, 1),
+                      Catch::Matchers::Contains("has shape (13, 4), the problem needs (14, 4)"));
+  REQUIRE_THROWS_AS(fuzzyq::read_npy_rows(path, rows, cols, 10, 4), std::invalid_argument);
+  // A NaN in the rows read is named by its row in the file.
+  v[9 * cols + 2] = std::nan("");
+  fuzzyq::write_npy(path, v, rows, cols);
+  const fuzzyq::NpyMatrix m = fuzzyq::read_npy_rows(path, rows, cols, 8, 3);
+  REQUIRE_THROWS_AS(fuzzyq::require_finite(m, path), fuzzyq::InputError);
+  REQUIRE_THROWS_WITH(fuzzyq::require_finite(m, path),
+                      Catch::Matchers::Contains("entry (9, 2) is nan"));
 }

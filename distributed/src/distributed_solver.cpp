@@ -37,6 +37,11 @@ StateBlock state_block(std::size_t states, int ranks, int rank) noexcept {
   return {k * states / n, (k + 1) * states / n};
 }
 
+Variant variant_on(Variant variant, int ranks) noexcept {
+  if (ranks == 1 || (!is_serial(variant) && !is_block(variant))) return variant;
+  return is_self(variant) ? Variant::block_gs_self : Variant::block_gs;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -183,9 +188,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
 
   DistributedResult out;
   SolveResult& result = out.result;
-  result.variant = jacobi || ranks == 1 ? variant
-                   : is_self(variant)   ? Variant::block_gs_self
-                                        : Variant::block_gs;
+  result.variant = variant_on(variant, ranks);
   result.options = options;
   result.options.threads = how.threads;
   result.options.sweep_order = SweepOrder::rows;

@@ -111,11 +111,11 @@ InputError npy_error(const std::filesystem::path& path, const std::string& what)
   return InputError(fmt::format("'{}' is not a usable .npy file: {}", path.string(), what));
 }
 
-// Reads the header, checks that the file holds exactly the bytes its shape needs (so that nothing
-// larger than that is ever read: a device or a huge file named as theta is refused before any
-// allocation), then reads the data.
-NpyFile parse_npy(const std::filesystem::path& path, std::string_view descr,
-                  std::size_t element_size) {
+// Reads the header and checks that the file holds exactly the bytes its shape needs (so that
+// nothing larger than that is ever read: a device or a huge file named as theta is refused before
+// any allocation); leaves `in` at the first byte of the data, and `data` empty.
+NpyFile parse_npy_header_of(const std::filesystem::path& path, std::string_view descr,
+                            std::size_t element_size, std::ifstream& in) {
   const auto fail = [&](const std::string& what) { return npy_error(path, what); };
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
@@ -125,7 +125,7 @@ NpyFile parse_npy(const std::filesystem::path& path, std::string_view descr,
   }
   const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
   if (ec) throw IoError(fmt::format("cannot open '{}': {}", path.string(), ec.message()));
-  std::ifstream in(path, std::ios::binary);
+  in.open(path, std::ios::binary);
   if (!in) throw IoError(fmt::format("cannot open '{}' for reading", path.string()));
   char preamble[12] = {};
   in.read(preamble, 10);
@@ -178,9 +178,19 @@ NpyFile parse_npy(const std::filesystem::path& path, std::string_view descr,
     throw fail(fmt::format("its shape needs {} bytes of data, the file holds {}",
                            elements * element_size, data_bytes));
   }
-  NpyFile f{std::move(h.descr), std::move(h.shape), std::string(data_bytes, '\0')};
-  in.read(f.data.data(), static_cast<std::streamsize>(data_bytes));
-  if (static_cast<std::uintmax_t>(in.gcount()) != data_bytes) throw fail("truncated data");
+  return NpyFile{std::move(h.descr), std::move(h.shape), {}};
+}
+
+// The header's checks, then all of the data.
+NpyFile parse_npy(const std::filesystem::path& path, std::string_view descr,
+                  std::size_t element_size) {
+  std::ifstream in;
+  NpyFile f = parse_npy_header_of(path, descr, element_size, in);
+  std::size_t bytes = element_size;
+  for (std::size_t n : f.shape) bytes *= n;
+  f.data.resize(bytes);
+  in.read(f.data.data(), static_cast<std::streamsize>(bytes));
+  if (static_cast<std::size_t>(in.gcount()) != bytes) throw npy_error(path, "truncated data");
   return f;
 }
 
@@ -198,11 +208,37 @@ NpyMatrix read_npy(const std::filesystem::path& path) {
   return m;
 }
 
+NpyMatrix read_npy_rows(const std::filesystem::path& path, std::size_t rows, std::size_t cols,
+                        std::size_t first, std::size_t count) {
+  std::ifstream in;
+  const NpyFile f = parse_npy_header_of(path, "<f8", sizeof(double), in);
+  if (f.shape.size() != 2)
+    throw npy_error(path, fmt::format("it has {} dimensions, not 2", f.shape.size()));
+  if (f.shape[0] != rows || f.shape[1] != cols) {
+    throw InputError(fmt::format("'{}' has shape ({}, {}), the problem needs ({}, {})",
+                                 path.string(), f.shape[0], f.shape[1], rows, cols));
+  }
+  if (first > rows || count > rows - first) {
+    throw std::invalid_argument(fmt::format("rows {} to {} of '{}', which has {}", first,
+                                            first + count, path.string(), rows));
+  }
+  NpyMatrix m;
+  m.rows = count;
+  m.cols = cols;
+  m.first_row = first;
+  m.data.resize(count * cols);
+  in.seekg(static_cast<std::streamoff>(first * cols * sizeof(double)), std::ios::cur);
+  const auto bytes = static_cast<std::streamsize>(m.data.size() * sizeof(double));
+  in.read(reinterpret_cast<char*>(m.data.data()), bytes);
+  if (in.gcount() != bytes) throw npy_error(path, "truncated data");
+  return m;
+}
+
 void require_finite(const NpyMatrix& m, const std::filesystem::path& path) {
   for (std::size_t k = 0; k < m.data.size(); ++k) {
     if (!std::isfinite(m.data[k])) {
-      throw InputError(fmt::format("'{}': entry ({}, {}) is {}", path.string(), k / m.cols,
-                                   k % m.cols, m.data[k]));
+      throw InputError(fmt::format("'{}': entry ({}, {}) is {}", path.string(),
+                                   m.first_row + k / m.cols, k % m.cols, m.data[k]));
     }
   }
 }

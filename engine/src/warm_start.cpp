@@ -12,6 +12,11 @@ namespace fuzzyq {
 
 std::vector<double> interpolate_theta(const Problem& from, std::span<const double> theta,
                                       const Problem& to) {
+  return interpolate_theta(from, theta, to, 0, to.partition.size());
+}
+
+std::vector<double> interpolate_theta(const Problem& from, std::span<const double> theta,
+                                      const Problem& to, std::size_t first, std::size_t count) {
   const std::size_t m = from.actions.size();
   if (from.partition.dims() != to.partition.dims()) {
     throw std::invalid_argument(
@@ -25,8 +30,12 @@ std::vector<double> interpolate_theta(const Problem& from, std::span<const doubl
     throw std::invalid_argument(fmt::format("the warm start's theta has {} entries, not {} x {}",
                                             theta.size(), from.partition.size(), m));
   }
-  std::vector<double> out(to.partition.size() * m);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, to.partition.size(), 1024),
+  if (first > to.partition.size() || count > to.partition.size() - first) {
+    throw std::invalid_argument(fmt::format("a warm start of states {} to {} of {}", first,
+                                            first + count, to.partition.size()));
+  }
+  std::vector<double> out(count * m);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count, 1024),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       detail::MembershipBuffer mu(from.partition);
                       std::vector<double> x(to.partition.dims());
@@ -39,7 +48,7 @@ std::vector<double> interpolate_theta(const Problem& from, std::span<const doubl
                             q +=
                                 mu.degree[k] * theta[static_cast<std::size_t>(mu.index[k]) * m + j];
                           }
-                          out[i * m + j] = q;
+                          out[(i - first) * m + j] = q;
                         }
                       }
                     });

@@ -40,8 +40,9 @@ std::uint64_t checkpoint_hash(const Problem& problem, const SolverOptions& optio
   return fnv1a(detail::problem_identity(problem).dump() + deciding_options(options).dump());
 }
 
-void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
-                      const SolverOptions& options, const std::vector<CheckpointEntry>& entries) {
+void write_checkpoint_record(const std::filesystem::path& tmp, const Problem& problem,
+                             const SolverOptions& options,
+                             const std::vector<CheckpointRecord>& records) {
   nlohmann::json doc = detail::problem_identity(problem);
   doc["format"] = kCheckpointFormat;
   doc["format_version"] = kCheckpointFormatVersion;
@@ -49,30 +50,43 @@ void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
   doc["options"] = deciding_options(options);
   doc["hash"] = fmt::format("{:016x}", checkpoint_hash(problem, options));
   doc["variants"] = nlohmann::json::object();
+  for (const CheckpointRecord& r : records) {
+    doc["variants"][std::string(to_string(r.variant))] = {{"iterations", r.iterations},
+                                                          {"deltas", r.deltas},
+                                                          {"threads", r.threads},
+                                                          {"theta_file", r.theta_file},
+                                                          {"theta_fnv1a", r.theta_fnv1a}};
+  }
+  // The checksum of everything recorded: a delta or an iteration count edited by hand would make
+  // a resume stop early and report it converged.
+  doc["content_fnv1a"] = detail::content_hash(doc, "content_fnv1a");
+  detail::write_json_file((tmp / "checkpoint.json").string(), doc);
+}
+
+void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
+                      const SolverOptions& options, const std::vector<CheckpointEntry>& entries) {
   replace_directory(
       dir,
       [](const std::filesystem::path& d) { return std::filesystem::exists(d / "checkpoint.json"); },
       [&](const std::filesystem::path& tmp) {
+        std::vector<CheckpointRecord> records;
         for (const CheckpointEntry& e : entries) {
-          const std::string name(to_string(e.variant));
-          const std::string file = fmt::format("theta-{}.npy", name);
-          const std::size_t rows = problem.partition.size(), cols = problem.actions.size();
-          if (!e.start.theta.empty()) write_npy(tmp / file, e.start.theta, rows, cols);
-          doc["variants"][name] = {{"iterations", e.start.iterations},
-                                   {"deltas", e.start.deltas},
-                                   {"threads", e.threads},
-                                   {"theta_file", e.start.theta.empty() ? "" : file},
-                                   {"theta_fnv1a", detail::theta_hash(e.start.theta)}};
+          CheckpointRecord r{e.variant, e.threads, e.start.iterations, e.start.deltas, {}, {}};
+          r.theta_fnv1a = detail::theta_hash(e.start.theta);
+          if (!e.start.theta.empty()) {
+            r.theta_file = fmt::format("theta-{}.npy", to_string(e.variant));
+            write_npy(tmp / r.theta_file, e.start.theta, problem.partition.size(),
+                      problem.actions.size());
+          }
+          records.push_back(std::move(r));
         }
-        // The checksum of everything recorded: a delta or an iteration count edited by hand
-        // would make a resume stop early and report it converged.
-        doc["content_fnv1a"] = detail::content_hash(doc, "content_fnv1a");
-        detail::write_json_file((tmp / "checkpoint.json").string(), doc);
+        write_checkpoint_record(tmp, problem, options, records);
       });
 }
 
-std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
-                                             const Problem& problem, const SolverOptions& options) {
+std::vector<CheckpointRecord> read_checkpoint_record(const std::filesystem::path& dir,
+                                                     const Problem& problem,
+                                                     const SolverOptions& options) {
   const std::string file = (dir / "checkpoint.json").string();
   const auto bad = [&](const std::string& what) {
     return InputError(fmt::format("checkpoint '{}': {}", file, what));
@@ -100,45 +114,30 @@ std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
           "its content does not match its checksum content_fnv1a: it was edited or "
           "damaged, and none of its values is believed (start the solve again)");
     }
-    std::vector<CheckpointEntry> entries;
+    std::vector<CheckpointRecord> records;
     for (const auto& [name, v] : doc.at("variants").items()) {
-      CheckpointEntry e;
-      e.variant = parse_variant(name);
-      e.threads = v.at("threads").get<int>();
-      e.start.iterations = v.at("iterations").get<int>();
-      e.start.deltas = v.at("deltas").get<std::vector<double>>();
-      if (e.start.iterations < 0 ||
-          e.start.deltas.size() != static_cast<std::size_t>(e.start.iterations)) {
-        throw bad(fmt::format("{}: {} deltas for {} sweeps", name, e.start.deltas.size(),
-                              e.start.iterations));
+      CheckpointRecord r;
+      r.variant = parse_variant(name);
+      r.threads = v.at("threads").get<int>();
+      r.iterations = v.at("iterations").get<int>();
+      r.deltas = v.at("deltas").get<std::vector<double>>();
+      r.theta_file = v.at("theta_file").get<std::string>();
+      r.theta_fnv1a = v.at("theta_fnv1a").get<std::string>();
+      if (r.iterations < 0 || r.deltas.size() != static_cast<std::size_t>(r.iterations)) {
+        throw bad(fmt::format("{}: {} deltas for {} sweeps", name, r.deltas.size(), r.iterations));
       }
-      for (double d : e.start.deltas) {
+      for (double d : r.deltas) {
         if (!std::isfinite(d) || d < 0.0) throw bad(fmt::format("{}: a delta of {}", name, d));
       }
-      const std::string theta_file = v.at("theta_file").get<std::string>();
-      if (e.start.iterations > 0) {
-        if (theta_file.empty() || theta_file.find('/') != std::string::npos || theta_file == "." ||
-            theta_file == "..") {
-          throw bad(fmt::format("{}: theta_file '{}' is not a file name inside the checkpoint",
-                                name, theta_file));
-        }
-        const NpyMatrix m = read_npy(dir / theta_file);
-        if (m.rows != problem.partition.size() || m.cols != problem.actions.size()) {
-          throw bad(fmt::format("'{}' has shape ({}, {}), the problem needs ({}, {})", theta_file,
-                                m.rows, m.cols, problem.partition.size(), problem.actions.size()));
-        }
-        require_finite(m, dir / theta_file);
-        if (detail::theta_hash(m.data) != v.at("theta_fnv1a").get<std::string>()) {
-          throw bad(
-              fmt::format("{}: '{}' does not match its checksum theta_fnv1a: it was edited, "
-                          "damaged or swapped with another variant's",
-                          name, theta_file));
-        }
-        e.start.theta = m.data;
+      if (r.iterations > 0 &&
+          (r.theta_file.empty() || r.theta_file.find('/') != std::string::npos ||
+           r.theta_file == "." || r.theta_file == "..")) {
+        throw bad(fmt::format("{}: theta_file '{}' is not a file name inside the checkpoint", name,
+                              r.theta_file));
       }
-      entries.push_back(std::move(e));
+      records.push_back(std::move(r));
     }
-    return entries;
+    return records;
   } catch (const nlohmann::json::exception& e) {
     throw bad(fmt::format("a field is missing or of the wrong type ({})", e.what()));
   } catch (const IoError&) {
@@ -148,6 +147,35 @@ std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
   } catch (const std::invalid_argument& e) {
     throw bad(e.what());
   }
+}
+
+std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
+                                             const Problem& problem, const SolverOptions& options) {
+  const std::string file = (dir / "checkpoint.json").string();
+  std::vector<CheckpointEntry> entries;
+  for (CheckpointRecord& r : read_checkpoint_record(dir, problem, options)) {
+    CheckpointEntry e{r.variant, r.threads, {{}, r.iterations, std::move(r.deltas)}};
+    if (r.iterations > 0) {
+      const std::filesystem::path theta = dir / r.theta_file;
+      NpyMatrix m;
+      try {
+        m = read_npy_rows(theta, problem.partition.size(), problem.actions.size(), 0,
+                          problem.partition.size());
+      } catch (const InputError& err) {
+        throw InputError(fmt::format("checkpoint '{}': {}", file, err.what()));
+      }
+      require_finite(m, theta);
+      if (detail::theta_hash(m.data) != r.theta_fnv1a) {
+        throw InputError(
+            fmt::format("checkpoint '{}': {}: '{}' does not match its checksum theta_fnv1a: it "
+                        "was edited, damaged or swapped with another variant's",
+                        file, to_string(r.variant), r.theta_file));
+      }
+      e.start.theta = std::move(m.data);
+    }
+    entries.push_back(std::move(e));
+  }
+  return entries;
 }
 
 }  // namespace fuzzyq

@@ -8,6 +8,7 @@
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/theta_checksum.hpp"
 
 namespace fuzzyq::detail {
 
@@ -139,8 +140,7 @@ std::string fnv1a_hex(std::string_view bytes) {
 }
 
 std::string theta_hash(std::span<const double> theta) {
-  return fnv1a_hex(
-      std::string_view(reinterpret_cast<const char*>(theta.data()), theta.size_bytes()));
+  return theta_checksum_hex(theta_checksum(theta));
 }
 
 std::string content_hash(const nlohmann::json& doc, const std::string& key) {
@@ -150,3 +150,18 @@ std::string content_hash(const nlohmann::json& doc, const std::string& key) {
 }
 
 }  // namespace fuzzyq::detail
+
+namespace fuzzyq {
+
+std::uint64_t theta_checksum(std::span<const double> block, std::uint64_t so_far) noexcept {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(block.data());
+  for (std::size_t k = 0; k < block.size_bytes(); ++k) {
+    so_far ^= bytes[k];
+    so_far *= 1099511628211ULL;
+  }
+  return so_far;
+}
+
+std::string theta_checksum_hex(std::uint64_t checksum) { return fmt::format("{:016x}", checksum); }
+
+}  // namespace fuzzyq

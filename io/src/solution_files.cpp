@@ -143,8 +143,7 @@ void write_solution_files(const std::filesystem::path& dir, const Problem& probl
     const auto npy = dir / fmt::format("theta-{}.npy", name);
     std::string hash;
     if (write_theta) {
-      write_theta(npy, r);  // written whole (collectively, by the distributed solver): read back
-      hash = detail::theta_hash(read_npy(npy).data);
+      hash = write_theta(npy, r);
     } else {
       write_npy(npy, r.theta, r.states, r.actions);
       hash = detail::theta_hash(r.theta);

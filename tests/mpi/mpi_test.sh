@@ -102,9 +102,13 @@ assert v['blocks'] == $k, v['blocks']" || fail "K=$k: the block count is not rec
     [ ! -e out ] || fail "a failed distributed solve wrote out/"
     # Options every rank refuses alike: one message, the usage status.
     status=0
-    mpi 2 solve --resume nowhere --threads 1 --out out >/dev/null 2>err.txt || status=$?
-    [ "$status" -eq 2 ] || fail "exit $status, not 2, for --resume"
+    mpi 2 solve --save-table --threads 1 --out out >/dev/null 2>err.txt || status=$?
+    [ "$status" -eq 2 ] || fail "exit $status, not 2, for --save-table"
     grep -q "is not available under mpirun" err.txt || fail "$(cat err.txt)"
+    status=0
+    mpi 2 solve --warm-grid 99,99,3,3 --threads 1 --out out >/dev/null 2>err.txt || status=$?
+    [ "$status" -eq 2 ] || fail "exit $status, not 2, for a finer --warm-grid"
+    [ "$(grep -c 'fuzzyq: error:' err.txt)" -eq 1 ] || fail "not exactly one error line"
     # The solution is one artifact, written by every rank into rank 0's temporary directory: a
     # user's directory is refused by all, an old solution is replaced whole.
     mkdir mine && echo keep >mine/notes.txt
@@ -117,6 +121,85 @@ assert v['blocks'] == $k, v['blocks']" || fail "K=$k: the block count is not rec
     [ -e old/theta-parallel.npy ] && [ ! -e old/theta-serial.npy ] ||
       fail "the old solution's files survived: $(ls old)"
     [ -z "$(ls -A . | grep fuzzyq-tmp)" ] || fail "a temporary survived: $(ls -A .)" ;;
+  checkpoint_resume)
+    # A distributed checkpoint is the single-process format: a capped solve's final checkpoint
+    # resumes to bitwise the uninterrupted solve on the same ranks, on other ranks (Jacobi), and
+    # on one process, and a one-process checkpoint resumes under mpirun; a SIGTERM to mpirun stops
+    # every rank after the same sweep with a checkpoint, and a resume from it ends bitwise.
+    grid=(--grid 17,17,7,7 --layout csr --threads 1)
+    mpi 2 solve "${grid[@]}" --variant parallel,serial --out full >/dev/null
+    mpi 2 solve "${grid[@]}" --variant parallel,serial --max-iter 60 --checkpoint ck \
+      --out capped >/dev/null
+    "$python" -c "
+import json; v = json.load(open('ck/checkpoint.json'))['variants']
+assert {k: (e['iterations'], e['threads']) for k, e in v.items()} == \
+    {'parallel': (60, 1), 'block-gs': (60, 2)}, v" || fail "the checkpoint's variants: $(cat ck/checkpoint.json)"
+    mpi 2 solve "${grid[@]}" --variant parallel,serial --resume ck --out resumed >/dev/null
+    same resumed full parallel
+    same resumed full block-gs
+    mpi 3 solve "${grid[@]}" --variant parallel --resume ck --out resumed3 >/dev/null
+    same resumed3 full parallel
+    single solve "${grid[@]}" --variant parallel --resume ck --out resumed1 >/dev/null
+    same resumed1 full parallel
+    # Block Gauss-Seidel's blocks are the ranks: a resume on other ranks is refused, naming them.
+    status=0
+    mpi 3 solve "${grid[@]}" --variant serial --resume ck --out out >/dev/null 2>err.txt ||
+      status=$?
+    [ "$status" -eq 3 ] || fail "exit $status, not 3, for block-gs on other ranks"
+    grep -q "must resume with as many (mpirun -np 2), not 3" err.txt || fail "$(cat err.txt)"
+    single solve "${grid[@]}" --variant parallel --max-iter 40 --checkpoint ck1 --out c1 >/dev/null
+    mpi 2 solve "${grid[@]}" --variant parallel --resume ck1 --out resumed2 >/dev/null
+    same resumed2 full parallel
+    # An edited theta file is refused on every rank: its checksum is over all ranks' rows.
+    cp -a ck bad
+    "$python" -c "
+import numpy as np; t = np.load('bad/theta-parallel.npy'); t[-1, -1] += 1e-9
+np.save('bad/theta-parallel.npy', t)"
+    status=0
+    mpi 2 solve "${grid[@]}" --variant parallel --resume bad --out out >/dev/null 2>err.txt ||
+      status=$?
+    [ "$status" -eq 3 ] && grep -q "does not match its checksum" err.txt ||
+      fail "exit $status for an edited theta: $(cat err.txt)"
+    # SIGTERM to mpirun once the first checkpoint is there (a solve of seconds): every rank stops
+    # after the same sweep and writes a checkpoint of it, and a resume from it ends bitwise.
+    long=(--grid 21,21,11,11 --layout csr --threads 1 --variant parallel)
+    mpi 2 solve "${long[@]}" --out long >/dev/null
+    "$mpiexec" --allow-run-as-root --oversubscribe --bind-to none -np 2 "$fuzzyq" --quiet solve \
+      "${long[@]}" --checkpoint ckt --checkpoint-every 0.01 --out t >/dev/null 2>err.txt &
+    pid=$!
+    until [ -e ckt/checkpoint.json ] || ! kill -0 "$pid" 2>/dev/null; do sleep 0.01; done
+    kill -TERM "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+    grep -q "stopped by SIGTERM (parallel after sweep [0-9]*); checkpoint written to 'ckt'" \
+      err.txt || fail "no stop by SIGTERM: $(cat err.txt)"
+    [ ! -e t ] || fail "an interrupted solve wrote its --out"
+    mpi 2 solve "${long[@]}" --resume ckt --out t >/dev/null
+    same t long parallel ;;
+  warm_starts)
+    # Warm starts under mpirun, each rank interpolating its own states: --warm-grid and
+    # --warm-start bitwise the single-process warm solves; the serial variant's MATLAB order on
+    # one rank bitwise the single-process one.
+    grid=(--grid 13,13,5,5 --layout csr --threads 1)
+    single solve "${grid[@]}" --variant parallel,serial-self --warm-grid 7,7,3,3 --out w1 >/dev/null
+    mpi 2 solve "${grid[@]}" --variant parallel --warm-grid 7,7,3,3 --out w2 >/dev/null
+    same w2 w1 parallel
+    mpi 1 solve "${grid[@]}" --variant serial-self --warm-grid 7,7,3,3 --out w3 >/dev/null
+    same w3 w1 serial-self
+    "$python" -c "
+import json; w = json.load(open('w2/results.json'))['warm_start']['parallel']
+assert w['grid'] == '7,7,3,3' and w['iterations'] > 0, w" || fail "no warm_start record"
+    single solve --grid 9,9,3,3 --variant parallel --out coarse >/dev/null
+    single solve "${grid[@]}" --variant parallel --warm-start coarse --out s1 >/dev/null
+    mpi 3 solve "${grid[@]}" --variant parallel --warm-start coarse --out s3 >/dev/null
+    same s3 s1 parallel
+    single solve "${grid[@]}" --variant serial --serial-order matlab --out m1 >/dev/null
+    mpi 1 solve "${grid[@]}" --variant serial --serial-order matlab --out m1d >/dev/null
+    same m1d m1 serial
+    status=0
+    mpi 2 solve "${grid[@]}" --variant serial --serial-order matlab --out out >/dev/null \
+      2>err.txt || status=$?
+    [ "$status" -eq 2 ] && grep -q "MATLAB order runs on one rank" err.txt ||
+      fail "exit $status for the MATLAB order on 2 ranks: $(cat err.txt)" ;;
   rank_memory)
     # Per-rank memory falls with K: the local table and theta of each of 4 ranks against 1 rank's.
     grid=(--grid 21,21,11,11 --variant parallel --threads 1)

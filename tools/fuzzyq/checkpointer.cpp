@@ -105,8 +105,13 @@ void Checkpointer::interrupted(int signal) {
     }
     if (!dir_.empty()) write_locked();
   }
+  throw_interrupted(signal, where, dir_);
+}
+
+void throw_interrupted(int signal, const std::string& where,
+                       const std::filesystem::path& checkpoint) {
   const std::string name = signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal";
-  if (dir_.empty()) {
+  if (checkpoint.empty()) {
     throw Interrupted(signal, fmt::format("stopped by {} ({}); no --checkpoint was asked for, so "
                                           "nothing was kept",
                                           name, where));
@@ -114,10 +119,10 @@ void Checkpointer::interrupted(int signal) {
   const std::string& cmd = command_line();
   const std::string again = cmd.find("--resume") != std::string::npos
                                 ? cmd
-                                : fmt::format("{} --resume {}", cmd, dir_.string());
+                                : fmt::format("{} --resume {}", cmd, checkpoint.string());
   throw Interrupted(signal, fmt::format("stopped by {} ({}); checkpoint written to '{}'. Resume "
                                         "with:\n  {}",
-                                        name, where, dir_.string(), again));
+                                        name, where, checkpoint.string(), again));
 }
 
 void set_command_line(int argc, char** argv) {

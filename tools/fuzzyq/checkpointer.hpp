@@ -28,6 +28,11 @@ class Interrupted : public std::runtime_error {
   int signal_;
 };
 
+// The error that ends a solve a signal stopped: `where` says how far each variant got, and the
+// message how to resume from `checkpoint` (empty: none was asked for, so nothing was kept).
+[[noreturn]] void throw_interrupted(int signal, const std::string& where,
+                                    const std::filesystem::path& checkpoint);
+
 // Catches SIGINT and SIGTERM while it lives (the previous handlers come back after); the first
 // signal asks the solve to stop after its current sweep, a second one kills as usual.
 class SignalStop {

@@ -69,11 +69,22 @@ struct SolveArgs {
   std::optional<double> max_sweep_terms;
 };
 
-// Where a solve starts when not from theta_0 = 0, and what it cost to get there.
+// Where a solve starts when not from theta_0 = 0 (a solution of the same model on another grid,
+// interpolated onto the problem's centers), and what it cost to get there.
 struct WarmStart {
-  std::vector<double> theta0;
+  std::optional<Problem> from;  // empty: theta_0 = 0
+  std::vector<double> theta;    // from's
   nlohmann::json record;
   double seconds = 0.0;  // compile and solve of the coarse grid
+
+  // theta_0 of the problem's states [first, first + count) (a distributed solve's rank: its own).
+  [[nodiscard]] std::vector<double> theta0(const Problem& to, std::size_t first,
+                                           std::size_t count) const {
+    return from ? interpolate_theta(*from, theta, to, first, count) : std::vector<double>{};
+  }
+  [[nodiscard]] std::vector<double> theta0(const Problem& to) const {
+    return theta0(to, 0, to.partition.size());
+  }
 };
 
 // The problem on a coarser grid, compiled and solved with the same variant and settings, its theta
@@ -95,9 +106,10 @@ WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Varian
   Problem coarse = with_uniform_grid(problem, counts);
   compile_opts.on_progress = {};
   const CompiledModel table = compile_model(coarse, compile_opts);
-  const SolveResult r = solve(table, variant, options);
+  SolveResult r = solve(table, variant, options);
   WarmStart w;
-  w.theta0 = interpolate_theta(coarse, r.theta, problem);
+  w.from = std::move(coarse);
+  w.theta = std::move(r.theta);
   w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   w.record = {{"grid", grid},
               {"rows", table.rows()},
@@ -122,9 +134,10 @@ WarmStart warm_from_solution(const Problem& problem, const std::filesystem::path
                     dir.string(), a.name(), b.name()));
   }
   try {
-    const Solution s = load_solution(dir, saved.problem);
+    Solution s = load_solution(dir, saved.problem);
     WarmStart w;
-    w.theta0 = interpolate_theta(saved.problem, s.result().theta, problem);
+    w.from = saved.problem;
+    w.theta = std::move(s.results[s.chosen].theta);
     w.record = {{"solution", dir.string()},
                 {"variant", std::string(to_string(s.result().variant))}};
     return w;
@@ -194,18 +207,21 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
   return o;
 }
 
-// Where each variant continues from the checkpoint --resume names: InputError when it is of
-// another problem or options, lacks a variant, or ran a block variant on other threads.
-std::vector<SolveStart> resume_starts(const SolveArgs& args, const Problem& problem,
-                                      const SolverOptions& options,
+// Where each variant continues from the checkpoint --resume names, read by `read` (one process's
+// reader, or the distributed one): InputError when it is of another problem or options, lacks a
+// variant, or ran a block variant with other blocks. `blocks_flag` is what sets a block variant's
+// blocks: "--threads" on one process, "mpirun -np" under mpirun.
+std::vector<SolveStart> resume_starts(const SolveArgs& args,
+                                      const std::function<std::vector<CheckpointEntry>()>& read,
                                       const std::vector<Variant>& variants,
-                                      const std::vector<int>& threads) {
+                                      const std::vector<int>& threads,
+                                      std::string_view blocks_flag = "--threads") {
   if (!args.warm_grid.empty() || !args.warm_start.empty()) {
     throw UsageError("--resume continues a solve: give no --warm-grid or --warm-start with it");
   }
   std::vector<CheckpointEntry> entries;
   try {
-    entries = read_checkpoint(args.resume, problem, options);
+    entries = read();
   } catch (const std::exception&) {
     rethrow_in("--resume");
   }
@@ -220,9 +236,9 @@ std::vector<SolveStart> resume_starts(const SolveArgs& args, const Problem& prob
     }
     if (is_block(variants[k]) && it->threads != threads[k]) {
       throw InputError(fmt::format(
-          "--resume '{}': {} ran on {} threads (its blocks) and must resume on as many "
-          "(--threads {}), not {}",
-          args.resume.string(), to_string(variants[k]), it->threads, it->threads, threads[k]));
+          "--resume '{}': {} ran with {} blocks and must resume with as many ({} {}), not {}",
+          args.resume.string(), to_string(variants[k]), it->threads, blocks_flag, it->threads,
+          threads[k]));
     }
     spdlog::info("{} resumes after sweep {}", to_string(variants[k]), it->start.iterations);
     starts.push_back(it->start);
@@ -231,9 +247,9 @@ std::vector<SolveStart> resume_starts(const SolveArgs& args, const Problem& prob
 }
 
 #ifdef FUZZYQ_WITH_MPI
-// Under mpirun: every rank solves its block of the states (fuzzyq::distributed); rank 0 prints the
-// table and writes the solution, as one artifact, and any rank's failure stops all of them with
-// its message.
+// Under mpirun: every rank solves its block of the states (fuzzyq::distributed), each starting
+// and checkpointing only its own rows; rank 0 prints the table and writes the solution, as one
+// artifact, and any rank's failure stops all of them with its message.
 void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
                            const std::vector<Variant>& variants, const std::string& problem_file) {
   const auto refuse = [](bool given, const char* flag) {
@@ -242,21 +258,58 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
           "{} is not available under mpirun yet (docs/DISTRIBUTED.md): run without it", flag));
     }
   };
-  refuse(!args.checkpoint.empty(), "--checkpoint");
-  refuse(!args.resume.empty(), "--resume");
   refuse(!args.table.empty(), "--table");
   refuse(args.save_table, "--save-table");
   refuse(args.mat, "--mat");
-  refuse(!args.warm_grid.empty(), "--warm-grid");
-  refuse(!args.warm_start.empty(), "--warm-start");
   refuse(def.options.sweep_order == SweepOrder::cells, "--sweep-order cells");
   refuse(def.options.sweep_order == SweepOrder::split9, "--sweep-order split9");
-  const int rank = MpiSession::rank();
+  if (!args.warm_grid.empty() && !args.warm_start.empty())
+    throw UsageError("give at most one of --warm-grid and --warm-start");
+  const int rank = MpiSession::rank(), ranks = MpiSession::ranks();
   if (rank != 0) spdlog::set_level(spdlog::level::warn);  // one log, rank 0's
+  const Problem& problem = def.problem;
   const CompileOptions compile_opts = compile_options(args.problem, args.threads);
-  spdlog::info("solving {} on {} ranks", def.problem.name, MpiSession::ranks());
+  const distributed::StateBlock own =
+      distributed::state_block(problem.partition.size(), ranks, rank);
+  DistributedRun run;
+  run.checkpoint = args.checkpoint;
+  run.checkpoint_every = args.checkpoint_every;
+  run.progress = solve_progress_logger();
+  // Where each variant starts: a checkpoint's state, or a warm start's theta_0 on this rank's own
+  // states (the coarse grid solved whole on every rank: it is small, and the same everywhere).
+  std::vector<WarmStart> warm(variants.size());
+  std::vector<Variant> run_as;
+  std::vector<int> blocks;
+  for (Variant v : variants) {
+    run_as.push_back(distributed::variant_on(v, ranks));
+    blocks.push_back(is_block(run_as.back()) ? ranks : 1);
+  }
+  if (!args.resume.empty()) {
+    run.starts = resume_starts(
+        args, [&] { return read_distributed_checkpoint(args.resume, problem, def.options); },
+        run_as, blocks, "mpirun -np");
+  } else {
+    on_every_rank([&] {
+      const WarmStart saved =
+          args.warm_start.empty() ? WarmStart{} : warm_from_solution(problem, args.warm_start);
+      for (std::size_t k = 0; k < variants.size(); ++k) {
+        if (!args.warm_grid.empty()) {
+          // A block variant's coarse solve has as many blocks as the fine one: the same on every
+          // rank whatever its cores.
+          SolverOptions coarse = def.options;
+          coarse.threads = is_block(run_as[k]) ? ranks : args.threads;
+          warm[k] = warm_from_grid(problem, args.warm_grid, run_as[k], coarse, compile_opts);
+        } else {
+          warm[k] = saved;
+        }
+        run.starts.push_back({warm[k].theta0(problem, own.begin, own.size()), 0, {}});
+      }
+    });
+  }
+  spdlog::info("solving {} on {} ranks", problem.name, ranks);
   const DistributedSolve solved =
-      solve_distributed(def.problem, variants, def.options, compile_opts.layout, args.threads);
+      solve_distributed(problem, variants, def.options, compile_opts.layout, args.threads, run);
+  end_progress_line();
   nlohmann::json extra;
   if (rank == 0) {
     double compile_s = 0.0;
@@ -264,16 +317,21 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
       for (const auto& r : record.at("ranks"))
         compile_s = std::max(compile_s, r.at("seconds").at("compile").get<double>());
     }
-    print_table(solved.results, {}, compile_s);
-    extra = {{"threads_requested", args.threads},
-             {"distributed",
-              {{"ranks", MpiSession::ranks()},
-               {"layout",
-                std::string(to_string(compile_opts.layout.value_or(auto_layout(def.problem))))},
-               {"variants", solved.record}}},
-             {"peak_rss_bytes", peak_rss_bytes()}};
+    print_table(solved.results, warm, compile_s);
+    extra = {
+        {"threads_requested", args.threads},
+        {"distributed",
+         {{"ranks", ranks},
+          {"layout", std::string(to_string(compile_opts.layout.value_or(auto_layout(problem))))},
+          {"variants", solved.record}}},
+        {"peak_rss_bytes", peak_rss_bytes()}};
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+      if (!warm[k].record.is_null()) {
+        extra["warm_start"][std::string(to_string(solved.results[k].variant))] = warm[k].record;
+      }
+    }
   }
-  save_distributed(args.out, def.problem, solved, problem_file, extra.dump());
+  save_distributed(args.out, problem, solved, problem_file, extra.dump());
   spdlog::info("wrote {}", (args.out / "results.json").string());
 }
 #endif
@@ -357,7 +415,7 @@ void run_solve(const SolveArgs& given) {
     warm.push_back(!args.warm_grid.empty()
                        ? warm_from_grid(problem, args.warm_grid, v, def.options, compile_opts)
                        : saved_start);
-    starts.push_back({warm.back().theta0, 0, {}});
+    starts.push_back({warm.back().theta0(problem), 0, {}});
   }
   // The threads each variant runs on (solve_all): a block variant's are its blocks, which a
   // resume must keep.
@@ -365,7 +423,11 @@ void run_solve(const SolveArgs& given) {
       def.options.threads == 0 ? tbb::this_task_arena::max_concurrency() : def.options.threads;
   std::vector<int> threads;
   for (Variant v : variants) threads.push_back(is_block(v) ? all_threads : 1);
-  if (!args.resume.empty()) starts = resume_starts(args, problem, def.options, variants, threads);
+  if (!args.resume.empty()) {
+    starts = resume_starts(
+        args, [&] { return read_checkpoint(args.resume, problem, def.options); }, variants,
+        threads);
+  }
   std::vector<std::string> names;
   for (Variant v : variants) names.emplace_back(to_string(v));
   spdlog::info("solving {}: {} (gamma {}, {} {}{})", problem.name, fmt::join(names, ", "),

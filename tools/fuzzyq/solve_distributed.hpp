@@ -39,10 +39,29 @@ struct DistributedSolve {
   std::vector<distributed::DistributedResult> solved;
   nlohmann::json record;  // on rank 0, per variant and rank: what each held, sent and spent
 };
+// How the variants start and what is kept on the way.
+struct DistributedRun {
+  // Per variant (empty: all from theta_0 = 0): where it starts, its theta this rank's own rows.
+  std::vector<SolveStart> starts;
+  std::filesystem::path checkpoint;  // empty: no checkpoints (a signal still stops the solve)
+  double checkpoint_every = 60.0;    // seconds between checkpoints, on rank 0's clock
+  IterationObserver progress;        // called on rank 0 only (the progress line)
+};
+
+// The variants one after another on every rank. A checkpoint (fuzzyq/checkpoint_files.hpp's
+// format, each rank its own rows) is written every checkpoint_every seconds, after the last
+// sweep, and when a signal on any rank stops the solve; the stop then throws Interrupted, on
+// every rank, saying how to resume. A variant records under the name it runs as
+// (distributed::variant_on), with its blocks as its threads.
 [[nodiscard]] DistributedSolve solve_distributed(const Problem& problem,
                                                  const std::vector<Variant>& variants,
                                                  const SolverOptions& options,
-                                                 std::optional<Layout> layout, int threads);
+                                                 std::optional<Layout> layout, int threads,
+                                                 const DistributedRun& run);
+
+// The checkpoint `dir` read on every rank, each its own rows (collective).
+[[nodiscard]] std::vector<CheckpointEntry> read_distributed_checkpoint(
+    const std::filesystem::path& dir, const Problem& problem, const SolverOptions& options);
 
 // Writes the solution as one artifact, each rank its own theta rows (collective).
 void save_distributed(const std::filesystem::path& dir, const Problem& problem,

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/problem.hpp"
 #include "fuzzyq/solver.hpp"
@@ -31,6 +32,11 @@ struct StateBlock {
   [[nodiscard]] std::size_t size() const noexcept { return end - begin; }
 };
 [[nodiscard]] StateBlock state_block(std::size_t states, int ranks, int rank) noexcept;
+
+// What `variant` runs as on `ranks` ranks: the Jacobi variants and any variant on one rank as
+// themselves; the serial and block variants on several ranks as block Gauss-Seidel with one block
+// per rank (block_gs, or block_gs_self for the self rule).
+[[nodiscard]] Variant variant_on(Variant variant, int ranks) noexcept;
 
 struct DistributedOptions {
   std::optional<Layout> layout;  // how the rows are compiled; empty: auto_layout(problem)
@@ -103,6 +109,21 @@ void save_distributed_solution(MPI_Comm comm, const std::filesystem::path& dir,
                                const Problem& problem, const std::vector<DistributedResult>& solved,
                                const std::string& problem_file = {},
                                std::string_view extra_json = "{}");
+
+// A checkpoint of a distributed solve (collective), in the single-process format
+// (fuzzyq/checkpoint_files.hpp, docs/FORMATS.md) and replaced as one artifact like the solution:
+// each entry's start.theta is this rank's own rows (state_block's; empty on every rank for a
+// variant with no sweep done), written at their offsets, the checksum continued from rank to
+// rank. A checkpoint written by one process or by any number of ranks reads back on any number.
+void save_distributed_checkpoint(MPI_Comm comm, const std::filesystem::path& dir,
+                                 const Problem& problem, const SolverOptions& options,
+                                 const std::vector<CheckpointEntry>& entries);
+// read_checkpoint's checks on every rank, each reading only its own rows of each theta file (the
+// checksum over all of them); the entries' start.theta are this rank's own rows. Collective; a
+// failure on any rank is every rank's.
+[[nodiscard]] std::vector<CheckpointEntry> read_distributed_checkpoint(
+    MPI_Comm comm, const std::filesystem::path& dir, const Problem& problem,
+    const SolverOptions& options);
 
 // Runs `work` on every rank of `comm`, then agrees: if it threw on any rank, every rank throws the
 // error of the lowest such rank, of the same kind (fuzzyq::InputError, NumericalFailure, IoError,

@@ -13,7 +13,8 @@ namespace fuzzyq {
 struct NpyMatrix {
   std::size_t rows = 0;
   std::size_t cols = 0;
-  std::vector<double> data;  // rows x cols, row-major
+  std::vector<double> data;   // rows x cols, row-major
+  std::size_t first_row = 0;  // of the file's rows, when only some were read (read_npy_rows)
 };
 
 // Writes atomically (temporary file, then rename). Throws std::runtime_error on I/O failure.
@@ -31,6 +32,12 @@ void write_npy_vector(const std::filesystem::path& path, std::span<const T> data
 // Reads a file written by write_npy or by numpy.save of a 2-D float64 C-order array. Throws
 // std::runtime_error naming the file and what is wrong with it.
 [[nodiscard]] NpyMatrix read_npy(const std::filesystem::path& path);
+
+// Rows [first, first + count) of a file read_npy reads, which must have shape (rows, cols)
+// (fuzzyq::InputError otherwise): read_npy's checks, then only those rows are read. For a reader
+// that holds part of a theta (a distributed solve's rank, its own rows).
+[[nodiscard]] NpyMatrix read_npy_rows(const std::filesystem::path& path, std::size_t rows,
+                                      std::size_t cols, std::size_t first, std::size_t count);
 
 // fuzzyq::InputError naming `path` and the first entry (row, column) that is NaN or infinite: for
 // theta files, which must be finite wherever they are read.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -16,5 +17,11 @@ namespace fuzzyq {
 [[nodiscard]] std::vector<double> interpolate_theta(const Problem& from,
                                                     std::span<const double> theta,
                                                     const Problem& to);
+// The rows [first, first + count) of the same (count x actions): for a distributed solve's rank,
+// which starts only its own states.
+[[nodiscard]] std::vector<double> interpolate_theta(const Problem& from,
+                                                    std::span<const double> theta,
+                                                    const Problem& to, std::size_t first,
+                                                    std::size_t count);
 
 }  // namespace fuzzyq

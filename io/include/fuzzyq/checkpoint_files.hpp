@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "fuzzyq/problem.hpp"
@@ -27,8 +28,25 @@ struct CheckpointEntry {
 // and sweep orders; not max_iter or threads): FNV-1a over their canonical JSON text.
 [[nodiscard]] std::uint64_t checkpoint_hash(const Problem& problem, const SolverOptions& options);
 
+// What checkpoint.json records of one variant, for writers and readers that handle the theta
+// files themselves (a distributed solve: each rank its own rows).
+struct CheckpointRecord {
+  Variant variant = Variant::parallel;
+  int threads = 1;
+  int iterations = 0;
+  std::vector<double> deltas;
+  std::string theta_file;   // inside the checkpoint; empty when no sweep was done
+  std::string theta_fnv1a;  // of the file's data (fuzzyq/theta_checksum.hpp)
+};
+
 void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
                       const SolverOptions& options, const std::vector<CheckpointEntry>& entries);
+
+// checkpoint.json for `records` into `tmp`, a checkpoint directory being made (inside
+// replace_directory) whose theta files are already there.
+void write_checkpoint_record(const std::filesystem::path& tmp, const Problem& problem,
+                             const SolverOptions& options,
+                             const std::vector<CheckpointRecord>& records);
 
 // Reads a checkpoint for `problem` solved with `options`. fuzzyq::InputError naming what differs
 // when it is of another problem (its identity, as for solutions) or other options (gamma, delta,
@@ -37,5 +55,11 @@ void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
 [[nodiscard]] std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
                                                            const Problem& problem,
                                                            const SolverOptions& options);
+// read_checkpoint's checks of checkpoint.json alone; the theta files are the caller's to read
+// and check against their records (a theta_file is a plain name inside the checkpoint, present
+// when iterations > 0).
+[[nodiscard]] std::vector<CheckpointRecord> read_checkpoint_record(const std::filesystem::path& dir,
+                                                                   const Problem& problem,
+                                                                   const SolverOptions& options);
 
 }  // namespace fuzzyq

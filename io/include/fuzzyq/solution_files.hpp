@@ -37,9 +37,10 @@ void save_solution(const std::filesystem::path& dir, const Problem& problem,
 
 // The files of a solution written into an existing directory, one by one (each atomically,
 // results.json last), for composing a larger artifact. `write_theta(path, result)`, when given,
-// stands in for write_npy from result.theta (which may then be empty) for each theta file: a
-// distributed solve's ranks have written their rows of it themselves.
-using ThetaWriter = std::function<void(const std::filesystem::path&, const SolveResult&)>;
+// stands in for write_npy from result.theta (which may then be empty) for each theta file, and
+// returns the checksum of the data it wrote (theta_checksum_hex): a distributed solve's ranks
+// have written their rows of it themselves, and no rank holds all of it.
+using ThetaWriter = std::function<std::string(const std::filesystem::path&, const SolveResult&)>;
 void write_solution_files(const std::filesystem::path& dir, const Problem& problem,
                           const std::vector<SolveResult>& results,
                           const std::string& problem_file = {}, std::string_view extra_json = "{}",
