@@ -3,7 +3,9 @@
 #include <tbb/task_arena.h>
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
@@ -71,6 +73,59 @@ TEST_CASE("row-major stencil sweeps across periodic seams equal their reference 
       CHECK(fuzzyq::kernels::preferred_theta_layout(s.view(), actions) == ThetaLayout::row_major);
       check_bitwise_against_reference(s.view(), actions, 0.95,
                                       random_vector(rng, s.rows(), -20, 20));
+    }
+  }
+}
+
+TEST_CASE(
+    "a stencil sweep over a block of rows, its states numbered from the block, equals the whole "
+    "table's rows bitwise",
+    "[kernel][stencil][periodic]") {
+  // As a distributed solve's rank sweeps its own rows: bases counted from the block's first state
+  // (negative for the states below it), theta passed at that state's row of the whole array.
+  std::mt19937_64 rng(57);
+  for (std::size_t dims = 1; dims <= 6; ++dims) {
+    for (std::size_t actions : {1, 3, 9}) {
+      for (const auto rule : {fuzzyq::kernels::RowRule::paper, fuzzyq::kernels::RowRule::self}) {
+        const auto s = random_stencil(rng, dims, actions, 0.1, 6, dims % 2 == 0);
+        const std::size_t states = s.states(), m = actions;
+        const auto theta = random_vector(rng, s.rows(), -20, 20);
+        std::vector<double> want(theta.size());
+        fuzzyq::kernels::jacobi_sweep_reference(s.view(), m, 0.95, theta, want, rule);
+        std::uniform_int_distribution<std::size_t> at(0, states);
+        std::size_t b = at(rng), e = at(rng);
+        if (b > e) std::swap(b, e);
+        std::vector<std::int32_t> base(s.base().begin() + static_cast<std::ptrdiff_t>(b * m),
+                                       s.base().begin() + static_cast<std::ptrdiff_t>(e * m));
+        for (auto& v : base) v -= static_cast<std::int32_t>(b);
+        fuzzyq::kernels::StencilView block = s.view();
+        block.base = base;
+        block.frac = block.frac.subspan(b * m * dims, (e - b) * m * dims);
+        block.reward = block.reward.subspan(b * m, (e - b) * m);
+        if (!block.terminal.empty()) block.terminal = block.terminal.subspan(b * m, (e - b) * m);
+        if (!block.wrap.empty()) block.wrap = block.wrap.subspan(b * m, (e - b) * m);
+        const std::span<const double> from = std::span<const double>(theta).subspan(b * m);
+        // Two row ranges of the block, as the rows that read no ghost and the rest.
+        const std::size_t rows = (e - b) * m, mid = rows / 3;
+        for (int threads : {1, 2}) {
+          std::vector<double> next(theta.size(), -1.0);
+          const std::span<double> into = std::span<double>(next).subspan(b * m);
+          const double change = tbb::task_arena(threads).execute([&] {
+            return std::max(
+                fuzzyq::kernels::jacobi_sweep(block, m, 0.95, from, into, {mid, rows}, rule),
+                fuzzyq::kernels::jacobi_sweep(block, m, 0.95, from, into, {0, mid}, rule));
+          });
+          double want_change = 0.0;
+          for (std::size_t r = b * m; r < e * m; ++r) {
+            CHECK(next[r] == want[r]);
+            want_change = std::max(want_change, std::fabs(want[r] - theta[r]));
+          }
+          CHECK(change == want_change);
+          // Nothing outside the block's rows is written.
+          CHECK(std::count(next.begin(), next.end(), -1.0) ==
+                static_cast<std::ptrdiff_t>(theta.size() - rows));
+        }
+      }
     }
   }
 }

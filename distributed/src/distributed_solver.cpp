@@ -123,25 +123,35 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   report.ghost_states = table.ghosts.size();
   report.rows = table.rows();
   report.interior_rows = table.interior_end - table.interior_begin;
+  report.stencil = table.stencil;
+  report.theta_states = table.theta_states();
   report.table_bytes = table.bytes();
   report.halo_bytes = halo.bytes_per_exchange();
   report.messages = halo.messages_per_exchange();
   if (rank == 0) {
     logger()->info(
         "distributed over {} ranks x {} threads: rank 0 holds {} states and {} ghosts, "
-        "{} rows ({:.1f} MiB), {} halo bytes per sweep",
+        "{} rows ({} form, {:.1f} MiB), {} halo bytes per sweep",
         ranks, threads, own.size(), table.ghosts.size(), table.rows(),
-        static_cast<double>(table.bytes()) / 1048576.0, halo.bytes_per_exchange());
+        table.stencil ? "stencil" : "csr", static_cast<double>(table.bytes()) / 1048576.0,
+        halo.bytes_per_exchange());
   }
 
-  // The own rows first, then the ghosts' (which every sweep's exchange fills before they are
-  // read), so a start gives the own rows only.
-  std::vector<double> theta(table.local_states() * m, 0.0), next(theta.size(), 0.0);
-  std::copy(start.theta.begin(), start.theta.end(), theta.begin());
+  // theta as the table numbers it (own_offset(), ghost_row()): the ghosts' rows are filled by
+  // every sweep's exchange before they are read, so a start gives the own rows only. The kernels
+  // see theta from the first own state's row (the stencil form reads below it).
+  std::vector<double> theta(table.theta_states() * m, 0.0), next(theta.size(), 0.0);
+  const std::size_t own_at = table.own_offset() * m;
+  std::copy(start.theta.begin(), start.theta.end(),
+            theta.begin() + static_cast<std::ptrdiff_t>(own_at));
   report.theta_bytes = 2 * theta.size() * sizeof(double);
   const bool float_weights = layout == Layout::csr_float;
   const auto view = table.view();
   const auto view_float = table.view_float();
+  const auto stencil = table.stencil_view();
+  const auto from_own = [&](std::vector<double>& buffer) {
+    return std::span<double>(buffer).subspan(own_at);
+  };
   // On one rank the local table is the whole one, in global state order: the serial variant's
   // MATLAB order applies as on one process.
   const SerialVisit visit = is_serial(variant) && ranks == 1
@@ -149,9 +159,23 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
                                 : SerialVisit{};
   const kernels::VisitOrder order{visit.states, visit.actions};
   const auto jacobi_rows = [&](kernels::RowRange rows) {
+    const std::span<const double> now = from_own(theta);
+    const std::span<double> into = from_own(next);
+    if (table.stencil)
+      return kernels::jacobi_sweep(stencil, m, options.gamma, now, into, rows, rule);
     return float_weights
-               ? kernels::jacobi_sweep(view_float, m, options.gamma, theta, next, rows, rule)
-               : kernels::jacobi_sweep(view, m, options.gamma, theta, next, rows, rule);
+               ? kernels::jacobi_sweep(view_float, m, options.gamma, now, into, rows, rule)
+               : kernels::jacobi_sweep(view, m, options.gamma, now, into, rows, rule);
+  };
+  const auto gauss_seidel = [&] {
+    const std::span<double> now = from_own(theta);
+    if (table.stencil) {
+      return kernels::gauss_seidel_sweep(stencil, m, options.gamma, now,
+                                         kernels::ThetaLayout::row_major, order, rule);
+    }
+    return float_weights
+               ? kernels::gauss_seidel_sweep(view_float, m, options.gamma, now, order, rule)
+               : kernels::gauss_seidel_sweep(view, m, options.gamma, now, order, rule);
   };
   // One sweep of the rank's rows, then one allreduce for the change over all ranks (a rank whose
   // change is not finite sends infinity, so every rank fails together in the loop).
@@ -173,9 +197,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
       // In place within the rank, reading the ghosts as the last exchange left them.
       report.wait_seconds += halo.finish();
       const auto c0 = Clock::now();
-      local = float_weights
-                  ? kernels::gauss_seidel_sweep(view_float, m, options.gamma, theta, order, rule)
-                  : kernels::gauss_seidel_sweep(view, m, options.gamma, theta, order, rule);
+      local = gauss_seidel();
       report.compute_seconds += since(c0);
     }
     if (!std::isfinite(local)) local = std::numeric_limits<double>::infinity();
@@ -199,14 +221,16 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   result.plan.body = jacobi ? "rows" : ranks == 1 ? "gauss-seidel" : "block-gauss-seidel";
   result.plan.layout = "row-major";
   result.plan.decided_by = "only";
-  result.plan.why = "the distributed solver sweeps its local CSR rows";
+  result.plan.why = table.stencil ? "the distributed solver sweeps its own stencil rows over a "
+                                    "window of theta"
+                                  : "the distributed solver sweeps its local CSR rows";
   result.plan.cpu_target = kernels_cpu_target();
 
   SweepLoop loop;
   loop.sweep = sweep;
   loop.theta = [&] {
-    return std::vector<double>(theta.begin(),
-                               theta.begin() + static_cast<std::ptrdiff_t>(own.size() * m));
+    const auto rows = std::span<const double>(theta).subspan(own_at, own.size() * m);
+    return std::vector<double>(rows.begin(), rows.end());
   };
   // A stop asked on any rank (a signal reaches the ranks at different sweeps) stops all of them
   // after the same sweep.
@@ -223,11 +247,13 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
       std::max(0.0, result.seconds - report.compute_seconds - report.reduce_seconds);
   // Each rank checks its own rows; the first failing rank speaks for all.
   on_every_rank(comm, [&] {
-    check_finite_theta(result, std::span<const double>(theta).first(own.size() * m), own.begin);
+    check_finite_theta(result, std::span<const double>(theta).subspan(own_at, own.size() * m),
+                       own.begin);
   });
 
   out.own = own;
-  out.own_theta.assign(theta.begin(), theta.begin() + static_cast<std::ptrdiff_t>(own.size() * m));
+  const auto own_rows = std::span<const double>(theta).subspan(own_at, own.size() * m);
+  out.own_theta.assign(own_rows.begin(), own_rows.end());
   report.peak_rss_bytes = peak_rss_bytes();
   if (rank == 0) out.ranks.resize(static_cast<std::size_t>(ranks));
   MPI_Gather(&report, sizeof(RankReport), MPI_BYTE, out.ranks.data(), sizeof(RankReport), MPI_BYTE,

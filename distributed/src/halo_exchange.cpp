@@ -20,7 +20,8 @@ int owner_of(const std::vector<StateBlock>& blocks, std::size_t state) {
 
 HaloExchange::HaloExchange(MPI_Comm comm, const LocalTable& table,
                            const std::vector<StateBlock>& blocks)
-    : comm_(comm), actions_(table.actions), own_states_(table.own.size()) {
+    : comm_(comm), actions_(table.actions), own_row_(table.own_offset()) {
+  for (std::size_t g = 0; g < table.ghosts.size(); ++g) ghost_row_.push_back(table.ghost_row(g));
   const int ranks = static_cast<int>(blocks.size());
   // What this rank reads from each owner: a contiguous run of the ascending ghost list.
   std::vector<int> want(static_cast<std::size_t>(ranks), 0);
@@ -33,6 +34,10 @@ HaloExchange::HaloExchange(MPI_Comm comm, const LocalTable& table,
     recv_rank_.push_back(owner);
     recv_first_.push_back(g);
     recv_count_.push_back(end - g);
+    bool consecutive = true;
+    for (std::size_t h = g; h < end; ++h)
+      consecutive = consecutive && ghost_row_[h] == ghost_row_[g] + (h - g);
+    recv_buffer_.emplace_back(consecutive ? 0 : (end - g) * actions_);
     want[static_cast<std::size_t>(owner)] = static_cast<int>(end - g);
     g = end;
   }
@@ -81,9 +86,11 @@ std::size_t HaloExchange::bytes_per_exchange() const noexcept {
 }
 
 void HaloExchange::start(std::span<double> theta) {
+  theta_ = theta.data();
   std::size_t q = 0;
   for (std::size_t k = 0; k < recv_rank_.size(); ++k) {
-    double* into = theta.data() + (own_states_ + recv_first_[k]) * actions_;
+    double* into = recv_buffer_[k].empty() ? theta.data() + ghost_row_[recv_first_[k]] * actions_
+                                           : recv_buffer_[k].data();
     MPI_Irecv(into, static_cast<int>(recv_count_[k] * actions_), MPI_DOUBLE, recv_rank_[k],
               kHaloTag, comm_, &requests_[q++]);
   }
@@ -91,7 +98,8 @@ void HaloExchange::start(std::span<double> theta) {
     std::vector<double>& buffer = send_buffer_[k];
     const std::vector<std::int32_t>& states = send_states_[k];
     for (std::size_t n = 0; n < states.size(); ++n) {
-      const double* row = theta.data() + static_cast<std::size_t>(states[n]) * actions_;
+      const double* row =
+          theta.data() + (own_row_ + static_cast<std::size_t>(states[n])) * actions_;
       std::copy(row, row + actions_, buffer.data() + n * actions_);
     }
     MPI_Isend(buffer.data(), static_cast<int>(buffer.size()), MPI_DOUBLE, send_rank_[k], kHaloTag,
@@ -102,7 +110,16 @@ void HaloExchange::start(std::span<double> theta) {
 double HaloExchange::finish() {
   const auto start = std::chrono::steady_clock::now();
   MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (std::size_t k = 0; k < recv_rank_.size(); ++k) {
+    const std::vector<double>& buffer = recv_buffer_[k];
+    for (std::size_t n = 0; n * actions_ < buffer.size(); ++n) {
+      std::copy_n(buffer.data() + n * actions_, actions_,
+                  theta_ + ghost_row_[recv_first_[k] + n] * actions_);
+    }
+  }
+  return waited;
 }
 
 }  // namespace fuzzyq::distributed::detail

@@ -3,9 +3,11 @@
 
 // The per-sweep exchange of ghost theta rows. Built once after the compile: each rank tells every
 // owner which of its states it reads (an all-to-all of the ghost lists), so that each knows what
-// to send whom. Per sweep, start() posts a receive per owner straight into the ghost rows of theta
-// (the ghosts are ascending, so each owner's are contiguous) and sends each reader its states'
-// rows; finish() waits for all of them.
+// to send whom. Per sweep, start() posts a receive per owner and sends each reader its states'
+// rows; finish() waits for all of them. A receive goes straight into theta where that owner's
+// ghosts are consecutive rows of it (the CSR table's own-first numbering: always), else into a
+// buffer that finish() copies to their rows (the stencil's window, where states nobody reads lie
+// between the ghosts).
 #include <mpi.h>
 
 #include <cstddef>
@@ -38,9 +40,12 @@ class HaloExchange {
 
  private:
   MPI_Comm comm_;
-  std::size_t actions_, own_states_;
+  std::size_t actions_, own_row_;  // theta's row of the first own state
   std::vector<int> recv_rank_;
   std::vector<std::size_t> recv_first_, recv_count_;  // in the ghost list
+  std::vector<std::size_t> ghost_row_;                // theta's row of each ghost
+  std::vector<std::vector<double>> recv_buffer_;      // empty where received in place
+  double* theta_ = nullptr;                           // start()'s, for finish()'s copies
   std::vector<int> send_rank_;
   std::vector<std::vector<std::int32_t>> send_states_;  // local own states, per reader
   std::vector<std::vector<double>> send_buffer_;

@@ -6,9 +6,13 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 #include <algorithm>
+#include <atomic>
+#include <climits>
 #include <stdexcept>
+#include <utility>
 
 #include "fuzzyq/kernels/stencil_corners.hpp"
+#include "fuzzyq/stencil_table.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
 namespace fuzzyq::distributed::detail {
@@ -16,7 +20,22 @@ namespace fuzzyq::distributed::detail {
 std::size_t LocalTable::bytes() const noexcept {
   return row_ptr.size() * sizeof(std::uint64_t) + col.size() * sizeof(std::int32_t) +
          weight.size() * sizeof(double) + weight_float.size() * sizeof(float) +
-         reward.size() * sizeof(double) + terminal.size() + ghosts.size() * sizeof(std::size_t);
+         reward.size() * sizeof(double) + terminal.size() + ghosts.size() * sizeof(std::size_t) +
+         base.size() * sizeof(std::int32_t) + frac.size() * sizeof(double) + wrap.size() +
+         (strides.size() + wrap_strides.size()) * sizeof(std::int64_t);
+}
+
+kernels::StencilView LocalTable::stencil_view() const noexcept {
+  kernels::StencilView v;
+  v.dims = strides.size();
+  v.strides = strides;
+  v.base = base;
+  v.frac = frac;
+  v.reward = reward;
+  v.terminal = terminal;
+  v.wrap_strides = wrap_strides;
+  v.wrap = wrap;
+  return v;
 }
 
 kernels::CsrView LocalTable::view() const noexcept {
@@ -38,18 +57,10 @@ class RowCorners {
         index_(part.max_nonzeros()),
         degree_(part.max_nonzeros()),
         corner_(part.max_nonzeros()),
-        frac_(part.dims()),
-        strides_(part.dims()) {
-    bool periodic = false;
-    for (std::size_t k = 0; k < part.dims(); ++k) {
-      strides_[k] = static_cast<std::int64_t>(part.stride(k));
-      periodic = periodic || part.dim(k).is_periodic();
-    }
-    // As build_stencil: the seam cell's upper corner is center 0 again.
-    if (periodic) {
-      for (std::size_t k = 0; k < part.dims(); ++k)
-        wrap_strides_.push_back(-static_cast<std::int64_t>(part.dim(k).size() - 1) * strides_[k]);
-    }
+        frac_(part.dims()) {
+    StencilStrides st = stencil_strides(part);
+    strides_ = std::move(st.strides);
+    wrap_strides_ = std::move(st.wrap_strides);
   }
 
   // Fills index()/degree() for the row whose next state is x; returns their count.
@@ -90,24 +101,114 @@ void parallel_rows(std::size_t rows, const Body& body) {
                     [&](const tbb::blocked_range<std::size_t>& range) { body(range); });
 }
 
-}  // namespace
-
-LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, int threads) {
-  if (layout == Layout::stencil && problem.partition.dims() > kernels::kMaxStencilDims) {
-    throw std::invalid_argument(
-        fmt::format("the stencil layout supports at most {} dimensions", kernels::kMaxStencilDims));
+// The rows of a run of one interior: the longest run of rows for which reads_ghost is 0.
+void set_interior(LocalTable& t, const std::vector<std::uint8_t>& reads_ghost) {
+  const std::size_t rows = reads_ghost.size();
+  std::size_t run_begin = 0;
+  for (std::size_t r = 0; r <= rows; ++r) {
+    if (r == rows || reads_ghost[r] != 0) {
+      if (r - run_begin > t.interior_end - t.interior_begin) {
+        t.interior_begin = run_begin;
+        t.interior_end = r;
+      }
+      run_begin = r + 1;
+    }
   }
-  CompileOptions sampling;
-  sampling.threads = threads;
-  const ModelSamples s = sample_model(problem, sampling, own.begin, own.end);
-  const ProductPartition& part = problem.partition;
+}
+
+// The stencil form of the rows (t.stencil set), unless expanding them into CSR would hold less
+// (then false, and t's stencil fields are left empty).
+bool stencil_rows(LocalTable& t, const ModelSamples& s, const ProductPartition& part) {
+  const std::size_t d = s.dims, rows = s.rows(), m = s.actions;
+  const StateBlock own = t.own;
+  auto [strides, wrap_strides] = stencil_strides(part);
+  const bool periodic = !wrap_strides.empty();
+  std::vector<std::int32_t> base(rows);  // global, until the window is known
+  std::vector<double> frac(rows * d);
+  std::vector<std::uint8_t> wrap(periodic ? rows : 0);
+  parallel_rows(rows, [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t r = range.begin(); r != range.end(); ++r) {
+      const auto cell = part.cell(std::span<const double>(s.next.data() + r * d, d),
+                                  std::span<double>(frac.data() + r * d, d));
+      base[r] = static_cast<std::int32_t>(cell.base);
+      if (periodic) wrap[r] = static_cast<std::uint8_t>(cell.wrap);
+    }
+  });
+  kernels::StencilView global;
+  global.dims = d;
+  global.strides = strides;
+  global.base = base;
+  global.frac = frac;
+  global.reward = s.reward;
+  global.terminal = s.terminal;
+  global.wrap_strides = wrap_strides;
+  global.wrap = wrap;
+  // Every corner a row reads, zero weights included (the kernels read them all): the lowest and
+  // highest, then which states of that range are read.
+  const auto each_corner = [&](std::size_t r, auto&& f) {
+    if (s.terminal[r] != 0) return;
+    std::int64_t index[std::size_t{1} << kernels::kMaxStencilDims];
+    double weight[std::size_t{1} << kernels::kMaxStencilDims];
+    const std::size_t n = kernels::stencil_corners(global, r, index, weight);
+    for (std::size_t c = 0; c < n; ++c) f(static_cast<std::size_t>(index[c]));
+  };
+  std::size_t lo = own.begin, hi = own.end;  // [lo, hi): the window
+  for (std::size_t r = 0; r < rows; ++r) {
+    each_corner(r, [&](std::size_t state) {
+      lo = std::min(lo, state);
+      hi = std::max(hi, state + 1);
+    });
+  }
+  std::vector<std::uint8_t> read(hi - lo, 0), reads_ghost(rows, 0);
+  parallel_rows(rows, [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t r = range.begin(); r != range.end(); ++r) {
+      each_corner(r, [&](std::size_t state) {
+        if (state >= own.begin && state < own.end) return;
+        std::atomic_ref<std::uint8_t>(read[state - lo]).store(1, std::memory_order_relaxed);
+        reads_ghost[r] = 1;
+      });
+    }
+  });
+  std::vector<std::size_t> ghosts;
+  for (std::size_t k = 0; k < read.size(); ++k) {
+    if (read[k] != 0) ghosts.push_back(lo + k);
+  }
+  // The memory of each form: the window's two theta buffers against the expanded corners.
+  std::size_t non_terminal = 0;
+  for (std::uint8_t x : s.terminal) non_terminal += x == 0 ? 1 : 0;
+  const std::size_t theta_row = 2 * m * sizeof(double);
+  const std::size_t as_stencil =
+      rows * (sizeof(std::int32_t) + d * sizeof(double)) + wrap.size() + (hi - lo) * theta_row;
+  const std::size_t as_csr =
+      non_terminal * (std::size_t{1} << d) * (sizeof(std::int32_t) + sizeof(double)) +
+      (rows + 1) * sizeof(std::uint64_t) + (own.size() + ghosts.size()) * theta_row;
+  if (as_stencil > as_csr) return false;
+  if (hi - lo > static_cast<std::size_t>(INT32_MAX)) {
+    throw std::invalid_argument(
+        fmt::format("a window of {} states exceeds the 32-bit stencil bases", hi - lo));
+  }
+  for (auto& b : base)
+    b = static_cast<std::int32_t>(static_cast<std::int64_t>(b) -
+                                  static_cast<std::int64_t>(own.begin));
+  t.stencil = true;
+  t.window_begin = lo;
+  t.window_states = hi - lo;
+  t.strides = std::move(strides);
+  t.wrap_strides = std::move(wrap_strides);
+  t.base = std::move(base);
+  t.frac = std::move(frac);
+  if (std::any_of(wrap.begin(), wrap.end(), [](std::uint8_t w) { return w != 0; }))
+    t.wrap = std::move(wrap);
+  t.ghosts = std::move(ghosts);
+  set_interior(t, reads_ghost);
+  return true;
+}
+
+// The CSR form: the partition's memberships, or a stencil's corners expanded.
+void csr_rows(LocalTable& t, const ModelSamples& s, const ProductPartition& part) {
   const std::size_t d = s.dims, rows = s.rows();
-  LocalTable t;
-  t.own = own;
-  t.actions = s.actions;
-  t.layout = layout;
-  t.reward = s.reward;
-  t.terminal = s.terminal;
+  const Layout layout = t.layout;
+  const StateBlock own = t.own;
   const auto next_of = [&](std::size_t r) {
     return std::span<const double>(s.next.data() + r * d, d);
   };
@@ -175,16 +276,27 @@ LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, 
       }
     }
   });
-  std::size_t run_begin = 0;
-  for (std::size_t r = 0; r <= rows; ++r) {
-    if (r == rows || reads_ghost[r] != 0) {
-      if (r - run_begin > t.interior_end - t.interior_begin) {
-        t.interior_begin = run_begin;
-        t.interior_end = r;
-      }
-      run_begin = r + 1;
-    }
+  set_interior(t, reads_ghost);
+}
+
+}  // namespace
+
+LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, int threads) {
+  if (layout == Layout::stencil && problem.partition.dims() > kernels::kMaxStencilDims) {
+    throw std::invalid_argument(
+        fmt::format("the stencil layout supports at most {} dimensions", kernels::kMaxStencilDims));
   }
+  CompileOptions sampling;
+  sampling.threads = threads;
+  const ModelSamples s = sample_model(problem, sampling, own.begin, own.end);
+  LocalTable t;
+  t.own = own;
+  t.actions = s.actions;
+  t.layout = layout;
+  t.reward = s.reward;
+  t.terminal = s.terminal;
+  if (layout != Layout::stencil || !stencil_rows(t, s, problem.partition))
+    csr_rows(t, s, problem.partition);
   return t;
 }
 

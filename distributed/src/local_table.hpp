@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
-// One rank's rows as a CSR table over local state numbers: its own states first (local state i is
-// global state own.begin + i), then its ghost states in ascending global order. The kernels sweep
-// it as they sweep any CSR table; theta holds (own + ghost) states x actions.
+// One rank's rows, in one of two forms. theta holds theta_states() states x actions; the rank's
+// own state i is its row own_offset() + i, ghost g its row ghost_row(g).
+//  - A stencil (the stencil layout, when it is the smaller): the rows as one process's stencil
+//    table holds them, their bases counted from the rank's first own state, and theta a window of
+//    the global states [window_begin, window_begin + theta_states()) that holds every state read.
+//    The kernels read theta at the own states' row (a negative base reaches below it).
+//  - CSR over local state numbers: own states first, then the ghosts in ascending global order
+//    (window_begin unused); the stencil layout's rows are expanded into their 2^d corners.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -11,6 +16,7 @@
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/distributed.hpp"
 #include "fuzzyq/kernels/csr_view.hpp"
+#include "fuzzyq/kernels/stencil_view.hpp"
 #include "fuzzyq/problem.hpp"
 
 namespace fuzzyq::distributed::detail {
@@ -19,28 +25,48 @@ struct LocalTable {
   StateBlock own;
   std::size_t actions = 0;
   Layout layout = Layout::csr;
-  std::vector<std::size_t> ghosts;  // the global state of local state own.size() + g, ascending
-  std::vector<std::uint64_t> row_ptr;
-  std::vector<std::int32_t> col;    // local states
-  std::vector<double> weight;       // csr and stencil
-  std::vector<float> weight_float;  // csr-float
+  bool stencil = false;             // which form (above)
+  std::vector<std::size_t> ghosts;  // the global states read that another rank owns, ascending
   std::vector<double> reward;
   std::vector<std::uint8_t> terminal;
+  // CSR
+  std::vector<std::uint64_t> row_ptr;
+  std::vector<std::int32_t> col;    // local states
+  std::vector<double> weight;       // csr and expanded stencil
+  std::vector<float> weight_float;  // csr-float
+  // Stencil
+  std::size_t window_begin = 0;
+  std::size_t window_states = 0;
+  std::vector<std::int64_t> strides, wrap_strides;
+  std::vector<std::int32_t> base;  // from own.begin
+  std::vector<double> frac;
+  std::vector<std::uint8_t> wrap;
   // The longest run of rows that read no ghost: swept while the ghosts are in flight.
   std::size_t interior_begin = 0;
   std::size_t interior_end = 0;
 
   [[nodiscard]] std::size_t rows() const noexcept { return reward.size(); }
-  [[nodiscard]] std::size_t local_states() const noexcept { return own.size() + ghosts.size(); }
+  [[nodiscard]] std::size_t theta_states() const noexcept {
+    return stencil ? window_states : own.size() + ghosts.size();
+  }
+  [[nodiscard]] std::size_t own_offset() const noexcept {
+    return stencil ? own.begin - window_begin : 0;
+  }
+  [[nodiscard]] std::size_t ghost_row(std::size_t g) const noexcept {
+    return stencil ? ghosts[g] - window_begin : own.size() + g;
+  }
   [[nodiscard]] std::size_t bytes() const noexcept;
   [[nodiscard]] kernels::CsrView view() const noexcept;
   [[nodiscard]] kernels::CsrViewFloat view_float() const noexcept;
+  [[nodiscard]] kernels::StencilView stencil_view() const noexcept;
 };
 
 // Samples the model for the rows of `own` only and builds them in `layout`'s arithmetic: CSR rows
-// hold the partition's memberships as build_csr stores them (float weights for csr-float); stencil
-// rows are expanded into their 2^d corners, with the weights formed and ordered as the stencil
-// kernels form them (kernels::stencil_corners), so that every row sums exactly as in a
+// hold the partition's memberships as build_csr stores them (float weights for csr-float); the
+// stencil layout's rows stay a stencil over a window of theta, or, where that window's theta
+// would cost more memory than expanding them (a first dimension periodic across the ranks' slabs,
+// say), are expanded into their 2^d corners with the weights formed and ordered as the stencil
+// kernels form them (kernels::stencil_corners). Either way every row sums exactly as in a
 // single-process solve. Terminal rows hold no entries (their value is their reward).
 [[nodiscard]] LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own,
                                        int threads);

@@ -7,6 +7,22 @@
 
 namespace fuzzyq {
 
+StencilStrides stencil_strides(const ProductPartition& part) {
+  StencilStrides out;
+  bool periodic = false;
+  for (std::size_t k = 0; k < part.dims(); ++k) {
+    out.strides.push_back(static_cast<std::int64_t>(part.stride(k)));
+    periodic = periodic || part.dim(k).is_periodic();
+  }
+  if (periodic) {
+    for (std::size_t k = 0; k < part.dims(); ++k) {
+      out.wrap_strides.push_back(-static_cast<std::int64_t>(part.dim(k).size() - 1) *
+                                 out.strides[k]);
+    }
+  }
+  return out;
+}
+
 StencilTable::StencilTable(std::size_t states, std::size_t actions,
                            std::vector<std::int64_t> strides, std::vector<std::int32_t> base,
                            std::vector<double> frac, std::vector<double> reward,

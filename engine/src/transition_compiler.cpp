@@ -210,18 +210,8 @@ StencilTable build_stencil(const ModelSamples& s, const ProductPartition& part, 
         "the stencil layout supports at most {} dimensions, got {}", kernels::kMaxStencilDims, d));
   }
   const std::size_t rows = s.rows();
-  std::vector<std::int64_t> strides(d), wrap_strides;
-  bool periodic = false;
-  for (std::size_t k = 0; k < d; ++k) {
-    strides[k] = static_cast<std::int64_t>(part.stride(k));
-    periodic = periodic || part.dim(k).is_periodic();
-  }
-  if (periodic) {
-    // The seam cell's upper corner is center 0 again, n - 1 centers below its lower one.
-    for (std::size_t k = 0; k < d; ++k) {
-      wrap_strides.push_back(-static_cast<std::int64_t>(part.dim(k).size() - 1) * strides[k]);
-    }
-  }
+  auto [strides, wrap_strides] = stencil_strides(part);
+  const bool periodic = !wrap_strides.empty();
   std::vector<std::int32_t> base;
   std::vector<double> frac;
   kernels::resize_on_huge_pages(base, rows);

@@ -192,6 +192,11 @@ double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
                     RowRule rule) {
   FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, layout, rule))
 }
+double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, RowRange rows,
+                    RowRule rule) {
+  FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, rows, rule))
+}
 double jacobi_sweep(const CellTable& t, double gamma, std::span<const double> theta,
                     std::span<double> next, RowRule rule) {
   FUZZYQ_DISPATCH(jacobi_sweep(t, gamma, theta, next, rule))

@@ -17,6 +17,9 @@ double jacobi_sweep(const CsrViewFloat& table, std::size_t actions, double gamma
 double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next, ThetaLayout layout,
                     RowRule rule);
+double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next, RowRange rows,
+                    RowRule rule);
 double jacobi_sweep(const CellTable& table, double gamma, std::span<const double> theta,
                     std::span<double> theta_next, RowRule rule);
 double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,

@@ -35,6 +35,12 @@ double jacobi_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
 }
 
 double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, RowRange rows,
+                    RowRule rule) {
+  return jacobi_any(t, actions, gamma, theta, next, rule, rows);
+}
+
+double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> next, ThetaLayout layout,
                     RowRule rule) {
   if (layout == ThetaLayout::row_major)

@@ -44,10 +44,12 @@ class ActionScratch {
 // Where a row body reads theta (row-major). One buffer for the Jacobi and Gauss-Seidel sweeps; for
 // the block Gauss-Seidel sweep, the states of the row's own block from the buffer being updated
 // and every other state from the previous iterate.
+// A state is signed: a distributed solve's stencil rows number states from the rank's first
+// own state, so the ghosts below it are negative and theta points into a window that holds them.
 struct OneTheta {
   const double* theta;
-  [[nodiscard]] const double* row(std::size_t state, std::size_t m) const noexcept {
-    return theta + state * m;
+  [[nodiscard]] const double* row(std::ptrdiff_t state, std::size_t m) const noexcept {
+    return theta + state * static_cast<std::ptrdiff_t>(m);
   }
   [[nodiscard]] double value(std::size_t r) const noexcept { return theta[r]; }
 };
@@ -56,8 +58,9 @@ struct BlockTheta {
   const double* previous;
   const double* current;
   std::size_t begin, end;  // the block's states
-  [[nodiscard]] const double* row(std::size_t state, std::size_t m) const noexcept {
-    return (state - begin < end - begin ? current : previous) + state * m;
+  [[nodiscard]] const double* row(std::ptrdiff_t state, std::size_t m) const noexcept {
+    const auto s = static_cast<std::size_t>(state);  // never negative: one process's states
+    return (s - begin < end - begin ? current : previous) + s * m;
   }
   [[nodiscard]] double value(std::size_t r) const noexcept { return current[r]; }
 };
@@ -198,7 +201,7 @@ inline double stencil_row(const StencilView& t, std::size_t actions, double gamm
   double weight[kCorners];
   stencil_corners<D>(t, r, index, weight);
   const auto corner = [&](std::size_t c) {
-    return std::pair{static_cast<std::size_t>(index[c]), weight[c]};
+    return std::pair{static_cast<std::ptrdiff_t>(index[c]), weight[c]};
   };
   action_sums(kCorners, corner, src, m, q);
   const double own = Rule == RowRule::self ? own_weight<kCorners>(index, weight, r / m) : 0.0;
@@ -233,7 +236,7 @@ inline double stencil_row9(const StencilView& t, double gamma, const Src& src,
   stencil_corners<D>(t, r, index, weight);
   Acc acc;
   for (std::size_t c = 0; c < kCorners; ++c) {
-    acc.add(weight[c], src.row(static_cast<std::size_t>(index[c]), 9));
+    acc.add(weight[c], src.row(static_cast<std::ptrdiff_t>(index[c]), 9));
   }
   const double own = Rule == RowRule::self ? own_weight<kCorners>(index, weight, r / 9) : 0.0;
   return finish_row9<Rule>(acc, gamma, t.reward[r], src, r, own);

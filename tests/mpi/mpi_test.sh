@@ -201,14 +201,32 @@ assert w['grid'] == '7,7,3,3' and w['iterations'] > 0, w" || fail "no warm_start
     [ "$status" -eq 2 ] && grep -q "MATLAB order runs on one rank" err.txt ||
       fail "exit $status for the MATLAB order on 2 ranks: $(cat err.txt)" ;;
   rank_memory)
-    # Per-rank memory falls with K: the local table and theta of each of 4 ranks against 1 rank's.
+    # Per-rank memory falls with K: the local table and theta of each of 4 ranks against 1 rank's;
+    # each rank's stencil rows cost what one process's do (within 1.2x per row), in the stencil
+    # layout and across a periodic seam (the wrapped DC motor's angle).
     grid=(--grid 21,21,11,11 --variant parallel --threads 1)
+    single solve "${grid[@]}" --out s1 >/dev/null
     mpi 1 solve "${grid[@]}" --out d1 >/dev/null
     mpi 4 solve "${grid[@]}" --out d4 >/dev/null
+    single solve --problem dc-motor-wrap --grid 41,41 --variant parallel --out w1 >/dev/null
+    mpi 3 solve --problem dc-motor-wrap --grid 41,41 --variant parallel --threads 1 --out w3 \
+      >/dev/null
+    same w3 w1 parallel
+    # On 4 ranks the first and last ranks' windows would span the seam: they expand their rows,
+    # the middle ones keep the stencil, and the mixed halo gives the same bits.
+    mpi 4 solve --problem dc-motor-wrap --grid 41,41 --variant parallel --threads 1 --out w4 \
+      >/dev/null
+    same w4 w1 parallel
     "$python" - <<'PY'
 import json
 def ranks(d):
     return json.load(open(f"{d}/results.json"))["distributed"]["variants"]["parallel"]["ranks"]
+for single, dist in (("s1", "d4"), ("w1", "w3")):
+    per_row = json.load(open(f"{single}/results.json"))["compile"]["bytes_per_row"]
+    for r in ranks(dist):
+        assert r["table_form"] == "stencil", r
+        assert r["table_bytes"] / r["rows"] <= 1.2 * per_row, (dist, r["table_bytes"] / r["rows"], per_row)
+assert [r["table_form"] for r in ranks("w4")] == ["csr", "stencil", "stencil", "csr"], ranks("w4")
 one, four = ranks("d1"), ranks("d4")
 held = lambda r: r["table_bytes"] + r["theta_bytes"]
 assert len(one) == 1 and len(four) == 4

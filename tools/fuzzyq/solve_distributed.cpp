@@ -132,6 +132,8 @@ DistributedSolve solve_distributed(const Problem& problem, const std::vector<Var
                        {"ghost_states", k.ghost_states},
                        {"rows", k.rows},
                        {"interior_rows", k.interior_rows},
+                       {"table_form", k.stencil ? "stencil" : "csr"},
+                       {"theta_states", k.theta_states},
                        {"table_bytes", k.table_bytes},
                        {"theta_bytes", k.theta_bytes},
                        {"halo_bytes_per_sweep", k.halo_bytes},

@@ -50,6 +50,9 @@ struct RankReport {
   std::size_t ghost_states = 0;  // read from other ranks
   std::size_t rows = 0;
   std::size_t interior_rows = 0;   // swept while the ghosts are in flight
+  bool stencil = false;            // its table a stencil over a window of theta (else CSR)
+  std::size_t theta_states = 0;    // the states theta holds: own, ghosts and, for a stencil, the
+                                   // unread states between them in its window
   std::size_t table_bytes = 0;     // its local table
   std::size_t theta_bytes = 0;     // its theta buffers (own and ghost rows, two copies)
   std::size_t halo_bytes = 0;      // sent and received per sweep

@@ -6,8 +6,18 @@
 #include <vector>
 
 #include "fuzzyq/kernels/stencil_view.hpp"
+#include "fuzzyq/product_partition.hpp"
 
 namespace fuzzyq {
+
+// The strides of a partition's grid (StencilView::strides) and, when a dimension is periodic, the
+// step across each dimension's seam (StencilView::wrap_strides: the seam cell's upper corner is
+// center 0 again, n - 1 centers below its lower one; empty without a periodic dimension).
+struct StencilStrides {
+  std::vector<std::int64_t> strides;
+  std::vector<std::int64_t> wrap_strides;
+};
+[[nodiscard]] StencilStrides stencil_strides(const ProductPartition& part);
 
 // The compiled model in the compact product-grid layout (kernels::StencilView says how a row is
 // encoded): per row the lower-corner state of the next state's grid cell and one fraction per

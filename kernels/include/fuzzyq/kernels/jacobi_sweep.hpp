@@ -37,6 +37,13 @@ double jacobi_sweep(const CsrView& table, std::size_t actions, double gamma,
 double jacobi_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next, RowRange rows,
                     RowRule rule = RowRule::paper);
+// The stencil sweep over rows [begin, end) only, row-major, as the CSR ones above. Its states may
+// be numbered from any origin: a row's corner state s is read at theta[s * actions], and s may be
+// negative (a distributed solve numbers states from its first own state and passes theta at that
+// state's row of a window that holds the ghost states below it).
+double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next, RowRange rows,
+                    RowRule rule = RowRule::paper);
 // The stencil sweep also takes theta (both buffers) in the split9 layout, where it is fastest; see
 // preferred_theta_layout().
 double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
