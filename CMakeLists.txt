@@ -19,6 +19,12 @@ option(FUZZYQ_NATIVE "Compile for this machine's CPU (-march=native) instead of 
 option(FUZZYQ_CPU_DISPATCH
        "Kernels compiled per CPU target (baseline, AVX2, AVX-512), the best run (g++, x86-64)" ON)
 option(FUZZYQ_WITH_MPI "Build the distributed solver and `mpirun fuzzyq solve` (Open MPI)" OFF)
+# The Python module (python/, docs/PYTHON.md), against Debian's python3 (which has numpy): on
+# wherever pybind11 is installed.
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG QUIET)
+option(FUZZYQ_WITH_PYTHON "Build the Python module fuzzyq (pybind11)" ${pybind11_FOUND})
 option(FUZZYQ_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; sanitizers address,undefined)"
        OFF)
 set(FUZZYQ_SANITIZE "" CACHE STRING
@@ -86,6 +92,11 @@ target_link_libraries(fuzzyq INTERFACE fuzzyq_engine fuzzyq_io fuzzyq_problems)
 target_include_directories(fuzzyq INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+if(FUZZYQ_WITH_PYTHON)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+  add_subdirectory(python)
+endif()
 
 if(FUZZYQ_BUILD_TOOLS)
   find_package(CLI11 CONFIG REQUIRED)

@@ -92,6 +92,20 @@ if(FUZZYQ_BUILD_TOOLS)
   set_tests_properties(docs.commands PROPERTIES LABELS docs)
 endif()
 
+# The Python module against the library and the command line (python/, docs/PYTHON.md).
+if(FUZZYQ_WITH_PYTHON)
+  add_test(NAME python.module
+           COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_fuzzyq.py)
+  set_tests_properties(python.module PROPERTIES
+    LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;FUZZYQ_CLI=$<TARGET_FILE:fuzzyq_cli>")
+  add_test(NAME python.example_paper
+           COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/paper.py)
+  set_tests_properties(python.example_paper PROPERTIES
+    LABELS python ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    PASS_REGULAR_EXPRESSION "parallel: 343 sweeps.*serial: 339 sweeps")
+endif()
+
 # The distributed solver against one process: mpirun as root, more ranks than cores.
 if(FUZZYQ_WITH_MPI AND FUZZYQ_BUILD_TOOLS)
   foreach(case paper_bitwise larger_bitwise rank_failure rank_memory checkpoint_resume warm_starts)

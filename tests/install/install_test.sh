@@ -7,7 +7,8 @@
 #   - examples/custom-model, a user's own C++ model solved, saved, reloaded and evaluated;
 #   - the same consumer compiled with pkg-config's flags alone (fuzzyq.pc), no CMake;
 #   - the installed fuzzyq plot, from a copy of the prefix elsewhere: it must draw with that copy's
-#     share/fuzzyq/plot.py, not with the source tree's.
+#     share/fuzzyq/plot.py, not with the source tree's;
+#   - the installed Python module (when the build has it), imported from the prefix alone.
 set -euo pipefail
 build=$1 work=$2 cxx_flags=${3:-} linker_flags=${4:-}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -36,3 +37,12 @@ grep -q "drawing: .* $work/moved/share/fuzzyq/plot.py " "$work/plot.log" ||
   { echo "the installed fuzzyq plot did not draw with its own plot.py:"; cat "$work/plot.log"; exit 1; }
 [ -f "$work/plotted/figures/policy.png" ] || { echo "the installed fuzzyq plot drew nothing"; exit 1; }
 echo "installed plot: drew with $work/moved/share/fuzzyq/plot.py"
+# The Python module from the installed prefix alone (Debian's python3, which has numpy).
+python_dir=$(find "$work/prefix" -path '*/dist-packages/fuzzyq' -type d | head -1)
+if [ -n "$python_dir" ]; then
+  (cd "$work" && PYTHONPATH=$(dirname "$python_dir") /usr/bin/python3 -c "
+import fuzzyq
+assert fuzzyq.__file__.startswith('$work/prefix'), fuzzyq.__file__
+a, b = fuzzyq.solve_all(fuzzyq.problem('navigation-uniform'), 'both')
+print(f'installed python: parallel {a.iterations}, serial {b.iterations}')")
+fi

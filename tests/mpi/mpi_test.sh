@@ -6,6 +6,7 @@
 set -euo pipefail
 case_name=$1 fuzzyq=$2 mpiexec=$3 python=$4 work=$5
 data=$(cd "$(dirname "${BASH_SOURCE[0]}")/../data" && pwd)
+problems=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../problems" && pwd)
 rm -rf "$work"
 mkdir -p "$work"
 cd "$work"
@@ -203,19 +204,18 @@ assert w['grid'] == '7,7,3,3' and w['iterations'] > 0, w" || fail "no warm_start
   rank_memory)
     # Per-rank memory falls with K: the local table and theta of each of 4 ranks against 1 rank's;
     # each rank's stencil rows cost what one process's do (within 1.2x per row), in the stencil
-    # layout and across a periodic seam (the wrapped DC motor's angle).
+    # layout and across a periodic seam (the pendulum on its circle of angles).
     grid=(--grid 21,21,11,11 --variant parallel --threads 1)
     single solve "${grid[@]}" --out s1 >/dev/null
     mpi 1 solve "${grid[@]}" --out d1 >/dev/null
     mpi 4 solve "${grid[@]}" --out d4 >/dev/null
-    single solve --problem dc-motor-wrap --grid 41,41 --variant parallel --out w1 >/dev/null
-    mpi 3 solve --problem dc-motor-wrap --grid 41,41 --variant parallel --threads 1 --out w3 \
-      >/dev/null
+    periodic=(--problem-file "$problems/pendulum-swingup-periodic.toml" --variant parallel)
+    single solve "${periodic[@]}" --out w1 >/dev/null
+    mpi 3 solve "${periodic[@]}" --threads 1 --out w3 >/dev/null
     same w3 w1 parallel
     # On 4 ranks the first and last ranks' windows would span the seam: they expand their rows,
     # the middle ones keep the stencil, and the mixed halo gives the same bits.
-    mpi 4 solve --problem dc-motor-wrap --grid 41,41 --variant parallel --threads 1 --out w4 \
-      >/dev/null
+    mpi 4 solve "${periodic[@]}" --threads 1 --out w4 >/dev/null
     same w4 w1 parallel
     "$python" - <<'PY'
 import json

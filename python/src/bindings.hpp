@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// The pieces of the extension module fuzzyq._fuzzyq, one file each: problems (built-ins, problem
+// files, a problem's centres and actions), results (a solve's numbers and theta without a copy,
+// policies over batches of states) and solve (the solvers, with the GIL released, progress
+// callbacks and Ctrl-C).
+#include <pybind11/pybind11.h>
+
+#include <memory>
+
+#include "fuzzyq/policy.hpp"
+#include "fuzzyq/problems/problem_file.hpp"
+#include "fuzzyq/solver.hpp"
+
+namespace fuzzyq::python {
+
+// A problem as Python holds it: shared, so that results and policies keep it alive.
+using ProblemHandle = std::shared_ptr<ProblemDefinition>;
+
+// A solve's result and the problem it belongs to (its policies read the problem's partition);
+// the policies are made on first use and kept.
+struct ResultHandle {
+  ProblemHandle problem;
+  SolveResult result;
+  double compile_seconds = 0.0;  // of the table this result was solved on (shared by solve_all's)
+  std::unique_ptr<GreedyPolicy> greedy;
+  std::unique_ptr<InterpolatedPolicy> interpolated;
+};
+
+void bind_problems(pybind11::module_& m);
+void bind_results(pybind11::module_& m);
+void bind_solve(pybind11::module_& m);
+
+}  // namespace fuzzyq::python

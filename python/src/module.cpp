@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: MIT
+// fuzzyq._fuzzyq: the library's errors as Python exceptions, then each part's bindings.
+#include <pybind11/pybind11.h>
+
+#include "bindings.hpp"
+#include "fuzzyq/errors.hpp"
+#include "fuzzyq/version.hpp"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_fuzzyq, m) {
+  m.doc() = "libfuzzyq: fuzzy Q-iteration for continuous-state control (the C++ extension)";
+  m.attr("__version__") = fuzzyq::version();
+  // InputError is a std::invalid_argument, and a bad value in Python is a ValueError: so is it.
+  py::register_exception<fuzzyq::InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<fuzzyq::NumericalFailure>(m, "NumericalFailure", PyExc_ArithmeticError);
+  py::register_exception<fuzzyq::IoError>(m, "IoError", PyExc_OSError);
+  py::register_exception<fuzzyq::ResourceError>(m, "ResourceError", PyExc_MemoryError);
+  fuzzyq::python::bind_problems(m);
+  fuzzyq::python::bind_results(m);
+  fuzzyq::python::bind_solve(m);
+}

@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+// fuzzyq.problem(name, grid=..., **parameters), fuzzyq.problem_file(path), fuzzyq.problems(), and
+// what a Problem shows: its centres, periods, actions and the solver settings it asks for.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "fuzzyq/problem.hpp"
+#include "fuzzyq/problems/registry.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace fuzzyq::python {
+
+namespace {
+
+py::dict options_dict(const SolverOptions& o) {
+  return py::dict("gamma"_a = o.gamma, "delta"_a = o.delta, "max_iter"_a = o.max_iter,
+                  "bound"_a = o.bound, "serial_order"_a = std::string(to_string(o.serial_order)));
+}
+
+}  // namespace
+
+void bind_problems(py::module_& m) {
+  py::class_<ProblemDefinition, std::shared_ptr<ProblemDefinition>>(
+      m, "Problem",
+      "A control problem: its model, the fuzzy partition of its states (triangular membership "
+      "functions over the centres of each dimension), its discrete actions and the solver "
+      "settings it asks for. Made by fuzzyq.problem() or fuzzyq.problem_file().")
+      .def_property_readonly("name", [](const ProblemDefinition& d) { return d.problem.name; })
+      .def_property_readonly("description",
+                             [](const ProblemDefinition& d) { return d.description; })
+      .def_property_readonly("dims",
+                             [](const ProblemDefinition& d) { return d.problem.partition.dims(); })
+      .def_property_readonly(
+          "states", [](const ProblemDefinition& d) { return d.problem.partition.size(); },
+          "the number of centres (the product of the centres per dimension)")
+      .def_property_readonly(
+          "centers",
+          [](const ProblemDefinition& d) {
+            py::list out;
+            for (std::size_t k = 0; k < d.problem.partition.dims(); ++k) {
+              const auto& c = d.problem.partition.dim(k).centers();
+              out.append(py::array_t<double>(static_cast<py::ssize_t>(c.size()), c.data()));
+            }
+            return out;
+          },
+          "the centres of each state dimension, a list of arrays")
+      .def_property_readonly(
+          "periods",
+          [](const ProblemDefinition& d) {
+            std::vector<std::optional<double>> out;
+            for (std::size_t k = 0; k < d.problem.partition.dims(); ++k) {
+              const auto& dim = d.problem.partition.dim(k);
+              out.push_back(dim.is_periodic() ? std::optional<double>(dim.period()) : std::nullopt);
+            }
+            return out;
+          },
+          "each dimension's period, or None for a clamped one")
+      .def_property_readonly(
+          "actions",
+          [](const ProblemDefinition& d) {
+            const ActionGrid& a = d.problem.actions;
+            py::array_t<double> out({a.size(), a.dims()});
+            auto w = out.mutable_unchecked<2>();
+            for (std::size_t j = 0; j < a.size(); ++j) {
+              const std::vector<double> u = a.action(j);
+              for (std::size_t k = 0; k < u.size(); ++k)
+                w(static_cast<py::ssize_t>(j), static_cast<py::ssize_t>(k)) = u[k];
+            }
+            return out;
+          },
+          "the discrete actions, one row each (actions x action dimensions)")
+      .def_property_readonly(
+          "options", [](const ProblemDefinition& d) { return options_dict(d.options); },
+          "the solver settings the problem asks for (its file's, or the built-in's)")
+      .def_property_readonly("variants",
+                             [](const ProblemDefinition& d) {
+                               std::vector<std::string> out;
+                               for (Variant v : d.variants) out.emplace_back(to_string(v));
+                               return out;
+                             })
+      .def(
+          "with_grid",
+          [](const ProblemDefinition& d, const std::vector<std::size_t>& counts) {
+            ProblemDefinition out = d;
+            out.problem = with_uniform_grid(d.problem, counts);
+            return out;
+          },
+          "counts"_a,
+          "The same problem on counts[k] evenly spaced centres in each dimension k (a clamped "
+          "dimension over its outer centres, a periodic one around its circle).")
+      .def(
+          "to_problem_file", [](const ProblemDefinition& d) { return to_problem_file(d); },
+          "The problem as a problem file's text (TOML) that rebuilds it exactly.")
+      .def("__repr__", [](const ProblemDefinition& d) {
+        return "<fuzzyq.Problem '" + d.problem.name +
+               "': " + std::to_string(d.problem.partition.size()) + " states, " +
+               std::to_string(d.problem.actions.size()) + " actions>";
+      });
+
+  m.def(
+      "problem",
+      [](const std::string& name, const std::optional<std::vector<std::size_t>>& grid,
+         const py::kwargs& parameters) {
+        ProblemDefinition d = builtin_definition(name);
+        if (!parameters.empty()) {
+          ParameterValues values;
+          for (const auto& [key, value] : parameters)
+            values[py::cast<std::string>(key)] = py::cast<double>(value);
+          d.problem = make_problem(name, values);
+        }
+        if (grid) d.problem = with_uniform_grid(d.problem, *grid);
+        return d;
+      },
+      "name"_a, "grid"_a = py::none(),
+      "A built-in problem by name (fuzzyq.problems() lists them), optionally on a uniform grid of "
+      "grid[k] centres per dimension and with its model's parameters given by keyword.");
+  m.def(
+      "problem_file", [](const std::filesystem::path& path) { return load_problem_file(path); },
+      "path"_a, "A problem file (TOML, docs/PROBLEM_FILES.md).");
+  m.def("problems", &problem_names, "The names of the built-in problems.");
+}
+
+}  // namespace fuzzyq::python

@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: MIT
+// fuzzyq.Result: a solve's numbers, its theta as a read-only array over the result's own storage
+// (no copy), and its policies and Q-function over batches of states.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <fmt/format.h>
+#include <stdexcept>
+#include <vector>
+
+#include "bindings.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace fuzzyq::python {
+
+namespace {
+
+// X as rows of states: (n, dims), or one state (dims,). Returns the rows and whether X was one.
+std::pair<py::array_t<double, py::array::c_style | py::array::forcecast>, bool> states_of(
+    const py::object& x, std::size_t dims) {
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
+  if (!a) throw std::invalid_argument("X must be an array of numbers");
+  const bool one = a.ndim() == 1;
+  if (one) a = a.reshape({py::ssize_t{1}, a.shape(0)});
+  if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != dims) {
+    throw std::invalid_argument(
+        fmt::format("X must have shape (n, {}) or ({},): one state of {} dimensions per row", dims,
+                    dims, dims));
+  }
+  const double* p = a.data();
+  for (py::ssize_t k = 0; k < a.size(); ++k) {
+    if (!std::isfinite(p[k])) {
+      throw std::invalid_argument(
+          fmt::format("X row {} column {} is {}", k / a.shape(1), k % a.shape(1), p[k]));
+    }
+  }
+  return {a, one};
+}
+
+// f(i, x_i, out_i) for every row of X, in parallel without the GIL; out has `width` per row.
+template <class F>
+py::array_t<double> per_state(const py::object& x, std::size_t dims, std::size_t width, const F& f) {
+  auto [rows, one] = states_of(x, dims);
+  const auto n = static_cast<std::size_t>(rows.shape(0));
+  py::array_t<double> out({n, width});
+  const double* in = rows.data();
+  double* into = out.mutable_data();
+  {
+    py::gil_scoped_release unlocked;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                          f(std::span<const double>(in + i * dims, dims),
+                            std::span<double>(into + i * width, width));
+                        }
+                      });
+  }
+  if (one) return out.reshape({static_cast<py::ssize_t>(width)});
+  return out;
+}
+
+py::dict plan_dict(const SweepPlan& p) {
+  py::list measured;
+  for (const auto& t : p.measured)
+    measured.append(py::dict("body"_a = t.body, "seconds"_a = t.seconds));
+  return py::dict("body"_a = p.body, "layout"_a = p.layout, "decided_by"_a = p.decided_by,
+                  "why"_a = p.why, "cpu_target"_a = p.cpu_target, "measured"_a = measured);
+}
+
+}  // namespace
+
+void bind_results(py::module_& m) {
+  py::class_<ResultHandle, std::shared_ptr<ResultHandle>>(
+      m, "Result", "One variant's solve: its iterations, deltas, stop reason, bound and theta.")
+      .def_property_readonly(
+          "variant", [](const ResultHandle& h) { return std::string(to_string(h.result.variant)); })
+      .def_property_readonly("problem", [](const ResultHandle& h) { return h.problem; })
+      .def_property_readonly("iterations",
+                             [](const ResultHandle& h) { return h.result.iterations; })
+      .def_property_readonly(
+          "deltas",
+          [](const ResultHandle& h) {
+            return py::array_t<double>(static_cast<py::ssize_t>(h.result.deltas.size()),
+                                       h.result.deltas.data());
+          },
+          "||theta_k - theta_k-1||_inf of every sweep")
+      .def_property_readonly(
+          "stop_reason",
+          [](const ResultHandle& h) { return std::string(to_string(h.result.stop_reason)); })
+      .def_property_readonly("converged",
+                             [](const ResultHandle& h) { return h.result.converged(); })
+      .def_property_readonly("final_delta",
+                             [](const ResultHandle& h) { return h.result.final_delta(); })
+      .def_property_readonly(
+          "error_bound", [](const ResultHandle& h) { return h.result.error_bound(); },
+          "the a-posteriori bound gamma delta / (1 - gamma) on ||theta - theta*||_inf")
+      .def_property_readonly(
+          "seconds", [](const ResultHandle& h) { return h.result.seconds; },
+          "wall time of the sweeps")
+      .def_property_readonly("threads", [](const ResultHandle& h) { return h.result.threads; })
+      .def_property_readonly("blocks", [](const ResultHandle& h) { return h.result.blocks; })
+      .def_property_readonly(
+          "plan", [](const ResultHandle& h) { return plan_dict(h.result.plan); },
+          "how the sweeps ran, and why (results.json's plan)")
+      .def_property_readonly(
+          "options",
+          [](const ResultHandle& h) {
+            const SolverOptions& o = h.result.options;
+            return py::dict("gamma"_a = o.gamma, "delta"_a = o.delta, "max_iter"_a = o.max_iter,
+                            "bound"_a = o.bound, "threads"_a = o.threads,
+                            "serial_order"_a = std::string(to_string(o.serial_order)),
+                            "sweep_order"_a = std::string(to_string(o.sweep_order)));
+          })
+      .def_property_readonly(
+          "theta",
+          [](py::object self) {
+            const ResultHandle& h = self.cast<const ResultHandle&>();
+            const auto m = static_cast<py::ssize_t>(h.result.actions);
+            py::array_t<double> a({static_cast<py::ssize_t>(h.result.states), m},
+                                  {m * static_cast<py::ssize_t>(sizeof(double)),
+                                   static_cast<py::ssize_t>(sizeof(double))},
+                                  h.result.theta.data(), self);
+            a.attr("setflags")("write"_a = false);
+            return a;
+          },
+          "theta (states x actions): a read-only view of the result's own storage, no copy")
+      .def(
+          "policy",
+          [](ResultHandle& h, const py::object& x, bool interpolated) {
+            const Problem& p = h.problem->problem;
+            const Policy* policy = nullptr;
+            if (interpolated) {
+              if (!h.interpolated)
+                h.interpolated = std::make_unique<InterpolatedPolicy>(p, h.result.theta);
+              policy = h.interpolated.get();
+            } else {
+              if (!h.greedy) h.greedy = std::make_unique<GreedyPolicy>(p, h.result.theta);
+              policy = h.greedy.get();
+            }
+            return per_state(
+                x, p.partition.dims(), p.actions.dims(),
+                [&](std::span<const double> s, std::span<double> u) { policy->act(s, u); });
+          },
+          "X"_a, "interpolated"_a = false,
+          "The actions for states X ((n, dims) or (dims,)): the crisp greedy policy, or the "
+          "paper's interpolated one.")
+      .def(
+          "q",
+          [](const ResultHandle& h, const py::object& x) {
+            const Problem& p = h.problem->problem;
+            const std::size_t m = p.actions.size();
+            const std::vector<double>& theta = h.result.theta;
+            return per_state(
+                x, p.partition.dims(), m, [&](std::span<const double> s, std::span<double> q) {
+                  std::vector<std::int32_t> index(p.partition.max_nonzeros());
+                  std::vector<double> degree(index.size());
+                  const std::size_t n = p.partition.membership(s, index, degree);
+                  for (std::size_t j = 0; j < m; ++j) {
+                    double sum = 0.0;
+                    for (std::size_t k = 0; k < n; ++k) {
+                      sum += degree[k] * theta[static_cast<std::size_t>(index[k]) * m + j];
+                    }
+                    q[j] = sum;
+                  }
+                });
+          },
+          "X"_a,
+          "The interpolated Q-values sum_i mu_i(x) theta_ij of states X: (n, actions), or "
+          "(actions,) for one state.")
+      .def("__repr__", [](const ResultHandle& h) {
+        return fmt::format("<fuzzyq.Result {}: {} iterations, {}, bound {:.4g}>",
+                           to_string(h.result.variant), h.result.iterations,
+                           to_string(h.result.stop_reason), h.result.error_bound());
+      });
+}
+
+}  // namespace fuzzyq::python

@@ -1,0 +1,239 @@
+// SPDX-License-Identifier: MIT
+// fuzzyq.solve and fuzzyq.solve_all: every option of the command line by name, the compile and
+// the sweeps without the GIL, a progress callback per sweep, and Ctrl-C stopping the solve after
+// its sweep with KeyboardInterrupt.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <future>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace fuzzyq::python {
+
+namespace {
+
+struct SolveArgs {
+  std::optional<double> gamma, delta, bound;
+  std::optional<int> max_iter;
+  int threads = 0;
+  std::optional<std::string> serial_order, layout;
+  std::string sweep_order = "auto", plan = "auto";
+  std::optional<py::function> progress;
+};
+
+SolverOptions options_of(const ProblemDefinition& d, const SolveArgs& a) {
+  SolverOptions o = d.options;
+  if (a.gamma) o.gamma = *a.gamma;
+  if (a.delta) o.delta = *a.delta;
+  if (a.bound) o.bound = *a.bound;
+  if (a.max_iter) o.max_iter = *a.max_iter;
+  o.threads = a.threads;
+  if (a.serial_order) o.serial_order = parse_serial_order(*a.serial_order);
+  o.sweep_order = parse_sweep_order(a.sweep_order);
+  o.plan = parse_plan_mode(a.plan);
+  validate(o);
+  return o;
+}
+
+// A solve in progress, seen from Python: the first Python error (a callback's, or Ctrl-C's
+// KeyboardInterrupt) and the stop it asks for.
+class Interruption {
+ public:
+  void record(std::exception_ptr e) {
+    const std::lock_guard lock(mutex_);
+    if (!error_) error_ = std::move(e);
+    stop_ = true;
+  }
+  [[nodiscard]] bool stop() const noexcept { return stop_; }
+  void rethrow() {
+    if (error_) std::rethrow_exception(error_);
+  }
+
+  // The observer the solve runs: calls progress (with the GIL) with the sweep's report; a
+  // callback that returns False stops the solve, one that raises stops it and raises.
+  IterationObserver observer(const std::optional<py::function>& progress) {
+    return [this, progress](const IterationReport& r) {
+      if (progress) {
+        py::gil_scoped_acquire gil;
+        try {
+          const py::object answer = (*progress)(
+              py::dict("variant"_a = std::string(to_string(r.variant)), "iteration"_a = r.iteration,
+                       "delta"_a = r.delta, "target_delta"_a = r.target_delta,
+                       "seconds"_a = r.seconds, "max_iterations"_a = r.max_iterations));
+          if (!answer.is_none() && !answer.cast<bool>()) return ObserverAction::stop;
+        } catch (...) {
+          record(std::current_exception());
+        }
+      }
+      return stop_ ? ObserverAction::stop : ObserverAction::proceed;
+    };
+  }
+
+ private:
+  std::mutex mutex_;
+  std::exception_ptr error_;
+  std::atomic<bool> stop_{false};
+};
+
+// Runs work() on a thread of its own while this, Python's thread, waits without the GIL and every
+// 50 ms takes it to run Python's signal handlers (which run on the main thread only): Ctrl-C's
+// KeyboardInterrupt asks the solve to stop after its sweep and is raised once it has.
+template <class Work>
+auto run_interruptibly(Interruption& interruption, Work work) {
+  auto done = std::async(std::launch::async, std::move(work));
+  bool signalled = false;
+  while (true) {
+    {
+      py::gil_scoped_release unlocked;
+      if (done.wait_for(std::chrono::milliseconds(50)) == std::future_status::ready) break;
+    }
+    if (!signalled && PyErr_CheckSignals() != 0) {
+      signalled = true;
+      interruption.record(std::make_exception_ptr(py::error_already_set()));
+    }
+  }
+  auto out = done.get();  // the library's own error, if any, first
+  interruption.rethrow();
+  return out;
+}
+
+std::shared_ptr<ResultHandle> handle(const ProblemHandle& problem, SolveResult r,
+                                     double compile_s) {
+  auto h = std::make_shared<ResultHandle>();
+  h->problem = problem;
+  h->result = std::move(r);
+  h->compile_seconds = compile_s;
+  return h;
+}
+
+CompiledModel compile(const ProblemDefinition& d, const SolveArgs& a, double& seconds) {
+  CompileOptions c;
+  c.threads = a.threads;
+  if (a.layout) c.layout = parse_layout(*a.layout);
+  const auto t0 = std::chrono::steady_clock::now();
+  CompiledModel table = compile_model(d.problem, c);
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return table;
+}
+
+// theta_0 from Python: states x actions, any float array (copied).
+std::vector<double> start_of(const std::optional<py::array>& theta0, const ProblemDefinition& d) {
+  if (!theta0) return {};
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(*theta0);
+  const std::size_t states = d.problem.partition.size(), m = d.problem.actions.size();
+  if (!a || a.ndim() != 2 || static_cast<std::size_t>(a.shape(0)) != states ||
+      static_cast<std::size_t>(a.shape(1)) != m) {
+    throw std::invalid_argument("theta0 must be an array of shape (" + std::to_string(states) +
+                                ", " + std::to_string(m) + "): states x actions");
+  }
+  return {a.data(), a.data() + a.size()};
+}
+
+const char* const kOptionsDoc =
+    "gamma, delta, max_iter, bound: the stop rule (default: the problem's; bound > 0 stops on the "
+    "certified error gamma delta / (1 - gamma) instead of on delta); threads (0: all cores); "
+    "serial_order ('c' or 'matlab'); sweep_order ('auto', 'rows', 'split9', 'cells'); plan "
+    "('auto', 'estimate', 'measure'); layout ('stencil', 'csr', 'csr-float'; default: the "
+    "problem's best); progress: called after every sweep with a dict (variant, iteration, delta, "
+    "target_delta, seconds, max_iterations), False stops the solve. Ctrl-C stops it after its "
+    "sweep and raises KeyboardInterrupt.";
+
+}  // namespace
+
+void bind_solve(py::module_& m) {
+  m.def(
+      "solve",
+      [](const ProblemHandle& problem, const std::string& variant, std::optional<double> gamma,
+         std::optional<double> delta, std::optional<int> max_iter, std::optional<double> bound,
+         int threads, std::optional<std::string> serial_order, std::string sweep_order,
+         std::string plan, std::optional<std::string> layout, std::optional<py::function> progress,
+         const std::optional<py::array>& theta0) {
+        const SolveArgs a{gamma,
+                          delta,
+                          bound,
+                          max_iter,
+                          threads,
+                          std::move(serial_order),
+                          std::move(layout),
+                          std::move(sweep_order),
+                          std::move(plan),
+                          std::move(progress)};
+        const Variant v = parse_variant(variant);
+        const SolverOptions o = options_of(*problem, a);
+        const std::vector<double> start = start_of(theta0, *problem);
+        Interruption interruption;
+        const IterationObserver observer = interruption.observer(a.progress);
+        double compile_s = 0.0;
+        SolveResult r = run_interruptibly(interruption, [&] {
+          const CompiledModel table = compile(*problem, a, compile_s);
+          return solve(table, v, o, observer, start);
+        });
+        return handle(problem, std::move(r), compile_s);
+      },
+      "problem"_a, "variant"_a = "parallel", py::kw_only(), "gamma"_a = py::none(),
+      "delta"_a = py::none(), "max_iter"_a = py::none(), "bound"_a = py::none(), "threads"_a = 0,
+      "serial_order"_a = py::none(), "sweep_order"_a = "auto", "plan"_a = "auto",
+      "layout"_a = py::none(), "progress"_a = py::none(), "theta0"_a = py::none(),
+      (std::string("Compiles the problem and solves one variant ('parallel', 'serial', "
+                   "'parallel-self', 'serial-self', 'block-gs', 'block-gs-self'), from theta0 "
+                   "(states x actions; default zero). ") +
+       kOptionsDoc)
+          .c_str());
+  m.def(
+      "solve_all",
+      [](const ProblemHandle& problem, const std::string& variants, std::optional<double> gamma,
+         std::optional<double> delta, std::optional<int> max_iter, std::optional<double> bound,
+         int threads, std::optional<std::string> serial_order, std::string sweep_order,
+         std::string plan, std::optional<std::string> layout,
+         std::optional<py::function> progress) {
+        const SolveArgs a{gamma,
+                          delta,
+                          bound,
+                          max_iter,
+                          threads,
+                          std::move(serial_order),
+                          std::move(layout),
+                          std::move(sweep_order),
+                          std::move(plan),
+                          std::move(progress)};
+        const std::vector<Variant> vs = parse_variants(variants);
+        const SolverOptions o = options_of(*problem, a);
+        Interruption interruption;
+        const IterationObserver observer = interruption.observer(a.progress);
+        double compile_s = 0.0;
+        std::vector<SolveResult> rs = run_interruptibly(interruption, [&] {
+          const CompiledModel table = compile(*problem, a, compile_s);
+          return solve_all(table, vs, o, observer, std::vector<SolveStart>{});
+        });
+        std::vector<std::shared_ptr<ResultHandle>> out;
+        for (SolveResult& r : rs) out.push_back(handle(problem, std::move(r), compile_s));
+        return out;
+      },
+      "problem"_a, "variants"_a = "both", py::kw_only(), "gamma"_a = py::none(),
+      "delta"_a = py::none(), "max_iter"_a = py::none(), "bound"_a = py::none(), "threads"_a = 0,
+      "serial_order"_a = py::none(), "sweep_order"_a = "auto", "plan"_a = "auto",
+      "layout"_a = py::none(), "progress"_a = py::none(),
+      (std::string("Compiles the problem once and solves several variants side by side where "
+                   "the threads allow ('both': the paper's parallel and serial; 'all'; or a "
+                   "comma-separated list); the progress callback may be called from several "
+                   "threads. ") +
+       kOptionsDoc)
+          .c_str());
+}
+
+}  // namespace fuzzyq::python

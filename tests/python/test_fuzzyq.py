@@ -1,0 +1,181 @@
+# SPDX-License-Identifier: MIT
+"""The Python module against the library and the command line: the paper's counts, theta without
+a copy and bitwise the command line's, options by name, policies at the centres, progress
+callbacks, the GIL released during a solve, and Ctrl-C. Run by ctest (python.module) with
+PYTHONPATH at the build tree's python/ and FUZZYQ_CLI naming the fuzzyq program."""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+import numpy as np
+
+import fuzzyq
+
+
+class PaperExperiment(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.problem = fuzzyq.problem("navigation-uniform")
+        cls.parallel, cls.serial = fuzzyq.solve_all(cls.problem, "both")
+
+    def test_counts(self):
+        self.assertEqual(self.parallel.iterations, 343)
+        self.assertEqual(self.serial.iterations, 339)
+        for r in (self.parallel, self.serial):
+            self.assertTrue(r.converged)
+            self.assertEqual(len(r.deltas), r.iterations)
+            self.assertLessEqual(r.final_delta, 0.01)
+            self.assertAlmostEqual(r.error_bound, 0.98 * r.final_delta / 0.02)
+
+    def test_theta_is_the_command_lines_bitwise(self):
+        with tempfile.TemporaryDirectory() as out:
+            subprocess.run([os.environ["FUZZYQ_CLI"], "--quiet", "solve", "--variant", "both",
+                            "--out", out], check=True, stdout=subprocess.DEVNULL)
+            for r in (self.parallel, self.serial):
+                saved = np.load(os.path.join(out, f"theta-{r.variant}.npy"))
+                self.assertTrue(np.array_equal(saved, r.theta), r.variant)
+
+    def test_theta_is_a_read_only_view(self):
+        a, b = self.parallel.theta, self.parallel.theta
+        self.assertEqual(a.shape, (self.problem.states, 9))
+        self.assertFalse(a.flags.owndata)
+        self.assertFalse(a.flags.writeable)
+        self.assertTrue(np.shares_memory(a, b))  # both views of the result's one storage
+        with self.assertRaises(ValueError):
+            a[0, 0] = 1.0
+
+    def test_policies_at_the_centres(self):
+        # At a centre its own membership is 1 and every other 0, so the interpolated Q-function
+        # is that centre's theta row, the crisp policy its argmax (ties to the lowest action),
+        # and the interpolated policy equals the crisp one (the paper's section 6.1).
+        c = self.problem.centers
+        grid = np.stack(np.meshgrid(*c, indexing="ij"), axis=-1).reshape(-1, self.problem.dims)
+        theta = self.parallel.theta
+        self.assertTrue(np.array_equal(self.parallel.q(grid), theta))
+        best = self.problem.actions[np.argmax(theta, axis=1)]
+        self.assertTrue(np.array_equal(self.parallel.policy(grid), best))
+        self.assertTrue(np.array_equal(self.parallel.policy(grid, interpolated=True), best))
+        self.assertEqual(self.parallel.policy(grid[3]).shape, (2,))
+        with self.assertRaisesRegex(ValueError, r"shape \(n, 4\)"):
+            self.parallel.policy([[1.0, 2.0]])
+        with self.assertRaisesRegex(ValueError, "is nan"):
+            self.parallel.q([[np.nan, 0.0, 0.0, 0.0]])
+
+
+class Options(unittest.TestCase):
+    def test_certified_bound_and_plans(self):
+        p = fuzzyq.problem("navigation-uniform").with_grid([13, 13, 5, 5])
+        r = fuzzyq.solve(p, "parallel-self", bound=0.49, threads=2)
+        self.assertTrue(r.converged)
+        self.assertLessEqual(r.error_bound, 0.49)
+        self.assertEqual(r.options["bound"], 0.49)
+        # The plan changes the speed, never a bit of theta.
+        rows = fuzzyq.solve(p, "parallel", sweep_order="rows")
+        cells = fuzzyq.solve(p, "parallel", sweep_order="cells")
+        self.assertEqual((rows.plan["body"], cells.plan["body"]), ("rows", "cells"))
+        self.assertTrue(np.array_equal(rows.theta, cells.theta))
+        csr = fuzzyq.solve(p, "parallel", layout="csr", max_iter=5)
+        self.assertEqual((csr.iterations, csr.stop_reason), (5, "max_iterations"))
+
+    def test_warm_start(self):
+        p = fuzzyq.problem("navigation-uniform")
+        r = fuzzyq.solve(p, "serial")
+        again = fuzzyq.solve(p, "serial", theta0=r.theta)
+        self.assertEqual(again.iterations, 1)
+        self.assertLessEqual(again.final_delta, 0.01)
+        with self.assertRaisesRegex(ValueError, r"shape \(729, 9\)"):
+            fuzzyq.solve(p, "serial", theta0=np.zeros((3, 3)))
+
+    def test_bad_values_name_themselves(self):
+        p = fuzzyq.problem("navigation-uniform")
+        with self.assertRaisesRegex(ValueError, "gamma = 1.5"):
+            fuzzyq.solve(p, gamma=1.5)
+        with self.assertRaisesRegex(ValueError, "unknown variant 'fast'"):
+            fuzzyq.solve(p, "fast")
+        with self.assertRaisesRegex(ValueError, "unknown problem 'nope'"):
+            fuzzyq.problem("nope")
+        with self.assertRaisesRegex(OSError, "does not exist"):
+            fuzzyq.problem_file("/nonexistent/problem.toml")
+
+    def test_problem_parameters_and_files(self):
+        with self.assertRaisesRegex(ValueError, "has no parameter 'no_such_parameter'"):
+            fuzzyq.problem("dc-motor", no_such_parameter=1.0)
+        p = fuzzyq.problem("dc-motor", grid=[7, 7])
+        damped = fuzzyq.problem("dc-motor", grid=[7, 7], damping=2e-6)
+        self.assertFalse(np.array_equal(fuzzyq.solve(p).theta, fuzzyq.solve(damped).theta))
+        self.assertEqual(p.states, 49)
+        self.assertEqual(len(p.periods), 2)
+        self.assertEqual(p.periods, [None, None])
+        with tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False) as f:
+            f.write(p.to_problem_file())
+        try:
+            again = fuzzyq.problem_file(f.name)
+        finally:
+            os.unlink(f.name)
+        a, b = fuzzyq.solve(p, "serial"), fuzzyq.solve(again, "serial")
+        self.assertTrue(np.array_equal(a.theta, b.theta))
+
+
+class Callbacks(unittest.TestCase):
+    def test_progress_sees_every_sweep_and_may_stop(self):
+        p = fuzzyq.problem("navigation-uniform")
+        seen = []
+        r = fuzzyq.solve(p, "parallel", progress=lambda d: seen.append(d) or d["iteration"] < 7)
+        self.assertEqual([d["iteration"] for d in seen], list(range(1, 8)))
+        self.assertEqual((r.iterations, r.stop_reason), (7, "stopped_by_observer"))
+        self.assertEqual([d["delta"] for d in seen], list(r.deltas))
+
+        def boom(_):
+            raise RuntimeError("from the callback")
+
+        with self.assertRaisesRegex(RuntimeError, "from the callback"):
+            fuzzyq.solve_all(p, "both", progress=boom)
+
+    def test_the_gil_is_released_while_solving(self):
+        p = fuzzyq.problem("navigation-uniform").with_grid([21, 21, 11, 11])
+        ticks = [0]
+        done = threading.Event()
+
+        def count():
+            while not done.is_set():
+                ticks[0] += 1
+                time.sleep(0.001)
+
+        t = threading.Thread(target=count)
+        t.start()
+        try:
+            r = fuzzyq.solve(p, "parallel", threads=1)
+        finally:
+            done.set()
+            t.join()
+        # A thread that sleeps 1 ms at a time ran through the solve: it could not if the solve
+        # held the GIL.
+        self.assertGreater(ticks[0], 0.2 * r.seconds * 1000)
+
+    def test_ctrl_c_stops_after_the_sweep(self):
+        script = (
+            "import fuzzyq, os, signal, threading\n"
+            "p = fuzzyq.problem('navigation-uniform').with_grid([21, 21, 11, 11])\n"
+            "sweeps = []\n"
+            "def progress(d):\n"
+            "    sweeps.append(d['iteration'])\n"
+            "    if len(sweeps) == 3: os.kill(os.getpid(), signal.SIGINT)\n"
+            "try:\n"
+            "    fuzzyq.solve(p, 'parallel', delta=1e-300, max_iter=100000, progress=progress)\n"
+            "except KeyboardInterrupt:\n"
+            "    print('interrupted', len(sweeps))\n")
+        out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                             timeout=120, check=True)
+        done = int(out.stdout.split()[-1])
+        self.assertIn("interrupted", out.stdout)
+        self.assertGreaterEqual(done, 3)
+        self.assertLess(done, 1000)  # stopped, not run to max_iter
+
+
+if __name__ == "__main__":
+    unittest.main()
