@@ -44,7 +44,8 @@ std::pair<py::array_t<double, py::array::c_style | py::array::forcecast>, bool> 
 
 // f(i, x_i, out_i) for every row of X, in parallel without the GIL; out has `width` per row.
 template <class F>
-py::array_t<double> per_state(const py::object& x, std::size_t dims, std::size_t width, const F& f) {
+py::array_t<double> per_state(const py::object& x, std::size_t dims, std::size_t width,
+                              const F& f) {
   auto [rows, one] = states_of(x, dims);
   const auto n = static_cast<std::size_t>(rows.shape(0));
   py::array_t<double> out({n, width});
