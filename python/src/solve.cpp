@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <exception>
@@ -27,6 +28,7 @@ namespace fuzzyq::python {
 
 namespace {
 
+// The keyword options of solve and solve_all: the command line's, by its names.
 struct SolveArgs {
   std::optional<double> gamma, delta, bound;
   std::optional<int> max_iter;
@@ -34,7 +36,38 @@ struct SolveArgs {
   std::optional<std::string> serial_order, layout;
   std::string sweep_order = "auto", plan = "auto";
   std::optional<py::function> progress;
+  std::optional<py::object> theta0;  // solve's only: any array-like
 };
+
+// The options from keyword arguments; an unknown one is a ValueError naming it and the known.
+SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
+  SolveArgs a;
+  std::vector<std::string> known = {"gamma",   "delta",        "max_iter",    "bound",
+                                    "threads", "serial_order", "sweep_order", "plan",
+                                    "layout",  "progress"};
+  if (with_theta0) known.emplace_back("theta0");
+  for (const auto& [key, value] : kwargs) {
+    const auto name = py::cast<std::string>(key);
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw std::invalid_argument("unknown option '" + name + "' (known: " + list + ")");
+    }
+    if (value.is_none()) continue;  // the problem's own setting
+    if (name == "gamma") a.gamma = py::cast<double>(value);
+    if (name == "delta") a.delta = py::cast<double>(value);
+    if (name == "bound") a.bound = py::cast<double>(value);
+    if (name == "max_iter") a.max_iter = py::cast<int>(value);
+    if (name == "threads") a.threads = py::cast<int>(value);
+    if (name == "serial_order") a.serial_order = py::cast<std::string>(value);
+    if (name == "layout") a.layout = py::cast<std::string>(value);
+    if (name == "sweep_order") a.sweep_order = py::cast<std::string>(value);
+    if (name == "plan") a.plan = py::cast<std::string>(value);
+    if (name == "progress") a.progress = py::cast<py::function>(value);
+    if (name == "theta0") a.theta0 = py::reinterpret_borrow<py::object>(value);
+  }
+  return a;
+}
 
 SolverOptions options_of(const ProblemDefinition& d, const SolveArgs& a) {
   SolverOptions o = d.options;
@@ -132,7 +165,7 @@ CompiledModel compile(const ProblemDefinition& d, const SolveArgs& a, double& se
 }
 
 // theta_0 from Python: states x actions, any float array (copied).
-std::vector<double> start_of(const std::optional<py::array>& theta0, const ProblemDefinition& d) {
+std::vector<double> start_of(const std::optional<py::object>& theta0, const ProblemDefinition& d) {
   if (!theta0) return {};
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(*theta0);
   const std::size_t states = d.problem.partition.size(), m = d.problem.actions.size();
@@ -158,24 +191,11 @@ const char* const kOptionsDoc =
 void bind_solve(py::module_& m) {
   m.def(
       "solve",
-      [](const ProblemHandle& problem, const std::string& variant, std::optional<double> gamma,
-         std::optional<double> delta, std::optional<int> max_iter, std::optional<double> bound,
-         int threads, std::optional<std::string> serial_order, std::string sweep_order,
-         std::string plan, std::optional<std::string> layout, std::optional<py::function> progress,
-         const std::optional<py::array>& theta0) {
-        const SolveArgs a{gamma,
-                          delta,
-                          bound,
-                          max_iter,
-                          threads,
-                          std::move(serial_order),
-                          std::move(layout),
-                          std::move(sweep_order),
-                          std::move(plan),
-                          std::move(progress)};
+      [](const ProblemHandle& problem, const std::string& variant, const py::kwargs& kwargs) {
+        const SolveArgs a = args_of(kwargs, true);
         const Variant v = parse_variant(variant);
         const SolverOptions o = options_of(*problem, a);
-        const std::vector<double> start = start_of(theta0, *problem);
+        const std::vector<double> start = start_of(a.theta0, *problem);
         Interruption interruption;
         const IterationObserver observer = interruption.observer(a.progress);
         double compile_s = 0.0;
@@ -185,32 +205,17 @@ void bind_solve(py::module_& m) {
         });
         return handle(problem, std::move(r), compile_s);
       },
-      "problem"_a, "variant"_a = "parallel", py::kw_only(), "gamma"_a = py::none(),
-      "delta"_a = py::none(), "max_iter"_a = py::none(), "bound"_a = py::none(), "threads"_a = 0,
-      "serial_order"_a = py::none(), "sweep_order"_a = "auto", "plan"_a = "auto",
-      "layout"_a = py::none(), "progress"_a = py::none(), "theta0"_a = py::none(),
-      (std::string("Compiles the problem and solves one variant ('parallel', 'serial', "
-                   "'parallel-self', 'serial-self', 'block-gs', 'block-gs-self'), from theta0 "
-                   "(states x actions; default zero). ") +
+      "problem"_a, "variant"_a = "parallel",
+      (std::string("solve(problem, variant='parallel', **options): compiles the problem and "
+                   "solves one variant ('parallel', 'serial', 'parallel-self', 'serial-self', "
+                   "'block-gs', 'block-gs-self'); theta0 (states x actions) starts it from a "
+                   "given theta (default zero). ") +
        kOptionsDoc)
           .c_str());
   m.def(
       "solve_all",
-      [](const ProblemHandle& problem, const std::string& variants, std::optional<double> gamma,
-         std::optional<double> delta, std::optional<int> max_iter, std::optional<double> bound,
-         int threads, std::optional<std::string> serial_order, std::string sweep_order,
-         std::string plan, std::optional<std::string> layout,
-         std::optional<py::function> progress) {
-        const SolveArgs a{gamma,
-                          delta,
-                          bound,
-                          max_iter,
-                          threads,
-                          std::move(serial_order),
-                          std::move(layout),
-                          std::move(sweep_order),
-                          std::move(plan),
-                          std::move(progress)};
+      [](const ProblemHandle& problem, const std::string& variants, const py::kwargs& kwargs) {
+        const SolveArgs a = args_of(kwargs, false);
         const std::vector<Variant> vs = parse_variants(variants);
         const SolverOptions o = options_of(*problem, a);
         Interruption interruption;
@@ -224,14 +229,11 @@ void bind_solve(py::module_& m) {
         for (SolveResult& r : rs) out.push_back(handle(problem, std::move(r), compile_s));
         return out;
       },
-      "problem"_a, "variants"_a = "both", py::kw_only(), "gamma"_a = py::none(),
-      "delta"_a = py::none(), "max_iter"_a = py::none(), "bound"_a = py::none(), "threads"_a = 0,
-      "serial_order"_a = py::none(), "sweep_order"_a = "auto", "plan"_a = "auto",
-      "layout"_a = py::none(), "progress"_a = py::none(),
-      (std::string("Compiles the problem once and solves several variants side by side where "
-                   "the threads allow ('both': the paper's parallel and serial; 'all'; or a "
-                   "comma-separated list); the progress callback may be called from several "
-                   "threads. ") +
+      "problem"_a, "variants"_a = "both",
+      (std::string("solve_all(problem, variants='both', **options): compiles the problem once "
+                   "and solves several variants side by side where the threads allow ('both': "
+                   "the paper's parallel and serial; 'all'; or a comma-separated list); the "
+                   "progress callback may be called from several threads. ") +
        kOptionsDoc)
           .c_str());
 }

@@ -97,6 +97,10 @@ class Options(unittest.TestCase):
             fuzzyq.solve(p, gamma=1.5)
         with self.assertRaisesRegex(ValueError, "unknown variant 'fast'"):
             fuzzyq.solve(p, "fast")
+        with self.assertRaisesRegex(ValueError, r"unknown option 'gama' \(known: gamma, delta"):
+            fuzzyq.solve(p, gama=0.9)
+        with self.assertRaisesRegex(ValueError, "unknown option 'theta0'"):
+            fuzzyq.solve_all(p, theta0=np.zeros((729, 9)))
         with self.assertRaisesRegex(ValueError, "unknown problem 'nope'"):
             fuzzyq.problem("nope")
         with self.assertRaisesRegex(OSError, "does not exist"):
