@@ -11,6 +11,8 @@ The solvers are the library's own (the command line's), compiled with the GIL re
 reports each sweep to `progress` and stops after its sweep on Ctrl-C with KeyboardInterrupt.
 docs/PYTHON.md has the whole interface.
 """
+import numpy as np
+
 from ._fuzzyq import (  # noqa: F401
     InputError,
     IoError,
@@ -19,12 +21,28 @@ from ._fuzzyq import (  # noqa: F401
     ResourceError,
     Result,
     __version__,
+    load,
     problem,
     problem_file,
     problems,
+    save,
     solve,
     solve_all,
 )
+
+
+def degrees(problem, X):
+    """The membership degrees mu_i(x) of states X ((n, dims), or one state) as a SciPy sparse
+    matrix of n rows and problem.states columns: each row holds the degrees of the centres
+    around x (at most 2^dims nonzero), and sums to one."""
+    from scipy.sparse import csr_matrix  # SciPy only for this
+
+    X = np.atleast_2d(np.asarray(X, dtype=float))
+    indptr, indices, data = problem.memberships(X)
+    return csr_matrix((data, indices, indptr), shape=(len(indptr) - 1, problem.states))
+
+
+Problem.degrees = degrees
 
 __all__ = [
     "InputError",
@@ -33,9 +51,12 @@ __all__ = [
     "Problem",
     "ResourceError",
     "Result",
+    "degrees",
+    "load",
     "problem",
     "problem_file",
     "problems",
+    "save",
     "solve",
     "solve_all",
 ]

@@ -3,8 +3,8 @@
 
 // The pieces of the extension module fuzzyq._fuzzyq, one file each: problems (built-ins, problem
 // files, a problem's centres and actions), results (a solve's numbers and theta without a copy,
-// policies over batches of states) and solve (the solvers, with the GIL released, progress
-// callbacks and Ctrl-C).
+// policies over batches of states), solve (the solvers, with the GIL released, progress
+// callbacks and Ctrl-C) and files (solutions in the library's format).
 #include <pybind11/pybind11.h>
 
 #include <memory>
@@ -31,5 +31,6 @@ struct ResultHandle {
 void bind_problems(pybind11::module_& m);
 void bind_results(pybind11::module_& m);
 void bind_solve(pybind11::module_& m);
+void bind_files(pybind11::module_& m);
 
 }  // namespace fuzzyq::python

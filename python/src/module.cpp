@@ -19,4 +19,5 @@ PYBIND11_MODULE(_fuzzyq, m) {
   fuzzyq::python::bind_problems(m);
   fuzzyq::python::bind_results(m);
   fuzzyq::python::bind_solve(m);
+  fuzzyq::python::bind_files(m);
 }

@@ -6,13 +6,17 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "bindings.hpp"
 #include "fuzzyq/problem.hpp"
 #include "fuzzyq/problems/registry.hpp"
+#include "states_array.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -97,6 +101,38 @@ void bind_problems(py::module_& m) {
           "counts"_a,
           "The same problem on counts[k] evenly spaced centres in each dimension k (a clamped "
           "dimension over its outer centres, a periodic one around its circle).")
+      .def(
+          "memberships",
+          [](const ProblemDefinition& d, const py::object& x) {
+            const ProductPartition& part = d.problem.partition;
+            const StatesArray rows = states_of(x, part.dims()).first;
+            const auto n = static_cast<std::size_t>(rows.shape(0));
+            std::vector<std::int64_t> indptr(n + 1, 0);
+            std::vector<std::int32_t> indices;
+            std::vector<double> data;
+            {
+              py::gil_scoped_release unlocked;
+              std::vector<std::int32_t> index(part.max_nonzeros());
+              std::vector<double> degree(index.size());
+              for (std::size_t i = 0; i < n; ++i) {
+                const std::size_t k = part.membership(
+                    std::span<const double>(rows.data() + i * part.dims(), part.dims()), index,
+                    degree);
+                const auto used = static_cast<std::ptrdiff_t>(k);
+                indices.insert(indices.end(), index.begin(), index.begin() + used);
+                data.insert(data.end(), degree.begin(), degree.begin() + used);
+                indptr[i + 1] = static_cast<std::int64_t>(indices.size());
+              }
+            }
+            const auto as_array = [](const auto& v) {
+              return py::array_t<typename std::decay_t<decltype(v)>::value_type>(
+                  static_cast<py::ssize_t>(v.size()), v.data());
+            };
+            return py::make_tuple(as_array(indptr), as_array(indices), as_array(data));
+          },
+          "X"_a,
+          "The nonzero membership degrees mu_i(x) of states X ((n, dims)) as CSR arrays (indptr, "
+          "indices, data); fuzzyq.degrees makes them a SciPy sparse matrix.")
       .def(
           "to_problem_file", [](const ProblemDefinition& d) { return to_problem_file(d); },
           "The problem as a problem file's text (TOML) that rebuilds it exactly.")

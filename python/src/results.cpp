@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "states_array.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -19,28 +20,6 @@ using namespace pybind11::literals;
 namespace fuzzyq::python {
 
 namespace {
-
-// X as rows of states: (n, dims), or one state (dims,). Returns the rows and whether X was one.
-std::pair<py::array_t<double, py::array::c_style | py::array::forcecast>, bool> states_of(
-    const py::object& x, std::size_t dims) {
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
-  if (!a) throw std::invalid_argument("X must be an array of numbers");
-  const bool one = a.ndim() == 1;
-  if (one) a = a.reshape({py::ssize_t{1}, a.shape(0)});
-  if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != dims) {
-    throw std::invalid_argument(
-        fmt::format("X must have shape (n, {}) or ({},): one state of {} dimensions per row", dims,
-                    dims, dims));
-  }
-  const double* p = a.data();
-  for (py::ssize_t k = 0; k < a.size(); ++k) {
-    if (!std::isfinite(p[k])) {
-      throw std::invalid_argument(
-          fmt::format("X row {} column {} is {}", k / a.shape(1), k % a.shape(1), p[k]));
-    }
-  }
-  return {a, one};
-}
 
 // f(i, x_i, out_i) for every row of X, in parallel without the GIL; out has `width` per row.
 template <class F>

@@ -125,6 +125,50 @@ class Options(unittest.TestCase):
         self.assertTrue(np.array_equal(a.theta, b.theta))
 
 
+class Files(unittest.TestCase):
+    def test_the_command_line_and_python_read_each_other(self):
+        cli = os.environ["FUZZYQ_CLI"]
+        p = fuzzyq.problem("car-on-hill")
+        r = fuzzyq.solve(p, "serial")
+        with tempfile.TemporaryDirectory() as d:
+            mine, theirs = os.path.join(d, "python"), os.path.join(d, "cli")
+            fuzzyq.save(mine, [r])
+            back = fuzzyq.load(mine)
+            self.assertEqual((back.variant, back.iterations), ("serial", r.iterations))
+            self.assertTrue(np.array_equal(back.theta, r.theta))
+            self.assertTrue(np.array_equal(back.deltas, r.deltas))
+            # The command line reads Python's solution, and Python the command line's.
+            subprocess.run([cli, "--quiet", "evaluate", "--solution", mine, "--starts-grid", "2,2",
+                            "--out", os.path.join(d, "evaluation.json")], check=True,
+                           stdout=subprocess.DEVNULL)
+            subprocess.run([cli, "--quiet", "solve", "--problem", "car-on-hill", "--variant",
+                            "parallel,serial", "--out", theirs], check=True,
+                           stdout=subprocess.DEVNULL)
+            self.assertTrue(np.array_equal(fuzzyq.load(theirs).theta, r.theta))
+            self.assertEqual(fuzzyq.load(theirs, "parallel").variant, "parallel")
+            # A theta edited by hand is refused by its checksum.
+            theta = np.load(os.path.join(mine, "theta-serial.npy"))
+            theta[0, 0] += 1.0
+            np.save(os.path.join(mine, "theta-serial.npy"), theta)
+            with self.assertRaisesRegex(ValueError, "checksum"):
+                fuzzyq.load(mine)
+
+    def test_degrees_sum_to_one(self):
+        p = fuzzyq.problem("navigation-uniform")
+        rng = np.random.default_rng(3)
+        lo = np.array([c[0] for c in p.centers])
+        hi = np.array([c[-1] for c in p.centers])
+        X = lo + (hi - lo) * rng.random((500, p.dims))
+        mu = p.degrees(X)
+        self.assertEqual(mu.shape, (500, p.states))
+        self.assertTrue(np.allclose(np.asarray(mu.sum(axis=1)).ravel(), 1.0, rtol=0, atol=1e-12))
+        self.assertLessEqual(mu.getnnz(axis=1).max(), 2 ** p.dims)
+        self.assertGreaterEqual(mu.data.min(), 0.0)
+        # Q is theta through the degrees (eq. 3): the module's q equals mu @ theta.
+        r = fuzzyq.solve(p, "parallel")
+        self.assertTrue(np.allclose(mu @ r.theta, r.q(X), rtol=0, atol=1e-12))
+
+
 class Callbacks(unittest.TestCase):
     def test_progress_sees_every_sweep_and_may_stop(self):
         p = fuzzyq.problem("navigation-uniform")

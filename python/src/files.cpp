@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+// fuzzyq.save and fuzzyq.load: solutions in the library's format (docs/FORMATS.md), so that the
+// command line and Python read each other's results.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "fuzzyq/solution_files.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace fuzzyq::python {
+
+void bind_files(py::module_& m) {
+  m.def(
+      "save",
+      [](const std::filesystem::path& dir, const std::vector<std::shared_ptr<ResultHandle>>& rs) {
+        if (rs.empty()) throw std::invalid_argument("save: no results given");
+        const ProblemHandle& problem = rs.front()->problem;
+        std::vector<SolveResult> results;
+        for (const auto& r : rs) {
+          if (r->problem != problem) {
+            throw std::invalid_argument(
+                "save: the results are of different problems; one solution holds one problem's");
+          }
+          results.push_back(r->result);
+        }
+        // The problem file that rebuilds the problem, so that fuzzyq.load and the command line
+        // read the solution with no other file (a problem of neither kind has none).
+        std::string problem_file;
+        try {
+          problem_file = to_problem_file(*problem);
+        } catch (const std::invalid_argument&) {
+        }
+        py::gil_scoped_release unlocked;
+        save_solution(dir, problem->problem, results, problem_file);
+      },
+      "dir"_a, "results"_a,
+      "Writes results (a list of Results of one problem) to the directory `dir` as one solution "
+      "(results.json and theta-<variant>.npy), replacing an old solution there atomically.");
+  m.def(
+      "load",
+      [](const std::filesystem::path& dir, const std::string& variant) {
+        const std::string text = recorded_problem_file(dir);
+        if (text.empty()) {
+          throw std::invalid_argument("'" + dir.string() +
+                                      "' records no problem file to rebuild its problem from");
+        }
+        auto problem = std::make_shared<ProblemDefinition>(
+            parse_problem_file(text, (dir / "results.json").string()));
+        Solution s = load_solution(dir, problem->problem, variant);
+        auto h = std::make_shared<ResultHandle>();
+        h->problem = std::move(problem);
+        h->result = std::move(s.results.at(s.chosen));
+        return h;
+      },
+      "dir"_a, "variant"_a = "",
+      "Reads a solution written by fuzzyq.save or `fuzzyq solve` (its problem rebuilt from the "
+      "problem file it records; every value checked against its checksums) and returns the Result "
+      "of `variant` (default: serial when present, else parallel, else the first saved).");
+}
+
+}  // namespace fuzzyq::python
