@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include <fmt/format.h>
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 
+#include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
 #include "fuzzyq/problems/navigation.hpp"
@@ -254,4 +256,38 @@ TEST_CASE("a saved compiled table solves to the same bits", "[io][table]") {
         fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {9, 9, 5, 6});
     CHECK_THROWS_WITH(fuzzyq::read_table(dir, other), Contains("'centers'"));
   }
+}
+
+TEST_CASE(
+    "a checkpoint keeps every variant's start: after sweeps, a warm theta_0 before its "
+    "first sweep, and theta_0 = 0",
+    "[io][checkpoint]") {
+  const fuzzyq::ProblemDefinition d = fuzzyq::builtin_definition("navigation-uniform");
+  const std::size_t rows = d.problem.partition.size() * d.problem.actions.size();
+  std::vector<double> swept(rows), warm(rows);
+  for (std::size_t r = 0; r < rows; ++r) {
+    swept[r] = 0.25 * static_cast<double>(r % 97);
+    warm[r] = -1.0 / static_cast<double>(r + 1);
+  }
+  const std::vector<fuzzyq::CheckpointEntry> entries = {
+      {fuzzyq::Variant::parallel, 1, {swept, 3, {4.0, 2.0, 1.0}}},
+      {fuzzyq::Variant::serial, 1, {warm, 0, {}}},  // not begun, from a warm start
+      {fuzzyq::Variant::parallel_self, 1, {{}, 0, {}}}};
+  const fs::path dir = fresh_dir("checkpoint-starts");
+  fuzzyq::write_checkpoint(dir, d.problem, d.options, entries);
+  const auto back = fuzzyq::read_checkpoint(dir, d.problem, d.options);
+  REQUIRE(back.size() == 3);
+  for (const auto& want : entries) {
+    const auto got = std::find_if(back.begin(), back.end(),
+                                  [&](const auto& e) { return e.variant == want.variant; });
+    REQUIRE(got != back.end());
+    CHECK(got->start.iterations == want.start.iterations);
+    CHECK(got->start.deltas == want.start.deltas);
+    CHECK(got->start.theta == want.start.theta);  // the warm one too, bitwise
+  }
+  // The warm theta_0 is checked as any theta: edited, it is refused by its checksum.
+  auto edited = fuzzyq::read_npy(dir / "theta-serial.npy");
+  edited.data[5] += 1.0;
+  fuzzyq::write_npy(dir / "theta-serial.npy", edited.data, edited.rows, edited.cols);
+  CHECK_THROWS_WITH(fuzzyq::read_checkpoint(dir, d.problem, d.options), Contains("checksum"));
 }

@@ -5,6 +5,9 @@
 #include <fmt/format.h>
 #include <mpi.h>
 
+#include <cstdint>
+#include <vector>
+
 #include "collective_files.hpp"
 #include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/distributed.hpp"
@@ -22,20 +25,41 @@ void save_distributed_checkpoint(MPI_Comm comm, const std::filesystem::path& dir
   MPI_Comm_size(comm, &ranks);
   const std::size_t states = problem.partition.size(), m = problem.actions.size();
   const StateBlock own = state_block(states, ranks, rank);
+  // Which entries hold a theta (after a sweep, or a warm start's before it) must be the same on
+  // every rank, and each rank's the size of its own rows: checked together before any file.
+  std::vector<std::uint8_t> with_theta;
+  on_every_rank(comm, [&] {
+    for (const CheckpointEntry& e : entries) {
+      const bool mine = !e.start.theta.empty();
+      if (mine && e.start.theta.size() != own.size() * m) {
+        throw std::invalid_argument(fmt::format(
+            "save_distributed_checkpoint: {} holds {} theta entries, rank {}'s {} states x {} "
+            "actions need {}",
+            to_string(e.variant), e.start.theta.size(), rank, own.size(), m, own.size() * m));
+      }
+      if (e.start.iterations > 0 && !mine) {
+        throw std::invalid_argument(
+            fmt::format("save_distributed_checkpoint: {} after {} sweeps holds no theta on rank {}",
+                        to_string(e.variant), e.start.iterations, rank));
+      }
+      with_theta.push_back(mine ? 1 : 0);
+    }
+  });
+  std::vector<std::uint8_t> everywhere(with_theta.size()), anywhere(with_theta.size());
+  const int count = static_cast<int>(with_theta.size());
+  MPI_Allreduce(with_theta.data(), everywhere.data(), count, MPI_UINT8_T, MPI_MIN, comm);
+  MPI_Allreduce(with_theta.data(), anywhere.data(), count, MPI_UINT8_T, MPI_MAX, comm);
+  if (everywhere != anywhere) {
+    throw std::invalid_argument(
+        "save_distributed_checkpoint: a variant holds a theta on some ranks and none on others");
+  }
   detail::replace_directory_together(
       comm, dir, "checkpoint.json", [&](const std::filesystem::path& tmp) {
         std::vector<CheckpointRecord> records;
-        for (const CheckpointEntry& e : entries) {
+        for (std::size_t k = 0; k < entries.size(); ++k) {
+          const CheckpointEntry& e = entries[k];
           CheckpointRecord r{e.variant, e.threads, e.start.iterations, e.start.deltas, {}, {}};
-          // The same on every rank: a variant that has not begun has no theta anywhere.
-          if (e.start.iterations > 0) {
-            if (e.start.theta.size() != own.size() * m) {
-              throw std::invalid_argument(fmt::format(
-                  "save_distributed_checkpoint: {} holds {} theta entries, rank {}'s {} states x "
-                  "{} "
-                  "actions need {}",
-                  to_string(e.variant), e.start.theta.size(), rank, own.size(), m, own.size() * m));
-            }
+          if (everywhere[k] != 0) {
             r.theta_file = fmt::format("theta-{}.npy", to_string(e.variant));
             detail::write_theta_rows(comm, (tmp / r.theta_file).string(), states, m, own,
                                      e.start.theta);
@@ -62,7 +86,7 @@ std::vector<CheckpointEntry> read_distributed_checkpoint(MPI_Comm comm,
   std::vector<CheckpointEntry> entries;
   for (CheckpointRecord& r : records) {
     CheckpointEntry e{r.variant, r.threads, {{}, r.iterations, std::move(r.deltas)}};
-    if (r.iterations > 0) {
+    if (!r.theta_file.empty()) {
       on_every_rank(comm, [&] {
         const std::filesystem::path theta = dir / r.theta_file;
         NpyMatrix rows;

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 #include <algorithm>
 #include <atomic>
@@ -152,13 +153,22 @@ bool stencil_rows(LocalTable& t, const ModelSamples& s, const ProductPartition& 
     const std::size_t n = kernels::stencil_corners(global, r, index, weight);
     for (std::size_t c = 0; c < n; ++c) f(static_cast<std::size_t>(index[c]));
   };
-  std::size_t lo = own.begin, hi = own.end;  // [lo, hi): the window
-  for (std::size_t r = 0; r < rows; ++r) {
-    each_corner(r, [&](std::size_t state) {
-      lo = std::min(lo, state);
-      hi = std::max(hi, state + 1);
-    });
-  }
+  using Window = std::pair<std::size_t, std::size_t>;  // [lo, hi)
+  const Window window = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, rows, 1024), Window{own.begin, own.end},
+      [&](const tbb::blocked_range<std::size_t>& range, Window w) {
+        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+          each_corner(r, [&](std::size_t state) {
+            w.first = std::min(w.first, state);
+            w.second = std::max(w.second, state + 1);
+          });
+        }
+        return w;
+      },
+      [](Window a, Window b) {
+        return Window{std::min(a.first, b.first), std::max(a.second, b.second)};
+      });
+  const std::size_t lo = window.first, hi = window.second;
   std::vector<std::uint8_t> read(hi - lo, 0), reads_ghost(rows, 0);
   parallel_rows(rows, [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t r = range.begin(); r != range.end(); ++r) {

@@ -129,7 +129,8 @@ std::vector<CheckpointRecord> read_checkpoint_record(const std::filesystem::path
       for (double d : r.deltas) {
         if (!std::isfinite(d) || d < 0.0) throw bad(fmt::format("{}: a delta of {}", name, d));
       }
-      if (r.iterations > 0 &&
+      // A theta is there after any sweep, and before the first for a warm start.
+      if ((r.iterations > 0 || !r.theta_file.empty()) &&
           (r.theta_file.empty() || r.theta_file.find('/') != std::string::npos ||
            r.theta_file == "." || r.theta_file == "..")) {
         throw bad(fmt::format("{}: theta_file '{}' is not a file name inside the checkpoint", name,
@@ -155,7 +156,7 @@ std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
   std::vector<CheckpointEntry> entries;
   for (CheckpointRecord& r : read_checkpoint_record(dir, problem, options)) {
     CheckpointEntry e{r.variant, r.threads, {{}, r.iterations, std::move(r.deltas)}};
-    if (r.iterations > 0) {
+    if (!r.theta_file.empty()) {
       const std::filesystem::path theta = dir / r.theta_file;
       NpyMatrix m;
       try {

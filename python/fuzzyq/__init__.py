@@ -44,7 +44,10 @@ def degrees(problem, X):
 
 Problem.degrees = degrees
 
+from .env import Env  # noqa: E402  (after the extension: it uses Problem.step)
+
 __all__ = [
+    "Env",
     "InputError",
     "IoError",
     "NumericalFailure",

@@ -5,6 +5,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <cstdint>
 #include <optional>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "fuzzyq/model.hpp"
 #include "fuzzyq/problem.hpp"
 #include "fuzzyq/problems/registry.hpp"
 #include "states_array.hpp"
@@ -101,6 +104,78 @@ void bind_problems(py::module_& m) {
           "counts"_a,
           "The same problem on counts[k] evenly spaced centres in each dimension k (a clamped "
           "dimension over its outer centres, a periodic one around its circle).")
+      .def_property_readonly(
+          "state_bounds",
+          [](const ProblemDefinition& d) {
+            const Box b = d.problem.model->state_bounds();
+            return py::make_tuple(
+                py::array_t<double>(static_cast<py::ssize_t>(b.lower.size()), b.lower.data()),
+                py::array_t<double>(static_cast<py::ssize_t>(b.upper.size()), b.upper.data()));
+          },
+          "the model's state bounds: (lower, upper)")
+      .def_property_readonly(
+          "sample_time", [](const ProblemDefinition& d) { return d.problem.model->sample_time(); })
+      .def_property_readonly(
+          "state_names", [](const ProblemDefinition& d) { return d.problem.model->state_names(); })
+      .def_property_readonly(
+          "action_names",
+          [](const ProblemDefinition& d) { return d.problem.model->action_names(); })
+      .def(
+          "step",
+          [](const ProblemDefinition& d, const py::object& x, const py::object& u) {
+            const Model& model = *d.problem.model;
+            const auto [xs, one] = states_of(x, model.state_dim());
+            const auto us = states_of(u, model.action_dim(), "U").first;
+            if (us.shape(0) != xs.shape(0)) {
+              throw std::invalid_argument(
+                  fmt::format("{} states and {} actions: one each", xs.shape(0), us.shape(0)));
+            }
+            const auto n = static_cast<std::size_t>(xs.shape(0));
+            const std::size_t dx = model.state_dim(), du = model.action_dim();
+            py::array_t<double> next({n, dx});
+            py::array_t<double> reward(static_cast<py::ssize_t>(n));
+            py::array_t<bool> terminal(static_cast<py::ssize_t>(n));
+            double* into = next.mutable_data();
+            double* r = reward.mutable_data();
+            bool* t = terminal.mutable_data();
+            {
+              py::gil_scoped_release unlocked;
+              tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64),
+                                [&](const tbb::blocked_range<std::size_t>& range) {
+                                  for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                                    const StepOutcome o =
+                                        model.step(std::span<const double>(xs.data() + i * dx, dx),
+                                                   std::span<const double>(us.data() + i * du, du),
+                                                   std::span<double>(into + i * dx, dx));
+                                    r[i] = o.reward;
+                                    t[i] = o.terminal;
+                                  }
+                                });
+            }
+            if (one) {
+              return py::make_tuple(next.reshape({static_cast<py::ssize_t>(dx)}), py::float_(r[0]),
+                                    py::bool_(t[0]));
+            }
+            return py::make_tuple(next, reward, terminal);
+          },
+          "X"_a, "U"_a,
+          "One step of the model's true dynamics for states X and actions U ((n, dims) and (n, "
+          "action dims), or one of each): (X_next, rewards, terminal), in parallel without the "
+          "GIL.")
+      .def(
+          "in_goal",
+          [](const ProblemDefinition& d, const py::object& x) {
+            const Model& model = *d.problem.model;
+            if (!model.has_goal()) return py::object(py::none());
+            const auto xs = states_of(x, model.state_dim()).first;
+            py::array_t<bool> out(xs.shape(0));
+            for (py::ssize_t i = 0; i < xs.shape(0); ++i) {
+              out.mutable_at(i) = model.in_goal(
+                  std::span<const double>(xs.data(i), static_cast<std::size_t>(xs.shape(1))));
+            }
+            return py::object(out);
+          },
+          "X"_a, "Whether each state is in the model's goal set; None for a model without one.")
       .def(
           "memberships",
           [](const ProblemDefinition& d, const py::object& x) {

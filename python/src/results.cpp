@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "fuzzyq/evaluation.hpp"
+#include "fuzzyq/simulation.hpp"
 #include "states_array.hpp"
 
 namespace py = pybind11;
@@ -41,6 +43,38 @@ py::array_t<double> per_state(const py::object& x, std::size_t dims, std::size_t
                       });
   }
   if (one) return out.reshape({static_cast<py::ssize_t>(width)});
+  return out;
+}
+
+// The result's crisp or interpolated policy, made on first use (with the GIL held).
+const Policy& policy_of(ResultHandle& h, bool interpolated) {
+  const Problem& p = h.problem->problem;
+  if (interpolated) {
+    if (!h.interpolated) h.interpolated = std::make_unique<InterpolatedPolicy>(p, h.result.theta);
+    return *h.interpolated;
+  }
+  if (!h.greedy) h.greedy = std::make_unique<GreedyPolicy>(p, h.result.theta);
+  return *h.greedy;
+}
+
+// States as the model's own: finite (states_of) and inside its bounds, where the model would
+// otherwise clip a start without a word.
+std::vector<std::vector<double>> starts_of(const py::object& x, const Model& model,
+                                           const char* name) {
+  const Box box = model.state_bounds();
+  const StatesArray rows = states_of(x, box.lower.size(), name).first;
+  std::vector<std::vector<double>> out;
+  for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
+    std::vector<double> x0(rows.data(i), rows.data(i) + rows.shape(1));
+    for (std::size_t k = 0; k < x0.size(); ++k) {
+      if (x0[k] < box.lower[k] || x0[k] > box.upper[k]) {
+        throw std::invalid_argument(
+            fmt::format("start {} component {} is {}, outside the model's bounds [{}, {}]", i, k,
+                        x0[k], box.lower[k], box.upper[k]));
+      }
+    }
+    out.push_back(std::move(x0));
+  }
   return out;
 }
 
@@ -113,18 +147,10 @@ void bind_results(py::module_& m) {
           "policy",
           [](ResultHandle& h, const py::object& x, bool interpolated) {
             const Problem& p = h.problem->problem;
-            const Policy* policy = nullptr;
-            if (interpolated) {
-              if (!h.interpolated)
-                h.interpolated = std::make_unique<InterpolatedPolicy>(p, h.result.theta);
-              policy = h.interpolated.get();
-            } else {
-              if (!h.greedy) h.greedy = std::make_unique<GreedyPolicy>(p, h.result.theta);
-              policy = h.greedy.get();
-            }
+            const Policy& policy = policy_of(h, interpolated);
             return per_state(
                 x, p.partition.dims(), p.actions.dims(),
-                [&](std::span<const double> s, std::span<double> u) { policy->act(s, u); });
+                [&](std::span<const double> s, std::span<double> u) { policy.act(s, u); });
           },
           "X"_a, "interpolated"_a = false,
           "The actions for states X ((n, dims) or (dims,)): the crisp greedy policy, or the "
@@ -152,6 +178,68 @@ void bind_results(py::module_& m) {
           "X"_a,
           "The interpolated Q-values sum_i mu_i(x) theta_ij of states X: (n, actions), or "
           "(actions,) for one state.")
+      .def(
+          "simulate",
+          [](ResultHandle& h, const py::object& x0, std::size_t steps, bool interpolated) {
+            const Model& model = *h.problem->problem.model;
+            const std::vector<std::vector<double>> start = starts_of(x0, model, "x0");
+            if (start.size() != 1) throw std::invalid_argument("x0 must be one state");
+            const Policy& policy = policy_of(h, interpolated);
+            Trajectory t;
+            {
+              py::gil_scoped_release unlocked;
+              t = simulate(model, policy, start[0], steps, h.result.options.gamma);
+            }
+            const auto n = static_cast<py::ssize_t>(t.steps());
+            const auto matrix = [](const std::vector<double>& v, py::ssize_t rows,
+                                   std::size_t cols) {
+              return py::array_t<double>({rows, static_cast<py::ssize_t>(cols)}, v.data());
+            };
+            return py::dict("states"_a = matrix(t.states, n + 1, t.state_dim),
+                            "actions"_a = matrix(t.actions, n, t.action_dim),
+                            "rewards"_a = py::array_t<double>(n, t.rewards.data()),
+                            "discounted_return"_a = t.discounted_return,
+                            "terminated"_a = t.terminated, "sample_time"_a = t.sample_time);
+          },
+          "x0"_a, "steps"_a, "interpolated"_a = false,
+          "Runs the policy on the model's true dynamics from x0 for at most `steps` steps (fewer "
+          "when a terminal state is reached): a dict of states ((steps + 1) x dims), actions, "
+          "rewards, the discounted return (the solve's gamma), terminated and sample_time.")
+      .def(
+          "evaluate",
+          [](ResultHandle& h, const py::object& starts, bool interpolated, double epsilon,
+             int threads) {
+            const Model& model = *h.problem->problem.model;
+            const std::vector<std::vector<double>> x0 = starts_of(starts, model, "starts");
+            const Policy& policy = policy_of(h, interpolated);
+            EvaluationOptions o;
+            o.gamma = h.result.options.gamma;
+            o.epsilon = epsilon;
+            o.threads = threads;
+            PolicyEvaluation e;
+            {
+              py::gil_scoped_release unlocked;
+              e = evaluate_policy(model, policy, x0, o);
+            }
+            py::array_t<double> returns(static_cast<py::ssize_t>(e.starts.size()));
+            py::array_t<bool> reached(static_cast<py::ssize_t>(e.starts.size()));
+            for (std::size_t i = 0; i < e.starts.size(); ++i) {
+              returns.mutable_at(static_cast<py::ssize_t>(i)) = e.starts[i].discounted_return;
+              reached.mutable_at(static_cast<py::ssize_t>(i)) = e.starts[i].reached_goal;
+            }
+            return py::dict(
+                "horizon"_a = e.horizon, "mean_return"_a = e.mean_return,
+                "min_return"_a = e.min_return, "max_return"_a = e.max_return, "returns"_a = returns,
+                "reached_goal"_a = reached,
+                "fraction_reaching_goal"_a =
+                    e.has_goal ? py::object(py::float_(e.fraction_reaching_goal)) : py::none(),
+                "fraction_terminated"_a = e.fraction_terminated);
+          },
+          "starts"_a, "interpolated"_a = false, "epsilon"_a = 0.01, "threads"_a = 0,
+          "The policy's discounted returns from each start ((n, dims)), each to precision "
+          "`epsilon` (which sets the horizon), as `fuzzyq evaluate` computes them: a dict of the "
+          "horizon, the mean, min and max return, the returns and whether each start reached the "
+          "model's goal (fraction_reaching_goal is None for a model without one).")
       .def("__repr__", [](const ResultHandle& h) {
         return fmt::format("<fuzzyq.Result {}: {} iterations, {}, bound {:.4g}>",
                            to_string(h.result.variant), h.result.iterations,

@@ -3,6 +3,7 @@
 a copy and bitwise the command line's, options by name, policies at the centres, progress
 callbacks, the GIL released during a solve, and Ctrl-C. Run by ctest (python.module) with
 PYTHONPATH at the build tree's python/ and FUZZYQ_CLI naming the fuzzyq program."""
+import json
 import os
 import signal
 import subprocess
@@ -153,6 +154,38 @@ class Files(unittest.TestCase):
             with self.assertRaisesRegex(ValueError, "checksum"):
                 fuzzyq.load(mine)
 
+    def test_simulate_and_evaluate_as_the_command_line(self):
+        cli = os.environ["FUZZYQ_CLI"]
+        starts = [[-0.5, 0.0], [0.2, 0.5]]
+        with tempfile.TemporaryDirectory() as d:
+            subprocess.run([cli, "--quiet", "solve", "--problem", "car-on-hill", "--variant",
+                            "serial", "--out", d + "/s"], check=True, stdout=subprocess.DEVNULL)
+            args = [cli, "--quiet", "evaluate", "--solution", d + "/s", "--policy", "crisp",
+                    "--out", d + "/ev.json"]
+            for x0 in starts:
+                args += ["--x0", ",".join(map(str, x0))]
+            subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
+            with open(d + "/ev.json") as f:
+                want = json.load(f)["policies"]["crisp"]
+            r = fuzzyq.load(d + "/s")
+        got = r.evaluate(starts)
+        self.assertEqual(got["horizon"], want["horizon_steps"])
+        self.assertEqual(list(got["returns"]), [s["return"] for s in want["starts"]])
+        self.assertEqual(list(got["reached_goal"]), [s["reached_goal"] for s in want["starts"]])
+        self.assertEqual(got["mean_return"], want["summary"]["mean_return"])
+        # A simulated run's discounted return is its rewards discounted (eq. 1), and it ends at
+        # the goal's terminal state.
+        run = r.simulate(starts[0], 200)
+        steps = len(run["rewards"])
+        self.assertEqual(run["states"].shape, (steps + 1, 2))
+        self.assertEqual(run["actions"].shape, (steps, 1))
+        self.assertTrue(run["terminated"])
+        self.assertEqual(steps, want["starts"][0]["steps"])
+        self.assertAlmostEqual(run["discounted_return"],
+                               sum(0.95 ** k * x for k, x in enumerate(run["rewards"])), 12)
+        with self.assertRaisesRegex(ValueError, "outside the model's bounds"):
+            r.simulate([1e308, 0.0], 10)
+
     def test_degrees_sum_to_one(self):
         p = fuzzyq.problem("navigation-uniform")
         rng = np.random.default_rng(3)
@@ -167,6 +200,50 @@ class Files(unittest.TestCase):
         # Q is theta through the degrees (eq. 3): the module's q equals mu @ theta.
         r = fuzzyq.solve(p, "parallel")
         self.assertTrue(np.allclose(mu @ r.theta, r.q(X), rtol=0, atol=1e-12))
+
+
+class Environment(unittest.TestCase):
+    def test_a_rollout_with_the_policy_is_simulate(self):
+        p = fuzzyq.problem("car-on-hill")
+        r = fuzzyq.solve(p, "serial")
+        x0 = [-0.5, 0.0]
+        want = r.simulate(x0, 100)
+        env = fuzzyq.Env(p, max_steps=100)
+        obs, _ = env.reset(options={"x0": x0})
+        states, rewards, done = [obs], [], False
+        while not done:
+            obs, reward, terminated, truncated, info = env.step(r.policy(obs))
+            states.append(obs)
+            rewards.append(reward)
+            done = terminated or truncated
+        self.assertTrue(np.array_equal(np.array(states), want["states"]))
+        self.assertEqual(rewards, list(want["rewards"]))
+        self.assertTrue(terminated and info["in_goal"])
+
+    def test_indices_random_starts_and_truncation(self):
+        p = fuzzyq.problem("dc-motor")
+        env = fuzzyq.Env(p, max_steps=5, seed=1)
+        a, _ = env.reset()
+        lower, upper = p.state_bounds
+        self.assertTrue(np.all(a >= lower) and np.all(a <= upper))
+        b, _ = fuzzyq.Env(p, seed=1).reset()
+        self.assertTrue(np.array_equal(a, b))  # the seed decides the start
+        for k in range(5):
+            _, _, terminated, truncated, info = env.step(k % env.n_actions)
+        self.assertTrue(truncated and not terminated)
+        self.assertIsNone(info["in_goal"])  # the DC motor has no goal set
+        with self.assertRaisesRegex(ValueError, "action index 99"):
+            env.step(99)
+        with self.assertRaisesRegex(ValueError, "inside the model's bounds"):
+            env.reset(options={"x0": [1e308, 0.0]})
+        # The batch step is the model's own, one state and action at a time or many.
+        x = np.array([[0.1, 0.0], [-0.2, 1.0]])
+        u = p.actions[[0, 1]]
+        nxt, rew, term = p.step(x, u)
+        for i in range(2):
+            one = p.step(x[i], u[i])
+            self.assertTrue(np.array_equal(one[0], nxt[i]))
+            self.assertEqual((one[1], one[2]), (rew[i], term[i]))
 
 
 class Callbacks(unittest.TestCase):

@@ -35,7 +35,7 @@ struct CheckpointRecord {
   int threads = 1;
   int iterations = 0;
   std::vector<double> deltas;
-  std::string theta_file;   // inside the checkpoint; empty when no sweep was done
+  std::string theta_file;   // inside the checkpoint; empty for theta_0 = 0 before any sweep
   std::string theta_fnv1a;  // of the file's data (fuzzyq/theta_checksum.hpp)
 };
 
@@ -57,7 +57,7 @@ void write_checkpoint_record(const std::filesystem::path& tmp, const Problem& pr
                                                            const SolverOptions& options);
 // read_checkpoint's checks of checkpoint.json alone; the theta files are the caller's to read
 // and check against their records (a theta_file is a plain name inside the checkpoint, present
-// when iterations > 0).
+// when iterations > 0 and for a warm start's theta_0 before its first sweep).
 [[nodiscard]] std::vector<CheckpointRecord> read_checkpoint_record(const std::filesystem::path& dir,
                                                                    const Problem& problem,
                                                                    const SolverOptions& options);
