@@ -3,6 +3,7 @@
 # engine and the kernels never see it.
 add_library(fuzzyq_io
   src/checkpoint_files.cpp
+  src/checkpoint_recorder.cpp
   src/draw_figures.cpp
   src/figure_data.cpp
   src/mat_file.cpp

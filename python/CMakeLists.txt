@@ -6,6 +6,7 @@ pybind11_add_module(fuzzyq_python MODULE NO_EXTRAS
   src/files.cpp
   src/module.cpp
   src/problems.cpp
+  src/python_model.cpp
   src/results.cpp
   src/solve.cpp)
 set_target_properties(fuzzyq_python PROPERTIES
@@ -13,7 +14,7 @@ set_target_properties(fuzzyq_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq)
 target_link_libraries(fuzzyq_python PRIVATE fuzzyq spdlog::spdlog fuzzyq_flags)
 # The pure-Python files beside the extension, so that the build tree is a package.
-set(fuzzyq_python_files fuzzyq/__init__.py fuzzyq/env.py)
+set(fuzzyq_python_files fuzzyq/__init__.py fuzzyq/env.py fuzzyq/model.py)
 foreach(file ${fuzzyq_python_files})
   configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
 endforeach()

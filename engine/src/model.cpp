@@ -13,6 +13,18 @@ std::vector<std::string> numbered(const char* prefix, std::size_t n) {
 }
 }  // namespace
 
+void Model::step_batch(std::span<const double> x, std::span<const double> u,
+                       std::span<double> next, std::span<double> reward,
+                       std::span<std::uint8_t> terminal) const {
+  const std::size_t dx = state_dim(), du = action_dim();
+  for (std::size_t i = 0; i < reward.size(); ++i) {
+    const StepOutcome out =
+        step(x.subspan(i * dx, dx), u.subspan(i * du, du), next.subspan(i * dx, dx));
+    reward[i] = out.reward;
+    terminal[i] = out.terminal ? 1 : 0;
+  }
+}
+
 std::vector<std::string> Model::state_names() const { return numbered("x", state_dim()); }
 std::vector<std::string> Model::action_names() const { return numbered("u", action_dim()); }
 std::vector<std::string> Model::state_units() const {

@@ -33,9 +33,9 @@ double mib(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 10
 
 // Runs body(range) over blocks of the rows in parallel on `threads` threads.
 template <class Body>
-void parallel_rows(int threads, std::size_t rows, const Body& body) {
+void parallel_rows(int threads, std::size_t rows, const Body& body, std::size_t grain = kGrain) {
   detail::run_with_threads(threads, [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, kGrain),
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, grain),
                       [&](const tbb::blocked_range<std::size_t>& range) { body(range); });
   });
 }
@@ -69,6 +69,25 @@ void check_reward_bound(const Problem& problem, std::size_t first_state, double 
       "|reward| everywhere, and evaluation sets its horizon from it; declare at least {}",
       problem.name, bound, largest, state, fmt::join(x, ", "), row % actions, fmt::join(u, ", "),
       largest));
+}
+
+// One step_batch call for rows [begin, begin + reward.size()) counted from first_state. A model
+// that refuses its input (a Python model whose function raised or returned the wrong shape) throws
+// InputError about the block; the message gains the rows, states and first center it was given.
+void step_block(const Problem& problem, std::size_t first_state, std::size_t begin,
+                std::span<const double> x, std::span<const double> u, std::span<double> next,
+                std::span<double> reward, std::span<std::uint8_t> terminal) {
+  try {
+    problem.model->step_batch(x, u, next, reward, terminal);
+  } catch (const InputError& e) {
+    const std::size_t m = problem.actions.size(), n = reward.size();
+    throw InputError(fmt::format(
+        "model '{}' failed on the {} samples of rows {} to {} (states {} to {}; the first is "
+        "center [{}] with action {}): {}",
+        problem.name, n, begin, begin + n - 1, first_state + begin / m,
+        first_state + (begin + n - 1) / m, fmt::join(x.first(problem.partition.dims()), ", "),
+        begin % m, e.what()));
+  }
 }
 
 }  // namespace
@@ -117,41 +136,59 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
   std::mutex largest_mutex;
   double largest = -1.0;
   std::size_t largest_row = 0;
-  parallel_rows(options.threads, rows, [&](const tbb::blocked_range<std::size_t>& range) {
-    std::vector<double> x(d), u(problem.actions.dims());
-    double block_largest = -1.0;
-    std::size_t block_row = 0;
-    for (std::size_t r = range.begin(); r != range.end(); ++r) {
-      const std::size_t state = first_state + r / s.actions;
-      part.center(state, x);
-      problem.actions.action(r % s.actions, u);
-      const std::span<double> next(s.next.data() + r * d, d);
-      const StepOutcome out = model.step(x, u, next);
-      if (!std::all_of(next.begin(), next.end(), [](double v) { return std::isfinite(v); }) ||
-          !std::isfinite(out.reward)) {
-        throw InputError(fmt::format(
-            "model '{}' returned next state [{}] and reward {} for state {} (center [{}]) and "
-            "action {} ([{}])",
-            problem.name, fmt::join(next, ", "), out.reward, state, fmt::join(x, ", "),
-            r % s.actions, fmt::join(u, ", ")));
-      }
-      s.reward[r] = out.reward;
-      s.terminal[r] = out.terminal ? 1 : 0;
-      if (std::abs(out.reward) > block_largest) {
-        block_largest = std::abs(out.reward);
-        block_row = r;
-      }
-    }
-    {
-      const std::lock_guard lock(largest_mutex);
-      // The lowest row among equals, so that the message does not depend on the threads.
-      if (block_largest > largest || (block_largest == largest && block_row < largest_row)) {
-        largest = block_largest;
-        largest_row = block_row;
-      }
-    }
-    report(done.fetch_add(range.size()) + range.size());
-  });
+  // The model is called once per block of at most batch_size() rows, over the centers and
+  // actions of the block laid out as rows; the TBB ranges are at least that long, so a model of
+  // expensive calls gets its whole batches.
+  const std::size_t batch = std::max<std::size_t>(1, model.batch_size());
+  const std::size_t du = problem.actions.dims();
+  parallel_rows(
+      options.threads, rows,
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        const std::size_t most = std::min(batch, range.size());
+        std::vector<double> x(most * d), u(most * du);
+        double block_largest = -1.0;
+        std::size_t block_row = 0;
+        for (std::size_t begin = range.begin(); begin < range.end(); begin += batch) {
+          const std::size_t n = std::min(batch, range.end() - begin);
+          for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t r = begin + i;
+            part.center(first_state + r / s.actions, std::span<double>(x.data() + i * d, d));
+            problem.actions.action(r % s.actions, std::span<double>(u.data() + i * du, du));
+          }
+          step_block(problem, first_state, begin, std::span<const double>(x.data(), n * d),
+                     std::span<const double>(u.data(), n * du),
+                     std::span<double>(s.next.data() + begin * d, n * d),
+                     std::span<double>(s.reward.data() + begin, n),
+                     std::span<std::uint8_t>(s.terminal.data() + begin, n));
+          for (std::size_t r = begin; r != begin + n; ++r) {
+            const std::span<const double> next(s.next.data() + r * d, d);
+            if (!std::all_of(next.begin(), next.end(), [](double v) { return std::isfinite(v); }) ||
+                !std::isfinite(s.reward[r])) {
+              const std::span<const double> xr(x.data() + (r - begin) * d, d);
+              const std::span<const double> ur(u.data() + (r - begin) * du, du);
+              throw InputError(fmt::format(
+                  "model '{}' returned next state [{}] and reward {} for state {} (center [{}]) "
+                  "and action {} ([{}])",
+                  problem.name, fmt::join(next, ", "), s.reward[r], first_state + r / s.actions,
+                  fmt::join(xr, ", "), r % s.actions, fmt::join(ur, ", ")));
+            }
+            if (std::abs(s.reward[r]) > block_largest) {
+              block_largest = std::abs(s.reward[r]);
+              block_row = r;
+            }
+          }
+        }
+        {
+          const std::lock_guard lock(largest_mutex);
+          // The lowest row among equals, so that the message does not depend on the threads.
+          if (block_largest > largest || (block_largest == largest && block_row < largest_row)) {
+            largest = block_largest;
+            largest_row = block_row;
+          }
+        }
+        report(done.fetch_add(range.size()) + range.size());
+      },
+      std::max(kGrain, batch));
   check_reward_bound(problem, first_state, largest, largest_row);
   s.any_terminal =
       std::any_of(s.terminal.begin(), s.terminal.end(), [](std::uint8_t t) { return t != 0; });

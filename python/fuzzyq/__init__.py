@@ -21,6 +21,7 @@ from ._fuzzyq import (  # noqa: F401
     ResourceError,
     Result,
     __version__,
+    linspace,
     load,
     problem,
     problem_file,
@@ -45,6 +46,7 @@ def degrees(problem, X):
 Problem.degrees = degrees
 
 from .env import Env  # noqa: E402  (after the extension: it uses Problem.step)
+from .model import model_problem  # noqa: E402
 
 __all__ = [
     "Env",
@@ -55,7 +57,9 @@ __all__ = [
     "ResourceError",
     "Result",
     "degrees",
+    "linspace",
     "load",
+    "model_problem",
     "problem",
     "problem_file",
     "problems",

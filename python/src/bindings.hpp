@@ -2,8 +2,8 @@
 #pragma once
 
 // The pieces of the extension module fuzzyq._fuzzyq, one file each: problems (built-ins, problem
-// files, a problem's centres and actions), results (a solve's numbers and theta without a copy,
-// policies over batches of states), solve (the solvers, with the GIL released, progress
+// files, a problem's centres and actions), python_model (a model written in numpy), results (a
+// solve's numbers and theta without a copy, policies over batches of states), solve (the solvers, with the GIL released, progress
 // callbacks and Ctrl-C) and files (solutions in the library's format).
 #include <pybind11/pybind11.h>
 
@@ -29,6 +29,7 @@ struct ResultHandle {
 };
 
 void bind_problems(pybind11::module_& m);
+void bind_models(pybind11::module_& m);
 void bind_results(pybind11::module_& m);
 void bind_solve(pybind11::module_& m);
 void bind_files(pybind11::module_& m);

@@ -6,6 +6,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -47,24 +48,35 @@ void bind_files(py::module_& m) {
       "(results.json and theta-<variant>.npy), replacing an old solution there atomically.");
   m.def(
       "load",
-      [](const std::filesystem::path& dir, const std::string& variant) {
-        const std::string text = recorded_problem_file(dir);
-        if (text.empty()) {
-          throw std::invalid_argument("'" + dir.string() +
-                                      "' records no problem file to rebuild its problem from");
+      [](const std::filesystem::path& dir, const std::string& variant,
+         const std::optional<ProblemHandle>& given) {
+        ProblemHandle problem;
+        if (given) {
+          problem = *given;
+        } else {
+          const std::string text = recorded_problem_file(dir);
+          if (text.empty()) {
+            throw std::invalid_argument(
+                "'" + dir.string() +
+                "' records no problem file to rebuild its problem from (a model written in "
+                "Python has none): pass the problem, fuzzyq.load(dir, problem=p)");
+          }
+          problem = std::make_shared<ProblemDefinition>(
+              parse_problem_file(text, (dir / "results.json").string()));
         }
-        auto problem = std::make_shared<ProblemDefinition>(
-            parse_problem_file(text, (dir / "results.json").string()));
         Solution s = load_solution(dir, problem->problem, variant);
         auto h = std::make_shared<ResultHandle>();
         h->problem = std::move(problem);
         h->result = std::move(s.results.at(s.chosen));
         return h;
       },
-      "dir"_a, "variant"_a = "",
-      "Reads a solution written by fuzzyq.save or `fuzzyq solve` (its problem rebuilt from the "
-      "problem file it records; every value checked against its checksums) and returns the Result "
-      "of `variant` (default: serial when present, else parallel, else the first saved).");
+      "dir"_a, "variant"_a = "", "problem"_a = py::none(),
+      "Reads a solution written by fuzzyq.save or `fuzzyq solve` and returns the Result of "
+      "`variant` (default: serial when present, else parallel, else the first saved). Its problem "
+      "is rebuilt from the problem file the solution records, or is `problem` when given (a "
+      "model written in Python records none); either way the solution is refused unless it was "
+      "solved for that model (name, parameters, definition), partition and actions, and every "
+      "value is checked against its checksums.");
 }
 
 }  // namespace fuzzyq::python

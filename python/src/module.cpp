@@ -17,6 +17,7 @@ PYBIND11_MODULE(_fuzzyq, m) {
   py::register_exception<fuzzyq::IoError>(m, "IoError", PyExc_OSError);
   py::register_exception<fuzzyq::ResourceError>(m, "ResourceError", PyExc_MemoryError);
   fuzzyq::python::bind_problems(m);
+  fuzzyq::python::bind_models(m);
   fuzzyq::python::bind_results(m);
   fuzzyq::python::bind_solve(m);
   fuzzyq::python::bind_files(m);

@@ -17,6 +17,7 @@
 
 #include "bindings.hpp"
 #include "fuzzyq/model.hpp"
+#include "fuzzyq/partition.hpp"
 #include "fuzzyq/problem.hpp"
 #include "fuzzyq/problems/registry.hpp"
 #include "states_array.hpp"
@@ -238,6 +239,16 @@ void bind_problems(py::module_& m) {
       "problem_file", [](const std::filesystem::path& path) { return load_problem_file(path); },
       "path"_a, "A problem file (TOML, docs/PROBLEM_FILES.md).");
   m.def("problems", &problem_names, "The names of the built-in problems.");
+  m.def(
+      "linspace",
+      [](double a, double b, std::size_t n) {
+        const std::vector<double> v = linspace(a, b, n);
+        return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+      },
+      "a"_a, "b"_a, "n"_a,
+      "n values from a to b as MATLAB's linspace computes them (symmetric from both ends, the "
+      "middle one exactly 0 when a = -b): the centres the built-in problems use. numpy's "
+      "linspace differs from it in the last bits.");
 }
 
 }  // namespace fuzzyq::python

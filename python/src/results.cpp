@@ -119,6 +119,9 @@ void bind_results(py::module_& m) {
       .def_property_readonly("threads", [](const ResultHandle& h) { return h.result.threads; })
       .def_property_readonly("blocks", [](const ResultHandle& h) { return h.result.blocks; })
       .def_property_readonly(
+          "compile_seconds", [](const ResultHandle& h) { return h.compile_seconds; },
+          "the seconds of compiling the table it was solved on (0 for a loaded solution)")
+      .def_property_readonly(
           "plan", [](const ResultHandle& h) { return plan_dict(h.result.plan); },
           "how the sweeps ran, and why (results.json's plan)")
       .def_property_readonly(

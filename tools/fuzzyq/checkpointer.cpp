@@ -3,10 +3,8 @@
 
 #include <fmt/format.h>
 #include <signal.h>
-#include <spdlog/spdlog.h>
 #include <atomic>
 #include <cstring>
-#include <utility>
 
 namespace fuzzyq::cli {
 
@@ -40,73 +38,6 @@ SignalStop::~SignalStop() {
 }
 
 int SignalStop::received() noexcept { return g_signal.load(); }
-
-Checkpointer::Checkpointer(std::filesystem::path dir, double every_seconds, const Problem& problem,
-                           const SolverOptions& options, const std::vector<Variant>& variants,
-                           const std::vector<SolveStart>& starts, const std::vector<int>& threads)
-    : dir_(std::move(dir)),
-      every_(every_seconds),
-      problem_(problem),
-      options_(options),
-      order_(variants),
-      last_write_(std::chrono::steady_clock::now()) {
-  for (std::size_t k = 0; k < variants.size(); ++k) {
-    Variant_& v = state_[variants[k]];
-    v.threads = threads[k];
-    if (k < starts.size()) {
-      v.deltas = starts[k].deltas;
-      v.snapshot = starts[k];
-    }
-  }
-}
-
-IterationObserver Checkpointer::observe(IterationObserver inner) {
-  return [this, inner = std::move(inner)](const IterationReport& r) {
-    const int signal = SignalStop::received();
-    {
-      const std::lock_guard lock(mutex_);
-      Variant_& v = state_.at(r.variant);
-      v.deltas.push_back(r.delta);
-      const bool last = signal != 0 || r.iteration >= r.max_iterations || r.delta <= r.target_delta;
-      const auto now = std::chrono::steady_clock::now();
-      const bool due = std::chrono::duration<double>(now - last_write_).count() >= every_;
-      if (!dir_.empty() && (last || due)) {
-        v.snapshot = SolveStart{r.theta(), r.iteration, v.deltas};
-        if (due && signal == 0) {
-          write_locked();
-          last_write_ = now;
-        }
-      }
-    }
-    const ObserverAction action = inner ? inner(r) : ObserverAction::proceed;
-    return signal != 0 ? ObserverAction::stop : action;
-  };
-}
-
-void Checkpointer::write_locked() {
-  std::vector<CheckpointEntry> entries;
-  for (Variant v : order_) entries.push_back({v, state_.at(v).threads, state_.at(v).snapshot});
-  write_checkpoint(dir_, problem_, options_, entries);
-  spdlog::debug("checkpoint written to {}", dir_.string());
-}
-
-void Checkpointer::finish() {
-  const std::lock_guard lock(mutex_);
-  if (!dir_.empty()) write_locked();
-}
-
-void Checkpointer::interrupted(int signal) {
-  std::string where;
-  {
-    const std::lock_guard lock(mutex_);
-    for (Variant v : order_) {
-      where += fmt::format("{}{} after sweep {}", where.empty() ? "" : ", ", to_string(v),
-                           state_.at(v).deltas.size());
-    }
-    if (!dir_.empty()) write_locked();
-  }
-  throw_interrupted(signal, where, dir_);
-}
 
 void throw_interrupted(int signal, const std::string& where,
                        const std::filesystem::path& checkpoint) {

@@ -19,6 +19,7 @@
 #include "checkpointer.hpp"
 #include "cli_parse.hpp"
 #include "fuzzyq/checkpoint_files.hpp"
+#include "fuzzyq/checkpoint_recorder.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/mat_file.hpp"
 #include "fuzzyq/memory.hpp"
@@ -225,25 +226,8 @@ std::vector<SolveStart> resume_starts(const SolveArgs& args,
   } catch (const std::exception&) {
     rethrow_in("--resume");
   }
-  std::vector<SolveStart> starts;
-  for (std::size_t k = 0; k < variants.size(); ++k) {
-    const auto it = std::find_if(entries.begin(), entries.end(), [&](const CheckpointEntry& e) {
-      return e.variant == variants[k];
-    });
-    if (it == entries.end()) {
-      throw InputError(fmt::format("--resume '{}' holds no state of variant {}",
-                                   args.resume.string(), to_string(variants[k])));
-    }
-    if (is_block(variants[k]) && it->threads != threads[k]) {
-      throw InputError(fmt::format(
-          "--resume '{}': {} ran with {} blocks and must resume with as many ({} {}), not {}",
-          args.resume.string(), to_string(variants[k]), it->threads, blocks_flag, it->threads,
-          threads[k]));
-    }
-    spdlog::info("{} resumes after sweep {}", to_string(variants[k]), it->start.iterations);
-    starts.push_back(it->start);
-  }
-  return starts;
+  return checkpoint_starts(entries, variants, threads,
+                           fmt::format("--resume '{}'", args.resume.string()), blocks_flag);
 }
 
 #ifdef FUZZYQ_WITH_MPI
@@ -419,10 +403,8 @@ void run_solve(const SolveArgs& given) {
   }
   // The threads each variant runs on (solve_all): a block variant's are its blocks, which a
   // resume must keep.
-  const int all_threads =
-      def.options.threads == 0 ? tbb::this_task_arena::max_concurrency() : def.options.threads;
   std::vector<int> threads;
-  for (Variant v : variants) threads.push_back(is_block(v) ? all_threads : 1);
+  for (Variant v : variants) threads.push_back(checkpoint_threads(v, def.options));
   if (!args.resume.empty()) {
     starts = resume_starts(
         args, [&] { return read_checkpoint(args.resume, problem, def.options); }, variants,
@@ -438,8 +420,9 @@ void run_solve(const SolveArgs& given) {
                    : std::string());
   // Side by side where the threads allow (solve_all): the results are those of solving each alone.
   const SignalStop signals;
-  Checkpointer checkpoints(args.checkpoint, args.checkpoint_every, problem, def.options, variants,
-                           starts, threads);
+  CheckpointRecorder checkpoints(args.checkpoint, args.checkpoint_every, problem, def.options,
+                                 variants, starts, threads,
+                                 [] { return SignalStop::received() != 0; });
   const std::vector<SolveResult> results =
       solve_all(table, variants, def.options, checkpoints.observe(solve_progress_logger()), starts);
   end_progress_line();
@@ -447,7 +430,8 @@ void run_solve(const SolveArgs& given) {
       signal != 0 && std::any_of(results.begin(), results.end(), [](const SolveResult& r) {
         return r.stop_reason == StopReason::stopped_by_observer;
       })) {
-    checkpoints.interrupted(signal);  // throws: no solution is written
+    checkpoints.finish();  // the last checkpoint, then no solution is written
+    throw_interrupted(signal, checkpoints.where(), args.checkpoint);
   }
   checkpoints.finish();
   for (const SolveResult& r : results) {

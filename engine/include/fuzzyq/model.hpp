@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <utility>
@@ -78,6 +79,19 @@ class Model {
   // terminal.
   virtual StepOutcome step(std::span<const double> x, std::span<const double> u,
                            std::span<double> next) const = 0;
+
+  // n = reward.size() steps at once: row i of x (n x state_dim(), row-major), of u (n x
+  // action_dim()) and of next, reward[i] and terminal[i] (1 or 0) are step()'s for that row. The
+  // compiler calls this once per block of at most batch_size() rows. The default calls step() row
+  // by row; a model whose cost is per call rather than per sample (one written over arrays in an
+  // interpreted language) overrides both, and may then be called from several threads at once as
+  // step() is.
+  virtual void step_batch(std::span<const double> x, std::span<const double> u,
+                          std::span<double> next, std::span<double> reward,
+                          std::span<std::uint8_t> terminal) const;
+  // The most rows the compiler gives step_batch at once: small for a model of per-sample calls
+  // (the x and u it fills stay in cache), large for one whose calls are expensive.
+  [[nodiscard]] virtual std::size_t batch_size() const { return 64; }
 
   // What "reaching the goal" means for policy evaluation: a set of states, or none. Evaluation
   // reports the first step k whose state x_k is in it.
