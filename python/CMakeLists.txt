@@ -3,6 +3,7 @@
 # fuzzyq._fuzzyq) and a thin pure-Python layer (python/fuzzyq/). The build tree's python/
 # directory is importable as it is: PYTHONPATH=build/python python3 -c "import fuzzyq".
 pybind11_add_module(fuzzyq_python MODULE NO_EXTRAS
+  src/figures.cpp
   src/files.cpp
   src/module.cpp
   src/problems.cpp
@@ -14,7 +15,7 @@ set_target_properties(fuzzyq_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq)
 target_link_libraries(fuzzyq_python PRIVATE fuzzyq spdlog::spdlog fuzzyq_flags)
 # The pure-Python files beside the extension, so that the build tree is a package.
-set(fuzzyq_python_files fuzzyq/__init__.py fuzzyq/env.py fuzzyq/model.py)
+set(fuzzyq_python_files fuzzyq/__init__.py fuzzyq/env.py fuzzyq/model.py fuzzyq/plot.py)
 foreach(file ${fuzzyq_python_files})
   configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
 endforeach()

@@ -94,16 +94,31 @@ endif()
 
 # The Python module against the library and the command line (python/, docs/PYTHON.md).
 if(FUZZYQ_WITH_PYTHON)
-  add_test(NAME python.module
-           COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_fuzzyq.py)
-  set_tests_properties(python.module PROPERTIES
-    LABELS python
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;FUZZYQ_CLI=$<TARGET_FILE:fuzzyq_cli>")
+  # pytest (Debian's python3-pytest) runs each file; two tests so that ctest runs them side by
+  # side. No cache: the source tree stays clean.
+  foreach(case module model)
+    set(file test_fuzzyq.py)
+    if(case STREQUAL "model")
+      set(file test_model.py)
+    endif()
+    add_test(NAME python.${case}
+             COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/${file})
+    set_tests_properties(python.${case} PROPERTIES
+      LABELS python
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;FUZZYQ_CLI=$<TARGET_FILE:fuzzyq_cli>")
+  endforeach()
   add_test(NAME python.example_paper
            COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/paper.py)
   set_tests_properties(python.example_paper PROPERTIES
     LABELS python ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
     PASS_REGULAR_EXPRESSION "parallel: 343 sweeps.*serial: 339 sweeps")
+  add_test(NAME python.example_car_on_hill
+           COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/car_on_hill.py
+                   --plot ${CMAKE_CURRENT_BINARY_DIR}/car-on-hill-numpy)
+  set_tests_properties(python.example_car_on_hill PROPERTIES
+    LABELS python ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    PASS_REGULAR_EXPRESSION "numpy model: 32 sweeps, built-in: 32")
 endif()
 
 # The distributed solver against one process: mpirun as root, more ranks than cores.

@@ -149,6 +149,9 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
         double block_largest = -1.0;
         std::size_t block_row = 0;
         for (std::size_t begin = range.begin(); begin < range.end(); begin += batch) {
+          if (options.stop_requested && options.stop_requested()) {
+            throw Cancelled(fmt::format("the compile of '{}' was asked to stop", problem.name));
+          }
           const std::size_t n = std::min(batch, range.end() - begin);
           for (std::size_t i = 0; i < n; ++i) {
             const std::size_t r = begin + i;

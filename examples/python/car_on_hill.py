@@ -3,7 +3,7 @@
 solved, evaluated and drawn; its theta is the built-in model's (`fuzzyq solve --problem
 car-on-hill`) to 1e-12, and so are its returns.
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/python/car_on_hill.py [--plot out.png]
+    PYTHONPATH=build/python /usr/bin/python3 examples/python/car_on_hill.py [--plot DIR]
 """
 import argparse
 
@@ -59,7 +59,7 @@ problem = fuzzyq.model_problem(
 
 if __name__ == "__main__":
     args = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    args.add_argument("--plot", help="draw the policy and runs into this image")
+    args.add_argument("--plot", help="draw the figures into this directory")
     args = args.parse_args()
 
     serial = fuzzyq.solve(problem, "serial")
@@ -74,5 +74,7 @@ if __name__ == "__main__":
           f"reaching the goal {ours['fraction_reaching_goal']:.2f}")
     assert gap <= 1e-12 and serial.iterations == builtin.iterations
     if args.plot:
-        fuzzyq.plot(serial, args.plot)
+        # Runs from the valley floor and its slopes, ten seconds each.
+        fuzzyq.plot(serial, args.plot, formats="png",
+                    starts=[[-0.5, 0.0], [0.0, 0.0], [-0.9, 0.0], [0.5, -1.0]], seconds=10)
         print(f"drawn to {args.plot}")

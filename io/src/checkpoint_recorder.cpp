@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/log.hpp"
 
 namespace fuzzyq {
 
@@ -35,7 +36,7 @@ std::vector<SolveStart> checkpoint_starts(const std::vector<CheckpointEntry>& en
           "{}: {} ran with {} blocks and must resume with as many ({} {}), not {}", origin,
           to_string(variants[k]), it->threads, blocks_flag, it->threads, threads[k]));
     }
-    spdlog::info("{} resumes after sweep {}", to_string(variants[k]), it->start.iterations);
+    logger()->info("{} resumes after sweep {}", to_string(variants[k]), it->start.iterations);
     starts.push_back(it->start);
   }
   return starts;
@@ -92,7 +93,7 @@ void CheckpointRecorder::write_locked() {
   std::vector<CheckpointEntry> entries;
   for (Variant v : order_) entries.push_back({v, state_.at(v).threads, state_.at(v).snapshot});
   write_checkpoint(dir_, problem_, options_, entries);
-  spdlog::debug("checkpoint written to {}", dir_.string());
+  logger()->debug("checkpoint written to {}", dir_.string());
 }
 
 void CheckpointRecorder::finish() {

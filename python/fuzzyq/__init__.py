@@ -47,6 +47,7 @@ Problem.degrees = degrees
 
 from .env import Env  # noqa: E402  (after the extension: it uses Problem.step)
 from .model import model_problem  # noqa: E402
+from .plot import figure_data, plot  # noqa: E402
 
 __all__ = [
     "Env",
@@ -57,9 +58,11 @@ __all__ = [
     "ResourceError",
     "Result",
     "degrees",
+    "figure_data",
     "linspace",
     "load",
     "model_problem",
+    "plot",
     "problem",
     "problem_file",
     "problems",

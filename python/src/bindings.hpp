@@ -4,7 +4,8 @@
 // The pieces of the extension module fuzzyq._fuzzyq, one file each: problems (built-ins, problem
 // files, a problem's centres and actions), python_model (a model written in numpy), results (a
 // solve's numbers and theta without a copy, policies over batches of states), solve (the solvers, with the GIL released, progress
-// callbacks and Ctrl-C) and files (solutions in the library's format).
+// callbacks and Ctrl-C), files (solutions in the library's format) and figures (figure data and
+// drawings).
 #include <pybind11/pybind11.h>
 
 #include <memory>
@@ -33,5 +34,6 @@ void bind_models(pybind11::module_& m);
 void bind_results(pybind11::module_& m);
 void bind_solve(pybind11::module_& m);
 void bind_files(pybind11::module_& m);
+void bind_figures(pybind11::module_& m);
 
 }  // namespace fuzzyq::python

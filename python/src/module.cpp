@@ -21,4 +21,5 @@ PYBIND11_MODULE(_fuzzyq, m) {
   fuzzyq::python::bind_results(m);
   fuzzyq::python::bind_solve(m);
   fuzzyq::python::bind_files(m);
+  fuzzyq::python::bind_figures(m);
 }

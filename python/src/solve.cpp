@@ -2,14 +2,19 @@
 // fuzzyq.solve and fuzzyq.solve_all: every option of the command line by name, the compile and
 // the sweeps without the GIL, a progress callback per sweep, and Ctrl-C stopping the solve after
 // its sweep with KeyboardInterrupt.
+#include <fmt/format.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+#include <spdlog/logger.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <exception>
 #include <future>
 #include <mutex>
@@ -18,6 +23,10 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "fuzzyq/checkpoint_files.hpp"
+#include "fuzzyq/checkpoint_recorder.hpp"
+#include "fuzzyq/errors.hpp"
+#include "fuzzyq/log.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
@@ -37,6 +46,8 @@ struct SolveArgs {
   std::string sweep_order = "auto", plan = "auto";
   std::optional<py::function> progress;
   std::optional<py::object> theta0;  // solve's only: any array-like
+  std::optional<std::filesystem::path> checkpoint, resume;
+  double checkpoint_every = 60.0;
 };
 
 // The options from keyword arguments; an unknown one is a ValueError naming it and the known.
@@ -44,7 +55,8 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
   SolveArgs a;
   std::vector<std::string> known = {"gamma",   "delta",        "max_iter",    "bound",
                                     "threads", "serial_order", "sweep_order", "plan",
-                                    "layout",  "progress"};
+                                    "layout",  "progress",     "checkpoint",  "checkpoint_every",
+                                    "resume"};
   if (with_theta0) known.emplace_back("theta0");
   for (const auto& [key, value] : kwargs) {
     const auto name = py::cast<std::string>(key);
@@ -65,6 +77,14 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
     if (name == "plan") a.plan = py::cast<std::string>(value);
     if (name == "progress") a.progress = py::cast<py::function>(value);
     if (name == "theta0") a.theta0 = py::reinterpret_borrow<py::object>(value);
+    if (name == "checkpoint") a.checkpoint = py::cast<std::filesystem::path>(value);
+    if (name == "resume") a.resume = py::cast<std::filesystem::path>(value);
+    if (name == "checkpoint_every") a.checkpoint_every = py::cast<double>(value);
+  }
+  if (!(a.checkpoint_every > 0.0) || !std::isfinite(a.checkpoint_every)) {
+    throw std::invalid_argument(
+        fmt::format("checkpoint_every = {}: must be a positive number of seconds",
+                    a.checkpoint_every));
   }
   return a;
 }
@@ -154,8 +174,10 @@ std::shared_ptr<ResultHandle> handle(const ProblemHandle& problem, SolveResult r
   return h;
 }
 
-CompiledModel compile(const ProblemDefinition& d, const SolveArgs& a, double& seconds) {
+CompiledModel compile(const ProblemDefinition& d, const SolveArgs& a, Interruption& interruption,
+                      double& seconds) {
   CompileOptions c;
+  c.stop_requested = [&interruption] { return interruption.stop(); };
   c.threads = a.threads;
   if (a.layout) c.layout = parse_layout(*a.layout);
   const auto t0 = std::chrono::steady_clock::now();
@@ -177,14 +199,57 @@ std::vector<double> start_of(const std::optional<py::object>& theta0, const Prob
   return {a.data(), a.data() + a.size()};
 }
 
+// Compiles the problem and solves `variants` side by side (solve_all), from `starts` or from the
+// checkpoint a.resume names, writing checkpoints to a.checkpoint as the command line does: every
+// a.checkpoint_every seconds, and a last one however the solve ends (Ctrl-C included, before
+// KeyboardInterrupt is raised).
+std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& problem,
+                                                      const std::vector<Variant>& variants,
+                                                      const SolveArgs& a,
+                                                      std::vector<SolveStart> starts) {
+  const SolverOptions o = options_of(*problem, a);
+  std::vector<int> threads;
+  for (Variant v : variants) threads.push_back(checkpoint_threads(v, o));
+  if (a.resume) {
+    starts = checkpoint_starts(read_checkpoint(*a.resume, problem->problem, o), variants, threads,
+                               fmt::format("resume '{}'", a.resume->string()), "threads=");
+  }
+  Interruption interruption;
+  CheckpointRecorder checkpoints(a.checkpoint.value_or(std::filesystem::path()),
+                                 a.checkpoint_every, problem->problem, o, variants, starts,
+                                 threads, [&] { return interruption.stop(); });
+  const IterationObserver observer = checkpoints.observe(interruption.observer(a.progress));
+  double compile_s = 0.0;
+  std::vector<SolveResult> rs = run_interruptibly(interruption, [&] {
+    std::optional<CompiledModel> table;
+    try {
+      table.emplace(compile(*problem, a, interruption, compile_s));
+    } catch (const Cancelled&) {
+      return std::vector<SolveResult>{};  // Ctrl-C during the compile: KeyboardInterrupt follows
+    }
+    std::vector<SolveResult> out = solve_all(*table, variants, o, observer, starts);
+    checkpoints.finish();
+    if (interruption.stop() && a.checkpoint) {
+      logger()->warn("stopped ({}); checkpoint written to '{}': resume='{}' continues",
+                     checkpoints.where(), a.checkpoint->string(), a.checkpoint->string());
+    }
+    return out;
+  });
+  std::vector<std::shared_ptr<ResultHandle>> out;
+  for (SolveResult& r : rs) out.push_back(handle(problem, std::move(r), compile_s));
+  return out;
+}
+
 const char* const kOptionsDoc =
     "gamma, delta, max_iter, bound: the stop rule (default: the problem's; bound > 0 stops on the "
     "certified error gamma delta / (1 - gamma) instead of on delta); threads (0: all cores); "
     "serial_order ('c' or 'matlab'); sweep_order ('auto', 'rows', 'split9', 'cells'); plan "
     "('auto', 'estimate', 'measure'); layout ('stencil', 'csr', 'csr-float'; default: the "
     "problem's best); progress: called after every sweep with a dict (variant, iteration, delta, "
-    "target_delta, seconds, max_iterations), False stops the solve. Ctrl-C stops it after its "
-    "sweep and raises KeyboardInterrupt.";
+    "target_delta, seconds, max_iterations), False stops the solve; checkpoint: a directory kept "
+    "every checkpoint_every seconds (default 60) and when the solve ends or is stopped, resume: a "
+    "checkpoint to continue from (bitwise where the uninterrupted solve ends). Ctrl-C stops the "
+    "solve after its sweep and raises KeyboardInterrupt.";
 
 }  // namespace
 
@@ -193,17 +258,12 @@ void bind_solve(py::module_& m) {
       "solve",
       [](const ProblemHandle& problem, const std::string& variant, const py::kwargs& kwargs) {
         const SolveArgs a = args_of(kwargs, true);
-        const Variant v = parse_variant(variant);
-        const SolverOptions o = options_of(*problem, a);
-        const std::vector<double> start = start_of(a.theta0, *problem);
-        Interruption interruption;
-        const IterationObserver observer = interruption.observer(a.progress);
-        double compile_s = 0.0;
-        SolveResult r = run_interruptibly(interruption, [&] {
-          const CompiledModel table = compile(*problem, a, compile_s);
-          return solve(table, v, o, observer, start);
-        });
-        return handle(problem, std::move(r), compile_s);
+        std::vector<SolveStart> starts;
+        if (a.theta0) {
+          if (a.resume) throw std::invalid_argument("give theta0 or resume, not both");
+          starts.push_back({start_of(a.theta0, *problem), 0, {}});
+        }
+        return run_solves(problem, {parse_variant(variant)}, a, std::move(starts)).front();
       },
       "problem"_a, "variant"_a = "parallel",
       (std::string("solve(problem, variant='parallel', **options): compiles the problem and "
@@ -215,19 +275,7 @@ void bind_solve(py::module_& m) {
   m.def(
       "solve_all",
       [](const ProblemHandle& problem, const std::string& variants, const py::kwargs& kwargs) {
-        const SolveArgs a = args_of(kwargs, false);
-        const std::vector<Variant> vs = parse_variants(variants);
-        const SolverOptions o = options_of(*problem, a);
-        Interruption interruption;
-        const IterationObserver observer = interruption.observer(a.progress);
-        double compile_s = 0.0;
-        std::vector<SolveResult> rs = run_interruptibly(interruption, [&] {
-          const CompiledModel table = compile(*problem, a, compile_s);
-          return solve_all(table, vs, o, observer, std::vector<SolveStart>{});
-        });
-        std::vector<std::shared_ptr<ResultHandle>> out;
-        for (SolveResult& r : rs) out.push_back(handle(problem, std::move(r), compile_s));
-        return out;
+        return run_solves(problem, parse_variants(variants), args_of(kwargs, false), {});
       },
       "problem"_a, "variants"_a = "both",
       (std::string("solve_all(problem, variants='both', **options): compiles the problem once "

@@ -282,24 +282,108 @@ class Callbacks(unittest.TestCase):
         # held the GIL.
         self.assertGreater(ticks[0], 0.2 * r.seconds * 1000)
 
-    def test_ctrl_c_stops_after_the_sweep(self):
-        script = (
-            "import fuzzyq, os, signal, threading\n"
-            "p = fuzzyq.problem('navigation-uniform').with_grid([21, 21, 11, 11])\n"
-            "sweeps = []\n"
-            "def progress(d):\n"
-            "    sweeps.append(d['iteration'])\n"
-            "    if len(sweeps) == 3: os.kill(os.getpid(), signal.SIGINT)\n"
-            "try:\n"
-            "    fuzzyq.solve(p, 'parallel', delta=1e-300, max_iter=100000, progress=progress)\n"
-            "except KeyboardInterrupt:\n"
-            "    print('interrupted', len(sweeps))\n")
-        out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                             timeout=120, check=True)
-        done = int(out.stdout.split()[-1])
-        self.assertIn("interrupted", out.stdout)
-        self.assertGreaterEqual(done, 3)
-        self.assertLess(done, 1000)  # stopped, not run to max_iter
+    def test_ctrl_c_stops_after_the_sweep_and_leaves_a_resumable_checkpoint(self):
+        p = fuzzyq.problem("navigation-uniform").with_grid([21, 21, 11, 11])
+        with tempfile.TemporaryDirectory() as d:
+            script = (
+                "import fuzzyq, os, signal, sys\n"
+                "p = fuzzyq.problem('navigation-uniform').with_grid([21, 21, 11, 11])\n"
+                "sweeps = []\n"
+                "def progress(d):\n"
+                "    sweeps.append(d['iteration'])\n"
+                "    if len(sweeps) == 3: os.kill(os.getpid(), signal.SIGINT)\n"
+                "try:\n"
+                "    fuzzyq.solve(p, 'parallel', delta=1e-300, max_iter=80, progress=progress,\n"
+                "                 checkpoint=sys.argv[1])\n"
+                "except KeyboardInterrupt:\n"
+                "    print('interrupted', len(sweeps))\n")
+            out = subprocess.run([sys.executable, "-c", script, d], capture_output=True,
+                                 text=True, timeout=120, check=True)
+            done = int(out.stdout.split()[-1])
+            self.assertIn("interrupted", out.stdout)
+            self.assertGreaterEqual(done, 3)
+            self.assertLess(done, 80)  # stopped, not run to max_iter
+            self.assertIn(f"checkpoint written to '{d}'", out.stderr)
+            with open(os.path.join(d, "checkpoint.json")) as f:
+                self.assertEqual(json.load(f)["variants"]["parallel"]["iterations"], done)
+            resumed = fuzzyq.solve(p, "parallel", delta=1e-300, max_iter=80, resume=d)
+        whole = fuzzyq.solve(p, "parallel", delta=1e-300, max_iter=80)
+        self.assertEqual(resumed.iterations, 80)
+        self.assertTrue(np.array_equal(resumed.theta, whole.theta))
+        self.assertTrue(np.array_equal(resumed.deltas, whole.deltas))
+
+
+class Checkpoints(unittest.TestCase):
+    def setUp(self):
+        self.problem = fuzzyq.problem("navigation-uniform").with_grid([13, 13, 5, 5])
+
+    def test_a_stopped_solve_resumes_bitwise_for_every_variant(self):
+        whole = dict((r.variant, r) for r in fuzzyq.solve_all(self.problem, "all", threads=2))
+        with tempfile.TemporaryDirectory() as d:
+            stopped = fuzzyq.solve_all(self.problem, "all", threads=2, checkpoint=d,
+                                       progress=lambda r: r["iteration"] < 20)
+            self.assertTrue(all(r.iterations == 20 for r in stopped))
+            resumed = fuzzyq.solve_all(self.problem, "all", threads=2, resume=d)
+        for r in resumed:
+            self.assertEqual(r.iterations, whole[r.variant].iterations, r.variant)
+            self.assertTrue(np.array_equal(r.theta, whole[r.variant].theta), r.variant)
+
+    def test_a_checkpoint_of_other_settings_is_refused(self):
+        with tempfile.TemporaryDirectory() as d:
+            fuzzyq.solve(self.problem, "block-gs", threads=2, checkpoint=d, max_iter=5)
+            with self.assertRaisesRegex(fuzzyq.InputError, "gamma"):
+                fuzzyq.solve(self.problem, "block-gs", threads=2, resume=d, gamma=0.9)
+            with self.assertRaisesRegex(fuzzyq.InputError, "no state of variant serial"):
+                fuzzyq.solve(self.problem, "serial", resume=d)
+            with self.assertRaisesRegex(fuzzyq.InputError, "2 blocks and must resume"):
+                fuzzyq.solve(self.problem, "block-gs", threads=1, resume=d)
+            with self.assertRaisesRegex(fuzzyq.InputError, "identity|grid|centers|states"):
+                fuzzyq.solve(self.problem.with_grid([13, 13, 5, 3]), "block-gs", threads=2,
+                             resume=d)
+            with self.assertRaisesRegex(ValueError, "theta0 or resume"):
+                fuzzyq.solve(self.problem, "block-gs", threads=2, resume=d,
+                             theta0=np.zeros((self.problem.states, 9)))
+        with self.assertRaisesRegex(ValueError, "checkpoint_every"):
+            fuzzyq.solve(self.problem, checkpoint_every=0)
+
+
+class Figures(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.result = fuzzyq.solve(fuzzyq.problem("car-on-hill"), "serial")
+
+    def test_the_figure_data_is_the_results_policy_and_runs(self):
+        d = fuzzyq.figure_data(self.result, samples=11, starts=[[-0.5, 0.0]], seconds=3)
+        samples = d["slice"]["samples"]
+        self.assertEqual(len(samples), 11 * 11)
+        X = np.array([[s["x"], s["y"]] for s in samples])
+        U = np.array([s["u"] for s in samples])
+        self.assertTrue(np.array_equal(U, self.result.policy(X, interpolated=True)))
+        run = d["trajectories"][0]
+        steps = len(run["actions"])
+        self.assertLessEqual(steps, 30)
+        sim = self.result.simulate([-0.5, 0.0], steps, interpolated=True)
+        self.assertTrue(np.array_equal(run["states"], sim["states"][: len(run["states"])]))
+        self.assertTrue(np.array_equal(d["convergence"]["serial"]["deltas"], self.result.deltas))
+
+    def test_plot_draws_the_command_lines_figures(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "figures")
+            written = fuzzyq.plot(self.result, out, formats="png", samples=21)
+            names = sorted(os.path.basename(f) for f in written)
+            self.assertEqual(names, ["convergence.png", "partition.png", "plot-data.json",
+                                     "policy.png", "trajectories.png"])
+            with open(os.path.join(out, "plot-data.json")) as f:
+                saved = json.load(f)
+            self.assertEqual(saved["slice"]["samples"],
+                             json.loads(fuzzyq._fuzzyq._figure_data(self.result, 21, None, None,
+                                                                    None, None, 0.0))["slice"][
+                                 "samples"])
+            with self.assertRaisesRegex(ValueError, "gif"):
+                fuzzyq.plot(self.result, os.path.join(tmp, "other"), formats="gif")
+            self.assertFalse(os.path.exists(os.path.join(tmp, "other")))
+        with self.assertRaisesRegex(ValueError, "axis|component"):
+            fuzzyq.figure_data(self.result, axes=(0, 5))
 
 
 if __name__ == "__main__":

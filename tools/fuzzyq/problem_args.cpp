@@ -81,7 +81,7 @@ void add_problem_options(CLI::App& cmd, ProblemArgs& args) {
 }
 
 CompileOptions compile_options(const ProblemArgs& args, int threads) {
-  CompileOptions options{threads, std::nullopt, compile_progress_logger()};
+  CompileOptions options{threads, std::nullopt, compile_progress_logger(), {}};
   if (args.layout != "auto") {
     try {
       options.layout = parse_layout(args.layout);

@@ -36,4 +36,11 @@ class ResourceError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Work its caller asked to stop (CompileOptions::stop_requested): nothing was computed that the
+// caller may use.
+class Cancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace fuzzyq

@@ -24,6 +24,9 @@ struct CompileOptions {
   int threads = 0;                                          // 0: all cores
   std::optional<Layout> layout;                             // empty: auto_layout(problem)
   std::function<void(const CompileProgress&)> on_progress;  // optional
+  // Optional: asked before each block of model calls; once it returns true the compile throws
+  // fuzzyq::Cancelled (Ctrl-C in Python during a long compile of a model written there).
+  std::function<bool()> stop_requested;
 };
 
 // f(x_i, u_j), rho(x_i, u_j) and the terminal flag for every row r = i * actions + j: the model's

@@ -1,0 +1,211 @@
+# SPDX-License-Identifier: MIT
+"""Models written in Python (fuzzyq.model_problem): the numpy car on the hill against the
+built-in, the compiler's calls in blocks over the centres and actions in row order, the errors a
+model's function gets (named by sample), saved solutions tied to the model, and Ctrl-C during a
+long compile."""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import fuzzyq
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "examples", "python"))
+import car_on_hill  # noqa: E402  (the example's model, as its users run it)
+
+
+def small(step, **kw):
+    """A 2-D problem of 5 x 5 centres and two actions over step."""
+    kw.setdefault("max_abs_reward", 1.0)
+    return fuzzyq.model_problem(step, centers=[np.linspace(0, 1, 5), np.linspace(-1, 1, 5)],
+                                actions=[-1.0, 1.0], gamma=0.9, **kw)
+
+
+def drift(X, U):
+    return np.clip(X + 0.1 * U, [0, -1], [1, 1]), -np.abs(X[:, 0])
+
+
+class CarOnHill(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.builtin = fuzzyq.problem("car-on-hill")
+
+    def test_the_numpy_model_gives_the_builtins_theta(self):
+        for variant in ("parallel", "serial"):
+            ours = fuzzyq.solve(car_on_hill.problem, variant)
+            theirs = fuzzyq.solve(self.builtin, variant)
+            self.assertEqual(ours.iterations, theirs.iterations, variant)
+            self.assertLessEqual(np.max(np.abs(ours.theta - theirs.theta)), 1e-12, variant)
+        starts = np.stack(np.meshgrid(np.linspace(-0.9, 0.9, 5), np.linspace(-2.5, 2.5, 5)),
+                          axis=-1).reshape(-1, 2)
+        a, b = ours.evaluate(starts), theirs.evaluate(starts)
+        self.assertEqual(a["horizon"], b["horizon"])
+        self.assertLessEqual(np.max(np.abs(a["returns"] - b["returns"])), 1e-12)
+        self.assertEqual(a["fraction_reaching_goal"], b["fraction_reaching_goal"])
+
+    def test_its_steps_are_the_builtins(self):
+        X = np.random.default_rng(1).uniform([-1, -3], [1, 3], size=(200, 2))
+        U = np.where(np.arange(200)[:, None] % 2 == 0, -4.0, 4.0)
+        ours = car_on_hill.problem.step(X, U)
+        theirs = self.builtin.step(X, U)
+        self.assertLessEqual(np.max(np.abs(ours[0] - theirs[0])), 1e-12)
+        self.assertTrue(np.array_equal(ours[1], theirs[1]))
+        self.assertTrue(np.array_equal(ours[2], theirs[2]))
+        self.assertTrue(np.array_equal(car_on_hill.problem.in_goal(X), self.builtin.in_goal(X)))
+
+
+class Calls(unittest.TestCase):
+    def test_one_call_per_block_over_the_rows_in_order(self):
+        calls = []
+
+        def record(X, U):
+            calls.append((X.copy(), U.copy()))
+            return drift(X, U)
+
+        p = small(record)
+        fuzzyq.solve(p, max_iter=1)
+        self.assertEqual(len(calls), 1)  # 50 rows, one block
+        X, U = calls[0]
+        centres = np.stack(np.meshgrid(*p.centers, indexing="ij"), axis=-1).reshape(-1, 2)
+        # Row r is state r // actions with action r % actions: the rows of theta, in order.
+        self.assertTrue(np.array_equal(X, np.repeat(centres, 2, axis=0)))
+        self.assertTrue(np.array_equal(U[:, 0], np.tile([-1.0, 1.0], 25)))
+
+        calls.clear()
+        fuzzyq.solve(small(record, batch=16), max_iter=1, threads=2)
+        sizes = [len(x) for x, _ in calls]
+        self.assertEqual(sum(sizes), 50)
+        self.assertLessEqual(max(sizes), 16)
+
+    def test_the_same_theta_whatever_the_batch(self):
+        a = fuzzyq.solve(small(drift), "serial")
+        b = fuzzyq.solve(small(drift, batch=3), "serial", threads=2)
+        self.assertTrue(np.array_equal(a.theta, b.theta))
+
+
+class Errors(unittest.TestCase):
+    def test_a_function_that_raises(self):
+        def boom(X, U):
+            raise RuntimeError("boom")
+
+        with self.assertRaisesRegex(fuzzyq.InputError,
+                                    r"failed on the 50 samples of rows 0 to 49 .*"
+                                    r"raised RuntimeError: boom"):
+            fuzzyq.solve(small(boom))
+
+    def test_wrong_shapes_and_types(self):
+        cases = [
+            (lambda X, U: (X[:, :1], np.zeros(len(X))), r"X_next has shape \(50, 1\) .* "
+             r"expected \(50, 2\)"),
+            (lambda X, U: (X, np.zeros(3)), r"R has shape \(3,\) .* expected \(50,\)"),
+            (lambda X, U: X, r"returned a ndarray where \(X_next, R\)"),
+            (lambda X, U: (X, "none"), r"R is a str, not an array of numbers|R has shape"),
+        ]
+        for step, message in cases:
+            with self.assertRaisesRegex(fuzzyq.InputError, message):
+                fuzzyq.solve(small(step))
+
+    def test_a_nan_is_named_by_its_sample(self):
+        def nan(X, U):
+            R = np.zeros(len(X))
+            R[7] = np.nan
+            return X, R
+
+        with self.assertRaisesRegex(fuzzyq.InputError,
+                                    r"reward nan for state 3 \(center \[0, 0.5\]\) and action 1"):
+            fuzzyq.solve(small(nan))
+
+    def test_an_understated_reward_bound(self):
+        with self.assertRaisesRegex(fuzzyq.InputError, "declare at least 1"):
+            fuzzyq.solve(small(drift, max_abs_reward=0.5))
+        with self.assertRaisesRegex(ValueError, "max_abs_reward"):
+            small(drift, max_abs_reward=0)
+
+    def test_the_partition_is_checked(self):
+        with self.assertRaisesRegex(ValueError, r"centers\[1\].*increasing"):
+            fuzzyq.model_problem(drift, centers=[[0, 1], [1, 0]], actions=[0.0],
+                                 max_abs_reward=1, gamma=0.9)
+        with self.assertRaisesRegex(ValueError, r"bounds\[0\]"):
+            fuzzyq.model_problem(drift, centers=[[0, 1], [0, 1]], actions=[0.0],
+                                 max_abs_reward=1, gamma=0.9, bounds=([0.5, 0], [1, 1]))
+        with self.assertRaisesRegex(ValueError, "gamma"):
+            fuzzyq.model_problem(drift, centers=[[0, 1]], actions=[0.0], max_abs_reward=1,
+                                 gamma=1.5)
+
+
+class Problems(unittest.TestCase):
+    def test_a_periodic_dimension(self):
+        def turn(X, U):
+            return X + 0.3 * U, np.cos(X[:, 0])
+
+        p = fuzzyq.model_problem(turn, centers=[np.linspace(-np.pi, np.pi, 12, endpoint=False)],
+                                 periods=[2 * np.pi], actions=[-1.0, 1.0], max_abs_reward=1,
+                                 gamma=0.9)
+        self.assertEqual(p.periods, [2 * np.pi])
+        lower, upper = p.state_bounds
+        self.assertEqual((lower[0], upper[0]), (-np.pi, np.pi))
+        r = fuzzyq.solve(p)
+        # The seam is one centre: x and x + period have the same value.
+        self.assertTrue(np.allclose(r.q([[0.1]]), r.q([[0.1 + 2 * np.pi]]), atol=1e-12))
+
+    def test_runs_and_the_environment_use_the_function(self):
+        p = small(drift)
+        r = fuzzyq.solve(p)
+        run = r.simulate([0.5, 0.0], 4)
+        x = np.array([[0.5, 0.0]])
+        for k in range(4):
+            x, _ = drift(x, run["actions"][k][None, :])
+            self.assertTrue(np.array_equal(run["states"][k + 1], x[0]))
+        env = fuzzyq.Env(p, x0=[0.5, 0.0])
+        obs, _ = env.reset()
+        obs, reward, *_ = env.step(0)
+        self.assertTrue(np.array_equal(obs, drift(np.array([[0.5, 0.0]]), np.array([[-1.0]]))[0][0]))
+
+    def test_a_solution_belongs_to_its_model(self):
+        p = small(drift, name="drift", parameters={"gain": 0.1})
+        r = fuzzyq.solve(p, "serial")
+        with tempfile.TemporaryDirectory() as d:
+            fuzzyq.save(d, [r])
+            with self.assertRaisesRegex(ValueError, "problem=p"):
+                fuzzyq.load(d)
+            back = fuzzyq.load(d, problem=p)
+            self.assertTrue(np.array_equal(back.theta, r.theta))
+            other = small(drift, name="drift", parameters={"gain": 0.2})
+            with self.assertRaisesRegex(fuzzyq.InputError, "gain"):
+                fuzzyq.load(d, problem=other)
+
+            def changed(X, U):
+                return drift(X, 2 * U)
+
+            with self.assertRaises(fuzzyq.InputError):  # another function: another definition
+                fuzzyq.load(d, problem=small(changed, name="drift", parameters={"gain": 0.1}))
+
+
+class Interrupts(unittest.TestCase):
+    def test_ctrl_c_stops_a_long_compile(self):
+        script = (
+            "import os, signal, time, numpy as np, fuzzyq\n"
+            "calls = []\n"
+            "def slow(X, U):\n"
+            "    calls.append(len(X))\n"
+            "    if len(calls) == 2: os.kill(os.getpid(), signal.SIGINT)\n"
+            "    time.sleep(0.05)\n"
+            "    return X, np.zeros(len(X))\n"
+            "p = fuzzyq.model_problem(slow, centers=[np.linspace(0, 1, 1000)] * 2,\n"
+            "                         actions=[0.0], max_abs_reward=1, gamma=0.9, batch=1000)\n"
+            "try:\n"
+            "    fuzzyq.solve(p, threads=1)\n"
+            "except KeyboardInterrupt:\n"
+            "    print('interrupted', len(calls))\n")
+        out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                             timeout=120, check=True)
+        self.assertIn("interrupted", out.stdout)
+        self.assertLess(int(out.stdout.split()[-1]), 100)  # of 1000 blocks
+
+
+if __name__ == "__main__":
+    unittest.main()
