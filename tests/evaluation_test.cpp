@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "batched_model.hpp"
 #include "fuzzyq/evaluation.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
@@ -108,4 +109,37 @@ values = [0, 1]
       Catch::Matchers::Contains("declares max_abs_reward = 0.5, but its reward is 1 at step 0 "
                                 "of the run from [0.25]") &&
           Catch::Matchers::Contains("declare at least 1"));
+}
+
+TEST_CASE("a model of expensive calls is evaluated in lockstep, to the same numbers",
+          "[evaluation]") {
+  for (const char* name : {"car-on-hill", "navigation-uniform"}) {
+    const auto def = fuzzyq::builtin_definition(name);
+    const auto theta =
+        fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::serial, def.options)
+            .theta;
+    const fuzzyq::InterpolatedPolicy policy(def.problem, theta);
+    const auto starts = fuzzyq::grid_of_starts(def.problem.model->state_bounds(),
+                                               std::vector<std::size_t>(
+                                                   def.problem.partition.dims(), 5));
+    const fuzzyq::testing::BatchedModel batched(def.problem.model, 100);
+    const fuzzyq::EvaluationOptions o{def.options.gamma, 0.01, 2};
+    const auto each = fuzzyq::evaluate_policy(*def.problem.model, policy, starts, o);
+    const auto lockstep = fuzzyq::evaluate_policy(batched, policy, starts, o);
+    REQUIRE(lockstep.starts.size() == each.starts.size());
+    for (std::size_t s = 0; s < starts.size(); ++s) {
+      const auto &a = each.starts[s], &b = lockstep.starts[s];
+      CHECK(b.x0 == a.x0);
+      CHECK(b.discounted_return == a.discounted_return);
+      CHECK(b.reached_goal == a.reached_goal);
+      CHECK(b.steps_to_goal == a.steps_to_goal);
+      CHECK(b.terminated == a.terminated);
+      CHECK(b.steps == a.steps);
+    }
+    CHECK(lockstep.mean_return == each.mean_return);
+    // One call per block of the runs still going, per step: at most a horizon of them for these
+    // 25 or 625 starts in blocks of 100.
+    const std::size_t blocks = (starts.size() + 99) / 100;
+    CHECK(batched.sizes().size() <= each.horizon * blocks);
+  }
 }

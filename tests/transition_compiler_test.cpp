@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <vector>
 
+#include "batched_model.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
@@ -92,4 +95,39 @@ TEST_CASE("a malformed transition table is refused", "[compiler]") {
                     Contains("terminal flag 2 (0 or 1)"));
   CHECK_NOTHROW(fuzzyq::TransitionTable(2, 1, {0, 1, 1}, {0}, {1.0}, {0.0, 0.0}, {0, 1}));
   CHECK_NOTHROW(fuzzyq::TransitionTable(1, 1, {0, 2}, {0, 0}, {0.5, 0.5 + 1e-12}, {0.0}, {0}));
+}
+
+TEST_CASE("a model of expensive calls is called once per block, and compiles the same table",
+          "[compiler]") {
+  const fuzzyq::Problem p = fuzzyq::navigation_uniform_problem();
+  auto batched = std::make_shared<fuzzyq::testing::BatchedModel>(p.model, 1000);
+  fuzzyq::Problem q = p;
+  q.model = batched;
+  const std::size_t rows = p.partition.size() * p.actions.size();
+  const auto expected = fuzzyq::compile_transitions(p, {1, std::nullopt, {}, {}});
+  for (int threads : {1, 2}) {
+    const auto before = batched->sizes().size();
+    const auto table = fuzzyq::compile_transitions(q, {threads, std::nullopt, {}, {}});
+    CHECK(table.col() == expected.col());
+    CHECK(table.weight() == expected.weight());
+    CHECK(table.reward() == expected.reward());
+    const auto all = batched->sizes();
+    const std::vector<std::size_t> sizes(all.begin() + static_cast<long>(before), all.end());
+    std::size_t sum = 0;
+    for (std::size_t n : sizes) {
+      CHECK(n <= 1000);
+      sum += n;
+    }
+    CHECK(sum == rows);
+    // Blocks of at least half the batch, but the last of each range.
+    CHECK(sizes.size() <= 2 * rows / 1000 + 2 * static_cast<std::size_t>(threads));
+  }
+  // A block the model refuses is named by its rows, states and first center.
+  batched->fail(true);
+  // (How TBB splits the rows decides the block's length: about 820 of them here.)
+  CHECK_THROWS_WITH(fuzzyq::compile_transitions(q, {1, std::nullopt, {}, {}}),
+                    Catch::Matchers::Matches("model 'navigation-uniform' failed on the ([0-9]+) "
+                                             "samples of rows 0 to [0-9]+ \\(states 0 to [0-9]+; "
+                                             "the first is center \\[-5, -5, -2, -2\\] with "
+                                             "action 0\\): refused by the test"));
 }

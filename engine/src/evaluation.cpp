@@ -6,6 +6,8 @@
 #include <tbb/parallel_for.h>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <span>
 #include <stdexcept>
 
 #include "fuzzyq/errors.hpp"
@@ -38,39 +40,35 @@ namespace {
 
 // The horizon is exact only while |reward| stays within the model's declared bound: a run that
 // leaves it makes the evaluation's precision a false claim, so it is refused with the step named.
-void check_rewards(const Model& model, const Trajectory& t, std::size_t horizon) {
+void check_reward(const Model& model, std::span<const double> x0, std::span<const double> x,
+                  std::size_t k, double reward, std::size_t horizon) {
   const double bound = model.max_abs_reward();
+  if (std::abs(reward) <= bound * (1.0 + 1e-12)) return;
+  throw InputError(fmt::format(
+      "model '{}' declares max_abs_reward = {}, but its reward is {} at step {} of the run from "
+      "[{}] (state [{}]): the evaluation's horizon of {} steps rests on that bound; declare at "
+      "least {}",
+      model.name(), bound, reward, k, fmt::join(x0, ", "), fmt::join(x, ", "), horizon,
+      std::abs(reward)));
+}
+
+void check_rewards(const Model& model, const Trajectory& t, std::size_t horizon) {
+  const std::size_t d = t.state_dim;
   for (std::size_t k = 0; k < t.steps(); ++k) {
-    if (!(std::abs(t.rewards[k]) <= bound * (1.0 + 1e-12))) {
-      const std::size_t d = t.state_dim;
-      std::vector<double> x(t.states.begin() + static_cast<long>(k * d),
-                            t.states.begin() + static_cast<long>((k + 1) * d));
-      throw InputError(fmt::format(
-          "model '{}' declares max_abs_reward = {}, but its reward is {} at step {} of the run "
-          "from [{}] (state [{}]): the evaluation's horizon of {} steps rests on that bound; "
-          "declare at least {}",
-          model.name(), bound, t.rewards[k], k,
-          fmt::join(t.states.begin(), t.states.begin() + static_cast<long>(d), ", "),
-          fmt::join(x, ", "), horizon, std::abs(t.rewards[k])));
-    }
+    check_reward(model, std::span<const double>(t.states.data(), d),
+                 std::span<const double>(t.states.data() + k * d, d), k, t.rewards[k], horizon);
   }
 }
 
-}  // namespace
-
-PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
-                                 const std::vector<std::vector<double>>& starts,
-                                 const EvaluationOptions& options) {
-  PolicyEvaluation ev;
-  ev.has_goal = model.has_goal();
-  ev.horizon = horizon_for_precision(options.epsilon, options.gamma, model.max_abs_reward());
-  ev.starts.resize(starts.size());
+// Each start on its own (simulate), the starts in parallel: for a model of cheap calls.
+void evaluate_each(const Model& model, const Policy& policy,
+                   const std::vector<std::vector<double>>& starts, const EvaluationOptions& options,
+                   PolicyEvaluation& ev) {
   detail::run_with_threads(options.threads, [&] {
     tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t s) {
       const Trajectory t = simulate(model, policy, starts[s], ev.horizon, options.gamma);
       check_rewards(model, t, ev.horizon);
       StartOutcome& out = ev.starts[s];
-      out.x0 = starts[s];
       out.discounted_return = t.discounted_return;
       out.terminated = t.terminated;
       out.steps = t.steps();
@@ -86,6 +84,84 @@ PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
       }
     });
   });
+}
+
+// Every start's run advanced in lockstep, one step_batch per block of the runs still going: for a
+// model whose cost is per call (Model::batch_size() above the per-sample default), which is then
+// called about horizon times instead of horizon x starts times. Each run's numbers are the ones
+// evaluate_each gives it: the same operations in the same order.
+void evaluate_in_lockstep(const Model& model, const Policy& policy,
+                          const std::vector<std::vector<double>>& starts,
+                          const EvaluationOptions& options, PolicyEvaluation& ev) {
+  const std::size_t n = starts.size(), d = model.state_dim(), du = model.action_dim();
+  const std::size_t batch = std::max<std::size_t>(1, model.batch_size());
+  std::vector<double> x(n * d), xs(n * d), us(n * du), next(n * d), reward(n), discount(n, 1.0);
+  std::vector<std::uint8_t> terminal(n);
+  std::vector<std::size_t> live(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    std::copy(starts[s].begin(), starts[s].end(), x.begin() + static_cast<long>(s * d));
+    live[s] = s;
+    ev.starts[s].reached_goal =
+        ev.has_goal && model.in_goal(std::span<const double>(x.data() + s * d, d));
+  }
+  for (std::size_t k = 0; k < ev.horizon && !live.empty(); ++k) {
+    const std::size_t m = live.size();
+    detail::run_with_threads(options.threads, [&] {
+      tbb::parallel_for(std::size_t{0}, m, [&](std::size_t j) {
+        const std::span<const double> xi(x.data() + live[j] * d, d);
+        std::copy(xi.begin(), xi.end(), xs.begin() + static_cast<long>(j * d));
+        policy.act(xi, std::span<double>(us.data() + j * du, du));
+      });
+    });
+    for (std::size_t b = 0; b < m; b += batch) {
+      const std::size_t c = std::min(batch, m - b);
+      model.step_batch(std::span<const double>(xs.data() + b * d, c * d),
+                       std::span<const double>(us.data() + b * du, c * du),
+                       std::span<double>(next.data() + b * d, c * d),
+                       std::span<double>(reward.data() + b, c),
+                       std::span<std::uint8_t>(terminal.data() + b, c));
+    }
+    std::size_t still = 0;
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::size_t s = live[j];
+      StartOutcome& out = ev.starts[s];
+      const std::span<const double> xn(next.data() + j * d, d);
+      check_reward(model, starts[s], std::span<const double>(xs.data() + j * d, d), k, reward[j],
+                   ev.horizon);
+      out.discounted_return += discount[s] * reward[j];
+      discount[s] *= options.gamma;
+      out.steps = k + 1;
+      std::copy(xn.begin(), xn.end(), x.begin() + static_cast<long>(s * d));
+      if (ev.has_goal && !out.reached_goal && model.in_goal(xn)) {
+        out.reached_goal = true;
+        out.steps_to_goal = k + 1;
+      }
+      if (terminal[j] != 0) {
+        out.terminated = true;
+      } else {
+        live[still++] = s;
+      }
+    }
+    live.resize(still);
+  }
+}
+
+}  // namespace
+
+PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
+                                 const std::vector<std::vector<double>>& starts,
+                                 const EvaluationOptions& options) {
+  PolicyEvaluation ev;
+  ev.has_goal = model.has_goal();
+  ev.horizon = horizon_for_precision(options.epsilon, options.gamma, model.max_abs_reward());
+  ev.starts.resize(starts.size());
+  for (std::size_t s = 0; s < starts.size(); ++s) ev.starts[s].x0 = starts[s];
+  // 64 is Model::batch_size()'s default, the mark of a model of per-sample calls.
+  if (model.batch_size() > 64) {
+    evaluate_in_lockstep(model, policy, starts, options, ev);
+  } else {
+    evaluate_each(model, policy, starts, options, ev);
+  }
   if (!starts.empty()) {
     double sum = 0.0;
     std::size_t reached = 0, terminated = 0;

@@ -44,7 +44,10 @@ struct PolicyEvaluation {
 };
 
 // Simulates `policy` on `model` from every start for the horizon the precision asks for. Starts
-// run in parallel, each on its own, so the result does not depend on the thread count.
+// run in parallel, each on its own, so the result does not depend on the thread count. For a
+// model of expensive calls (Model::batch_size() above its default, one written in Python) the
+// runs advance in lockstep instead, one step_batch over the runs still going per step: the same
+// numbers, with horizon calls of the model instead of horizon x starts.
 [[nodiscard]] PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
                                                const std::vector<std::vector<double>>& starts,
                                                const EvaluationOptions& options);
