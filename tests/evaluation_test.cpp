@@ -119,9 +119,9 @@ TEST_CASE("a model of expensive calls is evaluated in lockstep, to the same numb
         fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::serial, def.options)
             .theta;
     const fuzzyq::InterpolatedPolicy policy(def.problem, theta);
-    const auto starts = fuzzyq::grid_of_starts(def.problem.model->state_bounds(),
-                                               std::vector<std::size_t>(
-                                                   def.problem.partition.dims(), 5));
+    const auto starts =
+        fuzzyq::grid_of_starts(def.problem.model->state_bounds(),
+                               std::vector<std::size_t>(def.problem.partition.dims(), 5));
     const fuzzyq::testing::BatchedModel batched(def.problem.model, 100);
     const fuzzyq::EvaluationOptions o{def.options.gamma, 0.01, 2};
     const auto each = fuzzyq::evaluate_policy(*def.problem.model, policy, starts, o);

@@ -13,9 +13,8 @@ std::vector<std::string> numbered(const char* prefix, std::size_t n) {
 }
 }  // namespace
 
-void Model::step_batch(std::span<const double> x, std::span<const double> u,
-                       std::span<double> next, std::span<double> reward,
-                       std::span<std::uint8_t> terminal) const {
+void Model::step_batch(std::span<const double> x, std::span<const double> u, std::span<double> next,
+                       std::span<double> reward, std::span<std::uint8_t> terminal) const {
   const std::size_t dx = state_dim(), du = action_dim();
   for (std::size_t i = 0; i < reward.size(); ++i) {
     const StepOutcome out =

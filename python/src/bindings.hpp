@@ -3,9 +3,9 @@
 
 // The pieces of the extension module fuzzyq._fuzzyq, one file each: problems (built-ins, problem
 // files, a problem's centres and actions), python_model (a model written in numpy), results (a
-// solve's numbers and theta without a copy, policies over batches of states), solve (the solvers, with the GIL released, progress
-// callbacks and Ctrl-C), files (solutions in the library's format) and figures (figure data and
-// drawings).
+// solve's numbers and theta without a copy, policies over batches of states), solve (the solvers,
+// with the GIL released, progress callbacks and Ctrl-C), files (solutions in the library's format)
+// and figures (figure data and drawings).
 #include <pybind11/pybind11.h>
 
 #include <memory>

@@ -88,8 +88,7 @@ class PythonModel final : public Model {
     double reward = 0.0;
     std::uint8_t terminal = 0;
     try {
-      step_batch(x, u, next, std::span<double>(&reward, 1),
-                 std::span<std::uint8_t>(&terminal, 1));
+      step_batch(x, u, next, std::span<double>(&reward, 1), std::span<std::uint8_t>(&terminal, 1));
     } catch (const InputError& e) {
       throw InputError(fmt::format("model '{}' at state [{}] with action [{}]: {}", spec_.name,
                                    fmt::join(x, ", "), fmt::join(u, ", "), e.what()));
@@ -160,9 +159,9 @@ class PythonModel final : public Model {
     } catch (py::error_already_set&) {
     }
     if (!a) {
-      throw InputError(fmt::format("its {} is a {}, not an array of numbers", what,
-                                   py::str(py::type::handle_of(value).attr("__name__"))
-                                       .cast<std::string>()));
+      throw InputError(
+          fmt::format("its {} is a {}, not an array of numbers", what,
+                      py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>()));
     }
     const auto rows = static_cast<py::ssize_t>(n);
     const bool fits = dims == 0 ? a.ndim() == 1 && a.shape(0) == rows
@@ -171,13 +170,14 @@ class PythonModel final : public Model {
                                       (dims == 1 && a.ndim() == 1 && a.shape(0) == rows);
     if (!fits) {
       std::string shape;
-      for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += fmt::format("{}{}", k ? ", " : "", a.shape(k));
+      for (py::ssize_t k = 0; k < a.ndim(); ++k)
+        shape += fmt::format("{}{}", k ? ", " : "", a.shape(k));
       if (a.ndim() == 1) shape += ",";
-      throw InputError(
-          dims == 0 ? fmt::format("its {} has shape ({}) for {} samples; expected ({},)", what,
-                                  shape, n, n)
-                    : fmt::format("its {} has shape ({}) for {} samples; expected ({}, {})", what,
-                                  shape, n, n, dims));
+      throw InputError(dims == 0
+                           ? fmt::format("its {} has shape ({}) for {} samples; expected ({},)",
+                                         what, shape, n, n)
+                           : fmt::format("its {} has shape ({}) for {} samples; expected ({}, {})",
+                                         what, shape, n, n, dims));
     }
     return a;
   }
@@ -209,11 +209,10 @@ void bind_models(py::module_& m) {
          const std::vector<std::vector<double>>& actions, double max_abs_reward,
          const std::vector<double>& lower, const std::vector<double>& upper,
          const std::string& name, double sample_time, const py::object& goal,
-         const std::vector<std::string>& state_names,
-         const std::vector<std::string>& action_names,
+         const std::vector<std::string>& state_names, const std::vector<std::string>& action_names,
          const std::vector<std::pair<std::string, double>>& parameters,
-         const std::string& definition, std::size_t batch, double gamma, double delta,
-         int max_iter, double bound, const std::string& description) {
+         const std::string& definition, std::size_t batch, double gamma, double delta, int max_iter,
+         double bound, const std::string& description) {
         const std::size_t d = centers.size();
         if (d == 0) throw std::invalid_argument("centers: at least one state dimension");
         if (periods.size() != d || lower.size() != d || upper.size() != d) {
@@ -230,7 +229,8 @@ void bind_models(py::module_& m) {
         names_fit(state_names, d, "state_names");
         names_fit(action_names, actions.size(), "action_names");
         if (!(sample_time > 0.0) || !std::isfinite(sample_time)) {
-          throw std::invalid_argument(fmt::format("sample_time = {}: must be positive", sample_time));
+          throw std::invalid_argument(
+              fmt::format("sample_time = {}: must be positive", sample_time));
         }
         if (!(max_abs_reward > 0.0) || !std::isfinite(max_abs_reward)) {
           throw std::invalid_argument(fmt::format(
@@ -252,9 +252,10 @@ void bind_models(py::module_& m) {
                             lower[k], upper[k], c.front(), c.back()));
           }
         }
-        PythonModelSpec spec{name,        d,           actions.size(), Box{lower, upper},
-                             sample_time, max_abs_reward, state_names, action_names,
-                             parameters,  definition,  batch};
+        PythonModelSpec spec{
+            name,           d,           actions.size(), Box{lower, upper}, sample_time,
+            max_abs_reward, state_names, action_names,   parameters,        definition,
+            batch};
         SolverOptions options;
         options.gamma = gamma;
         options.delta = delta;
@@ -263,7 +264,9 @@ void bind_models(py::module_& m) {
         auto d_out = std::make_shared<ProblemDefinition>(ProblemDefinition{
             Problem{name, std::make_shared<PythonModel>(std::move(spec), step, goal),
                     ProductPartition(std::move(dims)), ActionGrid(actions)},
-            options, description, {}});
+            options,
+            description,
+            {}});
         validate(d_out->options);
         validate(d_out->problem);
         return d_out;

@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include <fmt/format.h>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -118,6 +119,12 @@ void bind_results(py::module_& m) {
           "wall time of the sweeps")
       .def_property_readonly("threads", [](const ResultHandle& h) { return h.result.threads; })
       .def_property_readonly("blocks", [](const ResultHandle& h) { return h.result.blocks; })
+      .def_property_readonly(
+          "_theta_address",
+          [](const ResultHandle& h) {
+            return reinterpret_cast<std::uintptr_t>(h.result.theta.data());
+          },
+          "the address of the library's theta storage (for the test that theta is not copied)")
       .def_property_readonly(
           "compile_seconds", [](const ResultHandle& h) { return h.compile_seconds; },
           "the seconds of compiling the table it was solved on (0 for a loaded solution)")

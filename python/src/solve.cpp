@@ -14,8 +14,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <exception>
+#include <filesystem>
 #include <future>
 #include <mutex>
 #include <optional>
@@ -82,9 +82,8 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
     if (name == "checkpoint_every") a.checkpoint_every = py::cast<double>(value);
   }
   if (!(a.checkpoint_every > 0.0) || !std::isfinite(a.checkpoint_every)) {
-    throw std::invalid_argument(
-        fmt::format("checkpoint_every = {}: must be a positive number of seconds",
-                    a.checkpoint_every));
+    throw std::invalid_argument(fmt::format(
+        "checkpoint_every = {}: must be a positive number of seconds", a.checkpoint_every));
   }
   return a;
 }
@@ -215,9 +214,9 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
                                fmt::format("resume '{}'", a.resume->string()), "threads=");
   }
   Interruption interruption;
-  CheckpointRecorder checkpoints(a.checkpoint.value_or(std::filesystem::path()),
-                                 a.checkpoint_every, problem->problem, o, variants, starts,
-                                 threads, [&] { return interruption.stop(); });
+  CheckpointRecorder checkpoints(a.checkpoint.value_or(std::filesystem::path()), a.checkpoint_every,
+                                 problem->problem, o, variants, starts, threads,
+                                 [&] { return interruption.stop(); });
   const IterationObserver observer = checkpoints.observe(interruption.observer(a.progress));
   double compile_s = 0.0;
   std::vector<SolveResult> rs = run_interruptibly(interruption, [&] {

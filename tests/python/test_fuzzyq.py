@@ -41,6 +41,24 @@ class PaperExperiment(unittest.TestCase):
                 saved = np.load(os.path.join(out, f"theta-{r.variant}.npy"))
                 self.assertTrue(np.array_equal(saved, r.theta), r.variant)
 
+    def test_every_variants_theta_is_the_command_lines_bitwise(self):
+        p = fuzzyq.problem("navigation-uniform").with_grid([13, 13, 5, 5])
+        ours = fuzzyq.solve_all(p, "all", threads=2)
+        self.assertEqual(len(ours), 6)
+        with tempfile.TemporaryDirectory() as out:
+            subprocess.run([os.environ["FUZZYQ_CLI"], "--quiet", "solve", "--problem",
+                            "navigation-uniform", "--grid", "13,13,5,5", "--variant", "all",
+                            "--threads", "2", "--out", out], check=True,
+                           stdout=subprocess.DEVNULL)
+            for r in ours:
+                saved = np.load(os.path.join(out, f"theta-{r.variant}.npy"))
+                self.assertTrue(np.array_equal(saved, r.theta), r.variant)
+
+    def test_theta_is_the_librarys_own_storage(self):
+        a = self.parallel.theta
+        # The array's data pointer is the address of the result's std::vector<double> storage.
+        self.assertEqual(a.__array_interface__["data"][0], self.parallel._theta_address)
+
     def test_theta_is_a_read_only_view(self):
         a, b = self.parallel.theta, self.parallel.theta
         self.assertEqual(a.shape, (self.problem.states, 9))

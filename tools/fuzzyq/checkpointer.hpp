@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <string>
 
-
 namespace fuzzyq::cli {
 
 // A solve stopped by a signal: main() exits with 128 + the signal's number, as shells expect.
