@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
+#include <algorithm>
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <random>
+#include <string>
 
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/problems/navigation.hpp"
+#include "fuzzyq/problems/problem_file.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "random_problem.hpp"
@@ -214,4 +217,64 @@ TEST_CASE("a table whose sweep is above max_sweep_terms is refused before it run
   o.max_sweep_terms = -1.0;
   CHECK_THROWS_WITH(fuzzyq::solve(model, fuzzyq::Variant::parallel, o),
                     Catch::Matchers::Contains("max_sweep_terms = -1 must be"));
+}
+
+TEST_CASE("a stop request abandons a Jacobi sweep, and the iterate stays the last whole sweep's",
+          "[solver][stop]") {
+  // 25 states and 2,000 actions: a sweep of 4e8 corner x action terms, far longer than the
+  // 10 ms between the stop request's polls, on a table of only 50,000 rows.
+  std::string values;
+  for (int i = 0; i < 2000; ++i) values += (i ? ", " : "") + std::to_string(i * 1e-4);
+  const auto def = fuzzyq::parse_problem_file(R"toml(
+[model]
+kind = "map"
+sample_time = 1
+next = ["x + 0.001*u", "v"]
+reward = "-x*x"
+max_abs_reward = 1
+[[state]]
+name = "x"
+bounds = [-1, 1]
+linspace = 5
+[[state]]
+name = "v"
+bounds = [-1, 1]
+linspace = 5
+[[action]]
+name = "u"
+values = [)toml" + values + "]\n",
+                                              "many-actions.toml");
+  const fuzzyq::CompiledModel table = fuzzyq::compile_model(def.problem);
+  fuzzyq::SolverOptions o;
+  o.max_iter = 3;
+  o.threads = 2;
+  for (fuzzyq::Variant v :
+       {fuzzyq::Variant::parallel, fuzzyq::Variant::block_gs, fuzzyq::Variant::serial}) {
+    const auto whole = fuzzyq::solve(table, v, o, {}, fuzzyq::SolveStart{});
+    // The loop's question before the first sweep is answered no, every later one yes: the stop
+    // arrives during the first sweep.
+    std::atomic<int> asked{0};
+    const fuzzyq::StopRequest stop = [&] { return asked++ > 0; };
+    const auto stopped = fuzzyq::solve(table, v, o, {}, fuzzyq::SolveStart{}, stop);
+    CHECK(stopped.stop_reason == fuzzyq::StopReason::stopped_by_observer);
+    if (fuzzyq::is_serial(v)) {
+      CHECK(stopped.iterations == 1);  // an in-place sweep is finished first
+    } else {
+      REQUIRE(stopped.iterations <= 1);
+      if (stopped.iterations == 0) {  // abandoned: theta is still theta_0
+        CHECK(std::all_of(stopped.theta.begin(), stopped.theta.end(),
+                          [](double x) { return x == 0.0; }));
+      }
+    }
+    // Wherever it stopped, the resume ends bitwise where the uninterrupted solve does.
+    const auto resumed = fuzzyq::solve(table, v, o, {}, fuzzyq::continue_from(stopped));
+    CHECK(resumed.iterations == whole.iterations);
+    CHECK(resumed.deltas == whole.deltas);
+    CHECK(resumed.theta == whole.theta);
+  }
+  // Asked before the first sweep, it begins none.
+  const auto none = fuzzyq::solve(table, fuzzyq::Variant::parallel, o, {}, fuzzyq::SolveStart{},
+                                  [] { return true; });
+  CHECK(none.iterations == 0);
+  CHECK(none.stop_reason == fuzzyq::StopReason::stopped_by_observer);
 }

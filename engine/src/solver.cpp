@@ -21,6 +21,7 @@
 #include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/log.hpp"
 #include "fuzzyq/sweep_loop.hpp"
+#include "sweep_canceller.hpp"
 #include "sweep_planner.hpp"
 #include "thread_arena.hpp"
 
@@ -149,7 +150,7 @@ std::size_t table_corners(const Table& t) {
 template <class Table>
 SolveResult solve_table(const Table& table, Variant variant, const SolverOptions& options,
                         const IterationObserver& observer, const GridShape* shape,
-                        const StartView& start) {
+                        const StartView& start, const StopRequest& stop = {}) {
   validate(options);
   check_sweep_terms(table.rows(), table_corners(table), table.actions(), options);
   check_start(start, table.rows());
@@ -284,39 +285,49 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     kernels::from_theta_layout(layout, m, theta.span(), out);
     return out;
   };
-  // One sweep of the chosen algorithm; the parallel one double-buffers theta.
-  const auto sweep = [&]() -> double {
+  // One sweep of the chosen algorithm. The Jacobi and block ones double-buffer theta, so a stop
+  // request may abandon them half-way (SweepCanceller); the serial one runs to its end.
+  detail::SweepCanceller canceller(stop);
+  const auto double_buffered = [&](const auto& sweep_into_spare) -> std::optional<double> {
     double change = 0.0;
+    if (!canceller.run([&] { change = sweep_into_spare(); })) return std::nullopt;
+    theta.swap(spare);
+    return change;
+  };
+  const auto sweep = [&]() -> std::optional<double> {
     if (block) {
-      if constexpr (kStencil) {
-        change = kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
+      return double_buffered([&] {
+        if constexpr (kStencil) {
+          return kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
                                                    spare.span(), blocks, layout, rule);
-      } else {
-        change = kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
+        } else {
+          return kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
                                                    spare.span(), blocks, rule);
-      }
-      theta.swap(spare);
-      return change;
+        }
+      });
     }
     if constexpr (kStencil) {
       if (serial)
         return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, order,
                                            rule);
-      change = body == detail::kCells ? kernels::jacobi_sweep(cell_table, options.gamma,
+      return double_buffered([&] {
+        return body == detail::kCells ? kernels::jacobi_sweep(cell_table, options.gamma,
                                                               theta.span(), spare.span(), rule)
                                       : kernels::jacobi_sweep(view, m, options.gamma, theta.span(),
                                                               spare.span(), layout, rule);
+      });
     } else {
       if (serial)
         return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), order, rule);
-      change = kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), rule);
+      return double_buffered([&] {
+        return kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), rule);
+      });
     }
-    theta.swap(spare);
-    return change;
   };
 
   SweepLoop loop;
   loop.sweep = sweep;
+  loop.stop_requested = stop;
   loop.theta = current_theta;
   loop.before_sweep = [&](int swept) {
     if (swept == 0) use_body(body);
@@ -397,10 +408,11 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
 SolveStart continue_from(const SolveResult& r) { return {r.theta, r.iterations, r.deltas}; }
 
 SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptions& options,
-                  const IterationObserver& observer, const SolveStart& start) {
+                  const IterationObserver& observer, const SolveStart& start,
+                  const StopRequest& stop) {
   return std::visit(
       [&](const auto& table) {
-        return solve_table(table, variant, options, observer, &model.shape(), start);
+        return solve_table(table, variant, options, observer, &model.shape(), start, stop);
       },
       model.table());
 }
@@ -429,7 +441,7 @@ std::vector<SolveResult> solve_all(const CompiledModel& model, const std::vector
 
 std::vector<SolveResult> solve_all(const CompiledModel& model, const std::vector<Variant>& variants,
                                    const SolverOptions& options, const IterationObserver& observer,
-                                   const std::vector<SolveStart>& starts) {
+                                   const std::vector<SolveStart>& starts, const StopRequest& stop) {
   validate(options);
   if (!starts.empty() && starts.size() != variants.size()) {
     throw std::invalid_argument(
@@ -462,7 +474,7 @@ std::vector<SolveResult> solve_all(const CompiledModel& model, const std::vector
       }
       workers.emplace_back([&, k, o] {
         try {
-          results[k] = solve(model, variants[k], o, observer, start_of(k));
+          results[k] = solve(model, variants[k], o, observer, start_of(k), stop);
         } catch (...) {
           errors[k] = std::current_exception();
         }
@@ -474,10 +486,10 @@ std::vector<SolveResult> solve_all(const CompiledModel& model, const std::vector
     }
   } else {
     for (std::size_t k : together)
-      results[k] = solve(model, variants[k], options, observer, start_of(k));
+      results[k] = solve(model, variants[k], options, observer, start_of(k), stop);
   }
   for (std::size_t k : alone)
-    results[k] = solve(model, variants[k], options, observer, start_of(k));
+    results[k] = solve(model, variants[k], options, observer, start_of(k), stop);
   std::vector<SolveResult> out;
   for (auto& r : results) out.push_back(std::move(*r));
   return out;

@@ -45,9 +45,18 @@ void run_sweep_loop(SolveResult& result, const StartView& start, const Iteration
   }
   int swept = 0;
   while (result.iterations < options.max_iter) {
+    if (loop.stop_requested && loop.stop_requested()) {
+      result.stop_reason = StopReason::stopped_by_observer;
+      return;
+    }
     if (loop.before_sweep) loop.before_sweep(swept);
     const auto sweep_began = Clock::now();
-    const double change = loop.sweep();
+    const std::optional<double> swept_change = loop.sweep();
+    if (!swept_change) {  // abandoned on a stop request: the iterate is the last whole sweep's
+      result.stop_reason = StopReason::stopped_by_observer;
+      return;
+    }
+    const double change = *swept_change;
     const double took = std::chrono::duration<double>(Clock::now() - sweep_began).count();
     ++result.iterations;
     ++swept;

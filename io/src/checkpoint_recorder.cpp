@@ -73,17 +73,12 @@ IterationObserver CheckpointRecorder::observe(IterationObserver inner) {
     const std::lock_guard lock(mutex_);
     Progress& v = state_.at(r.variant);
     v.deltas.push_back(r.delta);
-    // The sweep a solve ends after: the state a last checkpoint keeps.
-    const bool last = action == ObserverAction::stop || r.iteration >= r.max_iterations ||
-                      r.delta <= r.target_delta;
     const auto now = std::chrono::steady_clock::now();
-    const bool due = std::chrono::duration<double>(now - last_write_).count() >= every_;
-    if (!dir_.empty() && (last || due)) {
+    if (!dir_.empty() && !stopping &&
+        std::chrono::duration<double>(now - last_write_).count() >= every_) {
       v.snapshot = SolveStart{r.theta(), r.iteration, v.deltas};
-      if (due && !stopping) {
-        write_locked();
-        last_write_ = now;
-      }
+      write_locked();
+      last_write_ = now;
     }
     return action;
   };
@@ -96,8 +91,13 @@ void CheckpointRecorder::write_locked() {
   logger()->debug("checkpoint written to {}", dir_.string());
 }
 
-void CheckpointRecorder::finish() {
+void CheckpointRecorder::finish(const std::vector<SolveResult>& results) {
   const std::lock_guard lock(mutex_);
+  for (const SolveResult& r : results) {
+    Progress& v = state_.at(r.variant);
+    v.snapshot = continue_from(r);
+    v.deltas = r.deltas;
+  }
   if (!dir_.empty()) write_locked();
 }
 

@@ -226,8 +226,9 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
     } catch (const Cancelled&) {
       return std::vector<SolveResult>{};  // Ctrl-C during the compile: KeyboardInterrupt follows
     }
-    std::vector<SolveResult> out = solve_all(*table, variants, o, observer, starts);
-    checkpoints.finish();
+    std::vector<SolveResult> out =
+        solve_all(*table, variants, o, observer, starts, [&] { return interruption.stop(); });
+    checkpoints.finish(out);
     if (interruption.stop() && a.checkpoint) {
       logger()->warn("stopped ({}); checkpoint written to '{}': resume='{}' continues",
                      checkpoints.where(), a.checkpoint->string(), a.checkpoint->string());

@@ -424,16 +424,17 @@ void run_solve(const SolveArgs& given) {
                                  variants, starts, threads,
                                  [] { return SignalStop::received() != 0; });
   const std::vector<SolveResult> results =
-      solve_all(table, variants, def.options, checkpoints.observe(solve_progress_logger()), starts);
+      solve_all(table, variants, def.options, checkpoints.observe(solve_progress_logger()), starts,
+                [] { return SignalStop::received() != 0; });
   end_progress_line();
   if (const int signal = SignalStop::received();
       signal != 0 && std::any_of(results.begin(), results.end(), [](const SolveResult& r) {
         return r.stop_reason == StopReason::stopped_by_observer;
       })) {
-    checkpoints.finish();  // the last checkpoint, then no solution is written
+    checkpoints.finish(results);  // the last checkpoint, then no solution is written
     throw_interrupted(signal, checkpoints.where(), args.checkpoint);
   }
-  checkpoints.finish();
+  checkpoints.finish(results);
   for (const SolveResult& r : results) {
     if (!r.converged()) {
       spdlog::warn("{} stopped after {} iterations ({}) with delta {} > {}", to_string(r.variant),

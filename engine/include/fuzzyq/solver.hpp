@@ -73,6 +73,15 @@ enum class ObserverAction { proceed, stop };
 // StopReason::stopped_by_observer.
 using IterationObserver = std::function<ObserverAction(const IterationReport&)>;
 
+// Asked from outside a solve whether it should stop (a signal, Ctrl-C): must be cheap and
+// thread-safe, an atomic flag's load. It is asked before every sweep and, while a Jacobi or block
+// Gauss-Seidel sweep runs, every 10 ms: such a sweep is then abandoned within a row block's time
+// (its theta is double-buffered, so the iterate stays the last whole sweep's) and the solve
+// returns with StopReason::stopped_by_observer. A serial sweep updates theta in place and is
+// finished first (a half-swept theta is no iterate a resume could continue bitwise);
+// max_sweep_terms bounds how long that takes.
+using StopRequest = std::function<bool()>;
+
 struct SolveResult {
   Variant variant;
   SolverOptions options;      // what it was solved with
@@ -121,7 +130,7 @@ struct SolveStart {
 // stop rule, or whose iterations reach max_iter, returns at once with that stop reason.
 [[nodiscard]] SolveResult solve(const CompiledModel& model, Variant variant,
                                 const SolverOptions& options, const IterationObserver& observer,
-                                const SolveStart& start);
+                                const SolveStart& start, const StopRequest& stop = {});
 // The same over a bare CSR table. It knows no grid, so the serial variant's MATLAB order is refused
 // there (std::invalid_argument): solve a CompiledModel for that.
 [[nodiscard]] SolveResult solve(const TransitionTable& table, Variant variant,
@@ -146,7 +155,8 @@ struct SolveStart {
                                                  const std::vector<Variant>& variants,
                                                  const SolverOptions& options,
                                                  const IterationObserver& observer,
-                                                 const std::vector<SolveStart>& starts);
+                                                 const std::vector<SolveStart>& starts,
+                                                 const StopRequest& stop = {});
 
 // The visiting order of `order` on a grid of this shape: the state and action indices in the order
 // the serial variant visits them (both empty for SerialOrder::c, which is index order).

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -18,8 +19,11 @@ namespace fuzzyq {
 
 struct SweepLoop {
   // One sweep of theta; returns ||theta_k - theta_k-1||_inf over all of theta (a distributed
-  // solver agrees on it across ranks before it returns). Required.
-  std::function<double()> sweep;
+  // solver agrees on it across ranks before it returns), or nothing when a stop request abandoned
+  // it (theta is then the last whole sweep's). Required.
+  std::function<std::optional<double>()> sweep;
+  // Optional: asked before each sweep; true ends the loop, stopped, before the sweep begins.
+  std::function<bool()> stop_requested;
   // theta now, states x actions row-major, for an observer (a distributed solver: the rank's own
   // rows). Required when there is an observer.
   std::function<std::vector<double>()> theta;

@@ -46,13 +46,14 @@ class CheckpointRecorder {
                      std::function<bool()> stop_requested);
 
   // `inner` (a progress line, a callback) wrapped: each sweep recorded, a checkpoint written when
-  // one is due, every variant stopped once stop_requested() holds.
+  // one is due, every variant stopped after the sweep in which stop_requested() holds.
   [[nodiscard]] IterationObserver observe(IterationObserver inner);
 
-  // After the solve, however it ended: its last state written (if a directory was given), so that
-  // a capped solve continues with a raised max_iter, a stopped one where it stopped, and a
-  // finished one resumes at once.
-  void finish();
+  // After the solve, however it ended, with its results (one per variant, in their order): each
+  // variant's last state written (if a directory was given), so that a capped solve continues
+  // with a raised max_iter, a stopped one where it stopped (a sweep a stop request abandoned left
+  // theta as the last whole sweep did), and a finished one resumes at once.
+  void finish(const std::vector<SolveResult>& results);
 
   // How far each variant got: "parallel after sweep 12, serial after sweep 11".
   [[nodiscard]] std::string where();
