@@ -221,10 +221,10 @@ TEST_CASE("a table whose sweep is above max_sweep_terms is refused before it run
 
 TEST_CASE("a stop request abandons a Jacobi sweep, and the iterate stays the last whole sweep's",
           "[solver][stop]") {
-  // 25 states and 2,000 actions: a sweep of 4e8 corner x action terms, far longer than the
-  // 10 ms between the stop request's polls, on a table of only 50,000 rows.
+  // 25 states and 1,000 actions: a sweep of 1e8 corner x action terms, longer than the
+  // 10 ms between the stop request's polls, on a table of only 25,000 rows.
   std::string values;
-  for (int i = 0; i < 2000; ++i) values += (i ? ", " : "") + std::to_string(i * 1e-4);
+  for (int i = 0; i < 1000; ++i) values += (i ? ", " : "") + std::to_string(i * 1e-4);
   const auto def = fuzzyq::parse_problem_file(R"toml(
 [model]
 kind = "map"

@@ -6,7 +6,7 @@
 if(NOT FUZZYQ_BUILD_TOOLS)
   message(FATAL_ERROR "the fuzz targets need FUZZYQ_BUILD_TOOLS=ON (fuzz_cli_parse)")
 endif()
-foreach(name npy problem_file solution cli_parse)
+foreach(name npy problem_file solution table checkpoint cli_parse)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib fuzzyq_flags)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)

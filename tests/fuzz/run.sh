@@ -15,7 +15,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir "$work/toml"
 cp "$root"/problems/*.toml "$root"/tests/data/*.toml "$work/toml/"
-for target in npy problem_file solution cli_parse; do
+for target in npy problem_file solution table checkpoint cli_parse; do
   corpus="$work/corpus-$target"
   mkdir -p "$corpus"
   seeds=()
