@@ -148,12 +148,25 @@ void replace_directory(const std::filesystem::path& dir,
       if (entry.is_directory()) sync_path(entry.path(), true);
     }
     sync_path(tmp, true);
-    if (exists) {
+    // Into place: a new directory only where none is (RENAME_NOREPLACE), otherwise exchanged
+    // with the old one. Another writer of the same output may have put its directory there since
+    // the check above; it is then replaced like an old output, so that the last writer wins and
+    // each writer exits with its own output complete (never a mix, never a raw rename error).
+    const bool placed = !exists && ::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(),
+                                               RENAME_NOREPLACE) == 0;
+    if (!placed) {
+      if (!exists && errno != EEXIST && errno != ENOTEMPTY) {
+        throw IoError(fmt::format("cannot create '{}': {}", dir.string(), std::strerror(errno)));
+      }
+      if (!exists && !is_ours(target)) {
+        throw InputError(fmt::format(
+            "'{}' appeared while this output was being written and holds files that are not an "
+            "output of this command; it is not replaced",
+            dir.string()));
+      }
       if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
         throw IoError(fmt::format("cannot replace '{}': {}", dir.string(), std::strerror(errno)));
       }
-    } else {
-      fs::rename(tmp, target);
     }
     sync_path(target.parent_path(), true);
   } catch (const IoError&) {

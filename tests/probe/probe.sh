@@ -106,4 +106,15 @@ expect 2 "lies outside the model's bounds" simulate --solution capped --x0=1e308
 expect 2 "more than the problem's 5" solve --problem-file base.toml --warm-grid 41,41 --out out
 expect 2 "are one directory" solve --problem-file base.toml --checkpoint out --out out
 expect 2 "'gif' is not one of" plot --solution capped --formats gif --out out
+# Four writers of one --out at once: each exits 0 with its output complete, the last one's stays
+# (a table that loads), and no temporary is left beside it.
+cases=$((cases + 1))
+pids=()
+for k in 1 2 3 4; do
+  "$fuzzyq" -q compile --problem-file base.toml --out racing 2>"racing-$k.txt" & pids+=($!)
+done
+for pid in "${pids[@]}"; do wait "$pid" || fail "case $cases: a writer of one --out failed: $(cat racing-*.txt)"; done
+"$fuzzyq" -q solve --problem-file base.toml --table racing --variant parallel --out raced >/dev/null \
+  || fail "case $cases: the table the writers left does not load"
+if ls -a | grep -q "fuzzyq-tmp"; then fail "case $cases left a temporary: $(ls -a)"; fi
 echo "PASS: $cases probe cases, each within 30 s and with its status"
