@@ -16,6 +16,7 @@ add_library(fuzzyq_engine
   src/problem.cpp
   src/product_partition.cpp
   src/simulation.cpp
+  src/plan_wisdom.cpp
   src/solver.cpp
   src/sweep_loop.cpp
   src/sweep_plan.cpp

@@ -7,6 +7,7 @@ add_library(fuzzyq_io
   src/draw_figures.cpp
   src/figure_data.cpp
   src/mat_file.cpp
+  src/plan_wisdom_file.cpp
   src/problem_identity.cpp
   src/solution_files.cpp
   src/table_files.cpp)

@@ -19,6 +19,7 @@ add_executable(fuzzyq_tests
   problem_file_test.cpp
   reproduction_test.cpp
   self_rule_test.cpp
+  plan_wisdom_test.cpp
   solver_test.cpp
   row_bodies_test.cpp
   stencil_kernels_test.cpp

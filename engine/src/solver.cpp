@@ -20,6 +20,7 @@
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/log.hpp"
+#include "fuzzyq/plan_wisdom.hpp"
 #include "fuzzyq/sweep_loop.hpp"
 #include "sweep_canceller.hpp"
 #include "sweep_planner.hpp"
@@ -138,6 +139,25 @@ std::size_t view_terms(const View& view, std::size_t actions) {
 
 // The most entries (corners) a row of the table has.
 std::size_t table_corners(const StencilTable& t) { return std::size_t{1} << t.dims(); }
+
+// What a measured plan is kept under (fuzzyq/plan_wisdom.hpp): the CPU, the kernels' copy, the
+// stencil's shape, the rows to the power of two (where the table leaves the caches), the rule and
+// the threads.
+template <class View>
+std::string wisdom_key(const SolveResult& result, const SweepPlan& plan, const View& view,
+                       std::size_t actions, kernels::RowRule rule) {
+  if constexpr (!std::is_same_v<View, kernels::StencilView>) {
+    return {};  // a CSR table has one body: nothing to keep
+  } else {
+    std::size_t rows_log2 = 0;
+    while ((std::size_t{2} << rows_log2) <= view.rows()) ++rows_log2;
+    return fmt::format(
+        "{} | {} | stencil, {} dimensions, {} actions, {} terms per row, 2^{} rows, {} rule, {} "
+        "threads",
+        cpu_model_name(), plan.cpu_target, view.dims, actions, view_terms(view, actions), rows_log2,
+        rule == kernels::RowRule::self ? "self" : "paper", result.threads);
+  }
+}
 template <class Table>
 std::size_t table_corners(const Table& t) {
   std::size_t most = 0;
@@ -221,6 +241,16 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
                                                        : detail::kRows;
     plan.decided_by = "option";
     plan.why = fmt::format("sweep_order = {}", to_string(options.sweep_order));
+  } else if (const auto known = options.plan == PlanMode::automatic
+                                    ? recall_plan(wisdom_key(result, plan, view, m, rule))
+                                    : std::nullopt;
+             known && (known->body != "split9" || split9_fits)) {
+    body = known->body == "cells"    ? detail::kCells
+           : known->body == "split9" ? detail::kSplit9
+                                     : detail::kRows;
+    plan.decided_by = "wisdom";
+    plan.why = "measured before on this CPU for a table of this shape (fuzzyq/plan_wisdom.hpp)";
+    plan.measured = known->measured;
   } else {
     const bool wide = kernels::cell_sweep_is_wide();
     body = detail::estimated_body(view_terms(view, m), wide, split9_fits, options.max_iter);
@@ -347,6 +377,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
                    std::to_string(result.iterations) +
                    (untried == std::string::npos ? std::string() : plan.why.substr(untried));
         plan.measured = trials->timings();
+        remember_plan(wisdom_key(result, plan, view, m, rule),
+                      {detail::body_name(body), plan.measured});
       }
     } else if (may_measure && swept == 1 && !converged) {
       // After the first sweep (untimed: it touches the buffers first) the candidates are timed

@@ -27,6 +27,7 @@
 #include "fuzzyq/checkpoint_recorder.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/log.hpp"
+#include "fuzzyq/plan_wisdom_file.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
@@ -46,7 +47,7 @@ struct SolveArgs {
   std::string sweep_order = "auto", plan = "auto";
   std::optional<py::function> progress;
   std::optional<py::object> theta0;  // solve's only: any array-like
-  std::optional<std::filesystem::path> checkpoint, resume;
+  std::optional<std::filesystem::path> checkpoint, resume, wisdom;
   double checkpoint_every = 60.0;
 };
 
@@ -56,7 +57,7 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
   std::vector<std::string> known = {"gamma",   "delta",        "max_iter",    "bound",
                                     "threads", "serial_order", "sweep_order", "plan",
                                     "layout",  "progress",     "checkpoint",  "checkpoint_every",
-                                    "resume"};
+                                    "resume",  "wisdom"};
   if (with_theta0) known.emplace_back("theta0");
   for (const auto& [key, value] : kwargs) {
     const auto name = py::cast<std::string>(key);
@@ -79,6 +80,7 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
     if (name == "theta0") a.theta0 = py::reinterpret_borrow<py::object>(value);
     if (name == "checkpoint") a.checkpoint = py::cast<std::filesystem::path>(value);
     if (name == "resume") a.resume = py::cast<std::filesystem::path>(value);
+    if (name == "wisdom") a.wisdom = py::cast<std::filesystem::path>(value);
     if (name == "checkpoint_every") a.checkpoint_every = py::cast<double>(value);
   }
   if (!(a.checkpoint_every > 0.0) || !std::isfinite(a.checkpoint_every)) {
@@ -213,6 +215,7 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
     starts = checkpoint_starts(read_checkpoint(*a.resume, problem->problem, o), variants, threads,
                                fmt::format("resume '{}'", a.resume->string()), "threads=");
   }
+  if (a.wisdom) read_plan_wisdom(*a.wisdom);
   Interruption interruption;
   CheckpointRecorder checkpoints(a.checkpoint.value_or(std::filesystem::path()), a.checkpoint_every,
                                  problem->problem, o, variants, starts, threads,
@@ -229,6 +232,7 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
     std::vector<SolveResult> out =
         solve_all(*table, variants, o, observer, starts, [&] { return interruption.stop(); });
     checkpoints.finish(out);
+    if (a.wisdom) write_plan_wisdom(*a.wisdom);
     if (interruption.stop() && a.checkpoint) {
       logger()->warn("stopped ({}); checkpoint written to '{}': resume='{}' continues",
                      checkpoints.where(), a.checkpoint->string(), a.checkpoint->string());
@@ -248,7 +252,9 @@ const char* const kOptionsDoc =
     "problem's best); progress: called after every sweep with a dict (variant, iteration, delta, "
     "target_delta, seconds, max_iterations), False stops the solve; checkpoint: a directory kept "
     "every checkpoint_every seconds (default 60) and when the solve ends or is stopped, resume: a "
-    "checkpoint to continue from (bitwise where the uninterrupted solve ends). Ctrl-C stops the "
+    "checkpoint to continue from (bitwise where the uninterrupted solve ends); wisdom: a file of "
+    "the "
+    "planner's measurements, read before and kept after (fuzzyq solve --wisdom). Ctrl-C stops the "
     "solve after its sweep and raises KeyboardInterrupt.";
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/mat_file.hpp"
 #include "fuzzyq/memory.hpp"
+#include "fuzzyq/plan_wisdom_file.hpp"
 #include "fuzzyq/solution_files.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
@@ -57,6 +58,7 @@ struct SolveArgs {
   std::optional<std::string> serial_order;
   std::string sweep_order = "auto";
   std::string plan = "auto";
+  std::filesystem::path wisdom;  // the planner's measurements, read before and kept after
   std::filesystem::path out = "fuzzyq-results";
   bool save_table = false;
   bool mat = false;                  // also DIR/solution.mat
@@ -419,6 +421,13 @@ void run_solve(const SolveArgs& given) {
                    ? fmt::format(", serial in {} order", to_string(def.options.serial_order))
                    : std::string());
   // Side by side where the threads allow (solve_all): the results are those of solving each alone.
+  if (!args.wisdom.empty()) {
+    try {
+      read_plan_wisdom(args.wisdom);
+    } catch (const std::exception&) {
+      rethrow_in("--wisdom");
+    }
+  }
   const SignalStop signals;
   CheckpointRecorder checkpoints(args.checkpoint, args.checkpoint_every, problem, def.options,
                                  variants, starts, threads,
@@ -435,6 +444,7 @@ void run_solve(const SolveArgs& given) {
     throw_interrupted(signal, checkpoints.where(), args.checkpoint);
   }
   checkpoints.finish(results);
+  if (!args.wisdom.empty()) write_plan_wisdom(args.wisdom);
   for (const SolveResult& r : results) {
     if (!r.converged()) {
       spdlog::warn("{} stopped after {} iterations ({}) with delta {} > {}", to_string(r.variant),
@@ -511,6 +521,10 @@ void add_solve_command(CLI::App& app) {
                   "table's shape and the CPU; nothing timed) or measure (always time them). "
                   "results.json records the plan")
       ->capture_default_str();
+  cmd->add_option("--wisdom", args->wisdom,
+                  "Keep what the planner measured in this file (read before the solve, written "
+                  "after it): a later solve of the same shape on the same CPU takes the body "
+                  "measured then, without trials (docs/FORMATS.md)");
   cmd->add_option("--max-memory", args->max_memory,
                   "Refuse a solve estimated to need more than this (8G, 512M; default: the "
                   "memory available)");
