@@ -101,6 +101,19 @@ class Options(unittest.TestCase):
         csr = fuzzyq.solve(p, "parallel", layout="csr", max_iter=5)
         self.assertEqual((csr.iterations, csr.stop_reason), (5, "max_iterations"))
 
+    def test_wisdom_keeps_a_measured_plan(self):
+        p = fuzzyq.problem("navigation-uniform").with_grid([13, 13, 5, 5])
+        with tempfile.TemporaryDirectory() as d:
+            wisdom = os.path.join(d, "wisdom.json")
+            measured = fuzzyq.solve(p, "parallel", threads=2, plan="measure", max_iter=30,
+                                    wisdom=wisdom)
+            with open(wisdom) as f:
+                self.assertEqual(json.load(f)["format"], "fuzzyq-plan-wisdom")
+            again = fuzzyq.solve(p, "parallel", threads=2, max_iter=30, wisdom=wisdom)
+        self.assertEqual(again.plan["decided_by"], "wisdom")
+        self.assertEqual(again.plan["body"], measured.plan["body"])
+        self.assertTrue(np.array_equal(again.theta, measured.theta))
+
     def test_warm_start(self):
         p = fuzzyq.problem("navigation-uniform")
         r = fuzzyq.solve(p, "serial")
