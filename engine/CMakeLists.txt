@@ -4,6 +4,7 @@ add_library(fuzzyq_engine
   src/action_grid.cpp
   src/atomic_file.cpp
   src/compiled_model.cpp
+  src/consistency_study.cpp
   src/evaluation.cpp
   src/linear_system.cpp
   src/log.cpp

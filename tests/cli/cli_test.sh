@@ -173,6 +173,30 @@ PY
       --starts-grid 40,40,5,5 --max-memory 1M --out out/new.json
     [ ! -e out/new.json ] || fail "a refused evaluation wrote out/new.json"
     ;;
+  study_consistency)
+    mkdir -p st
+    "$fuzzyq" study consistency --problem dc-motor --grids 5:9 --reference 33 --eval-points 11 \
+      --starts 3 --out st/c.json --csv st/c.csv | tee table.txt
+    grep -q "reference 33 centres per dimension" table.txt || fail "no reference line"
+    "$python" - <<'PY'
+import csv, json
+d = json.load(open("st/c.json"))
+assert [g["centers"] for g in d["grids"]] == [5, 9], d["grids"]
+assert d["reference"]["centers"] == 33 and d["reference"]["coarse_centers"] == 17
+for g in d["grids"]:
+    assert 0 < g["q_error_mean"] <= g["q_error_max"] <= g["a_priori_bound"] + 2 * d["reference"]["error"]
+assert d["rates"]["q_error_max"] is not None
+assert len(list(csv.DictReader(open("st/c.csv")))) == 2
+print("consistency JSON and CSV parse")
+PY
+    "$python" "$problems/../tools/plot_study.py" st/c.json --out st/c.png >/dev/null
+    [ -s st/c.png ] || fail "plot_study.py drew nothing"
+    expect_status 2 "grids must be increasing" study consistency --problem dc-motor --grids 9,5 \
+      --out out/bad.json
+    expect_status 2 "reference = 9" study consistency --problem dc-motor --grids 3,5 --reference 9 \
+      --out out/bad.json
+    [ ! -e out/bad.json ] || fail "a refused study wrote its output"
+    ;;
   plot_outputs)
     solve_small
     "$fuzzyq" --quiet plot --solution solved --out figs --samples 9

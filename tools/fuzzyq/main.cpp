@@ -19,6 +19,7 @@
 #include "problems_command.hpp"
 #include "simulate_command.hpp"
 #include "solve_command.hpp"
+#include "study_command.hpp"
 #ifdef FUZZYQ_WITH_MPI
 #include "solve_distributed.hpp"
 #endif
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
   fuzzyq::cli::add_plot_command(app);
   fuzzyq::cli::add_simulate_command(app);
   fuzzyq::cli::add_problems_command(app);
+  fuzzyq::cli::add_study_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

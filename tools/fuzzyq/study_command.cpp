@@ -1,0 +1,198 @@
+// SPDX-License-Identifier: MIT
+#include "study_command.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_parse.hpp"
+#include "fuzzyq/atomic_file.hpp"
+#include "fuzzyq/consistency_study.hpp"
+#include "fuzzyq/memory.hpp"
+#include "fuzzyq/transition_compiler.hpp"
+#include "problem_args.hpp"
+
+namespace fuzzyq::cli {
+
+namespace {
+
+struct ConsistencyArgs {
+  ProblemChoice problem;
+  std::string grids = "5:65";
+  std::size_t reference = 0;  // 0: 8 times the finest grid's cells, plus one
+  std::size_t eval_points = 101;
+  std::size_t starts = 11;
+  double epsilon = 0.01;
+  double bound = 0.0;
+  std::string variant = "serial";
+  int threads = 0;
+  std::filesystem::path out = "consistency.json";
+  std::filesystem::path csv;
+  std::string max_memory;
+};
+
+// "5:65" -> 5, 9, 17, 33, 65 (each grid's cells doubled, so that every grid's centres are the
+// next one's); "5,9,13" as given.
+std::vector<std::size_t> parse_grids(const std::string& text) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) return parse_counts(text, "--grids", 0, 2);
+  const auto ends =
+      parse_counts(text.substr(0, colon) + "," + text.substr(colon + 1), "--grids", 2, 2);
+  if (ends[1] <= ends[0]) {
+    throw UsageError(
+        fmt::format("--grids '{}': the last grid must have more centres than the "
+                    "first",
+                    text));
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t n = ends[0]; n <= ends[1]; n = 2 * n - 1) out.push_back(n);
+  return out;
+}
+
+nlohmann::json rate(double r) { return std::isfinite(r) ? nlohmann::json(r) : nullptr; }
+
+void run_consistency(const ConsistencyArgs& args) {
+  const int threads = usable_threads(args.threads, false);
+  const auto thread_cap = raise_thread_cap(threads);
+  check_output_file(args.out, "--out");
+  if (!args.csv.empty()) check_output_file(args.csv, "--csv");
+  const ProblemDefinition def = resolve_problem(args.problem);
+  ConsistencyOptions o;
+  o.grids = parse_grids(args.grids);
+  o.reference = args.reference != 0 ? args.reference : 8 * (o.grids.back() - 1) + 1;
+  o.eval_points = args.eval_points;
+  o.starts = args.starts;
+  o.epsilon = args.epsilon;
+  o.bound = args.bound;
+  o.threads = threads;
+  try {
+    o.variant = parse_variant(args.variant);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("--variant: {}", e.what()));
+  }
+  SolverOptions options = def.options;
+  options.threads = threads;
+  // The reference is the largest solve: refused for memory before anything starts.
+  const Problem finest = with_uniform_grid(
+      def.problem, std::vector<std::size_t>(def.problem.partition.dims(), o.reference));
+  const MemoryNeed need = solve_memory_need(finest, auto_layout(finest), {o.variant}, options);
+  check_memory(
+      need.bytes,
+      fmt::format("the reference on {} centres per dimension: {}", o.reference, need.detail),
+      args.max_memory);
+
+  ConsistencyStudy s;
+  try {
+    s = study_consistency(def.problem, options, o,
+                          [](const std::string& what) { spdlog::info("{}", what); });
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+
+  nlohmann::json grids = nlohmann::json::array();
+  std::ostringstream csv;
+  csv << "centers,spacing,sweeps,seconds,q_error_max,q_error_mean,epsilon_estimate,"
+         "a_priori_bound,return_gap_crisp_mean,return_gap_crisp_worst,"
+         "return_gap_interpolated_mean,return_gap_interpolated_worst\n";
+  fmt::print("{:>8}{:>12}{:>8}{:>10}{:>14}{:>14}{:>14}{:>14}\n", "centres", "spacing", "sweeps",
+             "seconds", "Q error max", "Q error mean", "a-priori", "crisp gap");
+  for (const GridAccuracy& g : s.grids) {
+    grids.push_back(
+        {{"centers", g.centers},
+         {"spacing", g.spacing},
+         {"sweeps", g.sweeps},
+         {"seconds", g.seconds},
+         {"q_error_max", g.q_error_max},
+         {"q_error_mean", g.q_error_mean},
+         {"epsilon_estimate", g.epsilon_estimate},
+         {"a_priori_bound", g.a_priori_bound},
+         {"return_gap",
+          {{"crisp", {{"mean", g.crisp.mean}, {"worst", g.crisp.worst}}},
+           {"interpolated", {{"mean", g.interpolated.mean}, {"worst", g.interpolated.worst}}}}}});
+    csv << fmt::format(
+        "{},{:.17g},{},{:.6g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
+        "{:.17g},{:.17g}\n",
+        g.centers, g.spacing, g.sweeps, g.seconds, g.q_error_max, g.q_error_mean,
+        g.epsilon_estimate, g.a_priori_bound, g.crisp.mean, g.crisp.worst, g.interpolated.mean,
+        g.interpolated.worst);
+    fmt::print("{:>8}{:>12.5g}{:>8}{:>10.2f}{:>14.5g}{:>14.5g}{:>14.5g}{:>14.5g}\n", g.centers,
+               g.spacing, g.sweeps, g.seconds, g.q_error_max, g.q_error_mean, g.a_priori_bound,
+               g.crisp.mean);
+  }
+  fmt::print(
+      "reference {} centres per dimension, its error about {:.3g} (against {}); rates: Q "
+      "max {:.3g}, Q mean {:.3g}, return gap {:.3g}\n",
+      s.reference, s.reference_error, s.reference_coarse, s.rate_q_max, s.rate_q_mean,
+      s.rate_return_gap);
+  const nlohmann::json doc = {{"study", "consistency"},
+                              {"problem", s.problem},
+                              {"gamma", s.gamma},
+                              {"variant", std::string(to_string(s.variant))},
+                              {"solve_bound", s.bound},
+                              {"reference",
+                               {{"centers", s.reference},
+                                {"coarse_centers", s.reference_coarse},
+                                {"error", s.reference_error},
+                                {"sweeps", s.reference_sweeps},
+                                {"seconds", s.reference_seconds}}},
+                              {"eval_points_per_dim", s.eval_points},
+                              {"starts_per_dim", s.starts},
+                              {"return_horizon", s.horizon},
+                              {"epsilon", args.epsilon},
+                              {"grids", grids},
+                              {"rates",
+                               {{"q_error_max", rate(s.rate_q_max)},
+                                {"q_error_mean", rate(s.rate_q_mean)},
+                                {"return_gap_crisp_mean", rate(s.rate_return_gap)}}}};
+  std::vector<FileWriter> files{{args.out, [&](std::ostream& f) { f << doc.dump(2) << '\n'; }}};
+  if (!args.csv.empty()) files.push_back({args.csv, [&](std::ostream& f) { f << csv.str(); }});
+  write_files_atomically(files);
+  for (const FileWriter& f : files) spdlog::info("wrote {}", f.first.string());
+}
+
+}  // namespace
+
+void add_study_command(CLI::App& app) {
+  CLI::App* study = app.add_subcommand("study", "Accuracy studies (docs/ACCURACY.md)");
+  study->require_subcommand(1);
+  auto args = std::make_shared<ConsistencyArgs>();
+  CLI::App* cmd = study->add_subcommand(
+      "consistency",
+      "Solve on a sequence of grids and measure each against a fine reference: the Q error, the "
+      "return gap, the paper's a-priori bound, the rates");
+  add_problem_choice(*cmd, args->problem);
+  cmd->add_option("--grids", args->grids,
+                  "The grids' centres per dimension: FIRST:LAST (cells doubled each time: 5:65 is "
+                  "5, 9, 17, 33, 65) or a list")
+      ->capture_default_str();
+  cmd->add_option("--reference", args->reference,
+                  "The reference's centres per dimension (default: 8 times the finest grid's "
+                  "cells, plus one); a second reference on about half of them gives its error");
+  cmd->add_option("--eval-points", args->eval_points,
+                  "Evaluation points per dimension (none on a centre)")
+      ->capture_default_str();
+  cmd->add_option("--starts", args->starts, "Starts per dimension for the return gaps")
+      ->capture_default_str();
+  cmd->add_option("--epsilon", args->epsilon, "Precision of each discounted return")
+      ->capture_default_str();
+  cmd->add_option("--bound", args->bound,
+                  "Each solve's certified bound (default 1e-6 of max_abs_reward / (1 - gamma))");
+  cmd->add_option("--variant", args->variant, "The variant that solves")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "JSON file to write")->capture_default_str();
+  cmd->add_option("--csv", args->csv, "CSV file to write, one row per grid");
+  cmd->add_option("--max-memory", args->max_memory,
+                  "Refuse a reference estimated to need more than this (default: the memory "
+                  "available)");
+  cmd->callback([args] { run_consistency(*args); });
+}
+
+}  // namespace fuzzyq::cli

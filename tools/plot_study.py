@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Draws consistency studies (`fuzzyq study consistency --out F.json`): per problem, the Q error
+(max and mean over the evaluation points) and the paper's a-priori bound against the largest
+centre spacing, and the crisp greedy policy's mean return gap, log-log, with the fitted rates.
+
+    python3 tools/plot_study.py A.json [B.json ...] --out consistency.png
+"""
+import argparse
+import json
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def fit(h, e):
+    keep = (h > 0) & (e > 0)
+    if keep.sum() < 2:
+        return None
+    slope, intercept = np.polyfit(np.log(h[keep]), np.log(e[keep]), 1)
+    return slope, intercept
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("studies", nargs="+")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    studies = [json.load(open(f)) for f in a.studies]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.8))
+    for k, s in enumerate(studies):
+        color = f"C{k}"
+        g = s["grids"]
+        h = np.array([x["spacing"] for x in g])
+        emax = np.array([x["q_error_max"] for x in g])
+        emean = np.array([x["q_error_mean"] for x in g])
+        bound = np.array([x["a_priori_bound"] for x in g])
+        gap = np.array([x["return_gap"]["crisp"]["mean"] for x in g])
+        r = fit(h, emean)
+        label = s["problem"] + (f" (mean, rate {r[0]:.2f})" if r else " (mean)")
+        ax.loglog(h, emean, "o-", color=color, label=label)
+        r = fit(h, emax)
+        ax.loglog(h, emax, "s--", color=color, alpha=0.7,
+                  label=s["problem"] + (f" (max, rate {r[0]:.2f})" if r else " (max)"))
+        ax.loglog(h, bound, ":", color=color, alpha=0.5, label=s["problem"] + " (a-priori bound)")
+        ax.axhline(s["reference"]["error"], color=color, lw=0.6, alpha=0.4)
+        pos = gap > 0
+        r = fit(h, gap)
+        bx.loglog(h[pos], gap[pos], "o-", color=color,
+                  label=s["problem"] + (f" (rate {r[0]:.2f})" if r else ""))
+    ax.set_xlabel("largest centre spacing h")
+    ax.set_ylabel("|F(theta*_h) - Q_ref|")
+    ax.set_title("Q error (thin lines: each reference's own error)")
+    bx.set_xlabel("largest centre spacing h")
+    bx.set_ylabel("mean return gap, crisp greedy policy")
+    bx.set_title("return gap against the reference policy")
+    for x in (ax, bx):
+        x.grid(True, which="both", alpha=0.3)
+        x.legend(fontsize=7)
+    fig.tight_layout()
+    tmp = os.path.join(os.path.dirname(os.path.abspath(a.out)), "." + os.path.basename(a.out))
+    fig.savefig(tmp + os.path.splitext(a.out)[1], dpi=130)
+    os.replace(tmp + os.path.splitext(a.out)[1], a.out)
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()
