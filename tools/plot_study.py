@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
 """Draws consistency studies (`fuzzyq study consistency --out F.json`): per problem, the Q error
-(max and mean over the evaluation points) and the paper's a-priori bound against the largest
-centre spacing, and the crisp greedy policy's mean return gap, log-log, with the fitted rates.
+(max and mean over the evaluation points) and the paper's a-priori bound, as fractions of the
+largest |Q| (max|rho| / (1 - gamma)), and the crisp greedy policy's mean return gap, against the
+largest centre spacing as a fraction of its dimension's extent, log-log, with the fitted rates
+(which the scaling does not change).
 
     python3 tools/plot_study.py A.json [B.json ...] --out consistency.png
 """
@@ -36,11 +38,12 @@ def main():
     for k, s in enumerate(studies):
         color = f"C{k}"
         g = s["grids"]
-        h = np.array([x["spacing"] for x in g])
-        emax = np.array([x["q_error_max"] for x in g])
-        emean = np.array([x["q_error_mean"] for x in g])
-        bound = np.array([x["a_priori_bound"] for x in g])
-        gap = np.array([x["return_gap"]["crisp"]["mean"] for x in g])
+        q = s["q_scale"]
+        h = np.array([x["relative_spacing"] for x in g])
+        emax = np.array([x["q_error_max"] for x in g]) / q
+        emean = np.array([x["q_error_mean"] for x in g]) / q
+        bound = np.array([x["a_priori_bound"] for x in g]) / q
+        gap = np.array([x["return_gap"]["crisp"]["mean"] for x in g]) / q
         r = fit(h, emean)
         label = s["problem"] + (f" (mean, rate {r[0]:.2f})" if r else " (mean)")
         ax.loglog(h, emean, "o-", color=color, label=label)
@@ -48,16 +51,16 @@ def main():
         ax.loglog(h, emax, "s--", color=color, alpha=0.7,
                   label=s["problem"] + (f" (max, rate {r[0]:.2f})" if r else " (max)"))
         ax.loglog(h, bound, ":", color=color, alpha=0.5, label=s["problem"] + " (a-priori bound)")
-        ax.axhline(s["reference"]["error"], color=color, lw=0.6, alpha=0.4)
+        ax.axhline(s["reference"]["error"] / q, color=color, lw=0.6, alpha=0.4)
         pos = gap > 0
         r = fit(h, gap)
         bx.loglog(h[pos], gap[pos], "o-", color=color,
                   label=s["problem"] + (f" (rate {r[0]:.2f})" if r else ""))
-    ax.set_xlabel("largest centre spacing h")
-    ax.set_ylabel("|F(theta*_h) - Q_ref|")
+    ax.set_xlabel("largest centre spacing h (fraction of the dimension's extent)")
+    ax.set_ylabel("|F(theta*_h) - Q_ref| / (max|rho| / (1 - gamma))")
     ax.set_title("Q error (thin lines: each reference's own error)")
-    bx.set_xlabel("largest centre spacing h")
-    bx.set_ylabel("mean return gap, crisp greedy policy")
+    bx.set_xlabel("largest centre spacing h (fraction of the dimension's extent)")
+    bx.set_ylabel("mean return gap, crisp policy / (max|rho| / (1 - gamma))")
     bx.set_title("return gap against the reference policy")
     for x in (ax, bx):
         x.grid(True, which="both", alpha=0.3)

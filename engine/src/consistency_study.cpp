@@ -42,12 +42,17 @@ Problem evaluation_problem(const Problem& p, std::size_t n) {
                  p.actions};
 }
 
-double largest_spacing(const ProductPartition& part) {
+// The largest distance between adjacent centres over the dimensions, in the states' units or
+// (relative) as a fraction of each dimension's extent.
+double largest_spacing(const ProductPartition& part, bool relative) {
   double h = 0.0;
   for (std::size_t k = 0; k < part.dims(); ++k) {
-    const auto& c = part.dim(k).centers();
-    for (std::size_t i = 1; i < c.size(); ++i) h = std::max(h, c[i] - c[i - 1]);
-    if (part.dim(k).is_periodic()) h = std::max(h, c.front() + part.dim(k).period() - c.back());
+    const TriangularPartition& d = part.dim(k);
+    const auto& c = d.centers();
+    const double extent = d.is_periodic() ? d.period() : c.back() - c.front();
+    const double scale = relative ? extent : 1.0;
+    for (std::size_t i = 1; i < c.size(); ++i) h = std::max(h, (c[i] - c[i - 1]) / scale);
+    if (d.is_periodic()) h = std::max(h, (c.front() + d.period() - c.back()) / scale);
   }
   return h;
 }
@@ -169,6 +174,7 @@ ConsistencyStudy study_consistency(const Problem& problem, const SolverOptions& 
   ConsistencyStudy out;
   out.problem = problem.name;
   out.gamma = options.gamma;
+  out.q_scale = problem.model->max_abs_reward() / (1.0 - options.gamma);
   out.variant = o.variant;
   out.bound = options.bound;
   out.eval_points = o.eval_points;
@@ -210,7 +216,8 @@ ConsistencyStudy study_consistency(const Problem& problem, const SolverOptions& 
     say(fmt::format("measuring {} centres per dimension", s.problem.partition.dim(0).size()));
     GridAccuracy a;
     a.centers = s.problem.partition.dim(0).size();
-    a.spacing = largest_spacing(s.problem.partition);
+    a.spacing = largest_spacing(s.problem.partition, false);
+    a.relative_spacing = largest_spacing(s.problem.partition, true);
     a.sweeps = s.sweeps;
     a.seconds = s.seconds;
     const Difference d = difference(interpolate_theta(s.problem, s.theta, eval), q_ref);

@@ -22,7 +22,7 @@ import sys
 fuzzyq, root = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 PROGRAM = re.compile(r"^(?:mpirun\s+(?:-\S+\s+\S+\s+)*)?(?:\S*/)?fuzzyq\s")
 PLACEHOLDER = re.compile(r"[\[\]|]|\.\.\.|\b[A-Z][A-Z0-9_]*\b|<[a-z]")
-SUBCOMMANDS = {"solve", "compile", "evaluate", "plot", "simulate", "problems"}
+SUBCOMMANDS = {"solve", "compile", "evaluate", "plot", "simulate", "problems", "study"}
 
 
 def doc_files():
@@ -77,8 +77,10 @@ help_cache = {}
 
 
 def help_of(sub):
+    """The --help of a subcommand: a name, or a tuple of nested ones (study consistency)."""
     if sub not in help_cache:
-        r = subprocess.run([fuzzyq, sub, "--help"], capture_output=True, text=True)
+        names = list(sub) if isinstance(sub, tuple) else [sub]
+        r = subprocess.run([fuzzyq, *names, "--help"], capture_output=True, text=True)
         help_cache[sub] = r.stdout
     return help_cache[sub]
 
@@ -107,7 +109,9 @@ for path in doc_files():
             if sub not in SUBCOMMANDS:
                 failures.append(f"{where}: no subcommand of fuzzyq")
                 continue
-            listed = help_of(sub)
+            positional = [a for a in args if not a.startswith("-")]
+            listed = help_of(tuple(positional[:2]) if sub == "study" and len(positional) > 1
+                             else sub)
             for a in args:
                 for part in a.strip("[]()").split("|"):
                     if not part.startswith("--"):

@@ -98,7 +98,8 @@ void run_consistency(const ConsistencyArgs& args) {
 
   nlohmann::json grids = nlohmann::json::array();
   std::ostringstream csv;
-  csv << "centers,spacing,sweeps,seconds,q_error_max,q_error_mean,epsilon_estimate,"
+  csv << "centers,spacing,relative_spacing,sweeps,seconds,q_error_max,q_error_mean,epsilon_"
+         "estimate,"
          "a_priori_bound,return_gap_crisp_mean,return_gap_crisp_worst,"
          "return_gap_interpolated_mean,return_gap_interpolated_worst\n";
   fmt::print("{:>8}{:>12}{:>8}{:>10}{:>14}{:>14}{:>14}{:>14}\n", "centres", "spacing", "sweeps",
@@ -107,6 +108,7 @@ void run_consistency(const ConsistencyArgs& args) {
     grids.push_back(
         {{"centers", g.centers},
          {"spacing", g.spacing},
+         {"relative_spacing", g.relative_spacing},
          {"sweeps", g.sweeps},
          {"seconds", g.seconds},
          {"q_error_max", g.q_error_max},
@@ -117,11 +119,11 @@ void run_consistency(const ConsistencyArgs& args) {
           {{"crisp", {{"mean", g.crisp.mean}, {"worst", g.crisp.worst}}},
            {"interpolated", {{"mean", g.interpolated.mean}, {"worst", g.interpolated.worst}}}}}});
     csv << fmt::format(
-        "{},{:.17g},{},{:.6g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
+        "{},{:.17g},{:.17g},{},{:.6g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
         "{:.17g},{:.17g}\n",
-        g.centers, g.spacing, g.sweeps, g.seconds, g.q_error_max, g.q_error_mean,
-        g.epsilon_estimate, g.a_priori_bound, g.crisp.mean, g.crisp.worst, g.interpolated.mean,
-        g.interpolated.worst);
+        g.centers, g.spacing, g.relative_spacing, g.sweeps, g.seconds, g.q_error_max,
+        g.q_error_mean, g.epsilon_estimate, g.a_priori_bound, g.crisp.mean, g.crisp.worst,
+        g.interpolated.mean, g.interpolated.worst);
     fmt::print("{:>8}{:>12.5g}{:>8}{:>10.2f}{:>14.5g}{:>14.5g}{:>14.5g}{:>14.5g}\n", g.centers,
                g.spacing, g.sweeps, g.seconds, g.q_error_max, g.q_error_mean, g.a_priori_bound,
                g.crisp.mean);
@@ -134,6 +136,7 @@ void run_consistency(const ConsistencyArgs& args) {
   const nlohmann::json doc = {{"study", "consistency"},
                               {"problem", s.problem},
                               {"gamma", s.gamma},
+                              {"q_scale", s.q_scale},
                               {"variant", std::string(to_string(s.variant))},
                               {"solve_bound", s.bound},
                               {"reference",

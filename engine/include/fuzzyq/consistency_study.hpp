@@ -45,6 +45,7 @@ struct ReturnGap {
 struct GridAccuracy {
   std::size_t centers = 0;  // per dimension
   double spacing = 0.0;     // the largest distance between adjacent centres, over the dimensions
+  double relative_spacing = 0.0;  // the same as a fraction of each dimension's extent
   int sweeps = 0;
   double seconds = 0.0;  // compile and solve (its warm start included)
   double q_error_max = 0.0;
@@ -57,6 +58,8 @@ struct GridAccuracy {
 struct ConsistencyStudy {
   std::string problem;
   double gamma = 0.0;
+  double q_scale =
+      0.0;  // max_abs_reward / (1 - gamma): the largest |Q| can be, for relative errors
   Variant variant = Variant::serial;
   double bound = 0.0;  // each solve's certified bound
   std::size_t reference = 0, reference_coarse = 0;
