@@ -494,9 +494,11 @@ PY
       "$fuzzyq" --quiet solve "${new[@]}" --out out >/dev/null 2>&1 &
       pid=$!
       # Kill i lands at a random instant within the i-th of equal strata spanning a tenth of a
-      # run to a quarter past its end: both sides are reached with any number of kills, and the
-      # later strata cover the end of the run, where the solution is written.
-      lo_us=$((span_us / 10)) width_us=$((span_us * 115 / 100 / kills))
+      # run to twice its length: both sides are reached with any number of kills, the middle
+      # strata cover the end of the run, where the solution is written, and the last ones fall
+      # after it even when a loaded machine makes the killed runs slower than the shortest of
+      # the three timed above (a sequential ctest once left every kill before the end).
+      lo_us=$((span_us / 10)) width_us=$((span_us * 190 / 100 / kills))
       at_us=$((lo_us + (i - 1) * width_us + ((RANDOM << 15) | RANDOM) % (width_us + 1)))
       sleep "$(awk -v us="$at_us" 'BEGIN { printf "%.6f", us / 1e6 }')"
       kill -KILL "$pid" 2>/dev/null || true
