@@ -80,8 +80,13 @@ void run_consistency(const ConsistencyArgs& args) {
   SolverOptions options = def.options;
   options.threads = threads;
   // The reference is the largest solve: refused for memory before anything starts.
-  const Problem finest = with_uniform_grid(
-      def.problem, std::vector<std::size_t>(def.problem.partition.dims(), o.reference));
+  Problem finest = def.problem;
+  try {
+    finest = with_uniform_grid(def.problem,
+                               std::vector<std::size_t>(def.problem.partition.dims(), o.reference));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("--reference {}: {}", o.reference, e.what()));
+  }
   const MemoryNeed need = solve_memory_need(finest, auto_layout(finest), {o.variant}, options);
   check_memory(
       need.bytes,
