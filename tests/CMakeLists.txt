@@ -152,3 +152,13 @@ add_test(NAME scipy.paper_iterations
                  --fuzzyq $<TARGET_FILE:fuzzyq_cli> --check --grids "")
 set_tests_properties(scipy.paper_iterations PROPERTIES LABELS scipy
                      PASS_REGULAR_EXPRESSION "paper's problem: 343 iterations")
+
+# The longest tests first: ctest -j runs tests in their order on a clean clone (no cost data yet),
+# and a long test started last runs alone on one core at the end of the stage (cli.kill_artifacts
+# took the last 3 minutes of the ASan stage that way). A COST makes ctest start them first.
+foreach(test cli.kill_artifacts cli.checkpoint_resume cli.bounded_inputs mpi.larger_bitwise
+             mpi.checkpoint_resume install.find_package cpu.baseline cpu.avx2)
+  if(TEST ${test})
+    set_tests_properties(${test} PROPERTIES COST 1000)
+  endif()
+endforeach()
