@@ -2,9 +2,11 @@
 configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 add_library(fuzzyq_engine
   src/action_grid.cpp
+  src/bellman_residual.cpp
   src/atomic_file.cpp
   src/compiled_model.cpp
   src/consistency_study.cpp
+  src/study_grids.cpp
   src/evaluation.cpp
   src/linear_system.cpp
   src/log.cpp
@@ -14,6 +16,8 @@ add_library(fuzzyq_engine
   src/npy_header.cpp
   src/partition.cpp
   src/policy.cpp
+  src/refinement.cpp
+  src/refinement_study.cpp
   src/problem.cpp
   src/product_partition.cpp
   src/simulation.cpp

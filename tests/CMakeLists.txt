@@ -20,6 +20,7 @@ add_executable(fuzzyq_tests
   reproduction_test.cpp
   self_rule_test.cpp
   consistency_study_test.cpp
+  refinement_test.cpp
   plan_wisdom_test.cpp
   solver_test.cpp
   row_bodies_test.cpp

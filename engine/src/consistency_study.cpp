@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -14,94 +13,14 @@
 #include "fuzzyq/policy.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/warm_start.hpp"
+#include "study_grids.hpp"
 
 namespace fuzzyq {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-constexpr double kFraction = 0.6180339887498949;  // (sqrt(5) - 1) / 2
-
-// The evaluation points: n per dimension, one in each of n equal cells of [c_0, c_last] (of
-// [c_0, c_0 + P) on a periodic dimension) at the same irrational fraction of it (the golden
-// ratio's, 0.618...), so that no point falls on a centre of any uniform grid; as the centres of a
-// partition, so that interpolate_theta gives F(theta) there.
-Problem evaluation_problem(const Problem& p, std::size_t n) {
-  std::vector<TriangularPartition> dims;
-  for (std::size_t k = 0; k < p.partition.dims(); ++k) {
-    const TriangularPartition& d = p.partition.dim(k);
-    const double lower = d.centers().front();
-    const double upper = d.is_periodic() ? lower + d.period() : d.centers().back();
-    std::vector<double> points(n);
-    for (std::size_t i = 0; i < n; ++i)
-      points[i] =
-          lower + (upper - lower) * (static_cast<double>(i) + kFraction) / static_cast<double>(n);
-    dims.emplace_back(std::move(points));
-  }
-  return Problem{p.name + " (evaluation points)", p.model, ProductPartition(std::move(dims)),
-                 p.actions};
-}
-
-// The largest distance between adjacent centres over the dimensions, in the states' units or
-// (relative) as a fraction of each dimension's extent.
-double largest_spacing(const ProductPartition& part, bool relative) {
-  double h = 0.0;
-  for (std::size_t k = 0; k < part.dims(); ++k) {
-    const TriangularPartition& d = part.dim(k);
-    const auto& c = d.centers();
-    const double extent = d.is_periodic() ? d.period() : c.back() - c.front();
-    const double scale = relative ? extent : 1.0;
-    for (std::size_t i = 1; i < c.size(); ++i) h = std::max(h, (c[i] - c[i - 1]) / scale);
-    if (d.is_periodic()) h = std::max(h, (c.front() + d.period() - c.back()) / scale);
-  }
-  return h;
-}
-
-struct Solved {
-  Problem problem;
-  std::vector<double> theta;
-  int sweeps = 0;
-  double seconds = 0.0;
-};
-
-// The problem on n centres per dimension, solved to the certified bound from `warm` (a coarser
-// solve, or none).
-Solved solve_grid(const Problem& base, std::size_t n, const SolverOptions& options, Variant v,
-                  const Solved* warm) {
-  const auto began = Clock::now();
-  Solved s{with_uniform_grid(base, std::vector<std::size_t>(base.partition.dims(), n)), {}, 0, 0};
-  CompileOptions c;
-  c.threads = options.threads;
-  const CompiledModel table = compile_model(s.problem, c);
-  const std::vector<double> start =
-      warm ? interpolate_theta(warm->problem, warm->theta, s.problem) : std::vector<double>{};
-  SolveResult r = solve(table, v, options, {}, start);
-  if (!r.converged()) {
-    throw std::runtime_error(fmt::format(
-        "the solve on {} centres per dimension stopped after {} sweeps ({}) above the bound {}: "
-        "raise max_iter",
-        n, r.iterations, to_string(r.stop_reason), options.bound));
-  }
-  s.theta = std::move(r.theta);
-  s.sweeps = r.iterations;
-  s.seconds = std::chrono::duration<double>(Clock::now() - began).count();
-  return s;
-}
-
-struct Difference {
-  double max = 0.0, mean = 0.0;
-};
-
-Difference difference(const std::vector<double>& a, const std::vector<double>& b) {
-  Difference d;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = std::abs(a[i] - b[i]);
-    d.max = std::max(d.max, e);
-    d.mean += e;
-  }
-  d.mean /= static_cast<double>(a.size());
-  return d;
-}
+using detail::difference;
+using detail::Solved;
 
 ReturnGap gap(const PolicyEvaluation& reference, const PolicyEvaluation& h) {
   ReturnGap g;
@@ -162,14 +81,11 @@ double log_log_slope(const std::vector<double>& x, const std::vector<double>& y)
 ConsistencyStudy study_consistency(const Problem& problem, const SolverOptions& given,
                                    const ConsistencyOptions& o, const StudyProgress& progress) {
   check(o);
-  validate(given);
-  SolverOptions options = given;
-  options.bound =
-      o.bound > 0.0 ? o.bound : 1e-6 * problem.model->max_abs_reward() / (1.0 - given.gamma);
-  options.max_iter = std::max(options.max_iter, 100000);
+  const SolverOptions options = detail::study_solver_options(problem, given, o.bound);
   const auto say = [&](const std::string& what) {
     if (progress) progress(what);
   };
+  const std::size_t dims = problem.partition.dims();
 
   ConsistencyStudy out;
   out.problem = problem.name;
@@ -180,11 +96,10 @@ ConsistencyStudy study_consistency(const Problem& problem, const SolverOptions& 
   out.eval_points = o.eval_points;
   out.starts = o.starts;
   out.reference = o.reference;
-  out.reference_coarse = (o.reference + 1) / 2;
 
-  const Problem eval = evaluation_problem(problem, o.eval_points);
-  const auto starts = grid_of_starts(problem.model->state_bounds(),
-                                     std::vector<std::size_t>(problem.partition.dims(), o.starts));
+  const Problem eval = detail::evaluation_problem(problem, o.eval_points);
+  const auto starts =
+      grid_of_starts(problem.model->state_bounds(), std::vector<std::size_t>(dims, o.starts));
   const EvaluationOptions eo{options.gamma, o.epsilon, options.threads};
 
   // The grids, each from the one before; then the two references from the finest.
@@ -192,18 +107,19 @@ ConsistencyStudy study_consistency(const Problem& problem, const SolverOptions& 
   for (std::size_t n : o.grids) {
     say(fmt::format("solving {} centres per dimension", n));
     solved.push_back(
-        solve_grid(problem, n, options, o.variant, solved.empty() ? nullptr : &solved.back()));
+        detail::solve_to_bound(with_uniform_grid(problem, std::vector<std::size_t>(dims, n)),
+                               options, o.variant, solved.empty() ? nullptr : &solved.back()));
   }
-  say(fmt::format("solving the references: {} and {} centres per dimension", out.reference_coarse,
-                  out.reference));
-  const Solved coarse =
-      solve_grid(problem, out.reference_coarse, options, o.variant, &solved.back());
-  const Solved reference = solve_grid(problem, out.reference, options, o.variant, &coarse);
+  say(fmt::format("solving the references: {} and {} centres per dimension", (o.reference + 1) / 2,
+                  o.reference));
+  const detail::Reference ref =
+      detail::solve_reference(problem, o.reference, options, o.variant, eval, &solved.back());
+  const Solved& reference = ref.fine;
+  const std::vector<double>& q_ref = ref.q;
+  out.reference_coarse = ref.coarse_centers;
+  out.reference_error = ref.error;
   out.reference_sweeps = reference.sweeps;
   out.reference_seconds = reference.seconds;
-  const std::vector<double> q_ref = interpolate_theta(reference.problem, reference.theta, eval);
-  out.reference_error =
-      difference(q_ref, interpolate_theta(coarse.problem, coarse.theta, eval)).max;
 
   const InterpolatedPolicy ref_interp(reference.problem, reference.theta);
   const GreedyPolicy ref_crisp(reference.problem, reference.theta);
@@ -216,11 +132,11 @@ ConsistencyStudy study_consistency(const Problem& problem, const SolverOptions& 
     say(fmt::format("measuring {} centres per dimension", s.problem.partition.dim(0).size()));
     GridAccuracy a;
     a.centers = s.problem.partition.dim(0).size();
-    a.spacing = largest_spacing(s.problem.partition, false);
-    a.relative_spacing = largest_spacing(s.problem.partition, true);
+    a.spacing = detail::largest_spacing(s.problem.partition, false);
+    a.relative_spacing = detail::largest_spacing(s.problem.partition, true);
     a.sweeps = s.sweeps;
     a.seconds = s.seconds;
-    const Difference d = difference(interpolate_theta(s.problem, s.theta, eval), q_ref);
+    const detail::Difference d = difference(interpolate_theta(s.problem, s.theta, eval), q_ref);
     a.q_error_max = d.max;
     a.q_error_mean = d.mean;
     // eps <= ||Q* - I_h(Q*)||: Q_ref's values at this grid's centres, interpolated back.

@@ -19,7 +19,8 @@ add_executable(fuzzyq_cli
   problems_command.cpp
   simulate_command.cpp
   solve_command.cpp
-  study_command.cpp)
+  study_command.cpp
+  refine_study_command.cpp)
 set_target_properties(fuzzyq_cli PROPERTIES OUTPUT_NAME fuzzyq)
 target_link_libraries(fuzzyq_cli PRIVATE fuzzyq_cli_lib fuzzyq_flags)
 # Under mpirun, `fuzzyq solve` runs distributed (solve_distributed.cpp).

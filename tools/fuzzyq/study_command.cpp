@@ -201,6 +201,7 @@ void add_study_command(CLI::App& app) {
                   "Refuse a reference estimated to need more than this (default: the memory "
                   "available)");
   cmd->callback([args] { run_consistency(*args); });
+  add_refine_study(*study);
 }
 
 }  // namespace fuzzyq::cli
