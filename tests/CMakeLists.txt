@@ -72,7 +72,7 @@ if(FUZZYQ_BUILD_TOOLS)
                bad_solution_mismatch table_reuse
                problem_file_commands one_state_model bad_problem_file serial_order
                faster_variants exit_statuses checkpoint_resume kill_artifacts mat_output bounded_inputs
-               study_consistency)
+               study_consistency study_refine)
     add_test(NAME cli.${case}
              COMMAND bash ${cli_test} ${case} $<TARGET_FILE:fuzzyq_cli> ${DEBIAN_PYTHON}
                      ${CMAKE_CURRENT_BINARY_DIR}/cli-work/${case})

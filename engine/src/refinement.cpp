@@ -126,7 +126,16 @@ std::vector<std::size_t> insert_marked(Problem& problem, const Scores& scores, d
   return inserted;
 }
 
-void check(const Problem& problem, const RefineOptions& o, std::size_t budget) {
+std::size_t budget_of(const Problem& problem, const RefineOptions& o) {
+  return o.max_states != 0 ? o.max_states
+                           : static_cast<std::size_t>(
+                                 std::pow(65.0, static_cast<double>(problem.partition.dims())));
+}
+
+}  // namespace
+
+void validate(const Problem& problem, const RefineOptions& o) {
+  const std::size_t budget = budget_of(problem, o);
   const std::size_t d = problem.partition.dims();
   if (!o.start.empty() && o.start.size() != d) {
     throw std::invalid_argument(
@@ -154,8 +163,6 @@ void check(const Problem& problem, const RefineOptions& o, std::size_t budget) {
   }
 }
 
-}  // namespace
-
 double Refinement::seconds() const {
   double s = 0.0;
   for (const RefineRound& r : rounds) s += r.seconds;
@@ -165,10 +172,8 @@ double Refinement::seconds() const {
 Refinement refine_centers(const Problem& problem, const SolverOptions& given,
                           const RefineOptions& o, const RefineProgress& progress) {
   const std::size_t d = problem.partition.dims();
-  const std::size_t budget = o.max_states != 0
-                                 ? o.max_states
-                                 : static_cast<std::size_t>(std::pow(65.0, static_cast<double>(d)));
-  check(problem, o, budget);
+  validate(problem, o);
+  const std::size_t budget = budget_of(problem, o);
   const SolverOptions options =
       detail::study_solver_options(problem, given, o.bound > 0.0 ? o.bound : 0.01 * o.target);
   Problem next =

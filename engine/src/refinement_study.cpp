@@ -18,6 +18,7 @@ RefinementStudy study_refinement(const Problem& problem, const SolverOptions& gi
   const auto say = [&](const std::string& what) {
     if (progress) progress(what);
   };
+  validate(problem, o.refine);
   const std::size_t dims = problem.partition.dims();
   const std::size_t reference = o.reference != 0 ? o.reference : 513;
   if (o.eval_points < 2) {

@@ -197,6 +197,43 @@ PY
       --out out/bad.json
     [ ! -e out/bad.json ] || fail "a refused study wrote its output"
     ;;
+  study_refine)
+    mkdir -p st
+    "$fuzzyq" study refine --problem dc-motor --target 20 --max-states 400 --reference 65 \
+      --eval-points 21 --out st/r.json --csv st/r.csv | tee table.txt
+    grep -q "^refined: " table.txt || fail "no summary line"
+    "$python" - <<'PY' > st/grids.txt
+import csv, json
+d = json.load(open("st/r.json"))
+rounds, uniform = d["rounds"], d["uniform"]
+assert d["study"] == "refine" and d["target"] == 20 and len(rounds) >= 2, d
+for a, b in zip(rounds, rounds[1:]):
+    assert all(y >= x for x, y in zip(a["centers"], b["centers"])), (a, b)  # centres only added
+    assert b["states"] > a["states"]
+for r in rounds:
+    assert r["states"] <= 400 and r["q_error_mean"] <= r["q_error_max"]
+    assert r["estimate"] == r["residual"] / (1 - d["gamma"])
+assert [len(c) for c in d["refined_centers"]] == rounds[-1]["centers"]
+assert [u["centers"] for u in uniform] == sorted(u["centers"] for u in uniform)
+assert len(list(csv.DictReader(open("st/r.csv")))) == len(rounds) + len(uniform)
+# The first round and each uniform grid are solves from zero: the grid, its sweeps.
+print(rounds[0]["centers"][0], rounds[0]["sweeps"])
+for u in uniform[:: max(1, len(uniform) // 3)]:
+    print(u["centers"], u["sweeps"])
+PY
+    while read -r n sweeps; do
+      "$fuzzyq" -q solve --problem dc-motor --grid "$n,$n" --variant serial --bound 0.2 \
+        --out "st/u$n" >/dev/null
+      "$python" -c "import json,sys; v = json.load(open('st/u$n/results.json'))['variants']['serial']; \
+sys.exit(0 if v['iterations'] == $sweeps else 'grid $n: solve took %d sweeps, the study %d' % (v['iterations'], $sweeps))" \
+        || fail "study refine and solve disagree on grid $n"
+    done < st/grids.txt
+    expect_status 2 "target = 0" study refine --problem dc-motor --target 0 --out out/bad.json
+    expect_status 2 "--start" study refine --problem dc-motor --target 1 --start 2 --out out/bad.json
+    expect_status 2 "max_states = 10" study refine --problem dc-motor --target 1 --max-states 10 \
+      --out out/bad.json
+    [ ! -e out/bad.json ] || fail "a refused refinement wrote its output"
+    ;;
   plot_outputs)
     solve_small
     "$fuzzyq" --quiet plot --solution solved --out figs --samples 9

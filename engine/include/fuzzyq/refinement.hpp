@@ -69,6 +69,9 @@ using RefineProgress =
 
 // std::invalid_argument naming the option when a start count is below 3 or of the wrong length,
 // the target is not positive, mark is outside (0, 1], or the first grid exceeds the budget.
+void validate(const Problem& problem, const RefineOptions& refine);
+
+// The refinement; validate()'s errors first.
 [[nodiscard]] Refinement refine_centers(const Problem& problem, const SolverOptions& options,
                                         const RefineOptions& refine,
                                         const RefineProgress& progress = {});
