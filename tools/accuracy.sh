@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The consistency studies of docs/ACCURACY.md: the DC motor (clipped and wrapped), the pendulum
-# swing-up and the car on the hill on grids of 5 to 129 centres per dimension against references
-# on 1025, then their figure. About a minute on 2 cores.
+# The studies of docs/ACCURACY.md on the DC motor (clipped and wrapped), the pendulum swing-up and
+# the car on the hill, against references on 1025 centres per dimension, and their figures:
+#  - consistency: uniform grids of 5 to 129 centres per dimension;
+#  - refine: from 5 x 5 to a target or a budget of 129^2 states, each interval scored by the
+#    largest and by the mean residual, against uniform grids.
+# About four minutes on 2 cores.
 #   tools/accuracy.sh BUILD_DIR OUT_DIR
 set -euo pipefail
 build=${1:?usage: tools/accuracy.sh BUILD_DIR OUT_DIR}
@@ -21,3 +24,20 @@ run pendulum-swingup --problem pendulum-swingup
 run car-on-hill --problem car-on-hill
 /usr/bin/python3 "$root/tools/plot_study.py" "$out"/dc-motor.json "$out"/dc-motor-wrap.json \
   "$out"/pendulum-swingup.json "$out"/car-on-hill.json --out "$out/consistency.png"
+
+# The targets are what the largest-residual refinement can reach within the budget; the car on the
+# hill's estimate stays at its jump's residual, so its budget ends it.
+refine() {
+  local name=$1 target=$2
+  shift 2
+  for score in max mean; do
+    "$build/tools/fuzzyq/fuzzyq" study refine "$@" --target "$target" --score "$score" \
+      --max-states 16641 --reference 1025 --out "$out/refine-$name-$score.json" \
+      --csv "$out/refine-$name-$score.csv"
+  done
+}
+refine dc-motor 25 --problem dc-motor
+refine dc-motor-wrap 25 --problem-file "$root/problems/dc-motor-wrap.toml"
+refine pendulum-swingup 1000 --problem pendulum-swingup
+refine car-on-hill 0.5 --problem car-on-hill
+/usr/bin/python3 "$root/tools/plot_study.py" "$out"/refine-*-max.json --out "$out/refine.png"

@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
-"""Draws consistency studies (`fuzzyq study consistency --out F.json`): per problem, the Q error
-(max and mean over the evaluation points) and the paper's a-priori bound, as fractions of the
-largest |Q| (max|rho| / (1 - gamma)), and the crisp greedy policy's mean return gap, against the
-largest centre spacing as a fraction of its dimension's extent, log-log, with the fitted rates
-(which the scaling does not change).
+"""Draws accuracy studies, as fractions of the largest |Q| (max|rho| / (1 - gamma)), log-log.
+
+Consistency studies (`fuzzyq study consistency --out F.json`): per problem, the Q error (max and
+mean over the evaluation points) and the paper's a-priori bound, and the crisp greedy policy's
+mean return gap, against the largest centre spacing as a fraction of its dimension's extent, with
+the fitted rates (which the scaling does not change).
+
+Refinement studies (`fuzzyq study refine --out F.json`): per problem, the max and the mean Q error
+against the number of states, of each refinement round and of each uniform grid.
 
     python3 tools/plot_study.py A.json [B.json ...] --out consistency.png
 """
@@ -34,6 +38,40 @@ def main():
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     studies = [json.load(open(f)) for f in a.studies]
+    kinds = {s.get("study") for s in studies}
+    if len(kinds) != 1:
+        raise SystemExit(f"plot_study.py: give studies of one kind, not {sorted(map(str, kinds))}")
+    fig = draw_refine(studies) if kinds == {"refine"} else draw_consistency(studies)
+    fig.tight_layout()
+    tmp = os.path.join(os.path.dirname(os.path.abspath(a.out)), "." + os.path.basename(a.out))
+    fig.savefig(tmp + os.path.splitext(a.out)[1], dpi=130)
+    os.replace(tmp + os.path.splitext(a.out)[1], a.out)
+    print(f"wrote {a.out}")
+
+
+def draw_refine(studies):
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
+    for k, s in enumerate(studies):
+        color = f"C{k}"
+        q = s["q_scale"]
+        label = f"{s['problem']} ({s.get('score', 'max')} score)"
+        for ax, key in zip(axes, ("q_error_max", "q_error_mean")):
+            ax.loglog([r["states"] for r in s["rounds"]], [r[key] / q for r in s["rounds"]],
+                      "o-", color=color, label=label + " refined")
+            u = sorted(s["uniform"], key=lambda x: x["states"])
+            ax.loglog([x["states"] for x in u], [x[key] / q for x in u], "--", color=color,
+                      alpha=0.6, label=label + " uniform")
+            ax.axhline(s["reference"]["error"] / q, color=color, lw=0.6, alpha=0.4)
+    for ax, what in zip(axes, ("max", "mean")):
+        ax.set_xlabel("states (centres)")
+        ax.set_ylabel(f"{what} |F(theta) - Q_ref| / (max|rho| / (1 - gamma))")
+        ax.set_title(f"Q error, {what} (thin lines: each reference's own max error)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    return fig
+
+
+def draw_consistency(studies):
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.8))
     for k, s in enumerate(studies):
         color = f"C{k}"
@@ -65,11 +103,7 @@ def main():
     for x in (ax, bx):
         x.grid(True, which="both", alpha=0.3)
         x.legend(fontsize=7)
-    fig.tight_layout()
-    tmp = os.path.join(os.path.dirname(os.path.abspath(a.out)), "." + os.path.basename(a.out))
-    fig.savefig(tmp + os.path.splitext(a.out)[1], dpi=130)
-    os.replace(tmp + os.path.splitext(a.out)[1], a.out)
-    print(f"wrote {a.out}")
+    return fig
 
 
 if __name__ == "__main__":
