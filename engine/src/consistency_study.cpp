@@ -29,8 +29,10 @@ ReturnGap gap(const PolicyEvaluation& reference, const PolicyEvaluation& h) {
     const double d = reference.starts[s].discounted_return - h.starts[s].discounted_return;
     g.mean += d;
     g.worst = std::max(g.worst, d);
+    g.mean_return += h.starts[s].discounted_return;
   }
   g.mean /= static_cast<double>(h.starts.size());
+  g.mean_return /= static_cast<double>(h.starts.size());
   return g;
 }
 

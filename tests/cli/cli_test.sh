@@ -189,6 +189,27 @@ assert d["rates"]["q_error_max"] is not None
 assert len(list(csv.DictReader(open("st/c.csv")))) == 2
 print("consistency JSON and CSV parse")
 PY
+    # The 9 x 9 grid is a solve warm-started from the 5 x 5 one, to the study's bound: the same
+    # sweeps and the same returns as separate solve and evaluate runs.
+    bound=$("$python" -c "import json; print(repr(json.load(open('st/c.json'))['solve_bound']))")
+    "$fuzzyq" -q solve --problem dc-motor --grid 9,9 --warm-grid 5,5 --variant serial \
+      --bound "$bound" --out st/s9 >/dev/null
+    "$fuzzyq" -q evaluate --solution st/s9 --starts-grid 3,3 --out st/e9.json >/dev/null
+    "$python" - <<'PY'
+import json
+d = json.load(open("st/c.json"))
+g = d["grids"][1]
+s = json.load(open("st/s9/results.json"))["variants"]["serial"]
+e = json.load(open("st/e9.json"))["policies"]
+assert s["iterations"] == g["sweeps"], (s["iterations"], g["sweeps"])
+for kind in ("crisp", "interpolated"):
+    starts = e[kind]["starts"]
+    assert e[kind]["horizon_steps"] == d["return_horizon"]
+    mean = sum(x["return"] for x in starts) / len(starts)
+    want = g["return_gap"][kind]["mean_return"]
+    assert abs(mean - want) <= 1e-9 * max(1.0, abs(want)), (kind, mean, want)
+print("the study's grid is a separate solve's and its returns a separate evaluation's")
+PY
     "$python" "$problems/../tools/plot_study.py" st/c.json --out st/c.png >/dev/null
     [ -s st/c.png ] || fail "plot_study.py drew nothing"
     expect_status 2 "grids must be increasing" study consistency --problem dc-motor --grids 9,5 \

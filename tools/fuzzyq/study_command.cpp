@@ -121,8 +121,14 @@ void run_consistency(const ConsistencyArgs& args) {
          {"epsilon_estimate", g.epsilon_estimate},
          {"a_priori_bound", g.a_priori_bound},
          {"return_gap",
-          {{"crisp", {{"mean", g.crisp.mean}, {"worst", g.crisp.worst}}},
-           {"interpolated", {{"mean", g.interpolated.mean}, {"worst", g.interpolated.worst}}}}}});
+          {{"crisp",
+            {{"mean", g.crisp.mean},
+             {"worst", g.crisp.worst},
+             {"mean_return", g.crisp.mean_return}}},
+           {"interpolated",
+            {{"mean", g.interpolated.mean},
+             {"worst", g.interpolated.worst},
+             {"mean_return", g.interpolated.mean_return}}}}}});
     csv << fmt::format(
         "{},{:.17g},{:.17g},{},{:.6g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
         "{:.17g},{:.17g}\n",

@@ -38,8 +38,9 @@ struct ConsistencyOptions {
 };
 
 struct ReturnGap {
-  double mean = 0.0;   // mean over the starts of (reference return - this grid's return)
-  double worst = 0.0;  // the largest of them
+  double mean = 0.0;         // mean over the starts of (reference return - this grid's return)
+  double worst = 0.0;        // the largest of them
+  double mean_return = 0.0;  // this grid's own return, mean over the starts
 };
 
 struct GridAccuracy {
