@@ -110,25 +110,24 @@ void run_consistency(const ConsistencyArgs& args) {
   fmt::print("{:>8}{:>12}{:>8}{:>10}{:>14}{:>14}{:>14}{:>14}\n", "centres", "spacing", "sweeps",
              "seconds", "Q error max", "Q error mean", "a-priori", "crisp gap");
   for (const GridAccuracy& g : s.grids) {
-    grids.push_back(
-        {{"centers", g.centers},
-         {"spacing", g.spacing},
-         {"relative_spacing", g.relative_spacing},
-         {"sweeps", g.sweeps},
-         {"seconds", g.seconds},
-         {"q_error_max", g.q_error_max},
-         {"q_error_mean", g.q_error_mean},
-         {"epsilon_estimate", g.epsilon_estimate},
-         {"a_priori_bound", g.a_priori_bound},
-         {"return_gap",
-          {{"crisp",
-            {{"mean", g.crisp.mean},
-             {"worst", g.crisp.worst},
-             {"mean_return", g.crisp.mean_return}}},
-           {"interpolated",
-            {{"mean", g.interpolated.mean},
-             {"worst", g.interpolated.worst},
-             {"mean_return", g.interpolated.mean_return}}}}}});
+    grids.push_back({{"centers", g.centers},
+                     {"spacing", g.spacing},
+                     {"relative_spacing", g.relative_spacing},
+                     {"sweeps", g.sweeps},
+                     {"seconds", g.seconds},
+                     {"q_error_max", g.q_error_max},
+                     {"q_error_mean", g.q_error_mean},
+                     {"epsilon_estimate", g.epsilon_estimate},
+                     {"a_priori_bound", g.a_priori_bound},
+                     {"return_gap",
+                      {{"crisp",
+                        {{"mean", g.crisp.mean},
+                         {"worst", g.crisp.worst},
+                         {"mean_return", g.crisp.mean_return}}},
+                       {"interpolated",
+                        {{"mean", g.interpolated.mean},
+                         {"worst", g.interpolated.worst},
+                         {"mean_return", g.interpolated.mean_return}}}}}});
     csv << fmt::format(
         "{},{:.17g},{:.17g},{},{:.6g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
         "{:.17g},{:.17g}\n",
