@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
@@ -37,6 +38,15 @@ TEST_CASE("the DC motor's Q error shrinks as the centres densify, within the pap
     // the reference's own error.
     CHECK(g.q_error_max <= g.a_priori_bound + 2 * s.reference_error);
     CHECK(g.q_error_mean <= g.q_error_max);
+    // The per-action errors make up the whole: their largest is the max, their mean the mean.
+    REQUIRE(g.q_error_max_per_action.size() == def.problem.actions.size());
+    double largest = 0.0, mean = 0.0;
+    for (std::size_t j = 0; j < g.q_error_max_per_action.size(); ++j) {
+      largest = std::max(largest, g.q_error_max_per_action[j]);
+      mean += g.q_error_mean_per_action[j] / double(g.q_error_mean_per_action.size());
+    }
+    CHECK(largest == g.q_error_max);
+    CHECK(mean == Approx(g.q_error_mean).epsilon(1e-12));
     if (k > 0) {
       CHECK(g.spacing == Approx(s.grids[k - 1].spacing / 2));
       CHECK(g.q_error_max < s.grids[k - 1].q_error_max);

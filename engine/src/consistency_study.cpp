@@ -138,7 +138,13 @@ ConsistencyStudy study_consistency(const Problem& problem, const SolverOptions& 
     a.relative_spacing = detail::largest_spacing(s.problem.partition, true);
     a.sweeps = s.sweeps;
     a.seconds = s.seconds;
-    const detail::Difference d = difference(interpolate_theta(s.problem, s.theta, eval), q_ref);
+    const std::vector<double> q = interpolate_theta(s.problem, s.theta, eval);
+    const detail::Difference d = difference(q, q_ref);
+    for (const detail::Difference& da :
+         detail::difference_per_action(q, q_ref, problem.actions.size())) {
+      a.q_error_max_per_action.push_back(da.max);
+      a.q_error_mean_per_action.push_back(da.mean);
+    }
     a.q_error_max = d.max;
     a.q_error_mean = d.mean;
     // eps <= ||Q* - I_h(Q*)||: Q_ref's values at this grid's centres, interpolated back.

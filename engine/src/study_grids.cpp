@@ -89,6 +89,18 @@ Difference difference(const std::vector<double>& a, const std::vector<double>& b
   return d;
 }
 
+std::vector<Difference> difference_per_action(const std::vector<double>& a,
+                                              const std::vector<double>& b, std::size_t actions) {
+  std::vector<Difference> d(actions);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double e = std::abs(a[i] - b[i]);
+    d[i % actions].max = std::max(d[i % actions].max, e);
+    d[i % actions].mean += e;
+  }
+  for (Difference& x : d) x.mean /= static_cast<double>(a.size() / actions);
+  return d;
+}
+
 Reference solve_reference(const Problem& problem, std::size_t n, const SolverOptions& options,
                           Variant v, const Problem& eval, const Solved* warm) {
   const std::size_t dims = problem.partition.dims();

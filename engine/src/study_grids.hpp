@@ -44,6 +44,10 @@ struct Difference {
   double max = 0.0, mean = 0.0;
 };
 [[nodiscard]] Difference difference(const std::vector<double>& a, const std::vector<double>& b);
+// The same over each action's column alone (a and b are points x actions, row-major).
+[[nodiscard]] std::vector<Difference> difference_per_action(const std::vector<double>& a,
+                                                            const std::vector<double>& b,
+                                                            std::size_t actions);
 
 // The reference: the problem on n centres per dimension and on (n + 1) / 2, the first warm-started
 // from the second and the second from `warm`; Q_ref at the evaluation points, and the change

@@ -185,6 +185,8 @@ assert [g["centers"] for g in d["grids"]] == [5, 9], d["grids"]
 assert d["reference"]["centers"] == 33 and d["reference"]["coarse_centers"] == 17
 for g in d["grids"]:
     assert 0 < g["q_error_mean"] <= g["q_error_max"] <= g["a_priori_bound"] + 2 * d["reference"]["error"]
+    assert len(g["q_error_max_per_action"]) == len(d["actions"]) == 5
+    assert max(g["q_error_max_per_action"]) == g["q_error_max"]
 assert d["rates"]["q_error_max"] is not None
 assert len(list(csv.DictReader(open("st/c.csv")))) == 2
 print("consistency JSON and CSV parse")

@@ -101,7 +101,9 @@ void run_consistency(const ConsistencyArgs& args) {
     throw UsageError(e.what());
   }
 
-  nlohmann::json grids = nlohmann::json::array();
+  nlohmann::json grids = nlohmann::json::array(), actions = nlohmann::json::array();
+  for (std::size_t j = 0; j < def.problem.actions.size(); ++j)
+    actions.push_back(def.problem.actions.action(j));
   std::ostringstream csv;
   csv << "centers,spacing,relative_spacing,sweeps,seconds,q_error_max,q_error_mean,epsilon_"
          "estimate,"
@@ -117,6 +119,8 @@ void run_consistency(const ConsistencyArgs& args) {
                      {"seconds", g.seconds},
                      {"q_error_max", g.q_error_max},
                      {"q_error_mean", g.q_error_mean},
+                     {"q_error_max_per_action", g.q_error_max_per_action},
+                     {"q_error_mean_per_action", g.q_error_mean_per_action},
                      {"epsilon_estimate", g.epsilon_estimate},
                      {"a_priori_bound", g.a_priori_bound},
                      {"return_gap",
@@ -148,6 +152,7 @@ void run_consistency(const ConsistencyArgs& args) {
                               {"gamma", s.gamma},
                               {"q_scale", s.q_scale},
                               {"variant", std::string(to_string(s.variant))},
+                              {"actions", actions},
                               {"solve_bound", s.bound},
                               {"reference",
                                {{"centers", s.reference},

@@ -51,6 +51,8 @@ struct GridAccuracy {
   double seconds = 0.0;  // compile and solve (its warm start included)
   double q_error_max = 0.0;
   double q_error_mean = 0.0;
+  // The same for each action alone, in the order of problem.actions.
+  std::vector<double> q_error_max_per_action, q_error_mean_per_action;
   double epsilon_estimate = 0.0;  // max |Q_ref - I_h(Q_ref)| at the evaluation points
   double a_priori_bound = 0.0;    // 2 epsilon_estimate / (1 - gamma) (Proposition 4, eq. 9)
   ReturnGap crisp, interpolated;
