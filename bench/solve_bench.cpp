@@ -36,7 +36,9 @@ BENCHMARK(BM_compile)
     ->UseRealTime()
     ->Iterations(1);
 
-// A full solve of the 41-grid problem (args: variant 0 parallel / 1 serial, threads).
+// A full solve of the 41-grid problem (args: variant 0 parallel / 1 serial, threads, and 1 for a
+// stop request as the command line and Python give, never granted: the serial sweep then runs in
+// slices from a copy of its start).
 void BM_solve41(benchmark::State& state) {
   const auto& m = fuzzyq::bench::grid_table(2, Layout::stencil);
   const Variant v = state.range(0) == 0 ? Variant::parallel : Variant::serial;
@@ -45,20 +47,25 @@ void BM_solve41(benchmark::State& state) {
   int iterations = 0;
   double seconds = 0.0;
   for (auto _ : state) {
-    const auto r = fuzzyq::solve(m, v, o);
+    const auto r = state.range(2) == 0
+                       ? fuzzyq::solve(m, v, o)
+                       : fuzzyq::solve(m, v, o, {}, fuzzyq::SolveStart{}, [] { return false; });
     iterations = r.iterations;
     seconds = r.seconds;
   }
-  state.SetLabel(std::string("41x41x21x21 stencil ") + std::string(to_string(v)));
+  state.SetLabel(std::string("41x41x21x21 stencil ") + std::string(to_string(v)) +
+                 (state.range(2) == 0 ? "" : " (stop request)"));
   state.counters["iterations"] = iterations;
   state.counters["ns_per_row"] =
       1e9 * seconds / (static_cast<double>(iterations) * static_cast<double>(m.rows()));
 }
 BENCHMARK(BM_solve41)
-    ->ArgNames({"serial", "threads"})
-    ->Args({0, 2})
-    ->Args({0, 1})
-    ->Args({1, 1})
+    ->ArgNames({"serial", "threads", "stop"})
+    ->Args({0, 2, 0})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({0, 2, 1})
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1);

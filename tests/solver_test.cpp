@@ -219,7 +219,7 @@ TEST_CASE("a table whose sweep is above max_sweep_terms is refused before it run
                     Catch::Matchers::Contains("max_sweep_terms = -1 must be"));
 }
 
-TEST_CASE("a stop request abandons a Jacobi sweep, and the iterate stays the last whole sweep's",
+TEST_CASE("a stop request abandons a sweep, and the iterate stays the last whole sweep's",
           "[solver][stop]") {
   // 25 states and 1,000 actions: a sweep of 1e8 corner x action terms, longer than the
   // 10 ms between the stop request's polls, on a table of only 25,000 rows.
@@ -257,14 +257,12 @@ values = [)toml" + values + "]\n",
     const fuzzyq::StopRequest stop = [&] { return asked++ > 0; };
     const auto stopped = fuzzyq::solve(table, v, o, {}, fuzzyq::SolveStart{}, stop);
     CHECK(stopped.stop_reason == fuzzyq::StopReason::stopped_by_observer);
-    if (fuzzyq::is_serial(v)) {
-      CHECK(stopped.iterations == 1);  // an in-place sweep is finished first
-    } else {
-      REQUIRE(stopped.iterations <= 1);
-      if (stopped.iterations == 0) {  // abandoned: theta is still theta_0
-        CHECK(std::all_of(stopped.theta.begin(), stopped.theta.end(),
-                          [](double x) { return x == 0.0; }));
-      }
+    REQUIRE(stopped.iterations <= 1);
+    // The serial sweep asks before each slice of its states, the first one too.
+    if (fuzzyq::is_serial(v)) CHECK(stopped.iterations == 0);
+    if (stopped.iterations == 0) {  // abandoned: theta is still theta_0, the in-place one too
+      CHECK(std::all_of(stopped.theta.begin(), stopped.theta.end(),
+                        [](double x) { return x == 0.0; }));
     }
     // Wherever it stopped, the resume ends bitwise where the uninterrupted solve does.
     const auto resumed = fuzzyq::solve(table, v, o, {}, fuzzyq::continue_from(stopped));
@@ -277,4 +275,33 @@ values = [)toml" + values + "]\n",
                                   [] { return true; });
   CHECK(none.iterations == 0);
   CHECK(none.stop_reason == fuzzyq::StopReason::stopped_by_observer);
+}
+
+TEST_CASE("a serial sweep in slices, as under a stop request, is the whole sweep bitwise",
+          "[solver][stop]") {
+  const auto def = fuzzyq::builtin_definition("dc-motor");
+  fuzzyq::SolverOptions o = def.options;
+  o.max_iter = 40;
+  const fuzzyq::Problem p = fuzzyq::with_uniform_grid(def.problem, {301, 301});
+  for (fuzzyq::Layout layout : {fuzzyq::Layout::stencil, fuzzyq::Layout::csr}) {
+    fuzzyq::CompileOptions c;
+    c.layout = layout;
+    const fuzzyq::CompiledModel table = fuzzyq::compile_model(p, c);
+    for (fuzzyq::SerialOrder order : {fuzzyq::SerialOrder::c, fuzzyq::SerialOrder::matlab}) {
+      o.serial_order = order;
+      const auto whole = fuzzyq::solve(table, fuzzyq::Variant::serial, o);
+      std::atomic<int> asked{0};
+      const auto sliced =
+          fuzzyq::solve(table, fuzzyq::Variant::serial, o, {}, fuzzyq::SolveStart{}, [&] {
+            ++asked;
+            return false;
+          });
+      // 453,005 rows, a few ms a sweep: the first sweep (of unknown length) runs in slices from
+      // 4096 rows on, the later ones whole. The loop asks once per sweep besides.
+      CHECK(asked.load() > o.max_iter + 2);
+      CHECK(sliced.iterations == whole.iterations);
+      CHECK(sliced.deltas == whole.deltas);
+      CHECK(sliced.theta == whole.theta);
+    }
+  }
 }

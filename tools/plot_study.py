@@ -61,11 +61,13 @@ def draw_refine(studies):
             u = sorted(s["uniform"], key=lambda x: x["states"])
             ax.loglog([x["states"] for x in u], [x[key] / q for x in u], "--", color=color,
                       alpha=0.6, label=label + " uniform")
-            ax.axhline(s["reference"]["error"] / q, color=color, lw=0.6, alpha=0.4)
+            ref = s["reference"].get("error" if key == "q_error_max" else "error_mean")
+            if ref is not None:
+                ax.axhline(ref / q, color=color, lw=0.6, alpha=0.4)
     for ax, what in zip(axes, ("max", "mean")):
         ax.set_xlabel("states (centres)")
         ax.set_ylabel(f"{what} |F(theta) - Q_ref| / (max|rho| / (1 - gamma))")
-        ax.set_title(f"Q error, {what} (thin lines: each reference's own max error)")
+        ax.set_title(f"Q error, {what} (thin lines: each reference's own {what} error)")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     return fig
@@ -90,13 +92,15 @@ def draw_consistency(studies):
                   label=s["problem"] + (f" (max, rate {r[0]:.2f})" if r else " (max)"))
         ax.loglog(h, bound, ":", color=color, alpha=0.5, label=s["problem"] + " (a-priori bound)")
         ax.axhline(s["reference"]["error"] / q, color=color, lw=0.6, alpha=0.4)
+        if "error_mean" in s["reference"]:
+            ax.axhline(s["reference"]["error_mean"] / q, color=color, lw=0.6, ls=":", alpha=0.5)
         pos = gap > 0
         r = fit(h, gap)
         bx.loglog(h[pos], gap[pos], "o-", color=color,
                   label=s["problem"] + (f" (rate {r[0]:.2f})" if r else ""))
     ax.set_xlabel("largest centre spacing h (fraction of the dimension's extent)")
     ax.set_ylabel("|F(theta*_h) - Q_ref| / (max|rho| / (1 - gamma))")
-    ax.set_title("Q error (thin lines: each reference's own error)")
+    ax.set_title("Q error (thin lines: each reference's own max error, dotted its mean)")
     bx.set_xlabel("largest centre spacing h (fraction of the dimension's extent)")
     bx.set_ylabel("mean return gap, crisp policy / (max|rho| / (1 - gamma))")
     bx.set_title("return gap against the reference policy")

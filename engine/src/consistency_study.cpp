@@ -120,6 +120,7 @@ ConsistencyStudy study_consistency(const Problem& problem, const SolverOptions& 
   const std::vector<double>& q_ref = ref.q;
   out.reference_coarse = ref.coarse_centers;
   out.reference_error = ref.error;
+  out.reference_error_mean = ref.error_mean;
   out.reference_sweeps = reference.sweeps;
   out.reference_seconds = reference.seconds;
 

@@ -35,10 +35,11 @@ MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
                              const std::vector<Variant>& variants, const SolverOptions& options) {
   const std::size_t rows = problem.partition.size() * problem.actions.size();
   const MemoryEstimate compile = estimate_memory(problem, layout);
-  // Per variant: the iterate, the Jacobi spare (none for serial), the result's theta.
+  // Per variant: the iterate, the result's theta, and the Jacobi spare or (serial, under a stop
+  // request, which the command line and Python always give) the copy of a sweep's start.
   std::size_t thetas = 0, cells = 0;
   for (Variant v : variants) {
-    thetas += (is_serial(v) ? 2 : 3) * rows * sizeof(double);
+    thetas += 3 * rows * sizeof(double);
     const bool jacobi = !is_serial(v) && !is_block(v);
     // The cell form, where the solve may take it (kernels/cell_table.hpp: about 52 bytes per row
     // at 4 dimensions; 8 per dimension, reward, row and action indices, flags): asked for, or

@@ -47,6 +47,7 @@ RefinementStudy study_refinement(const Problem& problem, const SolverOptions& gi
       detail::solve_reference(problem, reference, reference_options, ro.variant, eval, nullptr);
   out.reference_coarse = ref.coarse_centers;
   out.reference_error = ref.error;
+  out.reference_error_mean = ref.error_mean;
 
   const Refinement refined = refine_centers(
       problem, options, ro,

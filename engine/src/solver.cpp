@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -316,8 +317,50 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     return out;
   };
   // One sweep of the chosen algorithm. The Jacobi and block ones double-buffer theta, so a stop
-  // request may abandon them half-way (SweepCanceller); the serial one runs to its end.
+  // request may abandon them half-way (SweepCanceller). The serial one updates theta in place: with
+  // a stop request, a sweep that may take longer than kWholeSweepSeconds keeps a copy of its start
+  // and runs in slices of its visit order, asking between slices, and a stop puts the copy back.
+  // A shorter one runs whole: the copy would cost about 4% of a sweep, for a wait below 0.1 s.
   detail::SweepCanceller canceller(stop);
+  detail::AlignedBuffer before(serial && stop ? table.rows() : 0);
+  std::vector<std::int32_t> every_state;
+  if (serial && stop && order.states.empty()) {
+    every_state.resize(table.states());
+    std::iota(every_state.begin(), every_state.end(), 0);
+  }
+  constexpr double kWholeSweepSeconds = 0.1;
+  std::size_t length = std::max<std::size_t>(1, 4096 / m);  // states per slice, kept across sweeps
+  double last_sweep = kWholeSweepSeconds;                   // the first is sliced
+  const auto in_slices = [&](const auto& sweep_part) -> std::optional<double> {
+    const auto sweep_began = Clock::now();
+    const auto timed = [&](double change) {
+      last_sweep = std::chrono::duration<double>(Clock::now() - sweep_began).count();
+      return change;
+    };
+    if (!stop || last_sweep < kWholeSweepSeconds) return timed(sweep_part(order));
+    std::copy(theta.span().begin(), theta.span().end(), before.span().begin());
+    const std::span<const std::int32_t> states = order.states.empty() ? every_state : order.states;
+    // Slices of about 20 ms, from a first one of about 4096 rows, so that a stop waits that long
+    // at most.
+    constexpr double kSliceSeconds = 0.02;
+    std::size_t at = 0;
+    double change = 0.0;
+    while (at < states.size()) {
+      if (stop()) {
+        std::copy(before.span().begin(), before.span().end(), theta.span().begin());
+        return std::nullopt;
+      }
+      const std::size_t n = std::min(length, states.size() - at);
+      const auto began = Clock::now();
+      change =
+          std::max(change, sweep_part(kernels::VisitOrder{states.subspan(at, n), order.actions}));
+      const double took = std::chrono::duration<double>(Clock::now() - began).count();
+      at += n;
+      const double scale = took > 0.0 ? std::clamp(kSliceSeconds / took, 0.5, 2.0) : 2.0;
+      length = std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(n) * scale));
+    }
+    return timed(change);
+  };
   const auto double_buffered = [&](const auto& sweep_into_spare) -> std::optional<double> {
     double change = 0.0;
     if (!canceller.run([&] { change = sweep_into_spare(); })) return std::nullopt;
@@ -337,9 +380,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       });
     }
     if constexpr (kStencil) {
-      if (serial)
-        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, order,
-                                           rule);
+      if (serial) {
+        return in_slices([&](const kernels::VisitOrder& part) {
+          return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, part,
+                                             rule);
+        });
+      }
       return double_buffered([&] {
         return body == detail::kCells ? kernels::jacobi_sweep(cell_table, options.gamma,
                                                               theta.span(), spare.span(), rule)
@@ -347,8 +393,11 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
                                                               spare.span(), layout, rule);
       });
     } else {
-      if (serial)
-        return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), order, rule);
+      if (serial) {
+        return in_slices([&](const kernels::VisitOrder& part) {
+          return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), part, rule);
+        });
+      }
       return double_buffered([&] {
         return kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), rule);
       });

@@ -110,8 +110,8 @@ Reference solve_reference(const Problem& problem, std::size_t n, const SolverOpt
   Solved fine = solve_to_bound(with_uniform_grid(problem, std::vector<std::size_t>(dims, n)),
                                options, v, &coarse);
   std::vector<double> q = interpolate_theta(fine.problem, fine.theta, eval);
-  const double error = difference(q, interpolate_theta(coarse.problem, coarse.theta, eval)).max;
-  return Reference{std::move(fine), coarse_centers, std::move(q), error};
+  const Difference error = difference(q, interpolate_theta(coarse.problem, coarse.theta, eval));
+  return Reference{std::move(fine), coarse_centers, std::move(q), error.max, error.mean};
 }
 
 }  // namespace fuzzyq::detail

@@ -55,8 +55,9 @@ struct Difference {
 struct Reference {
   Solved fine;
   std::size_t coarse_centers = 0;
-  std::vector<double> q;  // Q_ref at the evaluation points
-  double error = 0.0;     // max |Q_ref - Q_ref_coarse| at the evaluation points
+  std::vector<double> q;    // Q_ref at the evaluation points
+  double error = 0.0;       // max |Q_ref - Q_ref_coarse| at the evaluation points
+  double error_mean = 0.0;  // and its mean, for the mean errors it measures
 };
 [[nodiscard]] Reference solve_reference(const Problem& problem, std::size_t n,
                                         const SolverOptions& options, Variant v,

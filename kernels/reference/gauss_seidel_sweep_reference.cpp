@@ -12,7 +12,7 @@ namespace {
 template <class Table>
 double gauss_seidel(const Table& table, std::size_t actions, double gamma, std::span<double> theta,
                     const VisitOrder& order, RowRule rule) {
-  const std::size_t states = table.rows() / actions;
+  const std::size_t states = order.states.empty() ? table.rows() / actions : order.states.size();
   double change = 0.0;
   for (std::size_t s = 0; s < states; ++s) {
     const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);

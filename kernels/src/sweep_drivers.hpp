@@ -9,6 +9,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_group.h>
 #include <algorithm>
 #include <cstddef>
 #include <span>
@@ -19,6 +20,15 @@
 #include "stencil_split9.hpp"
 
 namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
+
+// A block of block Gauss-Seidel is one task that may run for seconds, which a cancelled task group
+// would otherwise wait for: it asks every kCancelCheckRows rows whether the group that runs it
+// (the engine's SweepCanceller) was cancelled, and if so stops, its half-written output being
+// thrown away by the caller.
+constexpr std::size_t kCancelCheckRows = 4096;
+inline bool cancelled_at(std::size_t row) {
+  return row % kCancelCheckRows == 0 && tbb::is_current_task_group_canceling();
+}
 
 template <class Row>
 double jacobi_rows(std::size_t begin, std::size_t end, std::size_t actions,
@@ -55,7 +65,7 @@ double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double
     for (std::size_t r = 0; r < rows; ++r) update(r);
     return change;
   }
-  const std::size_t states = rows / actions;
+  const std::size_t states = order.states.empty() ? rows / actions : order.states.size();
   for (std::size_t s = 0; s < states; ++s) {
     const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
     for (std::size_t a = 0; a < actions; ++a) {
@@ -86,6 +96,7 @@ double block_gauss_seidel_rows(std::size_t states, std::size_t actions, std::siz
                         const BlockTheta src{previous.data(), current.data(), lo, hi};
                         double c = 0.0;
                         for (std::size_t r = lo * actions; r != hi * actions; ++r) {
+                          if (cancelled_at(r)) return;
                           const double value = row(src, r, acc.data());
                           c = std::max(c, abs_diff(value, previous[r]));
                           current[r] = value;
@@ -117,7 +128,8 @@ template <class Row>
 double gauss_seidel_states9(std::size_t states, std::span<double> theta, const Row& row,
                             const VisitOrder& order) {
   double change = 0.0;
-  for (std::size_t s = 0; s < states; ++s) {
+  const std::size_t visits = order.states.empty() ? states : order.states.size();
+  for (std::size_t s = 0; s < visits; ++s) {
     const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
     for (std::size_t a = 0; a < 9; ++a) {
       const std::size_t j = order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a]);
@@ -152,6 +164,7 @@ double block_gauss_seidel_states9(std::size_t states, std::size_t blocks,
                         const Split9Block src{previous.data(), current.data(), states, lo, hi};
                         double c = 0.0;
                         for (std::size_t i = lo; i != hi; ++i) {
+                          if (cancelled_at(8 * i)) return;  // every 512 states
                           for (std::size_t j = 0; j < 9; ++j) {
                             const double value = row(src, 9 * i + j);
                             const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;

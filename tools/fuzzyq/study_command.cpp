@@ -158,6 +158,7 @@ void run_consistency(const ConsistencyArgs& args) {
                                {{"centers", s.reference},
                                 {"coarse_centers", s.reference_coarse},
                                 {"error", s.reference_error},
+                                {"error_mean", s.reference_error_mean},
                                 {"sweeps", s.reference_sweeps},
                                 {"seconds", s.reference_seconds}}},
                               {"eval_points_per_dim", s.eval_points},

@@ -66,7 +66,8 @@ struct ConsistencyStudy {
   Variant variant = Variant::serial;
   double bound = 0.0;  // each solve's certified bound
   std::size_t reference = 0, reference_coarse = 0;
-  double reference_error = 0.0;  // max |Q_ref - Q_ref_coarse| at the evaluation points
+  double reference_error = 0.0;       // max |Q_ref - Q_ref_coarse| at the evaluation points
+  double reference_error_mean = 0.0;  // its mean there
   int reference_sweeps = 0;
   double reference_seconds = 0.0;
   std::size_t eval_points = 0, starts = 0;

@@ -57,7 +57,7 @@ struct RefinementStudy {
   std::string stop;  // why the refinement stopped
   bool reached_target = false;
   std::size_t reference = 0, reference_coarse = 0;
-  double reference_error = 0.0;
+  double reference_error = 0.0, reference_error_mean = 0.0;  // as the consistency study's
   std::size_t eval_points = 0;
   std::vector<MeasuredRound> rounds;
   std::vector<std::vector<double>> centers;  // the refined grid's, per dimension

@@ -12,9 +12,12 @@
 
 namespace fuzzyq::kernels {
 
-// The order in which a Gauss-Seidel sweep visits the rows: the states in `states` (each exactly
+// The order in which a Gauss-Seidel sweep visits the rows: the states in `states` (each at most
 // once), and within each state the actions in `actions` (each exactly once). An empty span means
-// index order. The sweep's result depends on it; the engine builds it (SerialOrder).
+// every state, or every action, in index order. The sweep's result depends on it; the engine
+// builds it (SerialOrder). A `states` that holds only some states sweeps only theirs: the engine
+// sweeps in slices of the order, so that a stop request is honoured between slices, and the
+// slices in turn give the whole sweep's theta bitwise.
 struct VisitOrder {
   std::span<const std::int32_t> states;
   std::span<const std::int32_t> actions;
