@@ -36,7 +36,8 @@ add_executable(fuzzyq_tests
 )
 # The engine's internal headers, for the tests of its decisions (sweep_planner.hpp).
 target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                                                ${PROJECT_SOURCE_DIR}/engine/src)
+                                                ${PROJECT_SOURCE_DIR}/engine/src
+                                                ${PROJECT_SOURCE_DIR}/io/src)
 target_compile_definitions(fuzzyq_tests PRIVATE FUZZYQ_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
 target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2::Catch2 TBB::tbb spdlog::spdlog
                                            nlohmann_json::nlohmann_json

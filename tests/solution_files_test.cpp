@@ -16,6 +16,7 @@
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
 #include "fuzzyq/transition_compiler.hpp"
+#include "problem_identity.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -165,6 +166,19 @@ TEST_CASE("damaged or mismatched solutions are refused with a message", "[io][so
     CHECK_THROWS_AS(load_solution(dir, p), fuzzyq::InputError);
     rewrite(to, from);
     CHECK_NOTHROW(load_solution(dir, p));
+  }
+  // Which library wrote a solution is not required: one without library_version, its checksum
+  // made again, loads.
+  {
+    nlohmann::json doc = nlohmann::json::parse(bytes(dir / "results.json"));
+    doc.erase("library_version");
+    doc["content_fnv1a"] = fuzzyq::detail::content_hash(doc, "content_fnv1a");
+    const std::string kept_results = bytes(dir / "results.json");
+    std::ofstream(dir / "results.json") << doc.dump(2);
+    const auto s = load_solution(dir, p);
+    CHECK(s.library_version.empty());
+    CHECK(s.result().theta == r.theta);
+    std::ofstream(dir / "results.json") << kept_results;
   }
   // Another problem is refused by what identifies it, naming the field.
   const auto heavier = fuzzyq::make_problem("navigation-uniform", {{"goal_reward", 11.0}});

@@ -135,8 +135,7 @@ std::filesystem::path find_plot_script(const std::filesystem::path& given) {
                   fmt::join(shown, ", ")));
 }
 
-void draw_figures(const std::filesystem::path& out, const std::string& data,
-                  const DrawOptions& options) {
+DrawOptions resolve_drawing(const DrawOptions& options) {
   check_formats(options.formats);
   const std::filesystem::path script = find_plot_script(options.script);
   // Before the directory is touched: an interpreter that is missing or lacks numpy or matplotlib
@@ -166,6 +165,18 @@ void draw_figures(const std::filesystem::path& out, const std::string& data,
         "python3-numpy and python3-matplotlib, or pip's) or name an interpreter that has them",
         fmt::join(refusals, "; ")));
   }
+  DrawOptions resolved = options;
+  resolved.python = python;
+  resolved.script = script;
+  resolved.resolved = true;
+  return resolved;
+}
+
+void draw_figures(const std::filesystem::path& out, const std::string& data,
+                  const DrawOptions& given) {
+  const DrawOptions options = given.resolved ? given : resolve_drawing(given);
+  const std::string& python = options.python;
+  const std::filesystem::path& script = options.script;
   replace_directory(
       out,
       [](const std::filesystem::path& dir) {

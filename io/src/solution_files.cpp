@@ -216,7 +216,8 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
   try {
     Solution s;
     s.dir = dir;
-    s.library_version = doc.at("library_version").get<std::string>();
+    // Which library wrote it is told, not required: a valid solution may come from elsewhere.
+    s.library_version = doc.value("library_version", std::string());
     const nlohmann::json& p = doc.at("problem_file");
     s.problem_file = p.is_null() ? std::string() : p.get<std::string>();
     const nlohmann::json& variants = doc.at("variants");

@@ -44,8 +44,12 @@ std::size_t state_axis(const std::string& text, const Model& model) {
 }
 
 void run_plot(const PlotArgs& args) {
+  DrawOptions draw;
+  draw.python = args.python;
+  draw.script = args.script;
+  draw.formats = args.formats;
   try {
-    check_formats(args.formats);
+    draw = resolve_drawing(draw);  // a drawing that cannot run is refused before the work
   } catch (const std::invalid_argument& e) {
     throw UsageError(fmt::format("--{}", e.what()));
   }
@@ -80,10 +84,6 @@ void run_plot(const PlotArgs& args) {
   check_memory(bytes, fmt::format("{0} x {0} policy samples and the trajectories", fo.samples),
                args.max_memory);
   const std::string data = figure_data(p, source.theta, source.solution->results, fo);
-  DrawOptions draw;
-  draw.python = args.python;
-  draw.script = args.script;
-  draw.formats = args.formats;
   draw_figures(out, data, draw);
 }
 

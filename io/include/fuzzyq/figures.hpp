@@ -47,7 +47,15 @@ struct DrawOptions {
   std::string python;
   std::filesystem::path script;  // empty: find_plot_script()
   std::string formats = "png,svg";
+  // Set by resolve_drawing: python and script are the ones it found able to draw.
+  bool resolved = false;
 };
+
+// The formats checked, the script found and an interpreter that runs it with numpy and matplotlib
+// chosen (plot.py --check), so that a command refuses a drawing before its work rather than after;
+// draw_figures does the same unless given options this returned. std::invalid_argument for a bad
+// format; IoError saying what is missing otherwise.
+[[nodiscard]] DrawOptions resolve_drawing(const DrawOptions& options);
 
 // The drawing script: `given` when not empty, else $FUZZYQ_PLOT_SCRIPT, else the first that exists
 // of share/fuzzyq/plot.py beside the running program (../share/fuzzyq from its directory), the
