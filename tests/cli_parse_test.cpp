@@ -26,3 +26,16 @@ TEST_CASE("sizes parse with binary suffixes; nothing below one byte", "[cli]") {
     CHECK_THROWS_WITH(parse_bytes(bad, "--max-memory"), Catch::Contains("is not a size"));
   }
 }
+
+TEST_CASE("a value the library refused is named by the flag that gave it", "[cli]") {
+  using fuzzyq::cli::throw_for_flag;
+  using fuzzyq::cli::UsageError;
+  const fuzzyq::cli::OptionFlags flags = {{"gamma", "--gamma"}, {"max_iter", "--max-iter"}};
+  CHECK_THROWS_WITH(throw_for_flag(std::invalid_argument("gamma = 1.5 is outside [0, 1)"), flags),
+                    "--gamma: gamma = 1.5 is outside [0, 1)");
+  CHECK_THROWS_WITH(throw_for_flag(std::invalid_argument("max_iter: 0 is below 1"), flags),
+                    "--max-iter: max_iter: 0 is below 1");
+  // Another option's message, or a name that only begins like one, passes as it is.
+  CHECK_THROWS_WITH(throw_for_flag(std::invalid_argument("gammas = 2"), flags), "gammas = 2");
+  CHECK_THROWS_AS(throw_for_flag(std::invalid_argument("delta = 0"), flags), UsageError);
+}

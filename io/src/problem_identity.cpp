@@ -3,8 +3,12 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <system_error>
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
@@ -107,7 +111,24 @@ void check_identity(const nlohmann::json& doc, const Problem& problem, const std
 
 nlohmann::json read_json_file(const std::string& file) {
   std::ifstream in(file);
-  if (!in) throw IoError(fmt::format("cannot open '{}'", file));
+  if (!in) {
+    const int error = errno;
+    // Say which part is missing: a directory that is not there is a typo, one without the file
+    // is not a command's output.
+    const std::filesystem::path path(file), dir = path.parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+      throw IoError(
+          fmt::format("cannot open '{}': there is no directory '{}'", file, dir.string()));
+    }
+    if (!std::filesystem::exists(path, ec)) {
+      throw IoError(
+          fmt::format("cannot open '{}': '{}' holds no {} (is it a directory a fuzzyq "
+                      "command wrote?)",
+                      file, dir.string(), path.filename().string()));
+    }
+    throw IoError(fmt::format("cannot open '{}': {}", file, std::strerror(error)));
+  }
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {

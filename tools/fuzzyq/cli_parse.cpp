@@ -187,6 +187,16 @@ CLI::Validator non_empty(const std::string& flag) {
       "", "non-empty");
 }
 
+void throw_for_flag(const std::invalid_argument& refused, const OptionFlags& flags) {
+  const std::string_view what = refused.what();
+  const std::size_t end = what.find_first_of(" :");
+  const std::string_view name = what.substr(0, end);
+  for (const auto& [option, flag] : flags) {
+    if (name == option) throw UsageError(fmt::format("{}: {}", flag, what));
+  }
+  throw UsageError(std::string(what));
+}
+
 void rethrow_in(const std::string& context) {
   const auto text = [&](const std::exception& e) {
     return context.empty() ? std::string(e.what()) : fmt::format("{}: {}", context, e.what());

@@ -41,6 +41,13 @@ enum ExitStatus : int {
 // status; a plain std::invalid_argument (a value the library refused) becomes a UsageError.
 [[noreturn]] void rethrow_in(const std::string& context);
 
+// A value the library refused (std::invalid_argument whose message starts with the option's name,
+// "gamma = 1.5 is outside [0, 1)"), as a UsageError that also names the flag that gave it:
+// "--gamma: gamma = 1.5 is outside [0, 1)". `flags` maps the library's option names to the
+// command's flags; a message about an option not among them is passed on as it is.
+using OptionFlags = std::vector<std::pair<std::string, std::string>>;
+[[noreturn]] void throw_for_flag(const std::invalid_argument& refused, const OptionFlags& flags);
+
 // "1,-2.5,0,0" -> {1, -2.5, 0, 0}; with expected > 0 the count must match. Errors name the flag,
 // the text and the offending component.
 [[nodiscard]] std::vector<double> parse_numbers(const std::string& text, const std::string& flag,

@@ -79,7 +79,7 @@ void run_plot(const PlotArgs& args) {
   try {
     bytes = figure_data_bytes(p, fo);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    throw_for_flag(e, {{"samples", "--samples"}, {"seconds", "--seconds"}});
   }
   check_memory(bytes, fmt::format("{0} x {0} policy samples and the trajectories", fo.samples),
                args.max_memory);

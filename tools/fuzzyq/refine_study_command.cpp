@@ -96,7 +96,13 @@ void run_refine(const RefineArgs& args) {
     s = study_refinement(def.problem, options, o,
                          [](const std::string& what) { spdlog::info("{}", what); });
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    throw_for_flag(e, {{"target", "--target"},
+                       {"start", "--start"},
+                       {"mark", "--mark"},
+                       {"max_rounds", "--max-rounds"},
+                       {"max_states", "--max-states"},
+                       {"reference", "--reference"},
+                       {"eval_points", "--eval-points"}});
   }
 
   nlohmann::json rounds = nlohmann::json::array(), uniform = nlohmann::json::array();

@@ -199,13 +199,28 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
   o.threads = args.threads;
   if (args.bound) o.bound = *args.bound;
   if (args.max_sweep_terms) o.max_sweep_terms = *args.max_sweep_terms;
+  const auto parsed = [](const char* flag, const auto& parse) {
+    try {
+      return parse();
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("{}: {}", flag, e.what()));
+    }
+  };
+  if (args.serial_order)
+    o.serial_order =
+        parsed("--serial-order", [&] { return parse_serial_order(*args.serial_order); });
+  o.sweep_order = parsed("--sweep-order", [&] { return parse_sweep_order(args.sweep_order); });
+  o.plan = parsed("--plan", [&] { return parse_plan_mode(args.plan); });
   try {
-    if (args.serial_order) o.serial_order = parse_serial_order(*args.serial_order);
-    o.sweep_order = parse_sweep_order(args.sweep_order);
-    o.plan = parse_plan_mode(args.plan);
     validate(o);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    // The problem file's values were checked where it was read: a refusal here is a flag's.
+    throw_for_flag(e, {{"gamma", "--gamma"},
+                       {"delta", "--delta"},
+                       {"max_iter", "--max-iter"},
+                       {"threads", "--threads"},
+                       {"bound", "--bound"},
+                       {"max_sweep_terms", "--max-sweep-terms"}});
   }
   return o;
 }

@@ -98,7 +98,8 @@ void run_consistency(const ConsistencyArgs& args) {
     s = study_consistency(def.problem, options, o,
                           [](const std::string& what) { spdlog::info("{}", what); });
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    throw_for_flag(
+        e, {{"grids", "--grids"}, {"reference", "--reference"}, {"eval_points", "--eval-points"}});
   }
 
   nlohmann::json grids = nlohmann::json::array(), actions = nlohmann::json::array();
