@@ -74,12 +74,11 @@ enum class ObserverAction { proceed, stop };
 using IterationObserver = std::function<ObserverAction(const IterationReport&)>;
 
 // Asked from outside a solve whether it should stop (a signal, Ctrl-C): must be cheap and
-// thread-safe, an atomic flag's load. It is asked before every sweep and, while a Jacobi or block
-// Gauss-Seidel sweep runs, every 10 ms: such a sweep is then abandoned within a row block's time
-// (its theta is double-buffered, so the iterate stays the last whole sweep's) and the solve
-// returns with StopReason::stopped_by_observer. A serial sweep updates theta in place and is
-// finished first (a half-swept theta is no iterate a resume could continue bitwise);
-// max_sweep_terms bounds how long that takes.
+// thread-safe, an atomic flag's load. It is asked before every sweep and during one: every 10 ms
+// while a Jacobi or block Gauss-Seidel sweep runs (theta is double-buffered, and the half-written
+// copy is dropped), and between slices of about 20 ms of a serial sweep that may take 0.1 s or
+// more (which then keeps a copy of its start to put back). Either way the iterate stays the last
+// whole sweep's, and the solve returns with StopReason::stopped_by_observer.
 using StopRequest = std::function<bool()>;
 
 struct SolveResult {
