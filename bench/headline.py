@@ -9,8 +9,9 @@ machine with the shipped command line, the CPU named:
 - one Jacobi sweep of the 41 x 41 x 21 x 21 grid on 2 threads in each sweep order, timed by the
   planner (--plan measure) on the solve's own sweeps, and the SciPy sweep on the same table
   (bench/scipy_baseline.py);
-- the 41 grid solved to the certified bound 0.49 (parallel-self, and parallel from a 21 x 21 x
-  11 x 11 warm start, its coarse solve counted);
+- the 41 grid solved to the certified bound 0.49 (parallel-self, and the parallel variant under
+  the span certificate, each cold and from a 21 x 21 x 11 x 11 warm start, its coarse solve
+  counted);
 - the compile's rows per second at that size;
 - the floors of the same run: the FMA rate and the row skeleton (bench/limits_bench.cpp).
 
@@ -97,6 +98,18 @@ def main():
         warm = d["warm_start"]["parallel-self"]["seconds"]
         r["certified_self_warm"] = {"seconds": v["seconds"]["solve"] + warm,
                                     "iterations": v["iterations"]}
+        # The same under the span certificate (the parallel variant: docs/PERFORMANCE.md).
+        span = ["--variant", "parallel", "--threads", "2", "--bound", "0.49",
+                "--certificate", "span"]
+        d = solve(fuzzyq, work, "--problem", "navigation-uniform", "--grid", "41,41,21,21", *span)
+        v = d["variants"]["parallel"]
+        r["certified_span"] = {"seconds": v["seconds"]["solve"], "iterations": v["iterations"]}
+        d = solve(fuzzyq, work, "--problem", "navigation-uniform", "--grid", "41,41,21,21", *span,
+                  "--warm-grid", "21,21,11,11")
+        v = d["variants"]["parallel"]
+        warm = d["warm_start"]["parallel"]["seconds"]
+        r["certified_span_warm"] = {"seconds": v["seconds"]["solve"] + warm,
+                                    "iterations": v["iterations"]}
 
     out = subprocess.run([limits, "--benchmark_format=json",
                           "--benchmark_filter=BM_peak_fma/2|BM_row_floor/threads:2/corners:16/"
@@ -128,6 +141,11 @@ def main():
     print(f"| the same from a 21 x 21 x 11 x 11 warm start (its compile and solve counted) | "
           f"{r['certified_self_warm']['seconds']:.2f} s "
           f"({r['certified_self_warm']['iterations']} sweeps) |")
+    print(f"| the 41 grid to the certified bound 0.49, parallel, `--certificate span` | "
+          f"{r['certified_span']['seconds']:.2f} s ({r['certified_span']['iterations']} sweeps) |")
+    print(f"| the same from a 21 x 21 x 11 x 11 warm start (its compile and solve counted) | "
+          f"{r['certified_span_warm']['seconds']:.2f} s "
+          f"({r['certified_span_warm']['iterations']} sweeps) |")
     print(f"| compile at 41 x 41 x 21 x 21 (the navigation model, dopri5) | "
           f"{r['compile_rows_per_s'] / 1e6:.2f} M rows/s |")
     print(f"| floor: the FMA rate, 144 multiply-adds per row, 2 threads | "

@@ -23,6 +23,7 @@ add_executable(fuzzyq_tests
   refinement_test.cpp
   plan_wisdom_test.cpp
   solver_test.cpp
+  span_certificate_test.cpp
   row_bodies_test.cpp
   stencil_kernels_test.cpp
   sweep_loop_test.cpp

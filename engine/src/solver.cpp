@@ -3,10 +3,13 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
@@ -108,6 +111,33 @@ std::string variants_text(const std::vector<Variant>& variants) {
   return out;
 }
 
+namespace detail {
+namespace {
+
+// The smallest and largest now[i] - before[i], in parallel (an exact reduction: any thread count
+// gives the same pair).
+std::pair<double, double> change_range(std::span<const double> now,
+                                       std::span<const double> before) {
+  using Range = std::pair<double, double>;
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, now.size(), 1 << 14),
+      Range{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()},
+      [&](const tbb::blocked_range<std::size_t>& r, Range acc) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const double d = now[i] - before[i];
+          acc.first = std::min(acc.first, d);
+          acc.second = std::max(acc.second, d);
+        }
+        return acc;
+      },
+      [](const Range& a, const Range& b) {
+        return Range{std::min(a.first, b.first), std::max(a.second, b.second)};
+      });
+}
+
+}  // namespace
+}  // namespace detail
+
 namespace {
 
 // Index order of a grid with the first dimension fastest, as C indices (last dimension fastest).
@@ -196,6 +226,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   const std::size_t m = table.actions();
   constexpr bool kStencil = std::is_same_v<Table, StencilTable>;
   const bool jacobi = !serial && !block;
+  if (options.certificate == Certificate::span && variant != Variant::parallel) {
+    throw std::invalid_argument(fmt::format(
+        "certificate = span holds for the parallel variant only (Jacobi with the paper's rule, "
+        "which commutes with adding a constant), not for {}: use certificate = contraction",
+        to_string(variant)));
+  }
   // The Gauss-Seidel variants keep their row order whatever is asked (their counts depend on it).
   if ((options.sweep_order == SweepOrder::cells || options.sweep_order == SweepOrder::split9) &&
       jacobi && !kStencil) {
@@ -405,6 +441,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   };
 
   SweepLoop loop;
+  if (options.certificate == Certificate::span) {
+    loop.terminal_rows = std::any_of(view.terminal.begin(), view.terminal.end(),
+                                     [](std::uint8_t t) { return t != 0; });
+    // After a sweep, spare holds the iterate before it, in theta's layout.
+    loop.change_range = [&] { return detail::change_range(theta.span(), spare.span()); };
+  }
   loop.sweep = sweep;
   loop.stop_requested = stop;
   loop.theta = current_theta;
@@ -479,6 +521,10 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
                                                          : SweepOrder::rows;
   result.theta.resize(table.rows());
   kernels::from_theta_layout(layout, m, theta.span(), result.theta);
+  // The span certificate's midpoint, unless theta is a finished span solve's start as it was.
+  if (result.iterations > start.iterations && result.span.shift != 0.0) {
+    for (double& x : result.theta) x += result.span.shift;
+  }
   check_finite_theta(result, result.theta);
   result.seconds = std::chrono::duration<double>(Clock::now() - began).count();
   return result;
@@ -486,7 +532,11 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
 
 }  // namespace
 
-SolveStart continue_from(const SolveResult& r) { return {r.theta, r.iterations, r.deltas}; }
+SolveStart continue_from(const SolveResult& r) {
+  SolveStart start{r.theta, r.iterations, r.deltas};
+  if (r.options.certificate == Certificate::span && r.converged()) start.span = r.span;
+  return start;
+}
 
 SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptions& options,
                   const IterationObserver& observer, const SolveStart& start,

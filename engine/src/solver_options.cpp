@@ -2,6 +2,7 @@
 #include "fuzzyq/solver_options.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -62,6 +63,26 @@ PlanMode parse_plan_mode(std::string_view text) {
       fmt::format("unknown plan mode '{}' (known: auto, estimate, measure)", text));
 }
 
+std::string_view to_string(Certificate certificate) noexcept {
+  return certificate == Certificate::span ? "span" : "contraction";
+}
+
+Certificate parse_certificate(std::string_view text) {
+  if (text == "contraction") return Certificate::contraction;
+  if (text == "span") return Certificate::span;
+  throw std::invalid_argument(
+      fmt::format("unknown certificate '{}' (known: contraction, span)", text));
+}
+
+SpanInterval span_interval(double gamma, double low, double high, bool terminal_rows) noexcept {
+  if (terminal_rows) {
+    low = std::min(low, 0.0);
+    high = std::max(high, 0.0);
+  }
+  const double f = gamma / (1.0 - gamma);
+  return {f * (low + high) / 2.0, f * (high - low) / 2.0};
+}
+
 void validate(const SolverOptions& o) {
   if (!(o.gamma >= 0.0 && o.gamma < 1.0)) {  // also refuses NaN
     throw std::invalid_argument(fmt::format("gamma = {} is outside [0, 1)", o.gamma));
@@ -78,6 +99,10 @@ void validate(const SolverOptions& o) {
   if (!(o.bound >= 0.0) || !std::isfinite(o.bound)) {
     throw std::invalid_argument(
         fmt::format("bound = {} must be a finite number >= 0 (0: stop on delta)", o.bound));
+  }
+  if (o.certificate == Certificate::span && !(o.bound > 0.0)) {
+    throw std::invalid_argument(
+        "certificate = span certifies a bound: give bound > 0 (it has no delta to stop on)");
   }
   if (!(o.max_sweep_terms >= 0.0) || !std::isfinite(o.max_sweep_terms)) {
     throw std::invalid_argument(fmt::format(

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 #include "fuzzyq/errors.hpp"
 
@@ -39,7 +40,24 @@ void run_sweep_loop(SolveResult& result, const StartView& start, const Iteration
   const double target_delta = stop_delta(options);
   result.iterations = start.iterations;
   result.deltas.assign(start.deltas.begin(), start.deltas.end());
-  if (!start.deltas.empty() && meets_stop_rule(options, start.deltas.back())) {
+  const bool span = options.certificate == Certificate::span;
+  if (span && !loop.change_range) {
+    throw std::invalid_argument(fmt::format(
+        "certificate = span needs the sweep's signed change range, which the {} variant's solver "
+        "does not give",
+        to_string(result.variant)));
+  }
+  result.terminal_rows = loop.terminal_rows;
+  if (!span && !start.deltas.empty() && meets_stop_rule(options, start.deltas.back())) {
+    result.stop_reason = StopReason::converged;
+    return;
+  }
+  // A finished span solve's start: its theta already holds the shift its range certified.
+  if (span && start.span &&
+      span_interval(options.gamma, start.span->change_low, start.span->change_high,
+                    loop.terminal_rows)
+              .half_width <= options.bound) {
+    result.span = *start.span;
     result.stop_reason = StopReason::converged;
     return;
   }
@@ -67,7 +85,16 @@ void run_sweep_loop(SolveResult& result, const StartView& start, const Iteration
           to_string(result.variant), result.iterations, change));
     }
     result.deltas.push_back(change);
-    const bool converged = meets_stop_rule(options, change);
+    bool converged = false;
+    if (span) {
+      std::tie(result.span.change_low, result.span.change_high) = loop.change_range();
+      const SpanInterval interval = span_interval(options.gamma, result.span.change_low,
+                                                  result.span.change_high, loop.terminal_rows);
+      converged = interval.half_width <= options.bound;
+      result.span.shift = converged ? interval.shift : 0.0;
+    } else {
+      converged = meets_stop_rule(options, change);
+    }
     if (loop.after_sweep) loop.after_sweep(swept, change, took, converged);
     if (observer) {
       const double seconds = std::chrono::duration<double>(Clock::now() - began).count();

@@ -18,11 +18,15 @@ namespace {
 
 // The options that decide the iterates, by name.
 nlohmann::json deciding_options(const SolverOptions& o) {
-  return {{"gamma", o.gamma},
-          {"delta", o.delta},
-          {"bound", o.bound},
-          {"serial_order", std::string(to_string(o.serial_order))},
-          {"sweep_order", std::string(to_string(o.sweep_order))}};
+  nlohmann::json d = {{"gamma", o.gamma},
+                      {"delta", o.delta},
+                      {"bound", o.bound},
+                      {"serial_order", std::string(to_string(o.serial_order))},
+                      {"sweep_order", std::string(to_string(o.sweep_order))}};
+  // Only when it is not the default, so that checkpoints written before it existed still match.
+  if (o.certificate != Certificate::contraction)
+    d["certificate"] = std::string(to_string(o.certificate));
+  return d;
 }
 
 std::uint64_t fnv1a(const std::string& text) {
@@ -56,6 +60,12 @@ void write_checkpoint_record(const std::filesystem::path& tmp, const Problem& pr
                                                           {"threads", r.threads},
                                                           {"theta_file", r.theta_file},
                                                           {"theta_fnv1a", r.theta_fnv1a}};
+    if (r.span) {
+      doc["variants"][std::string(to_string(r.variant))]["span"] = {
+          {"change_low", r.span->change_low},
+          {"change_high", r.span->change_high},
+          {"shift", r.span->shift}};
+    }
   }
   // The checksum of everything recorded: a delta or an iteration count edited by hand would make
   // a resume stop early and report it converged.
@@ -72,6 +82,7 @@ void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
         std::vector<CheckpointRecord> records;
         for (const CheckpointEntry& e : entries) {
           CheckpointRecord r{e.variant, e.threads, e.start.iterations, e.start.deltas, {}, {}};
+          r.span = e.start.span;
           r.theta_fnv1a = detail::theta_hash(e.start.theta);
           if (!e.start.theta.empty()) {
             r.theta_file = fmt::format("theta-{}.npy", to_string(e.variant));
@@ -106,6 +117,12 @@ std::vector<CheckpointRecord> read_checkpoint_record(const std::filesystem::path
                               doc.at("options").at(name).dump(), value.dump()));
       }
     }
+    // Recorded only when not the default (deciding_options), so compared here on its own.
+    const std::string certificate = doc.at("options").value("certificate", "contraction");
+    if (certificate != to_string(options.certificate)) {
+      throw bad(fmt::format("it was solved with certificate = \"{}\", this solve asks \"{}\"",
+                            certificate, to_string(options.certificate)));
+    }
     if (doc.at("hash") != fmt::format("{:016x}", checkpoint_hash(problem, options))) {
       throw bad("its hash differs from this problem's and options' (damaged?)");
     }
@@ -123,6 +140,15 @@ std::vector<CheckpointRecord> read_checkpoint_record(const std::filesystem::path
       r.deltas = v.at("deltas").get<std::vector<double>>();
       r.theta_file = v.at("theta_file").get<std::string>();
       r.theta_fnv1a = v.at("theta_fnv1a").get<std::string>();
+      if (const auto span = v.find("span"); span != v.end()) {
+        r.span = SpanRecord{span->at("change_low").get<double>(),
+                            span->at("change_high").get<double>(), span->at("shift").get<double>()};
+        if (!std::isfinite(r.span->change_low) || !std::isfinite(r.span->change_high) ||
+            !std::isfinite(r.span->shift) || r.span->change_low > r.span->change_high) {
+          throw bad(fmt::format("{}: span record [{}, {}] shift {} is not a sweep's change range",
+                                name, r.span->change_low, r.span->change_high, r.span->shift));
+        }
+      }
       if (r.iterations < 0 || r.deltas.size() != static_cast<std::size_t>(r.iterations)) {
         throw bad(fmt::format("{}: {} deltas for {} sweeps", name, r.deltas.size(), r.iterations));
       }
@@ -155,7 +181,7 @@ std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
   const std::string file = (dir / "checkpoint.json").string();
   std::vector<CheckpointEntry> entries;
   for (CheckpointRecord& r : read_checkpoint_record(dir, problem, options)) {
-    CheckpointEntry e{r.variant, r.threads, {{}, r.iterations, std::move(r.deltas)}};
+    CheckpointEntry e{r.variant, r.threads, {{}, r.iterations, std::move(r.deltas), r.span}};
     if (!r.theta_file.empty()) {
       const std::filesystem::path theta = dir / r.theta_file;
       NpyMatrix m;

@@ -23,7 +23,8 @@ nlohmann::json options_json(const SolverOptions& o) {
           {"serial_order", std::string(to_string(o.serial_order))},
           {"sweep_order", std::string(to_string(o.sweep_order))},
           {"plan", std::string(to_string(o.plan))},
-          {"bound", o.bound}};
+          {"bound", o.bound},
+          {"certificate", std::string(to_string(o.certificate))}};
 }
 
 nlohmann::json plan_json(const SweepPlan& p) {
@@ -60,6 +61,11 @@ nlohmann::json result_json(const SolveResult& r) {
       {"threads", r.threads},
       {"blocks", r.blocks},
       {"plan", plan_json(r.plan)},
+      {"span",
+       {{"change_low", r.span.change_low},
+        {"change_high", r.span.change_high},
+        {"shift", r.span.shift},
+        {"terminal_rows", r.terminal_rows}}},
   };
 }
 
@@ -84,7 +90,14 @@ SolveResult result_from_json(const nlohmann::json& v, Variant variant, const Pro
   // Solutions written before the cell order existed were swept in row order.
   r.options.sweep_order = parse_sweep_order(o.value("sweep_order", std::string("rows")));
   r.options.plan = parse_plan_mode(o.value("plan", std::string("auto")));
+  r.options.certificate = parse_certificate(o.value("certificate", std::string("contraction")));
   validate(r.options);
+  if (const auto span = v.find("span"); span != v.end()) {
+    r.span.change_low = span->at("change_low").get<double>();
+    r.span.change_high = span->at("change_high").get<double>();
+    r.span.shift = span->at("shift").get<double>();
+    r.terminal_rows = span->at("terminal_rows").get<bool>();
+  }
   r.iterations = v.at("iterations").get<int>();
   r.deltas = v.at("deltas").get<std::vector<double>>();
   if (r.deltas.size() != static_cast<std::size_t>(r.iterations)) {

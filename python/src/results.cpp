@@ -113,7 +113,9 @@ void bind_results(py::module_& m) {
                              [](const ResultHandle& h) { return h.result.final_delta(); })
       .def_property_readonly(
           "error_bound", [](const ResultHandle& h) { return h.result.error_bound(); },
-          "the a-posteriori bound gamma delta / (1 - gamma) on ||theta - theta*||_inf")
+          "the a-posteriori bound on ||theta - theta*||_inf: gamma delta / (1 - gamma), or the "
+          "span "
+          "bound once a certificate='span' solve converged")
       .def_property_readonly(
           "seconds", [](const ResultHandle& h) { return h.result.seconds; },
           "wall time of the sweeps")
@@ -138,7 +140,8 @@ void bind_results(py::module_& m) {
             return py::dict("gamma"_a = o.gamma, "delta"_a = o.delta, "max_iter"_a = o.max_iter,
                             "bound"_a = o.bound, "threads"_a = o.threads,
                             "serial_order"_a = std::string(to_string(o.serial_order)),
-                            "sweep_order"_a = std::string(to_string(o.sweep_order)));
+                            "sweep_order"_a = std::string(to_string(o.sweep_order)),
+                            "certificate"_a = std::string(to_string(o.certificate)));
           })
       .def_property_readonly(
           "theta",

@@ -44,7 +44,7 @@ struct SolveArgs {
   std::optional<int> max_iter;
   int threads = 0;
   std::optional<std::string> serial_order, layout;
-  std::string sweep_order = "auto", plan = "auto";
+  std::string sweep_order = "auto", plan = "auto", certificate = "contraction";
   std::optional<py::function> progress;
   std::optional<py::object> theta0;  // solve's only: any array-like
   std::optional<std::filesystem::path> checkpoint, resume, wisdom;
@@ -57,7 +57,7 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
   std::vector<std::string> known = {"gamma",   "delta",        "max_iter",    "bound",
                                     "threads", "serial_order", "sweep_order", "plan",
                                     "layout",  "progress",     "checkpoint",  "checkpoint_every",
-                                    "resume",  "wisdom"};
+                                    "resume",  "wisdom",       "certificate"};
   if (with_theta0) known.emplace_back("theta0");
   for (const auto& [key, value] : kwargs) {
     const auto name = py::cast<std::string>(key);
@@ -76,6 +76,7 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
     if (name == "layout") a.layout = py::cast<std::string>(value);
     if (name == "sweep_order") a.sweep_order = py::cast<std::string>(value);
     if (name == "plan") a.plan = py::cast<std::string>(value);
+    if (name == "certificate") a.certificate = py::cast<std::string>(value);
     if (name == "progress") a.progress = py::cast<py::function>(value);
     if (name == "theta0") a.theta0 = py::reinterpret_borrow<py::object>(value);
     if (name == "checkpoint") a.checkpoint = py::cast<std::filesystem::path>(value);
@@ -100,6 +101,7 @@ SolverOptions options_of(const ProblemDefinition& d, const SolveArgs& a) {
   if (a.serial_order) o.serial_order = parse_serial_order(*a.serial_order);
   o.sweep_order = parse_sweep_order(a.sweep_order);
   o.plan = parse_plan_mode(a.plan);
+  o.certificate = parse_certificate(a.certificate);
   validate(o);
   return o;
 }
@@ -246,7 +248,9 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
 
 const char* const kOptionsDoc =
     "gamma, delta, max_iter, bound: the stop rule (default: the problem's; bound > 0 stops on the "
-    "certified error gamma delta / (1 - gamma) instead of on delta); threads (0: all cores); "
+    "certified error gamma delta / (1 - gamma) instead of on delta); certificate ('contraction', "
+    "or 'span': McQueen-Porteus's bound, the parallel variant only, theta returned shifted to "
+    "the interval's midpoint; far fewer sweeps when gamma is near 1); threads (0: all cores); "
     "serial_order ('c' or 'matlab'); sweep_order ('auto', 'rows', 'split9', 'cells'); plan "
     "('auto', 'estimate', 'measure'); layout ('stencil', 'csr', 'csr-float'; default: the "
     "problem's best); progress: called after every sweep with a dict (variant, iteration, delta, "

@@ -382,6 +382,33 @@ assert w["grid"] == "7,7,3,3" and w["iterations"] > 0, w
 w2 = json.load(open("warm2/results.json"))["warm_start"]["serial"]
 assert w2["solution"] == "warm" and w2["variant"] == "parallel-self", w2
 PY
+    # The span certificate: 201 sweeps instead of 343, recorded with its range and shift, theta the
+    # interval's midpoint; a resume of its finished checkpoint is the same solve, bit for bit.
+    "$fuzzyq" --quiet solve --variant parallel --bound 0.49 --certificate span --checkpoint ck-span \
+      --out span | tee span.txt
+    grep -Eq '^iterations +201$' span.txt || fail "the span certificate's count changed"
+    "$fuzzyq" --quiet solve --variant parallel --bound 0.49 --certificate span --resume ck-span \
+      --out span-resumed >/dev/null
+    cmp span/theta-parallel.npy span-resumed/theta-parallel.npy || fail "a resumed span solve differs"
+    "$python" - <<'PY'
+import json, numpy as np
+v = json.load(open("span/results.json"))["variants"]["parallel"]
+assert v["options"]["certificate"] == "span" and v["bound"] <= 0.49, v["bound"]
+s = v["span"]
+f = 0.98 / 0.02
+assert s["change_low"] <= s["change_high"] and not s["terminal_rows"], s
+assert abs(v["bound"] - f * (s["change_high"] - s["change_low"]) / 2) < 1e-12, (v["bound"], s)
+assert abs(s["shift"] - f * (s["change_high"] + s["change_low"]) / 2) < 1e-12, s
+# Within its bound of the fixed point the other variants reach.
+a, b = np.load("span/theta-parallel.npy"), np.load("all/theta-serial-self.npy")
+assert abs(a - b).max() <= v["bound"] + json.load(open("all/results.json"))["variants"]["serial-self"]["bound"]
+PY
+    expect_status 2 "--certificate span holds for the parallel variant only .* asks for serial" \
+      solve --variant both --bound 0.49 --certificate span --out out
+    expect_status 2 "--certificate: certificate = span certifies a bound: give bound > 0" \
+      solve --variant parallel --certificate span --out out
+    expect_status 3 "it was solved with certificate = \"span\", this solve asks \"contraction\"" \
+      solve --variant parallel --bound 0.49 --resume ck-span --out out
     expect_error "--variant 'parallel,fast': 'fast' is not one of" solve --variant parallel,fast --out out
     expect_error "bound = -1 must be a finite number" solve --bound -1 --out out
     expect_error "--warm-start 'warm' is a solution of model 'navigation-uniform', not of this problem's 'car-on-hill'" \

@@ -107,6 +107,11 @@ assert v['blocks'] == $k, v['blocks']" || fail "K=$k: the block count is not rec
     [ "$status" -eq 2 ] || fail "exit $status, not 2, for --save-table"
     grep -q "is not available under mpirun" err.txt || fail "$(cat err.txt)"
     status=0
+    mpi 2 solve --variant parallel --bound 0.49 --certificate span --threads 1 --out out \
+      >/dev/null 2>err.txt || status=$?
+    [ "$status" -eq 2 ] || fail "exit $status, not 2, for --certificate span"
+    grep -q -- "--certificate span is not available under mpirun" err.txt || fail "$(cat err.txt)"
+    status=0
     mpi 2 solve --warm-grid 99,99,3,3 --threads 1 --out out >/dev/null 2>err.txt || status=$?
     [ "$status" -eq 2 ] || fail "exit $status, not 2, for a finer --warm-grid"
     [ "$(grep -c 'fuzzyq: error:' err.txt)" -eq 1 ] || fail "not exactly one error line"

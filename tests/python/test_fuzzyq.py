@@ -98,6 +98,18 @@ class Options(unittest.TestCase):
         cells = fuzzyq.solve(p, "parallel", sweep_order="cells")
         self.assertEqual((rows.plan["body"], cells.plan["body"]), ("rows", "cells"))
         self.assertTrue(np.array_equal(rows.theta, cells.theta))
+        # The span certificate: fewer sweeps to the same bound, and theta* within it.
+        span = fuzzyq.solve(p, "parallel", bound=0.49, certificate="span")
+        contraction = fuzzyq.solve(p, "parallel", bound=0.49)
+        star = fuzzyq.solve(p, "parallel", delta=1e-9, max_iter=100000)
+        self.assertEqual(span.options["certificate"], "span")
+        self.assertLess(span.iterations, contraction.iterations)
+        self.assertLessEqual(span.error_bound, 0.49)
+        self.assertLessEqual(np.abs(span.theta - star.theta).max(), span.error_bound)
+        with self.assertRaisesRegex(ValueError, "parallel variant only"):
+            fuzzyq.solve(p, "serial", bound=0.49, certificate="span")
+        with self.assertRaisesRegex(ValueError, "unknown certificate 'tight'"):
+            fuzzyq.solve(p, "parallel", bound=0.49, certificate="tight")
         csr = fuzzyq.solve(p, "parallel", layout="csr", max_iter=5)
         self.assertEqual((csr.iterations, csr.stop_reason), (5, "max_iterations"))
 

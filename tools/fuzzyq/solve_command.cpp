@@ -54,6 +54,7 @@ struct SolveArgs {
   std::optional<double> delta;
   std::optional<int> max_iter;
   std::optional<double> bound;
+  std::string certificate = "contraction";
   int threads = 0;
   std::optional<std::string> serial_order;
   std::string sweep_order = "auto";
@@ -193,12 +194,6 @@ void print_table(const std::vector<SolveResult>& results, const std::vector<Warm
 // The problem's solver settings with the command line's on top.
 SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def) {
   SolverOptions o = def.options;
-  if (args.gamma) o.gamma = *args.gamma;
-  if (args.delta) o.delta = *args.delta;
-  if (args.max_iter) o.max_iter = *args.max_iter;
-  o.threads = args.threads;
-  if (args.bound) o.bound = *args.bound;
-  if (args.max_sweep_terms) o.max_sweep_terms = *args.max_sweep_terms;
   const auto parsed = [](const char* flag, const auto& parse) {
     try {
       return parse();
@@ -206,6 +201,13 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
       throw UsageError(fmt::format("{}: {}", flag, e.what()));
     }
   };
+  if (args.gamma) o.gamma = *args.gamma;
+  if (args.delta) o.delta = *args.delta;
+  if (args.max_iter) o.max_iter = *args.max_iter;
+  o.threads = args.threads;
+  if (args.bound) o.bound = *args.bound;
+  o.certificate = parsed("--certificate", [&] { return parse_certificate(args.certificate); });
+  if (args.max_sweep_terms) o.max_sweep_terms = *args.max_sweep_terms;
   if (args.serial_order)
     o.serial_order =
         parsed("--serial-order", [&] { return parse_serial_order(*args.serial_order); });
@@ -220,6 +222,7 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
                        {"max_iter", "--max-iter"},
                        {"threads", "--threads"},
                        {"bound", "--bound"},
+                       {"certificate", "--certificate"},
                        {"max_sweep_terms", "--max-sweep-terms"}});
   }
   return o;
@@ -264,6 +267,7 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   refuse(args.mat, "--mat");
   refuse(def.options.sweep_order == SweepOrder::cells, "--sweep-order cells");
   refuse(def.options.sweep_order == SweepOrder::split9, "--sweep-order split9");
+  refuse(def.options.certificate == Certificate::span, "--certificate span");
   if (!args.warm_grid.empty() && !args.warm_start.empty())
     throw UsageError("give at most one of --warm-grid and --warm-start");
   const int rank = MpiSession::rank(), ranks = MpiSession::ranks();
@@ -366,6 +370,17 @@ void run_solve(const SolveArgs& given) {
   const auto thread_cap = raise_thread_cap(args.threads);
   def.options = solver_options(args, def);
   def.variants = variants;
+  if (def.options.certificate == Certificate::span) {
+    for (Variant v : variants) {
+      if (v != Variant::parallel) {
+        throw UsageError(fmt::format(
+            "--certificate span holds for the parallel variant only (the paper's Jacobi rule "
+            "commutes with adding a constant), and --variant asks for {}: use --variant parallel "
+            "or --certificate contraction",
+            to_string(v)));
+      }
+    }
+  }
   const Problem& problem = def.problem;
   const CompileOptions compile_opts = compile_options(args.problem, args.threads);
   // What rebuilds this problem later, from results.json alone (empty for a model no file can
@@ -461,7 +476,12 @@ void run_solve(const SolveArgs& given) {
   checkpoints.finish(results);
   if (!args.wisdom.empty()) write_plan_wisdom(args.wisdom);
   for (const SolveResult& r : results) {
-    if (!r.converged()) {
+    if (!r.converged() && def.options.bound > 0.0) {
+      spdlog::warn(
+          "{} stopped after {} iterations ({}) with its certified error {} above --bound {}",
+          to_string(r.variant), r.iterations, to_string(r.stop_reason), r.error_bound(),
+          def.options.bound);
+    } else if (!r.converged()) {
       spdlog::warn("{} stopped after {} iterations ({}) with delta {} > {}", to_string(r.variant),
                    r.iterations, to_string(r.stop_reason), r.final_delta(), def.options.delta);
     }
@@ -519,6 +539,12 @@ void add_solve_command(CLI::App& app) {
                   "Stop when the certified error gamma delta / (1 - gamma) on ||theta - "
                   "theta*||_inf is at most this, instead of on --delta (0: off; default: the "
                   "problem's)");
+  cmd->add_option("--certificate", args->certificate,
+                  "What certifies --bound: contraction (gamma delta / (1 - gamma), any variant) or "
+                  "span (McQueen-Porteus: the parallel variant; theta is returned shifted to the "
+                  "interval's midpoint; far fewer sweeps when gamma is near 1)")
+      ->check(CLI::IsMember({"contraction", "span"}))
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
       ->capture_default_str();
   cmd->add_option("--serial-order", args->serial_order,

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -81,6 +82,14 @@ using IterationObserver = std::function<ObserverAction(const IterationReport&)>;
 // whole sweep's, and the solve returns with StopReason::stopped_by_observer.
 using StopRequest = std::function<bool()>;
 
+// What a sweep's change theta_k - theta_k-1 ranged over, signed, and the constant the span
+// certificate added to theta_k (its interval's midpoint: Certificate::span).
+struct SpanRecord {
+  double change_low = 0.0;
+  double change_high = 0.0;
+  double shift = 0.0;
+};
+
 struct SolveResult {
   Variant variant;
   SolverOptions options;      // what it was solved with
@@ -94,12 +103,21 @@ struct SolveResult {
   int threads = 1;       // threads the sweeps ran on: at most oneTBB's process-wide cap
   int blocks = 0;        // block Gauss-Seidel's blocks (the threads asked for); 0 for the others
   SweepPlan plan;        // how the sweeps ran, and why (sweep_plan.hpp)
+  // Under Certificate::span: the last sweep's change range and the shift added to theta (0 until
+  // it met the bound); terminal_rows says whether the table had any (the interval is then
+  // one-sided).
+  SpanRecord span;
+  bool terminal_rows = false;
 
   [[nodiscard]] bool converged() const noexcept { return stop_reason == StopReason::converged; }
   [[nodiscard]] double final_delta() const noexcept { return deltas.empty() ? 0.0 : deltas.back(); }
-  // A posteriori bound on ||theta - theta*||_inf from the contraction property:
-  // gamma * delta / (1 - gamma) for the last delta.
+  // A posteriori bound on ||theta - theta*||_inf: from the contraction property, gamma * delta /
+  // (1 - gamma) for the last delta; under Certificate::span, the span interval's half-width once
+  // theta is its midpoint (converged), else the contraction bound, which holds for any theta_k.
   [[nodiscard]] double error_bound() const noexcept {
+    if (options.certificate == Certificate::span && converged())
+      return span_interval(options.gamma, span.change_low, span.change_high, terminal_rows)
+          .half_width;
     return options.gamma * final_delta() / (1.0 - options.gamma);
   }
 };
@@ -113,9 +131,14 @@ struct SolveStart {
   std::vector<double> theta;   // states x actions, row-major; empty: all zero
   int iterations = 0;          // sweeps already done
   std::vector<double> deltas;  // their deltas, one per sweep done
+  // A finished Certificate::span solve: its last sweep's change range, and the shift already
+  // added to theta. With it a resume of the finished solve returns it as it was, bitwise; without
+  // it a span solve sweeps once more before it can certify.
+  std::optional<SpanRecord> span = std::nullopt;
 };
 
-// The start that continues `r` (its theta, iterations and deltas).
+// The start that continues `r` (its theta, iterations and deltas, and its span record when it
+// converged under Certificate::span).
 [[nodiscard]] SolveStart continue_from(const SolveResult& r);
 
 // Fuzzy Q-iteration over a compiled model in any layout, from theta_0 = 0 (the paper's start) or

@@ -42,6 +42,32 @@ enum class PlanMode {
 // "auto", "rows", "split9" or "cells"; std::invalid_argument naming the text otherwise.
 [[nodiscard]] SweepOrder parse_sweep_order(std::string_view text);
 
+// What certifies the error of a solve stopped on `bound` (SolverOptions::bound > 0), from the
+// last sweep's change d = theta_k - theta_k-1:
+enum class Certificate {
+  // The contraction bound gamma ||d||_inf / (1 - gamma) on ||theta_k - theta*||_inf: any variant.
+  contraction,
+  // McQueen and Porteus's span bound: theta* lies in [theta_k + f min d, theta_k + f max d],
+  // f = gamma / (1 - gamma), so the midpoint theta_k + f (min d + max d) / 2, which the solve then
+  // returns (a constant shift: the same greedy policy), is within f (max d - min d) / 2. It needs
+  // a mapping that commutes with adding a constant: the parallel variant (Jacobi, the paper's
+  // rule). Rows whose next state is terminal take no shift, and there the interval is the
+  // one-sided [theta_k + f min(min d, 0), theta_k + f max(max d, 0)].
+  span,
+};
+[[nodiscard]] std::string_view to_string(Certificate certificate) noexcept;
+// "contraction" or "span"; std::invalid_argument naming the text otherwise.
+[[nodiscard]] Certificate parse_certificate(std::string_view text);
+
+// The span certificate's interval for a sweep whose changes lie in [low, high]: its midpoint's
+// offset from theta_k and its half-width, the certified error of the midpoint.
+struct SpanInterval {
+  double shift = 0.0;
+  double half_width = 0.0;
+};
+[[nodiscard]] SpanInterval span_interval(double gamma, double low, double high,
+                                         bool terminal_rows) noexcept;
+
 // The most threads any call takes: oneTBB fails inside its allocator for arenas of tens of
 // thousands of threads (65,537 crashed), and no process of this library has more cores than this.
 inline constexpr int kMaxThreads = 1024;
@@ -57,6 +83,7 @@ struct SolverOptions {
   // > 0: stop instead when the certified error, the a-posteriori bound gamma delta / (1 - gamma)
   // on ||theta - theta*||_inf, is at most this (delta is then not used). 0: off.
   double bound = 0.0;
+  Certificate certificate = Certificate::contraction;
   // A solve's result records the order it used (rows, split9 or cells), never automatic, so that
   // passing its options again replays its plan.
   SweepOrder sweep_order = SweepOrder::automatic;

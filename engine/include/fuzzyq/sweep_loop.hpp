@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "fuzzyq/solver.hpp"
@@ -35,6 +36,10 @@ struct SweepLoop {
   // agrees across ranks (a collective call, made after every sweep on every rank when there is an
   // observer, so the observer must be given on every rank or on none); empty: this process's wish.
   std::function<bool(bool)> agree_stop;
+  // Required for Certificate::span: the last sweep's smallest and largest theta_k - theta_k-1
+  // (signed), and whether the table has terminal rows (the interval is then one-sided).
+  std::function<std::pair<double, double>()> change_range;
+  bool terminal_rows = false;
 };
 
 // Where a solve starts, without copying theta: a SolveStart's fields, or a bare theta_0.
@@ -42,9 +47,11 @@ struct StartView {
   std::span<const double> theta;   // empty: theta_0 = 0
   int iterations = 0;              // sweeps already done
   std::span<const double> deltas;  // their deltas
+  std::optional<SpanRecord> span;  // a finished span solve's (SolveStart::span)
   StartView() = default;
   StartView(std::span<const double> theta0) : theta(theta0) {}  // NOLINT: a theta_0 is a start
-  StartView(const SolveStart& s) : theta(s.theta), iterations(s.iterations), deltas(s.deltas) {}
+  StartView(const SolveStart& s)
+      : theta(s.theta), iterations(s.iterations), deltas(s.deltas), span(s.span) {}
 };
 
 // Checks where a solve starts over `rows` theta entries (a distributed solver: the rank's own
@@ -53,9 +60,13 @@ struct StartView {
 void check_start(const StartView& start, std::size_t rows);
 
 // Runs the sweeps of `result` (its variant and options set) from `start` until the stop rule,
-// options.max_iter or an observer's stop; sets its iterations, deltas and stop_reason. A start
-// whose deltas already meet the stop rule returns at once, converged. NumericalFailure when a
-// sweep's change is not finite. `began`: when the solve began (the observers' seconds).
+// options.max_iter or an observer's stop; sets its iterations, deltas and stop_reason (and under
+// Certificate::span its change range and the shift the caller then adds to theta when a sweep was
+// made). A start whose deltas already meet the contraction stop rule, or whose span record meets
+// the span certificate, returns at once, converged; a span solve from any other start sweeps at
+// least once, the range of a start's last sweep not being known.
+// NumericalFailure when a sweep's change is not finite. `began`: when the solve began (the
+// observers' seconds).
 void run_sweep_loop(SolveResult& result, const StartView& start, const IterationObserver& observer,
                     const SweepLoop& loop, std::chrono::steady_clock::time_point began);
 

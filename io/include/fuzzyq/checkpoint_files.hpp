@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@ struct CheckpointRecord {
   std::vector<double> deltas;
   std::string theta_file;   // inside the checkpoint; empty for theta_0 = 0 before any sweep
   std::string theta_fnv1a;  // of the file's data (fuzzyq/theta_checksum.hpp)
+  std::optional<SpanRecord> span = std::nullopt;  // a finished span solve's (SolveStart::span)
 };
 
 void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
