@@ -19,6 +19,7 @@ add_executable(fuzzyq_cli
   problems_command.cpp
   simulate_command.cpp
   solve_command.cpp
+  study_args.cpp
   study_command.cpp
   refine_study_command.cpp)
 set_target_properties(fuzzyq_cli PROPERTIES OUTPUT_NAME fuzzyq)

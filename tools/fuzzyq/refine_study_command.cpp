@@ -11,11 +11,9 @@
 #include <vector>
 
 #include "cli_parse.hpp"
-#include "fuzzyq/atomic_file.hpp"
-#include "fuzzyq/memory.hpp"
 #include "fuzzyq/refinement_study.hpp"
-#include "fuzzyq/transition_compiler.hpp"
 #include "problem_args.hpp"
+#include "study_args.hpp"
 #include "study_command.hpp"
 
 namespace fuzzyq::cli {
@@ -31,14 +29,8 @@ struct RefineArgs {
   std::string score = "max";
   int max_rounds = 100;
   std::size_t reference = 513;
-  std::size_t eval_points = 101;
   std::size_t max_uniform_states = 0;
-  double bound = 0.0;
-  std::string variant = "serial";
-  int threads = 0;
-  std::filesystem::path out = "refine.json";
-  std::filesystem::path csv;
-  std::string max_memory;
+  StudyArgs study{.out = "refine.json"};
 };
 
 std::string joined(const std::vector<std::size_t>& v) {
@@ -51,13 +43,12 @@ nlohmann::json reached(const Reached& r) {
 }
 
 void run_refine(const RefineArgs& args) {
-  const int threads = usable_threads(args.threads, false);
+  const int threads = usable_threads(args.study.threads, false);
   const auto thread_cap = raise_thread_cap(threads);
-  check_output_file(args.out, "--out");
-  if (!args.csv.empty()) check_output_file(args.csv, "--csv");
+  RefinementStudyOptions o;
+  o.refine.variant = check_study_args(args.study);
   const ProblemDefinition def = resolve_problem(args.problem);
   const std::size_t dims = def.problem.partition.dims();
-  RefinementStudyOptions o;
   std::vector<std::size_t> start = parse_counts(args.start, "--start", 0, 3);
   if (start.size() == 1) start.assign(dims, start.front());
   o.refine.start = start;
@@ -66,30 +57,15 @@ void run_refine(const RefineArgs& args) {
   o.refine.mark = args.mark;
   o.refine.score = args.score == "mean" ? RefineScore::mean : RefineScore::max;
   o.refine.max_rounds = args.max_rounds;
-  o.refine.bound = args.bound;
+  o.refine.bound = args.study.bound;
   o.refine.threads = threads;
-  try {
-    o.refine.variant = parse_variant(args.variant);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(fmt::format("--variant: {}", e.what()));
-  }
   o.reference = args.reference;
-  o.eval_points = args.eval_points;
+  o.eval_points = args.study.eval_points;
   o.max_uniform_states = args.max_uniform_states;
   SolverOptions options = def.options;
   options.threads = threads;
-  Problem finest = def.problem;
-  try {
-    finest = with_uniform_grid(def.problem, std::vector<std::size_t>(dims, o.reference));
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(fmt::format("--reference {}: {}", o.reference, e.what()));
-  }
-  const MemoryNeed need =
-      solve_memory_need(finest, auto_layout(finest), {o.refine.variant}, options);
-  check_memory(
-      need.bytes,
-      fmt::format("the reference on {} centres per dimension: {}", o.reference, need.detail),
-      args.max_memory);
+  check_reference_memory(def.problem, o.reference, o.refine.variant, options,
+                         args.study.max_memory);
 
   RefinementStudy s;
   try {
@@ -173,10 +149,7 @@ void run_refine(const RefineArgs& args) {
       {"refine_seconds", s.refine_seconds},
       {"uniform_as_accurate",
        {{"max", reached(s.uniform_for_max)}, {"mean", reached(s.uniform_for_mean)}}}};
-  std::vector<FileWriter> files{{args.out, [&](std::ostream& f) { f << doc.dump(2) << '\n'; }}};
-  if (!args.csv.empty()) files.push_back({args.csv, [&](std::ostream& f) { f << csv.str(); }});
-  write_files_atomically(files);
-  for (const FileWriter& f : files) spdlog::info("wrote {}", f.first.string());
+  write_study_outputs(args.study, doc, csv.str());
 }
 
 }  // namespace
@@ -208,21 +181,9 @@ void add_refine_study(CLI::App& study) {
   cmd->add_option("--reference", args->reference,
                   "The reference's centres per dimension; a second on about half gives its error")
       ->capture_default_str();
-  cmd->add_option("--eval-points", args->eval_points,
-                  "Evaluation points per dimension (none on a centre)")
-      ->capture_default_str();
   cmd->add_option("--max-uniform-states", args->max_uniform_states,
                   "The largest uniform grid compared (default 4 times the refined grid's states)");
-  cmd->add_option("--bound", args->bound,
-                  "Each solve's certified bound (default 1e-6 of max_abs_reward / (1 - gamma))");
-  cmd->add_option("--variant", args->variant, "The variant that solves")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
-      ->capture_default_str();
-  cmd->add_option("--out", args->out, "JSON file to write")->capture_default_str();
-  cmd->add_option("--csv", args->csv, "CSV file to write, one row per grid");
-  cmd->add_option("--max-memory", args->max_memory,
-                  "Refuse a reference estimated to need more than this (default: the memory "
-                  "available)");
+  add_study_args(*cmd, args->study);
   cmd->callback([args] { run_refine(*args); });
 }
 

@@ -13,11 +13,9 @@
 #include <vector>
 
 #include "cli_parse.hpp"
-#include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/consistency_study.hpp"
-#include "fuzzyq/memory.hpp"
-#include "fuzzyq/transition_compiler.hpp"
 #include "problem_args.hpp"
+#include "study_args.hpp"
 
 namespace fuzzyq::cli {
 
@@ -27,15 +25,9 @@ struct ConsistencyArgs {
   ProblemChoice problem;
   std::string grids = "5:65";
   std::size_t reference = 0;  // 0: 8 times the finest grid's cells, plus one
-  std::size_t eval_points = 101;
   std::size_t starts = 11;
   double epsilon = 0.01;
-  double bound = 0.0;
-  std::string variant = "serial";
-  int threads = 0;
-  std::filesystem::path out = "consistency.json";
-  std::filesystem::path csv;
-  std::string max_memory;
+  StudyArgs study{.out = "consistency.json"};
 };
 
 // "5:65" -> 5, 9, 17, 33, 65 (each grid's cells doubled, so that every grid's centres are the
@@ -59,39 +51,21 @@ std::vector<std::size_t> parse_grids(const std::string& text) {
 nlohmann::json rate(double r) { return std::isfinite(r) ? nlohmann::json(r) : nullptr; }
 
 void run_consistency(const ConsistencyArgs& args) {
-  const int threads = usable_threads(args.threads, false);
+  const int threads = usable_threads(args.study.threads, false);
   const auto thread_cap = raise_thread_cap(threads);
-  check_output_file(args.out, "--out");
-  if (!args.csv.empty()) check_output_file(args.csv, "--csv");
-  const ProblemDefinition def = resolve_problem(args.problem);
   ConsistencyOptions o;
+  o.variant = check_study_args(args.study);
+  const ProblemDefinition def = resolve_problem(args.problem);
   o.grids = parse_grids(args.grids);
   o.reference = args.reference != 0 ? args.reference : 8 * (o.grids.back() - 1) + 1;
-  o.eval_points = args.eval_points;
+  o.eval_points = args.study.eval_points;
   o.starts = args.starts;
   o.epsilon = args.epsilon;
-  o.bound = args.bound;
+  o.bound = args.study.bound;
   o.threads = threads;
-  try {
-    o.variant = parse_variant(args.variant);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(fmt::format("--variant: {}", e.what()));
-  }
   SolverOptions options = def.options;
   options.threads = threads;
-  // The reference is the largest solve: refused for memory before anything starts.
-  Problem finest = def.problem;
-  try {
-    finest = with_uniform_grid(def.problem,
-                               std::vector<std::size_t>(def.problem.partition.dims(), o.reference));
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(fmt::format("--reference {}: {}", o.reference, e.what()));
-  }
-  const MemoryNeed need = solve_memory_need(finest, auto_layout(finest), {o.variant}, options);
-  check_memory(
-      need.bytes,
-      fmt::format("the reference on {} centres per dimension: {}", o.reference, need.detail),
-      args.max_memory);
+  check_reference_memory(def.problem, o.reference, o.variant, options, args.study.max_memory);
 
   ConsistencyStudy s;
   try {
@@ -171,10 +145,7 @@ void run_consistency(const ConsistencyArgs& args) {
                                {{"q_error_max", rate(s.rate_q_max)},
                                 {"q_error_mean", rate(s.rate_q_mean)},
                                 {"return_gap_crisp_mean", rate(s.rate_return_gap)}}}};
-  std::vector<FileWriter> files{{args.out, [&](std::ostream& f) { f << doc.dump(2) << '\n'; }}};
-  if (!args.csv.empty()) files.push_back({args.csv, [&](std::ostream& f) { f << csv.str(); }});
-  write_files_atomically(files);
-  for (const FileWriter& f : files) spdlog::info("wrote {}", f.first.string());
+  write_study_outputs(args.study, doc, csv.str());
 }
 
 }  // namespace
@@ -195,23 +166,11 @@ void add_study_command(CLI::App& app) {
   cmd->add_option("--reference", args->reference,
                   "The reference's centres per dimension (default: 8 times the finest grid's "
                   "cells, plus one); a second reference on about half of them gives its error");
-  cmd->add_option("--eval-points", args->eval_points,
-                  "Evaluation points per dimension (none on a centre)")
-      ->capture_default_str();
   cmd->add_option("--starts", args->starts, "Starts per dimension for the return gaps")
       ->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Precision of each discounted return")
       ->capture_default_str();
-  cmd->add_option("--bound", args->bound,
-                  "Each solve's certified bound (default 1e-6 of max_abs_reward / (1 - gamma))");
-  cmd->add_option("--variant", args->variant, "The variant that solves")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
-      ->capture_default_str();
-  cmd->add_option("--out", args->out, "JSON file to write")->capture_default_str();
-  cmd->add_option("--csv", args->csv, "CSV file to write, one row per grid");
-  cmd->add_option("--max-memory", args->max_memory,
-                  "Refuse a reference estimated to need more than this (default: the memory "
-                  "available)");
+  add_study_args(*cmd, args->study);
   cmd->callback([args] { run_consistency(*args); });
   add_refine_study(*study);
 }
