@@ -65,6 +65,26 @@ expect 3 "substeps: 1000000000 is above the 100000" solve --problem-file substep
 sed 's/^kind = "map"$/kind = "ode"/; s/^next = \["x", "v"\]$/derivatives = ["v", "u"]\nintegrator = "dopri5"\nrel_tol = 1e-300\nabs_tol = 1e-300/' \
   base.toml > tol.toml
 expect 3 "rel_tol: 1e-300 is below" solve --problem-file tol.toml --out out
+# The same 100,000 actions let through (--max-sweep-terms 0): SIGTERM during the first sweep ends
+# the process with the signal's status and keeps nothing (bench/stop_latency.sh measures how soon:
+# a liveness check here, with room for the sanitizer builds).
+cases=$((cases + 1))
+"$fuzzyq" solve --problem-file actions.toml --max-sweep-terms 0 --variant parallel --out out \
+  2>term.txt >/dev/null & pid=$!
+n=0
+until grep -q "solving" term.txt 2>/dev/null; do
+  kill -0 "$pid" 2>/dev/null || fail "case $cases: the solve ended before its sweeps: $(cat term.txt)"
+  n=$((n + 1)); [ "$n" -lt 3000 ] || fail "case $cases: no sweep began in 30 s"
+  sleep 0.01
+done
+sleep 0.5
+kill -TERM "$pid"
+began=$SECONDS status=0
+wait "$pid" || status=$?
+[ "$status" -eq 143 ] || fail "case $cases: SIGTERM mid-sweep exits $status, not 143: $(tail -1 term.txt)"
+[ $((SECONDS - began)) -le 10 ] || fail "case $cases: SIGTERM took $((SECONDS - began)) s to end the sweep"
+grep -q "stopped by SIGTERM" term.txt || fail "case $cases: $(tail -1 term.txt)"
+if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "case $cases left output behind: $(ls out)"; fi
 # More threads than cores: capped, with a warning, and the same answer.
 "$fuzzyq" -q solve --problem-file base.toml --variant parallel --threads 1024 --out many \
   2>stderr.txt >/dev/null
