@@ -42,7 +42,7 @@ if(FUZZYQ_FUZZ)
 endif()
 if(FUZZYQ_SANITIZE)
   add_compile_options(-fsanitize=${FUZZYQ_SANITIZE} -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${FUZZYQ_SANITIZE})
 endif()
 

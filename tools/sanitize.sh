@@ -12,5 +12,6 @@ cmake --preset asan
 cmake --build --preset asan
 # Six kills instead of 24 in cli.kill_artifacts: each costs a whole solve, 4x slower here.
 FUZZYQ_KILLS=6 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E '^install\.'
+  ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E '^install\.' \
+    --output-junit ctest-junit.xml
 
