@@ -43,8 +43,8 @@ void run_sweep_loop(SolveResult& result, const StartView& start, const Iteration
   const bool span = options.certificate == Certificate::span;
   if (span && !loop.change_range) {
     throw std::invalid_argument(fmt::format(
-        "certificate = span needs the sweep's signed change range, which the {} variant's solver "
-        "does not give",
+        "certificate = span needs each sweep's signed change range, which this solver of {} does "
+        "not give (the distributed solver: use certificate = contraction)",
         to_string(result.variant)));
   }
   result.terminal_rows = loop.terminal_rows;

@@ -324,12 +324,19 @@ double jacobi_sweep(const CellTable& t, double gamma, std::span<const double> th
   return detail::with_rule(rule, [&]<RowRule Rule>() {
     return detail::with_dims(t.dims, [&]<std::size_t D>() {
       const CellBody<D, Rule> body(t, gamma);
-      // 512 groups, up to 4096 rows: as the row-order drivers' grain.
+      // 512 groups, up to 4096 rows: as the row-order drivers' grain. A cancelled sweep stops
+      // between runs of groups of about as many row terms (detail::CancelCheck).
+      const std::size_t run =
+          std::max<std::size_t>(1, 512 * 9 / std::max<std::size_t>(1, t.actions));
       return tbb::parallel_reduce(
-          tbb::blocked_range<std::size_t>(0, t.groups(), 512), 0.0,
+          tbb::blocked_range<std::size_t>(0, t.groups(), std::min<std::size_t>(512, run)), 0.0,
           [&](const tbb::blocked_range<std::size_t>& range, double change) {
-            return std::max(change,
-                            body.groups(theta.data(), range.begin(), range.end(), next.data()));
+            for (std::size_t g = range.begin(); g < range.end(); g += run) {
+              if (g != range.begin() && tbb::is_current_task_group_canceling()) return change;
+              change = std::max(change, body.groups(theta.data(), g, std::min(g + run, range.end()),
+                                                    next.data()));
+            }
+            return change;
           },
           [](double a, double b) { return std::max(a, b); });
     });

@@ -21,14 +21,32 @@
 
 namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 
-// A block of block Gauss-Seidel is one task that may run for seconds, which a cancelled task group
-// would otherwise wait for: it asks every kCancelCheckRows rows whether the group that runs it
-// (the engine's SweepCanceller) was cancelled, and if so stops, its half-written output being
-// thrown away by the caller.
+// A task of a sweep (a block of block Gauss-Seidel, a block of Jacobi rows) may run for seconds,
+// which a cancelled task group would otherwise wait for: it asks every so often whether the group
+// that runs it (the engine's SweepCanceller) was cancelled, and if so stops, its half-written
+// output being thrown away by the caller. Every kCancelCheckRows rows of the paper's 9 actions;
+// for more actions proportionally fewer rows, so that a stop waits about as long whatever the
+// count (a row of 100,000 actions is a check of its own).
 constexpr std::size_t kCancelCheckRows = 4096;
 inline bool cancelled_at(std::size_t row) {
   return row % kCancelCheckRows == 0 && tbb::is_current_task_group_canceling();
 }
+class CancelCheck {
+ public:
+  explicit CancelCheck(std::size_t actions)
+      : period_(std::max<std::size_t>(1, kCancelCheckRows * 9 / std::max<std::size_t>(1, actions))),
+        left_(period_) {}
+  // Counts one row; true once the group is cancelled (asked at every period-th row).
+  bool cancelled() {
+    if (--left_ != 0) return false;
+    left_ = period_;
+    return tbb::is_current_task_group_canceling();
+  }
+
+ private:
+  std::size_t period_;
+  std::size_t left_;
+};
 
 template <class Row>
 double jacobi_rows(std::size_t begin, std::size_t end, std::size_t actions,
@@ -41,7 +59,9 @@ double jacobi_rows(std::size_t begin, std::size_t end, std::size_t actions,
       tbb::blocked_range<std::size_t>(begin, end, kGrain), 0.0,
       [&](const tbb::blocked_range<std::size_t>& range, double change) {
         ActionScratch acc(actions);
+        CancelCheck check(actions);
         for (std::size_t r = range.begin(); r != range.end(); ++r) {
+          if (check.cancelled()) return change;
           const double value = row(OneTheta{theta.data()}, r, acc.data());
           change = std::max(change, abs_diff(value, theta[r]));
           theta_next[r] = value;
@@ -95,8 +115,9 @@ double block_gauss_seidel_rows(std::size_t states, std::size_t actions, std::siz
                                   current.begin() + static_cast<std::ptrdiff_t>(lo * actions));
                         const BlockTheta src{previous.data(), current.data(), lo, hi};
                         double c = 0.0;
+                        CancelCheck check(actions);
                         for (std::size_t r = lo * actions; r != hi * actions; ++r) {
-                          if (cancelled_at(r)) return;
+                          if (check.cancelled()) return;
                           const double value = row(src, r, acc.data());
                           c = std::max(c, abs_diff(value, previous[r]));
                           current[r] = value;
