@@ -3,16 +3,17 @@
 # only through the declarations in include/fuzzyq/kernels/. reference/ holds the plain twins that the
 # tests use as the oracle.
 #
-# The sweeps and their twins are compiled once per CPU target into a namespace of their own
-# (src/target.hpp), and src/dispatch.cpp runs the best copy the CPU has (cpu_target.hpp): one
-# library is fast on every x86-64. A build for one CPU (FUZZYQ_NATIVE), without dispatch
+# The sweeps are compiled once per CPU target into a namespace of their own (src/target.hpp), and
+# src/dispatch.cpp runs the best copy the CPU has (cpu_target.hpp): one library is fast on every
+# x86-64. A build for one CPU (FUZZYQ_NATIVE), without dispatch
 # (FUZZYQ_CPU_DISPATCH=OFF: the sanitizer presets, which test the source paths once), with another
 # compiler than g++ or for another architecture holds the baseline copy only.
 set(fuzzyq_kernel_target_sources
   src/block_gauss_seidel_sweep.cpp
   src/cell_sweep.cpp
   src/jacobi_sweep.cpp
-  src/gauss_seidel_sweep.cpp
+  src/gauss_seidel_sweep.cpp)
+set(fuzzyq_kernel_reference_sources
   reference/block_gauss_seidel_sweep_reference.cpp
   reference/jacobi_sweep_reference.cpp
   reference/gauss_seidel_sweep_reference.cpp)
@@ -29,8 +30,14 @@ endif()
 set(FUZZYQ_KERNEL_TARGETS ${fuzzyq_kernel_targets})
 set(FUZZYQ_KERNEL_TARGETS ${fuzzyq_kernel_targets} PARENT_SCOPE)
 
-fuzzyq_cpu_target_copies(fuzzyq_kernels SOURCES ${fuzzyq_kernel_target_sources}
+# The sweeps once per target, the baseline's general bodies only where it is not the only copy
+# (docs/DESIGN.md, the kernel surface). The reference twins once per rounding: the baseline's
+# (multiply and add apart, unless its flags fuse) and the fused one, compiled for avx2, which the
+# avx512 copy's sweeps are checked against too (the same source and rounding give the same bits).
+fuzzyq_cpu_target_copies(fuzzyq_kernels SOURCES ${fuzzyq_kernel_target_sources} LEAN_BASELINE
                          LINK TBB::tbb fuzzyq_flags)
+fuzzyq_cpu_target_copies(fuzzyq_kernel_references SOURCES ${fuzzyq_kernel_reference_sources}
+                         TARGETS baseline avx2 LINK TBB::tbb fuzzyq_flags)
 
 add_library(fuzzyq_kernels STATIC
   src/dispatch.cpp
@@ -39,7 +46,8 @@ add_library(fuzzyq_kernels STATIC
   src/huge_pages.cpp
   src/theta_layout.cpp
   reference/greedy_actions_reference.cpp
-  ${fuzzyq_kernels_OBJECTS})
+  ${fuzzyq_kernels_OBJECTS}
+  ${fuzzyq_kernel_references_OBJECTS})
 add_library(fuzzyq::kernels ALIAS fuzzyq_kernels)
 target_include_directories(fuzzyq_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

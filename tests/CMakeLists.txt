@@ -61,6 +61,7 @@ if(TARGET fuzzyq_kernels_avx2)
   add_test(NAME kernels.target_symbols
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kernels/check_targets.sh
                    $<TARGET_OBJECTS:fuzzyq_kernels_avx2> $<TARGET_OBJECTS:fuzzyq_kernels_avx512>
+                   $<TARGET_OBJECTS:fuzzyq_kernel_references_avx2>
            COMMAND_EXPAND_LISTS)
 endif()
 

@@ -5,7 +5,9 @@
 #include <catch2/catch.hpp>
 #include <random>
 #include <string>
+#include <vector>
 
+#include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/problems/registry.hpp"
 #include "fuzzyq/solver.hpp"
@@ -44,12 +46,19 @@ TEST_CASE("every sweep plan gives the same bits: the paper's problem, any order,
     CHECK(rows.plan.layout == "row-major");
     CHECK(rows.plan.decided_by == "option");
     if (v == Variant::parallel) CHECK(rows.iterations == 343);
-    const auto split = fuzzyq::solve(model, v, with_order({}, SweepOrder::split9, 2));
-    CHECK(split.plan.body == "split9");
-    CHECK(split.plan.layout == "split9");
-    CHECK(split.options.sweep_order == SweepOrder::split9);
-    CHECK(split.theta == rows.theta);
-    CHECK(split.deltas == rows.deltas);
+    // The lean baseline copy (kernels/src/target.hpp) has no split9 body, and says so.
+    const bool split9 = fuzzyq::kernels::split9_sweeps_built();
+    if (split9) {
+      const auto split = fuzzyq::solve(model, v, with_order({}, SweepOrder::split9, 2));
+      CHECK(split.plan.body == "split9");
+      CHECK(split.plan.layout == "split9");
+      CHECK(split.options.sweep_order == SweepOrder::split9);
+      CHECK(split.theta == rows.theta);
+      CHECK(split.deltas == rows.deltas);
+    } else {
+      CHECK_THROWS_WITH(fuzzyq::solve(model, v, with_order({}, SweepOrder::split9, 2)),
+                        Catch::Contains("no split9 body"));
+    }
     for (int threads : {1, 2, 4}) {
       const auto cells = fuzzyq::solve(model, v, with_order({}, SweepOrder::cells, threads));
       CHECK(cells.plan.body == "cells");
@@ -68,11 +77,13 @@ TEST_CASE("every sweep plan gives the same bits: the paper's problem, any order,
         if (mode == PlanMode::measure) {
           // Every body timed on the solve's own sweeps, the winner the fastest by its best.
           REQUIRE(planned.plan.decided_by == "measure");
-          REQUIRE(planned.plan.measured.size() == 3);
-          const char* names[3] = {"rows", "split9", "cells"};
+          const std::vector<std::string> names =
+              split9 ? std::vector<std::string>{"rows", "split9", "cells"}
+                     : std::vector<std::string>{"rows", "cells"};
+          REQUIRE(planned.plan.measured.size() == names.size());
           std::string fastest;
           double fastest_seconds = 1e300;
-          for (std::size_t k = 0; k < 3; ++k) {
+          for (std::size_t k = 0; k < names.size(); ++k) {
             const auto& t = planned.plan.measured[k];
             CHECK(t.body == names[k]);
             REQUIRE_FALSE(t.seconds.empty());

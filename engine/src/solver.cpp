@@ -245,9 +245,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     split9_fits = kernels::preferred_theta_layout(view, m) == kernels::ThetaLayout::split9;
   }
   if (options.sweep_order == SweepOrder::split9 && jacobi && !split9_fits) {
+    bool fits = false;
+    if constexpr (kStencil) fits = kernels::split9_fits(view, m);
     throw std::invalid_argument(
-        "sweep order split9 needs 9 actions, 3 to 8 dimensions, a last stride of 1 and no row "
-        "across a periodic seam");
+        fits ? std::string("sweep order split9: ") + kernels::kNoSplit9
+             : std::string("sweep order split9 needs 9 actions, 3 to 8 dimensions, a last stride "
+                           "of 1 and no row across a periodic seam"));
   }
 
   SolveResult result;

@@ -83,8 +83,9 @@ class CellBody {
     double lone_change = 0.0;
     detail::ActionScratch q(m_);
     for (std::size_t g = begin; g != end; ++g) {
-      if (t_.count(g) >= kMinLanes) {
-        change = group(theta, g, next, change);
+      // A lean copy (target.hpp) computes every group a row at a time: the same bits.
+      if (!FUZZYQ_KERNEL_LEAN && t_.count(g) >= kMinLanes) {
+        if constexpr (!FUZZYQ_KERNEL_LEAN) change = group(theta, g, next, change);
       } else {
         lone_change = std::max(lone_change, lone_rows(theta, g, next, q.data()));
       }

@@ -10,6 +10,7 @@
 #include "fuzzyq/kernels/cpu_target.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
 
 #define FUZZYQ_KERNEL_TARGET baseline
 #include "entry_points.hpp"
@@ -113,6 +114,16 @@ CpuTarget active() {
       return baseline::call;                                        \
   }
 
+// The reference twins are compiled once per rounding (kernels/CMakeLists.txt): the avx512 copy
+// shares the avx2 copy's fused twin.
+#define FUZZYQ_DISPATCH_REFERENCE(call)                           \
+  switch (active()) {                                             \
+    FUZZYQ_IF_AVX512(case CpuTarget::avx512 : return avx2::call;) \
+    FUZZYQ_IF_AVX2(case CpuTarget::avx2 : return avx2::call;)     \
+    default:                                                      \
+      return baseline::call;                                      \
+  }
+
 std::string_view cpu_target_name(CpuTarget target) noexcept {
   switch (target) {
     case CpuTarget::baseline:
@@ -169,6 +180,14 @@ bool cell_sweep_is_wide() noexcept {
   }
 }
 
+bool split9_sweeps_built() noexcept {
+  try {
+    FUZZYQ_DISPATCH(split9_sweeps_built())
+  } catch (const std::invalid_argument&) {
+    return false;  // a bad FUZZYQ_CPU: the first sweep reports it
+  }
+}
+
 double jacobi_sweep(const CsrView& t, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> next, RowRule rule) {
   FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, RowRange{0, t.rows()}, rule))
@@ -203,15 +222,15 @@ double jacobi_sweep(const CellTable& t, double gamma, std::span<const double> th
 }
 double jacobi_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
                               std::span<const double> theta, std::span<double> next, RowRule rule) {
-  FUZZYQ_DISPATCH(jacobi_sweep_reference(t, actions, gamma, theta, next, rule))
+  FUZZYQ_DISPATCH_REFERENCE(jacobi_sweep_reference(t, actions, gamma, theta, next, rule))
 }
 double jacobi_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
                               std::span<const double> theta, std::span<double> next, RowRule rule) {
-  FUZZYQ_DISPATCH(jacobi_sweep_reference(t, actions, gamma, theta, next, rule))
+  FUZZYQ_DISPATCH_REFERENCE(jacobi_sweep_reference(t, actions, gamma, theta, next, rule))
 }
 double jacobi_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
                               std::span<const double> theta, std::span<double> next, RowRule rule) {
-  FUZZYQ_DISPATCH(jacobi_sweep_reference(t, actions, gamma, theta, next, rule))
+  FUZZYQ_DISPATCH_REFERENCE(jacobi_sweep_reference(t, actions, gamma, theta, next, rule))
 }
 
 double gauss_seidel_sweep(const CsrView& t, std::size_t actions, double gamma,
@@ -230,17 +249,17 @@ double gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamm
 double gauss_seidel_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
                                     std::span<double> theta, const VisitOrder& order,
                                     RowRule rule) {
-  FUZZYQ_DISPATCH(gauss_seidel_sweep_reference(t, actions, gamma, theta, order, rule))
+  FUZZYQ_DISPATCH_REFERENCE(gauss_seidel_sweep_reference(t, actions, gamma, theta, order, rule))
 }
 double gauss_seidel_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
                                     std::span<double> theta, const VisitOrder& order,
                                     RowRule rule) {
-  FUZZYQ_DISPATCH(gauss_seidel_sweep_reference(t, actions, gamma, theta, order, rule))
+  FUZZYQ_DISPATCH_REFERENCE(gauss_seidel_sweep_reference(t, actions, gamma, theta, order, rule))
 }
 double gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
                                     std::span<double> theta, const VisitOrder& order,
                                     RowRule rule) {
-  FUZZYQ_DISPATCH(gauss_seidel_sweep_reference(t, actions, gamma, theta, order, rule))
+  FUZZYQ_DISPATCH_REFERENCE(gauss_seidel_sweep_reference(t, actions, gamma, theta, order, rule))
 }
 
 double block_gauss_seidel_sweep(const CsrView& t, std::size_t actions, double gamma,
@@ -261,17 +280,20 @@ double block_gauss_seidel_sweep(const StencilView& t, std::size_t actions, doubl
 double block_gauss_seidel_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
                                           std::span<const double> theta, std::span<double> next,
                                           std::size_t blocks, RowRule rule) {
-  FUZZYQ_DISPATCH(block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
+  FUZZYQ_DISPATCH_REFERENCE(
+      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
 }
 double block_gauss_seidel_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
                                           std::span<const double> theta, std::span<double> next,
                                           std::size_t blocks, RowRule rule) {
-  FUZZYQ_DISPATCH(block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
+  FUZZYQ_DISPATCH_REFERENCE(
+      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
 }
 double block_gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
                                           std::span<const double> theta, std::span<double> next,
                                           std::size_t blocks, RowRule rule) {
-  FUZZYQ_DISPATCH(block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
+  FUZZYQ_DISPATCH_REFERENCE(
+      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
 }
 
 }  // namespace fuzzyq::kernels

@@ -71,4 +71,7 @@ double block_gauss_seidel_sweep_reference(const StencilView& table, std::size_t 
 // Whether this copy's cell sweep has 8-lane registers and scatters (cell_table.hpp).
 bool cell_sweep_is_wide() noexcept;
 
+// Whether this copy has the split9 bodies (theta_layout.hpp; not a lean copy, target.hpp).
+bool split9_sweeps_built() noexcept;
+
 }  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

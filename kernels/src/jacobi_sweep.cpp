@@ -52,4 +52,6 @@ double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
   });
 }
 
+bool split9_sweeps_built() noexcept { return !FUZZYQ_KERNEL_LEAN; }
+
 }  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

@@ -253,22 +253,28 @@ inline decltype(auto) with_rule(RowRule rule, F&& f) {
 // or 5 where kFewCorners (CSR rows and stencils of 1 or 2 dimensions), since there a body for
 // the count measured 1.4 to 1.9x faster than the chunked one (docs/DESIGN.md, the kernel
 // surface); else with 0, the chunked body for any count.
+// A lean copy (target.hpp) has the chunked body only.
 template <bool kFewCorners, class F>
 inline decltype(auto) with_actions(std::size_t actions, F&& f) {
-  if constexpr (kFewCorners) {
-    switch (actions) {
-      case 2:
-        return f.template operator()<2>();
-      case 3:
-        return f.template operator()<3>();
-      case 5:
-        return f.template operator()<5>();
-      default:
-        break;
+  if constexpr (FUZZYQ_KERNEL_LEAN) {
+    (void)actions;
+    return f.template operator()<0>();
+  } else {
+    if constexpr (kFewCorners) {
+      switch (actions) {
+        case 2:
+          return f.template operator()<2>();
+        case 3:
+          return f.template operator()<3>();
+        case 5:
+          return f.template operator()<5>();
+        default:
+          break;
+      }
     }
+    if (actions == 9) return f.template operator()<9>();
+    return f.template operator()<0>();
   }
-  if (actions == 9) return f.template operator()<9>();
-  return f.template operator()<0>();
 }
 
 // Calls f.template operator()<D>() for the stencil's dimension, 1 <= D <= kMaxStencilDims.

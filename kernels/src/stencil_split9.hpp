@@ -329,25 +329,31 @@ class StencilSplit9 {
 };
 
 // Calls f(body) with the StencilSplit9<D, Rule> body of t; `who` names the sweep in the error
-// thrown when the table does not allow split9.
+// thrown when the table does not allow split9, or this copy has no split9 body (a lean one,
+// target.hpp: split9_sweeps_built() is false while it is active, so the engine never asks).
 template <class F>
 inline double with_split9(const StencilView& t, std::size_t actions, double gamma, RowRule rule,
                           const char* who, F&& f) {
-  if (preferred_theta_layout(t, actions) != ThetaLayout::split9) {
+  if (!split9_fits(t, actions)) {
     throw std::invalid_argument(
         std::string(who) +
         ": split9 needs 9 actions, 3 to 8 dimensions, a last stride of 1 and no row across a "
         "periodic seam");
   }
-  return with_rule(rule, [&]<RowRule Rule>() {
-    return with_dims(t.dims, [&]<std::size_t D>() {
-      if constexpr (D < 3) {
-        return 0.0;  // excluded above
-      } else {
-        return f(StencilSplit9<D, Rule>(t, gamma));
-      }
+  if constexpr (FUZZYQ_KERNEL_LEAN) {
+    (void)gamma, (void)rule, (void)f;
+    throw std::invalid_argument(std::string(who) + ": " + kNoSplit9);
+  } else {
+    return with_rule(rule, [&]<RowRule Rule>() {
+      return with_dims(t.dims, [&]<std::size_t D>() {
+        if constexpr (D < 3) {
+          return 0.0;  // excluded above
+        } else {
+          return f(StencilSplit9<D, Rule>(t, gamma));
+        }
+      });
     });
-  });
+  }
 }
 
 }  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail

@@ -7,13 +7,16 @@
 
 namespace fuzzyq::kernels {
 
-ThetaLayout preferred_theta_layout(const StencilView& table, std::size_t actions) {
-  // Pairs of corners are adjacent states only when the last dimension has stride 1 and no row
-  // wraps around a periodic seam (the split9 body keeps one set of corner offsets for all rows).
+bool split9_fits(const StencilView& table, std::size_t actions) {
   const bool pairs = table.dims >= 3 && table.dims <= kMaxStencilDims &&
                      table.strides.size() == table.dims && table.strides[table.dims - 1] == 1 &&
                      table.wrap.empty();
-  return actions == 9 && pairs ? ThetaLayout::split9 : ThetaLayout::row_major;
+  return actions == 9 && pairs;
+}
+
+ThetaLayout preferred_theta_layout(const StencilView& table, std::size_t actions) {
+  return split9_fits(table, actions) && split9_sweeps_built() ? ThetaLayout::split9
+                                                              : ThetaLayout::row_major;
 }
 
 namespace {

@@ -4,13 +4,14 @@
 # (kernels/src/target.hpp): every other function an avx2 or avx512 object defines (standard and
 # oneTBB templates the linker keeps one copy of, from any object) must be baseline code, or a
 # baseline caller could land in AVX code on a CPU without it. Usage: check_targets.sh OBJECT...
-# (the objects of the fuzzyq_kernels_avx2 and fuzzyq_kernels_avx512 libraries).
+# (the objects of the fuzzyq_kernels_avx2, fuzzyq_kernels_avx512 and fuzzyq_kernel_references_avx2
+# libraries).
 set -euo pipefail
 status=0
 checked=0
 for object in "$@"; do
   case "$object" in
-    */fuzzyq_kernels_avx2.dir/*) ns=avx2 ;;
+    */fuzzyq_kernels_avx2.dir/* | */fuzzyq_kernel_references_avx2.dir/*) ns=avx2 ;;
     */fuzzyq_kernels_avx512.dir/*) ns=avx512 ;;
     *) continue ;;
   esac

@@ -18,9 +18,22 @@ namespace fuzzyq::kernels {
 //              vectors (docs/PERFORMANCE.md).
 enum class ThetaLayout { row_major, split9 };
 
-// The layout the stencil sweeps are fastest with: split9 for 9 actions, 3 to 8 dimensions, a
-// last-dimension stride of 1 and no row across a periodic seam (so that corner pairs are adjacent
-// states); row_major otherwise.
+// Whether the split9 bodies apply to the table: 9 actions, 3 to 8 dimensions, a last-dimension
+// stride of 1 and no row across a periodic seam (so that corner pairs are adjacent states).
+[[nodiscard]] bool split9_fits(const StencilView& table, std::size_t actions);
+
+// Whether the active copy of the kernels (cpu_target.hpp) has the split9 bodies: every copy but the
+// baseline of a library that also holds the avx2 and avx512 copies, which has the general bodies
+// only (docs/DESIGN.md, the kernel surface).
+[[nodiscard]] bool split9_sweeps_built() noexcept;
+
+// Why a sweep in the split9 layout is refused where split9_sweeps_built() is false.
+inline constexpr const char* kNoSplit9 =
+    "the active copy of the kernels (the baseline of a build that dispatches: a CPU without AVX2 "
+    "and FMA, or FUZZYQ_CPU=baseline) has no split9 body";
+
+// The layout the stencil sweeps are fastest with: split9 where it fits and the active copy has
+// it, row_major otherwise.
 [[nodiscard]] ThetaLayout preferred_theta_layout(const StencilView& table, std::size_t actions);
 
 // Where entry (state i, action j) of a states x actions table lives in `layout`.
