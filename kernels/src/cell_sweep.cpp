@@ -84,11 +84,13 @@ class CellBody {
     detail::ActionScratch q(m_);
     for (std::size_t g = begin; g != end; ++g) {
       // A lean copy (target.hpp) computes every group a row at a time: the same bits.
-      if (!FUZZYQ_KERNEL_LEAN && t_.count(g) >= kMinLanes) {
-        if constexpr (!FUZZYQ_KERNEL_LEAN) change = group(theta, g, next, change);
-      } else {
-        lone_change = std::max(lone_change, lone_rows(theta, g, next, q.data()));
+      if constexpr (!FUZZYQ_KERNEL_LEAN) {
+        if (t_.count(g) >= kMinLanes) {
+          change = group(theta, g, next, change);
+          continue;
+        }
       }
+      lone_change = std::max(lone_change, lone_rows(theta, g, next, q.data()));
     }
     return std::max(detail::max8(change), lone_change);
   }
