@@ -156,6 +156,13 @@ add_test(NAME scipy.paper_iterations
                  --fuzzyq $<TARGET_FILE:fuzzyq_cli> --check --grids "")
 set_tests_properties(scipy.paper_iterations PROPERTIES LABELS scipy
                      PASS_REGULAR_EXPRESSION "paper's problem: 343 iterations")
+# The same for the span certificate (docs/PERFORMANCE.md): SciPy's Jacobi sweeps, stopped on a
+# sweep's span, take the engine's 201 on the paper's problem.
+add_test(NAME scipy.span_sweeps
+         COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/bench/accelerated_iterations.py
+                 --fuzzyq $<TARGET_FILE:fuzzyq_cli> jacobi)
+set_tests_properties(scipy.span_sweeps PROPERTIES LABELS scipy
+                     PASS_REGULAR_EXPRESSION "\"max_sweeps\": 201,")
 
 # The longest tests first: ctest -j runs tests in their order on a clean clone (no cost data yet),
 # and a long test started last runs alone on one core at the end of the stage (cli.kill_artifacts
