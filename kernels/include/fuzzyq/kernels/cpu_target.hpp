@@ -11,7 +11,8 @@ namespace fuzzyq::kernels {
 // target and runs the best one the CPU has (kernels/src/target.hpp says how), so a plain build is
 // as fast as one for the machine's own CPU. Every target with FMA (avx2, avx512) gives the same
 // bits; the baseline, on x86-64 without -march, rounds each multiply and add apart (madd.hpp).
-//   baseline  what the compiler's flags give (SSE2 on x86-64 without -march)
+//   baseline  what the compiler's flags give (SSE2 on x86-64 without -march); beside the other
+//             two, the general bodies only (no split9: theta_layout.hpp's split9_sweeps_built())
 //   avx2      AVX2 and FMA: 4 lanes, the broadcasts folded into FMAs
 //   avx512    AVX-512 F, DQ, VL and BW: 8 lanes, masked scatters
 enum class CpuTarget { baseline = 0, avx2 = 1, avx512 = 2 };
