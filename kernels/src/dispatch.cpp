@@ -106,23 +106,18 @@ CpuTarget active() {
 
 }  // namespace
 
-#define FUZZYQ_DISPATCH(call)                                       \
-  switch (active()) {                                               \
-    FUZZYQ_IF_AVX512(case CpuTarget::avx512 : return avx512::call;) \
-    FUZZYQ_IF_AVX2(case CpuTarget::avx2 : return avx2::call;)       \
-    default:                                                        \
-      return baseline::call;                                        \
+// The active target's copy of `call`; the avx512 target's from `avx512_copy`'s namespace.
+#define FUZZYQ_DISPATCH_AS(avx512_copy, call)                            \
+  switch (active()) {                                                    \
+    FUZZYQ_IF_AVX512(case CpuTarget::avx512 : return avx512_copy::call;) \
+    FUZZYQ_IF_AVX2(case CpuTarget::avx2 : return avx2::call;)            \
+    default:                                                             \
+      return baseline::call;                                             \
   }
-
+#define FUZZYQ_DISPATCH(call) FUZZYQ_DISPATCH_AS(avx512, call)
 // The reference twins are compiled once per rounding (kernels/CMakeLists.txt): the avx512 copy
 // shares the avx2 copy's fused twin.
-#define FUZZYQ_DISPATCH_REFERENCE(call)                           \
-  switch (active()) {                                             \
-    FUZZYQ_IF_AVX512(case CpuTarget::avx512 : return avx2::call;) \
-    FUZZYQ_IF_AVX2(case CpuTarget::avx2 : return avx2::call;)     \
-    default:                                                      \
-      return baseline::call;                                      \
-  }
+#define FUZZYQ_DISPATCH_REFERENCE(call) FUZZYQ_DISPATCH_AS(avx2, call)
 
 std::string_view cpu_target_name(CpuTarget target) noexcept {
   switch (target) {
