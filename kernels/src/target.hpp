@@ -80,8 +80,8 @@
 // FUZZYQ_KERNEL_LEAN (CMake sets it for the baseline copy of a library that holds the avx2 and
 // avx512 copies too): the general bodies only, the chunked row body for any action count and the
 // cell sweep one row at a time, neither split9 nor the 9-action row bodies. That copy runs only on
-// a CPU without AVX2 and FMA (or under FUZZYQ_CPU=baseline): the same bits from a third of the
-// compile time (docs/DESIGN.md, the kernel surface). Where the baseline is the only copy it has
+// a CPU without AVX2 and FMA (or under FUZZYQ_CPU=baseline): the same bits from under a quarter
+// of the compile time (docs/DESIGN.md, build flavours). Where the baseline is the only copy it has
 // every body.
 #if !defined(FUZZYQ_KERNEL_LEAN)
 #define FUZZYQ_KERNEL_LEAN 0

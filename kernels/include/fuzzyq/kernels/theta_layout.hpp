@@ -24,7 +24,7 @@ enum class ThetaLayout { row_major, split9 };
 
 // Whether the active copy of the kernels (cpu_target.hpp) has the split9 bodies: every copy but the
 // baseline of a library that also holds the avx2 and avx512 copies, which has the general bodies
-// only (docs/DESIGN.md, the kernel surface).
+// only (docs/DESIGN.md, build flavours).
 [[nodiscard]] bool split9_sweeps_built() noexcept;
 
 // Why a sweep in the split9 layout is refused where split9_sweeps_built() is false.
