@@ -53,7 +53,8 @@ struct Fold {
 template <std::size_t D, RowRule Rule>
 class CellBody {
  public:
-  static constexpr std::size_t kCorners = std::size_t{1} << D;
+  // D = kDimsAtRunTime serves every dimension above kFixedDims9 (row_backup.hpp, with_dims).
+  static constexpr std::size_t kMaxCorners = detail::max_corners<D>();
 
   // Up to 16 sums per chunk with AVX-512: 16 chains of multiply-adds in flight cover the FMA
   // latency, and with the weights they still fit in 32 vector registers. Without it an 8-lane sum
@@ -65,16 +66,31 @@ class CellBody {
   static constexpr std::size_t kMinLanes = 4;
 
   CellBody(const CellTable& t, double gamma)
-      : t_(t), gamma_(gamma), m_(t.actions), chunks_((t.actions + kMaxChunk - 1) / kMaxChunk) {
+      : t_(t),
+        gamma_(gamma),
+        m_(t.actions),
+        chunks_((t.actions + kMaxChunk - 1) / kMaxChunk),
+        dims_(detail::dims_of<D>(t)) {
     // Corner c's first entry in theta, relative to the base state's, for groups off the seams.
     offset_[0] = 0;
-    for (std::size_t k = 0, n = 1; k < D; ++k, n *= 2) {
+    for (std::size_t k = 0, n = 1; k < dims(); ++k, n *= 2) {
       for (std::size_t c = n; c-- > 0;) {
         offset_[2 * c + 1] = offset_[c] + t.strides[k] * static_cast<std::int64_t>(m_);
         offset_[2 * c] = offset_[c];
       }
     }
   }
+
+  // The dimension and the corners per row: constants unless D is kDimsAtRunTime, so that the
+  // corner loops of a fixed dimension keep their constant trip counts.
+  [[nodiscard]] std::size_t dims() const noexcept {
+    if constexpr (D == kDimsAtRunTime) {
+      return dims_;
+    } else {
+      return D;
+    }
+  }
+  [[nodiscard]] std::size_t n_corners() const noexcept { return std::size_t{1} << dims(); }
 
   // The groups [begin, end) from theta into next; returns their largest change.
   double groups(const double* theta, std::size_t begin, std::size_t end,
@@ -99,8 +115,8 @@ class CellBody {
   v8d group(const double* theta, std::size_t g, double* next, v8d change) const noexcept {
     const auto p = static_cast<std::size_t>(t_.first[g]);
     const std::size_t n = t_.count(g);
-    alignas(64) v8d w[kCorners];
-    alignas(64) std::int64_t at[kCorners];  // the corners' first entries in theta
+    alignas(64) v8d w[kMaxCorners];
+    alignas(64) std::int64_t at[kMaxCorners];  // the corners' first entries in theta
     w[0] = splat8(1.0);
     weights<0>(p, w);
     corners(g, at);
@@ -111,7 +127,7 @@ class CellBody {
     if constexpr (Rule == RowRule::self) {
       // Corner c is the row's own state where its first entry plus the action is the row.
       action = __builtin_convertvector(load8i(&t_.action[p]), v8l);
-      for (std::size_t c = 0; c < kCorners; ++c)
+      for (std::size_t c = 0; c < n_corners(); ++c)
         own += splat8l(at[c]) + action == row ? w[c] : v8d{};
     }
 
@@ -171,14 +187,14 @@ class CellBody {
   // vectors (the weights broadcast, the corners' entries loaded as lines), in the same order as the
   // lanes' and the reference's. Returns the largest change.
   double lone_rows(const double* theta, std::size_t g, double* next, double* q) const noexcept {
-    alignas(64) std::int64_t at[kCorners];
+    alignas(64) std::int64_t at[kMaxCorners];
     corners(g, at);
     double change = 0.0;
     for (auto p = static_cast<std::size_t>(t_.first[g]);
          p != static_cast<std::size_t>(t_.first[g + 1]); ++p) {
-      double w[kCorners];
+      double w[kMaxCorners];
       w[0] = 1.0;
-      for (std::size_t k = 0, n = 1; k < D; ++k, n *= 2) {
+      for (std::size_t k = 0, n = 1; k < dims(); ++k, n *= 2) {
         const double hi = t_.fractions(k)[p];
         const double lo = 1.0 - hi;
         for (std::size_t c = n; c-- > 0;) {
@@ -192,20 +208,20 @@ class CellBody {
         std::size_t a0 = 0;
         for (; a0 + 8 <= m_; a0 += 8) {
           v8d acc{};
-          for (std::size_t c = 0; c < kCorners; ++c)
+          for (std::size_t c = 0; c < n_corners(); ++c)
             acc = splat8(w[c]) * load8(theta + at[c] + a0) + acc;
           detail::store8(q + a0, acc);
         }
         for (; a0 < m_; ++a0) {
           double acc = 0.0;
-          for (std::size_t c = 0; c < kCorners; ++c)
+          for (std::size_t c = 0; c < n_corners(); ++c)
             acc = detail::madd(w[c], theta[at[c] + static_cast<std::int64_t>(a0)], acc);
           q[a0] = acc;
         }
         double own = 0.0;
         if constexpr (Rule == RowRule::self) {
           const auto first = static_cast<std::int64_t>(r - r % m_);
-          for (std::size_t c = 0; c < kCorners; ++c) own += at[c] == first ? w[c] : 0.0;
+          for (std::size_t c = 0; c < n_corners(); ++c) own += at[c] == first ? w[c] : 0.0;
         }
         value = detail::finish_row<Rule>(q, m_, gamma_, value, detail::OneTheta{theta}, r, own);
       }
@@ -220,11 +236,11 @@ class CellBody {
     const std::int64_t first = t_.base[g] * static_cast<std::int64_t>(m_);
     const unsigned wrap = t_.wrap.empty() ? 0U : t_.wrap[g];
     if (wrap == 0) {
-      for (std::size_t c = 0; c < kCorners; ++c) at[c] = first + offset_[c];
+      for (std::size_t c = 0; c < n_corners(); ++c) at[c] = first + offset_[c];
       return;
     }
     at[0] = first;
-    for (std::size_t k = 0, n = 1; k < D; ++k, n *= 2) {
+    for (std::size_t k = 0, n = 1; k < dims(); ++k, n *= 2) {
       const std::int64_t step = static_cast<std::int64_t>(m_) *
                                 (((wrap >> k) & 1U) != 0 ? t_.wrap_strides[k] : t_.strides[k]);
       for (std::size_t c = n; c-- > 0;) {
@@ -236,10 +252,12 @@ class CellBody {
 
   // The corner weights from dimension K on, as stencil_corners() forms them: corner c's weight
   // times (1 - f_K) and f_K become corners 2c and 2c + 1 (backwards, so that only finished slots
-  // are overwritten). A loop of constant length per dimension, which the compiler unrolls.
+  // are overwritten). A loop of constant length per dimension, which the compiler unrolls; with
+  // the dimension known at run time, each step asks whether the table has dimension K.
   template <std::size_t K>
   void weights(std::size_t p, v8d* w) const noexcept {
-    if constexpr (K < D) {
+    if constexpr (K < (D == kDimsAtRunTime ? kMaxStencilDims : D)) {
+      if (K >= dims()) return;
       const v8d hi = load8(t_.fractions(K) + p);
       const v8d lo = splat8(1.0) - hi;
       for (std::size_t c = std::size_t{1} << K; c-- > 0;) {
@@ -258,7 +276,7 @@ class CellBody {
     v8d acc[K];
 #if FUZZYQ_KERNEL_WIDE
     for (std::size_t j = 0; j < K; ++j) acc[j] = v8d{};
-    for (std::size_t c = 0; c < kCorners; ++c) {
+    for (std::size_t c = 0; c < n_corners(); ++c) {
       const double* x = theta + at[c] + static_cast<std::int64_t>(a0);
       const v8d wc = w[c];
       for (std::size_t j = 0; j < K; ++j) acc[j] = wc * splat8(x[j]) + acc[j];
@@ -269,7 +287,7 @@ class CellBody {
     using v4d = detail::v4d;
     v4d lo[K], hi[K];
     for (std::size_t j = 0; j < K; ++j) lo[j] = hi[j] = v4d{};
-    for (std::size_t c = 0; c < kCorners; ++c) {
+    for (std::size_t c = 0; c < n_corners(); ++c) {
       const double* x = theta + at[c] + static_cast<std::int64_t>(a0);
       v4d wl, wh;
       __builtin_memcpy(&wl, &w[c], sizeof(wl));
@@ -311,7 +329,8 @@ class CellBody {
   double gamma_;
   std::size_t m_;
   std::size_t chunks_;
-  std::int64_t offset_[kCorners];
+  std::size_t dims_;  // D, or the table's when D is kDimsAtRunTime
+  std::int64_t offset_[kMaxCorners];
 };
 
 }  // namespace
@@ -325,7 +344,7 @@ double jacobi_sweep(const CellTable& t, double gamma, std::span<const double> th
   }
   if (t.groups() == 0) return 0.0;
   return detail::with_rule(rule, [&]<RowRule Rule>() {
-    return detail::with_dims(t.dims, [&]<std::size_t D>() {
+    return detail::with_dims<detail::kFixedDims9>(t.dims, [&]<std::size_t D>() {
       const CellBody<D, Rule> body(t, gamma);
       // 512 groups, up to 4096 rows: as the row-order drivers' grain. A cancelled sweep stops
       // between runs of groups of about as many row terms (detail::CancelCheck).

@@ -180,13 +180,35 @@ inline double csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma, 
   return finish_row<Rule>(q, m, gamma, t.reward[r], src, r, own);
 }
 
-// The weight of state i among the 2^D corners, added in corner order as the reference does.
-template <std::size_t kCorners>
-inline double own_weight(const std::int64_t* index, const double* weight, std::size_t i) noexcept {
+// The weight of state i among the n corners, added in corner order as the reference does.
+inline double own_weight(std::size_t n, const std::int64_t* index, const double* weight,
+                         std::size_t i) noexcept {
   double own = 0.0;
-  for (std::size_t c = 0; c < kCorners; ++c)
+  for (std::size_t c = 0; c < n; ++c)
     own += index[c] == static_cast<std::int64_t>(i) ? weight[c] : 0.0;
   return own;
+}
+
+// A stencil body's dimension D: a constant up to a largest one, or kDimsAtRunTime (the table's
+// own, read at run time) for every dimension above it (with_dims). A body with the dimension fixed
+// unrolls its corner loops; one body for every larger dimension saves the build the copies. Where
+// that measured slower per row, the dimension stays fixed further (docs/DESIGN.md, the kernel
+// surface): up to 4-D for the chunked body of any action count, up to 6-D for the 9-action row
+// body, split9 and the cell body.
+inline constexpr std::size_t kFixedDims = 4;
+inline constexpr std::size_t kFixedDims9 = 6;
+template <std::size_t D, class Table>
+inline std::size_t dims_of(const Table& t) noexcept {
+  return D == kDimsAtRunTime ? t.dims : D;
+}
+template <std::size_t D, class Table>
+inline std::size_t corner_count(const Table& t) noexcept {
+  return std::size_t{1} << dims_of<D>(t);
+}
+// Room for the corners of any table a body of dimension D serves.
+template <std::size_t D>
+constexpr std::size_t max_corners() noexcept {
+  return std::size_t{1} << (D == kDimsAtRunTime ? kMaxStencilDims : D);
 }
 
 template <std::size_t D, std::size_t M, RowRule Rule, class Src>
@@ -196,15 +218,15 @@ inline double stencil_row(const StencilView& t, std::size_t actions, double gamm
   const std::size_t m = M == 0 ? actions : M;
   Sums<M> sums;
   double* q = sums.data(scratch);
-  constexpr std::size_t kCorners = std::size_t{1} << D;
-  std::int64_t index[kCorners];
-  double weight[kCorners];
+  const std::size_t n = corner_count<D>(t);
+  std::int64_t index[max_corners<D>()];
+  double weight[max_corners<D>()];
   stencil_corners<D>(t, r, index, weight);
   const auto corner = [&](std::size_t c) {
     return std::pair{static_cast<std::ptrdiff_t>(index[c]), weight[c]};
   };
-  action_sums(kCorners, corner, src, m, q);
-  const double own = Rule == RowRule::self ? own_weight<kCorners>(index, weight, r / m) : 0.0;
+  action_sums(n, corner, src, m, q);
+  const double own = Rule == RowRule::self ? own_weight(n, index, weight, r / m) : 0.0;
   return finish_row<Rule>(q, m, gamma, t.reward[r], src, r, own);
 }
 
@@ -230,15 +252,15 @@ template <class Acc, std::size_t D, RowRule Rule, class Src>
 inline double stencil_row9(const StencilView& t, double gamma, const Src& src,
                            std::size_t r) noexcept {
   if (t.is_terminal(r)) return t.reward[r];
-  constexpr std::size_t kCorners = std::size_t{1} << D;
-  std::int64_t index[kCorners];
-  double weight[kCorners];
+  const std::size_t n = corner_count<D>(t);
+  std::int64_t index[max_corners<D>()];
+  double weight[max_corners<D>()];
   stencil_corners<D>(t, r, index, weight);
   Acc acc;
-  for (std::size_t c = 0; c < kCorners; ++c) {
+  for (std::size_t c = 0; c < n; ++c) {
     acc.add(weight[c], src.row(static_cast<std::ptrdiff_t>(index[c]), 9));
   }
-  const double own = Rule == RowRule::self ? own_weight<kCorners>(index, weight, r / 9) : 0.0;
+  const double own = Rule == RowRule::self ? own_weight(n, index, weight, r / 9) : 0.0;
   return finish_row9<Rule>(acc, gamma, t.reward[r], src, r, own);
 }
 
@@ -249,73 +271,61 @@ inline decltype(auto) with_rule(RowRule rule, F&& f) {
   return f.template operator()<RowRule::paper>();
 }
 
-// Calls f.template operator()<M>() with M = 9 (the paper's action count, simd9.hpp); with M = 2, 3
-// or 5 where kFewCorners (CSR rows and stencils of 1 or 2 dimensions), since there a body for
-// the count measured 1.4 to 1.9x faster than the chunked one (docs/DESIGN.md, the kernel
-// surface); else with 0, the chunked body for any count.
+// Calls f.template operator()<M>() with M = 2, 3 or 5 where kFewCorners (CSR rows and stencils of
+// 1 or 2 dimensions), since there a body for the count measured 1.4 to 1.9x faster than the
+// chunked one (docs/DESIGN.md, the kernel surface); else with 0, the chunked body for any count.
 // A lean copy (target.hpp) has the chunked body only.
 template <bool kFewCorners, class F>
-inline decltype(auto) with_actions(std::size_t actions, F&& f) {
-  if constexpr (FUZZYQ_KERNEL_LEAN) {
+inline decltype(auto) with_small_counts(std::size_t actions, F&& f) {
+  if constexpr (FUZZYQ_KERNEL_LEAN || !kFewCorners) {
     (void)actions;
     return f.template operator()<0>();
   } else {
-    if constexpr (kFewCorners) {
-      switch (actions) {
-        case 2:
-          return f.template operator()<2>();
-        case 3:
-          return f.template operator()<3>();
-        case 5:
-          return f.template operator()<5>();
-        default:
-          break;
-      }
+    switch (actions) {
+      case 2:
+        return f.template operator()<2>();
+      case 3:
+        return f.template operator()<3>();
+      case 5:
+        return f.template operator()<5>();
+      default:
+        return f.template operator()<0>();
     }
-    if (actions == 9) return f.template operator()<9>();
-    return f.template operator()<0>();
   }
 }
 
-// Calls f.template operator()<D>() for the stencil's dimension, 1 <= D <= kMaxStencilDims.
-template <class F>
+// Calls f.template operator()<D>() for the stencil's dimension: D = dims up to kFixed,
+// kDimsAtRunTime above it.
+template <std::size_t kFixed, std::size_t D = 1, class F>
 inline decltype(auto) with_dims(std::size_t dims, F&& f) {
-  switch (dims) {
-    case 1:
-      return f.template operator()<1>();
-    case 2:
-      return f.template operator()<2>();
-    case 3:
-      return f.template operator()<3>();
-    case 4:
-      return f.template operator()<4>();
-    case 5:
-      return f.template operator()<5>();
-    case 6:
-      return f.template operator()<6>();
-    case 7:
-      return f.template operator()<7>();
-    default:
-      return f.template operator()<8>();
+  static_assert(kFixed <= kMaxStencilDims);
+  if constexpr (D > kFixed) {
+    (void)dims;
+    return f.template operator()<kDimsAtRunTime>();
+  } else {
+    if (dims == D) return f.template operator()<D>();
+    return with_dims<kFixed, D + 1>(dims, f);
   }
 }
 
 // The row body of a table, chosen once per sweep: f(row) is called with row(src, r, scratch) for a
-// theta source src (OneTheta, BlockTheta),
-// specialised for the paper's 9 actions where that pays, and for the rule. Both sweep drivers take
-// their bodies from here, so the choice is written once.
+// theta source src (OneTheta, BlockTheta), specialised for the paper's 9 actions (simd9.hpp; not in
+// a lean copy) and for the rule. The sweep drivers take their bodies from here, so the choice is
+// written once.
 template <class W, class F>
 inline decltype(auto) with_csr_row(const CsrViewOf<W>& t, std::size_t actions, double gamma,
                                    RowRule rule, F&& f) {
   return with_rule(rule, [&]<RowRule Rule>() {
-    return with_actions<true>(actions, [&]<std::size_t M>() {
-      return f([&](const auto& src, std::size_t r, double* scratch) {
-        if constexpr (M == 9) {
-          (void)scratch;
+    if constexpr (!FUZZYQ_KERNEL_LEAN) {
+      if (actions == 9) {
+        return f([&](const auto& src, std::size_t r, double*) {
           return csr_row9<Acc9, Rule>(t, gamma, src, r);
-        } else {
-          return csr_row<M, Rule>(t, actions, gamma, src, r, scratch);
-        }
+        });
+      }
+    }
+    return with_small_counts<true>(actions, [&]<std::size_t M>() {
+      return f([&](const auto& src, std::size_t r, double* scratch) {
+        return csr_row<M, Rule>(t, actions, gamma, src, r, scratch);
       });
     });
   });
@@ -325,15 +335,20 @@ template <class F>
 inline decltype(auto) with_stencil_row(const StencilView& t, std::size_t actions, double gamma,
                                        RowRule rule, F&& f) {
   return with_rule(rule, [&]<RowRule Rule>() {
-    return with_dims(t.dims, [&]<std::size_t D>() {
-      return with_actions<D <= 2>(actions, [&]<std::size_t M>() {
-        return f([&](const auto& src, std::size_t r, double* scratch) {
-          if constexpr (M == 9) {
-            (void)scratch;
+    if constexpr (!FUZZYQ_KERNEL_LEAN) {
+      if (actions == 9) {
+        return with_dims<kFixedDims9>(t.dims, [&]<std::size_t D>() {
+          return f([&](const auto& src, std::size_t r, double*) {
             return stencil_row9<Acc9, D, Rule>(t, gamma, src, r);
-          } else {
-            return stencil_row<D, M, Rule>(t, actions, gamma, src, r, scratch);
-          }
+          });
+        });
+      }
+    }
+    return with_dims<kFixedDims>(t.dims, [&]<std::size_t D>() {
+      constexpr bool kFewCorners = D != kDimsAtRunTime && D <= 2;
+      return with_small_counts<kFewCorners>(actions, [&]<std::size_t M>() {
+        return f([&](const auto& src, std::size_t r, double* scratch) {
+          return stencil_row<D, M, Rule>(t, actions, gamma, src, r, scratch);
         });
       });
     });

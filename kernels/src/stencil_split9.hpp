@@ -92,9 +92,10 @@ struct Split9Block {
 template <std::size_t D, RowRule Rule = RowRule::paper>
 class StencilSplit9 {
  public:
-  static_assert(D >= 3 && D <= kMaxStencilDims);
-  static constexpr std::size_t kCorners = std::size_t{1} << D;
-  static constexpr std::size_t kGroups = kCorners / 8;  // weight vectors of 8 corners
+  // D = kDimsAtRunTime serves every dimension above kFixedDims9 (row_backup.hpp, with_dims).
+  static_assert(D == kDimsAtRunTime || (D >= 3 && D <= kMaxStencilDims));
+  static constexpr std::size_t kMaxCorners = max_corners<D>();
+  static constexpr std::size_t kMaxGroups = kMaxCorners / 8;  // weight vectors of 8 corners
 
   StencilSplit9(const StencilView& t, double gamma)
       : base_(t.base.data()),
@@ -102,17 +103,31 @@ class StencilSplit9 {
         reward_(t.reward.data()),
         terminal_(t.terminal.empty() ? nullptr : t.terminal.data()),
         states_(t.rows() / 9),
-        gamma_(gamma) {
+        gamma_(gamma),
+        dims_(dims_of<D>(t)) {
     // Corner pair p (corners 2p and 2p + 1) starts at the base's state plus the strides of the
     // dimensions whose bit is set in p; bit (D - 2 - k) of p stands for dimension k < D - 1.
-    for (std::size_t p = 0; p < kCorners / 2; ++p) {
+    for (std::size_t p = 0; p < n_corners() / 2; ++p) {
       std::int64_t o = 0;
-      for (std::size_t k = 0; k + 1 < D; ++k) o += ((p >> (D - 2 - k)) & 1U) ? t.strides[k] : 0;
+      for (std::size_t k = 0; k + 1 < dims(); ++k)
+        o += ((p >> (dims() - 2 - k)) & 1U) ? t.strides[k] : 0;
       pair_[p] = o;
     }
   }
 
   [[nodiscard]] std::size_t states() const noexcept { return states_; }
+
+  // The dimension, the corners per row and their groups of 8: constants unless D is
+  // kDimsAtRunTime, so that a fixed dimension's corner loops keep constant trip counts.
+  [[nodiscard]] std::size_t dims() const noexcept {
+    if constexpr (D == kDimsAtRunTime) {
+      return dims_;
+    } else {
+      return D;
+    }
+  }
+  [[nodiscard]] std::size_t n_corners() const noexcept { return std::size_t{1} << dims(); }
+  [[nodiscard]] std::size_t n_groups() const noexcept { return n_corners() / 8; }
 
   // Row r's new value (the Gauss-Seidel form), reading theta from src (Split9One, Split9Block).
   template <class Src>
@@ -162,7 +177,7 @@ class StencilSplit9 {
     const std::size_t r0 = 9 * i;
     const double* theta8 = theta + 8 * states_;
     // The 9 rows' corner weights and their sums: one chain per row and action, in corner order.
-    alignas(64) double w[9][kCorners];
+    alignas(64) double w[9][kMaxCorners];
     std::int64_t base[9];
     for (std::size_t j = 0; j < 9; ++j) {
       weights(r0 + j, w[j]);
@@ -170,7 +185,7 @@ class StencilSplit9 {
     }
     v8d sum[9] = {};
     double last[9] = {};
-    for (std::size_t c = 0; c < kCorners; ++c) {
+    for (std::size_t c = 0; c < n_corners(); ++c) {
       const std::int64_t o = pair_[c / 2] + static_cast<std::int64_t>(c % 2);
 #pragma GCC unroll 9
       for (std::size_t j = 0; j < 9; ++j) {
@@ -184,7 +199,7 @@ class StencilSplit9 {
       // In corner order, as own_weight() adds them.
       for (std::size_t j = 0; j < 9; ++j) {
         const std::int64_t at = static_cast<std::int64_t>(i) - base[j];
-        for (std::size_t c = 0; c < kCorners; ++c)
+        for (std::size_t c = 0; c < n_corners(); ++c)
           own[j] += pair_[c / 2] + static_cast<std::int64_t>(c % 2) == at ? w[j][c] : 0.0;
       }
     }
@@ -252,16 +267,17 @@ class StencilSplit9 {
   // (stencil_corners), corner 8q + l in w[8q + l]: the weight over dimensions 0 to D - 4 first
   // (lane-invariant within a group), then one vector product per remaining dimension.
   void weights(std::size_t r, double* w) const noexcept {
-    const double* f = frac_ + r * D;
+    const double* f = frac_ + r * dims();
     const v8d c0_1{1, 0, 1, 0, 1, 0, 1, 0}, c1_1{-1, 1, -1, 1, -1, 1, -1, 1};
     const v8d c0_2{1, 1, 0, 0, 1, 1, 0, 0}, c1_2{-1, -1, 1, 1, -1, -1, 1, 1};
     const v8d c0_3{1, 1, 1, 1, 0, 0, 0, 0}, c1_3{-1, -1, -1, -1, 1, 1, 1, 1};
-    const v8d a3 = c1_3 * splat8(f[D - 3]) + c0_3;
-    const v8d a2 = c1_2 * splat8(f[D - 2]) + c0_2;
-    const v8d a1 = c1_1 * splat8(f[D - 1]) + c0_1;
-    for (std::size_t q = 0; q < kGroups; ++q) {
+    const v8d a3 = c1_3 * splat8(f[dims() - 3]) + c0_3;
+    const v8d a2 = c1_2 * splat8(f[dims() - 2]) + c0_2;
+    const v8d a1 = c1_1 * splat8(f[dims() - 1]) + c0_1;
+    for (std::size_t q = 0; q < n_groups(); ++q) {
       double g = 1.0;
-      for (std::size_t k = 0; k + 3 < D; ++k) g *= ((q >> (D - 4 - k)) & 1U) ? f[k] : 1.0 - f[k];
+      for (std::size_t k = 0; k + 3 < dims(); ++k)
+        g *= ((q >> (dims() - 4 - k)) & 1U) ? f[k] : 1.0 - f[k];
       store8(w + 8 * q, ((splat8(g) * a3) * a2) * a1);
     }
   }
@@ -271,28 +287,30 @@ class StencilSplit9 {
   // own state among its corners.
   template <class Src>
   void sums(const Src& src, std::size_t r, v8d& best, v8d& part, double& own) const noexcept {
-    const double* f = frac_ + r * D;
+    const double* f = frac_ + r * dims();
     // Lane l of a weight vector is corner 8q + l: bit 0 of l is dimension D - 1, bit 1 D - 2,
     // bit 2 D - 3; bit (D - 4 - k) of the group q is dimension k < D - 3. The weight along a
     // dimension is c0 + c1 f, that is 1 - f or f, rounded once as 1.0 - f would be.
     const v8d c0_1{1, 0, 1, 0, 1, 0, 1, 0}, c1_1{-1, 1, -1, 1, -1, 1, -1, 1};
     const v8d c0_2{1, 1, 0, 0, 1, 1, 0, 0}, c1_2{-1, -1, 1, 1, -1, -1, 1, 1};
     const v8d c0_3{1, 1, 1, 1, 0, 0, 0, 0}, c1_3{-1, -1, -1, -1, 1, 1, 1, 1};
-    const v8d lanes = ((c1_3 * splat8(f[D - 3]) + c0_3) * (c1_2 * splat8(f[D - 2]) + c0_2)) *
-                      (c1_1 * splat8(f[D - 1]) + c0_1);
-    alignas(64) double w[kCorners];
-    v8d wv[kGroups];
-    for (std::size_t q = 0; q < kGroups; ++q) {
+    const v8d lanes =
+        ((c1_3 * splat8(f[dims() - 3]) + c0_3) * (c1_2 * splat8(f[dims() - 2]) + c0_2)) *
+        (c1_1 * splat8(f[dims() - 1]) + c0_1);
+    alignas(64) double w[kMaxCorners];
+    v8d wv[kMaxGroups];
+    for (std::size_t q = 0; q < n_groups(); ++q) {
       double g = 1.0;
-      for (std::size_t k = 0; k + 3 < D; ++k) g *= ((q >> (D - 4 - k)) & 1U) ? f[k] : 1.0 - f[k];
-      wv[q] = D == 3 ? lanes : lanes * g;
+      for (std::size_t k = 0; k + 3 < dims(); ++k)
+        g *= ((q >> (dims() - 4 - k)) & 1U) ? f[k] : 1.0 - f[k];
+      wv[q] = dims() == 3 ? lanes : lanes * g;
       store8(w + 8 * q, wv[q]);
     }
 
     const std::int64_t base = base_[r];
     // Actions 0-7: four independent chains of multiply-adds, one corner each in turn.
     v8d acc[4] = {};
-    for (std::size_t p = 0; p < kCorners / 2; ++p) {
+    for (std::size_t p = 0; p < n_corners() / 2; ++p) {
       const std::int64_t s = base + pair_[p];
       acc[(2 * p) % 4] = splat8(w[2 * p]) * load8(src.line(s)) + acc[(2 * p) % 4];
       acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(src.line(s + 1)) + acc[(2 * p + 1) % 4];
@@ -302,7 +320,7 @@ class StencilSplit9 {
       // The own state is corner 2p + bit where pair p starts at it, or one below it.
       const std::int64_t at = static_cast<std::int64_t>(r / 9) - base;
       own = 0.0;
-      for (std::size_t p = 0; p < kCorners / 2; ++p) {
+      for (std::size_t p = 0; p < n_corners() / 2; ++p) {
         own += pair_[p] == at ? w[2 * p] : 0.0;
         own += pair_[p] + 1 == at ? w[2 * p + 1] : 0.0;
       }
@@ -311,7 +329,7 @@ class StencilSplit9 {
     }
     // Action 8: corners 2p and 2p + 1 are adjacent doubles, 4 pairs per vector.
     part = v8d{};
-    for (std::size_t q = 0; q < kGroups; ++q) {
+    for (std::size_t q = 0; q < n_groups(); ++q) {
       const std::int64_t* o = pair_ + 4 * q;
       part = wv[q] * join_pairs(src.last_pair(base + o[0]), src.last_pair(base + o[1]),
                                 src.last_pair(base + o[2]), src.last_pair(base + o[3])) +
@@ -325,7 +343,8 @@ class StencilSplit9 {
   const std::uint8_t* terminal_;
   std::size_t states_;
   double gamma_;
-  std::int64_t pair_[kCorners / 2];
+  std::size_t dims_;  // D, or the table's when D is kDimsAtRunTime
+  std::int64_t pair_[kMaxCorners / 2];
 };
 
 // Calls f(body) with the StencilSplit9<D, Rule> body of t; `who` names the sweep in the error
@@ -345,8 +364,8 @@ inline double with_split9(const StencilView& t, std::size_t actions, double gamm
     throw std::invalid_argument(std::string(who) + ": " + kNoSplit9);
   } else {
     return with_rule(rule, [&]<RowRule Rule>() {
-      return with_dims(t.dims, [&]<std::size_t D>() {
-        if constexpr (D < 3) {
+      return with_dims<kFixedDims9>(t.dims, [&]<std::size_t D>() {
+        if constexpr (D != kDimsAtRunTime && D < 3) {
           return 0.0;  // excluded above
         } else {
           return f(StencilSplit9<D, Rule>(t, gamma));

@@ -12,15 +12,20 @@ namespace fuzzyq::kernels {
 // significant; weight products are formed in dimension order, ((1 * a_0) * a_1) * ... A row
 // across a periodic seam takes its step along a dimension from its wrap mask; a table without such
 // rows has no masks (the test is on a loop invariant, so the branch predicts perfectly).
+// D = 0 (kDimsAtRunTime) is the table's own dimension, read at run time: the same operations in
+// the same order, for the bodies that serve the larger dimensions with one copy (with_dims,
+// kernels/src/row_backup.hpp).
+inline constexpr std::size_t kDimsAtRunTime = 0;
 template <std::size_t D>
 inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* index,
                             double* weight) noexcept {
-  const double* f = t.frac.data() + r * D;
+  const std::size_t dims = D == kDimsAtRunTime ? t.dims : D;
+  const double* f = t.frac.data() + r * dims;
   const unsigned wrap = t.wrap.empty() ? 0U : t.wrap[r];
   index[0] = t.base[r];
   weight[0] = 1.0;
   std::size_t n = 1;
-  for (std::size_t k = 0; k < D; ++k) {
+  for (std::size_t k = 0; k < dims; ++k) {
     const double hi = f[k];
     const double lo = 1.0 - hi;
     const std::int64_t step = ((wrap >> k) & 1U) != 0 ? t.wrap_strides[k] : t.strides[k];
@@ -35,26 +40,13 @@ inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* i
   }
 }
 
-// The same for the table's own dimension, known at run time: 2^dims corners are written.
+// The same for the table's own dimension, known at run time: 2^dims corners are written (0 for a
+// dimension outside 1 to kMaxStencilDims).
 inline std::size_t stencil_corners(const StencilView& t, std::size_t r, std::int64_t* index,
                                    double* weight) noexcept {
-  switch (t.dims) {
-#define FUZZYQ_DIMS_CASE(D)                  \
-  case D:                                    \
-    stencil_corners<D>(t, r, index, weight); \
-    return std::size_t{1} << D;
-    FUZZYQ_DIMS_CASE(1)
-    FUZZYQ_DIMS_CASE(2)
-    FUZZYQ_DIMS_CASE(3)
-    FUZZYQ_DIMS_CASE(4)
-    FUZZYQ_DIMS_CASE(5)
-    FUZZYQ_DIMS_CASE(6)
-    FUZZYQ_DIMS_CASE(7)
-    FUZZYQ_DIMS_CASE(8)
-#undef FUZZYQ_DIMS_CASE
-    default:
-      return 0;
-  }
+  if (t.dims < 1 || t.dims > kMaxStencilDims) return 0;
+  stencil_corners<kDimsAtRunTime>(t, r, index, weight);
+  return std::size_t{1} << t.dims;
 }
 
 }  // namespace fuzzyq::kernels
