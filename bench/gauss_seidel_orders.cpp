@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
 // How the order of a Gauss-Seidel sweep trades sweeps for speed on the navigation problem: the
-// serial self rule (one thread, the kernels' own sweep over a chosen visit order) to the
-// contraction bound, in index order, alternating forward and reversed, and in decreasing order of
-// a coarse solution's state value (whole, or in value bands each swept in index order), from
-// theta_0 = 0 and from the coarse solution interpolated (the warm start). Beside them the parallel
-// variant under the span certificate, as `fuzzyq solve --certificate span` runs it. Information
-// travels one step of the dynamics per Jacobi sweep; a Gauss-Seidel sweep in the order the values
-// flow carries it across the grid at once, at the price of a scattered order.
+// serial self rule (one thread, the kernels' own sweep over a chosen visit order, in the theta
+// layout the serial variant takes) to the contraction bound, in index order, alternating forward
+// and reversed, and in decreasing order of a coarse solution's state value (whole, or in value
+// bands each swept in index order), from theta_0 = 0 and from the coarse solution interpolated (the
+// warm start). Beside them the parallel variant under the span certificate, as `fuzzyq solve
+// --certificate span` runs it. Information travels one step of the dynamics per Jacobi sweep; a
+// Gauss-Seidel sweep in the order the values flow carries it across the grid at once, at the price
+// of a scattered order.
 //   build/bench/fuzzyq_gauss_seidel_orders [grid, default 41,41,21,21] [coarse, default
 //   21,21,11,11]
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -111,17 +113,21 @@ int main(int argc, char** argv) {
   orders.push_back({"coarse value", value_order(warm, actions, 0), {}});
 
   const double target = o.bound * (1.0 - o.gamma) / o.gamma;  // the contraction bound's delta
+  const fuzzyq::kernels::ThetaLayout layout =
+      fuzzyq::kernels::preferred_theta_layout(table.view(), actions);
+  std::printf("Gauss-Seidel theta layout: %s\n",
+              layout == fuzzyq::kernels::ThetaLayout::split9 ? "split9" : "row-major");
   for (const Order& order : orders) {
     for (const bool from_warm : {false, true}) {
-      std::vector<double> theta = from_warm ? warm : std::vector<double>(model.rows(), 0.0);
+      std::vector<double> theta(model.rows(), 0.0);
+      if (from_warm) fuzzyq::kernels::to_theta_layout(layout, actions, warm, theta);
       double total = 0.0;
       int sweeps = 0;
       for (double delta = INFINITY; delta > target && sweeps < 1000;) {
         const auto& states =
             !order.backward.empty() && sweeps % 2 == 1 ? order.backward : order.forward;
         t0 = std::chrono::steady_clock::now();
-        delta = fuzzyq::kernels::gauss_seidel_sweep(table.view(), actions, o.gamma, theta,
-                                                    fuzzyq::kernels::ThetaLayout::row_major,
+        delta = fuzzyq::kernels::gauss_seidel_sweep(table.view(), actions, o.gamma, theta, layout,
                                                     {states, {}}, fuzzyq::kernels::RowRule::self);
         total += seconds_since(t0);
         ++sweeps;
