@@ -64,6 +64,22 @@ TEST_CASE("row-major stencil sweeps equal their reference bitwise", "[kernel][st
   }
 }
 
+TEST_CASE("a stencil sweep refuses a dimension no body has room for", "[kernel][stencil]") {
+  std::mt19937_64 rng(59);
+  const auto s = random_stencil(rng, 2, 3, 0.0);
+  const std::vector<double> theta = random_vector(rng, s.rows(), -20, 20);
+  std::vector<double> next(theta.size());
+  for (std::size_t dims : {std::size_t{0}, fuzzyq::kernels::kMaxStencilDims + 1}) {
+    fuzzyq::kernels::StencilView view = s.view();
+    view.dims = dims;
+    CHECK_THROWS_WITH(fuzzyq::kernels::jacobi_sweep(view, 3, 0.9, theta, next),
+                      Catch::Contains(std::to_string(dims) + " dimensions"));
+    auto in_place = theta;
+    CHECK_THROWS_AS(fuzzyq::kernels::gauss_seidel_sweep(view, 3, 0.9, in_place),
+                    std::invalid_argument);
+  }
+}
+
 TEST_CASE("row-major stencil sweeps across periodic seams equal their reference bitwise",
           "[kernel][stencil][periodic]") {
   std::mt19937_64 rng(56);

@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -295,10 +297,18 @@ inline decltype(auto) with_small_counts(std::size_t actions, F&& f) {
 }
 
 // Calls f.template operator()<D>() for the stencil's dimension: D = dims up to kFixed,
-// kDimsAtRunTime above it.
+// kDimsAtRunTime above it. std::invalid_argument for a dimension outside 1 to kMaxStencilDims,
+// which no body has room for.
 template <std::size_t kFixed, std::size_t D = 1, class F>
 inline decltype(auto) with_dims(std::size_t dims, F&& f) {
   static_assert(kFixed <= kMaxStencilDims);
+  if constexpr (D == 1) {
+    if (dims < 1 || dims > kMaxStencilDims) {
+      throw std::invalid_argument("a stencil of " + std::to_string(dims) +
+                                  " dimensions: the kernels take 1 to " +
+                                  std::to_string(kMaxStencilDims));
+    }
+  }
   if constexpr (D > kFixed) {
     (void)dims;
     return f.template operator()<kDimsAtRunTime>();
