@@ -51,8 +51,10 @@ struct Fold {
 };
 
 template <std::size_t D, RowRule Rule>
-class CellBody {
+class CellBody : detail::BodyDims<D> {
  public:
+  using detail::BodyDims<D>::dims;
+  using detail::BodyDims<D>::n_corners;
   // D = kDimsAtRunTime serves every dimension above kFixedDims9 (row_backup.hpp, with_dims).
   static constexpr std::size_t kMaxCorners = detail::max_corners<D>();
 
@@ -66,11 +68,11 @@ class CellBody {
   static constexpr std::size_t kMinLanes = 4;
 
   CellBody(const CellTable& t, double gamma)
-      : t_(t),
+      : detail::BodyDims<D>(t),
+        t_(t),
         gamma_(gamma),
         m_(t.actions),
-        chunks_((t.actions + kMaxChunk - 1) / kMaxChunk),
-        dims_(detail::dims_of<D>(t)) {
+        chunks_((t.actions + kMaxChunk - 1) / kMaxChunk) {
     // Corner c's first entry in theta, relative to the base state's, for groups off the seams.
     offset_[0] = 0;
     for (std::size_t k = 0, n = 1; k < dims(); ++k, n *= 2) {
@@ -80,17 +82,6 @@ class CellBody {
       }
     }
   }
-
-  // The dimension and the corners per row: constants unless D is kDimsAtRunTime, so that the
-  // corner loops of a fixed dimension keep their constant trip counts.
-  [[nodiscard]] std::size_t dims() const noexcept {
-    if constexpr (D == kDimsAtRunTime) {
-      return dims_;
-    } else {
-      return D;
-    }
-  }
-  [[nodiscard]] std::size_t n_corners() const noexcept { return std::size_t{1} << dims(); }
 
   // The groups [begin, end) from theta into next; returns their largest change.
   double groups(const double* theta, std::size_t begin, std::size_t end,
@@ -329,7 +320,6 @@ class CellBody {
   double gamma_;
   std::size_t m_;
   std::size_t chunks_;
-  std::size_t dims_;  // D, or the table's when D is kDimsAtRunTime
   std::int64_t offset_[kMaxCorners];
 };
 

@@ -213,6 +213,26 @@ constexpr std::size_t max_corners() noexcept {
   return std::size_t{1} << (D == kDimsAtRunTime ? kMaxStencilDims : D);
 }
 
+// A body's dimension and corners per row: constants unless D is kDimsAtRunTime, so that a fixed
+// dimension's corner loops keep constant trip counts (a base of the class bodies).
+template <std::size_t D>
+class BodyDims {
+ public:
+  template <class Table>
+  explicit BodyDims(const Table& t) noexcept : dims_(dims_of<D>(t)) {}
+  [[nodiscard]] std::size_t dims() const noexcept {
+    if constexpr (D == kDimsAtRunTime) {
+      return dims_;
+    } else {
+      return D;
+    }
+  }
+  [[nodiscard]] std::size_t n_corners() const noexcept { return std::size_t{1} << dims(); }
+
+ private:
+  std::size_t dims_;
+};
+
 template <std::size_t D, std::size_t M, RowRule Rule, class Src>
 inline double stencil_row(const StencilView& t, std::size_t actions, double gamma, const Src& src,
                           std::size_t r, double* scratch) noexcept {

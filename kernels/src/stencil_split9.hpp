@@ -90,21 +90,23 @@ struct Split9Block {
 };
 
 template <std::size_t D, RowRule Rule = RowRule::paper>
-class StencilSplit9 {
+class StencilSplit9 : BodyDims<D> {
  public:
+  using BodyDims<D>::dims;
+  using BodyDims<D>::n_corners;
   // D = kDimsAtRunTime serves every dimension above kFixedDims9 (row_backup.hpp, with_dims).
   static_assert(D == kDimsAtRunTime || (D >= 3 && D <= kMaxStencilDims));
   static constexpr std::size_t kMaxCorners = max_corners<D>();
   static constexpr std::size_t kMaxGroups = kMaxCorners / 8;  // weight vectors of 8 corners
 
   StencilSplit9(const StencilView& t, double gamma)
-      : base_(t.base.data()),
+      : BodyDims<D>(t),
+        base_(t.base.data()),
         frac_(t.frac.data()),
         reward_(t.reward.data()),
         terminal_(t.terminal.empty() ? nullptr : t.terminal.data()),
         states_(t.rows() / 9),
-        gamma_(gamma),
-        dims_(dims_of<D>(t)) {
+        gamma_(gamma) {
     // Corner pair p (corners 2p and 2p + 1) starts at the base's state plus the strides of the
     // dimensions whose bit is set in p; bit (D - 2 - k) of p stands for dimension k < D - 1.
     for (std::size_t p = 0; p < n_corners() / 2; ++p) {
@@ -117,16 +119,7 @@ class StencilSplit9 {
 
   [[nodiscard]] std::size_t states() const noexcept { return states_; }
 
-  // The dimension, the corners per row and their groups of 8: constants unless D is
-  // kDimsAtRunTime, so that a fixed dimension's corner loops keep constant trip counts.
-  [[nodiscard]] std::size_t dims() const noexcept {
-    if constexpr (D == kDimsAtRunTime) {
-      return dims_;
-    } else {
-      return D;
-    }
-  }
-  [[nodiscard]] std::size_t n_corners() const noexcept { return std::size_t{1} << dims(); }
+  // The weight vectors of 8 corners per row.
   [[nodiscard]] std::size_t n_groups() const noexcept { return n_corners() / 8; }
 
   // Row r's new value (the Gauss-Seidel form), reading theta from src (Split9One, Split9Block).
@@ -343,7 +336,6 @@ class StencilSplit9 {
   const std::uint8_t* terminal_;
   std::size_t states_;
   double gamma_;
-  std::size_t dims_;  // D, or the table's when D is kDimsAtRunTime
   std::int64_t pair_[kMaxCorners / 2];
 };
 
