@@ -13,10 +13,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <numeric>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
@@ -123,7 +125,8 @@ int main(int argc, char** argv) {
       if (from_warm) fuzzyq::kernels::to_theta_layout(layout, actions, warm, theta);
       double total = 0.0;
       int sweeps = 0;
-      for (double delta = INFINITY; delta > target && sweeps < 1000;) {
+      double delta = INFINITY;
+      while (delta > target && sweeps < 1000) {
         const auto& states =
             !order.backward.empty() && sweeps % 2 == 1 ? order.backward : order.forward;
         t0 = std::chrono::steady_clock::now();
@@ -132,8 +135,9 @@ int main(int argc, char** argv) {
         total += seconds_since(t0);
         ++sweeps;
       }
-      std::printf("%-34s %6s %6d %10.4f %10.3f\n", order.name.c_str(), from_warm ? "warm" : "zero",
-                  sweeps, total / sweeps, total);
+      std::printf("%-34s %6s %6d %10.4f %10.3f%s\n", order.name.c_str(),
+                  from_warm ? "warm" : "zero", sweeps, total / sweeps, total,
+                  delta > target ? "  (not certified)" : "");
     }
   }
 }
