@@ -30,6 +30,12 @@ inline v8d load8(const double* p) noexcept {
   return v;
 }
 
+inline v4d load4(const double* p) noexcept {
+  v4d v;
+  __builtin_memcpy(&v, p, sizeof(v));
+  return v;
+}
+
 inline v2d load2(const double* p) noexcept {
   v2d v;
   __builtin_memcpy(&v, p, sizeof(v));

@@ -178,14 +178,14 @@ class StencilSplit9 : BodyDims<D> {
     }
     v8d sum[9] = {};
     double last[9] = {};
-    for (std::size_t c = 0; c < n_corners(); ++c) {
-      const std::int64_t o = pair_[c / 2] + static_cast<std::int64_t>(c % 2);
-#pragma GCC unroll 9
-      for (std::size_t j = 0; j < 9; ++j) {
-        const std::int64_t at = base[j] + o;
-        sum[j] = splat8(w[j][c]) * load8(theta + 8 * at) + sum[j];
-        last[j] = madd(w[j][c], theta8[at], last[j]);
-      }
+    if constexpr (FUZZYQ_KERNEL_WIDE) {
+      corner_sums<0, 9>(theta, theta8, base, w, sum, last);
+    } else {
+      // 9 rows' sums are 18 4-lane registers and 9 scalars, more than 16 registers hold: three
+      // passes of 3 rows each keep a pass's 9 chains in registers.
+      corner_sums4<0, 3>(theta, theta8, base, w, sum, last);
+      corner_sums4<3, 3>(theta, theta8, base, w, sum, last);
+      corner_sums4<6, 3>(theta, theta8, base, w, sum, last);
     }
     alignas(64) double own[9] = {};
     if constexpr (Rule == RowRule::self) {
@@ -240,6 +240,47 @@ class StencilSplit9 : BodyDims<D> {
     const double dv = abs_diff(v, theta[at]);
     change = change < dv ? dv : change;
     next[at] = v;
+  }
+
+  // Rows J0 .. J0 + N - 1 of a state: per row and action one chain of multiply-adds over the
+  // corners in order, the N rows' chains interleaved.
+  template <std::size_t J0, std::size_t N>
+  void corner_sums(const double* theta, const double* theta8, const std::int64_t* base,
+                   const double (*w)[kMaxCorners], v8d* sum, double* last) const noexcept {
+    for (std::size_t c = 0; c < n_corners(); ++c) {
+      const std::int64_t o = pair_[c / 2] + static_cast<std::int64_t>(c % 2);
+#pragma GCC unroll 9
+      for (std::size_t j = J0; j < J0 + N; ++j) {
+        const std::int64_t at = base[j] + o;
+        sum[j] = splat8(w[j][c]) * load8(theta + 8 * at) + sum[j];
+        last[j] = madd(w[j][c], theta8[at], last[j]);
+      }
+    }
+  }
+
+  // The same with 4-lane halves: g++ keeps an array of 8-lane vectors wider than the registers
+  // in memory and moves it through general registers, so the narrow targets name the halves.
+  template <std::size_t J0, std::size_t N>
+  void corner_sums4(const double* theta, const double* theta8, const std::int64_t* base,
+                    const double (*w)[kMaxCorners], v8d* sum, double* last) const noexcept {
+    v4d lo[N] = {}, hi[N] = {};
+    double l[N] = {};
+    for (std::size_t c = 0; c < n_corners(); ++c) {
+      const std::int64_t o = pair_[c / 2] + static_cast<std::int64_t>(c % 2);
+#pragma GCC unroll 9
+      for (std::size_t j = 0; j < N; ++j) {
+        const std::int64_t at = base[J0 + j] + o;
+        const double wj = w[J0 + j][c];
+        const v4d w4{wj, wj, wj, wj};
+        lo[j] = w4 * load4(theta + 8 * at) + lo[j];
+        hi[j] = w4 * load4(theta + 8 * at + 4) + hi[j];
+        l[j] = madd(wj, theta8[at], l[j]);
+      }
+    }
+    for (std::size_t j = 0; j < N; ++j) {
+      sum[J0 + j] = __builtin_shufflevector(lo[j], hi[j], 0, 1, 2, 3, 4, 5, 6, 7);
+      last[J0 + j] = l[j];
+    }
   }
 
   // All-ones lanes where rows r0 .. r0 + 7 are terminal.
