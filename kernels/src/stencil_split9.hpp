@@ -343,13 +343,26 @@ class StencilSplit9 : BodyDims<D> {
 
     const std::int64_t base = base_[r];
     // Actions 0-7: four independent chains of multiply-adds, one corner each in turn.
-    v8d acc[4] = {};
-    for (std::size_t p = 0; p < n_corners() / 2; ++p) {
-      const std::int64_t s = base + pair_[p];
-      acc[(2 * p) % 4] = splat8(w[2 * p]) * load8(src.line(s)) + acc[(2 * p) % 4];
-      acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(src.line(s + 1)) + acc[(2 * p + 1) % 4];
+    if constexpr (FUZZYQ_KERNEL_WIDE) {
+      v8d acc[4] = {};
+      for (std::size_t p = 0; p < n_corners() / 2; ++p) {
+        const std::int64_t s = base + pair_[p];
+        acc[(2 * p) % 4] = splat8(w[2 * p]) * load8(src.line(s)) + acc[(2 * p) % 4];
+        acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(src.line(s + 1)) + acc[(2 * p + 1) % 4];
+      }
+      best = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    } else {
+      // The same chains in 4-lane halves (corner_sums4 says why).
+      v4d lo[4] = {}, hi[4] = {};
+      for (std::size_t c = 0; c < n_corners(); ++c) {
+        const double* x = src.line(base + pair_[c / 2] + static_cast<std::int64_t>(c % 2));
+        const v4d w4{w[c], w[c], w[c], w[c]};
+        lo[c % 4] = w4 * load4(x) + lo[c % 4];
+        hi[c % 4] = w4 * load4(x + 4) + hi[c % 4];
+      }
+      best = __builtin_shufflevector((lo[0] + lo[1]) + (lo[2] + lo[3]),
+                                     (hi[0] + hi[1]) + (hi[2] + hi[3]), 0, 1, 2, 3, 4, 5, 6, 7);
     }
-    best = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     if constexpr (Rule == RowRule::self) {
       // The own state is corner 2p + bit where pair p starts at it, or one below it.
       const std::int64_t at = static_cast<std::int64_t>(r / 9) - base;
