@@ -101,7 +101,7 @@ inline double finish_row9(const Acc& acc, double gamma, double reward, const Src
     return madd(gamma, acc.best(), reward);
   } else {
     double q[9];
-    for (std::size_t a = 0; a < 8; ++a) q[a] = acc.lanes[a];
+    for (std::size_t a = 0; a < 8; ++a) q[a] = acc.lane(a);
     q[8] = acc.last;
     return finish_row<Rule>(q, 9, gamma, reward, src, r, own);
   }

@@ -68,6 +68,7 @@ inline double sum8(v8d v) noexcept {
 }
 
 // Sums for actions 0-7 (vector) and 8 (scalar) over corners with theta rows of 9 doubles.
+#if FUZZYQ_KERNEL_WIDE
 struct Acc9 {
   v8d lanes = {0, 0, 0, 0, 0, 0, 0, 0};
   double last = 0.0;
@@ -76,10 +77,37 @@ struct Acc9 {
     lanes = w * load8(row) + lanes;  // fused under -ffp-contract=fast, per lane as madd()
     last = madd(w, row[8], last);
   }
+  [[nodiscard]] double lane(std::size_t a) const noexcept { return lanes[a]; }
   [[nodiscard]] double best() const noexcept {
     const double m = max8(lanes);
     return last > m ? last : m;
   }
 };
+#else
+// Without 8-lane registers the lanes are two 4-lane halves by name: g++ keeps a wider vector
+// member in memory and moves it through general registers. The same operations per lane, and
+// best() the same tree as max8().
+struct Acc9 {
+  v4d lo = {0, 0, 0, 0};
+  v4d hi = {0, 0, 0, 0};
+  double last = 0.0;
+
+  void add(double w, const double* row) noexcept {
+    const v4d w4{w, w, w, w};
+    lo = w4 * load4(row) + lo;
+    hi = w4 * load4(row + 4) + hi;
+    last = madd(w, row[8], last);
+  }
+  [[nodiscard]] double lane(std::size_t a) const noexcept { return a < 4 ? lo[a] : hi[a - 4]; }
+  [[nodiscard]] double best() const noexcept {
+    const v4d m4 = lo > hi ? lo : hi;
+    const v2d a = __builtin_shufflevector(m4, m4, 0, 1);
+    const v2d b = __builtin_shufflevector(m4, m4, 2, 3);
+    const v2d m2 = a > b ? a : b;
+    const double m = m2[0] > m2[1] ? m2[0] : m2[1];
+    return last > m ? last : m;
+  }
+};
+#endif
 
 }  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail
