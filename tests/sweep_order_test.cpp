@@ -134,7 +134,7 @@ TEST_CASE("the planner: the estimate's rule, the sweeps left, the trials' schedu
   using fuzzyq::detail::kRows;
   using fuzzyq::detail::kSplit9;
   CHECK(fuzzyq::detail::estimated_body(144, true, true) == kCells);
-  CHECK(fuzzyq::detail::estimated_body(144, false, true) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(144, false, true) == kSplit9);
   CHECK(fuzzyq::detail::estimated_body(144, false, false) == kRows);
   CHECK(fuzzyq::detail::estimated_body(8, true, false) == kRows);
   // A solve capped below the sweeps that pay for the cell table never estimates the cells.

@@ -27,11 +27,11 @@ inline constexpr int kBodies = 3;
 }
 
 // The estimate: with 8-lane vectors (the kernels' AVX-512 copy), cells where a row has at least
-// 16 corner x action terms, else split9 where the table allows it; without them (the avx2 and
-// baseline copies), rows. Below 16 terms a group's fixed work is spread over too little
-// arithmetic; without AVX-512 the emulated lanes and scalar scatters made the cell order 1.8 to 8
-// times slower than the row order on an AMD Zen 3, and the avx2 copy on the Zen 5 runs the 41
-// grid's rows at 21 ns/row, split9 at 35 and cells level with rows at 22 (docs/PERFORMANCE.md).
+// 16 corner x action terms; otherwise, and on the avx2 and baseline copies, split9 where the table
+// allows it, else rows. Below 16 terms a group's fixed work is spread over too little arithmetic;
+// without AVX-512 the cell order keeps 8 rows to 4-lane registers, and the avx2 copy on the Zen 5
+// runs the 41 grid's split9 at 10.4 ns/row, rows at 18.0 and cells at 19.6 (docs/PERFORMANCE.md;
+// on an AMD Zen 3 the cells were 1.8 to 8 times slower than the rows).
 // The cell order's table costs about 10 sweeps of the row order to build (below), and the cell
 // sweep has measured at most about 2x the row order's speed: it cannot pay for itself in fewer
 // than about 20 sweeps, so a solve capped below that never estimates it.
@@ -39,8 +39,7 @@ inline constexpr int kCellsFromMaxIter = 20;
 
 [[nodiscard]] inline int estimated_body(std::size_t terms, bool wide_cells, bool split9_fits,
                                         int max_iter = kCellsFromMaxIter) noexcept {
-  if (!wide_cells) return kRows;
-  if (terms >= 16 && max_iter >= kCellsFromMaxIter) return kCells;
+  if (wide_cells && terms >= 16 && max_iter >= kCellsFromMaxIter) return kCells;
   return split9_fits ? kSplit9 : kRows;
 }
 
