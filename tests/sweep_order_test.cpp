@@ -133,13 +133,18 @@ TEST_CASE("the planner: the estimate's rule, the sweeps left, the trials' schedu
   using fuzzyq::detail::kCells;
   using fuzzyq::detail::kRows;
   using fuzzyq::detail::kSplit9;
-  CHECK(fuzzyq::detail::estimated_body(144, true, true) == kCells);
-  CHECK(fuzzyq::detail::estimated_body(144, false, true) == kSplit9);
-  CHECK(fuzzyq::detail::estimated_body(144, false, false) == kRows);
-  CHECK(fuzzyq::detail::estimated_body(8, true, false) == kRows);
+  // (corners, actions, 8-lane cells, split9 fits, max_iter)
+  CHECK(fuzzyq::detail::estimated_body(16, 9, true, true) == kCells);
+  CHECK(fuzzyq::detail::estimated_body(16, 9, false, true) == kSplit9);
+  CHECK(fuzzyq::detail::estimated_body(16, 9, false, false) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(16, 15, false, false) == kCells);
+  CHECK(fuzzyq::detail::estimated_body(64, 2, false, false) == kCells);
+  CHECK(fuzzyq::detail::estimated_body(4, 25, false, false) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(4, 2, true, false) == kRows);
   // A solve capped below the sweeps that pay for the cell table never estimates the cells.
-  CHECK(fuzzyq::detail::estimated_body(144, true, true, 19) == kSplit9);
-  CHECK(fuzzyq::detail::estimated_body(144, true, true, 20) == kCells);
+  CHECK(fuzzyq::detail::estimated_body(16, 9, true, true, 19) == kSplit9);
+  CHECK(fuzzyq::detail::estimated_body(16, 9, true, true, 20) == kCells);
+  CHECK(fuzzyq::detail::estimated_body(64, 2, false, false, 19) == kRows);
   // delta_k <= gamma^(k-1) delta_1: from 1 to 0.01 at gamma 0.98 in ceil(log 0.01 / log 0.98).
   CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.98, 1000) == 228);
   CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.98, 50) == 50);

@@ -293,7 +293,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     plan.measured = known->measured;
   } else {
     const bool wide = kernels::cell_sweep_is_wide();
-    body = detail::estimated_body(view_terms(view, m), wide, split9_fits, options.max_iter);
+    body = detail::estimated_body(view_terms(view, 1), m, wide, split9_fits, options.max_iter);
     plan.decided_by = "estimate";
     plan.why = fmt::format("{} corner x action terms per row, cell sweep {}{}", view_terms(view, m),
                            wide ? "with AVX-512" : "without AVX-512",

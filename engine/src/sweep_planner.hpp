@@ -26,21 +26,32 @@ inline constexpr int kBodies = 3;
   return body == kCells ? "cells" : body == kSplit9 ? "split9" : "rows";
 }
 
-// The estimate: with 8-lane vectors (the kernels' AVX-512 copy), cells where a row has at least
-// 16 corner x action terms; otherwise, and on the avx2 and baseline copies, split9 where the table
-// allows it, else rows. Below 16 terms a group's fixed work is spread over too little arithmetic;
-// without AVX-512 the cell order keeps 8 rows to 4-lane registers, and the avx2 copy on the Zen 5
-// runs the 41 grid's split9 at 10.4 ns/row, rows at 18.0 and cells at 19.6 (docs/PERFORMANCE.md;
-// on an AMD Zen 3 the cells were 1.8 to 8 times slower than the rows).
+// The estimate, from the table's corners and actions per row (terms = corners x actions):
+//  - with 8-lane vectors (the kernels' AVX-512 copy), cells where a row has at least 16 terms,
+//    else split9 where the table allows it, else rows. Below 16 terms a group's fixed work is
+//    spread over too little arithmetic.
+//  - without them (the avx2 and baseline copies), split9 where the table allows it; else cells
+//    where a row has 64 corners or more (6-D) or at least 240 terms, else rows. The cell order
+//    keeps its 8 rows in two 4-lane halves there and wins only where the row bodies' per-row work
+//    is largest: the avx2 copy on the Zen 5 (random tables, 2 threads, ns/row, rows against cells)
+//    ran d = 6 at 71 / 56 (M = 2) to 155 / 75 (M = 25) and d = 4, M = 15 at 29 / 25, but
+//    d = 4, M = 9 at 19 / 24 and every d = 2 shape faster in rows (docs/PERFORMANCE.md).
 // The cell order's table costs about 10 sweeps of the row order to build (below), and the cell
 // sweep has measured at most about 2x the row order's speed: it cannot pay for itself in fewer
 // than about 20 sweeps, so a solve capped below that never estimates it.
 inline constexpr int kCellsFromMaxIter = 20;
 
-[[nodiscard]] inline int estimated_body(std::size_t terms, bool wide_cells, bool split9_fits,
+[[nodiscard]] inline int estimated_body(std::size_t corners, std::size_t actions, bool wide_cells,
+                                        bool split9_fits,
                                         int max_iter = kCellsFromMaxIter) noexcept {
-  if (wide_cells && terms >= 16 && max_iter >= kCellsFromMaxIter) return kCells;
-  return split9_fits ? kSplit9 : kRows;
+  const bool cells_pay = max_iter >= kCellsFromMaxIter;
+  const std::size_t terms = corners * actions;
+  if (wide_cells) {
+    if (cells_pay && terms >= 16) return kCells;
+    return split9_fits ? kSplit9 : kRows;
+  }
+  if (split9_fits) return kSplit9;
+  return cells_pay && (corners >= 64 || terms >= 240) ? kCells : kRows;
 }
 
 // Sweeps left before the stop rule, estimated from the first sweep's delta: Jacobi sweeps contract
