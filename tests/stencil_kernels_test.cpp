@@ -198,6 +198,60 @@ TEST_CASE(
   }
 }
 
+TEST_CASE(
+    "the split9 sweep over a window of theta equals the reference on the window's own rows, "
+    "bitwise",
+    "[kernel][stencil]") {
+  std::mt19937_64 rng(57);
+  for (std::size_t dims = 3; dims <= 6; ++dims) {
+    const auto s = random_stencil(rng, dims, 9, dims == 4 ? 0.1 : 0.0, 5);
+    if (!fuzzyq::test::split9_sweeps(s.view(), 9)) return;
+    const auto full = s.view();
+    const std::size_t states = s.rows() / 9, a = states / 3, b = 2 * states / 3;
+    // The own states [a, b), numbered from a: corner states below a are negative.
+    std::vector<std::int32_t> base(full.base.begin() + 9 * a, full.base.begin() + 9 * b);
+    for (auto& v : base) v -= static_cast<std::int32_t>(a);
+    fuzzyq::kernels::StencilView own = full;
+    own.base = base;
+    own.frac = full.frac.subspan(9 * a * dims, 9 * (b - a) * dims);
+    own.reward = full.reward.subspan(9 * a, 9 * (b - a));
+    if (!full.terminal.empty()) own.terminal = full.terminal.subspan(9 * a, 9 * (b - a));
+
+    const auto theta = random_vector(rng, s.rows(), -20, 20);
+    std::vector<double> want(s.rows());
+    fuzzyq::kernels::jacobi_sweep_reference(full, 9, 0.95, theta, want);
+    std::vector<double> split(s.rows());
+    fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 9, theta, split);
+    const std::size_t rows = own.rows(), middle = 9 * ((b - a) / 2);
+    for (int threads : {1, 2, 4}) {
+      std::vector<double> next(s.rows(), 0.0), back(s.rows());
+      double change = 0.0;
+      tbb::task_arena(threads).execute([&] {
+        // In two ranges, as a distributed sweep does (interior rows, then the rest).
+        change = std::max(fuzzyq::kernels::jacobi_sweep_split9_window(own, 0.95, split, next,
+                                                                      states, a, {middle, rows}),
+                          fuzzyq::kernels::jacobi_sweep_split9_window(own, 0.95, split, next,
+                                                                      states, a, {0, middle}));
+      });
+      fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, next, back);
+      double want_change = 0.0;
+      for (std::size_t r = 9 * a; r < 9 * b; ++r) {
+        REQUIRE(back[r] == want[r]);
+        want_change = std::max(want_change, std::abs(want[r] - theta[r]));
+      }
+      for (std::size_t r = 0; r < 9 * a; ++r) REQUIRE(back[r] == 0.0);  // outside: untouched
+      CHECK(change == want_change);
+    }
+    std::vector<double> next(s.rows());
+    CHECK_THROWS_WITH(
+        fuzzyq::kernels::jacobi_sweep_split9_window(own, 0.95, split, next, states, a, {0, 10}),
+        Catch::Contains("not whole states"));
+    CHECK_THROWS_WITH(
+        fuzzyq::kernels::jacobi_sweep_split9_window(own, 0.95, split, next, states, states, {0, 9}),
+        Catch::Contains("from state"));
+  }
+}
+
 TEST_CASE("split9 needs 9 actions and at least 3 dimensions", "[kernel][stencil]") {
   std::mt19937_64 rng(54);
   const auto two = random_stencil(rng, 2, 9);

@@ -211,6 +211,12 @@ double jacobi_sweep(const StencilView& t, std::size_t actions, double gamma,
                     RowRule rule) {
   FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, rows, rule))
 }
+double jacobi_sweep_split9_window(const StencilView& t, double gamma, std::span<const double> theta,
+                                  std::span<double> next, std::size_t window_states,
+                                  std::size_t offset, RowRange rows, RowRule rule) {
+  FUZZYQ_DISPATCH(
+      jacobi_sweep_split9_window(t, gamma, theta, next, window_states, offset, rows, rule))
+}
 double jacobi_sweep(const CellTable& t, double gamma, std::span<const double> theta,
                     std::span<double> next, RowRule rule) {
   FUZZYQ_DISPATCH(jacobi_sweep(t, gamma, theta, next, rule))

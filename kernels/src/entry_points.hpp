@@ -20,6 +20,10 @@ double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
 double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next, RowRange rows,
                     RowRule rule);
+double jacobi_sweep_split9_window(const StencilView& table, double gamma,
+                                  std::span<const double> theta, std::span<double> theta_next,
+                                  std::size_t window_states, std::size_t offset, RowRange rows,
+                                  RowRule rule);
 double jacobi_sweep(const CellTable& table, double gamma, std::span<const double> theta,
                     std::span<double> theta_next, RowRule rule);
 double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,

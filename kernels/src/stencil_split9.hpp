@@ -138,9 +138,18 @@ class StencilSplit9 : BodyDims<D> {
   // largest |new - old| among them (the Jacobi form).
   double states(const double* theta, std::size_t begin, std::size_t end,
                 double* next) const noexcept {
+    return states(theta, theta + 8 * states_, begin, end, next, next + 8 * states_);
+  }
+
+  // The same with the lines (actions 0-7) and the action-8 values of each buffer given apart, both
+  // at the table's state 0: a window of theta whose states below and above the table's are read
+  // through the same pointers (the distributed solver's ghosts, jacobi_sweep_split9_window).
+  double states(const double* lines, const double* last, std::size_t begin, std::size_t end,
+                double* next_lines, double* next_last) const noexcept {
     v8d change8{};
     double change = 0.0;
-    for (std::size_t i = begin; i != end; ++i) state(theta, i, next, change8, change);
+    for (std::size_t i = begin; i != end; ++i)
+      state(lines, last, i, next_lines, next_last, change8, change);
     const double c8 = max8(change8);
     return c8 > change ? c8 : change;
   }
@@ -165,10 +174,9 @@ class StencilSplit9 : BodyDims<D> {
     }
   }
 
-  void state(const double* theta, std::size_t i, double* next, v8d& change8,
-             double& change) const noexcept {
+  void state(const double* theta, const double* theta8, std::size_t i, double* next, double* next8,
+             v8d& change8, double& change) const noexcept {
     const std::size_t r0 = 9 * i;
-    const double* theta8 = theta + 8 * states_;
     // The 9 rows' corner weights and their sums: one chain per row and action, in corner order.
     alignas(64) double w[9][kMaxCorners];
     std::int64_t base[9];
@@ -233,13 +241,12 @@ class StencilSplit9 : BodyDims<D> {
     change8 = change8 < d ? d : change8;
     store8(next + 8 * i, value);
 
-    const std::size_t at = 8 * states_ + i;
     const double v = terminal_ != nullptr && terminal_[r0 + 8] != 0
                          ? reward_[r0 + 8]
-                         : finish(r0 + 8, sum[8], last[8], own[8], theta[at]);
-    const double dv = abs_diff(v, theta[at]);
+                         : finish(r0 + 8, sum[8], last[8], own[8], theta8[i]);
+    const double dv = abs_diff(v, theta8[i]);
     change = change < dv ? dv : change;
-    next[at] = v;
+    next8[i] = v;
   }
 
   // Rows J0 .. J0 + N - 1 of a state: per row and action one chain of multiply-adds over the

@@ -128,14 +128,14 @@ double block_gauss_seidel_rows(std::size_t states, std::size_t actions, std::siz
   return *std::max_element(change.begin(), change.end());
 }
 
-// Jacobi over blocks of states: block(begin, end) computes the rows of states [begin, end) and
-// returns their largest change. The split9 Jacobi body works a state at a time (all its rows
-// together, stencil_split9.hpp).
+// Jacobi over blocks of the states [first, end): block(begin, end) computes the rows of states
+// [begin, end) and returns their largest change. The split9 Jacobi body works a state at a time
+// (all its rows together, stencil_split9.hpp).
 template <class Block>
-double jacobi_state_blocks(std::size_t states, const Block& block) {
+double jacobi_state_blocks(std::size_t first, std::size_t end, const Block& block) {
   constexpr std::size_t kGrain = 512;  // states, 4608 rows: as the row-major driver's 4096
   return tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, states, kGrain), 0.0,
+      tbb::blocked_range<std::size_t>(first, end, kGrain), 0.0,
       [&](const tbb::blocked_range<std::size_t>& range, double change) {
         return std::max(change, block(range.begin(), range.end()));
       },

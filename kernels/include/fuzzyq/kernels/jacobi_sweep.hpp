@@ -49,6 +49,14 @@ double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
 double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next,
                     ThetaLayout layout = ThetaLayout::row_major, RowRule rule = RowRule::paper);
+// The split9 sweep of rows [begin, end) (whole states: multiples of 9) over a window of theta:
+// both buffers hold `window_states` states in the split9 layout, and the table's state 0 is the
+// window's state `offset`, so corner states below and above the table's own are read from the
+// window (a distributed solve's ghosts). The same bits as the row-major sweep of the same rows.
+double jacobi_sweep_split9_window(const StencilView& table, double gamma,
+                                  std::span<const double> theta, std::span<double> theta_next,
+                                  std::size_t window_states, std::size_t offset, RowRange rows,
+                                  RowRule rule = RowRule::paper);
 
 // The plain, single-threaded twins: the test oracles.
 double jacobi_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
