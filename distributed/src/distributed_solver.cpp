@@ -23,6 +23,7 @@
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/log.hpp"
 #include "fuzzyq/sweep_loop.hpp"
 #include "fuzzyq/sweep_plan.hpp"
@@ -118,7 +119,14 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
     arena.execute([&] { table = detail::compile_local(problem, layout, own, threads); });
   });
   report.compile_seconds = since(t0);
-  detail::HaloExchange halo(comm, table, blocks);
+  // The split9 layout where one process would take it (9 actions, 3 to 8 dimensions, no row
+  // across a periodic seam) for the Jacobi variants: the fastest row order there, and the same
+  // bits (kernels/jacobi_sweep.hpp).
+  const auto theta_layout = jacobi && table.stencil
+                                ? kernels::preferred_theta_layout(table.stencil_view(), m)
+                                : kernels::ThetaLayout::row_major;
+  const bool split9 = theta_layout == kernels::ThetaLayout::split9;
+  detail::HaloExchange halo(comm, table, blocks, theta_layout);
   report.states = own.size();
   report.ghost_states = table.ghosts.size();
   report.rows = table.rows();
@@ -140,10 +148,24 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   // theta as the table numbers it (own_offset(), ghost_row()): the ghosts' rows are filled by
   // every sweep's exchange before they are read, so a start gives the own rows only. The kernels
   // see theta from the first own state's row (the stencil form reads below it).
+  // In split9 a state's values sit in two places: at() says where, and own_theta() gathers the
+  // own rows back into the row-major order everything outside the sweep reads.
   std::vector<double> theta(table.theta_states() * m, 0.0), next(theta.size(), 0.0);
   const std::size_t own_at = table.own_offset() * m;
-  std::copy(start.theta.begin(), start.theta.end(),
-            theta.begin() + static_cast<std::ptrdiff_t>(own_at));
+  const auto at = [&](std::size_t s, std::size_t a) {
+    return kernels::theta_position(theta_layout, table.theta_states(), m, s, a);
+  };
+  for (std::size_t i = 0; i < own.size() && !start.theta.empty(); ++i) {
+    for (std::size_t a = 0; a < m; ++a)
+      theta[at(table.own_offset() + i, a)] = start.theta[i * m + a];
+  }
+  const auto own_theta = [&] {
+    std::vector<double> rows(own.size() * m);
+    for (std::size_t i = 0; i < own.size(); ++i) {
+      for (std::size_t a = 0; a < m; ++a) rows[i * m + a] = theta[at(table.own_offset() + i, a)];
+    }
+    return rows;
+  };
   report.theta_bytes = 2 * theta.size() * sizeof(double);
   const bool float_weights = layout == Layout::csr_float;
   const auto view = table.view();
@@ -159,6 +181,11 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
                                 : SerialVisit{};
   const kernels::VisitOrder order{visit.states, visit.actions};
   const auto jacobi_rows = [&](kernels::RowRange rows) {
+    if (split9) {
+      return kernels::jacobi_sweep_split9_window(stencil, options.gamma, theta, next,
+                                                 table.theta_states(), table.own_offset(), rows,
+                                                 rule);
+    }
     const std::span<const double> now = from_own(theta);
     const std::span<double> into = from_own(next);
     if (table.stencil)
@@ -177,6 +204,11 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
                ? kernels::gauss_seidel_sweep(view_float, m, options.gamma, now, order, rule)
                : kernels::gauss_seidel_sweep(view, m, options.gamma, now, order, rule);
   };
+  // split9 sweeps whole states: the interior rows shrunk to the states they cover.
+  const std::size_t per_state = split9 ? m : 1;
+  const std::size_t interior_begin = (table.interior_begin + per_state - 1) / per_state * per_state;
+  const std::size_t interior_end =
+      std::max(interior_begin, table.interior_end / per_state * per_state);
   // One sweep of the rank's rows, then one allreduce for the change over all ranks (a rank whose
   // change is not finite sends infinity, so every rank fails together in the loop).
   const auto sweep = [&]() -> double {
@@ -185,12 +217,12 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
     if (jacobi) {
       // The rows that read no ghost while the ghosts are in flight, then the rest.
       auto c0 = Clock::now();
-      local = jacobi_rows({table.interior_begin, table.interior_end});
+      local = jacobi_rows({interior_begin, interior_end});
       report.compute_seconds += since(c0);
       report.wait_seconds += halo.finish();
       c0 = Clock::now();
-      local = std::max({local, jacobi_rows({0, table.interior_begin}),
-                        jacobi_rows({table.interior_end, table.rows()})});
+      local = std::max(
+          {local, jacobi_rows({0, interior_begin}), jacobi_rows({interior_end, table.rows()})});
       report.compute_seconds += since(c0);
       theta.swap(next);
     } else {
@@ -218,20 +250,22 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   result.actions = m;
   result.threads = threads;
   result.blocks = is_block(result.variant) ? ranks : 0;
-  result.plan.body = jacobi ? "rows" : ranks == 1 ? "gauss-seidel" : "block-gauss-seidel";
-  result.plan.layout = "row-major";
+  result.plan.body = split9       ? "split9"
+                     : jacobi     ? "rows"
+                     : ranks == 1 ? "gauss-seidel"
+                                  : "block-gauss-seidel";
+  result.plan.layout = split9 ? "split9" : "row-major";
   result.plan.decided_by = "only";
-  result.plan.why = table.stencil ? "the distributed solver sweeps its own stencil rows over a "
-                                    "window of theta"
-                                  : "the distributed solver sweeps its local CSR rows";
+  result.plan.why = split9 ? "the distributed solver sweeps its own stencil rows over a window of "
+                             "theta in the split9 layout (9 actions, 3 to 8 dimensions)"
+                    : table.stencil ? "the distributed solver sweeps its own stencil rows over a "
+                                      "window of theta"
+                                    : "the distributed solver sweeps its local CSR rows";
   result.plan.cpu_target = kernels_cpu_target();
 
   SweepLoop loop;
   loop.sweep = sweep;
-  loop.theta = [&] {
-    const auto rows = std::span<const double>(theta).subspan(own_at, own.size() * m);
-    return std::vector<double>(rows.begin(), rows.end());
-  };
+  loop.theta = own_theta;
   // A stop asked on any rank (a signal reaches the ranks at different sweeps) stops all of them
   // after the same sweep.
   loop.agree_stop = [&](bool mine) {
@@ -246,14 +280,9 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   report.exchange_seconds =
       std::max(0.0, result.seconds - report.compute_seconds - report.reduce_seconds);
   // Each rank checks its own rows; the first failing rank speaks for all.
-  on_every_rank(comm, [&] {
-    check_finite_theta(result, std::span<const double>(theta).subspan(own_at, own.size() * m),
-                       own.begin);
-  });
-
   out.own = own;
-  const auto own_rows = std::span<const double>(theta).subspan(own_at, own.size() * m);
-  out.own_theta.assign(own_rows.begin(), own_rows.end());
+  out.own_theta = own_theta();
+  on_every_rank(comm, [&] { check_finite_theta(result, out.own_theta, own.begin); });
   report.peak_rss_bytes = peak_rss_bytes();
   if (rank == 0) out.ranks.resize(static_cast<std::size_t>(ranks));
   MPI_Gather(&report, sizeof(RankReport), MPI_BYTE, out.ranks.data(), sizeof(RankReport), MPI_BYTE,

@@ -19,8 +19,12 @@ int owner_of(const std::vector<StateBlock>& blocks, std::size_t state) {
 }  // namespace
 
 HaloExchange::HaloExchange(MPI_Comm comm, const LocalTable& table,
-                           const std::vector<StateBlock>& blocks)
-    : comm_(comm), actions_(table.actions), own_row_(table.own_offset()) {
+                           const std::vector<StateBlock>& blocks, kernels::ThetaLayout layout)
+    : comm_(comm),
+      actions_(table.actions),
+      own_row_(table.own_offset()),
+      layout_(layout),
+      theta_states_(table.theta_states()) {
   for (std::size_t g = 0; g < table.ghosts.size(); ++g) ghost_row_.push_back(table.ghost_row(g));
   const int ranks = static_cast<int>(blocks.size());
   // What this rank reads from each owner: a contiguous run of the ascending ghost list.
@@ -34,7 +38,7 @@ HaloExchange::HaloExchange(MPI_Comm comm, const LocalTable& table,
     recv_rank_.push_back(owner);
     recv_first_.push_back(g);
     recv_count_.push_back(end - g);
-    bool consecutive = true;
+    bool consecutive = layout == kernels::ThetaLayout::row_major;
     for (std::size_t h = g; h < end; ++h)
       consecutive = consecutive && ghost_row_[h] == ghost_row_[g] + (h - g);
     recv_buffer_.emplace_back(consecutive ? 0 : (end - g) * actions_);
@@ -98,9 +102,8 @@ void HaloExchange::start(std::span<double> theta) {
     std::vector<double>& buffer = send_buffer_[k];
     const std::vector<std::int32_t>& states = send_states_[k];
     for (std::size_t n = 0; n < states.size(); ++n) {
-      const double* row =
-          theta.data() + (own_row_ + static_cast<std::size_t>(states[n])) * actions_;
-      std::copy(row, row + actions_, buffer.data() + n * actions_);
+      const std::size_t s = own_row_ + static_cast<std::size_t>(states[n]);
+      for (std::size_t a = 0; a < actions_; ++a) buffer[n * actions_ + a] = theta[at(s, a)];
     }
     MPI_Isend(buffer.data(), static_cast<int>(buffer.size()), MPI_DOUBLE, send_rank_[k], kHaloTag,
               comm_, &requests_[q++]);
@@ -115,8 +118,8 @@ double HaloExchange::finish() {
   for (std::size_t k = 0; k < recv_rank_.size(); ++k) {
     const std::vector<double>& buffer = recv_buffer_[k];
     for (std::size_t n = 0; n * actions_ < buffer.size(); ++n) {
-      std::copy_n(buffer.data() + n * actions_, actions_,
-                  theta_ + ghost_row_[recv_first_[k] + n] * actions_);
+      const std::size_t s = ghost_row_[recv_first_[k] + n];
+      for (std::size_t a = 0; a < actions_; ++a) theta_[at(s, a)] = buffer[n * actions_ + a];
     }
   }
   return waited;

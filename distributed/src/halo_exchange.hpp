@@ -15,14 +15,18 @@
 #include <span>
 #include <vector>
 
+#include "fuzzyq/kernels/theta_layout.hpp"
 #include "local_table.hpp"
 
 namespace fuzzyq::distributed::detail {
 
 class HaloExchange {
  public:
-  // Collective over comm. blocks[k] are rank k's states.
-  HaloExchange(MPI_Comm comm, const LocalTable& table, const std::vector<StateBlock>& blocks);
+  // Collective over comm. blocks[k] are rank k's states; theta holds the table's
+  // theta_states() states in `layout` (split9: each state's 9 values in two places, so the rows
+  // are packed and unpacked by position).
+  HaloExchange(MPI_Comm comm, const LocalTable& table, const std::vector<StateBlock>& blocks,
+               kernels::ThetaLayout layout = kernels::ThetaLayout::row_major);
   HaloExchange(const HaloExchange&) = delete;
   HaloExchange& operator=(const HaloExchange&) = delete;
   ~HaloExchange();
@@ -39,8 +43,15 @@ class HaloExchange {
   }
 
  private:
+  // Where theta holds action a of its state (row) s.
+  [[nodiscard]] std::size_t at(std::size_t s, std::size_t a) const noexcept {
+    return kernels::theta_position(layout_, theta_states_, actions_, s, a);
+  }
+
   MPI_Comm comm_;
   std::size_t actions_, own_row_;  // theta's row of the first own state
+  kernels::ThetaLayout layout_;
+  std::size_t theta_states_;
   std::vector<int> recv_rank_;
   std::vector<std::size_t> recv_first_, recv_count_;  // in the ghost list
   std::vector<std::size_t> ghost_row_;                // theta's row of each ghost
