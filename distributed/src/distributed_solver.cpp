@@ -121,11 +121,19 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   report.compile_seconds = since(t0);
   // The split9 layout where one process would take it (9 actions, 3 to 8 dimensions, no row
   // across a periodic seam) for the Jacobi variants: the fastest row order there, and the same
-  // bits (kernels/jacobi_sweep.hpp).
-  const auto theta_layout = jacobi && table.stencil
+  // bits (kernels/jacobi_sweep.hpp). `--sweep-order rows` keeps theta row-major; split9 asked of
+  // a table it does not fit is refused, as one process refuses it.
+  const auto theta_layout = jacobi && table.stencil && options.sweep_order != SweepOrder::rows
                                 ? kernels::preferred_theta_layout(table.stencil_view(), m)
                                 : kernels::ThetaLayout::row_major;
   const bool split9 = theta_layout == kernels::ThetaLayout::split9;
+  on_every_rank(comm, [&] {
+    if (options.sweep_order == SweepOrder::split9 && jacobi && !split9) {
+      throw std::invalid_argument(
+          "sweep order split9 needs the stencil layout with 9 actions, 3 to 8 dimensions and no "
+          "row across a periodic seam");
+    }
+  });
   detail::HaloExchange halo(comm, table, blocks, theta_layout);
   report.states = own.size();
   report.ghost_states = table.ghosts.size();
@@ -245,7 +253,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   result.variant = variant_on(variant, ranks);
   result.options = options;
   result.options.threads = how.threads;
-  result.options.sweep_order = SweepOrder::rows;
+  result.options.sweep_order = split9 ? SweepOrder::split9 : SweepOrder::rows;
   result.states = states;
   result.actions = m;
   result.threads = threads;

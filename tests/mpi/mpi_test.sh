@@ -58,6 +58,15 @@ case "$case_name" in
       same d$k one parallel-self
       same c$k one-csr parallel
       [ "$(iterations d$k parallel)" -eq 343 ] || fail "K=$k: the paper's 343 changed"
+      # The stencil layout's Jacobi ranks sweep in split9 (9 actions, 4-D); --sweep-order rows
+      # keeps them row-major: the same bits either way.
+      mpi "$k" solve --variant parallel --sweep-order rows --threads 1 --out r$k >/dev/null
+      same r$k one parallel
+      "$python" -c "
+import json
+body = lambda d: json.load(open(f'{d}/results.json'))['variants']['parallel']['plan']['body']
+assert body('d$k') == 'split9' and body('r$k') == 'rows', (body('d$k'), body('r$k'))" ||
+        fail "K=$k: the distributed plan is not split9 by default and rows when asked"
       if [ "$k" -eq 1 ]; then
         same c1 one-csr serial
         same c1 one-csr serial-self
@@ -111,6 +120,14 @@ assert v['blocks'] == $k, v['blocks']" || fail "K=$k: the block count is not rec
       >/dev/null 2>err.txt || status=$?
     [ "$status" -eq 2 ] || fail "exit $status, not 2, for --certificate span"
     grep -q -- "--certificate span is not available under mpirun" err.txt || fail "$(cat err.txt)"
+    status=0
+    mpi 2 solve --problem dc-motor --variant parallel --sweep-order split9 --threads 1 --out out \
+      >/dev/null 2>err.txt || status=$?
+    [ "$status" -eq 2 ] || fail "exit $status, not 2, for split9 on 5 actions"
+    [ "$(grep -c 'fuzzyq: error:' err.txt)" -eq 1 ] || fail "not exactly one error line"
+    grep -q "sweep order split9 needs the stencil layout with 9 actions" err.txt ||
+      fail "$(cat err.txt)"
+    [ ! -e out ] || fail "a refused distributed solve wrote out/"
     status=0
     mpi 2 solve --warm-grid 99,99,3,3 --threads 1 --out out >/dev/null 2>err.txt || status=$?
     [ "$status" -eq 2 ] || fail "exit $status, not 2, for a finer --warm-grid"

@@ -266,7 +266,6 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   refuse(args.save_table, "--save-table");
   refuse(args.mat, "--mat");
   refuse(def.options.sweep_order == SweepOrder::cells, "--sweep-order cells");
-  refuse(def.options.sweep_order == SweepOrder::split9, "--sweep-order split9");
   refuse(def.options.certificate == Certificate::span, "--certificate span");
   if (!args.warm_grid.empty() && !args.warm_start.empty())
     throw UsageError("give at most one of --warm-grid and --warm-start");
