@@ -35,15 +35,16 @@ set(FUZZYQ_KERNEL_TARGETS ${fuzzyq_kernel_targets} PARENT_SCOPE)
 # (multiply and add apart, unless its flags fuse) and the fused one, compiled for avx2, which the
 # avx512 copy's sweeps are checked against too (the same source and rounding give the same bits).
 fuzzyq_cpu_target_copies(fuzzyq_kernels SOURCES ${fuzzyq_kernel_target_sources} LEAN_BASELINE
-                         LINK TBB::tbb fuzzyq_flags)
+                         LINK fuzzyq_flags)
 fuzzyq_cpu_target_copies(fuzzyq_kernel_references SOURCES ${fuzzyq_kernel_reference_sources}
-                         TARGETS baseline avx2 LINK TBB::tbb fuzzyq_flags)
+                         TARGETS baseline avx2 LINK fuzzyq_flags)
 
 add_library(fuzzyq_kernels STATIC
   src/dispatch.cpp
   src/cell_table.cpp
   src/greedy_actions.cpp
   src/huge_pages.cpp
+  src/parallel_blocks.cpp
   src/theta_layout.cpp
   reference/greedy_actions_reference.cpp
   ${fuzzyq_kernels_OBJECTS}

@@ -11,9 +11,13 @@
 //  - the rule's value, the change against the old theta, and one scattered store per row.
 // Compiled with -ffp-contract=fast so that `w * x + acc` on vectors fuses exactly where madd()
 // does on scalars (simd9.hpp): every lane rounds as the reference row does.
-#include "target.hpp"  // first: what the kernels include, then this copy's CPU target
+#if defined(__x86_64__)
+#include <immintrin.h>  // the masked scatter; before target.hpp's pragma, as every outside header
+#endif
+#include "target.hpp"  // what the other kernels include, then this copy's CPU target
 
 #include "entry_points.hpp"
+#include "parallel_blocks.hpp"
 #include "row_backup.hpp"
 #include "simd9.hpp"
 
@@ -340,17 +344,16 @@ double jacobi_sweep(const CellTable& t, double gamma, std::span<const double> th
       // between runs of groups of about as many row terms (detail::CancelCheck).
       const std::size_t run =
           std::max<std::size_t>(1, 512 * 9 / std::max<std::size_t>(1, t.actions));
-      return tbb::parallel_reduce(
-          tbb::blocked_range<std::size_t>(0, t.groups(), std::min<std::size_t>(512, run)), 0.0,
-          [&](const tbb::blocked_range<std::size_t>& range, double change) {
-            for (std::size_t g = range.begin(); g < range.end(); g += run) {
-              if (g != range.begin() && tbb::is_current_task_group_canceling()) return change;
-              change = std::max(change, body.groups(theta.data(), g, std::min(g + run, range.end()),
-                                                    next.data()));
+      return detail::parallel_block_max(
+          0, t.groups(), std::min<std::size_t>(512, run), [&](std::size_t begin, std::size_t end) {
+            double change = 0.0;
+            for (std::size_t g = begin; g < end; g += run) {
+              if (g != begin && detail::task_group_cancelling()) return change;
+              change = std::max(change,
+                                body.groups(theta.data(), g, std::min(g + run, end), next.data()));
             }
             return change;
-          },
-          [](double a, double b) { return std::max(a, b); });
+          });
     });
   });
 }

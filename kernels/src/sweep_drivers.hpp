@@ -6,16 +6,13 @@
 // between them. `row(src, r, scratch)` returns the new value of row r reading theta from src
 // (row_backup.hpp). The split9 forms below visit states instead of rows.
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
-#include <tbb/task_group.h>
 #include <algorithm>
 #include <cstddef>
 #include <span>
 #include <vector>
 
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "parallel_blocks.hpp"
 #include "row_backup.hpp"
 #include "stencil_split9.hpp"
 
@@ -29,7 +26,7 @@ namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 // count (a row of 100,000 actions is a check of its own).
 constexpr std::size_t kCancelCheckRows = 4096;
 inline bool cancelled_at(std::size_t row) {
-  return row % kCancelCheckRows == 0 && tbb::is_current_task_group_canceling();
+  return row % kCancelCheckRows == 0 && task_group_cancelling();
 }
 class CancelCheck {
  public:
@@ -40,7 +37,7 @@ class CancelCheck {
   bool cancelled() {
     if (--left_ != 0) return false;
     left_ = period_;
-    return tbb::is_current_task_group_canceling();
+    return task_group_cancelling();
   }
 
  private:
@@ -55,20 +52,18 @@ double jacobi_rows(std::size_t begin, std::size_t end, std::size_t actions,
   // on the paper's 6561-row table. The max reduction is exact, so the order in which blocks combine
   // does not change the result: any thread count gives the same bits.
   constexpr std::size_t kGrain = 4096;
-  return tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(begin, end, kGrain), 0.0,
-      [&](const tbb::blocked_range<std::size_t>& range, double change) {
-        ActionScratch acc(actions);
-        CancelCheck check(actions);
-        for (std::size_t r = range.begin(); r != range.end(); ++r) {
-          if (check.cancelled()) return change;
-          const double value = row(OneTheta{theta.data()}, r, acc.data());
-          change = std::max(change, abs_diff(value, theta[r]));
-          theta_next[r] = value;
-        }
-        return change;
-      },
-      [](double a, double b) { return std::max(a, b); });
+  return parallel_block_max(begin, end, kGrain, [&](std::size_t b, std::size_t e) {
+    ActionScratch acc(actions);
+    CancelCheck check(actions);
+    double change = 0.0;
+    for (std::size_t r = b; r != e; ++r) {
+      if (check.cancelled()) return change;
+      const double value = row(OneTheta{theta.data()}, r, acc.data());
+      change = std::max(change, abs_diff(value, theta[r]));
+      theta_next[r] = value;
+    }
+    return change;
+  });
 }
 
 template <class Row>
@@ -105,26 +100,23 @@ double block_gauss_seidel_rows(std::size_t states, std::size_t actions, std::siz
                                std::span<const double> previous, std::span<double> current,
                                const Row& row) {
   std::vector<double> change(blocks, 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      ActionScratch acc(actions);
-                      for (std::size_t b = range.begin(); b != range.end(); ++b) {
-                        const std::size_t lo = b * states / blocks, hi = (b + 1) * states / blocks;
-                        std::copy(previous.begin() + static_cast<std::ptrdiff_t>(lo * actions),
-                                  previous.begin() + static_cast<std::ptrdiff_t>(hi * actions),
-                                  current.begin() + static_cast<std::ptrdiff_t>(lo * actions));
-                        const BlockTheta src{previous.data(), current.data(), lo, hi};
-                        double c = 0.0;
-                        CancelCheck check(actions);
-                        for (std::size_t r = lo * actions; r != hi * actions; ++r) {
-                          if (check.cancelled()) return;
-                          const double value = row(src, r, acc.data());
-                          c = std::max(c, abs_diff(value, previous[r]));
-                          current[r] = value;
-                        }
-                        change[b] = c;
-                      }
-                    });
+  parallel_each_index(blocks, [&](std::size_t b) {
+    const std::size_t lo = b * states / blocks, hi = (b + 1) * states / blocks;
+    std::copy(previous.begin() + static_cast<std::ptrdiff_t>(lo * actions),
+              previous.begin() + static_cast<std::ptrdiff_t>(hi * actions),
+              current.begin() + static_cast<std::ptrdiff_t>(lo * actions));
+    const BlockTheta src{previous.data(), current.data(), lo, hi};
+    ActionScratch acc(actions);
+    CancelCheck check(actions);
+    double c = 0.0;
+    for (std::size_t r = lo * actions; r != hi * actions; ++r) {
+      if (check.cancelled()) return;
+      const double value = row(src, r, acc.data());
+      c = std::max(c, abs_diff(value, previous[r]));
+      current[r] = value;
+    }
+    change[b] = c;
+  });
   return *std::max_element(change.begin(), change.end());
 }
 
@@ -134,12 +126,7 @@ double block_gauss_seidel_rows(std::size_t states, std::size_t actions, std::siz
 template <class Block>
 double jacobi_state_blocks(std::size_t first, std::size_t end, const Block& block) {
   constexpr std::size_t kGrain = 512;  // states, 4608 rows: as the row-major driver's 4096
-  return tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(first, end, kGrain), 0.0,
-      [&](const tbb::blocked_range<std::size_t>& range, double change) {
-        return std::max(change, block(range.begin(), range.end()));
-      },
-      [](double a, double b) { return std::max(a, b); });
+  return parallel_block_max(first, end, kGrain, block);
 }
 
 // Gauss-Seidel over the split9 layout: rows visited state by state, action by action, so that the
@@ -171,31 +158,28 @@ double block_gauss_seidel_states9(std::size_t states, std::size_t blocks,
                                   std::span<const double> previous, std::span<double> current,
                                   const Row& row) {
   std::vector<double> change(blocks, 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t b = range.begin(); b != range.end(); ++b) {
-                        const std::size_t lo = b * states / blocks, hi = (b + 1) * states / blocks;
-                        const auto copy = [&](std::size_t from, std::size_t to) {
-                          std::copy(previous.begin() + static_cast<std::ptrdiff_t>(from),
-                                    previous.begin() + static_cast<std::ptrdiff_t>(to),
-                                    current.begin() + static_cast<std::ptrdiff_t>(from));
-                        };
-                        copy(8 * lo, 8 * hi);
-                        copy(8 * states + lo, 8 * states + hi);
-                        const Split9Block src{previous.data(), current.data(), states, lo, hi};
-                        double c = 0.0;
-                        for (std::size_t i = lo; i != hi; ++i) {
-                          if (cancelled_at(8 * i)) return;  // every 512 states
-                          for (std::size_t j = 0; j < 9; ++j) {
-                            const double value = row(src, 9 * i + j);
-                            const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;
-                            c = std::max(c, abs_diff(value, previous[at]));
-                            current[at] = value;
-                          }
-                        }
-                        change[b] = c;
-                      }
-                    });
+  parallel_each_index(blocks, [&](std::size_t b) {
+    const std::size_t lo = b * states / blocks, hi = (b + 1) * states / blocks;
+    const auto copy = [&](std::size_t from, std::size_t to) {
+      std::copy(previous.begin() + static_cast<std::ptrdiff_t>(from),
+                previous.begin() + static_cast<std::ptrdiff_t>(to),
+                current.begin() + static_cast<std::ptrdiff_t>(from));
+    };
+    copy(8 * lo, 8 * hi);
+    copy(8 * states + lo, 8 * states + hi);
+    const Split9Block src{previous.data(), current.data(), states, lo, hi};
+    double c = 0.0;
+    for (std::size_t i = lo; i != hi; ++i) {
+      if (cancelled_at(8 * i)) return;  // every 512 states
+      for (std::size_t j = 0; j < 9; ++j) {
+        const double value = row(src, 9 * i + j);
+        const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;
+        c = std::max(c, abs_diff(value, previous[at]));
+        current[at] = value;
+      }
+    }
+    change[b] = c;
+  });
   return *std::max_element(change.begin(), change.end());
 }
 

@@ -9,19 +9,17 @@
 // GCC target` over the code below the point where a kernel file includes this header.
 //
 // Everything the kernels include from outside is included here, *before* the pragma: a standard
-// or oneTBB template instantiated by a kernel then compiles for the baseline in every copy, so the
-// linker may keep any copy of it (they are one definition) and no baseline caller can land in an
-// AVX-512 one. Only code after this header, in the target's namespace, gets the target's
-// instructions. tests/kernels/check_targets.sh checks that from the objects.
+// template instantiated by a kernel then compiles for the baseline in every copy, so the linker may
+// keep any copy of it (they are one definition) and no baseline caller can land in an AVX-512 one.
+// Only code after this header, in the target's namespace, gets the target's instructions.
+// tests/kernels/check_targets.sh checks that from the objects. The copies include no oneTBB
+// header: their threads are parallel_blocks.hpp's, compiled once. <immintrin.h>, a quarter of a
+// file's compile time before any code, is included by the one file that uses intrinsics.
 //
 // The preprocessor cannot see a target pragma's instruction sets (g++ lexes the file before it
 // applies pragmas), so the code asks FUZZYQ_KERNEL_FMA and FUZZYQ_KERNEL_WIDE, not __FMA__ or
 // __AVX512F__.
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
-#include <tbb/task_group.h>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -33,9 +31,6 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
 
 #include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/csr_view.hpp"
