@@ -19,8 +19,11 @@ using v8d = double __attribute__((vector_size(64)));
 using v4d = double __attribute__((vector_size(32)));
 using v2d = double __attribute__((vector_size(16)));
 using v8l = long long __attribute__((vector_size(64)));  // lane masks and indices
+using v4l = long long __attribute__((vector_size(32)));
 
 inline v8d splat8(double x) noexcept { return v8d{x, x, x, x, x, x, x, x}; }
+
+inline v4d splat4(double x) noexcept { return v4d{x, x, x, x}; }
 
 inline void store8(double* p, v8d v) noexcept { __builtin_memcpy(p, &v, sizeof(v)); }
 
@@ -35,6 +38,8 @@ inline v4d load4(const double* p) noexcept {
   __builtin_memcpy(&v, p, sizeof(v));
   return v;
 }
+
+inline void store4(double* p, v4d v) noexcept { __builtin_memcpy(p, &v, sizeof(v)); }
 
 inline v2d load2(const double* p) noexcept {
   v2d v;
@@ -60,9 +65,39 @@ inline double max8(v8d v) noexcept {
   return m2[0] > m2[1] ? m2[0] : m2[1];
 }
 
+// max8() of the 8 lanes lo, hi without forming the 8-lane vector (the narrow targets).
+inline double max8(v4d lo, v4d hi) noexcept {
+  const v4d m4 = lo > hi ? lo : hi;
+  const v2d a = __builtin_shufflevector(m4, m4, 0, 1);
+  const v2d b = __builtin_shufflevector(m4, m4, 2, 3);
+  const v2d m2 = a > b ? a : b;
+  return m2[0] > m2[1] ? m2[0] : m2[1];
+}
+
+// Lane j = max8() of row j's lanes, for 4 rows given as m_j = the larger of each row's halves:
+// max8()'s tree, transposed (2 lane swaps, 2 unpacks and 3 maxima for 4 rows).
+inline v4d max8_rows4(v4d m0, v4d m1, v4d m2, v4d m3) noexcept {
+  const v4d p02 = __builtin_shufflevector(m0, m2, 0, 1, 4, 5);
+  const v4d q02 = __builtin_shufflevector(m0, m2, 2, 3, 6, 7);
+  const v4d p13 = __builtin_shufflevector(m1, m3, 0, 1, 4, 5);
+  const v4d q13 = __builtin_shufflevector(m1, m3, 2, 3, 6, 7);
+  const v4d v02 = p02 > q02 ? p02 : q02;  // rows 0 and 2: max8()'s pairs a > b ? a : b
+  const v4d v13 = p13 > q13 ? p13 : q13;
+  const v4d a = __builtin_shufflevector(v02, v13, 0, 4, 2, 6);
+  const v4d b = __builtin_shufflevector(v02, v13, 1, 5, 3, 7);
+  return a > b ? a : b;
+}
+
 inline double sum8(v8d v) noexcept {
   const v4d s4 =
       __builtin_shufflevector(v, v, 0, 1, 2, 3) + __builtin_shufflevector(v, v, 4, 5, 6, 7);
+  const v2d s2 = __builtin_shufflevector(s4, s4, 0, 1) + __builtin_shufflevector(s4, s4, 2, 3);
+  return s2[0] + s2[1];
+}
+
+// sum8() of the 8 lanes lo, hi.
+inline double sum8(v4d lo, v4d hi) noexcept {
+  const v4d s4 = lo + hi;
   const v2d s2 = __builtin_shufflevector(s4, s4, 0, 1) + __builtin_shufflevector(s4, s4, 2, 3);
   return s2[0] + s2[1];
 }
@@ -100,11 +135,7 @@ struct Acc9 {
   }
   [[nodiscard]] double lane(std::size_t a) const noexcept { return a < 4 ? lo[a] : hi[a - 4]; }
   [[nodiscard]] double best() const noexcept {
-    const v4d m4 = lo > hi ? lo : hi;
-    const v2d a = __builtin_shufflevector(m4, m4, 0, 1);
-    const v2d b = __builtin_shufflevector(m4, m4, 2, 3);
-    const v2d m2 = a > b ? a : b;
-    const double m = m2[0] > m2[1] ? m2[0] : m2[1];
+    const double m = max8(lo, hi);
     return last > m ? last : m;
   }
 };

@@ -126,12 +126,24 @@ class StencilSplit9 : BodyDims<D> {
   template <class Src>
   double operator()(const Src& src, std::size_t r) const noexcept {
     if (terminal_ != nullptr && terminal_[r] != 0) return reward_[r];
-    v8d b, p;
     double own = 0.0;
-    sums(src, r, b, p, own);
     const std::size_t i = r / 9, j = r % 9;
-    return finish(r, b, sum8(p), own,
-                  Rule == RowRule::self ? src.at(j < 8 ? 8 * i + j : 8 * states_ + i) : 0.0);
+    const double mine = Rule == RowRule::self ? src.at(j < 8 ? 8 * i + j : 8 * states_ + i) : 0.0;
+    if constexpr (FUZZYQ_KERNEL_WIDE) {
+      v8d b, p;
+      sums(src, r, b, p, own);
+      return finish(r, b, sum8(p), own, mine);
+    } else {
+      v4d b_lo, b_hi, p_lo, p_hi;
+      sums4(src, r, b_lo, b_hi, p_lo, p_hi, own);
+      const double s = sum8(p_lo, p_hi);
+      if constexpr (Rule == RowRule::paper) {
+        const double m = max8(b_lo, b_hi);  // finish()'s, without the 8-lane vector
+        return madd(gamma_, s > m ? s : m, reward_[r]);
+      } else {
+        return finish(r, __builtin_shufflevector(b_lo, b_hi, 0, 1, 2, 3, 4, 5, 6, 7), s, own, mine);
+      }
+    }
   }
 
   // Computes the rows of states [begin, end) from theta into next (both split9) and returns the
@@ -191,9 +203,16 @@ class StencilSplit9 : BodyDims<D> {
     } else {
       // 9 rows' sums are 18 4-lane registers and 9 scalars, more than 16 registers hold: three
       // passes of 3 rows each keep a pass's 9 chains in registers.
-      corner_sums4<0, 3>(theta, theta8, base, w, sum, last);
-      corner_sums4<3, 3>(theta, theta8, base, w, sum, last);
-      corner_sums4<6, 3>(theta, theta8, base, w, sum, last);
+      v4d lo[9], hi[9];
+      corner_sums4<0, 3>(theta, theta8, base, w, lo, hi, last);
+      corner_sums4<3, 3>(theta, theta8, base, w, lo, hi, last);
+      corner_sums4<6, 3>(theta, theta8, base, w, lo, hi, last);
+      if constexpr (Rule == RowRule::paper) {
+        finish_paper4(theta, theta8, i, next, next8, lo, hi, last, change8, change);
+        return;
+      }
+      for (std::size_t j = 0; j < 9; ++j)
+        sum[j] = __builtin_shufflevector(lo[j], hi[j], 0, 1, 2, 3, 4, 5, 6, 7);
     }
     alignas(64) double own[9] = {};
     if constexpr (Rule == RowRule::self) {
@@ -269,7 +288,8 @@ class StencilSplit9 : BodyDims<D> {
   // in memory and moves it through general registers, so the narrow targets name the halves.
   template <std::size_t J0, std::size_t N>
   void corner_sums4(const double* theta, const double* theta8, const std::int64_t* base,
-                    const double (*w)[kMaxCorners], v8d* sum, double* last) const noexcept {
+                    const double (*w)[kMaxCorners], v4d* lo_out, v4d* hi_out,
+                    double* last) const noexcept {
     v4d lo[N] = {}, hi[N] = {};
     double l[N] = {};
     for (std::size_t c = 0; c < n_corners(); ++c) {
@@ -285,9 +305,55 @@ class StencilSplit9 : BodyDims<D> {
       }
     }
     for (std::size_t j = 0; j < N; ++j) {
-      sum[J0 + j] = __builtin_shufflevector(lo[j], hi[j], 0, 1, 2, 3, 4, 5, 6, 7);
+      lo_out[J0 + j] = lo[j];
+      hi_out[J0 + j] = hi[j];
       last[J0 + j] = l[j];
     }
+  }
+
+  // The paper rule's end of state i in 4-lane halves (the narrow targets): what state() does
+  // with 8-lane vectors, the transposed reduction as max8_rows4, so the same bits. g++ lowers the
+  // 8-lane shuffles of transpose_reduce() without 8-lane registers to one scalar maximum at a time.
+  void finish_paper4(const double* theta, const double* theta8, std::size_t i, double* next,
+                     double* next8, const v4d* lo, const v4d* hi, const double* last, v8d& change8,
+                     double& change) const noexcept {
+    const std::size_t r0 = 9 * i;
+    v4d m[8];
+    for (std::size_t j = 0; j < 8; ++j) m[j] = lo[j] > hi[j] ? lo[j] : hi[j];
+    const v4d best[2] = {max8_rows4(m[0], m[1], m[2], m[3]), max8_rows4(m[4], m[5], m[6], m[7])};
+    // Whether any of rows 0-7 is terminal: rarely, so the lane masks are formed only then.
+    std::uint64_t terminal8 = 0;
+    if (terminal_ != nullptr) __builtin_memcpy(&terminal8, terminal_ + r0, sizeof(terminal8));
+    v4d d[2];
+    for (std::size_t h = 0; h < 2; ++h) {
+      const std::size_t at = 8 * i + 4 * h;
+      const v4d a8 = load4(last + 4 * h);
+      const v4d old = load4(theta + at);
+      const v4d reward = load4(reward_ + r0 + 4 * h);
+      v4d value = gamma_ * (a8 > best[h] ? a8 : best[h]) + reward;
+      if (terminal8 != 0) value = terminal4(r0 + 4 * h) ? reward : value;
+      d[h] = value > old ? value - old : old - value;
+      store4(next + at, value);
+    }
+    const v8d d8 = __builtin_shufflevector(d[0], d[1], 0, 1, 2, 3, 4, 5, 6, 7);
+    change8 = change8 < d8 ? d8 : change8;
+
+    double v = reward_[r0 + 8];
+    if (terminal_ == nullptr || terminal_[r0 + 8] == 0) {
+      const double best8 = max8(lo[8], hi[8]);
+      v = madd(gamma_, last[8] > best8 ? last[8] : best8, reward_[r0 + 8]);
+    }
+    const double dv = abs_diff(v, theta8[i]);
+    change = change < dv ? dv : change;
+    next8[i] = v;
+  }
+
+  // All-ones lanes where rows r0 .. r0 + 3 are terminal.
+  [[nodiscard]] v4l terminal4(std::size_t r0) const noexcept {
+    using u8x4 = unsigned char __attribute__((vector_size(4)));
+    u8x4 t;
+    __builtin_memcpy(&t, terminal_ + r0, sizeof(t));
+    return __builtin_convertvector(t, v4l) != 0;
   }
 
   // All-ones lanes where rows r0 .. r0 + 7 are terminal.
@@ -309,6 +375,27 @@ class StencilSplit9 : BodyDims<D> {
   // (lane-invariant within a group), then one vector product per remaining dimension.
   void weights(std::size_t r, double* w) const noexcept {
     const double* f = frac_ + r * dims();
+    if constexpr (!FUZZYQ_KERNEL_WIDE) {
+      // The same products in 4-lane halves (corner_sums4 says why): lanes 0-3 of a group have
+      // the lower weight along dimension D - 3, lanes 4-7 the upper.
+      const v4d c0_1{1, 0, 1, 0}, c1_1{-1, 1, -1, 1};
+      const v4d c0_2{1, 1, 0, 0}, c1_2{-1, -1, 1, 1};
+      const v4d one{1, 1, 1, 1}, zero{0, 0, 0, 0};
+      const v4d f3 = splat4(f[dims() - 3]);
+      const v4d a3_lo = -one * f3 + one;
+      const v4d a3_hi = one * f3 + zero;
+      const v4d a2 = c1_2 * splat4(f[dims() - 2]) + c0_2;
+      const v4d a1 = c1_1 * splat4(f[dims() - 1]) + c0_1;
+      for (std::size_t q = 0; q < n_groups(); ++q) {
+        double g = 1.0;
+        for (std::size_t k = 0; k + 3 < dims(); ++k)
+          g *= ((q >> (dims() - 4 - k)) & 1U) ? f[k] : 1.0 - f[k];
+        const v4d g4 = splat4(g);
+        store4(w + 8 * q, ((g4 * a3_lo) * a2) * a1);
+        store4(w + 8 * q + 4, ((g4 * a3_hi) * a2) * a1);
+      }
+      return;
+    }
     const v8d c0_1{1, 0, 1, 0, 1, 0, 1, 0}, c1_1{-1, 1, -1, 1, -1, 1, -1, 1};
     const v8d c0_2{1, 1, 0, 0, 1, 1, 0, 0}, c1_2{-1, -1, 1, 1, -1, -1, 1, 1};
     const v8d c0_3{1, 1, 1, 1, 0, 0, 0, 0}, c1_3{-1, -1, -1, -1, 1, 1, 1, 1};
@@ -350,26 +437,13 @@ class StencilSplit9 : BodyDims<D> {
 
     const std::int64_t base = base_[r];
     // Actions 0-7: four independent chains of multiply-adds, one corner each in turn.
-    if constexpr (FUZZYQ_KERNEL_WIDE) {
-      v8d acc[4] = {};
-      for (std::size_t p = 0; p < n_corners() / 2; ++p) {
-        const std::int64_t s = base + pair_[p];
-        acc[(2 * p) % 4] = splat8(w[2 * p]) * load8(src.line(s)) + acc[(2 * p) % 4];
-        acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(src.line(s + 1)) + acc[(2 * p + 1) % 4];
-      }
-      best = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    } else {
-      // The same chains in 4-lane halves (corner_sums4 says why).
-      v4d lo[4] = {}, hi[4] = {};
-      for (std::size_t c = 0; c < n_corners(); ++c) {
-        const double* x = src.line(base + pair_[c / 2] + static_cast<std::int64_t>(c % 2));
-        const v4d w4{w[c], w[c], w[c], w[c]};
-        lo[c % 4] = w4 * load4(x) + lo[c % 4];
-        hi[c % 4] = w4 * load4(x + 4) + hi[c % 4];
-      }
-      best = __builtin_shufflevector((lo[0] + lo[1]) + (lo[2] + lo[3]),
-                                     (hi[0] + hi[1]) + (hi[2] + hi[3]), 0, 1, 2, 3, 4, 5, 6, 7);
+    v8d acc[4] = {};
+    for (std::size_t p = 0; p < n_corners() / 2; ++p) {
+      const std::int64_t s = base + pair_[p];
+      acc[(2 * p) % 4] = splat8(w[2 * p]) * load8(src.line(s)) + acc[(2 * p) % 4];
+      acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(src.line(s + 1)) + acc[(2 * p + 1) % 4];
     }
+    best = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     if constexpr (Rule == RowRule::self) {
       // The own state is corner 2p + bit where pair p starts at it, or one below it.
       const std::int64_t at = static_cast<std::int64_t>(r / 9) - base;
@@ -388,6 +462,66 @@ class StencilSplit9 : BodyDims<D> {
       part = wv[q] * join_pairs(src.last_pair(base + o[0]), src.last_pair(base + o[1]),
                                 src.last_pair(base + o[2]), src.last_pair(base + o[3])) +
              part;
+    }
+  }
+
+  // The same in 4-lane halves for the narrow targets (corner_sums4 says why), with the same
+  // operations per lane: best and part as lanes 0-3 (lo) and 4-7 (hi).
+  template <class Src>
+  void sums4(const Src& src, std::size_t r, v4d& best_lo, v4d& best_hi, v4d& part_lo, v4d& part_hi,
+             double& own) const noexcept {
+    const double* f = frac_ + r * dims();
+    const v4d c0_1{1, 0, 1, 0}, c1_1{-1, 1, -1, 1};
+    const v4d c0_2{1, 1, 0, 0}, c1_2{-1, -1, 1, 1};
+    const v4d one{1, 1, 1, 1}, zero{0, 0, 0, 0};
+    const v4d f3 = splat4(f[dims() - 3]);
+    const v4d a21 = (c1_2 * splat4(f[dims() - 2]) + c0_2);
+    const v4d a1 = (c1_1 * splat4(f[dims() - 1]) + c0_1);
+    const v4d lanes_lo = ((-one * f3 + one) * a21) * a1;
+    const v4d lanes_hi = ((one * f3 + zero) * a21) * a1;
+    alignas(64) double w[kMaxCorners];
+    v4d w_lo[kMaxGroups], w_hi[kMaxGroups];
+    for (std::size_t q = 0; q < n_groups(); ++q) {
+      double g = 1.0;
+      for (std::size_t k = 0; k + 3 < dims(); ++k)
+        g *= ((q >> (dims() - 4 - k)) & 1U) ? f[k] : 1.0 - f[k];
+      w_lo[q] = dims() == 3 ? lanes_lo : lanes_lo * g;
+      w_hi[q] = dims() == 3 ? lanes_hi : lanes_hi * g;
+      store4(w + 8 * q, w_lo[q]);
+      store4(w + 8 * q + 4, w_hi[q]);
+    }
+    const std::int64_t base = base_[r];
+    // Actions 0-7: four independent chains of multiply-adds, one corner each in turn.
+    v4d lo[4] = {}, hi[4] = {};
+    for (std::size_t c = 0; c < n_corners(); ++c) {
+      const double* x = src.line(base + pair_[c / 2] + static_cast<std::int64_t>(c % 2));
+      const v4d w4 = splat4(w[c]);
+      lo[c % 4] = w4 * load4(x) + lo[c % 4];
+      hi[c % 4] = w4 * load4(x + 4) + hi[c % 4];
+    }
+    best_lo = (lo[0] + lo[1]) + (lo[2] + lo[3]);
+    best_hi = (hi[0] + hi[1]) + (hi[2] + hi[3]);
+    if constexpr (Rule == RowRule::self) {
+      const std::int64_t at = static_cast<std::int64_t>(r / 9) - base;
+      own = 0.0;
+      for (std::size_t p = 0; p < n_corners() / 2; ++p) {
+        own += pair_[p] == at ? w[2 * p] : 0.0;
+        own += pair_[p] + 1 == at ? w[2 * p + 1] : 0.0;
+      }
+    } else {
+      (void)own;
+    }
+    // Action 8: corners 2p and 2p + 1 are adjacent doubles, 2 pairs per half.
+    part_lo = v4d{};
+    part_hi = v4d{};
+    for (std::size_t q = 0; q < n_groups(); ++q) {
+      const std::int64_t* o = pair_ + 4 * q;
+      part_lo = w_lo[q] * __builtin_shufflevector(src.last_pair(base + o[0]),
+                                                  src.last_pair(base + o[1]), 0, 1, 2, 3) +
+                part_lo;
+      part_hi = w_hi[q] * __builtin_shufflevector(src.last_pair(base + o[2]),
+                                                  src.last_pair(base + o[3]), 0, 1, 2, 3) +
+                part_hi;
     }
   }
 
