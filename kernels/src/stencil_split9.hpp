@@ -216,12 +216,7 @@ class StencilSplit9 : BodyDims<D> {
     }
     alignas(64) double own[9] = {};
     if constexpr (Rule == RowRule::self) {
-      // In corner order, as own_weight() adds them.
-      for (std::size_t j = 0; j < 9; ++j) {
-        const std::int64_t at = static_cast<std::int64_t>(i) - base[j];
-        for (std::size_t c = 0; c < n_corners(); ++c)
-          own[j] += pair_[c / 2] + static_cast<std::int64_t>(c % 2) == at ? w[j][c] : 0.0;
-      }
+      for (std::size_t j = 0; j < 9; ++j) own[j] = own_corner_weight(r0 + j, base[j], w[j]);
     }
     v8d best[8];
     // Bit-reversed slots, so that the transposed reductions put row j in lane j.
@@ -348,6 +343,20 @@ class StencilSplit9 : BodyDims<D> {
     next8[i] = v;
   }
 
+  // The weight of row r's own state among its corners w (row r's base state `base`), added in
+  // corner order as own_weight() adds them: corner 2p + bit where pair p starts at it, or one
+  // below.
+  [[nodiscard]] double own_corner_weight(std::size_t r, std::int64_t base,
+                                         const double* w) const noexcept {
+    const std::int64_t at = static_cast<std::int64_t>(r / 9) - base;
+    double own = 0.0;
+    for (std::size_t p = 0; p < n_corners() / 2; ++p) {
+      own += pair_[p] == at ? w[2 * p] : 0.0;
+      own += pair_[p] + 1 == at ? w[2 * p + 1] : 0.0;
+    }
+    return own;
+  }
+
   // All-ones lanes where rows r0 .. r0 + 3 are terminal.
   [[nodiscard]] v4l terminal4(std::size_t r0) const noexcept {
     using u8x4 = unsigned char __attribute__((vector_size(4)));
@@ -444,17 +453,7 @@ class StencilSplit9 : BodyDims<D> {
       acc[(2 * p + 1) % 4] = splat8(w[2 * p + 1]) * load8(src.line(s + 1)) + acc[(2 * p + 1) % 4];
     }
     best = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    if constexpr (Rule == RowRule::self) {
-      // The own state is corner 2p + bit where pair p starts at it, or one below it.
-      const std::int64_t at = static_cast<std::int64_t>(r / 9) - base;
-      own = 0.0;
-      for (std::size_t p = 0; p < n_corners() / 2; ++p) {
-        own += pair_[p] == at ? w[2 * p] : 0.0;
-        own += pair_[p] + 1 == at ? w[2 * p + 1] : 0.0;
-      }
-    } else {
-      (void)own;
-    }
+    own = Rule == RowRule::self ? own_corner_weight(r, base, w) : 0.0;
     // Action 8: corners 2p and 2p + 1 are adjacent doubles, 4 pairs per vector.
     part = v8d{};
     for (std::size_t q = 0; q < n_groups(); ++q) {
@@ -501,16 +500,7 @@ class StencilSplit9 : BodyDims<D> {
     }
     best_lo = (lo[0] + lo[1]) + (lo[2] + lo[3]);
     best_hi = (hi[0] + hi[1]) + (hi[2] + hi[3]);
-    if constexpr (Rule == RowRule::self) {
-      const std::int64_t at = static_cast<std::int64_t>(r / 9) - base;
-      own = 0.0;
-      for (std::size_t p = 0; p < n_corners() / 2; ++p) {
-        own += pair_[p] == at ? w[2 * p] : 0.0;
-        own += pair_[p] + 1 == at ? w[2 * p + 1] : 0.0;
-      }
-    } else {
-      (void)own;
-    }
+    own = Rule == RowRule::self ? own_corner_weight(r, base, w) : 0.0;
     // Action 8: corners 2p and 2p + 1 are adjacent doubles, 2 pairs per half.
     part_lo = v4d{};
     part_hi = v4d{};
