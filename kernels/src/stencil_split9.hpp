@@ -196,6 +196,10 @@ class StencilSplit9 : BodyDims<D> {
       weights(r0 + j, w[j]);
       base[j] = base_[r0 + j];
     }
+    alignas(64) double own[9] = {};
+    if constexpr (Rule == RowRule::self) {
+      for (std::size_t j = 0; j < 9; ++j) own[j] = own_corner_weight(r0 + j, base[j], w[j]);
+    }
     v8d sum[9] = {};
     double last[9] = {};
     if constexpr (FUZZYQ_KERNEL_WIDE) {
@@ -207,16 +211,8 @@ class StencilSplit9 : BodyDims<D> {
       corner_sums4<0, 3>(theta, theta8, base, w, lo, hi, last);
       corner_sums4<3, 3>(theta, theta8, base, w, lo, hi, last);
       corner_sums4<6, 3>(theta, theta8, base, w, lo, hi, last);
-      if constexpr (Rule == RowRule::paper) {
-        finish_paper4(theta, theta8, i, next, next8, lo, hi, last, change8, change);
-        return;
-      }
-      for (std::size_t j = 0; j < 9; ++j)
-        sum[j] = __builtin_shufflevector(lo[j], hi[j], 0, 1, 2, 3, 4, 5, 6, 7);
-    }
-    alignas(64) double own[9] = {};
-    if constexpr (Rule == RowRule::self) {
-      for (std::size_t j = 0; j < 9; ++j) own[j] = own_corner_weight(r0 + j, base[j], w[j]);
+      finish4(theta, theta8, i, next, next8, lo, hi, last, own, change8, change);
+      return;
     }
     v8d best[8];
     // Bit-reversed slots, so that the transposed reductions put row j in lane j.
@@ -306,26 +302,55 @@ class StencilSplit9 : BodyDims<D> {
     }
   }
 
-  // The paper rule's end of state i in 4-lane halves (the narrow targets): what state() does
-  // with 8-lane vectors, the transposed reduction as max8_rows4, so the same bits. g++ lowers the
-  // 8-lane shuffles of transpose_reduce() without 8-lane registers to one scalar maximum at a time.
-  void finish_paper4(const double* theta, const double* theta8, std::size_t i, double* next,
-                     double* next8, const v4d* lo, const v4d* hi, const double* last, v8d& change8,
-                     double& change) const noexcept {
+  // The end of state i in 4-lane halves (the narrow targets): what state() does with 8-lane
+  // vectors, each transposed reduction as max8_rows4 (the same tree, so the same maxima). g++
+  // lowers the 8-lane shuffles of transpose_reduce() without 8-lane registers to one scalar
+  // operation at a time.
+  void finish4(const double* theta, const double* theta8, std::size_t i, double* next,
+               double* next8, const v4d* lo, const v4d* hi, const double* last, const double* own,
+               v8d& change8, double& change) const noexcept {
     const std::size_t r0 = 9 * i;
+    // Per row, the larger of its halves lane by lane: of all its lanes for the paper rule, of all
+    // but its own (lane j, -inf) for the self rule, whose own sum q_j is then lane j + 0, as the
+    // transposed sum of the lane and 7 zeros forms it.
     v4d m[8];
-    for (std::size_t j = 0; j < 8; ++j) m[j] = lo[j] > hi[j] ? lo[j] : hi[j];
-    const v4d best[2] = {max8_rows4(m[0], m[1], m[2], m[3]), max8_rows4(m[4], m[5], m[6], m[7])};
+    alignas(32) double own_sum[8];
+#pragma GCC unroll 8
+    for (std::size_t j = 0; j < 8; ++j) {
+      v4d l = lo[j], h = hi[j];
+      if constexpr (Rule == RowRule::self) {
+        constexpr double kNinf = -std::numeric_limits<double>::infinity();
+        if (j < 4) {
+          own_sum[j] = l[j] + 0.0;
+          l[j] = kNinf;
+        } else {
+          own_sum[j] = h[j - 4] + 0.0;
+          h[j - 4] = kNinf;
+        }
+      }
+      m[j] = l > h ? l : h;
+    }
     // Whether any of rows 0-7 is terminal: rarely, so the lane masks are formed only then.
     std::uint64_t terminal8 = 0;
     if (terminal_ != nullptr) __builtin_memcpy(&terminal8, terminal_ + r0, sizeof(terminal8));
     v4d d[2];
     for (std::size_t h = 0; h < 2; ++h) {
+      const v4d best = max8_rows4(m[4 * h], m[4 * h + 1], m[4 * h + 2], m[4 * h + 3]);
       const std::size_t at = 8 * i + 4 * h;
       const v4d a8 = load4(last + 4 * h);
       const v4d old = load4(theta + at);
       const v4d reward = load4(reward_ + r0 + 4 * h);
-      v4d value = gamma_ * (a8 > best[h] ? a8 : best[h]) + reward;
+      v4d value;
+      if constexpr (Rule == RowRule::paper) {
+        value = gamma_ * (a8 > best ? a8 : best) + reward;
+      } else {
+        const v4d q = load4(own_sum + 4 * h);
+        const v4d c = a8 > best ? a8 : best;
+        const v4d w = load4(own + 4 * h);
+        const v4d self = (gamma_ * (q - w * old) + reward) / (1.0 - gamma_ * w);
+        const v4d rest = gamma_ * c + reward;
+        value = self > rest ? self : rest;
+      }
       if (terminal8 != 0) value = terminal4(r0 + 4 * h) ? reward : value;
       d[h] = value > old ? value - old : old - value;
       store4(next + at, value);
@@ -335,8 +360,13 @@ class StencilSplit9 : BodyDims<D> {
 
     double v = reward_[r0 + 8];
     if (terminal_ == nullptr || terminal_[r0 + 8] == 0) {
-      const double best8 = max8(lo[8], hi[8]);
-      v = madd(gamma_, last[8] > best8 ? last[8] : best8, reward_[r0 + 8]);
+      if constexpr (Rule == RowRule::paper) {
+        const double best8 = max8(lo[8], hi[8]);  // finish()'s, without the 8-lane vector
+        v = madd(gamma_, last[8] > best8 ? last[8] : best8, reward_[r0 + 8]);
+      } else {
+        v = finish(r0 + 8, __builtin_shufflevector(lo[8], hi[8], 0, 1, 2, 3, 4, 5, 6, 7), last[8],
+                   own[8], theta8[i]);
+      }
     }
     const double dv = abs_diff(v, theta8[i]);
     change = change < dv ? dv : change;
