@@ -5,8 +5,8 @@
 // blocks of thousands of rows; the work of a block is the copy's own code, the scheduling around
 // it is not. So the scheduling is compiled once, in parallel_blocks.cpp, and reaches a block
 // through one indirect call: the per-target copies include no oneTBB header and instantiate no
-// oneTBB template per row body, which was a quarter of their compile time (docs/DESIGN.md, the
-// kernel surface), for a call per block of 4096 rows.
+// oneTBB template per row body, which was about a third of their compile time (docs/DESIGN.md,
+// build flavours), for a call per block of 4096 rows.
 //
 // The declarations in fuzzyq::kernels::detail are defined once (baseline code); the templates in
 // the target's namespace wrap a lambda of the copy, which is compiled with the copy's instructions.

@@ -504,10 +504,10 @@ class StencilSplit9 : BodyDims<D> {
     const v4d c0_2{1, 1, 0, 0}, c1_2{-1, -1, 1, 1};
     const v4d one{1, 1, 1, 1}, zero{0, 0, 0, 0};
     const v4d f3 = splat4(f[dims() - 3]);
-    const v4d a21 = (c1_2 * splat4(f[dims() - 2]) + c0_2);
-    const v4d a1 = (c1_1 * splat4(f[dims() - 1]) + c0_1);
-    const v4d lanes_lo = ((-one * f3 + one) * a21) * a1;
-    const v4d lanes_hi = ((one * f3 + zero) * a21) * a1;
+    const v4d a2 = c1_2 * splat4(f[dims() - 2]) + c0_2;
+    const v4d a1 = c1_1 * splat4(f[dims() - 1]) + c0_1;
+    const v4d lanes_lo = ((-one * f3 + one) * a2) * a1;
+    const v4d lanes_hi = ((one * f3 + zero) * a2) * a1;
     alignas(64) double w[kMaxCorners];
     v4d w_lo[kMaxGroups], w_hi[kMaxGroups];
     for (std::size_t q = 0; q < n_groups(); ++q) {
