@@ -11,7 +11,7 @@ machine with the shipped command line, the CPU named:
   (bench/scipy_baseline.py);
 - the 41 grid solved to the certified bound 0.49 (parallel-self, and the parallel variant under
   the span certificate, each cold and from a 21 x 21 x 11 x 11 warm start, its coarse solve
-  counted);
+  counted; block-gs-self in the warm start's value order);
 - the compile's rows per second at that size;
 - the floors of the same run: the FMA rate and the row skeleton (bench/limits_bench.cpp).
 
@@ -110,6 +110,14 @@ def main():
         warm = d["warm_start"]["parallel"]["seconds"]
         r["certified_span_warm"] = {"seconds": v["seconds"]["solve"] + warm,
                                     "iterations": v["iterations"]}
+        # Block Gauss-Seidel (2 blocks) in the warm start's value order (fuzzyq/value_order.hpp).
+        d = solve(fuzzyq, work, "--problem", "navigation-uniform", "--grid", "41,41,21,21",
+                  "--variant", "block-gs-self", "--threads", "2", "--bound", "0.49",
+                  "--serial-order", "value", "--warm-grid", "21,21,11,11")
+        v = d["variants"]["block-gs-self"]
+        warm = d["warm_start"]["block-gs-self"]["seconds"]
+        r["certified_value_warm"] = {"seconds": v["seconds"]["solve"] + warm,
+                                     "iterations": v["iterations"]}
 
     out = subprocess.run([limits, "--benchmark_format=json",
                           "--benchmark_filter=BM_peak_fma/2|BM_row_floor/threads:2/corners:16/"
@@ -146,6 +154,10 @@ def main():
     print(f"| the same from a 21 x 21 x 11 x 11 warm start (its compile and solve counted) | "
           f"{r['certified_span_warm']['seconds']:.2f} s "
           f"({r['certified_span_warm']['iterations']} sweeps) |")
+    print(f"| the 41 grid to the certified bound 0.49, block-gs-self, `--serial-order value` from a "
+          f"21 x 21 x 11 x 11 warm start (its compile and solve counted) | "
+          f"{r['certified_value_warm']['seconds']:.2f} s "
+          f"({r['certified_value_warm']['iterations']} sweeps) |")
     print(f"| compile at 41 x 41 x 21 x 21 (the navigation model, dopri5) | "
           f"{r['compile_rows_per_s'] / 1e6:.2f} M rows/s |")
     print(f"| floor: the FMA rate, 144 multiply-adds per row, 2 threads | "

@@ -29,6 +29,7 @@ add_library(fuzzyq_engine
   src/stencil_table.cpp
   src/transition_compiler.cpp
   src/transition_table.cpp
+  src/value_order.cpp
   src/warm_start.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_library(fuzzyq::engine ALIAS fuzzyq_engine)

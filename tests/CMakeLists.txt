@@ -34,6 +34,7 @@ add_executable(fuzzyq_tests
   models_test.cpp
   theory_test.cpp
   transition_compiler_test.cpp
+  value_order_test.cpp
 )
 # The engine's internal headers, for the tests of its decisions (sweep_planner.hpp).
 target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}

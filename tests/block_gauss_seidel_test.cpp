@@ -182,5 +182,5 @@ TEST_CASE("block Gauss-Seidel solves to the paper's fixed point, the same on any
   fuzzyq::SolverOptions matlab = two;
   matlab.serial_order = fuzzyq::SerialOrder::matlab;
   CHECK_THROWS_WITH(fuzzyq::solve(m, Variant::block_gs, matlab),
-                    Catch::Matchers::Contains("row order only"));
+                    Catch::Matchers::Contains("not matlab"));
 }

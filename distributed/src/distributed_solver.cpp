@@ -92,7 +92,13 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
         "in it); its MATLAB order runs on one rank");
   }
   if (is_block(variant) && options.serial_order != SerialOrder::c) {
-    throw std::invalid_argument("block Gauss-Seidel sweeps its blocks in row order only (c)");
+    throw std::invalid_argument(
+        "block Gauss-Seidel under mpirun sweeps its blocks in row order only (c)");
+  }
+  if (is_serial(variant) && options.serial_order == SerialOrder::value) {
+    throw std::invalid_argument(
+        "the distributed serial variant sweeps in the c or matlab order; serial_order = value "
+        "runs in one process (fuzzyq/value_order.hpp)");
   }
   if (how.threads < 0 || how.threads > kMaxThreads) {
     throw std::invalid_argument(

@@ -26,6 +26,7 @@
 #include "fuzzyq/log.hpp"
 #include "fuzzyq/plan_wisdom.hpp"
 #include "fuzzyq/sweep_loop.hpp"
+#include "fuzzyq/value_order.hpp"
 #include "sweep_canceller.hpp"
 #include "sweep_planner.hpp"
 #include "thread_arena.hpp"
@@ -208,11 +209,31 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   const bool serial = is_serial(variant);
   const bool block = is_block(variant);
   const kernels::RowRule rule = is_self(variant) ? kernels::RowRule::self : kernels::RowRule::paper;
-  if (block && options.serial_order != SerialOrder::c) {
-    throw std::invalid_argument("block Gauss-Seidel sweeps its blocks in row order only (c)");
+  if (block && options.serial_order == SerialOrder::matlab) {
+    throw std::invalid_argument(
+        "block Gauss-Seidel sweeps its blocks in row order (c) or value order, not matlab");
   }
+  const bool by_value = (serial || block) && options.serial_order == SerialOrder::value;
+  if (by_value && start.iterations > 0) {
+    // The order is the start's (a warm start's); a checkpoint's theta would give another one.
+    throw std::invalid_argument(fmt::format(
+        "serial_order = value orders the states by the solve's start, which a resume after {} "
+        "sweeps no longer has: resume is for the c and matlab orders (start the solve again from "
+        "its warm start instead)",
+        start.iterations));
+  }
+  using Clock = std::chrono::steady_clock;
+  const auto began = Clock::now();  // the value order's sort is part of the solve
   SerialVisit visit;
-  if (serial && options.serial_order != SerialOrder::c) {
+  if (by_value) {
+    if (start.theta.empty()) {
+      logger()->warn(
+          "serial_order = value orders the states by the solve's start, and this one starts from "
+          "theta_0 = 0: every state ties, and the order is the index order (give a warm start)");
+    }
+    visit.states = value_order(start.theta, table.states(), table.actions(),
+                               value_slices(shape, table.states()));
+  } else if (serial && options.serial_order != SerialOrder::c) {
     if (shape == nullptr) {
       throw std::invalid_argument(
           "the serial variant's MATLAB order needs the grid's shape: solve a CompiledModel");
@@ -220,8 +241,6 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
     visit = serial_visit(options.serial_order, *shape);
   }
   const kernels::VisitOrder order{visit.states, visit.actions};
-  using Clock = std::chrono::steady_clock;
-  const auto began = Clock::now();
   const auto view = table.view();
   const std::size_t m = table.actions();
   constexpr bool kStencil = std::is_same_v<Table, StencilTable>;
@@ -319,6 +338,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   // Block Gauss-Seidel has one block per thread asked for, and at most one per state.
   const std::size_t blocks = std::min<std::size_t>(static_cast<std::size_t>(asked), table.states());
   if (is_block(variant)) result.blocks = static_cast<int>(blocks);
+  const std::vector<std::int32_t> block_order =
+      block && by_value ? order_within_blocks(visit.states, blocks) : std::vector<std::int32_t>{};
   detail::AlignedBuffer theta(table.rows());
   detail::AlignedBuffer spare(serial ? 0 : table.rows());
   if (!start.theta.empty()) kernels::to_theta_layout(layout, m, start.theta, theta.span());
@@ -411,10 +432,10 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       return double_buffered([&] {
         if constexpr (kStencil) {
           return kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
-                                                   spare.span(), blocks, layout, rule);
+                                                   spare.span(), blocks, layout, rule, block_order);
         } else {
           return kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
-                                                   spare.span(), blocks, rule);
+                                                   spare.span(), blocks, rule, block_order);
         }
       });
     }
@@ -631,6 +652,11 @@ std::vector<SolveResult> solve_all(const CompiledModel& model, const std::vector
 
 SerialVisit serial_visit(SerialOrder order, const GridShape& shape) {
   if (order == SerialOrder::c) return {};
+  if (order == SerialOrder::value) {
+    throw std::invalid_argument(
+        "serial_order = value is built from a solve's start theta, not from the grid alone "
+        "(fuzzyq/value_order.hpp)");
+  }
   return {first_fastest(shape.states), first_fastest(shape.actions)};
 }
 

@@ -11,13 +11,23 @@
 namespace fuzzyq {
 
 std::string_view to_string(SerialOrder order) noexcept {
-  return order == SerialOrder::c ? "c" : "matlab";
+  switch (order) {
+    case SerialOrder::c:
+      return "c";
+    case SerialOrder::matlab:
+      return "matlab";
+    case SerialOrder::value:
+      return "value";
+  }
+  return "unknown";
 }
 
 SerialOrder parse_serial_order(std::string_view text) {
   if (text == "c") return SerialOrder::c;
   if (text == "matlab") return SerialOrder::matlab;
-  throw std::invalid_argument(fmt::format("unknown serial order '{}' (known: c, matlab)", text));
+  if (text == "value") return SerialOrder::value;
+  throw std::invalid_argument(
+      fmt::format("unknown serial order '{}' (known: c, matlab, value)", text));
 }
 
 std::string_view to_string(SweepOrder order) noexcept {

@@ -12,18 +12,22 @@ namespace {
 template <class Table>
 double block_gauss_seidel(const Table& table, std::size_t actions, double gamma,
                           std::span<const double> previous, std::span<double> next,
-                          std::size_t blocks, RowRule rule) {
+                          std::size_t blocks, RowRule rule, BlockOrder order) {
   const std::size_t states = table.rows() / actions;
   double change = 0.0;
   std::vector<double> view(previous.begin(), previous.end());
   for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t lo = b * states / blocks * actions, hi = (b + 1) * states / blocks * actions;
+    const std::size_t first = b * states / blocks, end = (b + 1) * states / blocks;
+    const std::size_t lo = first * actions, hi = end * actions;
     // What block b reads: the previous iterate, with its own rows replaced as they are updated.
     std::copy(previous.begin(), previous.end(), view.begin());
-    for (std::size_t r = lo; r < hi; ++r) {
-      const double value = reference::row_value(table, actions, gamma, view.data(), r, rule);
-      change = std::fmax(change, std::fabs(value - previous[r]));
-      view[r] = value;
+    for (std::size_t k = first; k < end; ++k) {
+      const std::size_t i = order.empty() ? k : static_cast<std::size_t>(order[k]);
+      for (std::size_t r = i * actions; r < (i + 1) * actions; ++r) {
+        const double value = reference::row_value(table, actions, gamma, view.data(), r, rule);
+        change = std::fmax(change, std::fabs(value - previous[r]));
+        view[r] = value;
+      }
     }
     std::copy(view.begin() + static_cast<std::ptrdiff_t>(lo),
               view.begin() + static_cast<std::ptrdiff_t>(hi),
@@ -35,18 +39,18 @@ double block_gauss_seidel(const Table& table, std::size_t actions, double gamma,
 
 double block_gauss_seidel_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
                                           std::span<const double> theta, std::span<double> next,
-                                          std::size_t blocks, RowRule rule) {
-  return block_gauss_seidel(t, actions, gamma, theta, next, blocks, rule);
+                                          std::size_t blocks, RowRule rule, BlockOrder order) {
+  return block_gauss_seidel(t, actions, gamma, theta, next, blocks, rule, order);
 }
 double block_gauss_seidel_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
                                           std::span<const double> theta, std::span<double> next,
-                                          std::size_t blocks, RowRule rule) {
-  return block_gauss_seidel(t, actions, gamma, theta, next, blocks, rule);
+                                          std::size_t blocks, RowRule rule, BlockOrder order) {
+  return block_gauss_seidel(t, actions, gamma, theta, next, blocks, rule, order);
 }
 double block_gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
                                           std::span<const double> theta, std::span<double> next,
-                                          std::size_t blocks, RowRule rule) {
-  return block_gauss_seidel(t, actions, gamma, theta, next, blocks, rule);
+                                          std::size_t blocks, RowRule rule, BlockOrder order) {
+  return block_gauss_seidel(t, actions, gamma, theta, next, blocks, rule, order);
 }
 
 }  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/cpu_target.hpp"
@@ -35,6 +36,35 @@
 namespace fuzzyq::kernels {
 
 namespace {
+
+// Block Gauss-Seidel's visit order (gauss_seidel_sweep.hpp): checked here, once for every copy and
+// the reference, because a state outside its block would be read and written out of bounds.
+// Each block's range is tested with a count, so that a repeated state is caught as well.
+void check_block_order(std::size_t states, std::size_t blocks, BlockOrder order) {
+  if (order.empty() || blocks == 0 || blocks > states) return;  // the sweep reports bad blocks
+  if (order.size() != states) {
+    throw std::invalid_argument("block_gauss_seidel_sweep: a visit order of " +
+                                std::to_string(order.size()) + " states for a table of " +
+                                std::to_string(states));
+  }
+  std::vector<std::uint8_t> seen(states, 0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t lo = b * states / blocks, hi = (b + 1) * states / blocks;
+    for (std::size_t k = lo; k < hi; ++k) {
+      const auto i = static_cast<std::size_t>(order[k]);
+      if (order[k] < 0 || i < lo || i >= hi || seen[i] != 0) {
+        throw std::invalid_argument("block_gauss_seidel_sweep: position " + std::to_string(k) +
+                                    " of the visit order holds state " + std::to_string(order[k]) +
+                                    (order[k] >= 0 && i >= lo && i < hi
+                                         ? std::string(" a second time")
+                                         : ", outside block " + std::to_string(b) + "'s states [" +
+                                               std::to_string(lo) + ", " + std::to_string(hi) +
+                                               ")"));
+      }
+      seen[i] = 1;
+    }
+  }
+}
 
 bool compiled(CpuTarget target) noexcept {
   switch (target) {
@@ -265,36 +295,44 @@ double gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, d
 
 double block_gauss_seidel_sweep(const CsrView& t, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> next,
-                                std::size_t blocks, RowRule rule) {
-  FUZZYQ_DISPATCH(block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, rule))
+                                std::size_t blocks, RowRule rule, BlockOrder order) {
+  check_block_order(t.rows() / actions, blocks, order);
+  FUZZYQ_DISPATCH(block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, rule, order))
 }
 double block_gauss_seidel_sweep(const CsrViewFloat& t, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> next,
-                                std::size_t blocks, RowRule rule) {
-  FUZZYQ_DISPATCH(block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, rule))
+                                std::size_t blocks, RowRule rule, BlockOrder order) {
+  check_block_order(t.rows() / actions, blocks, order);
+  FUZZYQ_DISPATCH(block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, rule, order))
 }
 double block_gauss_seidel_sweep(const StencilView& t, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> next,
-                                std::size_t blocks, ThetaLayout layout, RowRule rule) {
-  FUZZYQ_DISPATCH(block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, layout, rule))
+                                std::size_t blocks, ThetaLayout layout, RowRule rule,
+                                BlockOrder order) {
+  check_block_order(t.rows() / actions, blocks, order);
+  FUZZYQ_DISPATCH(
+      block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, layout, rule, order))
 }
 double block_gauss_seidel_sweep_reference(const CsrView& t, std::size_t actions, double gamma,
                                           std::span<const double> theta, std::span<double> next,
-                                          std::size_t blocks, RowRule rule) {
+                                          std::size_t blocks, RowRule rule, BlockOrder order) {
+  check_block_order(t.rows() / actions, blocks, order);
   FUZZYQ_DISPATCH_REFERENCE(
-      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
+      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule, order))
 }
 double block_gauss_seidel_sweep_reference(const CsrViewFloat& t, std::size_t actions, double gamma,
                                           std::span<const double> theta, std::span<double> next,
-                                          std::size_t blocks, RowRule rule) {
+                                          std::size_t blocks, RowRule rule, BlockOrder order) {
+  check_block_order(t.rows() / actions, blocks, order);
   FUZZYQ_DISPATCH_REFERENCE(
-      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
+      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule, order))
 }
 double block_gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, double gamma,
                                           std::span<const double> theta, std::span<double> next,
-                                          std::size_t blocks, RowRule rule) {
+                                          std::size_t blocks, RowRule rule, BlockOrder order) {
+  check_block_order(t.rows() / actions, blocks, order);
   FUZZYQ_DISPATCH_REFERENCE(
-      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule))
+      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule, order))
 }
 
 }  // namespace fuzzyq::kernels

@@ -52,25 +52,26 @@ double gauss_seidel_sweep_reference(const StencilView& table, std::size_t action
 
 double block_gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> theta_next,
-                                std::size_t blocks, RowRule rule);
+                                std::size_t blocks, RowRule rule, BlockOrder order);
 double block_gauss_seidel_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> theta_next,
-                                std::size_t blocks, RowRule rule);
+                                std::size_t blocks, RowRule rule, BlockOrder order);
 double block_gauss_seidel_sweep(const StencilView& table, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> theta_next,
-                                std::size_t blocks, ThetaLayout layout, RowRule rule);
+                                std::size_t blocks, ThetaLayout layout, RowRule rule,
+                                BlockOrder order);
 double block_gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
                                           std::span<const double> theta,
                                           std::span<double> theta_next, std::size_t blocks,
-                                          RowRule rule);
+                                          RowRule rule, BlockOrder order);
 double block_gauss_seidel_sweep_reference(const CsrViewFloat& table, std::size_t actions,
                                           double gamma, std::span<const double> theta,
                                           std::span<double> theta_next, std::size_t blocks,
-                                          RowRule rule);
+                                          RowRule rule, BlockOrder order);
 double block_gauss_seidel_sweep_reference(const StencilView& table, std::size_t actions,
                                           double gamma, std::span<const double> theta,
                                           std::span<double> theta_next, std::size_t blocks,
-                                          RowRule rule);
+                                          RowRule rule, BlockOrder order);
 
 // Whether this copy's cell sweep has 8-lane registers and scatters (cell_table.hpp).
 bool cell_sweep_is_wide() noexcept;

@@ -92,13 +92,14 @@ double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double
 }
 
 // Block Gauss-Seidel: the states in `blocks` contiguous blocks of nearly equal size, each swept in
-// place in index order by one task, reading its own states from `current` (as they are updated)
-// and every other state from `previous`. A block's values depend only on `previous` and on
-// itself, so the result is the same whatever thread runs which block, and whatever runs first.
+// place in index order (or in `order`'s, gauss_seidel_sweep.hpp) by one task, reading its own
+// states from `current` (as they are updated) and every other state from `previous`. A block's
+// values depend only on `previous` and on itself, so the result is the same whatever thread runs
+// which block, and whatever runs first.
 template <class Row>
 double block_gauss_seidel_rows(std::size_t states, std::size_t actions, std::size_t blocks,
                                std::span<const double> previous, std::span<double> current,
-                               const Row& row) {
+                               const Row& row, BlockOrder order) {
   std::vector<double> change(blocks, 0.0);
   parallel_each_index(blocks, [&](std::size_t b) {
     const std::size_t lo = b * states / blocks, hi = (b + 1) * states / blocks;
@@ -109,11 +110,14 @@ double block_gauss_seidel_rows(std::size_t states, std::size_t actions, std::siz
     ActionScratch acc(actions);
     CancelCheck check(actions);
     double c = 0.0;
-    for (std::size_t r = lo * actions; r != hi * actions; ++r) {
-      if (check.cancelled()) return;
-      const double value = row(src, r, acc.data());
-      c = std::max(c, abs_diff(value, previous[r]));
-      current[r] = value;
+    for (std::size_t k = lo; k != hi; ++k) {
+      const std::size_t i = order.empty() ? k : static_cast<std::size_t>(order[k]);
+      for (std::size_t r = i * actions; r != (i + 1) * actions; ++r) {
+        if (check.cancelled()) return;
+        const double value = row(src, r, acc.data());
+        c = std::max(c, abs_diff(value, previous[r]));
+        current[r] = value;
+      }
     }
     change[b] = c;
   });
@@ -129,6 +133,10 @@ double jacobi_state_blocks(std::size_t first, std::size_t end, const Block& bloc
   return parallel_block_max(first, end, kGrain, block);
 }
 
+// How many states ahead a split9 sweep in a visit order asks for a state's table entries
+// (StencilSplit9::prefetch_state): a state's 9 rows take about 60 ns, a miss to memory 100.
+constexpr std::size_t kPrefetchStates = 4;
+
 // Gauss-Seidel over the split9 layout: rows visited state by state, action by action, so that the
 // split position of row (i, j) is computed without a division: 8 i + j for j < 8, 8 N + i for
 // j = 8. `row(src, r)` returns the new value of row r = 9 i + j.
@@ -139,6 +147,8 @@ double gauss_seidel_states9(std::size_t states, std::span<double> theta, const R
   const std::size_t visits = order.states.empty() ? states : order.states.size();
   for (std::size_t s = 0; s < visits; ++s) {
     const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
+    if (!order.states.empty() && s + kPrefetchStates < visits)
+      row.prefetch_state(static_cast<std::size_t>(order.states[s + kPrefetchStates]));
     for (std::size_t a = 0; a < 9; ++a) {
       const std::size_t j = order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a]);
       const double value = row(Split9One{theta.data(), states}, 9 * i + j);
@@ -156,7 +166,7 @@ double gauss_seidel_states9(std::size_t states, std::span<double> theta, const R
 template <class Row>
 double block_gauss_seidel_states9(std::size_t states, std::size_t blocks,
                                   std::span<const double> previous, std::span<double> current,
-                                  const Row& row) {
+                                  const Row& row, BlockOrder order) {
   std::vector<double> change(blocks, 0.0);
   parallel_each_index(blocks, [&](std::size_t b) {
     const std::size_t lo = b * states / blocks, hi = (b + 1) * states / blocks;
@@ -168,11 +178,18 @@ double block_gauss_seidel_states9(std::size_t states, std::size_t blocks,
     copy(8 * lo, 8 * hi);
     copy(8 * states + lo, 8 * states + hi);
     const Split9Block src{previous.data(), current.data(), states, lo, hi};
+    // A row whose corners all lie in the block reads them from `current` alone, without asking of
+    // each corner which buffer holds it: all but the rows near the block's edges.
+    const Split9One inside{current.data(), states};
     double c = 0.0;
-    for (std::size_t i = lo; i != hi; ++i) {
-      if (cancelled_at(8 * i)) return;  // every 512 states
+    for (std::size_t k = lo; k != hi; ++k) {
+      if (cancelled_at(8 * k)) return;  // every 512 states
+      const std::size_t i = order.empty() ? k : static_cast<std::size_t>(order[k]);
+      if (!order.empty() && k + kPrefetchStates < hi)
+        row.prefetch_state(static_cast<std::size_t>(order[k + kPrefetchStates]));
       for (std::size_t j = 0; j < 9; ++j) {
-        const double value = row(src, 9 * i + j);
+        const std::size_t r = 9 * i + j;
+        const double value = row.corners_within(r, lo, hi) ? row(inside, r) : row(src, r);
         const std::size_t at = j < 8 ? 8 * i + j : 8 * states + i;
         c = std::max(c, abs_diff(value, previous[at]));
         current[at] = value;

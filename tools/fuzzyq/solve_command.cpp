@@ -110,7 +110,12 @@ WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Varian
   Problem coarse = with_uniform_grid(problem, counts);
   compile_opts.on_progress = {};
   const CompiledModel table = compile_model(coarse, compile_opts);
-  SolveResult r = solve(table, variant, options);
+  // The coarse solve starts from theta_0 = 0, where the value order is the index order: the same
+  // sweeps, without the warning that a value order from 0 gives.
+  SolverOptions coarse_options = options;
+  if (coarse_options.serial_order == SerialOrder::value)
+    coarse_options.serial_order = SerialOrder::c;
+  SolveResult r = solve(table, variant, coarse_options);
   WarmStart w;
   w.from = std::move(coarse);
   w.theta = std::move(r.theta);
@@ -547,8 +552,10 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
       ->capture_default_str();
   cmd->add_option("--serial-order", args->serial_order,
-                  "Row order of the serial variant: c (last dimension fastest) or matlab (first "
-                  "dimension fastest, as the toolbox; default: the problem's, else c)");
+                  "Row order of the serial and block variants: c (last dimension fastest), matlab "
+                  "(first dimension fastest, as the toolbox; serial only) or value (decreasing "
+                  "value of the start, with --warm-grid or --warm-start; default: the problem's, "
+                  "else c)");
   cmd->add_option("--sweep-order", args->sweep_order,
                   "How the parallel variants sweep the table: auto (the planner's choice, "
                   "--plan), rows (row order), split9 (row order, theta split for 9 actions) or "

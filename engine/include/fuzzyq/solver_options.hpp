@@ -11,10 +11,12 @@ namespace fuzzyq {
 enum class SerialOrder {
   c,       // states in the library's row order (last dimension fastest), actions likewise
   matlab,  // states and actions with the first dimension fastest, as the toolbox's fuzzyqi loops
+  value,   // states in decreasing value of the solve's start (a warm start), by slices of the
+           // grid (fuzzyq/value_order.hpp); actions in index order. Serial and block variants.
 };
 
 [[nodiscard]] std::string_view to_string(SerialOrder order) noexcept;
-// "c" or "matlab"; std::invalid_argument naming the text otherwise.
+// "c", "matlab" or "value"; std::invalid_argument naming the text otherwise.
 [[nodiscard]] SerialOrder parse_serial_order(std::string_view text);
 
 // How the Jacobi variants (parallel, parallel-self) sweep a stencil table. Their theta does not

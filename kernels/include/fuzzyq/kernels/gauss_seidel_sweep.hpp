@@ -23,6 +23,10 @@ struct VisitOrder {
   std::span<const std::int32_t> actions;
 };
 
+// The order in which block Gauss-Seidel visits the states of each block (below): empty for index
+// order.
+using BlockOrder = std::span<const std::int32_t>;
+
 // One sweep of serial fuzzy Q-iteration (the paper's Algorithm 2): the rows are updated in place in
 // index order, so each row sees the values already updated in this sweep, including the
 // lower-numbered actions of its own state. Returns the largest |change| of any entry, which is
@@ -45,17 +49,22 @@ double gauss_seidel_sweep(const StencilView& table, std::size_t actions, double 
 // ||theta_next - theta||_inf. The result depends on the number of blocks and on nothing else: 1
 // block is the serial sweep, N blocks Jacobi across states (in place among a state's own rows).
 // theta_next's contents on entry do not matter; theta and theta_next must not overlap. The
-// stencil's also runs over the split9 layout.
+// stencil's also runs over the split9 layout. With a non-empty `order`, block b visits its states
+// in the order they take at positions [b N / blocks, (b + 1) N / blocks) of it instead of index
+// order: it holds every state once, each inside its own block's range (std::invalid_argument
+// otherwise), so that the blocks, and the result's independence of the threads, stay the same.
 double block_gauss_seidel_sweep(const CsrView& table, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> theta_next,
-                                std::size_t blocks, RowRule rule = RowRule::paper);
+                                std::size_t blocks, RowRule rule = RowRule::paper,
+                                BlockOrder order = {});
 double block_gauss_seidel_sweep(const CsrViewFloat& table, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> theta_next,
-                                std::size_t blocks, RowRule rule = RowRule::paper);
+                                std::size_t blocks, RowRule rule = RowRule::paper,
+                                BlockOrder order = {});
 double block_gauss_seidel_sweep(const StencilView& table, std::size_t actions, double gamma,
                                 std::span<const double> theta, std::span<double> theta_next,
                                 std::size_t blocks, ThetaLayout layout = ThetaLayout::row_major,
-                                RowRule rule = RowRule::paper);
+                                RowRule rule = RowRule::paper, BlockOrder order = {});
 
 // The plain twins: the test oracles.
 double gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
@@ -71,14 +80,14 @@ double gauss_seidel_sweep_reference(const StencilView& table, std::size_t action
 double block_gauss_seidel_sweep_reference(const CsrView& table, std::size_t actions, double gamma,
                                           std::span<const double> theta,
                                           std::span<double> theta_next, std::size_t blocks,
-                                          RowRule rule = RowRule::paper);
+                                          RowRule rule = RowRule::paper, BlockOrder order = {});
 double block_gauss_seidel_sweep_reference(const CsrViewFloat& table, std::size_t actions,
                                           double gamma, std::span<const double> theta,
                                           std::span<double> theta_next, std::size_t blocks,
-                                          RowRule rule = RowRule::paper);
+                                          RowRule rule = RowRule::paper, BlockOrder order = {});
 double block_gauss_seidel_sweep_reference(const StencilView& table, std::size_t actions,
                                           double gamma, std::span<const double> theta,
                                           std::span<double> theta_next, std::size_t blocks,
-                                          RowRule rule = RowRule::paper);
+                                          RowRule rule = RowRule::paper, BlockOrder order = {});
 
 }  // namespace fuzzyq::kernels

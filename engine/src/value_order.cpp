@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: MIT
+#include "fuzzyq/value_order.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace fuzzyq {
+
+namespace {
+// The blocks [q n, (q + 1) n) of [first, last) in decreasing order of their largest value, each
+// in index order, appended to `order`.
+void by_largest(const std::vector<double>& value, std::size_t first, std::size_t last,
+                std::size_t n, std::vector<std::int32_t>& order) {
+  const std::size_t count = (last - first + n - 1) / n;
+  std::vector<double> largest(count);
+  for (std::size_t q = 0; q < count; ++q) {
+    const auto lo = value.begin() + static_cast<std::ptrdiff_t>(first + q * n);
+    const auto hi =
+        value.begin() + static_cast<std::ptrdiff_t>(std::min(last, first + (q + 1) * n));
+    largest[q] = *std::max_element(lo, hi);
+  }
+  std::vector<std::size_t> block(count);
+  std::iota(block.begin(), block.end(), std::size_t{0});
+  std::stable_sort(block.begin(), block.end(),
+                   [&](std::size_t a, std::size_t b) { return largest[a] > largest[b]; });
+  for (const std::size_t q : block) {
+    for (std::size_t i = first + q * n; i < std::min(last, first + (q + 1) * n); ++i)
+      order.push_back(static_cast<std::int32_t>(i));
+  }
+}
+}  // namespace
+
+std::vector<std::int32_t> value_order(std::span<const double> theta, std::size_t states,
+                                      std::size_t actions, ValueSlices slices) {
+  if (!theta.empty() && theta.size() != states * actions) {
+    throw std::invalid_argument("value_order: theta has " + std::to_string(theta.size()) +
+                                " entries for " + std::to_string(states) + " states x " +
+                                std::to_string(actions) + " actions");
+  }
+  if (slices.states == 0 || slices.run == 0 || slices.states % slices.run != 0) {
+    throw std::invalid_argument("value_order: slices of " + std::to_string(slices.states) +
+                                " states in runs of " + std::to_string(slices.run));
+  }
+  std::vector<double> value(states, 0.0);
+  if (!theta.empty()) {
+    for (std::size_t i = 0; i < states; ++i) {
+      const auto row = theta.subspan(i * actions, actions);
+      value[i] = *std::max_element(row.begin(), row.end());
+    }
+  }
+  std::vector<std::int32_t> slice_order;
+  slice_order.reserve(states);
+  by_largest(value, 0, states, slices.states, slice_order);
+  std::vector<std::int32_t> order;
+  order.reserve(states);
+  for (std::size_t k = 0; k < states;) {
+    // slice_order holds each slice's states consecutively, in index order
+    const auto first = static_cast<std::size_t>(slice_order[k]);
+    const std::size_t last = std::min(states, first + slices.states);
+    by_largest(value, first, last, slices.run, order);
+    k += last - first;
+  }
+  return order;
+}
+
+ValueSlices value_slices(const GridShape* shape, std::size_t states) {
+  if (shape == nullptr || shape->states.empty()) return {std::max<std::size_t>(1, states), 1};
+  const std::size_t run = std::max<std::size_t>(1, shape->states.back());
+  std::size_t slice = run;
+  for (std::size_t k = shape->states.size() - 1; k-- > 0;) {
+    if (slice * shape->states[k] > kValueSliceStates) break;
+    slice *= shape->states[k];
+  }
+  return {slice, run};
+}
+
+std::vector<std::int32_t> order_within_blocks(std::span<const std::int32_t> order,
+                                              std::size_t blocks) {
+  const std::size_t states = order.size();
+  if (blocks == 0 || blocks > states) {
+    throw std::invalid_argument("order_within_blocks: " + std::to_string(blocks) + " blocks for " +
+                                std::to_string(states) + " states");
+  }
+  // next[b]: where block b's next state goes; block b starts at b N / blocks.
+  std::vector<std::size_t> next(blocks);
+  for (std::size_t b = 0; b < blocks; ++b) next[b] = b * states / blocks;
+  std::vector<std::int32_t> out(states);
+  for (const std::int32_t s : order) {
+    // The block of state s: the largest b with b N / blocks <= s.
+    const auto i = static_cast<std::size_t>(s);
+    std::size_t b = std::min(blocks - 1, i * blocks / states);
+    while (b > 0 && b * states / blocks > i) --b;
+    while (b + 1 < blocks && (b + 1) * states / blocks <= i) ++b;
+    out[next[b]++] = s;
+  }
+  return out;
+}
+
+}  // namespace fuzzyq
