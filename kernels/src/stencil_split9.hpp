@@ -128,17 +128,6 @@ class StencilSplit9 : BodyDims<D> {
     return lo >= begin && lo + static_cast<std::size_t>(pair_[n_corners() / 2 - 1]) + 1 < end;
   }
 
-  // Asks for state i's table entries ahead of its visit: a sweep in a visit order other than the
-  // index order (SerialOrder::value) jumps between states, where the hardware prefetcher, which
-  // follows the index order's stream, does not.
-  void prefetch_state(std::size_t i) const noexcept {
-    const std::size_t r0 = 9 * i;
-    __builtin_prefetch(base_ + r0);
-    __builtin_prefetch(reward_ + r0);
-    __builtin_prefetch(reward_ + r0 + 8);
-    const double* f = frac_ + r0 * dims();
-    for (std::size_t b = 0; b < 9 * dims(); b += 8) __builtin_prefetch(f + b);
-  }
 
   // The weight vectors of 8 corners per row.
   [[nodiscard]] std::size_t n_groups() const noexcept { return n_corners() / 8; }

@@ -133,10 +133,6 @@ double jacobi_state_blocks(std::size_t first, std::size_t end, const Block& bloc
   return parallel_block_max(first, end, kGrain, block);
 }
 
-// How many states ahead a split9 sweep in a visit order asks for a state's table entries
-// (StencilSplit9::prefetch_state): a state's 9 rows take about 60 ns, a miss to memory 100.
-constexpr std::size_t kPrefetchStates = 4;
-
 // Gauss-Seidel over the split9 layout: rows visited state by state, action by action, so that the
 // split position of row (i, j) is computed without a division: 8 i + j for j < 8, 8 N + i for
 // j = 8. `row(src, r)` returns the new value of row r = 9 i + j.
@@ -147,8 +143,6 @@ double gauss_seidel_states9(std::size_t states, std::span<double> theta, const R
   const std::size_t visits = order.states.empty() ? states : order.states.size();
   for (std::size_t s = 0; s < visits; ++s) {
     const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
-    if (!order.states.empty() && s + kPrefetchStates < visits)
-      row.prefetch_state(static_cast<std::size_t>(order.states[s + kPrefetchStates]));
     for (std::size_t a = 0; a < 9; ++a) {
       const std::size_t j = order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a]);
       const double value = row(Split9One{theta.data(), states}, 9 * i + j);
@@ -185,8 +179,6 @@ double block_gauss_seidel_states9(std::size_t states, std::size_t blocks,
     for (std::size_t k = lo; k != hi; ++k) {
       if (cancelled_at(8 * k)) return;  // every 512 states
       const std::size_t i = order.empty() ? k : static_cast<std::size_t>(order[k]);
-      if (!order.empty() && k + kPrefetchStates < hi)
-        row.prefetch_state(static_cast<std::size_t>(order[k + kPrefetchStates]));
       for (std::size_t j = 0; j < 9; ++j) {
         const std::size_t r = 9 * i + j;
         const double value = row.corners_within(r, lo, hi) ? row(inside, r) : row(src, r);
