@@ -79,7 +79,9 @@ struct WarmStart {
   std::optional<Problem> from;  // empty: theta_0 = 0
   std::vector<double> theta;    // from's
   nlohmann::json record;
-  double seconds = 0.0;  // compile and solve of the coarse grid
+  // What the start cost: --warm-grid's coarse compile and solve, --warm-start's reading, and
+  // either's interpolation onto the problem's centers (the solve's own seconds do not hold it).
+  double seconds = 0.0;
 
   // theta_0 of the problem's states [first, first + count) (a distributed solve's rank: its own).
   [[nodiscard]] std::vector<double> theta0(const Problem& to, std::size_t first,
@@ -88,6 +90,15 @@ struct WarmStart {
   }
   [[nodiscard]] std::vector<double> theta0(const Problem& to) const {
     return theta0(to, 0, to.partition.size());
+  }
+  // The same, its interpolation counted in seconds (and in the record, when there is one).
+  [[nodiscard]] std::vector<double> timed_theta0(const Problem& to, std::size_t first,
+                                                 std::size_t count) {
+    const auto began = std::chrono::steady_clock::now();
+    std::vector<double> out = theta0(to, first, count);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    if (!record.is_null()) record["seconds"] = seconds;
+    return out;
   }
 };
 
@@ -153,6 +164,15 @@ WarmStart warm_from_solution(const Problem& problem, const std::filesystem::path
   } catch (const std::exception&) {
     rethrow_in("--warm-start");
   }
+}
+
+// The same, its reading counted in its seconds; no directory: theta_0 = 0.
+WarmStart timed_warm_from_solution(const Problem& problem, const std::filesystem::path& dir) {
+  if (dir.empty()) return {};
+  const auto began = std::chrono::steady_clock::now();
+  WarmStart w = warm_from_solution(problem, dir);
+  w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  return w;
 }
 
 // The variants to solve: --variant's, else the problem file's, else the paper's two.
@@ -299,8 +319,7 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
         run_as, blocks, "mpirun -np");
   } else {
     on_every_rank([&] {
-      const WarmStart saved =
-          args.warm_start.empty() ? WarmStart{} : warm_from_solution(problem, args.warm_start);
+      const WarmStart saved = timed_warm_from_solution(problem, args.warm_start);
       for (std::size_t k = 0; k < variants.size(); ++k) {
         if (!args.warm_grid.empty()) {
           // A block variant's coarse solve has as many blocks as the fine one: the same on every
@@ -311,7 +330,7 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
         } else {
           warm[k] = saved;
         }
-        run.starts.push_back({warm[k].theta0(problem, own.begin, own.size()), 0, {}});
+        run.starts.push_back({warm[k].timed_theta0(problem, own.begin, own.size()), 0, {}});
       }
     });
   }
@@ -426,8 +445,7 @@ void run_solve(const SolveArgs& given) {
 
   if (!args.warm_grid.empty() && !args.warm_start.empty())
     throw UsageError("give at most one of --warm-grid and --warm-start");
-  const WarmStart saved_start =
-      args.warm_start.empty() ? WarmStart{} : warm_from_solution(problem, args.warm_start);
+  const WarmStart saved_start = timed_warm_from_solution(problem, args.warm_start);
 
   std::vector<WarmStart> warm;
   std::vector<SolveStart> starts;
@@ -435,7 +453,7 @@ void run_solve(const SolveArgs& given) {
     warm.push_back(!args.warm_grid.empty()
                        ? warm_from_grid(problem, args.warm_grid, v, def.options, compile_opts)
                        : saved_start);
-    starts.push_back({warm.back().theta0(problem), 0, {}});
+    starts.push_back({warm.back().timed_theta0(problem, 0, problem.partition.size()), 0, {}});
   }
   // The threads each variant runs on (solve_all): a block variant's are its blocks, which a
   // resume must keep.
