@@ -204,11 +204,18 @@ TEST_CASE("the value order: slices and runs in decreasing largest value, a permu
       CHECK(first % static_cast<std::int32_t>(vs.states) == 0);
       double largest = -INFINITY, last_run = INFINITY;
       for (std::size_t j = k; j < k + vs.states; j += vs.run) {
+        // A run: the states of one run of the grid, in decreasing value.
         double run_largest = -INFINITY;
+        const std::int32_t run_first =
+            *std::min_element(order.begin() + static_cast<std::ptrdiff_t>(j),
+                              order.begin() + static_cast<std::ptrdiff_t>(j + vs.run));
+        CHECK(run_first % static_cast<std::int32_t>(vs.run) == 0);
         for (std::size_t i = j; i < j + vs.run; ++i) {
           CHECK(order[i] / static_cast<std::int32_t>(vs.states) ==
                 first / static_cast<std::int32_t>(vs.states));
-          if (i > j) CHECK(order[i] == order[i - 1] + 1);  // a run in index order
+          CHECK(order[i] / static_cast<std::int32_t>(vs.run) ==
+                run_first / static_cast<std::int32_t>(vs.run));
+          if (i > j) CHECK(value(order[i]) <= value(order[i - 1]));
           run_largest = std::max(run_largest, value(order[i]));
         }
         CHECK(run_largest <= last_run);

@@ -9,10 +9,11 @@
 namespace fuzzyq {
 
 namespace {
-// The blocks [q n, (q + 1) n) of [first, last) in decreasing order of their largest value, each
-// in index order, appended to `order`.
+// The blocks [first + q n, first + (q + 1) n) of [first, last) in decreasing order of their
+// largest value, appended to `order`; with `sort_blocks`, each block's states in decreasing value
+// (else in index order). Ties keep index order.
 void by_largest(const std::vector<double>& value, std::size_t first, std::size_t last,
-                std::size_t n, std::vector<std::int32_t>& order) {
+                std::size_t n, bool sort_blocks, std::vector<std::int32_t>& order) {
   const std::size_t count = (last - first + n - 1) / n;
   std::vector<double> largest(count);
   for (std::size_t q = 0; q < count; ++q) {
@@ -26,8 +27,13 @@ void by_largest(const std::vector<double>& value, std::size_t first, std::size_t
   std::stable_sort(block.begin(), block.end(),
                    [&](std::size_t a, std::size_t b) { return largest[a] > largest[b]; });
   for (const std::size_t q : block) {
+    const std::size_t at = order.size();
     for (std::size_t i = first + q * n; i < std::min(last, first + (q + 1) * n); ++i)
       order.push_back(static_cast<std::int32_t>(i));
+    if (sort_blocks) {
+      std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(at), order.end(),
+                       [&](std::int32_t a, std::int32_t b) { return value[a] > value[b]; });
+    }
   }
 }
 }  // namespace
@@ -52,14 +58,14 @@ std::vector<std::int32_t> value_order(std::span<const double> theta, std::size_t
   }
   std::vector<std::int32_t> slice_order;
   slice_order.reserve(states);
-  by_largest(value, 0, states, slices.states, slice_order);
+  by_largest(value, 0, states, slices.states, false, slice_order);
   std::vector<std::int32_t> order;
   order.reserve(states);
   for (std::size_t k = 0; k < states;) {
     // slice_order holds each slice's states consecutively, in index order
     const auto first = static_cast<std::size_t>(slice_order[k]);
     const std::size_t last = std::min(states, first + slices.states);
-    by_largest(value, first, last, slices.run, order);
+    by_largest(value, first, last, slices.run, true, order);
     k += last - first;
   }
   return order;

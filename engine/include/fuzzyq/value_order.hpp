@@ -22,10 +22,10 @@ struct ValueSlices {
 // from in one sweep instead of one step of the dynamics per sweep (docs/PERFORMANCE.md, the
 // certified bound). The value of state i is max_j theta[i, j] of a row-major theta (states x
 // actions; empty: all zero, which gives index order). The slices are taken in decreasing order of
-// their largest value, the runs of a slice likewise and the states of a run in index order; ties
-// keep index order. The runs keep a sweep's reads of the table and of theta in streams the
-// hardware follows, and the slices keep them near each other: a whole sort needs fewer sweeps but
-// scatters them (docs/DESIGN.md, the value order).
+// their largest value, the runs of a slice likewise and the states of a run in decreasing value;
+// ties keep index order. A sort within runs keeps a sweep's reads of the table and of theta within
+// a few cache lines of the last state's, where a whole sort scatters them over the grid for few
+// sweeps less (docs/DESIGN.md, the value order).
 [[nodiscard]] std::vector<std::int32_t> value_order(std::span<const double> theta,
                                                     std::size_t states, std::size_t actions,
                                                     ValueSlices slices);
