@@ -11,7 +11,8 @@ machine with the shipped command line, the CPU named:
   (bench/scipy_baseline.py);
 - the 41 grid solved to the certified bound 0.49 (parallel-self, and the parallel variant under
   the span certificate, each cold and from a 21 x 21 x 11 x 11 warm start, its coarse solve
-  counted; block-gs-self in the warm start's value order);
+  counted; block-gs-self in the warm start's value order, from --warm-grid and from the coarse
+  grid's span-certified solve through --warm-start);
 - the compile's rows per second at that size;
 - the floors of the same run: the FMA rate and the row skeleton (bench/limits_bench.cpp).
 
@@ -37,8 +38,8 @@ def cpu():
     return {"model": name, "vector": width, "fma": "fma" in flags, "cores": os.cpu_count()}
 
 
-def solve(fuzzyq, work, *args):
-    out = os.path.join(work, "s")
+def solve(fuzzyq, work, *args, name="s"):
+    out = os.path.join(work, name)
     subprocess.run([fuzzyq, "-q", "solve", "--out", out, *args], check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     return json.load(open(os.path.join(out, "results.json")))
@@ -118,6 +119,18 @@ def main():
         warm = d["warm_start"]["block-gs-self"]["seconds"]
         r["certified_value_warm"] = {"seconds": v["seconds"]["solve"] + warm,
                                      "iterations": v["iterations"]}
+        # The same from the span-certified parallel solve of the coarse grid, saved and read back
+        # (--warm-start): the coarse compile and solve, the reading and interpolation counted.
+        c = solve(fuzzyq, work, "--problem", "navigation-uniform", "--grid", "21,21,11,11", *span,
+                  name="coarse")
+        d = solve(fuzzyq, work, "--problem", "navigation-uniform", "--grid", "41,41,21,21",
+                  "--variant", "block-gs-self", "--threads", "2", "--bound", "0.49",
+                  "--serial-order", "value", "--warm-start", os.path.join(work, "coarse"))
+        v = d["variants"]["block-gs-self"]
+        coarse = c["compile"]["seconds"] + c["variants"]["parallel"]["seconds"]["solve"]
+        warm = d["warm_start"]["block-gs-self"]["seconds"]
+        r["certified_value_span_start"] = {"seconds": v["seconds"]["solve"] + warm + coarse,
+                                           "iterations": v["iterations"]}
 
     out = subprocess.run([limits, "--benchmark_format=json",
                           "--benchmark_filter=BM_peak_fma/2|BM_row_floor/threads:2/corners:16/"
@@ -158,6 +171,10 @@ def main():
           f"21 x 21 x 11 x 11 warm start (its compile and solve counted) | "
           f"{r['certified_value_warm']['seconds']:.2f} s "
           f"({r['certified_value_warm']['iterations']} sweeps) |")
+    print(f"| the same from the coarse grid's span-certified parallel solve (`--warm-start`; its "
+          f"compile, solve, reading and interpolation counted) | "
+          f"{r['certified_value_span_start']['seconds']:.2f} s "
+          f"({r['certified_value_span_start']['iterations']} sweeps) |")
     print(f"| compile at 41 x 41 x 21 x 21 (the navigation model, dopri5) | "
           f"{r['compile_rows_per_s'] / 1e6:.2f} M rows/s |")
     print(f"| floor: the FMA rate, 144 multiply-adds per row, 2 threads | "
