@@ -58,6 +58,15 @@ ProductPartition::Cell ProductPartition::cell(std::span<const double> x,
 std::size_t ProductPartition::membership(std::span<const double> x, std::span<std::int32_t> index,
                                          std::span<double> degree) const {
   assert(x.size() == dims_.size());
+  Bracket brackets[kMaxDims];
+  for (std::size_t k = 0; k < dims_.size(); ++k) brackets[k] = dims_[k].bracket(x[k]);
+  return membership(std::span<const Bracket>(brackets, dims_.size()), index, degree);
+}
+
+std::size_t ProductPartition::membership(std::span<const Bracket> brackets,
+                                         std::span<std::int32_t> index,
+                                         std::span<double> degree) const {
+  assert(brackets.size() == dims_.size());
   assert(index.size() >= max_nonzeros() && degree.size() >= max_nonzeros());
   // Grow the list of corners one dimension at a time: each corner splits into its lower and upper
   // neighbour along dimension k. Zero factors are skipped, so a point on a center of every
@@ -66,7 +75,7 @@ std::size_t ProductPartition::membership(std::span<const double> x, std::span<st
   index[0] = 0;
   degree[0] = 1.0;
   for (std::size_t k = 0; k < dims_.size(); ++k) {
-    const Bracket b = dims_[k].bracket(x[k]);
+    const Bracket& b = brackets[k];
     const auto lo = static_cast<std::int32_t>(b.lower * strides_[k]);
     const auto hi = static_cast<std::int32_t>(b.upper * strides_[k]);
     const double w_hi = b.upper_weight;

@@ -21,6 +21,7 @@
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
+#include "fuzzyq/kernels/huge_pages.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/log.hpp"
@@ -543,7 +544,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
                                : body == detail::kCells  ? SweepOrder::cells
                                : body == detail::kSplit9 ? SweepOrder::split9
                                                          : SweepOrder::rows;
-  result.theta.resize(table.rows());
+  kernels::resize_on_huge_pages(result.theta, table.rows());
   kernels::from_theta_layout(layout, m, theta.span(), result.theta);
   // The span certificate's midpoint, unless theta is a finished span solve's start as it was.
   if (result.iterations > start.iterations && result.span.shift != 0.0) {

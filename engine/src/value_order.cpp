@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fuzzyq/kernels/huge_pages.hpp"
+
 namespace fuzzyq {
 
 namespace {
@@ -49,7 +51,10 @@ std::vector<std::int32_t> value_order(std::span<const double> theta, std::size_t
     throw std::invalid_argument("value_order: slices of " + std::to_string(slices.states) +
                                 " states in runs of " + std::to_string(slices.run));
   }
-  std::vector<double> value(states, 0.0);
+  // Each of these holds one entry per state: on huge pages, as the solve's buffers (a page fault
+  // costs more than the zero-fill on the VMs).
+  std::vector<double> value;
+  kernels::resize_on_huge_pages(value, states);
   if (!theta.empty()) {
     for (std::size_t i = 0; i < states; ++i) {
       const auto row = theta.subspan(i * actions, actions);
@@ -58,9 +63,11 @@ std::vector<std::int32_t> value_order(std::span<const double> theta, std::size_t
   }
   std::vector<std::int32_t> slice_order;
   slice_order.reserve(states);
+  kernels::advise_huge_pages(slice_order.data(), states * sizeof(std::int32_t));
   by_largest(value, 0, states, slices.states, false, slice_order);
   std::vector<std::int32_t> order;
   order.reserve(states);
+  kernels::advise_huge_pages(order.data(), states * sizeof(std::int32_t));
   for (std::size_t k = 0; k < states;) {
     // slice_order holds each slice's states consecutively, in index order
     const auto first = static_cast<std::size_t>(slice_order[k]);
@@ -92,7 +99,8 @@ std::vector<std::int32_t> order_within_blocks(std::span<const std::int32_t> orde
   // next[b]: where block b's next state goes; block b starts at b N / blocks.
   std::vector<std::size_t> next(blocks);
   for (std::size_t b = 0; b < blocks; ++b) next[b] = b * states / blocks;
-  std::vector<std::int32_t> out(states);
+  std::vector<std::int32_t> out;
+  kernels::resize_on_huge_pages(out, states);
   for (const std::int32_t s : order) {
     // The block of state s: the largest b with b N / blocks <= s.
     const auto i = static_cast<std::size_t>(s);

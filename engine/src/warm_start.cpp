@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 #include <stdexcept>
 
+#include "fuzzyq/kernels/huge_pages.hpp"
 #include "membership_buffer.hpp"
 
 namespace fuzzyq {
@@ -34,24 +35,35 @@ std::vector<double> interpolate_theta(const Problem& from, std::span<const doubl
     throw std::invalid_argument(fmt::format("a warm start of states {} to {} of {}", first,
                                             first + count, to.partition.size()));
   }
-  std::vector<double> out(count * m);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count, 1024),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      detail::MembershipBuffer mu(from.partition);
-                      std::vector<double> x(to.partition.dims());
-                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        to.partition.center(i, x);
-                        const std::size_t n = mu.evaluate(x);
-                        for (std::size_t j = 0; j < m; ++j) {
-                          double q = 0.0;
-                          for (std::size_t k = 0; k < n; ++k) {
-                            q +=
-                                mu.degree[k] * theta[static_cast<std::size_t>(mu.index[k]) * m + j];
-                          }
-                          out[(i - first) * m + j] = q;
-                        }
-                      }
-                    });
+  // The target's centers form a grid: bracket each coordinate of each dimension once, and build
+  // a center's memberships from its coordinates' brackets (the same as from the center itself).
+  const std::size_t d = to.partition.dims();
+  std::vector<std::vector<Bracket>> brackets(d);
+  for (std::size_t k = 0; k < d; ++k) {
+    for (const double c : to.partition.dim(k).centers())
+      brackets[k].push_back(from.partition.dim(k).bracket(c));
+  }
+  std::vector<double> out;
+  kernels::resize_on_huge_pages(out, count * m);  // on the VMs a page fault costs more than this
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(first, first + count, 1024),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        detail::MembershipBuffer mu(from.partition);
+        std::vector<Bracket> b(d);
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          for (std::size_t k = 0; k < d; ++k) {
+            b[k] = brackets[k][(i / to.partition.stride(k)) % to.partition.dim(k).size()];
+          }
+          const std::size_t n = from.partition.membership(b, mu.index, mu.degree);
+          for (std::size_t j = 0; j < m; ++j) {
+            double q = 0.0;
+            for (std::size_t k = 0; k < n; ++k) {
+              q += mu.degree[k] * theta[static_cast<std::size_t>(mu.index[k]) * m + j];
+            }
+            out[(i - first) * m + j] = q;
+          }
+        }
+      });
   return out;
 }
 

@@ -40,6 +40,10 @@ class ProductPartition {
   // wrapped in a periodic dimension.
   std::size_t membership(std::span<const double> x, std::span<std::int32_t> index,
                          std::span<double> degree) const;
+  // The same from x's brackets, one per dimension (dim(k).bracket(x[k])): for callers that meet
+  // the same coordinates many times (a grid's centers) and bracket each once.
+  std::size_t membership(std::span<const Bracket> brackets, std::span<std::int32_t> index,
+                         std::span<double> degree) const;
 
   // The grid cell holding x, as the stencil layout stores it (kernels/stencil_view.hpp): the index
   // of its lower corner, and per dimension the upper corner's 1-D degree, written to frac (size
