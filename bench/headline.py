@@ -159,16 +159,16 @@ def main():
           f"({r['scipy_ns_per_row'] / fastest:.0f}x the fastest order) |")
     print(f"| the 41 grid to the certified bound 0.49, parallel-self, 2 threads | "
           f"{r['certified_self']['seconds']:.2f} s ({r['certified_self']['iterations']} sweeps) |")
-    print(f"| the same from a 21 x 21 x 11 x 11 warm start (its compile and solve counted) | "
-          f"{r['certified_self_warm']['seconds']:.2f} s "
+    warm_row = ("| the same from a 21 x 21 x 11 x 11 warm start (its compile, solve and "
+                "interpolation counted) | ")
+    print(warm_row + f"{r['certified_self_warm']['seconds']:.2f} s "
           f"({r['certified_self_warm']['iterations']} sweeps) |")
     print(f"| the 41 grid to the certified bound 0.49, parallel, `--certificate span` | "
           f"{r['certified_span']['seconds']:.2f} s ({r['certified_span']['iterations']} sweeps) |")
-    print(f"| the same from a 21 x 21 x 11 x 11 warm start (its compile and solve counted) | "
-          f"{r['certified_span_warm']['seconds']:.2f} s "
+    print(warm_row + f"{r['certified_span_warm']['seconds']:.2f} s "
           f"({r['certified_span_warm']['iterations']} sweeps) |")
-    print(f"| the 41 grid to the certified bound 0.49, block-gs-self, `--serial-order value` from a "
-          f"21 x 21 x 11 x 11 warm start (its compile and solve counted) | "
+    print("| the 41 grid to the certified bound 0.49, block-gs-self, `--serial-order value` from "
+          "a 21 x 21 x 11 x 11 warm start (its compile, solve and interpolation counted) | "
           f"{r['certified_value_warm']['seconds']:.2f} s "
           f"({r['certified_value_warm']['iterations']} sweeps) |")
     print(f"| the same from the coarse grid's span-certified parallel solve (`--warm-start`; its "
