@@ -80,8 +80,10 @@ TEST_CASE("block Gauss-Seidel equals its reference bitwise for any thread count"
   }
 }
 
-TEST_CASE("block Gauss-Seidel over split9 matches its reference to rounding, any thread count",
-          "[kernel][block][stencil]") {
+TEST_CASE(
+    "block Gauss-Seidel over split9 matches its reference to rounding, any thread count, "
+    "any visit order",
+    "[kernel][block][stencil]") {
   std::mt19937_64 rng(83);
   using fuzzyq::kernels::ThetaLayout;
   for (std::size_t dims : {3, 4, 5}) {
@@ -93,21 +95,35 @@ TEST_CASE("block Gauss-Seidel over split9 matches its reference to rounding, any
     fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 9, theta, split);
     for (RowRule rule : {RowRule::paper, RowRule::self}) {
       for (std::size_t blocks : {1, 2, 5}) {
-        std::vector<double> want(s.rows());
-        fuzzyq::kernels::block_gauss_seidel_sweep_reference(s.view(), 9, 0.95, theta, want, blocks,
-                                                            rule);
-        std::vector<double> first;
-        for (int threads : {1, 2, 4}) {
-          std::vector<double> next(s.rows()), back(s.rows());
-          tbb::task_arena(threads).execute([&] {
-            fuzzyq::kernels::block_gauss_seidel_sweep(s.view(), 9, 0.95, split, next, blocks,
-                                                      ThetaLayout::split9, rule);
-          });
-          fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, next, back);
-          for (std::size_t r = 0; r < s.rows(); ++r)
-            REQUIRE(back[r] == Approx(want[r]).margin(1e-10 * scale));
-          if (first.empty()) first = back;
-          CHECK(back == first);
+        // In index order, and in a random visit order (SerialOrder::value's kind).
+        for (const auto& order : {std::vector<std::int32_t>{},
+                                  fuzzyq::test::random_block_order(rng, s.states(), blocks)}) {
+          std::vector<double> want(s.rows());
+          fuzzyq::kernels::block_gauss_seidel_sweep_reference(s.view(), 9, 0.95, theta, want,
+                                                              blocks, rule, order);
+          std::vector<double> first;
+          for (int threads : {1, 2, 4}) {
+            std::vector<double> next(s.rows()), back(s.rows());
+            tbb::task_arena(threads).execute([&] {
+              fuzzyq::kernels::block_gauss_seidel_sweep(s.view(), 9, 0.95, split, next, blocks,
+                                                        ThetaLayout::split9, rule, order);
+            });
+            fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, next, back);
+            for (std::size_t r = 0; r < s.rows(); ++r)
+              REQUIRE(back[r] == Approx(want[r]).margin(1e-10 * scale));
+            if (first.empty()) first = back;
+            CHECK(back == first);
+          }
+          // One block is the serial sweep in the same order, bitwise.
+          if (blocks == 1) {
+            std::vector<double> next(s.rows());
+            fuzzyq::kernels::block_gauss_seidel_sweep(s.view(), 9, 0.95, split, next, 1,
+                                                      ThetaLayout::split9, rule, order);
+            auto serial = split;
+            fuzzyq::kernels::gauss_seidel_sweep(s.view(), 9, 0.95, serial, ThetaLayout::split9,
+                                                {order, {}}, rule);
+            CHECK(next == serial);
+          }
         }
       }
     }

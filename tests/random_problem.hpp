@@ -6,11 +6,13 @@
 // of a fuzzy partition.
 #include <algorithm>
 #include <cstdint>
+#include <numeric>
 #include <random>
 #include <vector>
 
 #include "fuzzyq/stencil_table.hpp"
 #include "fuzzyq/transition_table.hpp"
+#include "fuzzyq/value_order.hpp"
 
 namespace fuzzyq::test {
 
@@ -57,6 +59,16 @@ inline std::vector<double> random_vector(std::mt19937_64& rng, std::size_t n, do
   std::vector<double> v(n);
   for (double& x : v) x = d(rng);
   return v;
+}
+
+// A random visit order for block Gauss-Seidel's `blocks` blocks (kernels::BlockOrder): a shuffle
+// of the states, regrouped by block.
+inline std::vector<std::int32_t> random_block_order(std::mt19937_64& rng, std::size_t states,
+                                                    std::size_t blocks) {
+  std::vector<std::int32_t> order(states);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  return order_within_blocks(order, blocks);
 }
 
 inline double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The value order (SerialOrder::value, fuzzyq/value_order.hpp) and block Gauss-Seidel in a visit
-// order: the order's structure, the kernels against their reference twins and the serial sweep,
-// the orders the kernels refuse, and solves in it that reach the one fixed point.
+// order: the order's structure, the kernels against their reference twins and the serial sweep
+// (the split9 form's: block_gauss_seidel_test.cpp), the orders the kernels refuse, and solves in
+// it that reach the one fixed point.
 #include <tbb/task_arena.h>
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -28,15 +29,6 @@ using fuzzyq::test::random_vector;
 
 namespace {
 
-// A random visit order for `blocks` blocks: a shuffle of the states, regrouped by block.
-std::vector<std::int32_t> random_block_order(std::mt19937_64& rng, std::size_t states,
-                                             std::size_t blocks) {
-  std::vector<std::int32_t> order(states);
-  std::iota(order.begin(), order.end(), 0);
-  std::shuffle(order.begin(), order.end(), rng);
-  return fuzzyq::order_within_blocks(order, blocks);
-}
-
 template <class View>
 double block_sweep(const View& view, std::size_t actions, const std::vector<double>& theta,
                    std::vector<double>& next, std::size_t blocks, RowRule rule,
@@ -56,7 +48,7 @@ void check_ordered_blocks(std::mt19937_64& rng, const View& view, std::size_t ac
   for (RowRule rule : {RowRule::paper, RowRule::self}) {
     for (std::size_t blocks : {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{7}}) {
       if (blocks > states) continue;
-      const auto order = random_block_order(rng, states, blocks);
+      const auto order = fuzzyq::test::random_block_order(rng, states, blocks);
       std::vector<double> want(theta.size());
       const double want_change = fuzzyq::kernels::block_gauss_seidel_sweep_reference(
           view, actions, 0.95, theta, want, blocks, rule, order);
@@ -94,50 +86,6 @@ TEST_CASE("block Gauss-Seidel in a visit order equals its reference bitwise for 
   for (std::size_t dims : {1, 2, 4}) {
     const auto s = fuzzyq::test::random_stencil(rng, dims, 9, 0.1, 5, dims == 2);
     check_ordered_blocks(rng, s.view(), 9, s.states(), random_vector(rng, s.rows(), -20, 20));
-  }
-}
-
-TEST_CASE(
-    "block Gauss-Seidel over split9 in a visit order: the reference to rounding, the same "
-    "bits on any thread count, one block the serial sweep",
-    "[kernel][block][stencil][value-order]") {
-  std::mt19937_64 rng(91);
-  for (std::size_t dims : {3, 4, 5}) {
-    const auto s = fuzzyq::test::random_stencil(rng, dims, 9, dims == 4 ? 0.1 : 0.0, 4);
-    if (!fuzzyq::test::split9_sweeps(s.view(), 9)) return;
-    const auto theta = random_vector(rng, s.rows(), -20, 20);
-    const double scale = fuzzyq::test::max_abs(theta);
-    std::vector<double> split(s.rows());
-    fuzzyq::kernels::to_theta_layout(ThetaLayout::split9, 9, theta, split);
-    for (RowRule rule : {RowRule::paper, RowRule::self}) {
-      for (std::size_t blocks : {1, 2, 5}) {
-        const auto order = random_block_order(rng, s.states(), blocks);
-        std::vector<double> want(s.rows());
-        fuzzyq::kernels::block_gauss_seidel_sweep_reference(s.view(), 9, 0.95, theta, want, blocks,
-                                                            rule, order);
-        std::vector<double> first;
-        for (int threads : {1, 2, 4}) {
-          std::vector<double> next(s.rows()), back(s.rows());
-          tbb::task_arena(threads).execute([&] {
-            fuzzyq::kernels::block_gauss_seidel_sweep(s.view(), 9, 0.95, split, next, blocks,
-                                                      ThetaLayout::split9, rule, order);
-          });
-          fuzzyq::kernels::from_theta_layout(ThetaLayout::split9, 9, next, back);
-          for (std::size_t r = 0; r < s.rows(); ++r)
-            REQUIRE(back[r] == Approx(want[r]).margin(1e-10 * scale));
-          if (first.empty()) {
-            first = next;
-            if (blocks == 1) {
-              auto serial = split;
-              fuzzyq::kernels::gauss_seidel_sweep(s.view(), 9, 0.95, serial, ThetaLayout::split9,
-                                                  {order, {}}, rule);
-              CHECK(next == serial);
-            }
-          }
-          CHECK(next == first);
-        }
-      }
-    }
   }
 }
 
