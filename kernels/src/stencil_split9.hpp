@@ -128,7 +128,6 @@ class StencilSplit9 : BodyDims<D> {
     return lo >= begin && lo + static_cast<std::size_t>(pair_[n_corners() / 2 - 1]) + 1 < end;
   }
 
-
   // The weight vectors of 8 corners per row.
   [[nodiscard]] std::size_t n_groups() const noexcept { return n_corners() / 8; }
 
