@@ -135,6 +135,28 @@ class Options(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, r"shape \(729, 9\)"):
             fuzzyq.solve(p, "serial", theta0=np.zeros((3, 3)))
 
+    def test_value_order_from_a_start_is_the_command_lines_bitwise(self):
+        # The value order comes from the start: a partial solve saved, then started from in Python
+        # (theta0) and on the command line (--warm-start of the same grid, which interpolates to
+        # the same values).
+        p = fuzzyq.problem("navigation-uniform").with_grid([13, 13, 5, 5])
+        start = fuzzyq.solve(p, "parallel", max_iter=40)
+        ours = fuzzyq.solve(p, "block-gs-self", serial_order="value", theta0=start.theta,
+                            threads=2, bound=0.49)
+        index = fuzzyq.solve(p, "block-gs-self", theta0=start.theta, threads=2, bound=0.49)
+        self.assertLess(ours.iterations, index.iterations)
+        self.assertLessEqual(ours.error_bound, 0.49)
+        with tempfile.TemporaryDirectory() as d:
+            fuzzyq.save(os.path.join(d, "start"), [start])
+            subprocess.run([os.environ["FUZZYQ_CLI"], "--quiet", "solve", "--problem",
+                            "navigation-uniform", "--grid", "13,13,5,5", "--variant",
+                            "block-gs-self", "--serial-order", "value", "--threads", "2",
+                            "--bound", "0.49", "--warm-start", os.path.join(d, "start"),
+                            "--out", os.path.join(d, "cli")], check=True,
+                           stdout=subprocess.DEVNULL)
+            saved = np.load(os.path.join(d, "cli", "theta-block-gs-self.npy"))
+            self.assertTrue(np.array_equal(saved, ours.theta))
+
     def test_bad_values_name_themselves(self):
         p = fuzzyq.problem("navigation-uniform")
         with self.assertRaisesRegex(ValueError, "gamma = 1.5"):
