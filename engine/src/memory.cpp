@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -41,6 +42,10 @@ MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
   for (Variant v : variants) {
     thetas += 3 * rows * sizeof(double);
     const bool jacobi = !is_serial(v) && !is_block(v);
+    // The value order (fuzzyq/value_order.hpp) while it is built: the states' values and two
+    // orders of 32-bit states (a block variant's regrouped one replaces the first).
+    if (!jacobi && options.serial_order == SerialOrder::value)
+      thetas += problem.partition.size() * (sizeof(double) + 2 * sizeof(std::int32_t));
     // The cell form, where the solve may take it (kernels/cell_table.hpp: about 52 bytes per row
     // at 4 dimensions; 8 per dimension, reward, row and action indices, flags): asked for, or
     // possible under the automatic plan (sweep_planner.hpp: never below kCellsFromMaxIter sweeps
