@@ -199,6 +199,19 @@ TEST_CASE("the value order: slices and runs in decreasing largest value, a permu
   }
   CHECK_THROWS(fuzzyq::order_within_blocks(order, 0));
   CHECK_THROWS(fuzzyq::order_within_blocks(order, 61));
+  auto repeated = order;
+  repeated[1] = repeated[0];
+  CHECK_THROWS_WITH(fuzzyq::order_within_blocks(repeated, 2),
+                    Catch::Matchers::Contains("more than once"));
+  auto outside = order;
+  outside[5] = 60;
+  CHECK_THROWS_WITH(fuzzyq::order_within_blocks(outside, 3),
+                    Catch::Matchers::Contains("state 60, outside them"));
+  auto with_nan = theta;
+  with_nan[7] = NAN;
+  with_nan[6] = NAN;
+  CHECK_THROWS_WITH(fuzzyq::value_order(with_nan, states, actions, slices),
+                    Catch::Matchers::Contains("state 3 of the start"));
 }
 
 TEST_CASE("solves in the value order reach the one fixed point, the same bits on any cores",

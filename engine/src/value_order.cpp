@@ -2,6 +2,7 @@
 #include "fuzzyq/value_order.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -59,6 +60,11 @@ std::vector<std::int32_t> value_order(std::span<const double> theta, std::size_t
     for (std::size_t i = 0; i < states; ++i) {
       const auto row = theta.subspan(i * actions, actions);
       value[i] = *std::max_element(row.begin(), row.end());
+      // A NaN would break the sort's order (and the solve refuses such a start anyway).
+      if (!std::isfinite(value[i])) {
+        throw std::invalid_argument("value_order: state " + std::to_string(i) +
+                                    " of the start has no finite value");
+      }
     }
   }
   std::vector<std::int32_t> slice_order;
@@ -101,13 +107,23 @@ std::vector<std::int32_t> order_within_blocks(std::span<const std::int32_t> orde
   for (std::size_t b = 0; b < blocks; ++b) next[b] = b * states / blocks;
   std::vector<std::int32_t> out;
   kernels::resize_on_huge_pages(out, states);
+  const auto not_a_permutation = [&](std::int32_t s) {
+    return std::invalid_argument(
+        "order_within_blocks: the order of " + std::to_string(states) + " states holds state " +
+        std::to_string(s) +
+        (s >= 0 && static_cast<std::size_t>(s) < states ? " more than once" : ", outside them"));
+  };
+  std::vector<bool> seen(states, false);
   for (const std::int32_t s : order) {
+    if (s < 0 || static_cast<std::size_t>(s) >= states || seen[static_cast<std::size_t>(s)])
+      throw not_a_permutation(s);
+    seen[static_cast<std::size_t>(s)] = true;
     // The block of state s: the largest b with b N / blocks <= s.
     const auto i = static_cast<std::size_t>(s);
     std::size_t b = std::min(blocks - 1, i * blocks / states);
     while (b > 0 && b * states / blocks > i) --b;
     while (b + 1 < blocks && (b + 1) * states / blocks <= i) ++b;
-    out[next[b]++] = s;
+    out[next[b]++] = s;  // a permutation fills each block exactly
   }
   return out;
 }
