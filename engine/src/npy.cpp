@@ -15,6 +15,7 @@
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/kernels/huge_pages.hpp"
 #include "npy_header.hpp"
 
 namespace fuzzyq {
@@ -100,11 +101,10 @@ template void write_npy_vector<std::uint8_t>(const std::filesystem::path&,
 
 namespace {
 
-// A parsed .npy file: its dtype, its shape, and the raw data bytes.
+// A parsed .npy file's header: its dtype and its shape.
 struct NpyFile {
   std::string descr;
   std::vector<std::size_t> shape;
-  std::string data;
 };
 
 InputError npy_error(const std::filesystem::path& path, const std::string& what) {
@@ -178,33 +178,33 @@ NpyFile parse_npy_header_of(const std::filesystem::path& path, std::string_view 
     throw fail(fmt::format("its shape needs {} bytes of data, the file holds {}",
                            elements * element_size, data_bytes));
   }
-  return NpyFile{std::move(h.descr), std::move(h.shape), {}};
+  return NpyFile{std::move(h.descr), std::move(h.shape)};
 }
 
-// The header's checks, then all of the data.
-NpyFile parse_npy(const std::filesystem::path& path, std::string_view descr,
-                  std::size_t element_size) {
+// The header's checks, then all of the data, read straight into `data` (no copy in between: a
+// theta of the 41 x 41 x 21 x 21 grid is 53 MB, and every copy of it is fresh pages to fault in).
+template <class T>
+NpyFile parse_npy(const std::filesystem::path& path, std::string_view descr, std::vector<T>& data) {
   std::ifstream in;
-  NpyFile f = parse_npy_header_of(path, descr, element_size, in);
-  std::size_t bytes = element_size;
-  for (std::size_t n : f.shape) bytes *= n;
-  f.data.resize(bytes);
-  in.read(f.data.data(), static_cast<std::streamsize>(bytes));
-  if (static_cast<std::size_t>(in.gcount()) != bytes) throw npy_error(path, "truncated data");
+  NpyFile f = parse_npy_header_of(path, descr, sizeof(T), in);
+  std::size_t elements = 1;
+  for (std::size_t n : f.shape) elements *= n;
+  kernels::resize_on_huge_pages(data, elements);
+  const auto bytes = static_cast<std::streamsize>(elements * sizeof(T));
+  in.read(reinterpret_cast<char*>(data.data()), bytes);
+  if (in.gcount() != bytes) throw npy_error(path, "truncated data");
   return f;
 }
 
 }  // namespace
 
 NpyMatrix read_npy(const std::filesystem::path& path) {
-  const NpyFile f = parse_npy(path, "<f8", sizeof(double));
+  NpyMatrix m;
+  const NpyFile f = parse_npy(path, "<f8", m.data);
   if (f.shape.size() != 2)
     throw npy_error(path, fmt::format("it has {} dimensions, not 2", f.shape.size()));
-  NpyMatrix m;
   m.rows = f.shape[0];
   m.cols = f.shape[1];
-  m.data.resize(m.rows * m.cols);
-  if (!m.data.empty()) std::memcpy(m.data.data(), f.data.data(), f.data.size());
   return m;
 }
 
@@ -226,7 +226,7 @@ NpyMatrix read_npy_rows(const std::filesystem::path& path, std::size_t rows, std
   m.rows = count;
   m.cols = cols;
   m.first_row = first;
-  m.data.resize(count * cols);
+  kernels::resize_on_huge_pages(m.data, count * cols);
   in.seekg(static_cast<std::streamoff>(first * cols * sizeof(double)), std::ios::cur);
   const auto bytes = static_cast<std::streamsize>(m.data.size() * sizeof(double));
   in.read(reinterpret_cast<char*>(m.data.data()), bytes);
@@ -245,11 +245,10 @@ void require_finite(const NpyMatrix& m, const std::filesystem::path& path) {
 
 template <class T>
 std::vector<T> read_npy_vector(const std::filesystem::path& path) {
-  const NpyFile f = parse_npy(path, npy_descr<T>(), sizeof(T));
+  std::vector<T> v;
+  const NpyFile f = parse_npy(path, npy_descr<T>(), v);
   if (f.shape.size() != 1)
     throw npy_error(path, fmt::format("it has {} dimensions, not 1", f.shape.size()));
-  std::vector<T> v(f.shape[0]);
-  if (!v.empty()) std::memcpy(v.data(), f.data.data(), f.data.size());
   return v;
 }
 

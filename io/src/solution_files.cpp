@@ -254,7 +254,7 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
           throw bad(
               fmt::format("theta_file '{}' is not a file name inside the solution", theta_file));
         }
-        const NpyMatrix m = read_npy(dir / theta_file);
+        NpyMatrix m = read_npy(dir / theta_file);
         if (m.rows != r.states || m.cols != r.actions) {
           throw bad(fmt::format("'{}' has shape ({}, {}) but the problem needs ({}, {})",
                                 (dir / theta_file).string(), m.rows, m.cols, r.states, r.actions));
@@ -266,7 +266,7 @@ Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
                           "damaged or swapped with another variant's",
                           (dir / theta_file).string()));
         }
-        r.theta = m.data;
+        r.theta = std::move(m.data);
         s.chosen = s.results.size();
       }
       s.results.push_back(std::move(r));
