@@ -76,6 +76,23 @@ TEST_CASE("cell-major groups hold every row once, each group one cell in cell or
       }
       CHECK(std::set<int>(seen.begin(), seen.end()) == std::set<int>{1});
       CHECK(c.rows_per_group() > 4.0);
+      // A cell's rows in row order (the build's chunks run side by side, and place their rows as
+      // one pass would), so the table is the same in any arena.
+      for (std::size_t g = 0; g < c.groups(); ++g) {
+        for (auto p = static_cast<std::size_t>(c.first[g]) + 1;
+             p < static_cast<std::size_t>(c.first[g + 1]); ++p)
+          CHECK(c.row[p - 1] < c.row[p]);
+        if (g > 0 && c.base[g - 1] == c.base[g] && (c.wrap.empty() || c.wrap[g - 1] == c.wrap[g]))
+          CHECK(c.row[static_cast<std::size_t>(c.first[g]) - 1] < c.row[c.first[g]]);
+      }
+      for (int threads : {1, 3, 4}) {
+        const CellTable other = tbb::task_arena(threads).execute(
+            [&] { return fuzzyq::kernels::build_cell_table(v, s.actions()); });
+        CHECK(other.row == c.row);
+        CHECK(other.base == c.base);
+        CHECK(other.first == c.first);
+        CHECK(other.frac == c.frac);
+      }
     }
   }
 }

@@ -23,6 +23,7 @@ class AlignedBuffer {
     data_.reset(static_cast<double*>(std::aligned_alloc(64, bytes)));
     if (!data_) throw std::bad_alloc();
     kernels::advise_huge_pages(data_.get(), bytes);
+    kernels::prefault_pages(data_.get(), bytes);
     for (std::size_t i = 0; i < n; ++i) data_[i] = 0.0;
   }
   std::span<double> span() noexcept { return {data_.get(), size_}; }

@@ -5,9 +5,11 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace fuzzyq::kernels {
 
@@ -77,21 +79,50 @@ CellTable build_cell_table(const StencilView& t, std::size_t actions) {
     if (!c.terminal.empty()) c.terminal[p] = t.is_terminal(r) ? 1 : 0;
   };
   // Groups: each run of equal (base, wrap) in chunks of 8.
-  std::vector<std::size_t> group_start;
-  group_start.reserve(rows / 4 + 1);
   if (t.wrap.empty()) {
     // Rows in row order, each written to its place (a stable counting sort by base): the reads
     // are sequential and only the writes scatter, several times faster than gathering the rows
-    // in cell order. A base's rows are then one run.
-    std::vector<std::size_t> next(start.begin(), start.end() - 1);
-    for (std::size_t r = 0; r < rows; ++r) place(next[static_cast<std::size_t>(t.base[r])]++, r);
+    // in cell order. A base's rows are then one run. The rows go in contiguous chunks, one per
+    // thread, side by side, chunk q's rows of a base after those of the chunks before it: the
+    // placement of one pass in row order, in any arena. A chunk's counts take a state's worth of
+    // memory, so there are at most as many chunks as rows per state.
+    const auto arena = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+    const std::size_t chunks = std::clamp<std::size_t>(std::min(arena, rows / states), 1, 64);
+    const auto chunk_rows = [&](std::size_t q) {
+      return std::pair{q * rows / chunks, (q + 1) * rows / chunks};
+    };
+    std::vector<std::vector<std::size_t>> next(chunks);
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t q) {
+      next[q].assign(states, 0);
+      const auto [lo, hi] = chunk_rows(q);
+      for (std::size_t r = lo; r < hi; ++r) ++next[q][static_cast<std::size_t>(t.base[r])];
+    });
+    for (std::size_t b = 0; b < states; ++b) {
+      std::size_t at = start[b];
+      for (std::size_t q = 0; q < chunks; ++q) at += std::exchange(next[q][b], at);
+    }
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t q) {
+      const auto [lo, hi] = chunk_rows(q);
+      for (std::size_t r = lo; r < hi; ++r)
+        place(next[q][static_cast<std::size_t>(t.base[r])]++, r);
+    });
+    // The groups: counted first, so that their arrays are allocated once (1.3 million groups at
+    // 41 x 41 x 21 x 21, whose growth by push_back took a fifth of the build).
+    std::size_t groups = 0;
+    for (std::size_t s = 0; s < states; ++s) groups += (start[s + 1] - start[s] + 7) / 8;
+    resize_on_huge_pages(c.base, groups);
+    resize_on_huge_pages(c.first, groups + 1);
+    std::size_t g = 0;
     for (std::size_t s = 0; s < states; ++s) {
-      for (std::size_t k = start[s]; k < start[s + 1]; k += 8) {
-        group_start.push_back(k);
-        c.base.push_back(static_cast<std::int64_t>(s));
+      for (std::size_t k = start[s]; k < start[s + 1]; k += 8, ++g) {
+        c.first[g] = static_cast<std::int64_t>(k);
+        c.base[g] = static_cast<std::int64_t>(s);
       }
     }
+    c.first[groups] = static_cast<std::int64_t>(rows);
   } else {
+    std::vector<std::size_t> group_start;
+    group_start.reserve(rows / 4 + 1);
     std::vector<std::size_t> order(rows);
     {
       std::vector<std::size_t> next(start.begin(), start.end() - 1);
@@ -119,9 +150,9 @@ CellTable build_cell_table(const StencilView& t, std::size_t actions) {
                         for (std::size_t p = range.begin(); p != range.end(); ++p)
                           place(p, order[p]);
                       });
+    group_start.push_back(rows);
+    c.first.assign(group_start.begin(), group_start.end());
   }
-  group_start.push_back(rows);
-  c.first.assign(group_start.begin(), group_start.end());
   // The padding: copies of the last row, so that 8-lane loads stay inside the arrays.
   for (std::size_t p = rows; p < n; ++p) place(p, static_cast<std::size_t>(c.row[rows - 1]));
   return c;
