@@ -36,9 +36,9 @@ inline constexpr int kBodies = 3;
 //    is largest: the avx2 copy on the Zen 5 (random tables, 2 threads, ns/row, rows against cells)
 //    ran d = 6 at 71 / 56 (M = 2) to 155 / 75 (M = 25) and d = 4, M = 15 at 29 / 25, but
 //    d = 4, M = 9 at 19 / 24 and every d = 2 shape faster in rows (docs/PERFORMANCE.md).
-// The cell order's table costs about 10 sweeps of the row order to build (below), and the cell
-// sweep has measured at most about 2x the row order's speed: it cannot pay for itself in fewer
-// than about 20 sweeps, so a solve capped below that never estimates it.
+// The cell order's table costs about 6 sweeps to build (below), and the cell sweep has measured
+// at most about 2x the row orders' speed, mostly 1.1x to 1.5x: it cannot pay for itself in fewer
+// than about 12 to 20 sweeps, so a solve capped below 20 never estimates it.
 inline constexpr int kCellsFromMaxIter = 20;
 
 [[nodiscard]] inline int estimated_body(std::size_t corners, std::size_t actions, bool wide_cells,
@@ -66,8 +66,8 @@ inline constexpr int kCellsFromMaxIter = 20;
 
 // The automatic plan measures when enough sweeps are left after the first for the trials to cost
 // at most 3% of the solve. Trying a row order costs at most one slower sweep (its layout is a copy
-// of theta); trying the cell order first builds its table, measured at about 10 sweeps of the
-// 41 x 41 x 21 x 21 grid (0.6 s against 62 to 80 ms per sweep, AMD EPYC with AVX-512).
+// of theta); trying the cell order first builds its table, measured at about 6 sweeps of the
+// 41 x 41 x 21 x 21 grid (0.30 s against 46 to 67 ms per sweep, AMD EPYC with AVX-512).
 inline constexpr int kMeasureRowsFromSweeps = 100;
 inline constexpr int kMeasureCellsFromSweeps = 400;
 
