@@ -36,9 +36,10 @@ inline constexpr int kBodies = 3;
 //    is largest: the avx2 copy on the Zen 5 (random tables, 2 threads, ns/row, rows against cells)
 //    ran d = 6 at 71 / 56 (M = 2) to 155 / 75 (M = 25) and d = 4, M = 15 at 29 / 25, but
 //    d = 4, M = 9 at 19 / 24 and every d = 2 shape faster in rows (docs/PERFORMANCE.md).
-// The cell order's table costs about 6 sweeps to build (below), and the cell sweep has measured
-// at most about 2x the row orders' speed, mostly 1.1x to 1.5x: it cannot pay for itself in fewer
-// than about 12 to 20 sweeps, so a solve capped below 20 never estimates it.
+// The cell order's table costs about 6 sweeps to build (below); the cell sweep has measured up to
+// 3x the rows body's speed but often only 1.1x to 1.3x split9's (the 41 grid: 0.045 s against
+// 0.050 and 0.13): it cannot be counted on to pay for itself in fewer than about 20 sweeps, so a
+// solve capped below that never estimates it.
 inline constexpr int kCellsFromMaxIter = 20;
 
 [[nodiscard]] inline int estimated_body(std::size_t corners, std::size_t actions, bool wide_cells,
