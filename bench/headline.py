@@ -11,8 +11,8 @@ machine with the shipped command line, the CPU named:
   (bench/scipy_baseline.py);
 - the 41 grid solved to the certified bound 0.49 (parallel-self, and the parallel variant under
   the span certificate, each cold and from a 21 x 21 x 11 x 11 warm start, its coarse solve
-  counted; block-gs-self in the warm start's value order, from --warm-grid and from the coarse
-  grid's span-certified solve through --warm-start);
+  counted; block-gs-self in the warm start's value order, its coarse grid solved by itself and
+  by the parallel variant under the span certificate, --warm-variant parallel);
 - the compile's rows per second at that size;
 - the floors of the same run: the FMA rate and the row skeleton (bench/limits_bench.cpp).
 
@@ -119,17 +119,15 @@ def main():
         warm = d["warm_start"]["block-gs-self"]["seconds"]
         r["certified_value_warm"] = {"seconds": v["seconds"]["solve"] + warm,
                                      "iterations": v["iterations"]}
-        # The same from the span-certified parallel solve of the coarse grid, saved and read back
-        # (--warm-start): the coarse compile and solve, the reading and interpolation counted.
-        c = solve(fuzzyq, work, "--problem", "navigation-uniform", "--grid", "21,21,11,11", *span,
-                  name="coarse")
+        # The same with the coarse grid solved by the parallel variant under the span certificate
+        # (--warm-variant parallel): its compile and solve and the interpolation counted.
         d = solve(fuzzyq, work, "--problem", "navigation-uniform", "--grid", "41,41,21,21",
                   "--variant", "block-gs-self", "--threads", "2", "--bound", "0.49",
-                  "--serial-order", "value", "--warm-start", os.path.join(work, "coarse"))
+                  "--serial-order", "value", "--warm-grid", "21,21,11,11",
+                  "--warm-variant", "parallel")
         v = d["variants"]["block-gs-self"]
-        coarse = c["compile"]["seconds"] + c["variants"]["parallel"]["seconds"]["solve"]
         warm = d["warm_start"]["block-gs-self"]["seconds"]
-        r["certified_value_span_start"] = {"seconds": v["seconds"]["solve"] + warm + coarse,
+        r["certified_value_span_start"] = {"seconds": v["seconds"]["solve"] + warm,
                                            "iterations": v["iterations"]}
 
     out = subprocess.run([limits, "--benchmark_format=json",
@@ -171,8 +169,8 @@ def main():
           "a 21 x 21 x 11 x 11 warm start (its compile, solve and interpolation counted) | "
           f"{r['certified_value_warm']['seconds']:.2f} s "
           f"({r['certified_value_warm']['iterations']} sweeps) |")
-    print(f"| the same from the coarse grid's span-certified parallel solve (`--warm-start`; its "
-          f"compile, solve, reading and interpolation counted) | "
+    print(f"| the same, the coarse grid solved by the parallel variant under the span certificate "
+          f"(`--warm-variant parallel`) | "
           f"{r['certified_value_span_start']['seconds']:.2f} s "
           f"({r['certified_value_span_start']['iterations']} sweeps) |")
     print(f"| compile at 41 x 41 x 21 x 21 (the navigation model, dopri5) | "

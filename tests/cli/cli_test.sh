@@ -367,6 +367,20 @@ PY
       | tee warm.txt
     grep -q '^warm start seconds' warm.txt || fail "no warm start reported"
     "$fuzzyq" --quiet solve --variant serial --grid 13,13,5,5 --warm-start warm --out warm2 >/dev/null
+    # --warm-variant: the coarse solve by another variant (parallel: under the span certificate),
+    # the same start as solving it first and giving it to --warm-start.
+    "$fuzzyq" --quiet solve --variant block-gs-self --serial-order value --grid 13,13,5,5 \
+      --warm-grid 7,7,3,3 --warm-variant parallel --bound 0.49 --out warm3 >/dev/null
+    "$fuzzyq" --quiet solve --variant parallel --certificate span --grid 7,7,3,3 --bound 0.49 \
+      --out coarse >/dev/null
+    "$fuzzyq" --quiet solve --variant block-gs-self --serial-order value --grid 13,13,5,5 \
+      --warm-start coarse --bound 0.49 --out warm4 >/dev/null
+    cmp warm3/theta-block-gs-self.npy warm4/theta-block-gs-self.npy ||
+      fail "--warm-variant parallel is not the span-certified coarse solve's start"
+    expect_status 2 "--warm-variant parallel names the variant of --warm-grid's coarse solve" \
+      solve --warm-variant parallel --out out
+    expect_status 2 "--warm-variant 'both' names 2 variants" \
+      solve --warm-grid 7,7,3,3 --warm-variant both --out out
     "$python" - <<'PY'
 import json, numpy as np
 doc = json.load(open("all/results.json"))
@@ -381,6 +395,11 @@ w = json.load(open("warm/results.json"))["warm_start"]["parallel-self"]
 assert w["grid"] == "7,7,3,3" and w["iterations"] > 0, w
 w2 = json.load(open("warm2/results.json"))["warm_start"]["serial"]
 assert w2["solution"] == "warm" and w2["variant"] == "parallel-self", w2
+assert w["variant"] == "parallel-self" and w["certificate"] == "contraction", w
+w3 = json.load(open("warm3/results.json"))["warm_start"]["block-gs-self"]
+c = json.load(open("coarse/results.json"))["variants"]["parallel"]
+assert w3["variant"] == "parallel" and w3["certificate"] == "span", w3
+assert w3["iterations"] == c["iterations"], (w3, c["iterations"])
 PY
     # The span certificate: 201 sweeps instead of 343, recorded with its range and shift, theta the
     # interval's midpoint; a resume of its finished checkpoint is the same solve, bit for bit.

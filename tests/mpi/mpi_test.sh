@@ -199,8 +199,8 @@ np.save('bad/theta-parallel.npy', t)"
     mpi 2 solve "${long[@]}" --resume ckt --out t >/dev/null
     same t long parallel ;;
   warm_starts)
-    # Warm starts under mpirun, each rank interpolating its own states: --warm-grid and
-    # --warm-start bitwise the single-process warm solves; the serial variant's MATLAB order on
+    # Warm starts under mpirun, each rank interpolating its own states: --warm-grid (with and
+    # without --warm-variant) and --warm-start bitwise the single-process warm solves; the serial variant's MATLAB order on
     # one rank bitwise the single-process one.
     grid=(--grid 13,13,5,5 --layout csr --threads 1)
     single solve "${grid[@]}" --variant parallel,serial-self --warm-grid 7,7,3,3 --out w1 >/dev/null
@@ -211,6 +211,12 @@ np.save('bad/theta-parallel.npy', t)"
     "$python" -c "
 import json; w = json.load(open('w2/results.json'))['warm_start']['parallel']
 assert w['grid'] == '7,7,3,3' and w['iterations'] > 0, w" || fail "no warm_start record"
+    # --warm-variant: each rank's coarse solve by the parallel variant under the span certificate.
+    single solve "${grid[@]}" --variant parallel-self --warm-grid 7,7,3,3 --warm-variant parallel \
+      --bound 0.49 --out v1 >/dev/null
+    mpi 2 solve "${grid[@]}" --variant parallel-self --warm-grid 7,7,3,3 --warm-variant parallel \
+      --bound 0.49 --out v2 >/dev/null
+    same v2 v1 parallel-self
     single solve --grid 9,9,3,3 --variant parallel --out coarse >/dev/null
     single solve "${grid[@]}" --variant parallel --warm-start coarse --out s1 >/dev/null
     mpi 3 solve "${grid[@]}" --variant parallel --warm-start coarse --out s3 >/dev/null

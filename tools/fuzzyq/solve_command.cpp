@@ -62,14 +62,15 @@ struct SolveArgs {
   std::filesystem::path wisdom;  // the planner's measurements, read before and kept after
   std::filesystem::path out = "fuzzyq-results";
   bool save_table = false;
-  bool mat = false;                  // also DIR/solution.mat
-  std::filesystem::path table;       // load instead of compiling
-  std::string warm_grid;             // solve this coarser grid first and start from it
-  std::filesystem::path warm_start;  // or start from this saved solution, interpolated
-  std::filesystem::path checkpoint;  // write checkpoints here
-  double checkpoint_every = 60.0;    // seconds between them
-  std::filesystem::path resume;      // continue from this checkpoint
-  std::string max_memory;            // empty: the memory available
+  bool mat = false;                         // also DIR/solution.mat
+  std::filesystem::path table;              // load instead of compiling
+  std::string warm_grid;                    // solve this coarser grid first and start from it
+  std::optional<std::string> warm_variant;  // the coarse solve's variant; unset: the solve's own
+  std::filesystem::path warm_start;         // or start from this saved solution, interpolated
+  std::filesystem::path checkpoint;         // write checkpoints here
+  double checkpoint_every = 60.0;           // seconds between them
+  std::filesystem::path resume;             // continue from this checkpoint
+  std::string max_memory;                   // empty: the memory available
   std::optional<double> max_sweep_terms;
 };
 
@@ -102,10 +103,13 @@ struct WarmStart {
   }
 };
 
-// The problem on a coarser grid, compiled and solved with the same variant and settings, its theta
-// interpolated onto the problem's centers.
+// The problem on a coarser grid, compiled and solved with the same settings by `variant` (the
+// solve's own, or --warm-variant's), its theta interpolated onto the problem's centers. The
+// parallel variant asked for by --warm-variant stops on the span certificate (`span`): the coarse
+// theta is only a start, and that certificate never needs more sweeps than the contraction bound.
 WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Variant variant,
-                         const SolverOptions& options, CompileOptions compile_opts) {
+                         const SolverOptions& options, CompileOptions compile_opts,
+                         bool span = false) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<std::size_t> counts =
       parse_counts(grid, "--warm-grid", problem.partition.dims(), 2);
@@ -126,12 +130,15 @@ WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Varian
   SolverOptions coarse_options = options;
   if (coarse_options.serial_order == SerialOrder::value)
     coarse_options.serial_order = SerialOrder::c;
+  if (span) coarse_options.certificate = Certificate::span;
   SolveResult r = solve(table, variant, coarse_options);
   WarmStart w;
   w.from = std::move(coarse);
   w.theta = std::move(r.theta);
   w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   w.record = {{"grid", grid},
+              {"variant", std::string(to_string(variant))},
+              {"certificate", std::string(to_string(coarse_options.certificate))},
               {"rows", table.rows()},
               {"iterations", r.iterations},
               {"solve_seconds", r.seconds},
@@ -173,6 +180,28 @@ WarmStart timed_warm_from_solution(const Problem& problem, const std::filesystem
   WarmStart w = warm_from_solution(problem, dir);
   w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   return w;
+}
+
+// --warm-variant's variant, checked: one variant, and only with --warm-grid (whose coarse solve it
+// runs); unset: each variant's coarse solve is its own.
+std::optional<Variant> warm_variant(const SolveArgs& args) {
+  if (!args.warm_variant) return std::nullopt;
+  if (args.warm_grid.empty()) {
+    throw UsageError(fmt::format(
+        "--warm-variant {} names the variant of --warm-grid's coarse solve: give --warm-grid",
+        *args.warm_variant));
+  }
+  std::vector<Variant> v;
+  try {
+    v = parse_variants(*args.warm_variant);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("--warm-variant {}", e.what()));
+  }
+  if (v.size() != 1) {
+    throw UsageError(fmt::format("--warm-variant '{}' names {} variants: the coarse solve is one",
+                                 *args.warm_variant, v.size()));
+  }
+  return v.front();
 }
 
 // The variants to solve: --variant's, else the problem file's, else the paper's two.
@@ -294,6 +323,7 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   refuse(def.options.certificate == Certificate::span, "--certificate span");
   if (!args.warm_grid.empty() && !args.warm_start.empty())
     throw UsageError("give at most one of --warm-grid and --warm-start");
+  const std::optional<Variant> coarse_variant = warm_variant(args);
   const int rank = MpiSession::rank(), ranks = MpiSession::ranks();
   if (rank != 0) spdlog::set_level(spdlog::level::warn);  // one log, rank 0's
   const Problem& problem = def.problem;
@@ -324,9 +354,11 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
         if (!args.warm_grid.empty()) {
           // A block variant's coarse solve has as many blocks as the fine one: the same on every
           // rank whatever its cores.
+          const Variant v = coarse_variant.value_or(run_as[k]);
           SolverOptions coarse = def.options;
-          coarse.threads = is_block(run_as[k]) ? ranks : args.threads;
-          warm[k] = warm_from_grid(problem, args.warm_grid, run_as[k], coarse, compile_opts);
+          coarse.threads = is_block(v) ? ranks : args.threads;
+          warm[k] = warm_from_grid(problem, args.warm_grid, v, coarse, compile_opts,
+                                   coarse_variant == Variant::parallel);
         } else {
           warm[k] = saved;
         }
@@ -404,6 +436,7 @@ void run_solve(const SolveArgs& given) {
       }
     }
   }
+  const std::optional<Variant> coarse_variant = warm_variant(args);
   const Problem& problem = def.problem;
   const CompileOptions compile_opts = compile_options(args.problem, args.threads);
   // What rebuilds this problem later, from results.json alone (empty for a model no file can
@@ -451,7 +484,9 @@ void run_solve(const SolveArgs& given) {
   std::vector<SolveStart> starts;
   for (Variant v : variants) {
     warm.push_back(!args.warm_grid.empty()
-                       ? warm_from_grid(problem, args.warm_grid, v, def.options, compile_opts)
+                       ? warm_from_grid(problem, args.warm_grid, coarse_variant.value_or(v),
+                                        def.options, compile_opts,
+                                        coarse_variant == Variant::parallel)
                        : saved_start);
     starts.push_back({warm.back().timed_theta0(problem, 0, problem.partition.size()), 0, {}});
   }
@@ -610,6 +645,10 @@ void add_solve_command(CLI::App& app) {
                   "Solve this coarser grid first (e.g. 21,21,11,11) and start from its theta, "
                   "interpolated onto the centers")
       ->check(non_empty("--warm-grid"));
+  cmd->add_option("--warm-variant", args->warm_variant,
+                  "The variant of --warm-grid's coarse solve (default: each variant's own); "
+                  "parallel stops it on the span certificate")
+      ->check(non_empty("--warm-variant"));
   cmd->add_option("--warm-start", args->warm_start,
                   "Start from a saved solution of the same model and actions on any grid, "
                   "interpolated onto the centers");
