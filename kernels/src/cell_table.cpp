@@ -107,7 +107,7 @@ CellTable build_cell_table(const StencilView& t, std::size_t actions) {
         place(next[q][static_cast<std::size_t>(t.base[r])]++, r);
     });
     // The groups: counted first, so that their arrays are allocated once (1.3 million groups at
-    // 41 x 41 x 21 x 21, whose growth by push_back took a fifth of the build).
+    // 41 x 41 x 21 x 21, whose growth by push_back cost 0.05 s of the build).
     std::size_t groups = 0;
     for (std::size_t s = 0; s < states; ++s) groups += (start[s + 1] - start[s] + 7) / 8;
     resize_on_huge_pages(c.base, groups);

@@ -377,6 +377,11 @@ PY
       --warm-start coarse --bound 0.49 --out warm4 >/dev/null
     cmp warm3/theta-block-gs-self.npy warm4/theta-block-gs-self.npy ||
       fail "--warm-variant parallel is not the span-certified coarse solve's start"
+    # A span-certified parallel solve from a Gauss-Seidel coarse solve: the coarse one on the
+    # contraction bound (the span certificate is the parallel variant's).
+    "$fuzzyq" --quiet solve --variant parallel --certificate span --grid 13,13,5,5 --bound 0.49 \
+      --warm-grid 7,7,3,3 --warm-variant serial-self --out warm5 >/dev/null ||
+      fail "a span solve from a serial-self coarse solve failed"
     expect_status 2 "--warm-variant parallel names the variant of --warm-grid's coarse solve" \
       solve --warm-variant parallel --out out
     expect_status 2 "--warm-variant 'both' names 2 variants" \
@@ -400,6 +405,8 @@ w3 = json.load(open("warm3/results.json"))["warm_start"]["block-gs-self"]
 c = json.load(open("coarse/results.json"))["variants"]["parallel"]
 assert w3["variant"] == "parallel" and w3["certificate"] == "span", w3
 assert w3["iterations"] == c["iterations"], (w3, c["iterations"])
+w5 = json.load(open("warm5/results.json"))["warm_start"]["parallel"]
+assert w5["variant"] == "serial-self" and w5["certificate"] == "contraction", w5
 PY
     # The span certificate: 201 sweeps instead of 343, recorded with its range and shift, theta the
     # interval's midpoint; a resume of its finished checkpoint is the same solve, bit for bit.

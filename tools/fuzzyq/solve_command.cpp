@@ -106,7 +106,8 @@ struct WarmStart {
 // The problem on a coarser grid, compiled and solved with the same settings by `variant` (the
 // solve's own, or --warm-variant's), its theta interpolated onto the problem's centers. The
 // parallel variant asked for by --warm-variant stops on the span certificate (`span`): the coarse
-// theta is only a start, and that certificate never needs more sweeps than the contraction bound.
+// theta is only a start, and that certificate never needs more sweeps than the contraction bound;
+// any other variant on the contraction bound, the span certificate being the parallel one's.
 WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Variant variant,
                          const SolverOptions& options, CompileOptions compile_opts,
                          bool span = false) {
@@ -130,7 +131,11 @@ WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Varian
   SolverOptions coarse_options = options;
   if (coarse_options.serial_order == SerialOrder::value)
     coarse_options.serial_order = SerialOrder::c;
-  if (span) coarse_options.certificate = Certificate::span;
+  if (span) {
+    coarse_options.certificate = Certificate::span;
+  } else if (variant != Variant::parallel) {
+    coarse_options.certificate = Certificate::contraction;  // span holds for the parallel only
+  }
   SolveResult r = solve(table, variant, coarse_options);
   WarmStart w;
   w.from = std::move(coarse);
