@@ -200,8 +200,8 @@ np.save('bad/theta-parallel.npy', t)"
     same t long parallel ;;
   warm_starts)
     # Warm starts under mpirun, each rank interpolating its own states: --warm-grid (with and
-    # without --warm-variant) and --warm-start bitwise the single-process warm solves; the serial variant's MATLAB order on
-    # one rank bitwise the single-process one.
+    # without --warm-variant) and --warm-start bitwise the single-process warm solves; the serial
+    # variant's MATLAB order on one rank bitwise the single-process one.
     grid=(--grid 13,13,5,5 --layout csr --threads 1)
     single solve "${grid[@]}" --variant parallel,serial-self --warm-grid 7,7,3,3 --out w1 >/dev/null
     mpi 2 solve "${grid[@]}" --variant parallel --warm-grid 7,7,3,3 --out w2 >/dev/null
