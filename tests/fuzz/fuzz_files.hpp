@@ -2,51 +2,76 @@
 #pragma once
 
 // What the fuzz targets over the library's own directories share: a directory of valid files,
-// kept whole, and a copy of it per input in which one file (chosen by the input's first byte) is
-// replaced by the rest of the input's bytes, so that libFuzzer mutates arrays and JSON alike.
+// kept in memory, and a directory per input holding them with one file (chosen by the input's
+// first byte) replaced by the rest of the input's bytes, so that libFuzzer mutates arrays and JSON
+// alike.
+//
+// The per-input directory is written from memory with plain stream writes, never with
+// std::filesystem::copy: libFuzzer's -timeout alarm (SIGALRM, installed without SA_RESTART)
+// interrupts the sendfile that copy uses, and libstdc++ does not retry it, so a copy fails now
+// and then with "Interrupted system call"; the streams retry an interrupted write.
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fuzzyq::fuzz {
 
 class MutatedDirectory {
  public:
-  // `name` names the scratch directories; `make(dir)` writes the valid files into dir.
+  // `name` names the scratch directory; `make(dir)` writes the valid files into dir.
   template <class Make>
   MutatedDirectory(const std::string& name, const Make& make)
-      : valid_(std::filesystem::temp_directory_path() /
-               ("fuzzyq-fuzz-" + name + "-" + std::to_string(::getpid()))),
-        work_(valid_.string() + "-work") {
-    std::filesystem::remove_all(valid_);
-    make(valid_);
-    for (const auto& e : std::filesystem::directory_iterator(valid_))
-      files_.push_back(e.path().filename());
-    std::sort(files_.begin(), files_.end());  // so that a seed's first byte names one file
+      : work_(std::filesystem::temp_directory_path() /
+              ("fuzzyq-fuzz-" + name + "-" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(work_);
+    make(work_);
+    for (const auto& e : std::filesystem::directory_iterator(work_)) {
+      std::ifstream in(e.path(), std::ios::binary);
+      files_.emplace_back(e.path().filename(), std::string(std::istreambuf_iterator<char>(in), {}));
+      if (!in && !in.eof()) fail("cannot read", e.path());
+    }
+    // so that a seed's first byte names the same file on every run
+    std::sort(files_.begin(), files_.end());
   }
 
   // The directory of this input: the valid files, with file data[0] % files (in name order)
   // replaced by the rest.
   const std::filesystem::path& with(const std::uint8_t* data, std::size_t size) {
-    std::filesystem::remove_all(work_);
-    std::filesystem::copy(valid_, work_);
-    if (size > 0 && !files_.empty()) {
-      std::ofstream out(work_ / files_[data[0] % files_.size()],
-                        std::ios::binary | std::ios::trunc);
-      out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+    std::filesystem::remove_all(work_);  // whatever the last input left, extra files included
+    std::filesystem::create_directory(work_);
+    const std::size_t replaced =
+        size > 0 && !files_.empty() ? data[0] % files_.size() : files_.size();
+    for (std::size_t i = 0; i < files_.size(); ++i) {
+      const auto& [file, bytes] = files_[i];
+      std::ofstream out(work_ / file, std::ios::binary | std::ios::trunc);
+      if (i == replaced)
+        out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+      else
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      if (!out.flush()) fail("cannot write", work_ / file);
     }
     return work_;
   }
 
  private:
-  std::filesystem::path valid_, work_;
-  std::vector<std::filesystem::path> files_;
+  // The harness's own failure, not a finding in the library: say so and stop the run.
+  [[noreturn]] static void fail(const char* what, const std::filesystem::path& p) {
+    std::fprintf(stderr, "fuzz harness: %s %s\n", what, p.c_str());
+    std::abort();
+  }
+
+  std::filesystem::path work_;
+  std::vector<std::pair<std::filesystem::path, std::string>> files_;
 };
 
 }  // namespace fuzzyq::fuzz
