@@ -31,6 +31,7 @@ add_library(fuzzyq_engine
   src/transition_table.cpp
   src/value_order.cpp
   src/warm_start.cpp
+  src/coarse_grid_start.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_library(fuzzyq::engine ALIAS fuzzyq_engine)
 target_include_directories(fuzzyq_engine PUBLIC

@@ -103,53 +103,35 @@ struct WarmStart {
   }
 };
 
-// The problem on a coarser grid, compiled and solved with the same settings by `variant` (the
-// solve's own, or --warm-variant's), its theta interpolated onto the problem's centers. The
-// parallel variant asked for by --warm-variant stops on the span certificate (`span`): the coarse
-// theta is only a start, and that certificate never needs more sweeps than the contraction bound;
-// any other variant on the contraction bound, the span certificate being the parallel one's.
-WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Variant variant,
-                         const SolverOptions& options, CompileOptions compile_opts,
-                         bool span = false) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<std::size_t> counts =
-      parse_counts(grid, "--warm-grid", problem.partition.dims(), 2);
-  // A warm start is a coarser solve: one finer than the problem costs more than it saves.
-  for (std::size_t k = 0; k < counts.size(); ++k) {
-    if (counts[k] > problem.partition.dim(k).size()) {
-      throw UsageError(fmt::format(
-          "--warm-grid '{}': {} centers in dimension {} are more than the problem's {}: a warm "
-          "start solves a coarser grid first",
-          grid, counts[k], k, problem.partition.dim(k).size()));
+// The problem on a coarser grid, compiled and solved with the same settings (solve_coarse_grid:
+// by --warm-variant's variant, else `fine_variant`), its theta interpolated onto the problem's
+// centers later (theta0).
+WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Variant fine_variant,
+                         const std::optional<Variant>& coarse_variant, const SolverOptions& options,
+                         const CompileOptions& compile_opts) {
+  CoarseGrid coarse{parse_counts(grid, "--warm-grid", problem.partition.dims(), 2), coarse_variant};
+  CoarseStart c = [&] {
+    try {
+      return solve_coarse_grid(problem, coarse, fine_variant, options, compile_opts);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("--warm-grid '{}': {}", grid, e.what()));
     }
-  }
-  Problem coarse = with_uniform_grid(problem, counts);
-  compile_opts.on_progress = {};
-  const CompiledModel table = compile_model(coarse, compile_opts);
-  // The coarse solve starts from theta_0 = 0, where the value order is the index order: the same
-  // sweeps, without the warning that a value order from 0 gives.
-  SolverOptions coarse_options = options;
-  if (coarse_options.serial_order == SerialOrder::value)
-    coarse_options.serial_order = SerialOrder::c;
-  if (span) {
-    coarse_options.certificate = Certificate::span;
-  } else if (variant != Variant::parallel) {
-    coarse_options.certificate = Certificate::contraction;  // span holds for the parallel only
-  }
-  SolveResult r = solve(table, variant, coarse_options);
+  }();
   WarmStart w;
-  w.from = std::move(coarse);
-  w.theta = std::move(r.theta);
-  w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  w.seconds = c.seconds;
   w.record = {{"grid", grid},
-              {"variant", std::string(to_string(variant))},
-              {"certificate", std::string(to_string(coarse_options.certificate))},
-              {"rows", table.rows()},
-              {"iterations", r.iterations},
-              {"solve_seconds", r.seconds},
+              {"variant", std::string(to_string(c.variant))},
+              {"certificate", std::string(to_string(c.certificate))},
+              {"rows", c.rows},
+              {"iterations", c.iterations},
+              {"solve_seconds", c.solve_seconds},
               {"seconds", w.seconds}};
-  spdlog::info("warm start: {} on the {} grid in {} iterations, {:.3f} s", to_string(variant), grid,
-               r.iterations, w.seconds);
+  spdlog::info("warm start: {} on the {} grid in {} iterations, {:.3f} s", to_string(c.variant),
+               grid, c.iterations, w.seconds);
+  w.from = std::move(c.grid);
+  w.theta = std::move(c.theta);
   return w;
 }
 
@@ -359,11 +341,10 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
         if (!args.warm_grid.empty()) {
           // A block variant's coarse solve has as many blocks as the fine one: the same on every
           // rank whatever its cores.
-          const Variant v = coarse_variant.value_or(run_as[k]);
           SolverOptions coarse = def.options;
-          coarse.threads = is_block(v) ? ranks : args.threads;
-          warm[k] = warm_from_grid(problem, args.warm_grid, v, coarse, compile_opts,
-                                   coarse_variant == Variant::parallel);
+          coarse.threads = is_block(coarse_variant.value_or(run_as[k])) ? ranks : args.threads;
+          warm[k] = warm_from_grid(problem, args.warm_grid, run_as[k], coarse_variant, coarse,
+                                   compile_opts);
         } else {
           warm[k] = saved;
         }
@@ -488,11 +469,10 @@ void run_solve(const SolveArgs& given) {
   std::vector<WarmStart> warm;
   std::vector<SolveStart> starts;
   for (Variant v : variants) {
-    warm.push_back(!args.warm_grid.empty()
-                       ? warm_from_grid(problem, args.warm_grid, coarse_variant.value_or(v),
-                                        def.options, compile_opts,
-                                        coarse_variant == Variant::parallel)
-                       : saved_start);
+    warm.push_back(
+        !args.warm_grid.empty()
+            ? warm_from_grid(problem, args.warm_grid, v, coarse_variant, def.options, compile_opts)
+            : saved_start);
     starts.push_back({warm.back().timed_theta0(problem, 0, problem.partition.size()), 0, {}});
   }
   // The threads each variant runs on (solve_all): a block variant's are its blocks, which a

@@ -2,10 +2,13 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "fuzzyq/problem.hpp"
+#include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
 
 namespace fuzzyq {
 
@@ -23,5 +26,39 @@ namespace fuzzyq {
                                                     std::span<const double> theta,
                                                     const Problem& to, std::size_t first,
                                                     std::size_t count);
+
+// A start from a coarser grid of the same problem: `counts` evenly spaced centers in each dimension
+// (with_uniform_grid), each at least 2 and at most the problem's. `variant` unset: the coarse grid
+// is solved by the fine solve's own variant, under its certificate where that is the parallel
+// variant, else the contraction bound (span holds for the parallel variant only). `variant` set
+// to parallel: the span certificate, whatever the fine solve's (the coarse theta is only a start,
+// and span never needs more sweeps than the contraction bound); set to another: the contraction
+// bound.
+struct CoarseGrid {
+  std::vector<std::size_t> counts;
+  std::optional<Variant> variant;
+};
+
+// The coarse grid's solve, from theta_0 = 0, and what it cost.
+struct CoarseStart {
+  Problem grid;               // the coarse problem (interpolate_theta's `from`)
+  std::vector<double> theta;  // its solution, states x actions
+  Variant variant = Variant::parallel;
+  Certificate certificate = Certificate::contraction;
+  std::size_t rows = 0;
+  int iterations = 0;
+  double solve_seconds = 0.0;  // its sweeps
+  double seconds = 0.0;        // its compile and sweeps
+};
+
+// Compiles `problem` on coarse.counts with `compile` (its progress callback dropped) and solves it
+// with the fine solve's `options` (stop rule, threads, plan; a value order becomes the index order,
+// the same from theta_0 = 0) by the variant and certificate CoarseGrid describes. `stop` cancels
+// the compile (Cancelled) and ends the sweeps early. std::invalid_argument naming the count and
+// dimension when a count is below 2, above the problem's, or the list has the wrong length.
+[[nodiscard]] CoarseStart solve_coarse_grid(const Problem& problem, const CoarseGrid& coarse,
+                                            Variant fine_variant, const SolverOptions& options,
+                                            CompileOptions compile = {},
+                                            const StopRequest& stop = {});
 
 }  // namespace fuzzyq
