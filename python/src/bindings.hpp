@@ -8,7 +8,11 @@
 // and figures (figure data and drawings).
 #include <pybind11/pybind11.h>
 
+#include <cstddef>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "fuzzyq/policy.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
@@ -21,10 +25,21 @@ using ProblemHandle = std::shared_ptr<ProblemDefinition>;
 
 // A solve's result and the problem it belongs to (its policies read the problem's partition);
 // the policies are made on first use and kept.
+// What a warm start from a coarser grid cost (results.json's warm_start record).
+struct WarmStartRecord {
+  std::vector<std::size_t> grid;
+  std::string variant, certificate;
+  std::size_t rows = 0;
+  int iterations = 0;
+  double solve_seconds = 0.0;  // the coarse sweeps
+  double seconds = 0.0;        // the coarse compile and sweeps, and the interpolation
+};
+
 struct ResultHandle {
   ProblemHandle problem;
   SolveResult result;
   double compile_seconds = 0.0;  // of the table this result was solved on (shared by solve_all's)
+  std::optional<WarmStartRecord> warm_start;
   std::unique_ptr<GreedyPolicy> greedy;
   std::unique_ptr<InterpolatedPolicy> interpolated;
 };

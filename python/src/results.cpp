@@ -131,6 +131,19 @@ void bind_results(py::module_& m) {
           "compile_seconds", [](const ResultHandle& h) { return h.compile_seconds; },
           "the seconds of compiling the table it was solved on (0 for a loaded solution)")
       .def_property_readonly(
+          "warm_start",
+          [](const ResultHandle& h) -> py::object {
+            if (!h.warm_start) return py::none();
+            const WarmStartRecord& w = *h.warm_start;
+            return py::dict("grid"_a = w.grid, "variant"_a = w.variant,
+                            "certificate"_a = w.certificate, "rows"_a = w.rows,
+                            "iterations"_a = w.iterations, "solve_seconds"_a = w.solve_seconds,
+                            "seconds"_a = w.seconds);
+          },
+          "warm_grid's coarse solve (results.json's warm_start record: its grid, variant, "
+          "certificate, rows, iterations, solve_seconds, and seconds, its compile, sweeps and "
+          "interpolation), or None")
+      .def_property_readonly(
           "plan", [](const ResultHandle& h) { return plan_dict(h.result.plan); },
           "how the sweeps ran, and why (results.json's plan)")
       .def_property_readonly(

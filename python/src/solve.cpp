@@ -3,6 +3,7 @@
 // the sweeps without the GIL, a progress callback per sweep, and Ctrl-C stopping the solve after
 // its sweep with KeyboardInterrupt.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -30,6 +31,7 @@
 #include "fuzzyq/plan_wisdom_file.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
+#include "fuzzyq/warm_start.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -47,6 +49,8 @@ struct SolveArgs {
   std::string sweep_order = "auto", plan = "auto", certificate = "contraction";
   std::optional<py::function> progress;
   std::optional<py::object> theta0;  // solve's only: any array-like
+  std::optional<std::vector<std::size_t>> warm_grid;
+  std::optional<std::string> warm_variant;
   std::optional<std::filesystem::path> checkpoint, resume, wisdom;
   double checkpoint_every = 60.0;
 };
@@ -54,10 +58,10 @@ struct SolveArgs {
 // The options from keyword arguments; an unknown one is a ValueError naming it and the known.
 SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
   SolveArgs a;
-  std::vector<std::string> known = {"gamma",   "delta",        "max_iter",    "bound",
-                                    "threads", "serial_order", "sweep_order", "plan",
-                                    "layout",  "progress",     "checkpoint",  "checkpoint_every",
-                                    "resume",  "wisdom",       "certificate"};
+  std::vector<std::string> known = {
+      "gamma",       "delta",  "max_iter",    "bound",     "threads",     "serial_order",
+      "sweep_order", "plan",   "layout",      "progress",  "checkpoint",  "checkpoint_every",
+      "resume",      "wisdom", "certificate", "warm_grid", "warm_variant"};
   if (with_theta0) known.emplace_back("theta0");
   for (const auto& [key, value] : kwargs) {
     const auto name = py::cast<std::string>(key);
@@ -83,6 +87,18 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
     if (name == "resume") a.resume = py::cast<std::filesystem::path>(value);
     if (name == "wisdom") a.wisdom = py::cast<std::filesystem::path>(value);
     if (name == "checkpoint_every") a.checkpoint_every = py::cast<double>(value);
+    if (name == "warm_grid") a.warm_grid = py::cast<std::vector<std::size_t>>(value);
+    if (name == "warm_variant") a.warm_variant = py::cast<std::string>(value);
+  }
+  if (a.warm_variant && !a.warm_grid) {
+    throw std::invalid_argument(fmt::format(
+        "warm_variant = '{}' names the variant of warm_grid's coarse solve: give warm_grid",
+        *a.warm_variant));
+  }
+  if (a.warm_grid && (a.theta0 || a.resume)) {
+    throw std::invalid_argument(
+        fmt::format("warm_grid = {} is a start: give at most one of warm_grid, theta0 and resume",
+                    fmt::join(*a.warm_grid, ",")));
   }
   if (!(a.checkpoint_every > 0.0) || !std::isfinite(a.checkpoint_every)) {
     throw std::invalid_argument(fmt::format(
@@ -177,14 +193,19 @@ std::shared_ptr<ResultHandle> handle(const ProblemHandle& problem, SolveResult r
   return h;
 }
 
-CompiledModel compile(const ProblemDefinition& d, const SolveArgs& a, Interruption& interruption,
-                      double& seconds) {
+// The compile's options: the threads and layout asked for, stopped by Ctrl-C.
+CompileOptions compile_options_of(const SolveArgs& a, Interruption& interruption) {
   CompileOptions c;
   c.stop_requested = [&interruption] { return interruption.stop(); };
   c.threads = a.threads;
   if (a.layout) c.layout = parse_layout(*a.layout);
+  return c;
+}
+
+CompiledModel compile(const ProblemDefinition& d, const SolveArgs& a, Interruption& interruption,
+                      double& seconds) {
   const auto t0 = std::chrono::steady_clock::now();
-  CompiledModel table = compile_model(d.problem, c);
+  CompiledModel table = compile_model(d.problem, compile_options_of(a, interruption));
   seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return table;
 }
@@ -200,6 +221,48 @@ std::vector<double> start_of(const std::optional<py::object>& theta0, const Prob
                                 ", " + std::to_string(m) + "): states x actions");
   }
   return {a.data(), a.data() + a.size()};
+}
+
+// Each variant's start from warm_grid: the coarse grid solved (solve_coarse_grid: by warm_variant,
+// once for all, or by each variant) and interpolated onto the problem's centers; what each cost
+// into `records`. The command line's --warm-grid, the same bits.
+std::vector<SolveStart> coarse_starts(const ProblemDefinition& d,
+                                      const std::vector<Variant>& variants, const SolveArgs& a,
+                                      const SolverOptions& o, Interruption& interruption,
+                                      std::vector<std::optional<WarmStartRecord>>& records) {
+  const CoarseGrid coarse{
+      *a.warm_grid, a.warm_variant ? std::optional(parse_variant(*a.warm_variant)) : std::nullopt};
+  std::optional<CoarseStart> shared;  // warm_variant's solve, for every variant
+  std::vector<SolveStart> starts;
+  for (std::size_t k = 0; k < variants.size(); ++k) {
+    std::optional<CoarseStart> own;
+    const bool solves = !coarse.variant || !shared;  // this variant pays for the coarse solve
+    if (solves) {
+      try {
+        (coarse.variant ? shared : own) = solve_coarse_grid(
+            d.problem, coarse, variants[k], o, compile_options_of(a, interruption),
+            [&interruption] { return interruption.stop(); });
+      } catch (const Cancelled&) {
+        throw;
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(
+            fmt::format("warm_grid = {}: {}", fmt::join(coarse.counts, ","), e.what()));
+      }
+    }
+    const CoarseStart& c = own ? *own : *shared;
+    const auto began = std::chrono::steady_clock::now();
+    starts.push_back({interpolate_theta(c.grid, c.theta, d.problem), 0, {}});
+    const double interpolation =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    records[k] = WarmStartRecord{coarse.counts,
+                                 std::string(to_string(c.variant)),
+                                 std::string(to_string(c.certificate)),
+                                 c.rows,
+                                 c.iterations,
+                                 c.solve_seconds,
+                                 (solves ? c.seconds : 0.0) + interpolation};
+  }
+  return starts;
 }
 
 // Compiles the problem and solves `variants` side by side (solve_all), from `starts` or from the
@@ -224,12 +287,21 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
                                  [&] { return interruption.stop(); });
   const IterationObserver observer = checkpoints.observe(interruption.observer(a.progress));
   double compile_s = 0.0;
+  std::vector<std::optional<WarmStartRecord>> warm(variants.size());
   std::vector<SolveResult> rs = run_interruptibly(interruption, [&] {
     std::optional<CompiledModel> table;
     try {
       table.emplace(compile(*problem, a, interruption, compile_s));
     } catch (const Cancelled&) {
       return std::vector<SolveResult>{};  // Ctrl-C during the compile: KeyboardInterrupt follows
+    }
+    if (a.warm_grid) {
+      try {
+        starts = coarse_starts(*problem, variants, a, o, interruption, warm);
+      } catch (const Cancelled&) {
+        return std::vector<SolveResult>{};
+      }
+      if (interruption.stop()) return std::vector<SolveResult>{};
     }
     std::vector<SolveResult> out =
         solve_all(*table, variants, o, observer, starts, [&] { return interruption.stop(); });
@@ -242,7 +314,10 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
     return out;
   });
   std::vector<std::shared_ptr<ResultHandle>> out;
-  for (SolveResult& r : rs) out.push_back(handle(problem, std::move(r), compile_s));
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    out.push_back(handle(problem, std::move(rs[k]), compile_s));
+    out.back()->warm_start = std::move(warm[k]);
+  }
   return out;
 }
 
@@ -260,7 +335,11 @@ const char* const kOptionsDoc =
     "checkpoint to continue from (bitwise where the uninterrupted solve ends); wisdom: a file of "
     "the "
     "planner's measurements, read before and kept after (fuzzyq solve --wisdom). Ctrl-C stops the "
-    "solve after its sweep and raises KeyboardInterrupt.";
+    "solve after its sweep and raises KeyboardInterrupt. warm_grid (counts per dimension, e.g. "
+    "(21, 21, 11, 11)) solves that coarser grid first and starts from its theta, interpolated "
+    "(fuzzyq solve --warm-grid); warm_variant: the coarse solve's variant (default: each "
+    "variant's own), 'parallel' stopping it on the span certificate; Result.warm_start says what "
+    "it cost.";
 
 }  // namespace
 

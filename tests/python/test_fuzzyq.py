@@ -157,6 +157,68 @@ class Options(unittest.TestCase):
             saved = np.load(os.path.join(d, "cli", "theta-block-gs-self.npy"))
             self.assertTrue(np.array_equal(saved, ours.theta))
 
+    def test_warm_grid_is_the_command_lines_bitwise(self):
+        # The one-call certified path: a coarse grid solved by the parallel variant under the span
+        # certificate, then Gauss-Seidel in the value order of its interpolated theta; the same
+        # bits as fuzzyq solve --warm-grid --warm-variant.
+        p = fuzzyq.problem("navigation-uniform").with_grid([13, 13, 5, 5])
+        ours = fuzzyq.solve(p, "block-gs-self", serial_order="value", threads=2, bound=0.49,
+                            warm_grid=(7, 7, 3, 3), warm_variant="parallel")
+        w = ours.warm_start
+        self.assertEqual(w["grid"], [7, 7, 3, 3])
+        self.assertEqual((w["variant"], w["certificate"]), ("parallel", "span"))
+        self.assertEqual(w["rows"], 7 * 7 * 3 * 3 * 9)
+        self.assertGreater(w["iterations"], 0)
+        self.assertGreaterEqual(w["seconds"], w["solve_seconds"])
+        self.assertLessEqual(ours.error_bound, 0.49)
+        cold = fuzzyq.solve(p, "block-gs-self", threads=2, bound=0.49)
+        self.assertIsNone(cold.warm_start)
+        self.assertLess(ours.iterations, cold.iterations)
+        # Each variant's own coarse solve (no warm_variant): the contraction bound for Gauss-Seidel.
+        own = fuzzyq.solve(p, "serial", bound=0.49, warm_grid=[7, 7, 3, 3])
+        self.assertEqual((own.warm_start["variant"], own.warm_start["certificate"]),
+                         ("serial", "contraction"))
+        with tempfile.TemporaryDirectory() as d:
+            for flags, mine in (([], own), (["--warm-variant", "parallel"], ours)):
+                variant = mine.variant
+                subprocess.run([os.environ["FUZZYQ_CLI"], "--quiet", "solve", "--problem",
+                                "navigation-uniform", "--grid", "13,13,5,5", "--variant", variant,
+                                "--serial-order", mine.options["serial_order"], "--threads",
+                                str(mine.threads), "--bound", "0.49", "--warm-grid", "7,7,3,3",
+                                *flags, "--out", os.path.join(d, variant)], check=True,
+                               stdout=subprocess.DEVNULL)
+                saved = np.load(os.path.join(d, variant, f"theta-{variant}.npy"))
+                self.assertTrue(np.array_equal(saved, mine.theta), variant)
+                with open(os.path.join(d, variant, "results.json")) as f:
+                    record = json.load(f)["warm_start"][variant]
+                self.assertEqual(record["iterations"], mine.warm_start["iterations"])
+                self.assertEqual(record["certificate"], mine.warm_start["certificate"])
+        # solve_all with one warm_variant: one coarse solve, the same start for each variant.
+        both = fuzzyq.solve_all(p, "parallel,serial", bound=0.49, warm_grid=(7, 7, 3, 3),
+                                warm_variant="parallel")
+        self.assertEqual([r.warm_start["iterations"] for r in both], [w["iterations"]] * 2)
+        self.assertEqual(both[1].iterations,
+                         fuzzyq.solve(p, "serial", bound=0.49, warm_grid=(7, 7, 3, 3),
+                                      warm_variant="parallel").iterations)
+
+    def test_warm_grid_refusals_name_the_value(self):
+        p = fuzzyq.problem("navigation-uniform")
+        with self.assertRaisesRegex(ValueError,
+                                    r"warm_grid = 81,9,3,3: 81 centers in dimension 0 are more "
+                                    r"than the problem's 9"):
+            fuzzyq.solve(p, warm_grid=(81, 9, 3, 3))
+        with self.assertRaisesRegex(ValueError, r"warm_grid = 5,5: 2 counts for the problem's 4"):
+            fuzzyq.solve(p, warm_grid=(5, 5))
+        with self.assertRaisesRegex(ValueError, "grid count 1 for dimension 2 must be at least 2"):
+            fuzzyq.solve(p, warm_grid=(5, 5, 1, 3))
+        with self.assertRaisesRegex(ValueError, "warm_variant = 'serial' names the variant of "
+                                                "warm_grid's coarse solve: give warm_grid"):
+            fuzzyq.solve(p, warm_variant="serial")
+        with self.assertRaisesRegex(ValueError, "at most one of warm_grid, theta0 and resume"):
+            fuzzyq.solve(p, warm_grid=(5, 5, 3, 3), theta0=np.zeros((729, 9)))
+        with self.assertRaisesRegex(ValueError, "unknown variant 'fast'"):
+            fuzzyq.solve(p, warm_grid=(5, 5, 3, 3), warm_variant="fast")
+
     def test_bad_values_name_themselves(self):
         p = fuzzyq.problem("navigation-uniform")
         with self.assertRaisesRegex(ValueError, "gamma = 1.5"):
