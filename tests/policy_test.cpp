@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "fuzzyq/policy.hpp"
@@ -134,4 +135,51 @@ TEST_CASE("a warm start interpolates a coarse theta onto the fine centers", "[po
   using Catch::Matchers::Contains;
   CHECK_THROWS_WITH(fuzzyq::interpolate_theta(coarse, std::vector<double>(5), fine),
                     Contains("the warm start's theta has 5 entries"));
+}
+
+TEST_CASE(
+    "a coarse grid's start is the coarse problem's own solve, under the certificate its "
+    "variant allows",
+    "[policy][warm]") {
+  using fuzzyq::Certificate;
+  using fuzzyq::Variant;
+  const auto fine = fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {9, 9, 5, 5});
+  const std::vector<std::size_t> counts = {5, 5, 3, 3};
+  fuzzyq::SolverOptions o{0.9, 1e-3, 100000, 2};
+  o.bound = 0.05;
+  o.certificate = Certificate::span;
+  o.serial_order = fuzzyq::SerialOrder::value;  // the index order from theta_0 = 0
+  const auto table = fuzzyq::compile_model(fuzzyq::with_uniform_grid(fine, counts));
+  // (the coarse variant asked for, the fine solve's) -> (the variant run, its certificate)
+  struct Case {
+    std::optional<Variant> asked;
+    Variant fine, runs;
+    Certificate certificate;
+  };
+  for (const Case& c :
+       {Case{std::nullopt, Variant::parallel, Variant::parallel, Certificate::span},
+        Case{std::nullopt, Variant::serial, Variant::serial, Certificate::contraction},
+        Case{Variant::parallel, Variant::block_gs_self, Variant::parallel, Certificate::span},
+        Case{Variant::serial_self, Variant::parallel, Variant::serial_self,
+             Certificate::contraction}}) {
+    const fuzzyq::CoarseStart s = fuzzyq::solve_coarse_grid(fine, {counts, c.asked}, c.fine, o);
+    CHECK(s.variant == c.runs);
+    CHECK(s.certificate == c.certificate);
+    CHECK(s.rows == table.rows());
+    CHECK(s.grid.partition.size() == 5 * 5 * 3 * 3);
+    fuzzyq::SolverOptions expect = o;
+    expect.certificate = c.certificate;
+    expect.serial_order = fuzzyq::SerialOrder::c;
+    const auto own = fuzzyq::solve(table, c.runs, expect);
+    CHECK(s.iterations == own.iterations);
+    CHECK(s.theta == own.theta);
+    CHECK(s.seconds >= s.solve_seconds);
+  }
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(fuzzyq::solve_coarse_grid(fine, {{11, 9, 5, 5}, {}}, Variant::parallel, o),
+                    Contains("11 centers in dimension 0 are more than the problem's 9"));
+  CHECK_THROWS_WITH(fuzzyq::solve_coarse_grid(fine, {{5, 5}, {}}, Variant::parallel, o),
+                    Contains("2 counts for the problem's 4 state dimensions"));
+  CHECK_THROWS_WITH(fuzzyq::solve_coarse_grid(fine, {{5, 1, 3, 3}, {}}, Variant::parallel, o),
+                    Contains("grid count 1 for dimension 1 must be at least 2"));
 }
