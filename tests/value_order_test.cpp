@@ -6,11 +6,13 @@
 #include <tbb/task_arena.h>
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <numeric>
 #include <random>
 #include <type_traits>
 #include <vector>
 
+#include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/problems/navigation.hpp"
@@ -244,13 +246,76 @@ TEST_CASE("solves in the value order reach the one fixed point, the same bits on
     CHECK(again.theta == r.theta);
     CHECK(again.iterations == r.iterations);
   }
-  // A resume has lost the start the order came from.
+  // A resume continues in the order its first start gave (SolveStart::value_order), bitwise.
+  for (Variant v : {Variant::serial_self, Variant::block_gs_self}) {
+    const auto whole = fuzzyq::solve(model, v, by_value, {}, warm);
+    fuzzyq::SolverOptions capped = by_value;
+    capped.max_iter = 5;
+    const auto part = fuzzyq::solve(model, v, capped, {}, warm);
+    REQUIRE(part.value_order.size() == model.states());
+    CHECK(part.value_order == whole.value_order);
+    const auto resumed = fuzzyq::solve(model, v, by_value, {}, fuzzyq::continue_from(part));
+    CHECK(resumed.iterations == whole.iterations);
+    CHECK(resumed.theta == whole.theta);
+    CHECK(resumed.value_order == whole.value_order);
+  }
+  // Without its order a resume has lost the start the order came from; a given order must be a
+  // permutation of the states, and belongs to a value-ordered solve.
   fuzzyq::SolveStart resumed = warm;
   resumed.iterations = 3;
   resumed.deltas = {1.0, 0.5, 0.25};
   CHECK_THROWS_WITH(fuzzyq::solve(model, Variant::block_gs_self, by_value, {}, resumed),
-                    Catch::Matchers::Contains("resume"));
+                    Catch::Matchers::Contains("does not carry its order"));
+  resumed.value_order = fuzzyq::solve(model, Variant::serial, by_value, {}, warm).value_order;
+  resumed.value_order[4] = resumed.value_order[2];
+  CHECK_THROWS_WITH(fuzzyq::solve(model, Variant::block_gs_self, by_value, {}, resumed),
+                    Catch::Matchers::Contains("more than once"));
+  resumed.value_order.pop_back();
+  CHECK_THROWS_WITH(fuzzyq::solve(model, Variant::serial, by_value, {}, resumed),
+                    Catch::Matchers::Contains("a visit order of 4224 states for a table of 4225"));
+  CHECK_THROWS_WITH(fuzzyq::solve(model, Variant::serial, o, {}, resumed),
+                    Catch::Matchers::Contains("is a serial_order = value solve's"));
+  CHECK(fuzzyq::solve(model, Variant::serial, o, {}, warm).value_order.empty());
   CHECK(fuzzyq::parse_serial_order("value") == fuzzyq::SerialOrder::value);
   CHECK(fuzzyq::to_string(fuzzyq::SerialOrder::value) == "value");
   CHECK_THROWS(fuzzyq::serial_visit(fuzzyq::SerialOrder::value, model.shape()));
+}
+
+TEST_CASE("a value-ordered solve's checkpoint keeps its order, checked on reading",
+          "[io][value-order][resume]") {
+  namespace fs = std::filesystem;
+  const fuzzyq::Problem fine =
+      fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {9, 9, 5, 5});
+  const fuzzyq::Problem coarse =
+      fuzzyq::with_uniform_grid(fuzzyq::navigation_uniform_problem(), {5, 5, 3, 3});
+  const auto model = fuzzyq::compile_model(fine);
+  fuzzyq::SolverOptions o;
+  o.bound = 0.49;
+  o.serial_order = fuzzyq::SerialOrder::value;
+  fuzzyq::SolveStart warm;
+  warm.theta = fuzzyq::interpolate_theta(
+      coarse, fuzzyq::solve(fuzzyq::compile_model(coarse), Variant::parallel, o).theta, fine);
+  const auto whole = fuzzyq::solve(model, Variant::serial_self, o, {}, warm);
+  fuzzyq::SolverOptions capped = o;
+  capped.max_iter = 4;
+  const auto part = fuzzyq::solve(model, Variant::serial_self, capped, {}, warm);
+  const fs::path dir = fs::temp_directory_path() / "fuzzyq-value-order-checkpoint-test";
+  fs::remove_all(dir);
+  fuzzyq::write_checkpoint(dir / "ck", fine, o,
+                           {{Variant::serial_self, 1, fuzzyq::continue_from(part)}});
+  CHECK(fs::exists(dir / "ck" / "order-serial-self.npy"));
+  const auto entries = fuzzyq::read_checkpoint(dir / "ck", fine, o);
+  REQUIRE(entries.size() == 1);
+  CHECK(entries[0].start.value_order == part.value_order);
+  const auto resumed = fuzzyq::solve(model, Variant::serial_self, o, {}, entries[0].start);
+  CHECK(resumed.theta == whole.theta);
+  CHECK(resumed.iterations == whole.iterations);
+  // An order written whole, its checksum right, but no permutation: refused, naming the state.
+  fuzzyq::SolveStart forged = fuzzyq::continue_from(part);
+  forged.value_order[3] = forged.value_order[0];
+  fuzzyq::write_checkpoint(dir / "forged", fine, o, {{Variant::serial_self, 1, forged}});
+  CHECK_THROWS_WITH(fuzzyq::read_checkpoint(dir / "forged", fine, o),
+                    Catch::Matchers::Contains("order-serial-self.npy") &&
+                        Catch::Matchers::Contains("more than once"));
+  fs::remove_all(dir);
 }

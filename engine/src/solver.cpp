@@ -215,13 +215,22 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
         "block Gauss-Seidel sweeps its blocks in row order (c) or value order, not matlab");
   }
   const bool by_value = (serial || block) && options.serial_order == SerialOrder::value;
-  if (by_value && start.iterations > 0) {
+  if (by_value && start.iterations > 0 && start.value_order.empty()) {
     // The order is the start's (a warm start's); a checkpoint's theta would give another one.
     throw std::invalid_argument(fmt::format(
         "serial_order = value orders the states by the solve's start, which a resume after {} "
-        "sweeps no longer has: resume is for the c and matlab orders (start the solve again from "
-        "its warm start instead)",
+        "sweeps no longer has, and this one does not carry its order (SolveStart::value_order; a "
+        "checkpoint keeps it): start the solve again from its warm start",
         start.iterations));
+  }
+  if (!start.value_order.empty()) {
+    if (!by_value) {
+      throw std::invalid_argument(fmt::format(
+          "a start with a value order is a serial_order = value solve's; this one is {} in the "
+          "{} order",
+          to_string(variant), to_string(options.serial_order)));
+    }
+    check_visit_order(start.value_order, table.states());
   }
   using Clock = std::chrono::steady_clock;
   const auto began = Clock::now();  // the value order's sort is part of the solve
@@ -232,8 +241,11 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
           "serial_order = value orders the states by the solve's start, and this one starts from "
           "theta_0 = 0: every state ties, and the order is the index order (give a warm start)");
     }
-    visit.states = value_order(start.theta, table.states(), table.actions(),
-                               value_slices(shape, table.states()));
+    visit.states =
+        !start.value_order.empty()
+            ? std::vector<std::int32_t>(start.value_order.begin(), start.value_order.end())
+            : value_order(start.theta, table.states(), table.actions(),
+                          value_slices(shape, table.states()));
   } else if (serial && options.serial_order != SerialOrder::c) {
     if (shape == nullptr) {
       throw std::invalid_argument(
@@ -276,6 +288,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   SolveResult result;
   result.variant = variant;
   result.options = options;
+  if (by_value) result.value_order = visit.states;
   result.states = table.states();
   result.actions = m;
   // Recorded: the threads that run. Block Gauss-Seidel's blocks are the threads asked for, so
@@ -560,6 +573,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
 SolveStart continue_from(const SolveResult& r) {
   SolveStart start{r.theta, r.iterations, r.deltas};
   if (r.options.certificate == Certificate::span && r.converged()) start.span = r.span;
+  start.value_order = r.value_order;
   return start;
 }
 

@@ -98,8 +98,9 @@ void run_sweep_loop(SolveResult& result, const StartView& start, const Iteration
     if (loop.after_sweep) loop.after_sweep(swept, change, took, converged);
     if (observer) {
       const double seconds = std::chrono::duration<double>(Clock::now() - began).count();
-      bool stop = observer({result.variant, result.iterations, change, target_delta, options.gamma,
-                            seconds, options.max_iter, loop.theta}) == ObserverAction::stop;
+      bool stop =
+          observer({result.variant, result.iterations, change, target_delta, options.gamma, seconds,
+                    options.max_iter, loop.theta, result.value_order}) == ObserverAction::stop;
       if (loop.agree_stop) stop = loop.agree_stop(stop);
       if (stop && !converged) {
         result.stop_reason = StopReason::stopped_by_observer;

@@ -95,6 +95,23 @@ ValueSlices value_slices(const GridShape* shape, std::size_t states) {
   return {slice, run};
 }
 
+void check_visit_order(std::span<const std::int32_t> order, std::size_t states) {
+  if (order.size() != states) {
+    throw std::invalid_argument("a visit order of " + std::to_string(order.size()) +
+                                " states for a table of " + std::to_string(states));
+  }
+  std::vector<bool> seen(states, false);
+  for (const std::int32_t s : order) {
+    const bool inside = s >= 0 && static_cast<std::size_t>(s) < states;
+    if (!inside || seen[static_cast<std::size_t>(s)]) {
+      throw std::invalid_argument("the visit order of " + std::to_string(states) +
+                                  " states holds state " + std::to_string(s) +
+                                  (inside ? " more than once" : ", outside them"));
+    }
+    seen[static_cast<std::size_t>(s)] = true;
+  }
+}
+
 std::vector<std::int32_t> order_within_blocks(std::span<const std::int32_t> order,
                                               std::size_t blocks) {
   const std::size_t states = order.size();

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
+#include "fuzzyq/value_order.hpp"
 #include "fuzzyq/version.hpp"
 #include "problem_identity.hpp"
 
@@ -29,13 +31,24 @@ nlohmann::json deciding_options(const SolverOptions& o) {
   return d;
 }
 
-std::uint64_t fnv1a(const std::string& text) {
+std::uint64_t fnv1a(std::string_view text) {
   std::uint64_t h = 14695981039346656037ULL;
   for (const char c : text) {
     h ^= static_cast<unsigned char>(c);
     h *= 1099511628211ULL;
   }
   return h;
+}
+
+// The checksum order_fnv1a records: FNV-1a over the order's int32 bytes, as 16 hex digits.
+std::string order_hash(std::span<const std::int32_t> order) {
+  return fmt::format("{:016x}", fnv1a(std::string_view(reinterpret_cast<const char*>(order.data()),
+                                                       order.size() * sizeof(std::int32_t))));
+}
+
+// A file name a checkpoint records: a plain name inside the checkpoint.
+bool inside_checkpoint(const std::string& name) {
+  return !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
 }
 
 }  // namespace
@@ -60,6 +73,10 @@ void write_checkpoint_record(const std::filesystem::path& tmp, const Problem& pr
                                                           {"threads", r.threads},
                                                           {"theta_file", r.theta_file},
                                                           {"theta_fnv1a", r.theta_fnv1a}};
+    if (!r.order_file.empty()) {
+      doc["variants"][std::string(to_string(r.variant))]["order_file"] = r.order_file;
+      doc["variants"][std::string(to_string(r.variant))]["order_fnv1a"] = r.order_fnv1a;
+    }
     if (r.span) {
       doc["variants"][std::string(to_string(r.variant))]["span"] = {
           {"change_low", r.span->change_low},
@@ -88,6 +105,11 @@ void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
             r.theta_file = fmt::format("theta-{}.npy", to_string(e.variant));
             write_npy(tmp / r.theta_file, e.start.theta, problem.partition.size(),
                       problem.actions.size());
+          }
+          if (!e.start.value_order.empty()) {
+            r.order_file = fmt::format("order-{}.npy", to_string(e.variant));
+            r.order_fnv1a = order_hash(e.start.value_order);
+            write_npy_vector<std::int32_t>(tmp / r.order_file, e.start.value_order);
           }
           records.push_back(std::move(r));
         }
@@ -140,6 +162,18 @@ std::vector<CheckpointRecord> read_checkpoint_record(const std::filesystem::path
       r.deltas = v.at("deltas").get<std::vector<double>>();
       r.theta_file = v.at("theta_file").get<std::string>();
       r.theta_fnv1a = v.at("theta_fnv1a").get<std::string>();
+      if (v.contains("order_file")) {
+        r.order_file = v.at("order_file").get<std::string>();
+        r.order_fnv1a = v.at("order_fnv1a").get<std::string>();
+        if (!inside_checkpoint(r.order_file)) {
+          throw bad(fmt::format("{}: order_file '{}' is not a file name inside the checkpoint",
+                                name, r.order_file));
+        }
+        if (options.serial_order != SerialOrder::value) {
+          throw bad(fmt::format("{}: an order_file for serial_order = {}, not value", name,
+                                to_string(options.serial_order)));
+        }
+      }
       if (const auto span = v.find("span"); span != v.end()) {
         r.span = SpanRecord{span->at("change_low").get<double>(),
                             span->at("change_high").get<double>(), span->at("shift").get<double>()};
@@ -156,9 +190,7 @@ std::vector<CheckpointRecord> read_checkpoint_record(const std::filesystem::path
         if (!std::isfinite(d) || d < 0.0) throw bad(fmt::format("{}: a delta of {}", name, d));
       }
       // A theta is there after any sweep, and before the first for a warm start.
-      if ((r.iterations > 0 || !r.theta_file.empty()) &&
-          (r.theta_file.empty() || r.theta_file.find('/') != std::string::npos ||
-           r.theta_file == "." || r.theta_file == "..")) {
+      if ((r.iterations > 0 || !r.theta_file.empty()) && !inside_checkpoint(r.theta_file)) {
         throw bad(fmt::format("{}: theta_file '{}' is not a file name inside the checkpoint", name,
                               r.theta_file));
       }
@@ -199,6 +231,28 @@ std::vector<CheckpointEntry> read_checkpoint(const std::filesystem::path& dir,
                         file, to_string(r.variant), r.theta_file));
       }
       e.start.theta = std::move(m.data);
+    }
+    if (!r.order_file.empty()) {
+      const std::filesystem::path order = dir / r.order_file;
+      try {
+        e.start.value_order = read_npy_vector<std::int32_t>(order);
+      } catch (const IoError&) {
+        throw;
+      } catch (const std::exception& err) {
+        throw InputError(fmt::format("checkpoint '{}': {}", file, err.what()));
+      }
+      if (order_hash(e.start.value_order) != r.order_fnv1a) {
+        throw InputError(
+            fmt::format("checkpoint '{}': {}: '{}' does not match its checksum order_fnv1a: it "
+                        "was edited, damaged or swapped with another variant's",
+                        file, to_string(r.variant), r.order_file));
+      }
+      try {
+        check_visit_order(e.start.value_order, problem.partition.size());
+      } catch (const std::invalid_argument& err) {
+        throw InputError(fmt::format("checkpoint '{}': {}: '{}': {}", file, to_string(r.variant),
+                                     r.order_file, err.what()));
+      }
     }
     entries.push_back(std::move(e));
   }

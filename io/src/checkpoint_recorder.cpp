@@ -77,6 +77,7 @@ IterationObserver CheckpointRecorder::observe(IterationObserver inner) {
     if (!dir_.empty() && !stopping &&
         std::chrono::duration<double>(now - last_write_).count() >= every_) {
       v.snapshot = SolveStart{r.theta(), r.iteration, v.deltas};
+      v.snapshot.value_order.assign(r.value_order.begin(), r.value_order.end());
       write_locked();
       last_write_ = now;
     }

@@ -531,6 +531,34 @@ PY
     cp ck/theta-parallel.npy ck-swapped/theta-serial.npy
     expect_status 3 "'theta-parallel.npy' does not match its checksum theta_fnv1a" \
       solve --grid 13,13,5,5 --variant parallel,serial --resume ck-swapped --out out
+    # The value order is its start's, which the checkpoint keeps (order-V.npy): a capped solve
+    # from a warm start resumes to bitwise the uninterrupted one; an edited order is refused.
+    "$fuzzyq" --quiet solve --grid 7,7,3,3 --variant parallel --bound 0.49 --out coarse >/dev/null
+    value=(--grid 13,13,5,5 --variant serial,block-gs-self --serial-order value --threads 2
+      --bound 0.49)
+    "$fuzzyq" --quiet solve "${value[@]}" --warm-start coarse --out value-full >/dev/null
+    "$fuzzyq" --quiet solve "${value[@]}" --warm-start coarse --max-iter 5 --checkpoint ck-value \
+      --out value-capped >/dev/null 2>&1
+    [ -e ck-value/order-serial.npy ] && [ -e ck-value/order-block-gs-self.npy ] ||
+      fail "no visit order in the value-ordered checkpoint: $(ls ck-value)"
+    "$fuzzyq" --quiet solve "${value[@]}" --resume ck-value --out value-resumed >/dev/null
+    "$python" - <<'PY' || fail "the resumed value-ordered solve differs from the uninterrupted one"
+import json, numpy as np
+full = json.load(open("value-full/results.json"))["variants"]
+res = json.load(open("value-resumed/results.json"))["variants"]
+for v in ("serial", "block-gs-self"):
+    assert (np.load(f"value-full/theta-{v}.npy") == np.load(f"value-resumed/theta-{v}.npy")).all(), v
+    assert full[v]["deltas"] == res[v]["deltas"] and full[v]["iterations"] == res[v]["iterations"], v
+    assert res[v]["iterations"] > 5, v
+PY
+    cp -r ck-value ck-value-edited
+    "$python" -c "
+import numpy as np
+o = np.load('ck-value-edited/order-serial.npy')
+o[[0, 1]] = o[[1, 0]]
+np.save('ck-value-edited/order-serial.npy', o)"
+    expect_status 3 "'order-serial.npy' does not match its checksum order_fnv1a" \
+      solve "${value[@]}" --resume ck-value-edited --out out
     # SIGINT: stops after the sweep, keeps a checkpoint, exits 130 and says how to resume.
     "$fuzzyq" --quiet solve --grid 21,21,11,11 --variant parallel --threads 1 --out full21 >/dev/null
     "$fuzzyq" solve --grid 21,21,11,11 --variant parallel --threads 1 --checkpoint ck21 \

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// libFuzzer target: the checkpoint reader, on a checkpoint of the car on the hill's parallel and
-// serial solves after 3 sweeps with one of its files (checkpoint.json or a theta) replaced by the
-// input. It must give starts a solve continues from, or refuse with one of the library's errors;
-// never crash, hang or read out of bounds.
+// libFuzzer target: the checkpoint reader, on a checkpoint of the car on the hill's parallel
+// solve after 3 sweeps and a serial solve in the value order from its theta, after 3 more, with one
+// of its files (checkpoint.json, a theta or the serial solve's visit order) replaced by the input.
+// It must give starts a solve continues from, or refuse with one of the library's errors; never
+// crash, hang or read out of bounds.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -22,15 +23,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzzyq::SolverOptions o = def.options;
     o.max_iter = 3;
     o.threads = 1;
+    o.serial_order = fuzzyq::SerialOrder::value;  // the parallel variant has no row order
     return o;
   }();
   static fuzzyq::fuzz::MutatedDirectory dirs("checkpoint", [](const std::filesystem::path& dir) {
-    std::vector<fuzzyq::CheckpointEntry> entries;
-    for (fuzzyq::Variant v : {fuzzyq::Variant::parallel, fuzzyq::Variant::serial}) {
-      const auto r = fuzzyq::solve(table, v, options);
-      entries.push_back({v, 1, fuzzyq::continue_from(r)});
-    }
-    fuzzyq::write_checkpoint(dir, def.problem, options, entries);
+    const auto parallel = fuzzyq::solve(table, fuzzyq::Variant::parallel, options);
+    fuzzyq::SolveStart warm;
+    warm.theta = parallel.theta;
+    const auto serial = fuzzyq::solve(table, fuzzyq::Variant::serial, options, {}, warm);
+    fuzzyq::write_checkpoint(dir, def.problem, options,
+                             {{fuzzyq::Variant::parallel, 1, fuzzyq::continue_from(parallel)},
+                              {fuzzyq::Variant::serial, 1, fuzzyq::continue_from(serial)}});
   });
   try {
     const auto entries = fuzzyq::read_checkpoint(dirs.with(data, size), def.problem, options);

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -43,6 +44,13 @@ class MutatedDirectory {
     // so that a seed's first byte names the same file on every run
     std::sort(files_.begin(), files_.end());
   }
+
+  ~MutatedDirectory() {
+    std::error_code ec;  // at exit: nothing to report it to
+    std::filesystem::remove_all(work_, ec);
+  }
+  MutatedDirectory(const MutatedDirectory&) = delete;
+  MutatedDirectory& operator=(const MutatedDirectory&) = delete;
 
   // The directory of this input: the valid files, with file data[0] % files (in name order)
   // replaced by the rest.

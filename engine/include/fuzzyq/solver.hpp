@@ -66,6 +66,9 @@ struct IterationReport {
   // The current theta_tau (states x actions, row-major), computed when called: for observers that
   // save checkpoints. Valid only during the call.
   std::function<std::vector<double>()> theta;
+  // The visit order of a SerialOrder::value solve (SolveResult::value_order; empty otherwise),
+  // which a checkpoint keeps for its resume. Valid only during the call.
+  std::span<const std::int32_t> value_order = {};
 };
 
 enum class ObserverAction { proceed, stop };
@@ -108,6 +111,10 @@ struct SolveResult {
   // one-sided).
   SpanRecord span;
   bool terminal_rows = false;
+  // SerialOrder::value's visit order (fuzzyq/value_order.hpp), the start's: the states as the
+  // serial and block variants swept them (before block Gauss-Seidel groups them by block). Empty
+  // for the other orders and variants. A resume continues in it (SolveStart::value_order).
+  std::vector<std::int32_t> value_order;
 
   [[nodiscard]] bool converged() const noexcept { return stop_reason == StopReason::converged; }
   [[nodiscard]] double final_delta() const noexcept { return deltas.empty() ? 0.0 : deltas.back(); }
@@ -135,6 +142,10 @@ struct SolveStart {
   // added to theta. With it a resume of the finished solve returns it as it was, bitwise; without
   // it a span solve sweeps once more before it can certify.
   std::optional<SpanRecord> span = std::nullopt;
+  // A resumed SerialOrder::value solve's visit order (SolveResult::value_order): the order its
+  // first start gave, which the iterate after some sweeps would not give again. Empty: the order
+  // comes from theta, which a value-ordered solve after sweeps (iterations > 0) refuses.
+  std::vector<std::int32_t> value_order = {};
 };
 
 // The start that continues `r` (its theta, iterations and deltas, and its span record when it

@@ -44,14 +44,19 @@ struct SweepLoop {
 
 // Where a solve starts, without copying theta: a SolveStart's fields, or a bare theta_0.
 struct StartView {
-  std::span<const double> theta;   // empty: theta_0 = 0
-  int iterations = 0;              // sweeps already done
-  std::span<const double> deltas;  // their deltas
-  std::optional<SpanRecord> span;  // a finished span solve's (SolveStart::span)
+  std::span<const double> theta;              // empty: theta_0 = 0
+  int iterations = 0;                         // sweeps already done
+  std::span<const double> deltas;             // their deltas
+  std::optional<SpanRecord> span;             // a finished span solve's (SolveStart::span)
+  std::span<const std::int32_t> value_order;  // SolveStart::value_order
   StartView() = default;
   StartView(std::span<const double> theta0) : theta(theta0) {}  // NOLINT: a theta_0 is a start
   StartView(const SolveStart& s)
-      : theta(s.theta), iterations(s.iterations), deltas(s.deltas), span(s.span) {}
+      : theta(s.theta),
+        iterations(s.iterations),
+        deltas(s.deltas),
+        span(s.span),
+        value_order(s.value_order) {}
 };
 
 // Checks where a solve starts over `rows` theta entries (a distributed solver: the rank's own

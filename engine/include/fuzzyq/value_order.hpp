@@ -36,6 +36,10 @@ struct ValueSlices {
 inline constexpr std::size_t kValueSliceStates = 4096;
 [[nodiscard]] ValueSlices value_slices(const GridShape* shape, std::size_t states);
 
+// std::invalid_argument naming the first state that makes `order` no permutation of [0, states)
+// (outside them, or twice), or its length: for an order a resume was given.
+void check_visit_order(std::span<const std::int32_t> order, std::size_t states);
+
 // The same states regrouped by block Gauss-Seidel's blocks (kernels::BlockOrder): block b's
 // states [b N / blocks, (b + 1) N / blocks) at those positions, in the order `order` gives them.
 // std::invalid_argument naming the state when `order` is not a permutation of [0, N), or for 0 or

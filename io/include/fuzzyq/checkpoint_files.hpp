@@ -39,6 +39,10 @@ struct CheckpointRecord {
   std::string theta_file;   // inside the checkpoint; empty for theta_0 = 0 before any sweep
   std::string theta_fnv1a;  // of the file's data (fuzzyq/theta_checksum.hpp)
   std::optional<SpanRecord> span = std::nullopt;  // a finished span solve's (SolveStart::span)
+  // A SerialOrder::value solve's visit order (SolveStart::value_order), an int32 array inside the
+  // checkpoint, and the FNV-1a of its bytes; both empty for the other orders.
+  std::string order_file = {};
+  std::string order_fnv1a = {};
 };
 
 void write_checkpoint(const std::filesystem::path& dir, const Problem& problem,
