@@ -175,6 +175,11 @@ TEST_CASE(
     CHECK(s.theta == own.theta);
     CHECK(s.seconds >= s.solve_seconds);
   }
+  // A fine solve capped at 5 sweeps (to be resumed) starts where the uncapped one does.
+  fuzzyq::SolverOptions capped = o;
+  capped.max_iter = 5;
+  CHECK(fuzzyq::solve_coarse_grid(fine, {counts, {}}, Variant::serial, capped).theta ==
+        fuzzyq::solve_coarse_grid(fine, {counts, {}}, Variant::serial, o).theta);
   using Catch::Matchers::Contains;
   CHECK_THROWS_WITH(fuzzyq::solve_coarse_grid(fine, {{11, 9, 5, 5}, {}}, Variant::parallel, o),
                     Contains("11 centers in dimension 0 are more than the problem's 9"));

@@ -3,6 +3,7 @@
 // begins with, shared by the command line's --warm-grid and Python's warm_grid.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <utility>
@@ -35,6 +36,10 @@ CoarseStart solve_coarse_grid(const Problem& problem, const CoarseGrid& coarse,
   if (stop) compile.stop_requested = stop;
   const CompiledModel table = compile_model(out.grid, compile);
   SolverOptions o = options;
+  // The fine solve's cap, or the default where that is higher: a fine solve capped to be resumed
+  // later (--max-iter with --checkpoint) starts where the uncapped one does, so that its resume
+  // ends bitwise where the uncapped solve ends.
+  o.max_iter = std::max(options.max_iter, SolverOptions{}.max_iter);
   // From theta_0 = 0 the value order is the index order: the same sweeps, without the warning
   // that a value order from 0 gives.
   if (o.serial_order == SerialOrder::value) o.serial_order = SerialOrder::c;

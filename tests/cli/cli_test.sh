@@ -532,12 +532,12 @@ PY
     expect_status 3 "'theta-parallel.npy' does not match its checksum theta_fnv1a" \
       solve --grid 13,13,5,5 --variant parallel,serial --resume ck-swapped --out out
     # The value order is its start's, which the checkpoint keeps (order-V.npy): a capped solve
-    # from a warm start resumes to bitwise the uninterrupted one; an edited order is refused.
-    "$fuzzyq" --quiet solve --grid 7,7,3,3 --variant parallel --bound 0.49 --out coarse >/dev/null
+    # from a coarse grid's start (whose own solve the cap does not shorten) resumes to bitwise the
+    # uninterrupted one; an edited order is refused.
     value=(--grid 13,13,5,5 --variant serial,block-gs-self --serial-order value --threads 2
       --bound 0.49)
-    "$fuzzyq" --quiet solve "${value[@]}" --warm-start coarse --out value-full >/dev/null
-    "$fuzzyq" --quiet solve "${value[@]}" --warm-start coarse --max-iter 5 --checkpoint ck-value \
+    "$fuzzyq" --quiet solve "${value[@]}" --warm-grid 7,7,3,3 --out value-full >/dev/null
+    "$fuzzyq" --quiet solve "${value[@]}" --warm-grid 7,7,3,3 --max-iter 5 --checkpoint ck-value \
       --out value-capped >/dev/null 2>&1
     [ -e ck-value/order-serial.npy ] && [ -e ck-value/order-block-gs-self.npy ] ||
       fail "no visit order in the value-ordered checkpoint: $(ls ck-value)"

@@ -53,7 +53,8 @@ struct CoarseStart {
 
 // Compiles `problem` on coarse.counts with `compile` (its progress callback dropped) and solves it
 // with the fine solve's `options` (stop rule, threads, plan; a value order becomes the index order,
-// the same from theta_0 = 0) by the variant and certificate CoarseGrid describes. `stop` cancels
+// the same from theta_0 = 0; max_iter at least the default's, so that a capped fine solve starts
+// where the uncapped one does) by the variant and certificate CoarseGrid describes. `stop` cancels
 // the compile (Cancelled) and ends the sweeps early. std::invalid_argument naming the count and
 // dimension when a count is below 2, above the problem's, or the list has the wrong length.
 [[nodiscard]] CoarseStart solve_coarse_grid(const Problem& problem, const CoarseGrid& coarse,
