@@ -51,6 +51,7 @@ struct SolveArgs {
   std::optional<py::object> theta0;  // solve's only: any array-like
   std::optional<std::vector<std::size_t>> warm_grid;
   std::optional<std::string> warm_variant;
+  std::optional<Variant> coarse_variant;  // warm_variant's, parsed before anything is compiled
   std::optional<std::filesystem::path> checkpoint, resume, wisdom;
   double checkpoint_every = 60.0;
 };
@@ -95,6 +96,7 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
         "warm_variant = '{}' names the variant of warm_grid's coarse solve: give warm_grid",
         *a.warm_variant));
   }
+  if (a.warm_variant) a.coarse_variant = parse_variant(*a.warm_variant);
   if (a.warm_grid && (a.theta0 || a.resume)) {
     throw std::invalid_argument(
         fmt::format("warm_grid = {} is a start: give at most one of warm_grid, theta0 and resume",
@@ -230,8 +232,7 @@ std::vector<SolveStart> coarse_starts(const ProblemDefinition& d,
                                       const std::vector<Variant>& variants, const SolveArgs& a,
                                       const SolverOptions& o, Interruption& interruption,
                                       std::vector<std::optional<WarmStartRecord>>& records) {
-  const CoarseGrid coarse{
-      *a.warm_grid, a.warm_variant ? std::optional(parse_variant(*a.warm_variant)) : std::nullopt};
+  const CoarseGrid coarse{*a.warm_grid, a.coarse_variant};
   std::optional<CoarseStart> shared;  // warm_variant's solve, for every variant
   std::vector<SolveStart> starts;
   for (std::size_t k = 0; k < variants.size(); ++k) {
