@@ -514,6 +514,8 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       // when the solve is long enough to pay for it.
       const int left = detail::estimated_sweeps_left(change, stop_delta(options), options.gamma,
                                                      options.max_iter - result.iterations);
+      logger()->debug("{}: about {} sweeps left after the first (the planner's estimate)",
+                      to_string(variant), left);
       const bool always = options.plan == PlanMode::measure;
       std::vector<int> others;
       if (always || left >= detail::kMeasureRowsFromSweeps) {
