@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // fuzzyq.save and fuzzyq.load: solutions in the library's format (docs/FORMATS.md), so that the
 // command line and Python read each other's results.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -40,8 +43,23 @@ void bind_files(py::module_& m) {
           problem_file = to_problem_file(*problem);
         } catch (const std::invalid_argument&) {
         }
+        // What the command line's results.json records beside the results: each variant's warm
+        // start from a coarser grid (warm_grid), by its own fields.
+        nlohmann::json extra = nlohmann::json::object();
+        for (const auto& r : rs) {
+          if (!r->warm_start) continue;
+          const WarmStartRecord& w = *r->warm_start;
+          extra["warm_start"][std::string(to_string(r->result.variant))] = {
+              {"grid", fmt::format("{}", fmt::join(w.grid, ","))},
+              {"variant", w.variant},
+              {"certificate", w.certificate},
+              {"rows", w.rows},
+              {"iterations", w.iterations},
+              {"solve_seconds", w.solve_seconds},
+              {"seconds", w.seconds}};
+        }
         py::gil_scoped_release unlocked;
-        save_solution(dir, problem->problem, results, problem_file);
+        save_solution(dir, problem->problem, results, problem_file, extra.dump());
       },
       "dir"_a, "results"_a,
       "Writes results (a list of Results of one problem) to the directory `dir` as one solution "

@@ -193,6 +193,12 @@ class Options(unittest.TestCase):
                     record = json.load(f)["warm_start"][variant]
                 self.assertEqual(record["iterations"], mine.warm_start["iterations"])
                 self.assertEqual(record["certificate"], mine.warm_start["certificate"])
+                # fuzzyq.save records the same warm start as the command line's results.json.
+                fuzzyq.save(os.path.join(d, "saved-" + variant), [mine])
+                with open(os.path.join(d, "saved-" + variant, "results.json")) as f:
+                    saved_record = json.load(f)["warm_start"][variant]
+                for key in ("grid", "variant", "certificate", "rows", "iterations"):
+                    self.assertEqual(saved_record[key], record[key], key)
         # solve_all with one warm_variant: one coarse solve, the same start for each variant.
         both = fuzzyq.solve_all(p, "parallel,serial", bound=0.49, warm_grid=(7, 7, 3, 3),
                                 warm_variant="parallel")
