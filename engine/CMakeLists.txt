@@ -23,6 +23,7 @@ add_library(fuzzyq_engine
   src/simulation.cpp
   src/plan_wisdom.cpp
   src/solver.cpp
+  src/solve_plan.cpp
   src/sweep_loop.cpp
   src/sweep_plan.cpp
   src/solver_options.cpp
@@ -43,5 +44,5 @@ target_include_directories(fuzzyq_engine PUBLIC
 # packet code trips g++ 12's -Wmaybe-uninitialized inside GCC's own immintrin headers.
 target_link_libraries(fuzzyq_engine
   PUBLIC fuzzyq_kernels TBB::tbb fmt::fmt Boost::headers
-  PRIVATE spdlog::spdlog $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:fuzzyq_flags>)
+  PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:fuzzyq_flags>)
 target_compile_definitions(fuzzyq_engine PRIVATE EIGEN_DONT_PARALLELIZE EIGEN_DONT_VECTORIZE)

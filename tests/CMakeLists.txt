@@ -22,6 +22,7 @@ add_executable(fuzzyq_tests
   consistency_study_test.cpp
   refinement_test.cpp
   plan_wisdom_test.cpp
+  solve_plan_test.cpp
   solver_test.cpp
   span_certificate_test.cpp
   row_bodies_test.cpp
@@ -75,7 +76,7 @@ if(FUZZYQ_BUILD_TOOLS)
                bad_x0_count simulate_outputs evaluate_outputs plot_outputs bad_solution
                bad_solution_mismatch table_reuse
                problem_file_commands one_state_model bad_problem_file serial_order
-               faster_variants exit_statuses checkpoint_resume kill_artifacts mat_output bounded_inputs
+               faster_variants solve_plan exit_statuses checkpoint_resume kill_artifacts mat_output bounded_inputs
                study_consistency study_refine)
     add_test(NAME cli.${case}
              COMMAND bash ${cli_test} ${case} $<TARGET_FILE:fuzzyq_cli> ${DEBIAN_PYTHON}

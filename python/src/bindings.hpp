@@ -40,6 +40,7 @@ struct ResultHandle {
   SolveResult result;
   double compile_seconds = 0.0;  // of the table this result was solved on (shared by solve_all's)
   std::optional<WarmStartRecord> warm_start;
+  std::string solve_plan;  // results.json's solve_plan, JSON text; empty for a loaded solution
   std::unique_ptr<GreedyPolicy> greedy;
   std::unique_ptr<InterpolatedPolicy> interpolated;
 };

@@ -58,6 +58,8 @@ void bind_files(py::module_& m) {
               {"solve_seconds", w.solve_seconds},
               {"seconds", w.seconds}};
         }
+        if (!rs.front()->solve_plan.empty())
+          extra["solve_plan"] = nlohmann::json::parse(rs.front()->solve_plan);
         py::gil_scoped_release unlocked;
         save_solution(dir, problem->problem, results, problem_file, extra.dump());
       },

@@ -144,6 +144,15 @@ void bind_results(py::module_& m) {
           "certificate, rows, iterations, solve_seconds, and seconds, its compile, sweeps and "
           "interpolation), or None")
       .def_property_readonly(
+          "solve_plan",
+          [](const ResultHandle& h) -> py::object {
+            if (h.solve_plan.empty()) return py::none();
+            return py::module_::import("json").attr("loads")(h.solve_plan);
+          },
+          "the route the solve took and why (results.json's solve_plan: decided_by, route, "
+          "variants, certificate, serial_order, warm_grid, warm_variant, choices), or None for a "
+          "loaded solution")
+      .def_property_readonly(
           "plan", [](const ResultHandle& h) { return plan_dict(h.result.plan); },
           "how the sweeps ran, and why (results.json's plan)")
       .def_property_readonly(

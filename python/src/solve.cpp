@@ -29,6 +29,7 @@
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/log.hpp"
 #include "fuzzyq/plan_wisdom_file.hpp"
+#include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/warm_start.hpp"
@@ -46,7 +47,8 @@ struct SolveArgs {
   std::optional<int> max_iter;
   int threads = 0;
   std::optional<std::string> serial_order, layout;
-  std::string sweep_order = "auto", plan = "auto", certificate = "contraction";
+  std::string sweep_order = "auto", plan = "auto";
+  std::optional<std::string> certificate;  // unset: the solve plan's
   std::optional<py::function> progress;
   std::optional<py::object> theta0;  // solve's only: any array-like
   std::optional<std::vector<std::size_t>> warm_grid;
@@ -119,9 +121,26 @@ SolverOptions options_of(const ProblemDefinition& d, const SolveArgs& a) {
   if (a.serial_order) o.serial_order = parse_serial_order(*a.serial_order);
   o.sweep_order = parse_sweep_order(a.sweep_order);
   o.plan = parse_plan_mode(a.plan);
-  o.certificate = parse_certificate(a.certificate);
+  if (a.certificate) o.certificate = parse_certificate(*a.certificate);
   validate(o);
   return o;
+}
+
+// The solve's plan (fuzzyq/solve_plan.hpp) from the variants and options named, as the command
+// line makes it.
+SolvePlan plan_of(const ProblemDefinition& d, const std::vector<Variant>& named, const SolveArgs& a,
+                  bool theta0) {
+  SolveRequest request;
+  request.variants = named;
+  const SolverOptions o = options_of(d, a);
+  if (a.certificate) request.certificate = o.certificate;
+  if (a.serial_order) request.serial_order = o.serial_order;
+  if (a.warm_grid) request.warm_grid = *a.warm_grid;
+  request.warm_variant = a.coarse_variant;
+  request.start = a.resume ? SolveRequest::Start::checkpoint
+                  : theta0 ? SolveRequest::Start::theta
+                           : SolveRequest::Start::none;
+  return plan_solve(d.problem, o, request);
 }
 
 // A solve in progress, seen from Python: the first Python error (a callback's, or Ctrl-C's
@@ -228,11 +247,12 @@ std::vector<double> start_of(const std::optional<py::object>& theta0, const Prob
 // Each variant's start from warm_grid: the coarse grid solved (solve_coarse_grid: by warm_variant,
 // once for all, or by each variant) and interpolated onto the problem's centers; what each cost
 // into `records`. The command line's --warm-grid, the same bits.
-std::vector<SolveStart> coarse_starts(const ProblemDefinition& d,
-                                      const std::vector<Variant>& variants, const SolveArgs& a,
-                                      const SolverOptions& o, Interruption& interruption,
+std::vector<SolveStart> coarse_starts(const ProblemDefinition& d, const SolvePlan& plan,
+                                      const SolveArgs& a, Interruption& interruption,
                                       std::vector<std::optional<WarmStartRecord>>& records) {
-  const CoarseGrid coarse{*a.warm_grid, a.coarse_variant};
+  const std::vector<Variant>& variants = plan.variants;
+  const SolverOptions& o = plan.options;
+  const CoarseGrid coarse{plan.warm_grid, plan.warm_variant};
   std::optional<CoarseStart> shared;  // warm_variant's solve, for every variant
   std::vector<SolveStart> starts;
   for (std::size_t k = 0; k < variants.size(); ++k) {
@@ -271,10 +291,14 @@ std::vector<SolveStart> coarse_starts(const ProblemDefinition& d,
 // a.checkpoint_every seconds, and a last one however the solve ends (Ctrl-C included, before
 // KeyboardInterrupt is raised).
 std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& problem,
-                                                      const std::vector<Variant>& variants,
+                                                      const std::vector<Variant>& named,
                                                       const SolveArgs& a,
                                                       std::vector<SolveStart> starts) {
-  const SolverOptions o = options_of(*problem, a);
+  const SolvePlan plan = plan_of(*problem, named, a, !starts.empty());
+  const std::vector<Variant>& variants = plan.variants;
+  const SolverOptions& o = plan.options;
+  logger()->info("plan: {} ({})", plan.route,
+                 plan.decided_by == "goal" ? "chosen for the bound: no variant named" : "as named");
   std::vector<int> threads;
   for (Variant v : variants) threads.push_back(checkpoint_threads(v, o));
   if (a.resume) {
@@ -296,9 +320,9 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
     } catch (const Cancelled&) {
       return std::vector<SolveResult>{};  // Ctrl-C during the compile: KeyboardInterrupt follows
     }
-    if (a.warm_grid) {
+    if (!plan.warm_grid.empty()) {
       try {
-        starts = coarse_starts(*problem, variants, a, o, interruption, warm);
+        starts = coarse_starts(*problem, plan, a, interruption, warm);
       } catch (const Cancelled&) {
         return std::vector<SolveResult>{};
       }
@@ -318,6 +342,7 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
   for (std::size_t k = 0; k < rs.size(); ++k) {
     out.push_back(handle(problem, std::move(rs[k]), compile_s));
     out.back()->warm_start = std::move(warm[k]);
+    out.back()->solve_plan = to_json_text(plan);
   }
   return out;
 }
@@ -326,7 +351,8 @@ const char* const kOptionsDoc =
     "gamma, delta, max_iter, bound: the stop rule (default: the problem's; bound > 0 stops on the "
     "certified error gamma delta / (1 - gamma) instead of on delta); certificate ('contraction', "
     "or 'span': McQueen-Porteus's bound, the parallel variant only, theta returned shifted to "
-    "the interval's midpoint; far fewer sweeps when gamma is near 1); threads (0: all cores); "
+    "the interval's midpoint; far fewer sweeps when gamma is near 1; default: the solve plan's, "
+    "contraction for a named variant); threads (0: all cores); "
     "serial_order ('c', 'matlab' or 'value'); sweep_order ('auto', 'rows', 'split9', 'cells'); "
     "plan "
     "('auto', 'estimate', 'measure'); layout ('stencil', 'csr', 'csr-float'; default: the "
@@ -347,20 +373,29 @@ const char* const kOptionsDoc =
 void bind_solve(py::module_& m) {
   m.def(
       "solve",
-      [](const ProblemHandle& problem, const std::string& variant, const py::kwargs& kwargs) {
+      [](const ProblemHandle& problem, const std::optional<std::string>& variant,
+         const py::kwargs& kwargs) {
         const SolveArgs a = args_of(kwargs, true);
         std::vector<SolveStart> starts;
         if (a.theta0) {
           if (a.resume) throw std::invalid_argument("give theta0 or resume, not both");
           starts.push_back({start_of(a.theta0, *problem), 0, {}});
         }
-        return run_solves(problem, {parse_variant(variant)}, a, std::move(starts)).front();
+        // No variant named: with a bound the plan's route to it (one variant), else parallel.
+        std::vector<Variant> named;
+        if (variant) {
+          named = {parse_variant(*variant)};
+        } else if (!(options_of(*problem, a).bound > 0.0)) {
+          named = {Variant::parallel};
+        }
+        return run_solves(problem, named, a, std::move(starts)).front();
       },
-      "problem"_a, "variant"_a = "parallel",
-      (std::string("solve(problem, variant='parallel', **options): compiles the problem and "
+      "problem"_a, "variant"_a = py::none(),
+      (std::string("solve(problem, variant=None, **options): compiles the problem and "
                    "solves one variant ('parallel', 'serial', 'parallel-self', 'serial-self', "
-                   "'block-gs', 'block-gs-self'); theta0 (states x actions) starts it from a "
-                   "given theta (default zero). ") +
+                   "'block-gs', 'block-gs-self'); None: with a bound, the solve plan's fastest "
+                   "route to it (Result.solve_plan says which and why), else 'parallel'; theta0 "
+                   "(states x actions) starts it from a given theta (default zero). ") +
        kOptionsDoc)
           .c_str());
   m.def(

@@ -439,6 +439,46 @@ PY
     expect_error "bound = -1 must be a finite number" solve --bound -1 --out out
     expect_error "--warm-start 'warm' is a solution of model 'navigation-uniform', not of this problem's 'car-on-hill'" \
       solve --problem car-on-hill --warm-start warm --out out ;;
+  solve_plan)
+    # A bound with no variant named: the plan's route, recorded with its reasons; the same route
+    # written out as flags gives the same bits, and solving the recorded problem again replans it.
+    "$fuzzyq" --quiet solve --bound 0.49 --threads 2 --out small >/dev/null
+    "$fuzzyq" --quiet solve --bound 0.49 --threads 2 --grid 17,17,5,5 --out fine >/dev/null
+    "$fuzzyq" --quiet solve --bound 0.49 --threads 2 --grid 17,17,5,5 --variant block-gs-self \
+      --serial-order value --warm-grid 9,9,3,3 --warm-variant parallel --out flags >/dev/null
+    cmp fine/theta-block-gs-self.npy flags/theta-block-gs-self.npy ||
+      fail "the planned route is not the same bits as its flags"
+    "$fuzzyq" --quiet solve --problem-file fine/results.json --threads 2 --out again >/dev/null
+    cmp fine/theta-block-gs-self.npy again/theta-block-gs-self.npy ||
+      fail "the recorded problem does not replan the same route"
+    # Named parts are honoured: the span certificate gives the parallel variant; a delta or a
+    # named variant runs as named.
+    "$fuzzyq" --quiet solve --bound 0.49 --certificate span --out span >/dev/null
+    "$fuzzyq" --quiet solve --variant both --delta 0.01 --out paper | tee paper.txt
+    grep -Eq '^iterations +343 +339$' paper.txt || fail "the paper's counts changed"
+    "$python" - <<'PY'
+import json
+def plan(d):
+    return json.load(open(d + "/results.json"))["solve_plan"]
+small, fine, flags, span, paper = (plan(d) for d in ["small", "fine", "flags", "span", "paper"])
+assert small["decided_by"] == "goal" and small["variants"] == ["block-gs-self"], small
+assert small["serial_order"] == "c" and small["warm_grid"] is None, small
+assert fine["warm_grid"] == "9,9,3,3" and fine["warm_variant"] == "parallel", fine
+assert fine["serial_order"] == "value" and fine["certificate"] == "contraction", fine
+assert [c["what"] for c in fine["choices"]] == ["variants", "certificate", "warm_grid",
+                                                 "serial_order"], fine
+assert all(c["why"] for c in fine["choices"]), fine
+assert flags["decided_by"] == "request", flags
+assert span["variants"] == ["parallel"] and span["certificate"] == "span", span
+assert paper["decided_by"] == "request" and paper["variants"] == ["parallel", "serial"], paper
+doc = json.load(open("fine/results.json"))
+v = doc["variants"]["block-gs-self"]
+assert v["converged"] and v["bound"] <= 0.49, v["bound"]
+assert "block-gs-self" in doc["warm_start"], doc.get("warm_start")
+# What was named is what the solution records, so that solving it again plans again.
+assert "variant" not in doc["problem_file"], doc["problem_file"]
+PY
+    ;;
   bad_problem_file)
     # A mistake in a file: exit 3 (invalid input), the file, line, key and value named, nothing
     # written.

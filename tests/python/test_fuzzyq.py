@@ -207,6 +207,37 @@ class Options(unittest.TestCase):
                          fuzzyq.solve(p, "serial", bound=0.49, warm_grid=(7, 7, 3, 3),
                                       warm_variant="parallel").iterations)
 
+    def test_a_bound_alone_is_the_command_lines_planned_route(self):
+        # No variant named and a bound: the solve plan's route (here a coarse start, since
+        # 9 x 9 x 3 x 3 has under an eighth of 17 x 17 x 5 x 5's rows), the same bits and the same
+        # record as fuzzyq solve --bound, and as the route's own keywords.
+        p = fuzzyq.problem("navigation-uniform").with_grid([17, 17, 5, 5])
+        planned = fuzzyq.solve(p, bound=0.49, threads=2)
+        plan = planned.solve_plan
+        self.assertEqual(plan["decided_by"], "goal")
+        self.assertEqual(planned.variant, "block-gs-self")
+        self.assertEqual((plan["warm_grid"], plan["serial_order"]), ("9,9,3,3", "value"))
+        self.assertLessEqual(planned.error_bound, 0.49)
+        spelled = fuzzyq.solve(p, "block-gs-self", serial_order="value", bound=0.49, threads=2,
+                               warm_grid=(9, 9, 3, 3), warm_variant="parallel")
+        self.assertTrue(np.array_equal(spelled.theta, planned.theta))
+        self.assertEqual(spelled.solve_plan["decided_by"], "request")
+        # Without a bound, no variant is the parallel one, as named.
+        self.assertEqual(fuzzyq.solve(p, max_iter=3).variant, "parallel")
+        with tempfile.TemporaryDirectory() as d:
+            subprocess.run([os.environ["FUZZYQ_CLI"], "--quiet", "solve", "--problem",
+                            "navigation-uniform", "--grid", "17,17,5,5", "--threads", "2",
+                            "--bound", "0.49", "--out", os.path.join(d, "cli")], check=True,
+                           stdout=subprocess.DEVNULL)
+            saved = np.load(os.path.join(d, "cli", "theta-block-gs-self.npy"))
+            self.assertTrue(np.array_equal(saved, planned.theta))
+            with open(os.path.join(d, "cli", "results.json")) as f:
+                cli_plan = json.load(f)["solve_plan"]
+            self.assertEqual(cli_plan, plan)
+            fuzzyq.save(os.path.join(d, "saved"), [planned])
+            with open(os.path.join(d, "saved", "results.json")) as f:
+                self.assertEqual(json.load(f)["solve_plan"], plan)
+
     def test_warm_grid_refusals_name_the_value(self):
         p = fuzzyq.problem("navigation-uniform")
         with self.assertRaisesRegex(ValueError,

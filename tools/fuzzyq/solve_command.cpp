@@ -25,6 +25,7 @@
 #include "fuzzyq/memory.hpp"
 #include "fuzzyq/plan_wisdom_file.hpp"
 #include "fuzzyq/solution_files.hpp"
+#include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -54,7 +55,7 @@ struct SolveArgs {
   std::optional<double> delta;
   std::optional<int> max_iter;
   std::optional<double> bound;
-  std::string certificate = "contraction";
+  std::optional<std::string> certificate;  // unset: the plan's
   int threads = 0;
   std::optional<std::string> serial_order;
   std::string sweep_order = "auto";
@@ -106,10 +107,11 @@ struct WarmStart {
 // The problem on a coarser grid, compiled and solved with the same settings (solve_coarse_grid:
 // by --warm-variant's variant, else `fine_variant`), its theta interpolated onto the problem's
 // centers later (theta0).
-WarmStart warm_from_grid(const Problem& problem, const std::string& grid, Variant fine_variant,
-                         const std::optional<Variant>& coarse_variant, const SolverOptions& options,
-                         const CompileOptions& compile_opts) {
-  CoarseGrid coarse{parse_counts(grid, "--warm-grid", problem.partition.dims(), 2), coarse_variant};
+WarmStart warm_from_grid(const Problem& problem, const std::vector<std::size_t>& counts,
+                         Variant fine_variant, const std::optional<Variant>& coarse_variant,
+                         const SolverOptions& options, const CompileOptions& compile_opts) {
+  const std::string grid = fmt::format("{}", fmt::join(counts, ","));
+  CoarseGrid coarse{counts, coarse_variant};
   CoarseStart c = [&] {
     try {
       return solve_coarse_grid(problem, coarse, fine_variant, options, compile_opts);
@@ -191,10 +193,10 @@ std::optional<Variant> warm_variant(const SolveArgs& args) {
   return v.front();
 }
 
-// The variants to solve: --variant's, else the problem file's, else the paper's two.
-std::vector<Variant> chosen_variants(const std::optional<std::string>& flag,
-                                     const ProblemDefinition& def) {
-  if (!flag) return def.variants.empty() ? parse_variants("both") : def.variants;
+// The variants named: --variant's, else the problem file's; empty: none (the plan's).
+std::vector<Variant> named_variants(const std::optional<std::string>& flag,
+                                    const ProblemDefinition& def) {
+  if (!flag) return def.variants;
   try {
     return parse_variants(*flag);
   } catch (const std::invalid_argument& e) {
@@ -247,7 +249,8 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
   if (args.max_iter) o.max_iter = *args.max_iter;
   o.threads = args.threads;
   if (args.bound) o.bound = *args.bound;
-  o.certificate = parsed("--certificate", [&] { return parse_certificate(args.certificate); });
+  if (args.certificate)
+    o.certificate = parsed("--certificate", [&] { return parse_certificate(*args.certificate); });
   if (args.max_sweep_terms) o.max_sweep_terms = *args.max_sweep_terms;
   if (args.serial_order)
     o.serial_order =
@@ -291,12 +294,48 @@ std::vector<SolveStart> resume_starts(const SolveArgs& args,
                            fmt::format("--resume '{}'", args.resume.string()), blocks_flag);
 }
 
+// --warm-grid's counts, checked against the problem's dimensions; empty when not given.
+std::vector<std::size_t> warm_grid_counts(const SolveArgs& args, const Problem& problem) {
+  if (args.warm_grid.empty()) return {};
+  return parse_counts(args.warm_grid, "--warm-grid", problem.partition.dims(), 2);
+}
+
+// The solve's plan (fuzzyq/solve_plan.hpp) from what the command line and the problem file name.
+SolvePlan plan_of(const SolveArgs& args, const ProblemDefinition& def,
+                  const std::vector<Variant>& named, const SolverOptions& options) {
+  SolveRequest request;
+  request.variants = named;
+  if (args.certificate) request.certificate = options.certificate;
+  if (args.serial_order) request.serial_order = options.serial_order;
+  request.warm_grid = warm_grid_counts(args, def.problem);
+  request.warm_variant = warm_variant(args);
+  request.start = !args.resume.empty()       ? SolveRequest::Start::checkpoint
+                  : !args.warm_start.empty() ? SolveRequest::Start::theta
+                                             : SolveRequest::Start::none;
+#ifdef FUZZYQ_WITH_MPI
+  request.distributed = MpiSession::active();
+#endif
+  try {
+    return plan_solve(def.problem, options, request);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void log_plan(const SolvePlan& plan) {
+  spdlog::info("plan: {} ({})", plan.route,
+               plan.decided_by == "goal" ? "chosen for --bound: no --variant named" : "as named");
+  for (const PlanChoice& c : plan.choices)
+    spdlog::debug("plan: {} = '{}': {}", c.what, c.value, c.why);
+}
+
 #ifdef FUZZYQ_WITH_MPI
 // Under mpirun: every rank solves its block of the states (fuzzyq::distributed), each starting
 // and checkpointing only its own rows; rank 0 prints the table and writes the solution, as one
 // artifact, and any rank's failure stops all of them with its message.
 void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
-                           const std::vector<Variant>& variants, const std::string& problem_file) {
+                           const SolvePlan& plan, const std::string& problem_file) {
+  const std::vector<Variant>& variants = plan.variants;
   const auto refuse = [](bool given, const char* flag) {
     if (given) {
       throw UsageError(fmt::format(
@@ -310,7 +349,7 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   refuse(def.options.certificate == Certificate::span, "--certificate span");
   if (!args.warm_grid.empty() && !args.warm_start.empty())
     throw UsageError("give at most one of --warm-grid and --warm-start");
-  const std::optional<Variant> coarse_variant = warm_variant(args);
+  const std::optional<Variant> coarse_variant = plan.warm_variant;
   const int rank = MpiSession::rank(), ranks = MpiSession::ranks();
   if (rank != 0) spdlog::set_level(spdlog::level::warn);  // one log, rank 0's
   const Problem& problem = def.problem;
@@ -338,12 +377,12 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
     on_every_rank([&] {
       const WarmStart saved = timed_warm_from_solution(problem, args.warm_start);
       for (std::size_t k = 0; k < variants.size(); ++k) {
-        if (!args.warm_grid.empty()) {
+        if (!plan.warm_grid.empty()) {
           // A block variant's coarse solve has as many blocks as the fine one: the same on every
           // rank whatever its cores.
           SolverOptions coarse = def.options;
           coarse.threads = is_block(coarse_variant.value_or(run_as[k])) ? ranks : args.threads;
-          warm[k] = warm_from_grid(problem, args.warm_grid, run_as[k], coarse_variant, coarse,
+          warm[k] = warm_from_grid(problem, plan.warm_grid, run_as[k], coarse_variant, coarse,
                                    compile_opts);
         } else {
           warm[k] = saved;
@@ -370,7 +409,8 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
          {{"ranks", ranks},
           {"layout", std::string(to_string(compile_opts.layout.value_or(auto_layout(problem))))},
           {"variants", solved.record}}},
-        {"peak_rss_bytes", peak_rss_bytes()}};
+        {"peak_rss_bytes", peak_rss_bytes()},
+        {"solve_plan", nlohmann::json::parse(to_json_text(plan))}};
     for (std::size_t k = 0; k < variants.size(); ++k) {
       if (!warm[k].record.is_null()) {
         extra["warm_start"][std::string(to_string(solved.results[k].variant))] = warm[k].record;
@@ -404,14 +444,19 @@ void run_solve(const SolveArgs& given) {
     }
   }
   ProblemDefinition def = resolve_problem(given.problem.choice);
-  const std::vector<Variant> variants = chosen_variants(given.variant, def);
+  const std::vector<Variant> named = named_variants(given.variant, def);
   SolveArgs args = given;
+  // The options before the plan: the problem's with the command line's on top (its threads as
+  // given, for the plan does not depend on them).
+  const SolverOptions asked = solver_options(args, def);
+  const SolvePlan plan = plan_of(args, def, named, asked);
+  const std::vector<Variant>& variants = plan.variants;
   args.threads =
       usable_threads(given.threads, std::any_of(variants.begin(), variants.end(), is_block));
   const auto thread_cap = raise_thread_cap(args.threads);
-  def.options = solver_options(args, def);
-  def.variants = variants;
-  if (def.options.certificate == Certificate::span) {
+  SolverOptions options = plan.options;
+  options.threads = args.threads;
+  if (options.certificate == Certificate::span) {
     for (Variant v : variants) {
       if (v != Variant::parallel) {
         throw UsageError(fmt::format(
@@ -422,24 +467,30 @@ void run_solve(const SolveArgs& given) {
       }
     }
   }
-  const std::optional<Variant> coarse_variant = warm_variant(args);
-  const Problem& problem = def.problem;
-  const CompileOptions compile_opts = compile_options(args.problem, args.threads);
+  log_plan(plan);
+  const std::optional<Variant> coarse_variant = plan.warm_variant;
   // What rebuilds this problem later, from results.json alone (empty for a model no file can
-  // describe).
+  // describe): the problem's settings and what was named, so that solving it again plans the same
+  // route.
+  def.options = asked;
+  def.variants = named;
   std::string problem_file;
   try {
     problem_file = to_problem_file(def);
   } catch (const std::invalid_argument& e) {
     spdlog::warn("{}; the solution will not record a problem file", e.what());
   }
+  def.options = options;
+  def.variants = variants;
+  const Problem& problem = def.problem;
+  const CompileOptions compile_opts = compile_options(args.problem, args.threads);
 
   // Before the compile: a table whose every sweep would take minutes is refused, not started.
   check_sweep_terms(problem.partition.size() * problem.actions.size(),
                     problem.partition.max_nonzeros(), problem.actions.size(), def.options);
 #ifdef FUZZYQ_WITH_MPI
   if (MpiSession::active()) {
-    run_solve_distributed(args, def, variants, problem_file);
+    run_solve_distributed(args, def, plan, problem_file);
     return;
   }
 #endif
@@ -470,8 +521,8 @@ void run_solve(const SolveArgs& given) {
   std::vector<SolveStart> starts;
   for (Variant v : variants) {
     warm.push_back(
-        !args.warm_grid.empty()
-            ? warm_from_grid(problem, args.warm_grid, v, coarse_variant, def.options, compile_opts)
+        !plan.warm_grid.empty()
+            ? warm_from_grid(problem, plan.warm_grid, v, coarse_variant, def.options, compile_opts)
             : saved_start);
     starts.push_back({warm.back().timed_theta0(problem, 0, problem.partition.size()), 0, {}});
   }
@@ -551,6 +602,7 @@ void run_solve(const SolveArgs& given) {
     }
   }
   extra["peak_rss_bytes"] = peak_rss_bytes();
+  extra["solve_plan"] = nlohmann::json::parse(to_json_text(plan));
   // One artifact: the table (when asked) and the solution replace the old directory together.
   save_solution(args.out, problem, results, problem_file, extra.dump(),
                 [&](const std::filesystem::path& dir) {
@@ -572,7 +624,9 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--variant", args->variant,
                   "parallel, serial, parallel-self, serial-self, block-gs, block-gs-self, a "
                   "comma-separated list of them, both (the paper's parallel and serial) or all "
-                  "(default: the problem file's [solver] variant, else both)");
+                  "(default: the problem file's [solver] variant; else with --bound the plan's "
+                  "fastest route to it, recorded in results.json's solve_plan, and otherwise "
+                  "both)");
   cmd->add_option("--gamma", args->gamma, "Discount factor in [0, 1) (default: the problem's)");
   cmd->add_option("--delta", args->delta,
                   "Stop when ||theta_tau - theta_tau-1||_inf <= delta (default: the problem's)");
@@ -584,9 +638,9 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--certificate", args->certificate,
                   "What certifies --bound: contraction (gamma delta / (1 - gamma), any variant) or "
                   "span (McQueen-Porteus: the parallel variant; theta is returned shifted to the "
-                  "interval's midpoint; far fewer sweeps when gamma is near 1)")
-      ->check(CLI::IsMember({"contraction", "span"}))
-      ->capture_default_str();
+                  "interval's midpoint; far fewer sweeps when gamma is near 1); default: the "
+                  "plan's, contraction for named variants")
+      ->check(CLI::IsMember({"contraction", "span"}));
   cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
       ->capture_default_str();
   cmd->add_option("--serial-order", args->serial_order,
