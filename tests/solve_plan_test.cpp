@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/problems/registry.hpp"
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
@@ -190,4 +191,43 @@ TEST_CASE("every planned route ends within its certified bound of the fixed poin
       }
     }
   }
+}
+
+TEST_CASE("a recorded plan replays as it was, and a record that is no plan is refused", "[plan]") {
+  const auto paper = fuzzyq::make_problem("navigation-uniform");
+  const auto fine = fuzzyq::with_uniform_grid(paper, {17, 17, 5, 5});
+  const SolvePlan p = fuzzyq::plan_solve(fine, bound_options(0.49), {});
+  const SolvePlan r = fuzzyq::replay_plan(fuzzyq::to_json_text(p), fine, bound_options(0.49), "t");
+  CHECK(r.decided_by == "replay");
+  CHECK(r.variants == p.variants);
+  CHECK(r.options.certificate == p.options.certificate);
+  CHECK(r.options.serial_order == p.options.serial_order);
+  CHECK(r.warm_grid == p.warm_grid);
+  CHECK(r.warm_variant == p.warm_variant);
+  CHECK(r.route == p.route);
+  CHECK(r.choices.size() == p.choices.size());
+  CHECK(run(fine, r)[0].theta == run(fine, p)[0].theta);
+
+  auto record = nlohmann::json::parse(fuzzyq::to_json_text(p));
+  const auto refused = [&](nlohmann::json doc, const fuzzyq::Problem& on, const char* what) {
+    CHECK_THROWS_WITH(fuzzyq::replay_plan(doc.dump(), on, bound_options(0.49), "t"),
+                      Catch::Matchers::Contains(what));
+  };
+  refused(record, fuzzyq::make_problem("dc-motor"), "has 4 counts for the problem's 2");
+  auto finer = record;
+  finer["warm_grid"] = "19,17,5,5";
+  refused(finer, fine, "19 centers in dimension 0");
+  auto bad_count = record;
+  bad_count["warm_grid"] = "9,x,3,3";
+  refused(bad_count, fine, "'x' is not a count");
+  auto bad_variant = record;
+  bad_variant["variants"] = {"fast"};
+  refused(bad_variant, fine, "unknown variant 'fast'");
+  auto span = record;
+  span["certificate"] = "span";
+  refused(span, fine, "holds for parallel only");
+  auto missing = record;
+  missing.erase("serial_order");
+  refused(missing, fine, "solve_plan");
+  CHECK_THROWS_AS(fuzzyq::replay_plan("{", fine, bound_options(0.49), "t"), fuzzyq::InputError);
 }

@@ -6,8 +6,11 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "fuzzyq/errors.hpp"
 
 namespace fuzzyq {
 
@@ -170,6 +173,92 @@ SolvePlan plan_solve(const Problem& problem, const SolverOptions& options,
           ? fmt::format("block-gs-self in the {} order", to_string(plan.options.serial_order))
           : fmt::format("block-gs-self in the value order from the {} grid",
                         grid_text(plan.warm_grid));
+  return plan;
+}
+
+SolvePlan replay_plan(std::string_view json_text, const Problem& problem,
+                      const SolverOptions& options, std::string_view where) {
+  const auto bad = [&](const std::string& what) {
+    return InputError(fmt::format("{}: solve_plan: {}", where, what));
+  };
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(json_text);
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(fmt::format("not JSON ({})", e.what()));
+  }
+  SolvePlan plan;
+  plan.options = options;
+  plan.decided_by = "replay";
+  try {
+    // Each key through its own parser, whose refusal names the value.
+    const auto text = [&](const char* key) { return doc.at(key).get<std::string>(); };
+    const auto parsed = [&](const char* key, const auto& parse) {
+      try {
+        return parse(text(key));
+      } catch (const std::invalid_argument& e) {
+        throw bad(fmt::format("{}: {}", key, e.what()));
+      }
+    };
+    plan.route = text("route");
+    for (const auto& v : doc.at("variants")) {
+      const std::string name = v.get<std::string>();
+      try {
+        plan.variants.push_back(parse_variant(name));
+      } catch (const std::invalid_argument& e) {
+        throw bad(fmt::format("variants: {}", e.what()));
+      }
+    }
+    if (plan.variants.empty()) throw bad("variants: none");
+    plan.options.certificate = parsed("certificate", parse_certificate);
+    plan.options.serial_order = parsed("serial_order", parse_serial_order);
+    if (!doc.at("warm_grid").is_null()) {
+      const std::string grid = text("warm_grid");
+      std::size_t at = 0;
+      while (at <= grid.size()) {
+        const std::size_t comma = std::min(grid.find(',', at), grid.size());
+        const std::string item = grid.substr(at, comma - at);
+        std::size_t used = 0;
+        unsigned long long n = 0;
+        try {
+          n = std::stoull(item, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (item.empty() || used != item.size() || item[0] == '-')
+          throw bad(fmt::format("warm_grid '{}': '{}' is not a count", grid, item));
+        plan.warm_grid.push_back(static_cast<std::size_t>(n));
+        at = comma + 1;
+      }
+      if (plan.warm_grid.size() != problem.partition.dims()) {
+        throw bad(fmt::format("warm_grid '{}' has {} counts for the problem's {} dimensions", grid,
+                              plan.warm_grid.size(), problem.partition.dims()));
+      }
+      for (std::size_t k = 0; k < plan.warm_grid.size(); ++k) {
+        if (plan.warm_grid[k] < 2 || plan.warm_grid[k] > problem.partition.dim(k).size()) {
+          throw bad(
+              fmt::format("warm_grid '{}': {} centers in dimension {}, not in 2 to the "
+                          "problem's {}",
+                          grid, plan.warm_grid[k], k, problem.partition.dim(k).size()));
+        }
+      }
+    }
+    if (!doc.at("warm_variant").is_null())
+      plan.warm_variant = parsed("warm_variant", parse_variant);
+    for (const auto& c : doc.at("choices")) {
+      plan.choices.push_back({c.at("what").get<std::string>(), c.at("value").get<std::string>(),
+                              c.at("why").get<std::string>()});
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(e.what());
+  }
+  if (plan.options.certificate == Certificate::span) {
+    for (Variant v : plan.variants) {
+      if (v != Variant::parallel)
+        throw bad(
+            fmt::format("the span certificate holds for parallel only, not {}", to_string(v)));
+    }
+  }
   return plan;
 }
 

@@ -218,6 +218,12 @@ std::string recorded_problem_file(const std::filesystem::path& dir) {
   }
 }
 
+std::string recorded_solve_plan(const std::filesystem::path& dir) {
+  const nlohmann::json doc = read_results((dir / "results.json").string());
+  const auto plan = doc.find("solve_plan");
+  return plan == doc.end() || plan->is_null() ? std::string() : plan->dump();
+}
+
 Solution load_solution(const std::filesystem::path& dir, const Problem& problem,
                        std::string_view variant) {
   const std::string file = (dir / "results.json").string();

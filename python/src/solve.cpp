@@ -29,6 +29,7 @@
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/log.hpp"
 #include "fuzzyq/plan_wisdom_file.hpp"
+#include "fuzzyq/solution_files.hpp"
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -49,6 +50,7 @@ struct SolveArgs {
   std::optional<std::string> serial_order, layout;
   std::string sweep_order = "auto", plan = "auto";
   std::optional<std::string> certificate;  // unset: the solve plan's
+  std::optional<std::string> replay;       // plan= a recorded solve plan, as JSON text
   std::optional<py::function> progress;
   std::optional<py::object> theta0;  // solve's only: any array-like
   std::optional<std::vector<std::size_t>> warm_grid;
@@ -82,7 +84,24 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
     if (name == "serial_order") a.serial_order = py::cast<std::string>(value);
     if (name == "layout") a.layout = py::cast<std::string>(value);
     if (name == "sweep_order") a.sweep_order = py::cast<std::string>(value);
-    if (name == "plan") a.plan = py::cast<std::string>(value);
+    if (name == "plan") {
+      // A sweep planner's mode, or a recorded solve plan to replay: Result.solve_plan's dict, or
+      // a solution directory whose results.json records one.
+      if (py::isinstance<py::dict>(value)) {
+        a.replay = py::cast<std::string>(py::module_::import("json").attr("dumps")(value));
+      } else if (py::isinstance<py::str>(value) &&
+                 (value.cast<std::string>() == "auto" || value.cast<std::string>() == "estimate" ||
+                  value.cast<std::string>() == "measure")) {
+        a.plan = py::cast<std::string>(value);
+      } else {
+        const auto dir = py::cast<std::filesystem::path>(value);
+        a.replay = recorded_solve_plan(dir.filename() == "results.json" ? dir.parent_path() : dir);
+        if (a.replay->empty()) {
+          throw InputError("plan = '" + dir.string() +
+                           "': its results.json records no solve_plan (an older solution)");
+        }
+      }
+    }
     if (name == "certificate") a.certificate = py::cast<std::string>(value);
     if (name == "progress") a.progress = py::cast<py::function>(value);
     if (name == "theta0") a.theta0 = py::reinterpret_borrow<py::object>(value);
@@ -130,9 +149,19 @@ SolverOptions options_of(const ProblemDefinition& d, const SolveArgs& a) {
 // line makes it.
 SolvePlan plan_of(const ProblemDefinition& d, const std::vector<Variant>& named, const SolveArgs& a,
                   bool theta0) {
+  const SolverOptions o = options_of(d, a);
+  if (a.replay) {
+    if (!named.empty() || a.certificate || a.serial_order || a.warm_grid) {
+      throw std::invalid_argument(
+          "plan = a recorded solve plan names its variants, certificate, serial order and warm "
+          "grid: give no variant, certificate, serial_order or warm_grid with it");
+    }
+    SolvePlan plan = replay_plan(*a.replay, d.problem, o, "plan");
+    if (a.resume || theta0) plan.warm_grid.clear();
+    return plan;
+  }
   SolveRequest request;
   request.variants = named;
-  const SolverOptions o = options_of(d, a);
   if (a.certificate) request.certificate = o.certificate;
   if (a.serial_order) request.serial_order = o.serial_order;
   if (a.warm_grid) request.warm_grid = *a.warm_grid;
@@ -355,7 +384,8 @@ const char* const kOptionsDoc =
     "contraction for a named variant); threads (0: all cores); "
     "serial_order ('c', 'matlab' or 'value'); sweep_order ('auto', 'rows', 'split9', 'cells'); "
     "plan "
-    "('auto', 'estimate', 'measure'); layout ('stencil', 'csr', 'csr-float'; default: the "
+    "('auto', 'estimate', 'measure', or a recorded solve plan to replay: Result.solve_plan's dict "
+    "or a solution directory); layout ('stencil', 'csr', 'csr-float'; default: the "
     "problem's best); progress: called after every sweep with a dict (variant, iteration, delta, "
     "target_delta, seconds, max_iterations), False stops the solve; checkpoint: a directory kept "
     "every checkpoint_every seconds (default 60) and when the solve ends or is stopped, resume: a "
@@ -385,7 +415,7 @@ void bind_solve(py::module_& m) {
         std::vector<Variant> named;
         if (variant) {
           named = {parse_variant(*variant)};
-        } else if (!(options_of(*problem, a).bound > 0.0)) {
+        } else if (!a.replay && !(options_of(*problem, a).bound > 0.0)) {
           named = {Variant::parallel};
         }
         return run_solves(problem, named, a, std::move(starts)).front();
@@ -400,13 +430,19 @@ void bind_solve(py::module_& m) {
           .c_str());
   m.def(
       "solve_all",
-      [](const ProblemHandle& problem, const std::string& variants, const py::kwargs& kwargs) {
-        return run_solves(problem, parse_variants(variants), args_of(kwargs, false), {});
+      [](const ProblemHandle& problem, const std::optional<std::string>& variants,
+         const py::kwargs& kwargs) {
+        const SolveArgs a = args_of(kwargs, false);
+        // None: the recorded plan's when plan= replays one, else the paper's two.
+        std::vector<Variant> named;
+        if (variants || !a.replay) named = parse_variants(variants.value_or("both"));
+        return run_solves(problem, named, a, {});
       },
-      "problem"_a, "variants"_a = "both",
-      (std::string("solve_all(problem, variants='both', **options): compiles the problem once "
-                   "and solves several variants side by side where the threads allow ('both': "
-                   "the paper's parallel and serial; 'all'; or a comma-separated list); the "
+      "problem"_a, "variants"_a = py::none(),
+      (std::string("solve_all(problem, variants=None, **options): compiles the problem once "
+                   "and solves several variants side by side where the threads allow ('both', "
+                   "which None means unless plan= replays a recorded route: the paper's parallel "
+                   "and serial; 'all'; or a comma-separated list); the "
                    "progress callback may be called from several threads. ") +
        kOptionsDoc)
           .c_str());

@@ -451,6 +451,15 @@ PY
     "$fuzzyq" --quiet solve --problem-file fine/results.json --threads 2 --out again >/dev/null
     cmp fine/theta-block-gs-self.npy again/theta-block-gs-self.npy ||
       fail "the recorded problem does not replan the same route"
+    # A recorded plan replays: --plan DIR runs the route DIR's results.json records.
+    "$fuzzyq" --quiet solve --bound 0.49 --threads 2 --grid 17,17,5,5 --plan fine/results.json \
+      --out replay >/dev/null
+    cmp fine/theta-block-gs-self.npy replay/theta-block-gs-self.npy ||
+      fail "the replayed plan is not the same bits"
+    expect_status 2 "--plan 'fine' replays a recorded route.*give no --variant" \
+      solve --grid 17,17,5,5 --bound 0.49 --plan fine --variant parallel --out out
+    expect_status 3 "--plan 'fine': solve_plan: warm_grid '9,9,3,3' has 4 counts for the problem's 2" \
+      solve --problem dc-motor --bound 0.1 --plan fine --out out
     # Named parts are honoured: the span certificate gives the parallel variant; a delta or a
     # named variant runs as named.
     "$fuzzyq" --quiet solve --bound 0.49 --certificate span --out span >/dev/null
@@ -460,7 +469,9 @@ PY
 import json
 def plan(d):
     return json.load(open(d + "/results.json"))["solve_plan"]
-small, fine, flags, span, paper = (plan(d) for d in ["small", "fine", "flags", "span", "paper"])
+small, fine, flags, span, paper, replay = (plan(d) for d in ["small", "fine", "flags", "span",
+                                                              "paper", "replay"])
+assert replay["decided_by"] == "replay" and replay["choices"] == fine["choices"], replay
 assert small["decided_by"] == "goal" and small["variants"] == ["block-gs-self"], small
 assert small["serial_order"] == "c" and small["warm_grid"] is None, small
 assert fine["warm_grid"] == "9,9,3,3" and fine["warm_variant"] == "parallel", fine

@@ -217,6 +217,9 @@ assert w['grid'] == '7,7,3,3' and w['iterations'] > 0, w" || fail "no warm_start
     mpi 2 solve "${grid[@]}" --variant parallel-self --warm-grid 7,7,3,3 --warm-variant parallel \
       --bound 0.49 --out v2 >/dev/null
     same v2 v1 parallel-self
+    # A recorded plan replays bitwise under mpirun: v2's route (--plan v2), on 2 ranks again.
+    mpi 2 solve "${grid[@]}" --bound 0.49 --plan v2 --out v2again >/dev/null
+    same v2again v2 parallel-self
     single solve --grid 9,9,3,3 --variant parallel --out coarse >/dev/null
     single solve "${grid[@]}" --variant parallel --warm-start coarse --out s1 >/dev/null
     mpi 3 solve "${grid[@]}" --variant parallel --warm-start coarse --out s3 >/dev/null

@@ -237,6 +237,13 @@ class Options(unittest.TestCase):
             fuzzyq.save(os.path.join(d, "saved"), [planned])
             with open(os.path.join(d, "saved", "results.json")) as f:
                 self.assertEqual(json.load(f)["solve_plan"], plan)
+            # A recorded plan replays bitwise: from the dict, and from a solution directory.
+            for recorded in (plan, os.path.join(d, "cli")):
+                again = fuzzyq.solve(p, bound=0.49, threads=2, plan=recorded)
+                self.assertEqual(again.solve_plan["decided_by"], "replay")
+                self.assertTrue(np.array_equal(again.theta, planned.theta))
+            with self.assertRaisesRegex(ValueError, "give no variant"):
+                fuzzyq.solve(p, "parallel", bound=0.49, plan=plan)
 
     def test_warm_grid_refusals_name_the_value(self):
         p = fuzzyq.problem("navigation-uniform")

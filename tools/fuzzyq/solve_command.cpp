@@ -234,6 +234,11 @@ void print_table(const std::vector<SolveResult>& results, const std::vector<Warm
   }
 }
 
+// Whether --plan names a recorded plan to replay (a solution directory) rather than a mode.
+bool replays_plan(const SolveArgs& args) {
+  return args.plan != "auto" && args.plan != "estimate" && args.plan != "measure";
+}
+
 // The problem's solver settings with the command line's on top.
 SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def) {
   SolverOptions o = def.options;
@@ -256,7 +261,7 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
     o.serial_order =
         parsed("--serial-order", [&] { return parse_serial_order(*args.serial_order); });
   o.sweep_order = parsed("--sweep-order", [&] { return parse_sweep_order(args.sweep_order); });
-  o.plan = parsed("--plan", [&] { return parse_plan_mode(args.plan); });
+  if (!replays_plan(args)) o.plan = parsed("--plan", [&] { return parse_plan_mode(args.plan); });
   try {
     validate(o);
   } catch (const std::invalid_argument& e) {
@@ -303,6 +308,39 @@ std::vector<std::size_t> warm_grid_counts(const SolveArgs& args, const Problem& 
 // The solve's plan (fuzzyq/solve_plan.hpp) from what the command line and the problem file name.
 SolvePlan plan_of(const SolveArgs& args, const ProblemDefinition& def,
                   const std::vector<Variant>& named, const SolverOptions& options) {
+  if (replays_plan(args)) {
+    const auto given = [&](bool set, const char* flag) {
+      if (set) {
+        throw UsageError(fmt::format(
+            "--plan '{}' replays a recorded route, which names its variants, certificate, serial "
+            "order and warm grid: give no {} with it",
+            args.plan, flag));
+      }
+    };
+    given(args.variant.has_value(), "--variant");
+    given(args.certificate.has_value(), "--certificate");
+    given(args.serial_order.has_value(), "--serial-order");
+    given(!args.warm_grid.empty(), "--warm-grid");
+    given(args.warm_variant.has_value(), "--warm-variant");
+    const std::filesystem::path path(args.plan);
+    const std::filesystem::path dir = path.filename() == "results.json" ? path.parent_path() : path;
+    std::string text;
+    try {
+      text = recorded_solve_plan(dir);
+    } catch (const std::exception&) {
+      rethrow_in("--plan");
+    }
+    const std::string where = fmt::format("--plan '{}'", args.plan);
+    if (text.empty()) {
+      throw InputError(fmt::format(
+          "{}: its results.json records no solve_plan (an older solution): give its route as "
+          "flags",
+          where));
+    }
+    SolvePlan plan = replay_plan(text, def.problem, options, where);
+    if (!args.resume.empty() || !args.warm_start.empty()) plan.warm_grid.clear();
+    return plan;
+  }
   SolveRequest request;
   request.variants = named;
   if (args.certificate) request.certificate = options.certificate;
@@ -324,7 +362,9 @@ SolvePlan plan_of(const SolveArgs& args, const ProblemDefinition& def,
 
 void log_plan(const SolvePlan& plan) {
   spdlog::info("plan: {} ({})", plan.route,
-               plan.decided_by == "goal" ? "chosen for --bound: no --variant named" : "as named");
+               plan.decided_by == "goal"     ? "chosen for --bound: no --variant named"
+               : plan.decided_by == "replay" ? "replayed from --plan"
+                                             : "as named");
   for (const PlanChoice& c : plan.choices)
     spdlog::debug("plan: {} = '{}': {}", c.what, c.value, c.why);
 }
@@ -658,7 +698,9 @@ void add_solve_command(CLI::App& app) {
                   "How --sweep-order auto chooses: auto (time the orders on the solve's own "
                   "sweeps when it is long enough, else estimate), estimate (a rule from the "
                   "table's shape and the CPU; nothing timed) or measure (always time them). "
-                  "results.json records the plan")
+                  "results.json records the plan. Or a solution directory (DIR or "
+                  "DIR/results.json): replay the route its solve_plan records, the same bits "
+                  "for the same problem, options and threads")
       ->capture_default_str();
   cmd->add_option("--wisdom", args->wisdom,
                   "Keep what the planner measured in this file (read before the solve, written "

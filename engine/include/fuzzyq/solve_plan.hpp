@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fuzzyq/problem.hpp"
@@ -82,6 +83,15 @@ inline constexpr std::size_t kWarmGridRowsRatio = 8;
 // n gives n / 2; n <= 3 stays.
 [[nodiscard]] std::size_t coarse_count(std::size_t n);
 [[nodiscard]] std::vector<std::size_t> coarse_grid(const Problem& problem);
+
+// A recorded plan (to_json_text's text, results.json's "solve_plan"), run again: the same route,
+// and so the same bits for the same problem, options and threads. `options` are the solve's (the
+// problem's with the caller's on top); the certificate and serial order are the record's.
+// decided_by becomes "replay", the record's route and choices are kept. InputError naming `where`,
+// the key and the value when the record is not a plan, or does not fit the problem (a warm grid of
+// another dimension count, or finer than the problem).
+[[nodiscard]] SolvePlan replay_plan(std::string_view json_text, const Problem& problem,
+                                    const SolverOptions& options, std::string_view where);
 
 // The plan as JSON text (results.json's "solve_plan"): decided_by, route, variants, certificate,
 // serial_order, warm_grid, warm_variant and each choice with its reason.

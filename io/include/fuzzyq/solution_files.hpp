@@ -69,5 +69,9 @@ struct Solution {
 // The problem file a solution recorded (empty when none), to rebuild its problem before
 // load_solution. std::invalid_argument when dir holds no readable results.json.
 [[nodiscard]] std::string recorded_problem_file(const std::filesystem::path& dir);
+// The solve plan DIR/results.json records (its "solve_plan", as JSON text), read as the rest of it
+// is (its checksum checked); empty when it records none (an older solution, or one saved from
+// Python without a solve).
+[[nodiscard]] std::string recorded_solve_plan(const std::filesystem::path& dir);
 
 }  // namespace fuzzyq
