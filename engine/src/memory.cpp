@@ -4,14 +4,60 @@
 #include <fmt/format.h>
 #include <unistd.h>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
+#include "fuzzyq/errors.hpp"
 #include "sweep_planner.hpp"
 
 namespace fuzzyq {
+
+std::size_t parse_memory_size(const std::string& text) {
+  std::size_t end = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &end);
+  } catch (const std::exception&) {
+    end = 0;
+  }
+  const std::string suffix = text.substr(end);
+  double scale = 1.0;
+  if (suffix == "K" || suffix == "KiB") scale = 1024.0;
+  if (suffix == "M" || suffix == "MiB") scale = 1024.0 * 1024.0;
+  if (suffix == "G" || suffix == "GiB") scale = 1024.0 * 1024.0 * 1024.0;
+  if (suffix == "T" || suffix == "TiB") scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  const bool known = suffix.empty() || scale > 1.0;
+  // At least one byte (fuzz_cli_parse found ".3" read as 0 bytes) and at most an exabyte.
+  if (end == 0 || !known || !(value * scale >= 1.0) || !std::isfinite(value * scale) ||
+      value * scale > 1e18) {
+    throw std::invalid_argument(fmt::format(
+        "'{}' is not a size (a positive number of bytes, or with K, M, G or T: 8G)", text));
+  }
+  return static_cast<std::size_t>(value * scale);
+}
+
+void check_memory(std::size_t need, const std::string& detail, std::optional<std::size_t> limit,
+                  const std::string& limit_name) {
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  if (limit) {
+    if (need > *limit) {
+      throw ResourceError(fmt::format("this needs about {:.2f} GiB ({}), more than {}",
+                                      static_cast<double>(need) / gib, detail, limit_name));
+    }
+    return;
+  }
+  const std::size_t available = available_memory_bytes();
+  if (available > 0 && need > available) {
+    throw ResourceError(fmt::format(
+        "this needs about {:.2f} GiB ({}), more than the {:.2f} GiB of memory available; use a "
+        "smaller grid, or {} to set the limit yourself",
+        static_cast<double>(need) / gib, detail, static_cast<double>(available) / gib, limit_name));
+  }
+}
 
 namespace {
 double gib(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0 * 1024.0); }

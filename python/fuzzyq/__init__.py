@@ -29,6 +29,7 @@ from ._fuzzyq import (  # noqa: F401
     save,
     solve,
     solve_all,
+    solve_options,
 )
 
 
@@ -69,4 +70,5 @@ __all__ = [
     "save",
     "solve",
     "solve_all",
+    "solve_options",
 ]

@@ -28,8 +28,10 @@
 #include "fuzzyq/checkpoint_recorder.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/log.hpp"
+#include "fuzzyq/memory.hpp"
 #include "fuzzyq/plan_wisdom_file.hpp"
 #include "fuzzyq/solution_files.hpp"
+#include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -58,16 +60,20 @@ struct SolveArgs {
   std::optional<Variant> coarse_variant;  // warm_variant's, parsed before anything is compiled
   std::optional<std::filesystem::path> checkpoint, resume, wisdom;
   double checkpoint_every = 60.0;
+  std::optional<double> max_sweep_terms;
+  std::optional<std::size_t> max_memory;  // bytes; unset: the memory available
+  std::string max_memory_text;            // as given, for the refusal
 };
 
 // The options from keyword arguments; an unknown one is a ValueError naming it and the known.
 SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
   SolveArgs a;
-  std::vector<std::string> known = {
-      "gamma",       "delta",  "max_iter",    "bound",     "threads",     "serial_order",
-      "sweep_order", "plan",   "layout",      "progress",  "checkpoint",  "checkpoint_every",
-      "resume",      "wisdom", "certificate", "warm_grid", "warm_variant"};
-  if (with_theta0) known.emplace_back("theta0");
+  // The keywords: the table of solve options' (fuzzyq/solve_option_table.hpp), the command line's
+  // flags by the same names.
+  std::vector<std::string> known;
+  for (const SolveOptionSpec& o : kSolveOptions) {
+    if (o.python.empty() && (with_theta0 || o.keyword != "theta0")) known.emplace_back(o.keyword);
+  }
   for (const auto& [key, value] : kwargs) {
     const auto name = py::cast<std::string>(key);
     if (std::find(known.begin(), known.end(), name) == known.end()) {
@@ -111,6 +117,24 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
     if (name == "checkpoint_every") a.checkpoint_every = py::cast<double>(value);
     if (name == "warm_grid") a.warm_grid = py::cast<std::vector<std::size_t>>(value);
     if (name == "warm_variant") a.warm_variant = py::cast<std::string>(value);
+    if (name == "max_sweep_terms") a.max_sweep_terms = py::cast<double>(value);
+    if (name == "max_memory") {
+      a.max_memory_text = py::cast<std::string>(py::str(value));
+      if (py::isinstance<py::int_>(value)) {
+        const auto bytes = py::cast<long long>(value);
+        if (bytes < 1) {
+          throw std::invalid_argument(
+              fmt::format("max_memory = {}: a size is at least one byte", bytes));
+        }
+        a.max_memory = static_cast<std::size_t>(bytes);
+      } else {
+        try {
+          a.max_memory = parse_memory_size(py::cast<std::string>(value));
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(std::string("max_memory = ") + e.what());
+        }
+      }
+    }
   }
   if (a.warm_variant && !a.warm_grid) {
     throw std::invalid_argument(fmt::format(
@@ -141,6 +165,7 @@ SolverOptions options_of(const ProblemDefinition& d, const SolveArgs& a) {
   o.sweep_order = parse_sweep_order(a.sweep_order);
   o.plan = parse_plan_mode(a.plan);
   if (a.certificate) o.certificate = parse_certificate(*a.certificate);
+  if (a.max_sweep_terms) o.max_sweep_terms = *a.max_sweep_terms;
   validate(o);
   return o;
 }
@@ -342,6 +367,16 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
   const IterationObserver observer = checkpoints.observe(interruption.observer(a.progress));
   double compile_s = 0.0;
   std::vector<std::optional<WarmStartRecord>> warm(variants.size());
+  // Refused before anything large is allocated, as the command line refuses it: a table whose
+  // every sweep would take minutes, and a solve estimated above max_memory or the memory
+  // available (a MemoryError naming the need and its parts, not a killed kernel).
+  const Problem& p = problem->problem;
+  check_sweep_terms(p.partition.size() * p.actions.size(), p.partition.max_nonzeros(),
+                    p.actions.size(), o);
+  const Layout layout = a.layout ? parse_layout(*a.layout) : auto_layout(p);
+  const MemoryNeed need = solve_memory_need(p, layout, variants, o);
+  check_memory(need.bytes, need.detail, a.max_memory,
+               a.max_memory ? "max_memory = " + a.max_memory_text : std::string("max_memory"));
   std::vector<SolveResult> rs = run_interruptibly(interruption, [&] {
     std::optional<CompiledModel> table;
     try {
@@ -376,31 +411,38 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
   return out;
 }
 
-const char* const kOptionsDoc =
-    "gamma, delta, max_iter, bound: the stop rule (default: the problem's; bound > 0 stops on the "
-    "certified error gamma delta / (1 - gamma) instead of on delta); certificate ('contraction', "
-    "or 'span': McQueen-Porteus's bound, the parallel variant only, theta returned shifted to "
-    "the interval's midpoint; far fewer sweeps when gamma is near 1; default: the solve plan's, "
-    "contraction for a named variant); threads (0: all cores); "
-    "serial_order ('c', 'matlab' or 'value'); sweep_order ('auto', 'rows', 'split9', 'cells'); "
-    "plan "
-    "('auto', 'estimate', 'measure', or a recorded solve plan to replay: Result.solve_plan's dict "
-    "or a solution directory); layout ('stencil', 'csr', 'csr-float'; default: the "
-    "problem's best); progress: called after every sweep with a dict (variant, iteration, delta, "
-    "target_delta, seconds, max_iterations), False stops the solve; checkpoint: a directory kept "
-    "every checkpoint_every seconds (default 60) and when the solve ends or is stopped, resume: a "
-    "checkpoint to continue from (bitwise where the uninterrupted solve ends); wisdom: a file of "
-    "the "
-    "planner's measurements, read before and kept after (fuzzyq solve --wisdom). Ctrl-C stops the "
-    "solve after its sweep and raises KeyboardInterrupt. warm_grid (counts per dimension, e.g. "
-    "(21, 21, 11, 11)) solves that coarser grid first and starts from its theta, interpolated "
-    "(fuzzyq solve --warm-grid); warm_variant: the coarse solve's variant (default: each "
-    "variant's own), 'parallel' stopping it on the span certificate; Result.warm_start says what "
-    "it cost.";
+// The options part of solve's and solve_all's docstrings: each keyword with the help text the
+// command line's --help shows for its flag (fuzzyq/solve_option_table.hpp).
+std::string options_doc() {
+  std::string out =
+      "Options (None: the problem's own setting; the command line's flags by the same "
+      "names):";
+  for (const SolveOptionSpec& o : kSolveOptions) {
+    if (!o.python.empty()) continue;
+    out += fmt::format("\n  {}{}: {}", o.keyword,
+                       o.flag.empty() ? "" : fmt::format(" ({})", o.flag), o.help);
+  }
+  out += "\nCtrl-C stops the solve after its sweep and raises KeyboardInterrupt.";
+  return out;
+}
 
 }  // namespace
 
 void bind_solve(py::module_& m) {
+  m.def(
+      "solve_options",
+      [] {
+        py::list out;
+        for (const SolveOptionSpec& o : kSolveOptions) {
+          out.append(py::dict("keyword"_a = std::string(o.keyword), "flag"_a = std::string(o.flag),
+                              "help"_a = std::string(o.help), "python"_a = std::string(o.python),
+                              "cli"_a = std::string(o.cli)));
+        }
+        return out;
+      },
+      "The options of a solve, from the one table the command line's flags and these keywords are "
+      "made from: a list of dicts (keyword, flag, help; python: what Python does instead when it "
+      "has no such keyword, cli: what the command line does instead when it has no such flag).");
   m.def(
       "solve",
       [](const ProblemHandle& problem, const std::optional<std::string>& variant,
@@ -425,8 +467,8 @@ void bind_solve(py::module_& m) {
                    "solves one variant ('parallel', 'serial', 'parallel-self', 'serial-self', "
                    "'block-gs', 'block-gs-self'); None: with a bound, the solve plan's fastest "
                    "route to it (Result.solve_plan says which and why), else 'parallel'; theta0 "
-                   "(states x actions) starts it from a given theta (default zero). ") +
-       kOptionsDoc)
+                   "(states x actions) starts it from a given theta (default zero).\n") +
+       options_doc())
           .c_str());
   m.def(
       "solve_all",
@@ -443,8 +485,8 @@ void bind_solve(py::module_& m) {
                    "and solves several variants side by side where the threads allow ('both', "
                    "which None means unless plan= replays a recorded route: the paper's parallel "
                    "and serial; 'all'; or a comma-separated list); the "
-                   "progress callback may be called from several threads. ") +
-       kOptionsDoc)
+                   "progress callback may be called from several threads.\n") +
+       options_doc())
           .c_str());
 }
 

@@ -5,6 +5,7 @@ callbacks, the GIL released during a solve, and Ctrl-C. Run by ctest (python.mod
 PYTHONPATH at the build tree's python/ and FUZZYQ_CLI naming the fuzzyq program."""
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -245,7 +246,36 @@ class Options(unittest.TestCase):
             with self.assertRaisesRegex(ValueError, "give no variant"):
                 fuzzyq.solve(p, "parallel", bound=0.49, plan=plan)
 
-    def test_warm_grid_refusals_name_the_value(self):
+    def test_keywords_and_flags_come_from_one_table(self):
+        # The command line's solve flags and Python's keywords, listed from each front end, are
+        # the table's (fuzzyq.solve_options()): every flag in --help is a row, every row's flag is
+        # in --help, and every row Python takes is a keyword solve knows (and no other is).
+        table = fuzzyq.solve_options()
+        help_text = subprocess.run([os.environ["FUZZYQ_CLI"], "solve", "--help"], check=True,
+                                   capture_output=True, text=True).stdout
+        flags = set(re.findall(r"^\s+(?:-\w,)?(--[a-z][a-z0-9-]*)", help_text, re.M)) - {"--help"}
+        self.assertEqual(flags, {o["flag"] for o in table if o["flag"]})
+        for o in table:
+            self.assertTrue(o["help"], o)
+            self.assertTrue(not o["flag"] or o["flag"] == "--" + o["keyword"].replace("_", "-"), o)
+            self.assertTrue(o["flag"] or o["cli"], o)  # a Python-only keyword says the CLI's way
+        with self.assertRaises(ValueError) as caught:
+            fuzzyq.solve(fuzzyq.problem("dc-motor"), no_such_option=1)
+        known = re.search(r"\(known: (.*)\)", str(caught.exception)).group(1).split(", ")
+        self.assertEqual(set(known), {o["keyword"] for o in table if not o["python"]})
+        # The keywords the command line's flags gained in Python: a memory limit refused before
+        # the compile, and the sweep-terms limit.
+        big = fuzzyq.problem("navigation-uniform").with_grid([3000, 3000, 2, 2])
+        with self.assertRaisesRegex(MemoryError, r"more than max_memory = 1G"):
+            fuzzyq.solve(big, max_iter=1, max_memory="1G")
+        with self.assertRaisesRegex(MemoryError, r"more than max_memory = 1000"):
+            fuzzyq.solve(fuzzyq.problem("dc-motor"), max_memory=1000)
+        with self.assertRaisesRegex(ValueError, r"max_memory = '8X' is not a size"):
+            fuzzyq.solve(fuzzyq.problem("dc-motor"), max_memory="8X")
+        with self.assertRaisesRegex(MemoryError, r"corner x action terms"):
+            fuzzyq.solve(fuzzyq.problem("dc-motor"), max_sweep_terms=10)
+
+
         p = fuzzyq.problem("navigation-uniform")
         with self.assertRaisesRegex(ValueError,
                                     r"warm_grid = 81,9,3,3: 81 centers in dimension 0 are more "

@@ -109,46 +109,19 @@ void check_output_file(const std::filesystem::path& file, const std::string& fla
 }
 
 std::size_t parse_bytes(const std::string& text, const std::string& flag) {
-  std::size_t end = 0;
-  double value = 0.0;
   try {
-    value = std::stod(text, &end);
-  } catch (const std::exception&) {
-    end = 0;
+    return parse_memory_size(text);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("{} {}", flag, e.what()));
   }
-  std::string suffix = text.substr(end);
-  double scale = 1.0;
-  if (suffix == "K" || suffix == "KiB") scale = 1024.0;
-  if (suffix == "M" || suffix == "MiB") scale = 1024.0 * 1024.0;
-  if (suffix == "G" || suffix == "GiB") scale = 1024.0 * 1024.0 * 1024.0;
-  if (suffix == "T" || suffix == "TiB") scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
-  const bool known = suffix.empty() || scale > 1.0;
-  // At least one byte (fuzz_cli_parse found ".3" read as 0 bytes) and at most an exabyte.
-  if (end == 0 || !known || !(value * scale >= 1.0) || !std::isfinite(value * scale) ||
-      value * scale > 1e18) {
-    throw UsageError(
-        fmt::format("{} '{}' is not a size (a positive number of bytes, or with K, M, G or T: 8G)",
-                    flag, text));
-  }
-  return static_cast<std::size_t>(value * scale);
 }
 
 void check_memory(std::size_t need, const std::string& detail, const std::string& max_memory) {
-  const double gib = 1024.0 * 1024.0 * 1024.0;
-  if (!max_memory.empty()) {
-    const std::size_t limit = parse_bytes(max_memory, "--max-memory");
-    if (need > limit) {
-      throw ResourceError(fmt::format("this needs about {:.2f} GiB ({}), more than --max-memory {}",
-                                      static_cast<double>(need) / gib, detail, max_memory));
-    }
-    return;
-  }
-  const std::size_t available = available_memory_bytes();
-  if (available > 0 && need > available) {
-    throw ResourceError(fmt::format(
-        "this needs about {:.2f} GiB ({}), more than the {:.2f} GiB of memory available; use a "
-        "smaller grid, or --max-memory to set the limit yourself",
-        static_cast<double>(need) / gib, detail, static_cast<double>(available) / gib));
+  if (max_memory.empty()) {
+    fuzzyq::check_memory(need, detail, std::nullopt, "--max-memory");
+  } else {
+    fuzzyq::check_memory(need, detail, parse_bytes(max_memory, "--max-memory"),
+                         "--max-memory " + max_memory);
   }
 }
 

@@ -25,6 +25,7 @@
 #include "fuzzyq/memory.hpp"
 #include "fuzzyq/plan_wisdom_file.hpp"
 #include "fuzzyq/solution_files.hpp"
+#include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
@@ -661,88 +662,39 @@ void add_solve_command(CLI::App& app) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* cmd = app.add_subcommand("solve", "Compile a problem and run fuzzy Q-iteration");
   add_problem_options(*cmd, args->problem);
-  cmd->add_option("--variant", args->variant,
-                  "parallel, serial, parallel-self, serial-self, block-gs, block-gs-self, a "
-                  "comma-separated list of them, both (the paper's parallel and serial) or all "
-                  "(default: the problem file's [solver] variant; else with --bound the plan's "
-                  "fastest route to it, recorded in results.json's solve_plan, and otherwise "
-                  "both)");
-  cmd->add_option("--gamma", args->gamma, "Discount factor in [0, 1) (default: the problem's)");
-  cmd->add_option("--delta", args->delta,
-                  "Stop when ||theta_tau - theta_tau-1||_inf <= delta (default: the problem's)");
-  cmd->add_option("--max-iter", args->max_iter, "Most sweeps (default: the problem's)");
-  cmd->add_option("--bound", args->bound,
-                  "Stop when the certified error gamma delta / (1 - gamma) on ||theta - "
-                  "theta*||_inf is at most this, instead of on --delta (0: off; default: the "
-                  "problem's)");
-  cmd->add_option("--certificate", args->certificate,
-                  "What certifies --bound: contraction (gamma delta / (1 - gamma), any variant) or "
-                  "span (McQueen-Porteus: the parallel variant; theta is returned shifted to the "
-                  "interval's midpoint; far fewer sweeps when gamma is near 1); default: the "
-                  "plan's, contraction for named variants")
-      ->check(CLI::IsMember({"contraction", "span"}));
-  cmd->add_option("--threads", args->threads, "oneTBB threads, 0 for all cores")
-      ->capture_default_str();
-  cmd->add_option("--serial-order", args->serial_order,
-                  "Row order of the serial and block variants: c (last dimension fastest), matlab "
-                  "(first dimension fastest, as the toolbox; serial only) or value (decreasing "
-                  "value of the start, with --warm-grid or --warm-start; default: the problem's, "
-                  "else c)");
-  cmd->add_option("--sweep-order", args->sweep_order,
-                  "How the parallel variants sweep the table: auto (the planner's choice, "
-                  "--plan), rows (row order), split9 (row order, theta split for 9 actions) or "
-                  "cells (rows grouped by the cell of the next state); stencil layout. Every "
-                  "order gives the same theta, bit for bit")
-      ->capture_default_str();
-  cmd->add_option("--plan", args->plan,
-                  "How --sweep-order auto chooses: auto (time the orders on the solve's own "
-                  "sweeps when it is long enough, else estimate), estimate (a rule from the "
-                  "table's shape and the CPU; nothing timed) or measure (always time them). "
-                  "results.json records the plan. Or a solution directory (DIR or "
-                  "DIR/results.json): replay the route its solve_plan records, the same bits "
-                  "for the same problem, options and threads")
-      ->capture_default_str();
-  cmd->add_option("--wisdom", args->wisdom,
-                  "Keep what the planner measured in this file (read before the solve, written "
-                  "after it): a later solve of the same shape on the same CPU takes the body "
-                  "measured then, without trials (docs/FORMATS.md)");
-  cmd->add_option("--max-memory", args->max_memory,
-                  "Refuse a solve estimated to need more than this (8G, 512M; default: the "
-                  "memory available)");
-  cmd->add_option("--max-sweep-terms", args->max_sweep_terms,
-                  "Refuse a table whose one sweep is more than this many corner x action terms "
-                  "(rows x corners x actions; default 1e11, tens of seconds per sweep; 0: no "
-                  "limit)");
-  cmd->add_option("--checkpoint", args->checkpoint,
-                  "Keep the solve's state in this directory every --checkpoint-every seconds, and "
-                  "when SIGINT or SIGTERM stops it; --resume continues from it");
-  cmd->add_option("--checkpoint-every", args->checkpoint_every, "Seconds between checkpoints")
-      ->capture_default_str();
-  cmd->add_option("--resume", args->resume,
-                  "Continue the solve a checkpoint holds (the same problem and options; a raised "
-                  "--max-iter continues a capped solve): it ends as the uninterrupted one would")
-      ->check(non_empty("--resume"));
-  cmd->add_option("--warm-grid", args->warm_grid,
-                  "Solve this coarser grid first (e.g. 21,21,11,11) and start from its theta, "
-                  "interpolated onto the centers")
-      ->check(non_empty("--warm-grid"));
-  cmd->add_option("--warm-variant", args->warm_variant,
-                  "The variant of --warm-grid's coarse solve (default: each variant's own); "
-                  "parallel stops it on the span certificate")
-      ->check(non_empty("--warm-variant"));
-  cmd->add_option("--warm-start", args->warm_start,
-                  "Start from a saved solution of the same model and actions on any grid, "
-                  "interpolated onto the centers");
-  cmd->add_flag("--mat", args->mat,
-                "Also write DIR/solution.mat for MATLAB and Octave: theta in the toolbox's index "
-                "order (docs/FORMATS.md)");
-  cmd->add_flag("--save-table", args->save_table,
-                "Also write the compiled model to DIR/table, for --table later");
-  cmd->add_option("--table", args->table,
-                  "Solve a compiled model saved by --save-table or fuzzyq compile instead of "
-                  "compiling (the same problem)");
-  cmd->add_option("--out", args->out, "Directory for results.json and theta-*.npy")
-      ->capture_default_str();
+  // Each flag and its help from the one table of solve options (fuzzyq/solve_option_table.hpp),
+  // which Python's keywords read too.
+  const auto option = [&](std::string_view keyword, auto& value) {
+    const SolveOptionSpec& o = solve_option(keyword);
+    return cmd->add_option(std::string(o.flag), value, std::string(o.help));
+  };
+  const auto flag = [&](std::string_view keyword, bool& value) {
+    const SolveOptionSpec& o = solve_option(keyword);
+    return cmd->add_flag(std::string(o.flag), value, std::string(o.help));
+  };
+  option("variant", args->variant);
+  option("gamma", args->gamma);
+  option("delta", args->delta);
+  option("max_iter", args->max_iter);
+  option("bound", args->bound);
+  option("certificate", args->certificate)->check(CLI::IsMember({"contraction", "span"}));
+  option("threads", args->threads)->capture_default_str();
+  option("serial_order", args->serial_order);
+  option("sweep_order", args->sweep_order)->capture_default_str();
+  option("plan", args->plan)->capture_default_str();
+  option("wisdom", args->wisdom);
+  option("max_memory", args->max_memory);
+  option("max_sweep_terms", args->max_sweep_terms);
+  option("checkpoint", args->checkpoint);
+  option("checkpoint_every", args->checkpoint_every)->capture_default_str();
+  option("resume", args->resume)->check(non_empty("--resume"));
+  option("warm_grid", args->warm_grid)->check(non_empty("--warm-grid"));
+  option("warm_variant", args->warm_variant)->check(non_empty("--warm-variant"));
+  option("warm_start", args->warm_start);
+  flag("mat", args->mat);
+  flag("save_table", args->save_table);
+  option("table", args->table);
+  option("out", args->out)->capture_default_str();
   cmd->callback([args] { run_solve(*args); });
 }
 

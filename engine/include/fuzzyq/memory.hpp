@@ -5,6 +5,7 @@
 // has: so that a grid too large is refused up front with both numbers, instead of growing until
 // the kernel kills the process.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,18 @@ namespace fuzzyq {
 // The memory this process may still take: Linux's MemAvailable (/proc/meminfo), or the free
 // physical pages elsewhere; 0 when neither is known.
 [[nodiscard]] std::size_t available_memory_bytes();
+
+// A size as the command line and Python write it: a positive number of bytes, or with K, M, G or T
+// (KiB...: powers of 1024), "8G"; at least one byte and at most an exabyte. std::invalid_argument
+// naming the text otherwise.
+[[nodiscard]] std::size_t parse_memory_size(const std::string& text);
+
+// ResourceError, with `need` and its parts (`detail`) named, when `need` is above `limit` (given:
+// `limit_name` says where it came from, "--max-memory 8G") or, without one, above the memory
+// available (whose message says that `limit_name` sets the limit). Before anything large is
+// allocated: a refusal, not a kill.
+void check_memory(std::size_t need, const std::string& detail, std::optional<std::size_t> limit,
+                  const std::string& limit_name);
 
 // The peak bytes of compiling `problem` in `layout` and solving it with `variants` side by side
 // (each holds two theta buffers and its result, a Jacobi variant in cell order its cell form),
