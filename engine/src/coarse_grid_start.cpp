@@ -45,6 +45,10 @@ CoarseStart solve_coarse_grid(const Problem& problem, const CoarseGrid& coarse,
   if (o.serial_order == SerialOrder::value) o.serial_order = SerialOrder::c;
   if (coarse.variant == Variant::parallel) {
     o.certificate = Certificate::span;
+    // A fine solve that stops on delta gives the span certificate the bound its delta amounts to
+    // under the contraction bound: the coarse theta is only a start, and it is as close as the
+    // fine solve's own stop asks.
+    if (!(o.bound > 0.0)) o.bound = o.gamma * o.delta / (1.0 - o.gamma);
   } else if (out.variant != Variant::parallel) {
     o.certificate = Certificate::contraction;
   }

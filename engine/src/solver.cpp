@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "aligned_buffer.hpp"
+#include "body_trials.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
@@ -28,8 +29,10 @@
 #include "fuzzyq/plan_wisdom.hpp"
 #include "fuzzyq/sweep_loop.hpp"
 #include "fuzzyq/value_order.hpp"
+#include "sweep_buffers.hpp"
 #include "sweep_canceller.hpp"
 #include "sweep_planner.hpp"
+#include "sweep_setup.hpp"
 #include "thread_arena.hpp"
 
 namespace fuzzyq {
@@ -140,9 +143,8 @@ std::pair<double, double> change_range(std::span<const double> now,
 }  // namespace
 }  // namespace detail
 
-namespace {
+namespace detail {
 
-// Index order of a grid with the first dimension fastest, as C indices (last dimension fastest).
 std::vector<std::int32_t> first_fastest(const std::vector<std::size_t>& counts) {
   std::size_t total = 1;
   for (std::size_t n : counts) total *= n;
@@ -160,407 +162,123 @@ std::vector<std::int32_t> first_fastest(const std::vector<std::size_t>& counts) 
   return order;
 }
 
-// 2^d x M for a stencil table: the multiply-adds of one row.
-template <class View>
-std::size_t view_terms(const View& view, std::size_t actions) {
-  if constexpr (std::is_same_v<View, kernels::StencilView>) {
-    return (std::size_t{1} << view.dims) * actions;
-  } else {
-    return 0;
-  }
-}
+}  // namespace detail
 
-// The most entries (corners) a row of the table has.
-std::size_t table_corners(const StencilTable& t) { return std::size_t{1} << t.dims(); }
+namespace {
 
-// What a measured plan is kept under (fuzzyq/plan_wisdom.hpp): the CPU, the kernels' copy, the
-// stencil's shape, the rows to the power of two (where the table leaves the caches), the rule and
-// the threads.
-template <class View>
-std::string wisdom_key(const SolveResult& result, const SweepPlan& plan, const View& view,
-                       std::size_t actions, kernels::RowRule rule) {
-  if constexpr (!std::is_same_v<View, kernels::StencilView>) {
-    return {};  // a CSR table has one body: nothing to keep
-  } else {
-    std::size_t rows_log2 = 0;
-    while ((std::size_t{2} << rows_log2) <= view.rows()) ++rows_log2;
-    return fmt::format(
-        "{} | {} | stencil, {} dimensions, {} actions, {} terms per row, 2^{} rows, {} rule, {} "
-        "threads",
-        cpu_model_name(), plan.cpu_target, view.dims, actions, view_terms(view, actions), rows_log2,
-        rule == kernels::RowRule::self ? "self" : "paper", result.threads);
-  }
-}
-template <class Table>
-std::size_t table_corners(const Table& t) {
-  std::size_t most = 0;
-  const auto& ptr = t.row_ptr();
-  for (std::size_t r = 0; r + 1 < ptr.size(); ++r)
-    most = std::max<std::size_t>(most, static_cast<std::size_t>(ptr[r + 1] - ptr[r]));
-  return most;
-}
-
+// The executor of one variant's solve over one table: the decisions are made before the first
+// sweep (detail::setup_sweeps: checks, rule, visit order, threads, blocks, the first body), the
+// buffers hold the iterate in the running body's layout (detail::SweepBuffers), and the one
+// iteration loop (fuzzyq/sweep_loop.hpp) runs the sweeps, with the sweep plan's trials
+// (detail::BodyTrials) as its hooks.
 template <class Table>
 SolveResult solve_table(const Table& table, Variant variant, const SolverOptions& options,
                         const IterationObserver& observer, const GridShape* shape,
                         const StartView& start, const StopRequest& stop = {}) {
   validate(options);
-  check_sweep_terms(table.rows(), table_corners(table), table.actions(), options);
+  check_sweep_terms(table.rows(), detail::table_corners(table), table.actions(), options);
   check_start(start, table.rows());
-  const bool serial = is_serial(variant);
-  const bool block = is_block(variant);
-  const kernels::RowRule rule = is_self(variant) ? kernels::RowRule::self : kernels::RowRule::paper;
-  if (block && options.serial_order == SerialOrder::matlab) {
-    throw std::invalid_argument(
-        "block Gauss-Seidel sweeps its blocks in row order (c) or value order, not matlab");
-  }
-  const bool by_value = (serial || block) && options.serial_order == SerialOrder::value;
-  if (by_value && start.iterations > 0 && start.value_order.empty()) {
-    // The order is the start's (a warm start's); a checkpoint's theta would give another one.
-    throw std::invalid_argument(fmt::format(
-        "serial_order = value orders the states by the solve's start, which a resume after {} "
-        "sweeps no longer has, and this one does not carry its order (SolveStart::value_order; a "
-        "checkpoint keeps it): start the solve again from its warm start",
-        start.iterations));
-  }
-  if (!start.value_order.empty()) {
-    if (!by_value) {
-      throw std::invalid_argument(fmt::format(
-          "a start with a value order is a serial_order = value solve's; this one is {} in the "
-          "{} order",
-          to_string(variant), to_string(options.serial_order)));
-    }
-    check_visit_order(start.value_order, table.states());
-  }
   using Clock = std::chrono::steady_clock;
   const auto began = Clock::now();  // the value order's sort is part of the solve
-  SerialVisit visit;
-  if (by_value) {
-    if (start.theta.empty()) {
-      logger()->warn(
-          "serial_order = value orders the states by the solve's start, and this one starts from "
-          "theta_0 = 0: every state ties, and the order is the index order (give a warm start)");
-    }
-    visit.states =
-        !start.value_order.empty()
-            ? std::vector<std::int32_t>(start.value_order.begin(), start.value_order.end())
-            : value_order(start.theta, table.states(), table.actions(),
-                          value_slices(shape, table.states()));
-  } else if (serial && options.serial_order != SerialOrder::c) {
-    if (shape == nullptr) {
-      throw std::invalid_argument(
-          "the serial variant's MATLAB order needs the grid's shape: solve a CompiledModel");
-    }
-    visit = serial_visit(options.serial_order, *shape);
-  }
-  const kernels::VisitOrder order{visit.states, visit.actions};
+  detail::SweepSetup s = detail::setup_sweeps(table, variant, options, shape, start);
+  constexpr bool kStencil = std::is_same_v<Table, StencilTable>;
   const auto view = table.view();
   const std::size_t m = table.actions();
-  constexpr bool kStencil = std::is_same_v<Table, StencilTable>;
-  const bool jacobi = !serial && !block;
-  if (options.certificate == Certificate::span && variant != Variant::parallel) {
-    throw std::invalid_argument(fmt::format(
-        "certificate = span holds for the parallel variant only (Jacobi with the paper's rule, "
-        "which commutes with adding a constant), not for {}: use certificate = contraction",
-        to_string(variant)));
-  }
-  // The Gauss-Seidel variants keep their row order whatever is asked (their counts depend on it).
-  if ((options.sweep_order == SweepOrder::cells || options.sweep_order == SweepOrder::split9) &&
-      jacobi && !kStencil) {
-    throw std::invalid_argument(fmt::format(
-        "sweep order {} needs the stencil layout; this table is CSR (compile with --layout "
-        "stencil or auto)",
-        to_string(options.sweep_order)));
-  }
-  bool split9_fits = false;
-  if constexpr (kStencil) {
-    split9_fits = kernels::preferred_theta_layout(view, m) == kernels::ThetaLayout::split9;
-  }
-  if (options.sweep_order == SweepOrder::split9 && jacobi && !split9_fits) {
-    bool fits = false;
-    if constexpr (kStencil) fits = kernels::split9_fits(view, m);
-    throw std::invalid_argument(
-        fits ? std::string("sweep order split9: ") + kernels::kNoSplit9
-             : std::string("sweep order split9 needs 9 actions, 3 to 8 dimensions, a last stride "
-                           "of 1 and no row across a periodic seam"));
-  }
+  const double gamma = options.gamma;
 
   SolveResult result;
   result.variant = variant;
   result.options = options;
-  if (by_value) result.value_order = visit.states;
+  if (s.by_value) result.value_order = s.visit.states;
   result.states = table.states();
   result.actions = m;
-  // Recorded: the threads that run. Block Gauss-Seidel's blocks are the threads asked for, so
-  // that its result does not depend on the machine's cores.
-  const int asked = serial ? 1 : detail::resolve_threads(options.threads);
-  result.threads = serial ? 1 : detail::threads_that_run(options.threads);
+  result.threads = s.threads;
+  result.blocks = static_cast<int>(s.blocks);
 
-  // The sweep plan (fuzzyq/sweep_plan.hpp). Only a Jacobi variant over a stencil table has
-  // bodies to choose from; all give the same bits, so the choice is free to follow the clock.
-  SweepPlan& plan = result.plan;
-  plan.cpu_target = kernels_cpu_target();
-  const bool choice = kStencil && jacobi;
-  int body = detail::kRows;
-  std::optional<detail::PlanTrials> trials;
-  bool may_measure = false;
-  if (!choice) {
-    plan.body = serial ? "gauss-seidel" : block ? "block-gauss-seidel" : "rows";
-    plan.decided_by = "only";
-    plan.why = kStencil ? "one body for this variant" : "one body for a CSR table";
-  } else if (options.sweep_order != SweepOrder::automatic) {
-    body = options.sweep_order == SweepOrder::cells    ? detail::kCells
-           : options.sweep_order == SweepOrder::split9 ? detail::kSplit9
-                                                       : detail::kRows;
-    plan.decided_by = "option";
-    plan.why = fmt::format("sweep_order = {}", to_string(options.sweep_order));
-  } else if (const auto known = options.plan == PlanMode::automatic
-                                    ? recall_plan(wisdom_key(result, plan, view, m, rule))
-                                    : std::nullopt;
-             known && (known->body != "split9" || split9_fits)) {
-    body = known->body == "cells"    ? detail::kCells
-           : known->body == "split9" ? detail::kSplit9
-                                     : detail::kRows;
-    plan.decided_by = "wisdom";
-    plan.why = "measured before on this CPU for a table of this shape (fuzzyq/plan_wisdom.hpp)";
-    plan.measured = known->measured;
-  } else {
-    const bool wide = kernels::cell_sweep_is_wide();
-    body = detail::estimated_body(view_terms(view, 1), m, wide, split9_fits, options.max_iter);
-    plan.decided_by = "estimate";
-    plan.why = fmt::format("{} corner x action terms per row, cell sweep {}{}", view_terms(view, m),
-                           wide ? "with AVX-512" : "without AVX-512",
-                           options.max_iter < detail::kCellsFromMaxIter
-                               ? fmt::format(", at most {} sweeps (the cells pay from {})",
-                                             options.max_iter, detail::kCellsFromMaxIter)
-                               : std::string());
-    may_measure = options.plan != PlanMode::estimate;
-  }
-
-  // The sweeps work on 64-byte aligned buffers in the body's theta layout (split9 for the split9
-  // body, and for the Gauss-Seidel variants over a stencil with 9 actions: docs/PERFORMANCE.md);
-  // the result is converted to row-major at the end. theta_0 = 0 (Algorithms 1 and 2, line 1) is
-  // the same in every layout.
-  const auto layout_of = [&](int b) {
-    if constexpr (kStencil) {
-      if (!choice) return kernels::preferred_theta_layout(view, m);
-      if (b == detail::kSplit9) return kernels::ThetaLayout::split9;
-    }
-    return kernels::ThetaLayout::row_major;
-  };
-  kernels::ThetaLayout layout = layout_of(body);
-  // Block Gauss-Seidel has one block per thread asked for, and at most one per state.
-  const std::size_t blocks = std::min<std::size_t>(static_cast<std::size_t>(asked), table.states());
-  if (is_block(variant)) result.blocks = static_cast<int>(blocks);
-  const std::vector<std::int32_t> block_order =
-      block && by_value ? order_within_blocks(visit.states, blocks) : std::vector<std::int32_t>{};
-  detail::AlignedBuffer theta(table.rows());
-  detail::AlignedBuffer spare(serial ? 0 : table.rows());
-  if (!start.theta.empty()) kernels::to_theta_layout(layout, m, start.theta, theta.span());
-  kernels::CellTable cell_table;
-  // Makes body b the one that sweeps: its cell table built, theta moved into its layout.
-  const auto use_body = [&](int b) {
-    if constexpr (kStencil) {
-      if (b == detail::kCells && cell_table.rows == 0) {
-        const auto built = Clock::now();
-        cell_table = kernels::build_cell_table(view, m);
-        logger()->debug(
-            "{}: {} rows in {} cell groups ({:.2f} rows per group, {:.1f} MiB) in {:.3f} s",
-            to_string(variant), cell_table.rows, cell_table.groups(), cell_table.rows_per_group(),
-            static_cast<double>(cell_table.bytes()) / (1024.0 * 1024.0),
-            std::chrono::duration<double>(Clock::now() - built).count());
-      }
-      const kernels::ThetaLayout to = layout_of(b);
-      if (to != layout) {
-        if (to == kernels::ThetaLayout::row_major) {
-          kernels::from_theta_layout(layout, m, theta.span(), spare.span());
-        } else {
-          kernels::to_theta_layout(to, m, theta.span(), spare.span());
-        }
-        theta.swap(spare);
-        layout = to;
-      }
-    }
-    body = b;
-  };
-
-  // The iterate in the caller's layout, for observers (checkpoints).
-  const auto current_theta = [&] {
-    std::vector<double> out(table.rows());
-    kernels::from_theta_layout(layout, m, theta.span(), out);
-    return out;
-  };
-  // One sweep of the chosen algorithm. The Jacobi and block ones double-buffer theta, so a stop
-  // request may abandon them half-way (SweepCanceller). The serial one updates theta in place: with
-  // a stop request, a sweep that may take longer than kWholeSweepSeconds keeps a copy of its start
-  // and runs in slices of its visit order, asking between slices, and a stop puts the copy back.
-  // A shorter one runs whole: the copy would cost about 4% of a sweep, for a wait below 0.1 s.
+  detail::SweepBuffers<Table> buffers(table, s.choice, !s.serial, start.theta, s.body, variant);
+  const kernels::VisitOrder order{s.visit.states, s.visit.actions};
+  std::optional<detail::SlicedSweeps> sliced;
+  if (s.serial) sliced.emplace(stop, table.states(), m, order);
   detail::SweepCanceller canceller(stop);
-  detail::AlignedBuffer before(serial && stop ? table.rows() : 0);
-  std::vector<std::int32_t> every_state;
-  if (serial && stop && order.states.empty()) {
-    every_state.resize(table.states());
-    std::iota(every_state.begin(), every_state.end(), 0);
-  }
-  constexpr double kWholeSweepSeconds = 0.1;
-  std::size_t length = std::max<std::size_t>(1, 4096 / m);  // states per slice, kept across sweeps
-  double last_sweep = kWholeSweepSeconds;                   // the first is sliced
-  const auto in_slices = [&](const auto& sweep_part) -> std::optional<double> {
-    const auto sweep_began = Clock::now();
-    const auto timed = [&](double change) {
-      last_sweep = std::chrono::duration<double>(Clock::now() - sweep_began).count();
-      return change;
-    };
-    if (!stop || last_sweep < kWholeSweepSeconds) return timed(sweep_part(order));
-    std::copy(theta.span().begin(), theta.span().end(), before.span().begin());
-    const std::span<const std::int32_t> states = order.states.empty() ? every_state : order.states;
-    // Slices of about 20 ms, from a first one of about 4096 rows, so that a stop waits that long
-    // at most.
-    constexpr double kSliceSeconds = 0.02;
-    std::size_t at = 0;
-    double change = 0.0;
-    while (at < states.size()) {
-      if (stop()) {
-        std::copy(before.span().begin(), before.span().end(), theta.span().begin());
-        return std::nullopt;
-      }
-      const std::size_t n = std::min(length, states.size() - at);
-      const auto began = Clock::now();
-      change =
-          std::max(change, sweep_part(kernels::VisitOrder{states.subspan(at, n), order.actions}));
-      const double took = std::chrono::duration<double>(Clock::now() - began).count();
-      at += n;
-      const double scale = took > 0.0 ? std::clamp(kSliceSeconds / took, 0.5, 2.0) : 2.0;
-      length = std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(n) * scale));
-    }
-    return timed(change);
-  };
+  // The Jacobi and block sweeps double-buffer theta, so a stop may abandon them half-way; the
+  // serial one updates theta in place, in slices a stop may end (detail::SlicedSweeps).
   const auto double_buffered = [&](const auto& sweep_into_spare) -> std::optional<double> {
     double change = 0.0;
     if (!canceller.run([&] { change = sweep_into_spare(); })) return std::nullopt;
-    theta.swap(spare);
+    buffers.swap();
     return change;
   };
   const auto sweep = [&]() -> std::optional<double> {
-    if (block) {
+    const auto theta = buffers.theta();
+    if (s.block) {
       return double_buffered([&] {
         if constexpr (kStencil) {
-          return kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
-                                                   spare.span(), blocks, layout, rule, block_order);
+          return kernels::block_gauss_seidel_sweep(view, m, gamma, theta, buffers.spare(), s.blocks,
+                                                   buffers.layout(), s.rule, s.block_order);
         } else {
-          return kernels::block_gauss_seidel_sweep(view, m, options.gamma, theta.span(),
-                                                   spare.span(), blocks, rule, block_order);
+          return kernels::block_gauss_seidel_sweep(view, m, gamma, theta, buffers.spare(), s.blocks,
+                                                   s.rule, s.block_order);
         }
       });
     }
-    if constexpr (kStencil) {
-      if (serial) {
-        return in_slices([&](const kernels::VisitOrder& part) {
-          return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), layout, part,
-                                             rule);
-        });
-      }
-      return double_buffered([&] {
-        return body == detail::kCells ? kernels::jacobi_sweep(cell_table, options.gamma,
-                                                              theta.span(), spare.span(), rule)
-                                      : kernels::jacobi_sweep(view, m, options.gamma, theta.span(),
-                                                              spare.span(), layout, rule);
-      });
-    } else {
-      if (serial) {
-        return in_slices([&](const kernels::VisitOrder& part) {
-          return kernels::gauss_seidel_sweep(view, m, options.gamma, theta.span(), part, rule);
-        });
-      }
-      return double_buffered([&] {
-        return kernels::jacobi_sweep(view, m, options.gamma, theta.span(), spare.span(), rule);
+    if (s.serial) {
+      return sliced->run(theta, [&](const kernels::VisitOrder& part) {
+        if constexpr (kStencil) {
+          return kernels::gauss_seidel_sweep(view, m, gamma, theta, buffers.layout(), part, s.rule);
+        } else {
+          return kernels::gauss_seidel_sweep(view, m, gamma, theta, part, s.rule);
+        }
       });
     }
+    return double_buffered([&] {
+      if constexpr (kStencil) {
+        if (s.body == detail::kCells)
+          return kernels::jacobi_sweep(buffers.cells(), gamma, theta, buffers.spare(), s.rule);
+        return kernels::jacobi_sweep(view, m, gamma, theta, buffers.spare(), buffers.layout(),
+                                     s.rule);
+      } else {
+        return kernels::jacobi_sweep(view, m, gamma, theta, buffers.spare(), s.rule);
+      }
+    });
   };
 
+  detail::BodyTrials trials(s, options, variant);
+  const auto use_body = [&](int b) {
+    buffers.use_body(b);
+    s.body = b;
+  };
   SweepLoop loop;
   if (options.certificate == Certificate::span) {
     loop.terminal_rows = std::any_of(view.terminal.begin(), view.terminal.end(),
                                      [](std::uint8_t t) { return t != 0; });
     // After a sweep, spare holds the iterate before it, in theta's layout.
-    loop.change_range = [&] { return detail::change_range(theta.span(), spare.span()); };
+    loop.change_range = [&] { return detail::change_range(buffers.theta(), buffers.spare()); };
   }
   loop.sweep = sweep;
   loop.stop_requested = stop;
-  loop.theta = current_theta;
+  loop.theta = [&] { return buffers.row_major(); };
   loop.before_sweep = [&](int swept) {
-    if (swept == 0) use_body(body);
-    if (trials) {
-      if (const auto next = trials->next()) use_body(*next);
-    }
+    if (swept == 0) use_body(s.body);
+    if (const auto next = trials.before_sweep()) use_body(*next);
   };
   loop.after_sweep = [&](int swept, double change, double took, bool converged) {
-    if (trials && trials->next()) {
-      trials->record(took);
-      if (trials->decided()) {
-        use_body(trials->winner());
-        if (body != detail::kCells) cell_table = {};  // its memory back
-        plan.decided_by = "measure";
-        const auto untried = plan.why.find("; cells not tried");
-        plan.why = "the fastest by its best sweep, timed on the solve's own sweeps 2 to " +
-                   std::to_string(result.iterations) +
-                   (untried == std::string::npos ? std::string() : plan.why.substr(untried));
-        plan.measured = trials->timings();
-        remember_plan(wisdom_key(result, plan, view, m, rule),
-                      {detail::body_name(body), plan.measured});
-      }
-    } else if (may_measure && swept == 1 && !converged) {
-      // After the first sweep (untimed: it touches the buffers first) the candidates are timed
-      // when the solve is long enough to pay for it.
-      const int left = detail::estimated_sweeps_left(change, stop_delta(options), options.gamma,
-                                                     options.max_iter - result.iterations);
-      logger()->debug("{}: about {} sweeps left after the first (the planner's estimate)",
-                      to_string(variant), left);
-      const bool always = options.plan == PlanMode::measure;
-      std::vector<int> others;
-      if (always || left >= detail::kMeasureRowsFromSweeps) {
-        others.push_back(detail::kRows);
-        if (split9_fits) others.push_back(detail::kSplit9);
-      }
-      if (always || body == detail::kCells || left >= detail::kMeasureCellsFromSweeps)
-        others.push_back(detail::kCells);
-      if (others.empty() || (others.size() == 1 && others[0] == body)) {
-        plan.why += left >= detail::kMeasureRowsFromSweeps
-                        ? fmt::format(
-                              "; not measured: the only other order is the cells, and about {} "
-                              "sweeps left are fewer than the {} that would pay for building "
-                              "them",
-                              left, detail::kMeasureCellsFromSweeps)
-                        : fmt::format(
-                              "; not measured: about {} sweeps left, fewer than the {} that "
-                              "would pay for timing another order",
-                              left, detail::kMeasureRowsFromSweeps);
-      } else {
-        if (!always && body != detail::kCells && left < detail::kMeasureCellsFromSweeps) {
-          plan.why += fmt::format(
-              "; cells not tried: about {} sweeps left, fewer than the {} "
-              "that would pay for building them",
-              left, detail::kMeasureCellsFromSweeps);
-        }
-        trials.emplace(body, others);
-      }
+    if (const auto kept = trials.after_sweep(swept, change, took, converged, result.iterations)) {
+      use_body(*kept);
+      if (*kept != detail::kCells) buffers.drop_cells();  // its memory back
     }
   };
   detail::run_with_threads(result.threads,
                            [&] { run_sweep_loop(result, start, observer, loop, began); });
-  if (trials && !trials->decided()) {
-    plan.decided_by = "measure";
-    plan.why = "the solve ended during the trials; the body of its last sweep";
-    plan.measured = trials->timings();
-  }
-  plan.body = choice ? detail::body_name(body) : plan.body;
-  plan.layout = layout == kernels::ThetaLayout::split9 ? "split9" : "row-major";
-  result.options.sweep_order = !choice                   ? SweepOrder::rows
-                               : body == detail::kCells  ? SweepOrder::cells
-                               : body == detail::kSplit9 ? SweepOrder::split9
-                                                         : SweepOrder::rows;
+  trials.finish();
+
+  result.plan = std::move(s.plan);
+  if (s.choice) result.plan.body = detail::body_name(s.body);
+  result.plan.layout = buffers.layout() == kernels::ThetaLayout::split9 ? "split9" : "row-major";
+  result.options.sweep_order = !s.choice || s.body == detail::kRows ? SweepOrder::rows
+                               : s.body == detail::kCells           ? SweepOrder::cells
+                                                                    : SweepOrder::split9;
   kernels::resize_on_huge_pages(result.theta, table.rows());
-  kernels::from_theta_layout(layout, m, theta.span(), result.theta);
+  buffers.write_row_major(result.theta);
   // The span certificate's midpoint, unless theta is a finished span solve's start as it was.
   if (result.iterations > start.iterations && result.span.shift != 0.0) {
     for (double& x : result.theta) x += result.span.shift;
@@ -571,6 +289,12 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
 }
 
 }  // namespace
+
+std::size_t block_count(Variant variant, const SolverOptions& options, std::size_t states) {
+  if (!is_block(variant)) return 0;
+  return std::min<std::size_t>(static_cast<std::size_t>(detail::resolve_threads(options.threads)),
+                               states);
+}
 
 SolveStart continue_from(const SolveResult& r) {
   SolveStart start{r.theta, r.iterations, r.deltas};
@@ -674,7 +398,7 @@ SerialVisit serial_visit(SerialOrder order, const GridShape& shape) {
         "serial_order = value is built from a solve's start theta, not from the grid alone "
         "(fuzzyq/value_order.hpp)");
   }
-  return {first_fastest(shape.states), first_fastest(shape.actions)};
+  return {detail::first_fastest(shape.states), detail::first_fastest(shape.actions)};
 }
 
 }  // namespace fuzzyq

@@ -3,9 +3,9 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 
 #include "fuzzyq/errors.hpp"
@@ -15,7 +15,7 @@ namespace fuzzyq {
 
 int checkpoint_threads(Variant variant, const SolverOptions& options) {
   if (!is_block(variant)) return 1;
-  return options.threads == 0 ? tbb::this_task_arena::max_concurrency() : options.threads;
+  return static_cast<int>(block_count(variant, options, std::numeric_limits<std::size_t>::max()));
 }
 
 std::vector<SolveStart> checkpoint_starts(const std::vector<CheckpointEntry>& entries,

@@ -382,6 +382,13 @@ PY
     "$fuzzyq" --quiet solve --variant parallel --certificate span --grid 13,13,5,5 --bound 0.49 \
       --warm-grid 7,7,3,3 --warm-variant serial-self --out warm5 >/dev/null ||
       fail "a span solve from a serial-self coarse solve failed"
+    # A fine solve on delta: the span-certified coarse solve stops on the bound its delta amounts
+    # to.
+    "$fuzzyq" --quiet solve --variant parallel --grid 13,13,5,5 --warm-grid 7,7,3,3 \
+      --warm-variant parallel --out warm6 >/dev/null || fail "--warm-variant parallel on delta"
+    "$python" -c "
+import json; w = json.load(open('warm6/results.json'))['warm_start']['parallel']
+assert w['certificate'] == 'span' and w['iterations'] > 0, w" || fail "no span coarse solve"
     expect_status 2 "--warm-variant parallel names the variant of --warm-grid's coarse solve" \
       solve --warm-variant parallel --out out
     expect_status 2 "--warm-variant 'both' names 2 variants" \

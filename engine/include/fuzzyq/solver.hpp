@@ -41,6 +41,13 @@ enum class Variant {
   return v == Variant::block_gs || v == Variant::block_gs_self;
 }
 
+// The blocks block Gauss-Seidel sweeps `states` states in: one per thread asked for
+// (options.threads; 0: the calling arena's cores), at most one a state; 0 for the other variants.
+// Its result depends on them and on nothing else, so a checkpoint records them and a resume must
+// have as many. std::invalid_argument for threads out of range.
+[[nodiscard]] std::size_t block_count(Variant variant, const SolverOptions& options,
+                                      std::size_t states);
+
 enum class StopReason { converged, max_iterations, stopped_by_observer };
 
 [[nodiscard]] std::string_view to_string(Variant v) noexcept;

@@ -32,8 +32,9 @@ namespace fuzzyq {
 // is solved by the fine solve's own variant, under its certificate where that is the parallel
 // variant, else the contraction bound (span holds for the parallel variant only). `variant` set
 // to parallel: the span certificate, whatever the fine solve's (the coarse theta is only a start,
-// and span never needs more sweeps than the contraction bound); set to another: the contraction
-// bound.
+// and span never needs more sweeps than the contraction bound), to the fine solve's bound or, when
+// it stops on delta, to the bound gamma delta / (1 - gamma) its delta amounts to; set to another:
+// the contraction bound.
 struct CoarseGrid {
   std::vector<std::size_t> counts;
   std::optional<Variant> variant;
