@@ -101,6 +101,12 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
         a.plan = py::cast<std::string>(value);
       } else {
         const auto dir = py::cast<std::filesystem::path>(value);
+        std::error_code ec;
+        if (!std::filesystem::exists(dir, ec)) {
+          throw std::invalid_argument("plan = '" + dir.string() +
+                                      "' is neither a mode ('auto', 'estimate', 'measure') nor a "
+                                      "solution directory to replay");
+        }
         a.replay = recorded_solve_plan(dir.filename() == "results.json" ? dir.parent_path() : dir);
         if (a.replay->empty()) {
           throw InputError("plan = '" + dir.string() +

@@ -463,6 +463,8 @@ PY
       --out replay >/dev/null
     cmp fine/theta-block-gs-self.npy replay/theta-block-gs-self.npy ||
       fail "the replayed plan is not the same bits"
+    expect_status 2 "--plan 'mesure' is neither a mode \(auto, estimate, measure\) nor a solution" \
+      solve --bound 0.49 --plan mesure --out out
     expect_status 2 "--plan 'fine' replays a recorded route.*give no --variant" \
       solve --grid 17,17,5,5 --bound 0.49 --plan fine --variant parallel --out out
     expect_status 3 "--plan 'fine': solve_plan: warm_grid '9,9,3,3' has 4 counts for the problem's 2" \

@@ -245,6 +245,8 @@ class Options(unittest.TestCase):
                 self.assertTrue(np.array_equal(again.theta, planned.theta))
             with self.assertRaisesRegex(ValueError, "give no variant"):
                 fuzzyq.solve(p, "parallel", bound=0.49, plan=plan)
+            with self.assertRaisesRegex(ValueError, "'mesure' is neither a mode"):
+                fuzzyq.solve(p, bound=0.49, plan="mesure")
 
     def test_keywords_and_flags_come_from_one_table(self):
         # The command line's solve flags and Python's keywords, listed from each front end, are

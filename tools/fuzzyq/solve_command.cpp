@@ -325,6 +325,13 @@ SolvePlan plan_of(const SolveArgs& args, const ProblemDefinition& def,
     given(args.warm_variant.has_value(), "--warm-variant");
     const std::filesystem::path path(args.plan);
     const std::filesystem::path dir = path.filename() == "results.json" ? path.parent_path() : path;
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+      throw UsageError(fmt::format(
+          "--plan '{}' is neither a mode (auto, estimate, measure) nor a solution directory to "
+          "replay",
+          args.plan));
+    }
     std::string text;
     try {
       text = recorded_solve_plan(dir);
