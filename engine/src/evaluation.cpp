@@ -17,8 +17,9 @@
 namespace fuzzyq {
 
 std::size_t horizon_for_precision(double epsilon, double gamma, double max_abs_reward) {
-  if (!(epsilon > 0.0))
-    throw std::invalid_argument(fmt::format("epsilon = {} must be positive", epsilon));
+  // A non-finite precision would give a one-step horizon and report every return as exact.
+  if (!(epsilon > 0.0) || !std::isfinite(epsilon))
+    throw std::invalid_argument(fmt::format("epsilon = {} must be a positive number", epsilon));
   if (!(gamma >= 0.0 && gamma < 1.0)) {
     throw std::invalid_argument(fmt::format("gamma = {} is outside [0, 1)", gamma));
   }

@@ -218,6 +218,14 @@ PY
       --out out/bad.json
     expect_status 2 "reference = 9" study consistency --problem dc-motor --grids 3,5 --reference 9 \
       --out out/bad.json
+    # Colliding outputs and a non-finite precision are refused before any work, as evaluate
+    # refuses them.
+    expect_status 2 "--csv 'out/bad.json' is the --out file too" study consistency \
+      --problem dc-motor --grids 3,5 --out out/bad.json --csv out/bad.json
+    expect_status 2 "--epsilon inf must be a positive number" study consistency \
+      --problem dc-motor --grids 3,5 --epsilon inf --out out/bad.json
+    expect_status 2 "--epsilon inf must be a positive number" evaluate --problem dc-motor \
+      --theta st/s9/theta-serial.npy --epsilon inf --out out/bad.json
     [ ! -e out/bad.json ] || fail "a refused study wrote its output"
     ;;
   study_refine)

@@ -96,6 +96,16 @@ void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
   }
 }
 
+void check_output_files(const std::filesystem::path& out, const std::filesystem::path& csv) {
+  check_output_file(out, "--out");
+  if (csv.empty()) return;
+  check_output_file(csv, "--csv");
+  if (std::filesystem::absolute(csv).lexically_normal() ==
+      std::filesystem::absolute(out).lexically_normal()) {
+    throw UsageError(fmt::format("--csv '{}' is the --out file too", csv.string()));
+  }
+}
+
 void check_output_file(const std::filesystem::path& file, const std::string& flag) {
   namespace fs = std::filesystem;
   const fs::path absolute = absolute_output(file, flag);

@@ -77,6 +77,9 @@ void check_output_dir(const std::filesystem::path& dir, const std::string& flag,
 // existing directory or device (UsageError), its directory or nearest existing ancestor writable
 // (fuzzyq::IoError). Nothing is created.
 void check_output_file(const std::filesystem::path& file, const std::string& flag);
+// The same for a command's JSON output and its optional CSV beside it (empty: none), and that
+// they are two files: one would replace the other.
+void check_output_files(const std::filesystem::path& out, const std::filesystem::path& csv);
 
 // "8G", "512M", "64K", "1000000" (bytes; K, M, G, T are powers of 1024) -> bytes. UsageError naming
 // the flag and the text otherwise.

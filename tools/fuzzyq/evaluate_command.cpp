@@ -64,8 +64,8 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
 void run_evaluate(const EvaluateArgs& args) {
   const int threads = usable_threads(args.threads, false);
   const auto thread_cap = raise_thread_cap(threads);
-  if (!(args.epsilon > 0.0))
-    throw UsageError(fmt::format("--epsilon {} must be positive", args.epsilon));
+  if (!(args.epsilon > 0.0) || !std::isfinite(args.epsilon))
+    throw UsageError(fmt::format("--epsilon {} must be a positive number", args.epsilon));
   if (args.threads < 0 || args.threads > kMaxThreads) {
     throw UsageError(
         fmt::format("--threads {} is outside 0 to {} (0: all cores)", args.threads, kMaxThreads));
@@ -75,14 +75,7 @@ void run_evaluate(const EvaluateArgs& args) {
         fmt::format("--policy '{}' is not one of crisp, interpolated, both", args.policy));
   }
   // Before any work: the outputs can be written, and are not the same file.
-  check_output_file(args.out, "--out");
-  if (!args.csv.empty()) {
-    check_output_file(args.csv, "--csv");
-    if (std::filesystem::absolute(args.csv).lexically_normal() ==
-        std::filesystem::absolute(args.out).lexically_normal()) {
-      throw UsageError(fmt::format("--csv '{}' is the --out file too", args.csv.string()));
-    }
-  }
+  check_output_files(args.out, args.csv);
   const PolicySource source = load_policy_source(args.source);
   const Problem& problem = source.definition.problem;
   const double gamma = args.gamma.value_or(source.definition.options.gamma);

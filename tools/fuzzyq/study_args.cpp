@@ -31,8 +31,7 @@ void add_study_args(CLI::App& cmd, StudyArgs& args) {
 }
 
 Variant check_study_args(const StudyArgs& args) {
-  check_output_file(args.out, "--out");
-  if (!args.csv.empty()) check_output_file(args.csv, "--csv");
+  check_output_files(args.out, args.csv);
   try {
     return parse_variant(args.variant);
   } catch (const std::invalid_argument& e) {

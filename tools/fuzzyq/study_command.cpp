@@ -61,6 +61,10 @@ void run_consistency(const ConsistencyArgs& args) {
   o.eval_points = args.study.eval_points;
   o.starts = args.starts;
   o.epsilon = args.epsilon;
+  // Before any work, as evaluate checks it: a non-finite precision would give a one-step horizon
+  // and report every return gap as 0.
+  if (!(o.epsilon > 0.0) || !std::isfinite(o.epsilon))
+    throw UsageError(fmt::format("--epsilon {} must be a positive number", o.epsilon));
   o.bound = args.study.bound;
   o.threads = threads;
   SolverOptions options = def.options;
