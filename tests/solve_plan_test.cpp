@@ -155,6 +155,8 @@ TEST_CASE("a bound with no variant named plans the route, from the shape alone",
     const SolvePlan value = fuzzyq::plan_solve(paper, bound_options(0.49), q);
     CHECK(value.options.serial_order == SerialOrder::value);
     CHECK(value.warm_grid == fuzzyq::coarse_grid(paper));
+    CHECK(std::count_if(value.choices.begin(), value.choices.end(),
+                        [](const fuzzyq::PlanChoice& c) { return c.what == "warm_grid"; }) == 1);
     q = {};
     q.warm_grid = {5, 5, 3, 3};
     const SolvePlan warm = fuzzyq::plan_solve(paper, bound_options(0.49), q);

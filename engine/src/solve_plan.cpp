@@ -156,9 +156,11 @@ SolvePlan plan_solve(const Problem& problem, const SolverOptions& options,
   if (!request.serial_order) plan.options.serial_order = warm ? SerialOrder::value : SerialOrder::c;
   if (plan.options.serial_order == SerialOrder::value && !warm &&
       request.start == SolveRequest::Start::none) {
-    // A value order needs a start to order by: give it the coarser grid's.
+    // A value order needs a start to order by: give it the coarser grid's, in place of the
+    // reason there was none.
     plan.warm_grid = coarse;
     plan.warm_variant = Variant::parallel;
+    std::erase_if(plan.choices, [](const PlanChoice& c) { return c.what == "warm_grid"; });
     plan.choices.push_back(
         {"warm_grid", grid_text(coarse),
          "the value order is named, and orders the states by a start: the coarser grid's"});
