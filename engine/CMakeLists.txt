@@ -26,12 +26,14 @@ add_library(fuzzyq_engine
   src/solve_plan.cpp
   src/solve_option_table.cpp
   src/sweep_loop.cpp
+  src/text_file.cpp
   src/sweep_plan.cpp
   src/solver_options.cpp
   src/stencil_table.cpp
   src/transition_compiler.cpp
   src/transition_table.cpp
   src/value_order.cpp
+  src/verification.cpp
   src/warm_start.cpp
   src/coarse_grid_start.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)

@@ -10,6 +10,7 @@ add_library(fuzzyq_io
   src/plan_wisdom_file.cpp
   src/problem_identity.cpp
   src/solution_files.cpp
+  src/solution_verification.cpp
   src/table_files.cpp)
 add_library(fuzzyq::io ALIAS fuzzyq_io)
 target_include_directories(fuzzyq_io PUBLIC

@@ -36,7 +36,9 @@ ReturnGap gap(const PolicyEvaluation& reference, const PolicyEvaluation& h) {
   return g;
 }
 
-void check(const ConsistencyOptions& o) {
+}  // namespace
+
+void validate(const ConsistencyOptions& o, std::size_t dims) {
   if (o.grids.size() < 2) {
     throw std::invalid_argument(
         fmt::format("grids: {} given; a rate needs at least 2 grids", o.grids.size()));
@@ -58,10 +60,23 @@ void check(const ConsistencyOptions& o) {
     throw std::invalid_argument(fmt::format(
         "eval_points = {}, starts = {}: at least 2 evaluation points and 1 start per dimension",
         o.eval_points, o.starts));
+  }  // Each grid is a partition (the reference the largest, the evaluation points' too) and the
+     // starts
+  // are as many: checked before any of them is built.
+  const auto states = [&](std::size_t n) {
+    return grid_state_count(std::vector<std::size_t>(dims, n));
+  };
+  for (const auto& [name, n] : {std::pair<const char*, std::size_t>{"reference", o.reference},
+                                {"eval_points", o.eval_points},
+                                {"starts", o.starts}}) {
+    if (states(n) > ProductPartition::kMaxStates) {
+      throw std::invalid_argument(fmt::format(
+          "{} = {}: {} per dimension in {} dimensions are more than the {} states a grid may "
+          "have",
+          name, n, n, dims, ProductPartition::kMaxStates));
+    }
   }
 }
-
-}  // namespace
 
 double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -82,7 +97,7 @@ double log_log_slope(const std::vector<double>& x, const std::vector<double>& y)
 
 ConsistencyStudy study_consistency(const Problem& problem, const SolverOptions& given,
                                    const ConsistencyOptions& o, const StudyProgress& progress) {
-  check(o);
+  validate(o, problem.partition.dims());
   const SolverOptions options = detail::study_solver_options(problem, given, o.bound);
   const auto say = [&](const std::string& what) {
     if (progress) progress(what);

@@ -2,6 +2,7 @@
 #include "fuzzyq/memory.hpp"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "fuzzyq/errors.hpp"
 #include "sweep_planner.hpp"
@@ -63,19 +65,41 @@ namespace {
 double gib(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0 * 1024.0); }
 }  // namespace
 
-std::size_t available_memory_bytes() {
-  std::ifstream in("/proc/meminfo");
+namespace {
+
+// A "Key:   N kB" line of a /proc file, in bytes; 0 when it is not there.
+std::size_t proc_kib_field(const char* file, std::string_view key) {
+  std::ifstream in(file);
   std::string line;
   while (std::getline(in, line)) {
-    if (line.rfind("MemAvailable:", 0) == 0) {
-      std::istringstream fields(line.substr(13));
+    if (line.size() > key.size() && line.compare(0, key.size(), key) == 0) {
+      std::istringstream fields(line.substr(key.size()));
       std::size_t kib = 0;
       if (fields >> kib) return kib * 1024;
     }
   }
-  const long pages = ::sysconf(_SC_AVPHYS_PAGES), size = ::sysconf(_SC_PAGESIZE);
-  return pages > 0 && size > 0 ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(size)
-                               : 0;
+  return 0;
+}
+
+}  // namespace
+
+std::size_t available_memory_bytes() {
+  std::size_t available = proc_kib_field("/proc/meminfo", "MemAvailable:");
+  if (available == 0) {
+    const long pages = ::sysconf(_SC_AVPHYS_PAGES), size = ::sysconf(_SC_PAGESIZE);
+    if (pages > 0 && size > 0)
+      available = static_cast<std::size_t>(pages) * static_cast<std::size_t>(size);
+  }
+  // An address-space limit (ulimit -v) ends a process at its allocation however much memory the
+  // machine has: what is left under it counts too.
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+    const std::size_t used = proc_kib_field("/proc/self/status", "VmSize:");
+    const std::size_t cap = static_cast<std::size_t>(limit.rlim_cur);
+    const std::size_t left = cap > used ? cap - used : 1;
+    available = available == 0 ? left : std::min(available, left);
+  }
+  return available;
 }
 
 MemoryNeed solve_memory_need(const Problem& problem, Layout layout,

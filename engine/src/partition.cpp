@@ -15,6 +15,10 @@ void check_centers(const std::vector<double>& c) {
     throw std::invalid_argument(
         fmt::format("a triangular partition needs at least 2 centers, got {}", c.size()));
   }
+  if (c.size() > kMaxCentersPerDimension) {
+    throw std::invalid_argument(fmt::format("{} centers: more than the {} one dimension may have",
+                                            c.size(), kMaxCentersPerDimension));
+  }
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (!std::isfinite(c[i])) {
       throw std::invalid_argument(fmt::format("center {} is not finite ({})", i, c[i]));
@@ -95,11 +99,11 @@ double TriangularPartition::degree(std::size_t i, double x) const {
 std::vector<double> linspace(double a, double b, std::size_t n) {
   if (n < 2) throw std::invalid_argument(fmt::format("linspace needs n >= 2, got {}", n));
   // Before allocating (fuzz_problem_file found `linspace = 2222222222222221` ending in
-  // std::bad_alloc): a product partition holds at most kMaxStates sets, so no dimension has more.
-  if (n > ProductPartition::kMaxStates) {
+  // std::bad_alloc).
+  if (n > kMaxCentersPerDimension) {
     throw std::invalid_argument(
-        fmt::format("linspace of {} centers: more than the {} states a partition may have", n,
-                    ProductPartition::kMaxStates));
+        fmt::format("linspace of {} centers: more than the {} one dimension may have", n,
+                    kMaxCentersPerDimension));
   }
   if (!std::isfinite(a) || !std::isfinite(b) || !(b > a)) {
     throw std::invalid_argument(

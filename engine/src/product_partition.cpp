@@ -12,6 +12,16 @@ namespace {
 constexpr std::size_t kMaxDims = 20;  // 2^20 corners per point is already far past useful
 }  // namespace
 
+std::size_t grid_state_count(std::span<const std::size_t> counts) noexcept {
+  std::size_t total = 1;
+  for (std::size_t c : counts) {
+    if (c != 0 && total > std::numeric_limits<std::size_t>::max() / c)
+      return std::numeric_limits<std::size_t>::max();
+    total *= c;
+  }
+  return total;
+}
+
 ProductPartition::ProductPartition(std::vector<TriangularPartition> dims) : dims_(std::move(dims)) {
   if (dims_.empty()) throw std::invalid_argument("a product partition needs at least 1 dimension");
   if (dims_.size() > kMaxDims) {

@@ -10,6 +10,11 @@ Trajectory simulate(const Model& model, const Policy& policy, std::span<const do
                     std::size_t steps, double gamma) {
   const std::size_t d = model.state_dim();
   const std::size_t du = model.action_dim();
+  if (steps > kMaxSimulationSteps) {
+    throw std::invalid_argument(fmt::format(
+        "steps = {}: at most {} steps are simulated in one trajectory (it is kept whole)", steps,
+        kMaxSimulationSteps));
+  }
   if (x0.size() != d) {
     throw std::invalid_argument(
         fmt::format("initial state has {} components but the model's state has {}", x0.size(), d));

@@ -29,6 +29,7 @@
 #include "fuzzyq/plan_wisdom.hpp"
 #include "fuzzyq/sweep_loop.hpp"
 #include "fuzzyq/value_order.hpp"
+#include "fuzzyq/verification.hpp"
 #include "sweep_buffers.hpp"
 #include "sweep_canceller.hpp"
 #include "sweep_planner.hpp"
@@ -303,9 +304,43 @@ SolveStart continue_from(const SolveResult& r) {
   return start;
 }
 
+namespace {
+
+// A resume whose record says it is finished returns without a sweep (bitwise the solve it
+// continues), so that record is checked first: the bound it claims against one sweep from its
+// theta (verification.hpp). A last delta edited down in a checkpoint is refused, not believed.
+void check_finished_start(const CompiledModel& model, Variant variant, const SolverOptions& options,
+                          const SolveStart& start) {
+  if (start.iterations == 0 || start.theta.empty()) return;
+  SolveResult claim;
+  claim.variant = variant;
+  claim.options = options;
+  claim.deltas = start.deltas;
+  claim.stop_reason = StopReason::converged;
+  if (start.span) claim.span = *start.span;
+  const bool finished =
+      options.certificate == Certificate::span
+          ? start.span.has_value() && claim.error_bound() <= options.bound
+          : !start.deltas.empty() && meets_stop_rule(options, start.deltas.back());
+  if (!finished) return;
+  claim.terminal_rows = std::visit(
+      [](const auto& table) {
+        return std::any_of(table.terminal().begin(), table.terminal().end(),
+                           [](std::uint8_t f) { return f != 0; });
+      },
+      model.table());
+  (void)verify_theta(model, start.theta, options.gamma, claim.error_bound(),
+                     fmt::format("the {} start that claims to be finished after {} sweeps",
+                                 to_string(variant), start.iterations),
+                     options.threads);
+}
+
+}  // namespace
+
 SolveResult solve(const CompiledModel& model, Variant variant, const SolverOptions& options,
                   const IterationObserver& observer, const SolveStart& start,
                   const StopRequest& stop) {
+  check_finished_start(model, variant, options, start);
   return std::visit(
       [&](const auto& table) {
         return solve_table(table, variant, options, observer, &model.shape(), start, stop);

@@ -75,10 +75,12 @@ void write_solution_mat(const std::filesystem::path& file, const Problem& proble
   };
   std::unique_ptr<mat_t, MatCloser> mat(Mat_CreateVer(file.c_str(), nullptr, MAT_FT_MAT5));
   if (!mat) throw fail("matio cannot create it");
+  std::vector<std::string> written;
   const auto write = [&](Var v, const std::string& name) {
     if (!v) throw fail(fmt::format("matio cannot make the variable {}", name));
     if (Mat_VarWrite(mat.get(), v.get(), MAT_COMPRESSION_NONE) != 0)
       throw fail(fmt::format("writing {} failed", name));
+    written.push_back(name);
   };
 
   std::vector<std::size_t> state_counts, action_counts;
@@ -118,6 +120,18 @@ void write_solution_mat(const std::filesystem::path& file, const Problem& proble
     write(matrix(("bound_" + suffix).c_str(), 1, 1, &bound), "bound_" + suffix);
     write(matrix(("deltas_" + suffix).c_str(), 1, r.deltas.size(), r.deltas.data()),
           "deltas_" + suffix);
+  }
+  // matio does not report every failed fwrite (a full disk cut a file to a third with no error):
+  // the close is checked, and the file read back whole, every variable in the order written.
+  if (Mat_Close(mat.release()) != 0) throw fail("closing it failed");
+  std::unique_ptr<mat_t, MatCloser> back(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
+  if (!back) throw fail("it cannot be opened again to check it");
+  for (const std::string& name : written) {
+    const Var v(Mat_VarReadNext(back.get()));
+    if (!v || v->name == nullptr || name != v->name) {
+      throw fail(fmt::format("reading it back, the variable {} is {}", name,
+                             v ? "not where it was written" : "missing or cut short"));
+    }
   }
 }
 

@@ -3,14 +3,13 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/plan_wisdom.hpp"
+#include "fuzzyq/text_file.hpp"
 #include "fuzzyq/version.hpp"
 
 namespace fuzzyq {
@@ -18,13 +17,10 @@ namespace fuzzyq {
 namespace {
 
 PlanWisdom parse(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw IoError(fmt::format("cannot read the wisdom file '{}'", file.string()));
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = read_text_file(file, kMaxJsonFileBytes, "wisdom file");
   PlanWisdom w;
   try {
-    const nlohmann::json doc = nlohmann::json::parse(text.str());
+    const nlohmann::json doc = nlohmann::json::parse(text);
     if (doc.value("format", "") != kWisdomFormat ||
         doc.value("format_version", 0) != kWisdomFormatVersion) {
       throw InputError(fmt::format("'{}' is not a wisdom file of format {} version {}",

@@ -12,6 +12,7 @@
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/text_file.hpp"
 #include "fuzzyq/theta_checksum.hpp"
 
 namespace fuzzyq::detail {
@@ -110,27 +111,23 @@ void check_identity(const nlohmann::json& doc, const Problem& problem, const std
 }
 
 nlohmann::json read_json_file(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) {
-    const int error = errno;
+  const std::filesystem::path path(file), dir = path.parent_path();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
     // Say which part is missing: a directory that is not there is a typo, one without the file
     // is not a command's output.
-    const std::filesystem::path path(file), dir = path.parent_path();
-    std::error_code ec;
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
       throw IoError(
           fmt::format("cannot open '{}': there is no directory '{}'", file, dir.string()));
     }
-    if (!std::filesystem::exists(path, ec)) {
-      throw IoError(
-          fmt::format("cannot open '{}': '{}' holds no {} (is it a directory a fuzzyq "
-                      "command wrote?)",
-                      file, dir.string(), path.filename().string()));
-    }
-    throw IoError(fmt::format("cannot open '{}': {}", file, std::strerror(error)));
+    throw IoError(
+        fmt::format("cannot open '{}': '{}' holds no {} (is it a directory a fuzzyq "
+                    "command wrote?)",
+                    file, dir.string(), path.filename().string()));
   }
+  const std::string text = read_text_file(path, kMaxJsonFileBytes, "JSON file");
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("'{}' is not valid JSON ({})", file, e.what()));
   }

@@ -2,13 +2,17 @@
 #include "fuzzyq/table_files.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
 #include <nlohmann/json.hpp>
+#include <random>
 #include <stdexcept>
 #include <type_traits>
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
+#include "fuzzyq/verification.hpp"
 #include "fuzzyq/version.hpp"
 #include "problem_identity.hpp"
 
@@ -136,7 +140,9 @@ void check_against_grid(const StencilTable& t, const ProductPartition& part) {
 
 }  // namespace
 
-CompiledModel read_table(const std::filesystem::path& dir, const Problem& problem) {
+namespace {
+
+CompiledModel read_table_arrays(const std::filesystem::path& dir, const Problem& problem) {
   const std::string file = (dir / "table.json").string();
   const auto bad = [&](const std::string& what) {
     return InputError(fmt::format("table '{}': {}", file, what));
@@ -218,6 +224,20 @@ CompiledModel read_table(const std::filesystem::path& dir, const Problem& proble
   } catch (const std::runtime_error& e) {
     throw bad(e.what());
   }
+}
+
+}  // namespace
+
+CompiledModel read_table(const std::filesystem::path& dir, const Problem& problem,
+                         std::optional<std::size_t> check_rows, int threads,
+                         TableVerdict* verdict) {
+  CompiledModel model = read_table_arrays(dir, problem);
+  const std::size_t rows = check_rows.value_or(table_sample_rows(model.rows()));
+  const TableVerdict v = verify_table(problem, model, rows, std::random_device{}(), threads);
+  if (verdict) *verdict = v;
+  spdlog::debug("table '{}': {} of {} rows recompiled from the model and equal ({:.3f} s)",
+                dir.string(), v.rows_checked, v.rows, v.seconds);
+  return model;
 }
 
 }  // namespace fuzzyq

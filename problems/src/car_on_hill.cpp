@@ -79,7 +79,8 @@ BuiltinProblem car_on_hill_entry() {
       {"mass", s.mass, kTiny, 1e6, "mass of the car m (kg)"},
       {"gravity", s.gravity, 0.0, 1e3, "gravity g (m/s^2)"},
       {"sample_time", s.sample_time, kTiny, 1e3, "seconds between decisions (Ts)"},
-      {"substeps", s.substeps, 1, 1e6, "Runge-Kutta 4 steps per sample time", true},
+      {"substeps", s.substeps, 1, static_cast<double>(kMaxRk4Substeps),
+       "Runge-Kutta 4 steps per sample time", true},
       {"max_position", s.max_position, kTiny, 1e6, "the car leaves at |p| > this (m)"},
       {"max_speed", s.max_speed, kTiny, 1e6, "and at |s| > this (m/s)"},
   };

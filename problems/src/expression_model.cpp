@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/state_limits.hpp"
 
@@ -412,8 +413,15 @@ StepOutcome ExpressionModel::step(std::span<const double> x, std::span<const dou
   e.update_variables(true);
   std::copy(next.begin(), next.end(), e.next());
   const double reward = e.reward->Eval();
-  const bool terminal = e.terminal && e.terminal->Eval() != 0.0;
-  return {reward, terminal};
+  if (!e.terminal) return {reward, false};
+  // A test that is NaN (0/0, sqrt of a negative) is neither true nor false: refused at the sample
+  // where it happens, rather than read as "terminal" as C++ would read it.
+  const double test = e.terminal->Eval();
+  if (std::isnan(test)) {
+    throw InputError(fmt::format("terminal = \"{}\" is NaN at the state [{}] under the action [{}]",
+                                 s.terminal, fmt::join(x, ", "), fmt::join(u, ", ")));
+  }
+  return {reward, test != 0.0};
 }
 
 bool ExpressionModel::in_goal(std::span<const double> x) const {
@@ -422,7 +430,12 @@ bool ExpressionModel::in_goal(std::span<const double> x) const {
   if (!slot) slot = std::make_unique<Evaluator>(spec_, constant_values_);
   std::copy(x.begin(), x.end(), slot->x());
   slot->update_variables(false);
-  return slot->goal->Eval() != 0.0;
+  const double test = slot->goal->Eval();
+  if (std::isnan(test)) {
+    throw InputError(
+        fmt::format("goal = \"{}\" is NaN at the state [{}]", spec_.goal, fmt::join(x, ", ")));
+  }
+  return test != 0.0;
 }
 
 }  // namespace fuzzyq

@@ -134,8 +134,8 @@ std::vector<ParameterSpec> common_parameters() {
   const NavigationModel::Settings s;
   return {
       {"sample_time", s.sample_time, kTiny, 1e3, "seconds between decisions (Ts)"},
-      {"rel_tol", s.rel_tol, kTiny, 1.0, "relative tolerance of Dormand-Prince 5(4)"},
-      {"abs_tol", s.abs_tol, kTiny, 1.0, "absolute tolerance of Dormand-Prince 5(4)"},
+      {"rel_tol", s.rel_tol, kMinRelTol, 1.0, "relative tolerance of Dormand-Prince 5(4)"},
+      {"abs_tol", s.abs_tol, kMinAbsTol, 1.0, "absolute tolerance of Dormand-Prince 5(4)"},
       {"position_bound", s.position_bound, kTiny, kHuge, "positions saturate at +-this (m)"},
       {"velocity_bound", s.velocity_bound, kTiny, kHuge, "velocities saturate at +-this (m/s)"},
       {"goal_radius", s.goal_radius, 0.0, kHuge, "the goal is ||x||_inf <= this"},

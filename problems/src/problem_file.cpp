@@ -16,6 +16,7 @@
 #include "fuzzyq/integrators.hpp"
 #include "fuzzyq/problems/expression_model.hpp"
 #include "fuzzyq/problems/registry.hpp"
+#include "fuzzyq/text_file.hpp"
 
 namespace fuzzyq {
 
@@ -138,10 +139,6 @@ class Reader {
  private:
   std::string origin_;
 };
-
-// The most centers a file may ask of one dimension: 2^24 (128 MiB of centers), far beyond any grid
-// that solves, and refused before a linspace of a billion allocates gigabytes.
-constexpr std::size_t kMaxCentersPerDimension = std::size_t{1} << 24;
 
 // What a [[state]] section says about one dimension.
 struct StateSection {
@@ -648,37 +645,7 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
 }  // namespace
 
 ProblemDefinition load_problem_file(const std::filesystem::path& path) {
-  // A regular file of at most 16 MiB (a problem file with every center written out is kilobytes):
-  // /dev/zero or a huge file must not be read whole into memory.
-  constexpr std::uintmax_t kMaxBytes = 16u << 20;
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw IoError(fmt::format("cannot open problem file '{}': it does not exist", path.string()));
-  if (!std::filesystem::is_regular_file(status)) {
-    throw InputError(
-        fmt::format("problem file '{}' is not a regular file (a device, a directory or "
-                    "a pipe)",
-                    path.string()));
-  }
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxBytes) {
-    throw InputError(
-        fmt::format("problem file '{}' is {} bytes, more than the {} a problem file "
-                    "may have",
-                    path.string(), size, kMaxBytes));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(fmt::format("cannot open problem file '{}'", path.string()));
-  std::string text(static_cast<std::size_t>(ec ? kMaxBytes : std::min(size, kMaxBytes)) + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > kMaxBytes) {  // it grew while being read
-    throw InputError(
-        fmt::format("problem file '{}' is more than the {} bytes a problem file may "
-                    "have",
-                    path.string(), kMaxBytes));
-  }
+  const std::string text = read_text_file(path, kMaxProblemFileBytes, "problem file");
   return parse_problem_file(text, path.string());
 }
 

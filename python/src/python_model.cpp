@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <optional>
@@ -124,6 +125,19 @@ class PythonModel final : public Model {
     std::memcpy(next.data(), next_rows.data(), next.size_bytes());
     std::memcpy(reward.data(), rewards.data(), reward.size_bytes());
     if (parts.size() == 3) {
+      // Floating flags are read as numbers first: NaN is neither terminal nor not, refused at its
+      // row rather than cast to true.
+      const py::array given = py::array::ensure(parts[2]);
+      if (given && given.dtype().kind() == 'f') {
+        const Doubles values = array_of<Doubles>(parts[2], "terminal", n, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (std::isnan(values.data()[i])) {
+            throw InputError(fmt::format(
+                "its step(X, U) returned terminal = nan for the state [{}] under the action [{}]",
+                fmt::join(x.subspan(i * dx, dx), ", "), fmt::join(u.subspan(i * du, du), ", ")));
+          }
+        }
+      }
       const Flags t = array_of<Flags>(parts[2], "terminal", n, 0);
       for (std::size_t i = 0; i < n; ++i) terminal[i] = t.data()[i] ? 1 : 0;
     } else {

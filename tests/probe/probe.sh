@@ -122,6 +122,94 @@ variant nan.toml 's/^reward = /terminal = "0\/0"\nreward = /'
 expect 3 "is NaN for every state" solve --problem-file nan.toml --out out
 expect 2 "lies outside the model's bounds" simulate --solution capped --x0=1e308,0 --out out/t.csv
 
+# Bounds the problem file has, at every other entrance: a built-in model's parameters, the wisdom
+# file, the studies' counts, the address-space limit, the length of a trajectory.
+printf '[model]\nname = "car-on-hill"\n[model.parameters]\nsubsteps = 1000000\n' > builtin-substeps.toml
+expect 3 "'substeps' of problem 'car-on-hill' is 1000000, outside its range \\[1, 100000\\]" \
+  solve --problem-file builtin-substeps.toml --max-iter 1 --out out
+printf '[model]\nname = "navigation-uniform"\n[model.parameters]\nrel_tol = 1e-300\n' > builtin-tol.toml
+expect 3 "'rel_tol' of problem 'navigation-uniform' is 1e-300, outside its range" \
+  solve --problem-file builtin-tol.toml --max-iter 1 --out out
+expect 3 "wisdom file '/dev/zero' is not a regular file" solve --problem-file base.toml \
+  --wisdom /dev/zero --out out
+mkfifo wisdom.fifo
+expect 3 "wisdom file 'wisdom.fifo' is not a regular file" solve --problem-file base.toml \
+  --wisdom wisdom.fifo --out out
+expect 2 "reference = 536870913: .* more than the 2147483647 states" study consistency \
+  --problem car-on-hill --grids 3:99999999 --out out/s.json
+expect 6 "900000000 starts" study consistency --problem car-on-hill --starts 30000 --out out/s.json
+expect 2 "--starts: Value -1 not in range" study consistency --problem car-on-hill --starts -1 \
+  --out out/s.json
+expect 2 "--eval-points: Value -1 not in range" study consistency --problem car-on-hill \
+  --eval-points -1 --out out/s.json
+if [ -z "${ASAN_OPTIONS:-}${TSAN_OPTIONS:-}" ]; then  # limit()'s 2 GiB address space, so 6, not bad_alloc
+  expect 6 "more than the .* GiB of memory available" solve --problem navigation-uniform \
+    --grid 100,100,21,21 --max-iter 1 --out out
+fi
+expect 2 "at most 10000000 are simulated" simulate --solution capped --x0=0,0 --seconds 1e9 \
+  --out out/t.csv
+
+# Predicates NaN at some state, whatever their text: refused with the state and the expression.
+for test in '0/0 + 0*x' 'sqrt(x)' 'x > 0.5 ? 0/0 : 0'; do
+  sed "s|^reward = |terminal = \"$test\"\nreward = |" base.toml > nan-test.toml
+  expect 3 "terminal = .* is NaN at the state \\[" solve --problem-file nan-test.toml --out out
+done
+
+# Writers checked to the end: a .mat cut short by a file-size limit (as by a full disk) is caught
+# when read back, exit 5, and no solution is left.
+cases=$((cases + 1))
+status=0
+(trap '' XFSZ; ulimit -f 80; "$fuzzyq" -q solve --problem navigation-uniform --variant parallel,serial \
+  --mat --out out >/dev/null 2>stderr.txt) || status=$?
+[ "$status" -eq 5 ] || fail "case $cases: a cut .mat exits $status, not 5: $(tail -1 stderr.txt)"
+grep -q "reading it back" stderr.txt || fail "case $cases: $(tail -1 stderr.txt)"
+if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "case $cases left output behind: $(ls out)"; fi
+
+# Values re-signed after an edit (FNV-1a is documented: tests/probe/resign.py is the adversary's
+# tool): the checksums pass, and what recomputes them refuses.
+resign="$python $(dirname "${BASH_SOURCE[0]}")/resign.py"
+"$fuzzyq" -q solve --problem navigation-uniform --variant parallel,serial --save-table \
+  --out signed >/dev/null
+cp -r signed signed-gamma
+"$python" - <<'PY'
+import json
+d = json.load(open("signed-gamma/results.json")); d["variants"]["serial"]["options"]["gamma"] = 0.5
+json.dump(d, open("signed-gamma/results.json", "w"))
+PY
+$resign json signed-gamma/results.json
+expect 3 "serial theta is not within its recorded bound .*gamma = 0.5" evaluate \
+  --solution signed-gamma --out out/e.json
+expect 3 "serial theta is not within its recorded bound" verify --solution signed-gamma
+cp -r signed signed-theta
+"$python" - <<'PY'
+import numpy as np
+t = np.load("signed-theta/theta-parallel.npy"); t[100] += 5.0; np.save("signed-theta/theta-parallel.npy", t)
+PY
+$resign theta signed-theta parallel
+expect 3 "parallel theta is not within its recorded bound" verify --solution signed-theta
+cp -r signed signed-table
+"$python" - <<'PY'
+import json, numpy as np
+d = json.load(open("signed-table/table/table.json"))
+r = np.load("signed-table/table/" + d["files"]["reward"]); r[4000] += 0.25
+np.save("signed-table/table/" + d["files"]["reward"], r)
+PY
+$resign table signed-table/table
+expect 3 "row 4000 .* is not the model's: its reward" verify --solution signed-table
+expect 3 "row 4000 .* is not the model's: its reward" solve --problem navigation-uniform \
+  --table signed-table/table --variant parallel --out out
+"$fuzzyq" -q solve --problem navigation-uniform --variant parallel,serial --max-iter 30 \
+  --checkpoint signed-ck --out signed-capped >/dev/null 2>&1
+"$python" - <<'PY'
+import json
+d = json.load(open("signed-ck/checkpoint.json")); d["variants"]["parallel"]["deltas"][-1] = 0.001
+json.dump(d, open("signed-ck/checkpoint.json", "w"))
+PY
+$resign json signed-ck/checkpoint.json
+expect 3 "claims to be finished after 30 sweeps is not within its recorded bound" solve \
+  --problem navigation-uniform --variant parallel,serial --resume signed-ck --out out
+"$fuzzyq" -q verify --solution signed >/dev/null || fail "the unedited solution does not verify"
+
 # Smaller ones.
 expect 2 "more than the problem's 5" solve --problem-file base.toml --warm-grid 41,41 --out out
 expect 2 "are one directory" solve --problem-file base.toml --checkpoint out --out out

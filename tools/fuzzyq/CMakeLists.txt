@@ -21,6 +21,7 @@ add_executable(fuzzyq_cli
   solve_command.cpp
   study_args.cpp
   study_command.cpp
+  verify_command.cpp
   refine_study_command.cpp)
 set_target_properties(fuzzyq_cli PROPERTIES OUTPUT_NAME fuzzyq)
 target_link_libraries(fuzzyq_cli PRIVATE fuzzyq_cli_lib fuzzyq_flags)

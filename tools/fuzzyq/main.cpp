@@ -20,6 +20,7 @@
 #include "simulate_command.hpp"
 #include "solve_command.hpp"
 #include "study_command.hpp"
+#include "verify_command.hpp"
 #ifdef FUZZYQ_WITH_MPI
 #include "solve_distributed.hpp"
 #endif
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
   fuzzyq::cli::add_simulate_command(app);
   fuzzyq::cli::add_problems_command(app);
   fuzzyq::cli::add_study_command(app);
+  fuzzyq::cli::add_verify_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@
 #include "cli_parse.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/npy.hpp"
+#include "fuzzyq/solution_verification.hpp"
 
 namespace fuzzyq::cli {
 
@@ -31,6 +32,10 @@ PolicySource load_policy_source(const PolicySourceArgs& args) {
     ProblemDefinition def = read_problem_file(args.solution / "results.json", "--solution");
     try {
       Solution s = load_solution(args.solution, def.problem, args.variant);
+      // Checked, not believed: the theta against one sweep of its problem under its gamma.
+      VerifyOptions check;
+      check.variants = {std::string(to_string(s.result().variant))};
+      (void)verify_solution(args.solution, def.problem, check);
       def.options = s.result().options;
       std::vector<double> theta = std::move(s.results.at(s.chosen).theta);
       return {std::move(def), std::move(theta), std::move(s)};

@@ -64,8 +64,8 @@ void run_refine(const RefineArgs& args) {
   o.max_uniform_states = args.max_uniform_states;
   SolverOptions options = def.options;
   options.threads = threads;
-  check_reference_memory(def.problem, o.reference, o.refine.variant, options,
-                         args.study.max_memory);
+  check_study_memory(def.problem, o.reference, o.eval_points, 0, o.refine.variant, options,
+                     args.study.max_memory);
 
   RefinementStudy s;
   try {
@@ -180,6 +180,7 @@ void add_refine_study(CLI::App& study) {
       ->capture_default_str();
   cmd->add_option("--reference", args->reference,
                   "The reference's centres per dimension; a second on about half gives its error")
+      ->check(CLI::Range(std::size_t{2}, kMaxCentersPerDimension))
       ->capture_default_str();
   cmd->add_option("--max-uniform-states", args->max_uniform_states,
                   "The largest uniform grid compared (default 4 times the refined grid's states)");

@@ -69,13 +69,13 @@ void run_simulate(const SimulateArgs& args) {
     starts.push_back(parse_state(text, "--x0", problem));
   }
   const std::unique_ptr<Policy> policy = make_policy(args.policy, problem, source.theta);
-  // A trajectory is kept whole (and written to the CSV): 10^7 steps is about a gigabyte of text.
-  constexpr double kMaxSteps = 1e7;
+  // A trajectory is kept whole (and written to the CSV): checked here, in seconds, before the
+  // library's own check in steps.
   const double step_count = args.seconds / problem.model->sample_time();
-  if (!(step_count <= kMaxSteps)) {
-    throw UsageError(
-        fmt::format("--seconds {} is {:.3g} steps of {} s; at most {:.0e} are simulated",
-                    args.seconds, step_count, problem.model->sample_time(), kMaxSteps));
+  if (!(step_count <= static_cast<double>(kMaxSimulationSteps))) {
+    throw UsageError(fmt::format("--seconds {} is {:.3g} steps of {} s; at most {} are simulated",
+                                 args.seconds, step_count, problem.model->sample_time(),
+                                 kMaxSimulationSteps));
   }
   const auto steps = static_cast<std::size_t>(std::llround(step_count));
 

@@ -533,6 +533,14 @@ void run_solve(const SolveArgs& given) {
   const Problem& problem = def.problem;
   const CompileOptions compile_opts = compile_options(args.problem, args.threads);
 
+  // Read before any work: a wisdom file that is not one is refused before the compile.
+  if (!args.wisdom.empty()) {
+    try {
+      read_plan_wisdom(args.wisdom);
+    } catch (const std::exception&) {
+      rethrow_in("--wisdom");
+    }
+  }
   // Before the compile: a table whose every sweep would take minutes is refused, not started.
   check_sweep_terms(problem.partition.size() * problem.actions.size(),
                     problem.partition.max_nonzeros(), problem.actions.size(), def.options);
@@ -592,13 +600,6 @@ void run_solve(const SolveArgs& given) {
                    ? fmt::format(", serial in {} order", to_string(def.options.serial_order))
                    : std::string());
   // Side by side where the threads allow (solve_all): the results are those of solving each alone.
-  if (!args.wisdom.empty()) {
-    try {
-      read_plan_wisdom(args.wisdom);
-    } catch (const std::exception&) {
-      rethrow_in("--wisdom");
-    }
-  }
   const SignalStop signals;
   CheckpointRecorder checkpoints(args.checkpoint, args.checkpoint_every, problem, def.options,
                                  variants, starts, threads,

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "fuzzyq/partition.hpp"
 #include "fuzzyq/problem.hpp"
 #include "fuzzyq/solver.hpp"
 
@@ -31,10 +32,13 @@ void add_study_args(CLI::App& cmd, StudyArgs& args);
 // --out and --csv checked writable before any work; --variant parsed (UsageError naming it).
 [[nodiscard]] Variant check_study_args(const StudyArgs& args);
 
-// The reference on `reference` centres per dimension is a study's largest solve: refused for
-// memory (check_memory, --max-memory) before anything starts.
-void check_reference_memory(const Problem& problem, std::size_t reference, Variant variant,
-                            const SolverOptions& options, const std::string& max_memory);
+// A study's largest parts, refused for memory (check_memory, --max-memory) before anything starts:
+// the reference on `reference` centres per dimension (its thetas checked by arithmetic before its
+// partition is built), the Q values at the evaluation points, and the outcomes of `starts` starts
+// per dimension (0: none).
+void check_study_memory(const Problem& problem, std::size_t reference, std::size_t eval_points,
+                        std::size_t starts, Variant variant, const SolverOptions& options,
+                        const std::string& max_memory);
 
 // The JSON document to --out and the CSV text to --csv (when given), both or neither.
 void write_study_outputs(const StudyArgs& args, const nlohmann::json& doc, const std::string& csv);

@@ -69,15 +69,18 @@ void run_consistency(const ConsistencyArgs& args) {
   o.threads = threads;
   SolverOptions options = def.options;
   options.threads = threads;
-  check_reference_memory(def.problem, o.reference, o.variant, options, args.study.max_memory);
-
   ConsistencyStudy s;
   try {
+    validate(o, def.problem.partition.dims());
+    check_study_memory(def.problem, o.reference, o.eval_points, o.starts, o.variant, options,
+                       args.study.max_memory);
     s = study_consistency(def.problem, options, o,
                           [](const std::string& what) { spdlog::info("{}", what); });
   } catch (const std::invalid_argument& e) {
-    throw_for_flag(
-        e, {{"grids", "--grids"}, {"reference", "--reference"}, {"eval_points", "--eval-points"}});
+    throw_for_flag(e, {{"grids", "--grids"},
+                       {"reference", "--reference"},
+                       {"eval_points", "--eval-points"},
+                       {"starts", "--starts"}});
   }
 
   nlohmann::json grids = nlohmann::json::array(), actions = nlohmann::json::array();
@@ -169,8 +172,10 @@ void add_study_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--reference", args->reference,
                   "The reference's centres per dimension (default: 8 times the finest grid's "
-                  "cells, plus one); a second reference on about half of them gives its error");
+                  "cells, plus one); a second reference on about half of them gives its error")
+      ->check(CLI::Range(std::size_t{0}, kMaxCentersPerDimension));
   cmd->add_option("--starts", args->starts, "Starts per dimension for the return gaps")
+      ->check(CLI::Range(std::size_t{1}, kMaxCentersPerDimension))
       ->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon, "Precision of each discounted return")
       ->capture_default_str();

@@ -82,8 +82,13 @@ struct ConsistencyStudy {
 // Progress: a line of what is being solved.
 using StudyProgress = std::function<void(const std::string&)>;
 
-// The study. std::invalid_argument naming the option when the grids are not increasing, the
-// reference is not above them, or a count is below 2.
+// Checks `study` for a problem of `dims` state dimensions before anything is built:
+// std::invalid_argument naming the option when the grids are not increasing, the reference is not
+// above them, a count is below 2, or a grid of the reference, the evaluation points or the starts
+// would have more states than a partition may (ProductPartition::kMaxStates).
+void validate(const ConsistencyOptions& study, std::size_t dims);
+
+// The study (validate first). std::invalid_argument as validate says.
 [[nodiscard]] ConsistencyStudy study_consistency(const Problem& problem,
                                                  const SolverOptions& options,
                                                  const ConsistencyOptions& study,

@@ -16,7 +16,8 @@
 namespace fuzzyq {
 
 // The memory this process may still take: Linux's MemAvailable (/proc/meminfo), or the free
-// physical pages elsewhere; 0 when neither is known.
+// physical pages elsewhere, and at most what is left under an address-space limit (RLIMIT_AS,
+// `ulimit -v`); 0 when none is known.
 [[nodiscard]] std::size_t available_memory_bytes();
 
 // A size as the command line and Python write it: a positive number of bytes, or with K, M, G or T

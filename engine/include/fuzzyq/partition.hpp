@@ -26,6 +26,11 @@ struct Bracket {
 //   runs from c_{n-1} to c_0 + P, where the first set peaks again: the seam is one center, not two
 //   (an angle of -pi and one of +pi are the same point and have the same degrees). Every point is
 //   first wrapped into [c_0, c_0 + P).
+// The most centers one dimension may have: 2^24 (128 MiB of centers), far beyond any grid that
+// solves (a 2-D grid of them is past a partition's 2^31 states). Every entrance (linspace, a list
+// of centers, a problem file, --grid, a study's reference) is held to it before it allocates.
+inline constexpr std::size_t kMaxCentersPerDimension = std::size_t{1} << 24;
+
 class TriangularPartition {
  public:
   // Centers must be finite, strictly increasing, and at least 2; otherwise std::invalid_argument

@@ -14,6 +14,10 @@ namespace fuzzyq {
 // combination (i_1, ..., i_d) of 1-D sets, with degree mu_{i_1}(x_1) * ... * mu_{i_d}(x_d).
 // Sets are numbered lexicographically over (i_1, ..., i_d), the last dimension fastest; that is
 // also the row order of theta.
+// The states of a grid with counts[k] centers in dimension k (their product), or SIZE_MAX when the
+// product overflows: for checking a grid's size before any of it is built.
+[[nodiscard]] std::size_t grid_state_count(std::span<const std::size_t> counts) noexcept;
+
 class ProductPartition {
  public:
   // Memberships are stored as 32-bit state indices (half the bytes of 64-bit ones in the hot

@@ -25,7 +25,12 @@ struct Trajectory {
   [[nodiscard]] std::size_t steps() const noexcept { return rewards.size(); }
 };
 
-// Runs `policy` on the true dynamics of `model` from x0 for at most `steps` steps.
+// The most steps one trajectory may ask for: it is kept whole (states, actions, rewards), and
+// 10^7 steps of a 4-D model are about 0.7 GB of it (a gigabyte of text in the command line's CSV).
+inline constexpr std::size_t kMaxSimulationSteps = 10000000;
+
+// Runs `policy` on the true dynamics of `model` from x0 for at most `steps` steps (at most
+// kMaxSimulationSteps: std::invalid_argument naming the count before anything is allocated).
 [[nodiscard]] Trajectory simulate(const Model& model, const Policy& policy,
                                   std::span<const double> x0, std::size_t steps, double gamma);
 

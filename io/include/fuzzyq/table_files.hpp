@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string_view>
 
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/problem.hpp"
+#include "fuzzyq/verification.hpp"
 
 namespace fuzzyq {
 
@@ -26,7 +29,13 @@ void write_table_files(const std::filesystem::path& dir, const Problem& problem,
 
 // Reads a table written by write_table for `problem`; std::invalid_argument naming the file when
 // it belongs to another problem, another format version, or is damaged (the arrays are validated
-// again by the table's constructor).
-[[nodiscard]] CompiledModel read_table(const std::filesystem::path& dir, const Problem& problem);
+// again by the table's constructor). Its checksums stop accidents only, so its rows are then
+// recompiled from the model and compared bitwise (verification.hpp): `check_rows` of them (by
+// default table_sample_rows: 1,000 or 1%, every row of a small table; 0: every row), at places
+// drawn afresh each time (`verdict`, when given, receives what was checked). fuzzyq::InputError
+// names the first row that is not the model's.
+[[nodiscard]] CompiledModel read_table(const std::filesystem::path& dir, const Problem& problem,
+                                       std::optional<std::size_t> check_rows = std::nullopt,
+                                       int threads = 0, TableVerdict* verdict = nullptr);
 
 }  // namespace fuzzyq
