@@ -36,6 +36,7 @@ add_executable(fuzzyq_tests
   theory_test.cpp
   transition_compiler_test.cpp
   value_order_test.cpp
+  verification_test.cpp
 )
 # The engine's internal headers, for the tests of its decisions (sweep_planner.hpp).
 target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}

@@ -16,6 +16,7 @@
 
 #include "bindings.hpp"
 #include "fuzzyq/solution_files.hpp"
+#include "fuzzyq/solution_verification.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -69,7 +70,7 @@ void bind_files(py::module_& m) {
   m.def(
       "load",
       [](const std::filesystem::path& dir, const std::string& variant,
-         const std::optional<ProblemHandle>& given) {
+         const std::optional<ProblemHandle>& given, bool verify) {
         ProblemHandle problem;
         if (given) {
           problem = *given;
@@ -85,18 +86,30 @@ void bind_files(py::module_& m) {
               parse_problem_file(text, (dir / "results.json").string()));
         }
         Solution s = load_solution(dir, problem->problem, variant);
+        if (verify) {
+          // Checked, not believed: the theta against one sweep of the problem (compiled here, or
+          // the solution's own table with its rows checked) under the recorded gamma. The model
+          // may be Python's, which the compile's threads call under the GIL.
+          VerifyOptions check;
+          check.variants = {std::string(to_string(s.result().variant))};
+          const py::gil_scoped_release unlocked;
+          (void)verify_solution(dir, problem->problem, check);
+        }
         auto h = std::make_shared<ResultHandle>();
         h->problem = std::move(problem);
         h->result = std::move(s.results.at(s.chosen));
         return h;
       },
-      "dir"_a, "variant"_a = "", "problem"_a = py::none(),
+      "dir"_a, "variant"_a = "", "problem"_a = py::none(), "verify"_a = true,
       "Reads a solution written by fuzzyq.save or `fuzzyq solve` and returns the Result of "
       "`variant` (default: serial when present, else parallel, else the first saved). Its problem "
       "is rebuilt from the problem file the solution records, or is `problem` when given (a "
       "model written in Python records none); either way the solution is refused unless it was "
       "solved for that model (name, parameters, definition), partition and actions, and every "
-      "value is checked against its checksums.");
+      "value is checked against its checksums. Then, unless verify=False, what can be recomputed "
+      "is: one sweep of the problem (its table compiled, or the solution's saved table with a "
+      "sample of its rows recompiled) under the recorded gamma must not prove theta farther "
+      "from the fixed point than the bound it records (fuzzyq.InputError naming both).");
 }
 
 }  // namespace fuzzyq::python

@@ -313,6 +313,11 @@ class Options(unittest.TestCase):
     def test_problem_parameters_and_files(self):
         with self.assertRaisesRegex(ValueError, "has no parameter 'no_such_parameter'"):
             fuzzyq.problem("dc-motor", no_such_parameter=1.0)
+        # The integrators' limits hold for a built-in model's parameters as for a problem file's.
+        with self.assertRaisesRegex(ValueError, r"'substeps' .* outside its range \[1, 100000\]"):
+            fuzzyq.problem("car-on-hill", substeps=1e6)
+        with self.assertRaisesRegex(ValueError, "'rel_tol' .* outside its range"):
+            fuzzyq.problem("navigation-uniform", rel_tol=1e-300)
         p = fuzzyq.problem("dc-motor", grid=[7, 7])
         damped = fuzzyq.problem("dc-motor", grid=[7, 7], damping=2e-6)
         self.assertFalse(np.array_equal(fuzzyq.solve(p).theta, fuzzyq.solve(damped).theta))
@@ -388,6 +393,8 @@ class Files(unittest.TestCase):
                                sum(0.95 ** k * x for k, x in enumerate(run["rewards"])), 12)
         with self.assertRaisesRegex(ValueError, "outside the model's bounds"):
             r.simulate([1e308, 0.0], 10)
+        with self.assertRaisesRegex(ValueError, "steps = 100000000: at most 10000000"):
+            r.simulate(starts[0], 10**8)
 
     def test_degrees_sum_to_one(self):
         p = fuzzyq.problem("navigation-uniform")

@@ -119,6 +119,15 @@ class Errors(unittest.TestCase):
                                     r"reward nan for state 3 \(center \[0, 0.5\]\) and action 1"):
             fuzzyq.solve(small(nan))
 
+    def test_a_nan_terminal_flag_is_refused_at_its_sample(self):
+        def nan_flags(X, U):
+            flags = np.zeros(len(X))
+            flags[5] = np.nan
+            return X, -np.abs(X[:, 0]), flags
+
+        with self.assertRaisesRegex(fuzzyq.InputError, r"terminal = nan for the state \[0, "):
+            fuzzyq.solve(small(nan_flags))
+
     def test_an_understated_reward_bound(self):
         with self.assertRaisesRegex(fuzzyq.InputError, "declare at least 1"):
             fuzzyq.solve(small(drift, max_abs_reward=0.5))
@@ -183,6 +192,24 @@ class Problems(unittest.TestCase):
 
             with self.assertRaises(fuzzyq.InputError):  # another function: another definition
                 fuzzyq.load(d, problem=small(changed, name="drift", parameters={"gain": 0.1}))
+
+            # The same source with another constant behind it (a closure): its identity matches,
+            # and the sweep that checks the theta against it does not.
+            def behind(gain):
+                def step(X, U):
+                    return np.clip(X + gain * U, [0, -1], [1, 1]), -np.abs(X[:, 0]) - gain * 8
+
+                return step
+
+            g = fuzzyq.solve(small(behind(0.1), name="closure", max_abs_reward=4.0), "serial")
+            fuzzyq.save(d, [g])
+            same = small(behind(0.1), name="closure", max_abs_reward=4.0)
+            self.assertTrue(np.array_equal(fuzzyq.load(d, problem=same).theta, g.theta))
+            other = small(behind(0.3), name="closure", max_abs_reward=4.0)
+            with self.assertRaisesRegex(fuzzyq.InputError, "not within its recorded bound"):
+                fuzzyq.load(d, problem=other)
+            self.assertTrue(np.array_equal(fuzzyq.load(d, problem=other, verify=False).theta,
+                                           g.theta))
 
 
 class Interrupts(unittest.TestCase):
