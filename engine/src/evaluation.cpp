@@ -64,10 +64,11 @@ void check_rewards(const Model& model, const Trajectory& t, std::size_t horizon)
 // Each start on its own (simulate), the starts in parallel: for a model of cheap calls.
 void evaluate_each(const Model& model, const Policy& policy,
                    const std::vector<std::vector<double>>& starts, const EvaluationOptions& options,
-                   PolicyEvaluation& ev) {
+                   const std::function<bool()>& stop, PolicyEvaluation& ev) {
   detail::run_with_threads(options.threads, [&] {
     tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t s) {
-      const Trajectory t = simulate(model, policy, starts[s], ev.horizon, options.gamma);
+      if (stop && stop()) throw Cancelled("the evaluation was asked to stop");
+      const Trajectory t = simulate(model, policy, starts[s], ev.horizon, options.gamma, stop);
       check_rewards(model, t, ev.horizon);
       StartOutcome& out = ev.starts[s];
       out.discounted_return = t.discounted_return;
@@ -93,7 +94,8 @@ void evaluate_each(const Model& model, const Policy& policy,
 // evaluate_each gives it: the same operations in the same order.
 void evaluate_in_lockstep(const Model& model, const Policy& policy,
                           const std::vector<std::vector<double>>& starts,
-                          const EvaluationOptions& options, PolicyEvaluation& ev) {
+                          const EvaluationOptions& options, const std::function<bool()>& stop,
+                          PolicyEvaluation& ev) {
   const std::size_t n = starts.size(), d = model.state_dim(), du = model.action_dim();
   const std::size_t batch = std::max<std::size_t>(1, model.batch_size());
   std::vector<double> x(n * d), xs(n * d), us(n * du), next(n * d), reward(n), discount(n, 1.0);
@@ -106,6 +108,8 @@ void evaluate_in_lockstep(const Model& model, const Policy& policy,
         ev.has_goal && model.in_goal(std::span<const double>(x.data() + s * d, d));
   }
   for (std::size_t k = 0; k < ev.horizon && !live.empty(); ++k) {
+    if (stop && stop())
+      throw Cancelled(fmt::format("the evaluation was asked to stop at step {}", k));
     const std::size_t m = live.size();
     detail::run_with_threads(options.threads, [&] {
       tbb::parallel_for(std::size_t{0}, m, [&](std::size_t j) {
@@ -151,7 +155,8 @@ void evaluate_in_lockstep(const Model& model, const Policy& policy,
 
 PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
                                  const std::vector<std::vector<double>>& starts,
-                                 const EvaluationOptions& options) {
+                                 const EvaluationOptions& options,
+                                 const std::function<bool()>& stop) {
   PolicyEvaluation ev;
   ev.has_goal = model.has_goal();
   ev.horizon = horizon_for_precision(options.epsilon, options.gamma, model.max_abs_reward());
@@ -159,9 +164,9 @@ PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
   for (std::size_t s = 0; s < starts.size(); ++s) ev.starts[s].x0 = starts[s];
   // 64 is Model::batch_size()'s default, the mark of a model of per-sample calls.
   if (model.batch_size() > 64) {
-    evaluate_in_lockstep(model, policy, starts, options, ev);
+    evaluate_in_lockstep(model, policy, starts, options, stop, ev);
   } else {
-    evaluate_each(model, policy, starts, options, ev);
+    evaluate_each(model, policy, starts, options, stop, ev);
   }
   if (!starts.empty()) {
     double sum = 0.0;

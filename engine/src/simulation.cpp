@@ -2,12 +2,16 @@
 #include "fuzzyq/simulation.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <stdexcept>
+
+#include "fuzzyq/errors.hpp"
 
 namespace fuzzyq {
 
 Trajectory simulate(const Model& model, const Policy& policy, std::span<const double> x0,
-                    std::size_t steps, double gamma) {
+                    std::size_t steps, double gamma, const std::function<bool()>& stop_requested) {
   const std::size_t d = model.state_dim();
   const std::size_t du = model.action_dim();
   if (steps > kMaxSimulationSteps) {
@@ -28,6 +32,10 @@ Trajectory simulate(const Model& model, const Policy& policy, std::span<const do
   std::vector<double> x(x0.begin(), x0.end()), u(du), next(d);
   double discount = 1.0;
   for (std::size_t k = 0; k < steps; ++k) {
+    if (stop_requested && k % 1024 == 0 && stop_requested()) {
+      throw Cancelled(
+          fmt::format("the run from [{}] was asked to stop at step {}", fmt::join(x0, ", "), k));
+    }
     policy.act(x, u);
     const StepOutcome out = model.step(x, u, next);
     t.actions.insert(t.actions.end(), u.begin(), u.end());

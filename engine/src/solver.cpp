@@ -223,13 +223,24 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
       });
     }
     if (s.serial) {
-      return sliced->run(theta, [&](const kernels::VisitOrder& part) {
-        if constexpr (kStencil) {
-          return kernels::gauss_seidel_sweep(view, m, gamma, theta, buffers.layout(), part, s.rule);
-        } else {
-          return kernels::gauss_seidel_sweep(view, m, gamma, theta, part, s.rule);
-        }
-      });
+      return sliced->run(
+          theta, [&](const kernels::VisitOrder& part, bool cancellable) -> std::optional<double> {
+            double change = 0.0;
+            const auto sweep_part = [&] {
+              if constexpr (kStencil) {
+                change = kernels::gauss_seidel_sweep(view, m, gamma, theta, buffers.layout(), part,
+                                                     s.rule);
+              } else {
+                change = kernels::gauss_seidel_sweep(view, m, gamma, theta, part, s.rule);
+              }
+            };
+            if (!cancellable) {
+              sweep_part();
+              return change;
+            }
+            if (!canceller.run(sweep_part)) return std::nullopt;
+            return change;
+          });
     }
     return double_buffered([&] {
       if constexpr (kStencil) {

@@ -111,8 +111,10 @@ class SweepBuffers {
 
 // A serial sweep that a stop request can interrupt. It updates theta in place, so a sweep that may
 // take longer than kWholeSweepSeconds keeps a copy of its start and runs in slices of its visit
-// order of about 20 ms, asking between slices; a stop puts the copy back. A shorter one runs
-// whole: the copy would cost about 4% of a sweep, for a wait below 0.1 s.
+// order of about 20 ms, asking between slices; a stop puts the copy back. A slice runs in a
+// cancellable group (SweepCanceller), so that a slice longer than planned (one state of 100,000
+// actions is seconds) ends within a row of the stop too. A shorter sweep runs whole: the copy
+// would cost about 4% of a sweep, for a wait below 0.1 s.
 class SlicedSweeps {
  public:
   using Clock = std::chrono::steady_clock;
@@ -129,8 +131,9 @@ class SlicedSweeps {
     }
   }
 
-  // One sweep of `sweep_part` (a sweep over a part of the visit order, returning its change)
-  // over theta; nullopt when a stop came between slices (theta is then the sweep's start again).
+  // One sweep of `sweep_part(part, cancellable)` (a sweep over a part of the visit order,
+  // returning its change, or nullopt when it was cancellable and cancelled) over theta; nullopt
+  // when a stop came (theta is then the sweep's start again).
   template <class SweepPart>
   std::optional<double> run(std::span<double> theta, const SweepPart& sweep_part) {
     const auto began = Clock::now();
@@ -138,7 +141,7 @@ class SlicedSweeps {
       last_sweep_ = std::chrono::duration<double>(Clock::now() - began).count();
       return change;
     };
-    if (!stop_ || last_sweep_ < kWholeSweepSeconds) return timed(sweep_part(order_));
+    if (!stop_ || last_sweep_ < kWholeSweepSeconds) return timed(*sweep_part(order_, false));
     std::copy(theta.begin(), theta.end(), before_.span().begin());
     const std::span<const std::int32_t> states =
         order_.states.empty() ? std::span<const std::int32_t>(every_state_) : order_.states;
@@ -151,8 +154,13 @@ class SlicedSweeps {
       }
       const std::size_t n = std::min(length_, states.size() - at);
       const auto slice_began = Clock::now();
-      change =
-          std::max(change, sweep_part(kernels::VisitOrder{states.subspan(at, n), order_.actions}));
+      const std::optional<double> part =
+          sweep_part(kernels::VisitOrder{states.subspan(at, n), order_.actions}, true);
+      if (!part) {
+        std::copy(before_.span().begin(), before_.span().end(), theta.begin());
+        return std::nullopt;
+      }
+      change = std::max(change, *part);
       const double took = std::chrono::duration<double>(Clock::now() - slice_began).count();
       at += n;
       const double scale = took > 0.0 ? std::clamp(kSliceSeconds / took, 0.5, 2.0) : 2.0;

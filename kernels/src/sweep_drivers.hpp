@@ -70,6 +70,9 @@ template <class Row>
 double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double> theta,
                          const Row& row, const VisitOrder& order) {
   ActionScratch acc(actions);
+  // A sweep run in a cancellable group (the engine's slices of a serial sweep) ends early once it
+  // is cancelled: the engine then puts back the theta the sweep started from.
+  CancelCheck check(actions);
   double change = 0.0;
   const auto update = [&](std::size_t r) {
     const double value = row(OneTheta{theta.data()}, r, acc.data());
@@ -77,13 +80,17 @@ double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double
     theta[r] = value;
   };
   if (order.states.empty() && order.actions.empty()) {
-    for (std::size_t r = 0; r < rows; ++r) update(r);
+    for (std::size_t r = 0; r < rows; ++r) {
+      if (check.cancelled()) return change;
+      update(r);
+    }
     return change;
   }
   const std::size_t states = order.states.empty() ? rows / actions : order.states.size();
   for (std::size_t s = 0; s < states; ++s) {
     const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
     for (std::size_t a = 0; a < actions; ++a) {
+      if (check.cancelled()) return change;
       update(i * actions +
              (order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a])));
     }
@@ -139,10 +146,12 @@ double jacobi_state_blocks(std::size_t first, std::size_t end, const Block& bloc
 template <class Row>
 double gauss_seidel_states9(std::size_t states, std::span<double> theta, const Row& row,
                             const VisitOrder& order) {
+  CancelCheck check(9);  // as gauss_seidel_rows
   double change = 0.0;
   const std::size_t visits = order.states.empty() ? states : order.states.size();
   for (std::size_t s = 0; s < visits; ++s) {
     const std::size_t i = order.states.empty() ? s : static_cast<std::size_t>(order.states[s]);
+    if (check.cancelled()) return change;
     for (std::size_t a = 0; a < 9; ++a) {
       const std::size_t j = order.actions.empty() ? a : static_cast<std::size_t>(order.actions[a]);
       const double value = row(Split9One{theta.data(), states}, 9 * i + j);

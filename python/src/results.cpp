@@ -15,6 +15,7 @@
 #include "bindings.hpp"
 #include "fuzzyq/evaluation.hpp"
 #include "fuzzyq/simulation.hpp"
+#include "interruption.hpp"
 #include "states_array.hpp"
 
 namespace py = pybind11;
@@ -33,16 +34,19 @@ py::array_t<double> per_state(const py::object& x, std::size_t dims, std::size_t
   py::array_t<double> out({n, width});
   const double* in = rows.data();
   double* into = out.mutable_data();
-  {
-    py::gil_scoped_release unlocked;
+  // Without the GIL, and stopped by Ctrl-C between blocks of 256 states (the array is then
+  // dropped and KeyboardInterrupt raised).
+  interruptibly([&](const auto& stop) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
                       [&](const tbb::blocked_range<std::size_t>& range) {
+                        if (stop()) return;
                         for (std::size_t i = range.begin(); i != range.end(); ++i) {
                           f(std::span<const double>(in + i * dims, dims),
                             std::span<double>(into + i * width, width));
                         }
                       });
-  }
+    return 0;
+  });
   if (one) return out.reshape({static_cast<py::ssize_t>(width)});
   return out;
 }
@@ -220,11 +224,9 @@ void bind_results(py::module_& m) {
             const std::vector<std::vector<double>> start = starts_of(x0, model, "x0");
             if (start.size() != 1) throw std::invalid_argument("x0 must be one state");
             const Policy& policy = policy_of(h, interpolated);
-            Trajectory t;
-            {
-              py::gil_scoped_release unlocked;
-              t = simulate(model, policy, start[0], steps, h.result.options.gamma);
-            }
+            const Trajectory t = interruptibly([&](const auto& stop) {
+              return simulate(model, policy, start[0], steps, h.result.options.gamma, stop);
+            });
             const auto n = static_cast<py::ssize_t>(t.steps());
             const auto matrix = [](const std::vector<double>& v, py::ssize_t rows,
                                    std::size_t cols) {
@@ -251,11 +253,8 @@ void bind_results(py::module_& m) {
             o.gamma = h.result.options.gamma;
             o.epsilon = epsilon;
             o.threads = threads;
-            PolicyEvaluation e;
-            {
-              py::gil_scoped_release unlocked;
-              e = evaluate_policy(model, policy, x0, o);
-            }
+            const PolicyEvaluation e = interruptibly(
+                [&](const auto& stop) { return evaluate_policy(model, policy, x0, o, stop); });
             py::array_t<double> returns(static_cast<py::ssize_t>(e.starts.size()));
             py::array_t<bool> reached(static_cast<py::ssize_t>(e.starts.size()));
             for (std::size_t i = 0; i < e.starts.size(); ++i) {

@@ -6,7 +6,8 @@
 # limit) and must exit with its expected status, naming the value, and leave no output behind.
 set -euo pipefail
 fuzzyq=$1 python=$2 work=$3
-problems=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../problems" && pwd)
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+problems=$(cd "$here/../../problems" && pwd)
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 limit() {  # the address-space cap breaks ASan's and TSan's shadow memory: only without them
@@ -167,7 +168,7 @@ if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "case $cases left output behin
 
 # Values re-signed after an edit (FNV-1a is documented: tests/probe/resign.py is the adversary's
 # tool): the checksums pass, and what recomputes them refuses.
-resign="$python $(dirname "${BASH_SOURCE[0]}")/resign.py"
+resign="$python $here/resign.py"
 "$fuzzyq" -q solve --problem navigation-uniform --variant parallel,serial --save-table \
   --out signed >/dev/null
 cp -r signed signed-gamma

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "fuzzyq/model.hpp"
@@ -47,10 +48,13 @@ struct PolicyEvaluation {
 // run in parallel, each on its own, so the result does not depend on the thread count. For a
 // model of expensive calls (Model::batch_size() above its default, one written in Python) the
 // runs advance in lockstep instead, one step_batch over the runs still going per step: the same
-// numbers, with horizon calls of the model instead of horizon x starts.
+// numbers, with horizon calls of the model instead of horizon x starts. `stop_requested`, when
+// given, is asked before each start's run and every 1,024 steps of it (at every step of the runs
+// in lockstep): fuzzyq::Cancelled once it holds (Ctrl-C in Python).
 [[nodiscard]] PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
                                                const std::vector<std::vector<double>>& starts,
-                                               const EvaluationOptions& options);
+                                               const EvaluationOptions& options,
+                                               const std::function<bool()>& stop_requested = {});
 
 // counts[k] evenly spaced values over the model's bounds in each dimension (a count of 1 takes the
 // middle), all combinations, the last dimension fastest.

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -31,7 +32,9 @@ inline constexpr std::size_t kMaxSimulationSteps = 10000000;
 
 // Runs `policy` on the true dynamics of `model` from x0 for at most `steps` steps (at most
 // kMaxSimulationSteps: std::invalid_argument naming the count before anything is allocated).
+// `stop_requested`, when given, is asked every 1,024 steps: fuzzyq::Cancelled once it holds.
 [[nodiscard]] Trajectory simulate(const Model& model, const Policy& policy,
-                                  std::span<const double> x0, std::size_t steps, double gamma);
+                                  std::span<const double> x0, std::size_t steps, double gamma,
+                                  const std::function<bool()>& stop_requested = {});
 
 }  // namespace fuzzyq
