@@ -197,7 +197,19 @@ np.save('bad/theta-parallel.npy', t)"
       err.txt || fail "no stop by SIGTERM: $(cat err.txt)"
     [ ! -e t ] || fail "an interrupted solve wrote its --out"
     mpi 2 solve "${long[@]}" --resume ckt --out t >/dev/null
-    same t long parallel ;;
+    same t long parallel
+    # SIGTERM to the ranks themselves (as a batch system signals a job's processes): each exits
+    # 128 + 15, as one process does, and mpirun passes that on. (mpirun itself, when signalled,
+    # exits 1 whatever its ranks did: Open MPI's own status, documented in RELIABILITY.md.)
+    "$mpiexec" --allow-run-as-root --oversubscribe --bind-to none -np 2 "$fuzzyq" --quiet solve \
+      "${long[@]}" --checkpoint ckr --checkpoint-every 0.01 --out t2 >/dev/null 2>err.txt &
+    pid=$!
+    until [ -e ckr/checkpoint.json ] || ! kill -0 "$pid" 2>/dev/null; do sleep 0.01; done
+    pkill -TERM -P "$pid" -x fuzzyq || true
+    status=0
+    wait "$pid" || status=$?
+    [ "$status" -eq 143 ] || fail "SIGTERM to the ranks: mpirun exits $status, not 143: $(tail -3 err.txt)"
+    [ ! -e t2 ] || fail "an interrupted solve wrote its --out" ;;
   warm_starts)
     # Warm starts under mpirun, each rank interpolating its own states: --warm-grid (with and
     # without --warm-variant) and --warm-start bitwise the single-process warm solves; the serial

@@ -67,25 +67,30 @@ sed 's/^kind = "map"$/kind = "ode"/; s/^next = \["x", "v"\]$/derivatives = ["v",
   base.toml > tol.toml
 expect 3 "rel_tol: 1e-300 is below" solve --problem-file tol.toml --out out
 # The same 100,000 actions let through (--max-sweep-terms 0): SIGTERM during the first sweep ends
-# the process with the signal's status and keeps nothing (bench/stop_latency.sh measures how soon:
-# a liveness check here, with room for the sanitizer builds).
-cases=$((cases + 1))
-"$fuzzyq" solve --problem-file actions.toml --max-sweep-terms 0 --variant parallel --out out \
-  2>term.txt >/dev/null & pid=$!
-n=0
-until grep -q "solving" term.txt 2>/dev/null; do
-  kill -0 "$pid" 2>/dev/null || fail "case $cases: the solve ended before its sweeps: $(cat term.txt)"
-  n=$((n + 1)); [ "$n" -lt 3000 ] || fail "case $cases: no sweep began in 30 s"
-  sleep 0.01
+# the process with the signal's status and keeps nothing, the serial sweep too, whose one state
+# is seconds of work (bench/stop_latency.sh measures how soon: a liveness check here, with room
+# for the sanitizer builds).
+for variant in parallel serial; do
+  cases=$((cases + 1))
+  rm -f term.txt
+  "$fuzzyq" solve --problem-file actions.toml --max-sweep-terms 0 --variant "$variant" --out out \
+    2>term.txt >/dev/null & pid=$!
+  n=0
+  until grep -q "solving" term.txt 2>/dev/null; do
+    kill -0 "$pid" 2>/dev/null || fail "case $cases: the solve ended before its sweeps: $(cat term.txt)"
+    n=$((n + 1)); [ "$n" -lt 3000 ] || fail "case $cases: no sweep began in 30 s"
+    sleep 0.01
+  done
+  sleep 0.5
+  kill -TERM "$pid"
+  began=$(date +%s%N) status=0
+  wait "$pid" || status=$?
+  took=$((($(date +%s%N) - began) / 1000000))
+  [ "$status" -eq 143 ] || fail "case $cases: SIGTERM mid-sweep exits $status, not 143: $(tail -1 term.txt)"
+  [ "$took" -le 5000 ] || fail "case $cases: SIGTERM took $took ms to end the $variant sweep"
+  grep -q "stopped by SIGTERM" term.txt || fail "case $cases: $(tail -1 term.txt)"
+  if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "case $cases left output behind: $(ls out)"; fi
 done
-sleep 0.5
-kill -TERM "$pid"
-began=$SECONDS status=0
-wait "$pid" || status=$?
-[ "$status" -eq 143 ] || fail "case $cases: SIGTERM mid-sweep exits $status, not 143: $(tail -1 term.txt)"
-[ $((SECONDS - began)) -le 10 ] || fail "case $cases: SIGTERM took $((SECONDS - began)) s to end the sweep"
-grep -q "stopped by SIGTERM" term.txt || fail "case $cases: $(tail -1 term.txt)"
-if [ -d out ] && [ -n "$(ls -A out)" ]; then fail "case $cases left output behind: $(ls out)"; fi
 # More threads than cores: capped, with a warning, and the same answer.
 "$fuzzyq" -q solve --problem-file base.toml --variant parallel --threads 1024 --out many \
   2>stderr.txt >/dev/null
@@ -211,7 +216,10 @@ expect 3 "claims to be finished after 30 sweeps is not within its recorded bound
   --problem navigation-uniform --variant parallel,serial --resume signed-ck --out out
 "$fuzzyq" -q verify --solution signed >/dev/null || fail "the unedited solution does not verify"
 
-# Smaller ones.
+# Smaller ones, and a valid input once refused: the coarse grid's span solve with no --bound.
+"$fuzzyq" -q solve --grid 17,17,5,5 --warm-grid 9,9,3,3 --warm-variant parallel --out warm-span \
+  >/dev/null || fail "--warm-variant parallel without --bound is refused"
+
 expect 2 "more than the problem's 5" solve --problem-file base.toml --warm-grid 41,41 --out out
 expect 2 "are one directory" solve --problem-file base.toml --checkpoint out --out out
 expect 2 "'gif' is not one of" plot --solution capped --formats gif --out out
