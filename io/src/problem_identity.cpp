@@ -7,8 +7,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
@@ -90,7 +92,25 @@ void compare_identity(const nlohmann::json& doc, const Problem& problem, const s
     }
   }
   if (model.at("definition") != now["model"]["definition"]) {
-    throw differs("model definition", model.at("definition"), now["model"]["definition"]);
+    // Named by its first line that differs: a definition is source text (and, for a model written
+    // in Python, a last line with its behaviour's fingerprint), often the same but for one line.
+    const auto lines = [](const nlohmann::json& d) {
+      std::vector<std::string> out;
+      std::string text = d.is_string() ? d.get<std::string>() : d.dump(), line;
+      std::istringstream in(text);
+      while (std::getline(in, line)) out.push_back(line);
+      return out;
+    };
+    const std::vector<std::string> saved = lines(model.at("definition")),
+                                   here = lines(now["model"]["definition"]);
+    std::size_t k = 0;
+    while (k < saved.size() && k < here.size() && saved[k] == here[k]) ++k;
+    const auto at = [&](const std::vector<std::string>& v) {
+      return k < v.size() ? nlohmann::json(v[k]).dump().substr(0, 120) : std::string("(no line)");
+    };
+    throw InputError(fmt::format(
+        "'{}': its model definition differs from problem '{}''s at line {}: {} there, {} here",
+        file, problem.name, k + 1, at(saved), at(here)));
   }
   for (const char* field :
        {"state_names", "action_names", "centers", "periods", "actions", "theta_shape"}) {

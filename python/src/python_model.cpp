@@ -8,9 +8,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -45,7 +48,24 @@ struct PythonModelSpec {
   std::vector<std::pair<std::string, double>> parameters;
   std::string definition;
   std::size_t batch = 16384;
+  // The samples the behaviour's fingerprint is taken at (PythonModel::definition): a few centres
+  // spread over the grid, each with the first or the last action.
+  std::vector<double> probe_x, probe_u;
 };
+
+// Up to 8 centres spread over the grid (the k-th at fraction (2k + 1) / 16 of each dimension's
+// centres), alternately with the first and the last action.
+void set_probes(PythonModelSpec& spec, const std::vector<TriangularPartition>& dims,
+                const std::vector<std::vector<double>>& actions) {
+  for (std::size_t k = 0; k < 8; ++k) {
+    for (const TriangularPartition& p : dims) {
+      const std::size_t n = p.centers().size();
+      spec.probe_x.push_back(p.centers()[std::min(n - 1, (2 * k + 1) * n / 16)]);
+    }
+    for (const std::vector<double>& values : actions)
+      spec.probe_u.push_back(k % 2 == 0 ? values.front() : values.back());
+  }
+}
 
 // The model. Every call takes the GIL (the compiler and evaluation call it from worker threads
 // that do not hold it); the functions are released with the GIL too.
@@ -80,7 +100,33 @@ class PythonModel final : public Model {
   [[nodiscard]] std::vector<std::pair<std::string, double>> parameters() const override {
     return spec_.parameters;
   }
-  [[nodiscard]] std::string definition() const override { return spec_.definition; }
+  // The given definition (the source text of step and goal, by default) and a fingerprint of what
+  // step does: its outputs at the probe samples, FNV-1a 64 of their bytes. The text does not see
+  // a closure's or a global's value; the fingerprint does, so a solution of the same text but
+  // other behaviour is another model's. Taken on first use (a save or a load), not at creation,
+  // so that building a problem calls nothing.
+  [[nodiscard]] std::string definition() const override {
+    std::call_once(fingerprinted_, [this] {
+      const std::size_t n = spec_.probe_x.size() / spec_.state_dim;
+      std::vector<double> next(spec_.probe_x.size()), reward(n);
+      std::vector<std::uint8_t> terminal(n);
+      step_batch(spec_.probe_x, spec_.probe_u, next, reward, terminal);
+      std::uint64_t h = 14695981039346656037ULL;
+      const auto fold = [&h](const void* data, std::size_t bytes) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < bytes; ++i) {
+          h ^= b[i];
+          h *= 1099511628211ULL;
+        }
+      };
+      fold(next.data(), next.size() * sizeof(double));
+      fold(reward.data(), reward.size() * sizeof(double));
+      fold(terminal.data(), terminal.size());
+      fingerprint_ =
+          fmt::format("\n# behaviour: FNV-1a 64 {:016x} of step at {} probe samples", h, n);
+    });
+    return spec_.definition + fingerprint_;
+  }
   [[nodiscard]] double max_abs_reward() const override { return spec_.max_abs_reward; }
   [[nodiscard]] std::size_t batch_size() const override { return spec_.batch; }
 
@@ -197,6 +243,8 @@ class PythonModel final : public Model {
   }
 
   PythonModelSpec spec_;
+  mutable std::once_flag fingerprinted_;
+  mutable std::string fingerprint_;
   py::function step_;
   py::object goal_;
 };
@@ -266,10 +314,20 @@ void bind_models(py::module_& m) {
                             lower[k], upper[k], c.front(), c.back()));
           }
         }
-        PythonModelSpec spec{
-            name,           d,           actions.size(), Box{lower, upper}, sample_time,
-            max_abs_reward, state_names, action_names,   parameters,        definition,
-            batch};
+        PythonModelSpec spec{name,
+                             d,
+                             actions.size(),
+                             Box{lower, upper},
+                             sample_time,
+                             max_abs_reward,
+                             state_names,
+                             action_names,
+                             parameters,
+                             definition,
+                             batch,
+                             {},
+                             {}};
+        set_probes(spec, dims, actions);
         SolverOptions options;
         options.gamma = gamma;
         options.delta = delta;

@@ -17,6 +17,9 @@ import fuzzyq
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "examples", "python"))
 import car_on_hill  # noqa: E402  (the example's model, as its users run it)
 
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "probe"))
+import resign  # noqa: E402  (the adversary's tool: re-signs an edited file)
+
 
 def small(step, **kw):
     """A 2-D problem of 5 x 5 centres and two actions over step."""
@@ -193,23 +196,33 @@ class Problems(unittest.TestCase):
             with self.assertRaises(fuzzyq.InputError):  # another function: another definition
                 fuzzyq.load(d, problem=small(changed, name="drift", parameters={"gain": 0.1}))
 
-            # The same source with another constant behind it (a closure): its identity matches,
-            # and the sweep that checks the theta against it does not.
+            # The same source with another constant behind it (a closure): the text matches, the
+            # behaviour's fingerprint (step at a few probe samples) does not.
             def behind(gain):
                 def step(X, U):
                     return np.clip(X + gain * U, [0, -1], [1, 1]), -np.abs(X[:, 0]) - gain * 8
 
                 return step
 
-            g = fuzzyq.solve(small(behind(0.1), name="closure", max_abs_reward=4.0), "serial")
-            fuzzyq.save(d, [g])
             same = small(behind(0.1), name="closure", max_abs_reward=4.0)
+            g = fuzzyq.solve(same, "serial")
+            fuzzyq.save(d, [g])
             self.assertTrue(np.array_equal(fuzzyq.load(d, problem=same).theta, g.theta))
             other = small(behind(0.3), name="closure", max_abs_reward=4.0)
-            with self.assertRaisesRegex(fuzzyq.InputError, "not within its recorded bound"):
+            with self.assertRaisesRegex(fuzzyq.InputError, r"definition differs .* at line \\d+: "
+                                                           r".*# behaviour: FNV-1a 64"):
                 fuzzyq.load(d, problem=other)
-            self.assertTrue(np.array_equal(fuzzyq.load(d, problem=other, verify=False).theta,
-                                           g.theta))
+            # A theta edited and signed again passes its checksum; the sweep that checks it
+            # against its bound refuses it (unless asked not to check).
+            path = os.path.join(d, "theta-serial.npy")
+            theta = np.load(path)
+            theta[3, 1] += 5.0
+            np.save(path, theta)
+            resign.resign_theta(d, "serial")
+            with self.assertRaisesRegex(fuzzyq.InputError, "serial theta is not within its "
+                                                           "recorded bound"):
+                fuzzyq.load(d, problem=same)
+            self.assertEqual(fuzzyq.load(d, problem=same, verify=False).theta[3, 1], theta[3, 1])
 
 
 class Interrupts(unittest.TestCase):
