@@ -209,7 +209,7 @@ class Problems(unittest.TestCase):
             fuzzyq.save(d, [g])
             self.assertTrue(np.array_equal(fuzzyq.load(d, problem=same).theta, g.theta))
             other = small(behind(0.3), name="closure", max_abs_reward=4.0)
-            with self.assertRaisesRegex(fuzzyq.InputError, r"definition differs .* at line \\d+: "
+            with self.assertRaisesRegex(fuzzyq.InputError, r"definition differs .* at line \d+: "
                                                            r".*# behaviour: FNV-1a 64"):
                 fuzzyq.load(d, problem=other)
             # A theta edited and signed again passes its checksum; the sweep that checks it
