@@ -140,6 +140,20 @@ MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
   return need;
 }
 
+MemoryNeed plan_memory_need(const Problem& problem, Layout layout, const SolvePlan& plan) {
+  MemoryNeed need = solve_memory_need(problem, layout, plan.variants, plan.options);
+  if (plan.warm_grid.empty()) return need;
+  const Problem coarse = with_uniform_grid(problem, plan.warm_grid);
+  const std::vector<Variant> coarse_variants =
+      plan.warm_variant ? std::vector<Variant>{*plan.warm_variant} : plan.variants;
+  const MemoryNeed warm =
+      solve_memory_need(coarse, auto_layout(coarse), coarse_variants, plan.options);
+  need.bytes += warm.bytes;
+  need.detail += fmt::format("; and the coarse grid's solve first, {:.2f} GiB ({})",
+                             gib(warm.bytes), warm.detail);
+  return need;
+}
+
 MemoryNeed evaluation_memory_need(std::size_t starts, std::size_t state_dim, std::size_t policies) {
   // Bytes per start: the start itself (a vector, with the allocator's 16), and per policy its
   // outcome, its JSON object (nlohmann's nodes), the JSON text dumped from it and its CSV line.

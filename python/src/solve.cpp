@@ -319,7 +319,7 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
   check_sweep_terms(p.partition.size() * p.actions.size(), p.partition.max_nonzeros(),
                     p.actions.size(), o);
   const Layout layout = a.layout ? parse_layout(*a.layout) : auto_layout(p);
-  const MemoryNeed need = solve_memory_need(p, layout, variants, o);
+  const MemoryNeed need = plan_memory_need(p, layout, plan);
   check_memory(need.bytes, need.detail, a.max_memory,
                a.max_memory ? "max_memory = " + a.max_memory_text : std::string("max_memory"));
   std::vector<SolveResult> rs = run_interruptibly(interruption, [&] {

@@ -550,9 +550,9 @@ void run_solve(const SolveArgs& given) {
     return;
   }
 #endif
-  // Refused before anything large is allocated (the warm grid's smaller solve aside).
-  const MemoryNeed need = solve_memory_need(
-      problem, compile_opts.layout.value_or(auto_layout(problem)), variants, def.options);
+  // Refused before anything large is allocated, the warm grid's solve included.
+  const MemoryNeed need =
+      plan_memory_need(problem, compile_opts.layout.value_or(auto_layout(problem)), plan);
   check_memory(need.bytes, need.detail, args.max_memory);
   spdlog::debug("memory: about {:.1f} MiB ({})", need.bytes / 1048576.0, need.detail);
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fuzzyq/problem.hpp"
+#include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
@@ -42,6 +43,12 @@ struct MemoryNeed {
 [[nodiscard]] MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
                                            const std::vector<Variant>& variants,
                                            const SolverOptions& options);
+
+// The same for a whole plan (solve_plan.hpp): its variants side by side, and, when it starts from
+// a coarser grid, that grid's solve too (its own table and thetas, built while the fine table is
+// held: the two added).
+[[nodiscard]] MemoryNeed plan_memory_need(const Problem& problem, Layout layout,
+                                          const SolvePlan& plan);
 
 // The peak bytes of evaluating `policies` policies from `starts` starts of a `state_dim`-D model
 // and keeping every start's outcome (evaluate's JSON and CSV hold one entry per start and policy).
