@@ -22,7 +22,19 @@ import sys
 fuzzyq, root = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 PROGRAM = re.compile(r"^(?:mpirun\s+(?:-\S+\s+\S+\s+)*)?(?:\S*/)?fuzzyq\s")
 PLACEHOLDER = re.compile(r"[\[\]|]|\.\.\.|\b[A-Z][A-Z0-9_]*\b|<[a-z]")
-SUBCOMMANDS = {"solve", "compile", "evaluate", "plot", "simulate", "problems", "study"}
+
+
+def subcommands():
+    """The subcommands `fuzzyq --help` lists (its "Subcommands:" section), so that a new one needs
+    no edit here."""
+    text = subprocess.run([fuzzyq, "--help"], capture_output=True, text=True).stdout
+    section = text.split("Subcommands:", 1)[1] if "Subcommands:" in text else ""
+    return {line.split()[0] for line in section.splitlines() if line.startswith("  ") and line.split()}
+
+
+SUBCOMMANDS = subcommands()
+if "solve" not in SUBCOMMANDS:
+    sys.exit(f"FAIL: `{fuzzyq} --help` lists no subcommands ({sorted(SUBCOMMANDS)})")
 
 
 def doc_files():
