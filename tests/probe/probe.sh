@@ -155,6 +155,12 @@ fi
 expect 2 "at most 10000000 are simulated" simulate --solution capped --x0=0,0 --seconds 1e9 \
   --out out/t.csv
 
+# The studies refuse what evaluate refuses: one file as both outputs, a non-finite precision.
+expect 2 "is the --out file too" study consistency --problem car-on-hill \
+  --grids 5:9 --out out/s.json --csv out/s.json
+expect 2 "--epsilon inf must be a positive number" study consistency --problem car-on-hill \
+  --grids 5:9 --epsilon inf --out out/s.json
+
 # Predicates NaN at some state, whatever their text: refused with the state and the expression.
 for test in '0/0 + 0*x' 'sqrt(x)' 'x > 0.5 ? 0/0 : 0'; do
   sed "s|^reward = |terminal = \"$test\"\nreward = |" base.toml > nan-test.toml
