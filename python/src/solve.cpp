@@ -66,7 +66,85 @@ struct SolveArgs {
   std::string max_memory_text;            // as given, for the refusal
 };
 
-// The options from keyword arguments; an unknown one is a ValueError naming it and the known.
+// What type each keyword takes, for the TypeError of a value of another type.
+std::string expected_type(const std::string& name) {
+  for (const char* number : {"gamma", "delta", "bound", "checkpoint_every", "max_sweep_terms"})
+    if (name == number) return "a number";
+  if (name == "max_iter" || name == "threads") return "an int";
+  if (name == "checkpoint" || name == "resume" || name == "wisdom")
+    return "a path (str or os.PathLike)";
+  if (name == "warm_grid") return "a list of ints";
+  if (name == "progress") return "a callable";
+  if (name == "max_memory") return "an int (bytes) or a str such as '8G'";
+  if (name == "plan") return "'auto', 'estimate', 'measure', a solve_plan dict or a directory";
+  return "a str";
+}
+
+// One keyword's value into `a`; py::cast_error for a value of another type.
+void set_option(SolveArgs& a, const std::string& name, const py::handle& value) {
+  if (name == "gamma") a.gamma = py::cast<double>(value);
+  if (name == "delta") a.delta = py::cast<double>(value);
+  if (name == "bound") a.bound = py::cast<double>(value);
+  if (name == "max_iter") a.max_iter = py::cast<int>(value);
+  if (name == "threads") a.threads = py::cast<int>(value);
+  if (name == "serial_order") a.serial_order = py::cast<std::string>(value);
+  if (name == "layout") a.layout = py::cast<std::string>(value);
+  if (name == "sweep_order") a.sweep_order = py::cast<std::string>(value);
+  if (name == "plan") {
+    // A sweep planner's mode, or a recorded solve plan to replay: Result.solve_plan's dict, or
+    // a solution directory whose results.json records one.
+    if (py::isinstance<py::dict>(value)) {
+      a.replay = py::cast<std::string>(py::module_::import("json").attr("dumps")(value));
+    } else if (py::isinstance<py::str>(value) &&
+               (value.cast<std::string>() == "auto" || value.cast<std::string>() == "estimate" ||
+                value.cast<std::string>() == "measure")) {
+      a.plan = py::cast<std::string>(value);
+    } else {
+      const auto dir = py::cast<std::filesystem::path>(value);
+      std::error_code ec;
+      if (!std::filesystem::exists(dir, ec)) {
+        throw std::invalid_argument("plan = '" + dir.string() +
+                                    "' is neither a mode ('auto', 'estimate', 'measure') nor a "
+                                    "solution directory to replay");
+      }
+      a.replay = recorded_solve_plan(dir.filename() == "results.json" ? dir.parent_path() : dir);
+      if (a.replay->empty()) {
+        throw InputError("plan = '" + dir.string() +
+                         "': its results.json records no solve_plan (an older solution)");
+      }
+    }
+  }
+  if (name == "certificate") a.certificate = py::cast<std::string>(value);
+  if (name == "progress") a.progress = py::cast<py::function>(value);
+  if (name == "theta0") a.theta0 = py::reinterpret_borrow<py::object>(value);
+  if (name == "checkpoint") a.checkpoint = py::cast<std::filesystem::path>(value);
+  if (name == "resume") a.resume = py::cast<std::filesystem::path>(value);
+  if (name == "wisdom") a.wisdom = py::cast<std::filesystem::path>(value);
+  if (name == "checkpoint_every") a.checkpoint_every = py::cast<double>(value);
+  if (name == "warm_grid") a.warm_grid = py::cast<std::vector<std::size_t>>(value);
+  if (name == "warm_variant") a.warm_variant = py::cast<std::string>(value);
+  if (name == "max_sweep_terms") a.max_sweep_terms = py::cast<double>(value);
+  if (name == "max_memory") {
+    a.max_memory_text = py::cast<std::string>(py::str(value));
+    if (py::isinstance<py::int_>(value)) {
+      const auto bytes = py::cast<long long>(value);
+      if (bytes < 1) {
+        throw std::invalid_argument(
+            fmt::format("max_memory = {}: a size is at least one byte", bytes));
+      }
+      a.max_memory = static_cast<std::size_t>(bytes);
+    } else {
+      try {
+        a.max_memory = parse_memory_size(py::cast<std::string>(value));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("max_memory = ") + e.what());
+      }
+    }
+  }
+}
+
+// The options from keyword arguments; an unknown one is a ValueError naming it and the known, a
+// value of another type a TypeError naming it and the type expected.
 SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
   SolveArgs a;
   // The keywords: the table of solve options' (fuzzyq/solve_option_table.hpp), the command line's
@@ -83,64 +161,18 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
       throw std::invalid_argument("unknown option '" + name + "' (known: " + list + ")");
     }
     if (value.is_none()) continue;  // the problem's own setting
-    if (name == "gamma") a.gamma = py::cast<double>(value);
-    if (name == "delta") a.delta = py::cast<double>(value);
-    if (name == "bound") a.bound = py::cast<double>(value);
-    if (name == "max_iter") a.max_iter = py::cast<int>(value);
-    if (name == "threads") a.threads = py::cast<int>(value);
-    if (name == "serial_order") a.serial_order = py::cast<std::string>(value);
-    if (name == "layout") a.layout = py::cast<std::string>(value);
-    if (name == "sweep_order") a.sweep_order = py::cast<std::string>(value);
-    if (name == "plan") {
-      // A sweep planner's mode, or a recorded solve plan to replay: Result.solve_plan's dict, or
-      // a solution directory whose results.json records one.
-      if (py::isinstance<py::dict>(value)) {
-        a.replay = py::cast<std::string>(py::module_::import("json").attr("dumps")(value));
-      } else if (py::isinstance<py::str>(value) &&
-                 (value.cast<std::string>() == "auto" || value.cast<std::string>() == "estimate" ||
-                  value.cast<std::string>() == "measure")) {
-        a.plan = py::cast<std::string>(value);
-      } else {
-        const auto dir = py::cast<std::filesystem::path>(value);
-        std::error_code ec;
-        if (!std::filesystem::exists(dir, ec)) {
-          throw std::invalid_argument("plan = '" + dir.string() +
-                                      "' is neither a mode ('auto', 'estimate', 'measure') nor a "
-                                      "solution directory to replay");
-        }
-        a.replay = recorded_solve_plan(dir.filename() == "results.json" ? dir.parent_path() : dir);
-        if (a.replay->empty()) {
-          throw InputError("plan = '" + dir.string() +
-                           "': its results.json records no solve_plan (an older solution)");
-        }
-      }
-    }
-    if (name == "certificate") a.certificate = py::cast<std::string>(value);
-    if (name == "progress") a.progress = py::cast<py::function>(value);
-    if (name == "theta0") a.theta0 = py::reinterpret_borrow<py::object>(value);
-    if (name == "checkpoint") a.checkpoint = py::cast<std::filesystem::path>(value);
-    if (name == "resume") a.resume = py::cast<std::filesystem::path>(value);
-    if (name == "wisdom") a.wisdom = py::cast<std::filesystem::path>(value);
-    if (name == "checkpoint_every") a.checkpoint_every = py::cast<double>(value);
-    if (name == "warm_grid") a.warm_grid = py::cast<std::vector<std::size_t>>(value);
-    if (name == "warm_variant") a.warm_variant = py::cast<std::string>(value);
-    if (name == "max_sweep_terms") a.max_sweep_terms = py::cast<double>(value);
-    if (name == "max_memory") {
-      a.max_memory_text = py::cast<std::string>(py::str(value));
-      if (py::isinstance<py::int_>(value)) {
-        const auto bytes = py::cast<long long>(value);
-        if (bytes < 1) {
-          throw std::invalid_argument(
-              fmt::format("max_memory = {}: a size is at least one byte", bytes));
-        }
-        a.max_memory = static_cast<std::size_t>(bytes);
-      } else {
-        try {
-          a.max_memory = parse_memory_size(py::cast<std::string>(value));
-        } catch (const std::invalid_argument& e) {
-          throw std::invalid_argument(std::string("max_memory = ") + e.what());
-        }
-      }
+    const auto refused = [&] {
+      // pybind11's own words ("Unable to cast Python instance to C++ type") name neither.
+      return py::type_error(fmt::format(
+          "{} = {}: {} expected, not {}", name, py::repr(value).cast<std::string>(),
+          expected_type(name), py::type::handle_of(value).attr("__name__").cast<std::string>()));
+    };
+    try {
+      set_option(a, name, value);
+    } catch (const py::cast_error&) {
+      throw refused();
+    } catch (const py::type_error&) {  // a py::function cast's own
+      throw refused();
     }
   }
   if (a.warm_variant && !a.warm_grid) {

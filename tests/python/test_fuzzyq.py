@@ -305,6 +305,14 @@ class Options(unittest.TestCase):
             fuzzyq.solve(p, gama=0.9)
         with self.assertRaisesRegex(ValueError, "unknown option 'theta0'"):
             fuzzyq.solve_all(p, theta0=np.zeros((729, 9)))
+        # A value of another type is a TypeError naming the keyword and what it takes.
+        for keyword, value, expected in [("max_iter", "10", "an int"), ("gamma", "0.9", "a number"),
+                                         ("threads", 2.5, "an int"),
+                                         ("warm_grid", "21", "a list of ints"),
+                                         ("checkpoint", 123, "a path"),
+                                         ("progress", 42, "a callable")]:
+            with self.assertRaisesRegex(TypeError, rf"^{keyword} = .*: {expected}"):
+                fuzzyq.solve(p, **{keyword: value})
         with self.assertRaisesRegex(ValueError, "unknown problem 'nope'"):
             fuzzyq.problem("nope")
         with self.assertRaisesRegex(OSError, "does not exist"):
