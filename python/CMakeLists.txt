@@ -3,6 +3,7 @@
 # fuzzyq._fuzzyq) and a thin pure-Python layer (python/fuzzyq/). The build tree's python/
 # directory is importable as it is: PYTHONPATH=build/python python3 -c "import fuzzyq".
 pybind11_add_module(fuzzyq_python MODULE NO_EXTRAS
+  src/callback_errors.cpp
   src/figures.cpp
   src/files.cpp
   src/module.cpp

@@ -12,11 +12,7 @@
 
 namespace fuzzyq {
 
-CoarseStart solve_coarse_grid(const Problem& problem, const CoarseGrid& coarse,
-                              Variant fine_variant, const SolverOptions& options,
-                              CompileOptions compile, const StopRequest& stop) {
-  const auto began = std::chrono::steady_clock::now();
-  const std::vector<std::size_t>& counts = coarse.counts;
+void check_coarse_counts(const Problem& problem, const std::vector<std::size_t>& counts) {
   if (counts.size() != problem.partition.dims()) {
     throw std::invalid_argument(fmt::format("{} counts for the problem's {} state dimensions",
                                             counts.size(), problem.partition.dims()));
@@ -30,7 +26,21 @@ CoarseStart solve_coarse_grid(const Problem& problem, const CoarseGrid& coarse,
           counts[k], k, problem.partition.dim(k).size()));
     }
   }
-  CoarseStart out{with_uniform_grid(problem, counts), {}};  // names a count below 2
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    if (counts[k] < 2) {
+      throw std::invalid_argument(
+          fmt::format("grid count {} for dimension {} must be at least 2", counts[k], k));
+    }
+  }
+}
+
+CoarseStart solve_coarse_grid(const Problem& problem, const CoarseGrid& coarse,
+                              Variant fine_variant, const SolverOptions& options,
+                              CompileOptions compile, const StopRequest& stop) {
+  const auto began = std::chrono::steady_clock::now();
+  const std::vector<std::size_t>& counts = coarse.counts;
+  check_coarse_counts(problem, counts);
+  CoarseStart out{with_uniform_grid(problem, counts), {}};
   out.variant = coarse.variant.value_or(fine_variant);
   compile.on_progress = {};
   if (stop) compile.stop_requested = stop;

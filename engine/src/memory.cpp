@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/warm_start.hpp"
 #include "sweep_planner.hpp"
 
 namespace fuzzyq {
@@ -143,6 +144,7 @@ MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
 MemoryNeed plan_memory_need(const Problem& problem, Layout layout, const SolvePlan& plan) {
   MemoryNeed need = solve_memory_need(problem, layout, plan.variants, plan.options);
   if (plan.warm_grid.empty()) return need;
+  check_coarse_counts(problem, plan.warm_grid);
   const Problem coarse = with_uniform_grid(problem, plan.warm_grid);
   const std::vector<Variant> coarse_variants =
       plan.warm_variant ? std::vector<Variant>{*plan.warm_variant} : plan.variants;

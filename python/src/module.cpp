@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
+#include "callback_errors.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/version.hpp"
 
@@ -12,10 +13,14 @@ PYBIND11_MODULE(_fuzzyq, m) {
   m.doc() = "libfuzzyq: fuzzy Q-iteration for continuous-state control (the C++ extension)";
   m.attr("__version__") = fuzzyq::version();
   // InputError is a std::invalid_argument, and a bad value in Python is a ValueError: so is it.
-  py::register_exception<fuzzyq::InputError>(m, "InputError", PyExc_ValueError);
+  const auto& input_error =
+      py::register_exception<fuzzyq::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<fuzzyq::NumericalFailure>(m, "NumericalFailure", PyExc_ArithmeticError);
   py::register_exception<fuzzyq::IoError>(m, "IoError", PyExc_OSError);
   py::register_exception<fuzzyq::ResourceError>(m, "ResourceError", PyExc_MemoryError);
+  // Tried before the plain translation above: an InputError from the user's own function carries
+  // that function's exception as its __cause__.
+  fuzzyq::python::register_callback_errors(m, input_error);
   fuzzyq::python::bind_problems(m);
   fuzzyq::python::bind_models(m);
   fuzzyq::python::bind_results(m);

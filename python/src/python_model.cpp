@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "callback_errors.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/model.hpp"
 #include "fuzzyq/problem.hpp"
@@ -35,6 +36,15 @@ namespace {
 
 using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using Flags = py::array_t<bool, py::array::c_style | py::array::forcecast>;
+
+// "RuntimeError: boom": the exception's type and text, without the traceback pybind11 adds (the
+// traceback stays with the exception, which becomes the InputError's __cause__).
+std::string raised(const py::error_already_set& e) {
+  const py::object value = e.value();
+  const std::string type = e.type() ? py::str(e.type().attr("__name__")).cast<std::string>() : "";
+  const std::string text = value ? py::str(value).cast<std::string>() : "";
+  return text.empty() ? type : type + ": " + text;
+}
 
 // Everything about the model but its functions, as the user gave it (checked by _model_problem).
 struct PythonModelSpec {
@@ -157,7 +167,9 @@ class PythonModel final : public Model {
     try {
       out = step_(rows_of(x, dx), rows_of(u, du));
     } catch (py::error_already_set& e) {
-      throw InputError(fmt::format("its step(X, U) raised {}", e.what()));
+      const std::string what = raised(e);
+      keep_callback_error(e);
+      throw InputError(fmt::format("its step(X, U) raised {}", what));
     }
     const std::string got = py::str(py::type::handle_of(out).attr("__name__"));
     if (!py::isinstance<py::tuple>(out) || (py::len(out) != 2 && py::len(out) != 3)) {
@@ -203,7 +215,9 @@ class PythonModel final : public Model {
     try {
       return array_of<Flags>(goal_(a), "goal(X)", 1, 0).data()[0];
     } catch (py::error_already_set& e) {
-      throw InputError(fmt::format("model '{}': its goal(X) raised {}", spec_.name, e.what()));
+      const std::string what = raised(e);
+      keep_callback_error(e);
+      throw InputError(fmt::format("model '{}': its goal(X) raised {}", spec_.name, what));
     }
   }
 

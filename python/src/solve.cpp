@@ -228,7 +228,15 @@ SolvePlan plan_of(const ProblemDefinition& d, const std::vector<Variant>& named,
   request.variants = named;
   if (a.certificate) request.certificate = o.certificate;
   if (a.serial_order) request.serial_order = o.serial_order;
-  if (a.warm_grid) request.warm_grid = *a.warm_grid;
+  if (a.warm_grid) {
+    try {
+      check_coarse_counts(d.problem, *a.warm_grid);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(
+          fmt::format("warm_grid = {}: {}", fmt::join(*a.warm_grid, ","), e.what()));
+    }
+    request.warm_grid = *a.warm_grid;
+  }
   request.warm_variant = a.coarse_variant;
   request.start = a.resume ? SolveRequest::Start::checkpoint
                   : theta0 ? SolveRequest::Start::theta

@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import traceback
 import unittest
 
 import numpy as np
@@ -99,6 +100,25 @@ class Errors(unittest.TestCase):
                                     r"failed on the 50 samples of rows 0 to 49 .*"
                                     r"raised RuntimeError: boom"):
             fuzzyq.solve(small(boom))
+
+    def test_the_users_exception_is_the_cause(self):
+        def boom(X, U):
+            raise RuntimeError("boom")
+
+        with self.assertRaises(fuzzyq.InputError) as caught:
+            fuzzyq.solve(small(boom))
+        cause = caught.exception.__cause__
+        self.assertIsInstance(cause, RuntimeError)
+        self.assertEqual(str(cause), "boom")
+        frames = traceback.extract_tb(cause.__traceback__)
+        self.assertEqual(frames[-1].name, "boom")  # the user's own frame, not a pasted text
+        self.assertNotIn("Traceback", str(caught.exception))
+
+        def interrupted(X, U):
+            raise KeyboardInterrupt
+
+        with self.assertRaises(KeyboardInterrupt):
+            fuzzyq.solve(small(interrupted))
 
     def test_wrong_shapes_and_types(self):
         cases = [

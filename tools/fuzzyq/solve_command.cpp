@@ -303,7 +303,14 @@ std::vector<SolveStart> resume_starts(const SolveArgs& args,
 // --warm-grid's counts, checked against the problem's dimensions; empty when not given.
 std::vector<std::size_t> warm_grid_counts(const SolveArgs& args, const Problem& problem) {
   if (args.warm_grid.empty()) return {};
-  return parse_counts(args.warm_grid, "--warm-grid", problem.partition.dims(), 2);
+  std::vector<std::size_t> counts =
+      parse_counts(args.warm_grid, "--warm-grid", problem.partition.dims(), 2);
+  try {
+    check_coarse_counts(problem, counts);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("--warm-grid '{}': {}", args.warm_grid, e.what()));
+  }
+  return counts;
 }
 
 // The solve's plan (fuzzyq/solve_plan.hpp) from what the command line and the problem file name.

@@ -52,6 +52,10 @@ struct CoarseStart {
   double seconds = 0.0;        // its compile and sweeps
 };
 
+// A coarse grid's counts for `problem`, checked before anything is built: one per state dimension,
+// each from 2 to the problem's own; std::invalid_argument naming the count and dimension.
+void check_coarse_counts(const Problem& problem, const std::vector<std::size_t>& counts);
+
 // Compiles `problem` on coarse.counts with `compile` (its progress callback dropped) and solves it
 // with the fine solve's `options` (stop rule, threads, plan; a value order becomes the index order,
 // the same from theta_0 = 0; max_iter at least the default's, so that a capped fine solve starts
