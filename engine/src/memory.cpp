@@ -55,10 +55,14 @@ void check_memory(std::size_t need, const std::string& detail, std::optional<std
   }
   const std::size_t available = available_memory_bytes();
   if (available > 0 && need > available) {
+    const std::string advice =
+        limit_name.empty()
+            ? std::string()
+            : fmt::format("; use a smaller grid, or {} to set the limit yourself", limit_name);
     throw ResourceError(fmt::format(
-        "this needs about {:.2f} GiB ({}), more than the {:.2f} GiB of memory available; use a "
-        "smaller grid, or {} to set the limit yourself",
-        static_cast<double>(need) / gib, detail, static_cast<double>(available) / gib, limit_name));
+        "this needs about {:.2f} GiB ({}), more than the {:.2f} GiB of "
+        "memory available{}",
+        static_cast<double>(need) / gib, detail, static_cast<double>(available) / gib, advice));
   }
 }
 

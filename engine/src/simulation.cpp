@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/memory.hpp"
 
 namespace fuzzyq {
 
@@ -19,6 +20,11 @@ Trajectory simulate(const Model& model, const Policy& policy, std::span<const do
         "steps = {}: at most {} steps are simulated in one trajectory (it is kept whole)", steps,
         kMaxSimulationSteps));
   }
+  // Kept whole: states, actions and rewards, refused before the reserve when they would not fit.
+  const std::size_t bytes = (steps + 1) * (d + du + 1) * sizeof(double);
+  check_memory(
+      bytes, fmt::format("a trajectory of {} steps: {} states, actions and rewards", steps, steps),
+      std::nullopt, "");
   if (x0.size() != d) {
     throw std::invalid_argument(
         fmt::format("initial state has {} components but the model's state has {}", x0.size(), d));

@@ -14,6 +14,7 @@
 
 #include "bindings.hpp"
 #include "fuzzyq/evaluation.hpp"
+#include "fuzzyq/memory.hpp"
 #include "fuzzyq/simulation.hpp"
 #include "interruption.hpp"
 #include "states_array.hpp"
@@ -224,6 +225,14 @@ void bind_results(py::module_& m) {
             const std::vector<std::vector<double>> start = starts_of(x0, model, "x0");
             if (start.size() != 1) throw std::invalid_argument("x0 must be one state");
             const Policy& policy = policy_of(h, interpolated);
+            // The trajectory and the arrays it is copied into, refused as a MemoryError before
+            // either is allocated (the library checks its own half again).
+            if (steps <= kMaxSimulationSteps) {
+              const std::size_t d = model.state_dim(), du = model.action_dim();
+              check_memory(2 * (steps + 1) * (d + du + 1) * sizeof(double),
+                           fmt::format("a trajectory of {} steps and its arrays", steps),
+                           std::nullopt, "");
+            }
             const Trajectory t = interruptibly([&](const auto& stop) {
               return simulate(model, policy, start[0], steps, h.result.options.gamma, stop);
             });

@@ -28,8 +28,8 @@ namespace fuzzyq {
 
 // ResourceError, with `need` and its parts (`detail`) named, when `need` is above `limit` (given:
 // `limit_name` says where it came from, "--max-memory 8G") or, without one, above the memory
-// available (whose message says that `limit_name` sets the limit). Before anything large is
-// allocated: a refusal, not a kill.
+// available (whose message says that `limit_name` sets the limit; nothing when it is empty). Before
+// anything large is allocated: a refusal, not a kill.
 void check_memory(std::size_t need, const std::string& detail, std::optional<std::size_t> limit,
                   const std::string& limit_name);
 
