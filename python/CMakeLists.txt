@@ -16,7 +16,8 @@ set_target_properties(fuzzyq_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq)
 target_link_libraries(fuzzyq_python PRIVATE fuzzyq spdlog::spdlog fuzzyq_flags)
 # The pure-Python files beside the extension, so that the build tree is a package.
-set(fuzzyq_python_files fuzzyq/__init__.py fuzzyq/env.py fuzzyq/model.py fuzzyq/plot.py)
+set(fuzzyq_python_files fuzzyq/__init__.py fuzzyq/_signatures.py fuzzyq/env.py fuzzyq/model.py
+                        fuzzyq/plot.py)
 foreach(file ${fuzzyq_python_files})
   configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
 endforeach()

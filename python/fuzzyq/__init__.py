@@ -33,6 +33,19 @@ from ._fuzzyq import (  # noqa: F401
 )
 
 
+from ._signatures import with_signature  # noqa: E402
+
+# The extension's functions with signatures (inspect.signature, completion): the solve options
+# from their table, theta0 for solve alone (solve_all takes one start per variant: none).
+_options = [o["keyword"] for o in solve_options() if not o["python"]]
+solve = with_signature(solve, _options)
+solve_all = with_signature(solve_all, [k for k in _options if k != "theta0"])
+problem, problem_file, problems = (with_signature(f) for f in (problem, problem_file, problems))
+load, save, linspace = (with_signature(f) for f in (load, save, linspace))
+solve_options = with_signature(solve_options)
+del _options
+
+
 def degrees(problem, X):
     """The membership degrees mu_i(x) of states X ((n, dims), or one state) as a SciPy sparse
     matrix of n rows and problem.states columns: each row holds the degrees of the centres

@@ -15,6 +15,10 @@ import numpy as np
 
 
 class Env:
+    """A gymnasium-style environment (reset / step) over `problem`'s model: an action is an index
+    into problem.actions or an action vector; a run ends when the model says terminal, and is
+    truncated after max_steps."""
+
     def __init__(self, problem, max_steps=None, seed=None, x0=None):
         """max_steps: a run is truncated after that many steps (None: never); seed: of the random
         starts; x0: a fixed start (default: uniform over the model's state bounds)."""

@@ -3,6 +3,7 @@
 a copy and bitwise the command line's, options by name, policies at the centres, progress
 callbacks, the GIL released during a solve, and Ctrl-C. Run by ctest (python.module) with
 PYTHONPATH at the build tree's python/ and FUZZYQ_CLI naming the fuzzyq program."""
+import inspect
 import json
 import os
 import re
@@ -294,6 +295,18 @@ class Options(unittest.TestCase):
             fuzzyq.solve(p, warm_grid=(5, 5, 3, 3), theta0=np.zeros((729, 9)))
         with self.assertRaisesRegex(ValueError, "unknown variant 'fast'"):
             fuzzyq.solve(p, warm_grid=(5, 5, 3, 3), warm_variant="fast")
+
+    def test_every_function_has_a_signature(self):
+        for name in fuzzyq.__all__:
+            f = getattr(fuzzyq, name)
+            if callable(f) and not isinstance(f, type):
+                inspect.signature(f)  # raises for a builtin without one
+        solve = inspect.signature(fuzzyq.solve).parameters
+        table = [o["keyword"] for o in fuzzyq.solve_options() if not o["python"]]
+        self.assertEqual([k for k, p in solve.items() if p.kind == p.KEYWORD_ONLY], table)
+        self.assertNotIn("theta0", inspect.signature(fuzzyq.solve_all).parameters)
+        self.assertEqual(inspect.signature(fuzzyq.load).parameters["verify"].default, True)
+        self.assertTrue(fuzzyq.Env.__doc__)
 
     def test_bad_values_name_themselves(self):
         p = fuzzyq.problem("navigation-uniform")
