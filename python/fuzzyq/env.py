@@ -14,6 +14,41 @@ ones the solver compiled, so a rollout with result.policy equals result.simulate
 import numpy as np
 
 
+class Discrete:
+    """gymnasium.spaces.Discrete's interface: the actions 0 .. n - 1."""
+
+    def __init__(self, n, rng):
+        self.n, self.shape, self.dtype, self._rng = int(n), (), np.dtype(np.int64), rng
+
+    def sample(self):
+        return np.int64(self._rng.integers(self.n))
+
+    def contains(self, x):
+        a = np.asarray(x)
+        return a.ndim == 0 and np.issubdtype(a.dtype, np.integer) and 0 <= int(a) < self.n
+
+    def __repr__(self):
+        return f"Discrete({self.n})"
+
+
+class Box:
+    """gymnasium.spaces.Box's interface: the states between low and high (float64)."""
+
+    def __init__(self, low, high, rng):
+        self.low, self.high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+        self.shape, self.dtype, self._rng = self.low.shape, np.dtype(np.float64), rng
+
+    def sample(self):
+        return self.low + (self.high - self.low) * self._rng.random(self.shape)
+
+    def contains(self, x):
+        a = np.asarray(x, dtype=float)
+        return a.shape == self.shape and bool(np.all(a >= self.low) and np.all(a <= self.high))
+
+    def __repr__(self):
+        return f"Box({self.low.tolist()}, {self.high.tolist()}, {self.shape}, float64)"
+
+
 class Env:
     """A gymnasium-style environment (reset / step) over `problem`'s model: an action is an index
     into problem.actions or an action vector; a run ends when the model says terminal, and is
@@ -31,6 +66,24 @@ class Env:
         self._rng = np.random.default_rng(seed)
         self._state = None
         self._steps = 0
+
+    @property
+    def np_random(self):
+        """The generator of the random starts (and of the spaces' samples), as gymnasium's."""
+        return self._rng
+
+    @property
+    def action_space(self):
+        """Discrete(len(problem.actions)): an action is an index into problem.actions."""
+        return Discrete(len(self.actions), self._rng)
+
+    @property
+    def observation_space(self):
+        """Box(lower, upper): the model's state bounds."""
+        return Box(self.lower, self.upper, self._rng)
+
+    def close(self):
+        """Nothing to release (gymnasium's interface)."""
 
     @property
     def n_actions(self):
@@ -63,16 +116,22 @@ class Env:
         return self._state.copy(), {}
 
     def step(self, action):
-        """One step with an action index or an action vector. Returns (observation, reward,
+        """One step with an action index (an integer) or an action vector (floats). Returns (observation, reward,
         terminated, truncated, info); info["in_goal"] says whether the new state is in the
         model's goal set (None for a model without one)."""
         if self._state is None:
             raise RuntimeError("call reset() before step()")
         u = np.asarray(action)
-        if u.ndim == 0 and np.issubdtype(u.dtype, np.integer):
-            if not 0 <= int(u) < len(self.actions):
-                raise ValueError(f"action index {int(u)} is outside 0 to {len(self.actions) - 1}")
-            u = self.actions[int(u)]
+        # An integer is an index (a discrete agent's, action_space's), in any shape of one
+        # element: np.array([1]) is action 1, not a force of 1. An action vector is of floats.
+        if np.issubdtype(u.dtype, np.integer) and u.size == 1:
+            if not 0 <= int(u.reshape(())) < len(self.actions):
+                raise ValueError(f"action index {int(u.reshape(()))} is outside 0 to "
+                                 f"{len(self.actions) - 1}")
+            u = self.actions[int(u.reshape(()))]
+        elif np.issubdtype(u.dtype, np.integer):
+            raise ValueError(f"action {u.tolist()}: integers are an action's index (one of them); "
+                             f"an action vector is of floats")
         u = np.asarray(u, dtype=float).reshape(self.actions.shape[1])
         x, reward, terminal = self.problem.step(self._state, u)
         self._state = x

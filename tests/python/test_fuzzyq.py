@@ -465,6 +465,20 @@ class Environment(unittest.TestCase):
         self.assertIsNone(info["in_goal"])  # the DC motor has no goal set
         with self.assertRaisesRegex(ValueError, "action index 99"):
             env.step(99)
+        # gymnasium's spaces: an index in any shape of one integer is that action, a float vector
+        # is the action itself.
+        self.assertEqual(env.action_space.n, len(p.actions))
+        self.assertTrue(env.action_space.contains(env.action_space.sample()))
+        self.assertEqual(env.observation_space.shape, lower.shape)
+        self.assertTrue(env.observation_space.contains(env.reset()[0]))
+        env.reset(options={"x0": [0.1, 0.0]})
+        by_index = env.step(np.array([1]))[0]
+        env.reset(options={"x0": [0.1, 0.0]})
+        by_vector = env.step(p.actions[1].astype(float))[0]
+        self.assertTrue(np.array_equal(by_index, by_vector))
+        with self.assertRaisesRegex(ValueError, "integers are an action's index"):
+            env.step(np.array([1, 2]))
+        env.close()
         with self.assertRaisesRegex(ValueError, "inside the model's bounds"):
             env.reset(options={"x0": [1e308, 0.0]})
         # The batch step is the model's own, one state and action at a time or many.
