@@ -16,7 +16,8 @@ def _source(function):
 
 
 def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, max_iter=1000,
-                  bound=0.0, periods=None, bounds=None, name="python-model", sample_time=1.0,
+                  bound=0.0, serial_order="c", periods=None, bounds=None, name="python-model",
+                  sample_time=1.0,
                   goal=None, state_names=None, action_names=None, parameters=None,
                   definition=None, batch=16384, description=""):
     """A problem over a model written in Python.
@@ -30,8 +31,8 @@ def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, 
     actions: the values of each action dimension (a list of sequences; their product is the
         action set, the last dimension fastest), or one sequence for a scalar action.
     max_abs_reward: a bound on |R| over the state bounds (checked against every compiled reward;
-        evaluation's horizon comes from it). gamma, delta, max_iter, bound: the solver settings the
-        problem asks for, as in a problem file.
+        evaluation's horizon comes from it). gamma, delta, max_iter, bound, serial_order ("c",
+        "matlab" or "value"): the solver settings the problem asks for, as in a problem file.
     periods: per dimension a period (an angle: the dimension is a circle, docs/PROBLEM_FILES.md)
         or None (clamped); default all clamped.
     bounds: (lower, upper) per dimension, the states the model is defined on; default from the
@@ -61,4 +62,4 @@ def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, 
                                   upper, name, float(sample_time), goal, list(state_names or []),
                                   list(action_names or []), params, definition, int(batch),
                                   float(gamma), float(delta), int(max_iter), float(bound),
-                                  description)
+                                  str(serial_order), description)

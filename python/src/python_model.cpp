@@ -288,7 +288,7 @@ void bind_models(py::module_& m) {
          const std::vector<std::string>& state_names, const std::vector<std::string>& action_names,
          const std::vector<std::pair<std::string, double>>& parameters,
          const std::string& definition, std::size_t batch, double gamma, double delta, int max_iter,
-         double bound, const std::string& description) {
+         double bound, const std::string& serial_order, const std::string& description) {
         const std::size_t d = centers.size();
         if (d == 0) throw std::invalid_argument("centers: at least one state dimension");
         if (periods.size() != d || lower.size() != d || upper.size() != d) {
@@ -347,6 +347,7 @@ void bind_models(py::module_& m) {
         options.delta = delta;
         options.max_iter = max_iter;
         options.bound = bound;
+        options.serial_order = parse_serial_order(serial_order);
         auto d_out = std::make_shared<ProblemDefinition>(ProblemDefinition{
             Problem{name, std::make_shared<PythonModel>(std::move(spec), step, goal),
                     ProductPartition(std::move(dims)), ActionGrid(actions)},
@@ -359,7 +360,8 @@ void bind_models(py::module_& m) {
       },
       "step"_a, "centers"_a, "periods"_a, "actions"_a, "max_abs_reward"_a, "lower"_a, "upper"_a,
       "name"_a, "sample_time"_a, "goal"_a, "state_names"_a, "action_names"_a, "parameters"_a,
-      "definition"_a, "batch"_a, "gamma"_a, "delta"_a, "max_iter"_a, "bound"_a, "description"_a,
+      "definition"_a, "batch"_a, "gamma"_a, "delta"_a, "max_iter"_a, "bound"_a, "serial_order"_a,
+      "description"_a,
       "The problem of a model written in Python; fuzzyq.model_problem fills in its defaults.");
 }
 

@@ -528,22 +528,31 @@ class Callbacks(unittest.TestCase):
         self.assertGreater(ticks[0], 0.2 * r.seconds * 1000)
 
     def test_ctrl_c_stops_evaluate_policy_and_simulate_within_a_second(self):
+        # Each is interrupted 0.3 s in; what is timed is from the signal to the KeyboardInterrupt.
         script = (
             "import fuzzyq, os, signal, threading, time, numpy as np\n"
             "r = fuzzyq.solve(fuzzyq.problem('car-on-hill'), 'parallel')\n"
             "motor = fuzzyq.solve(fuzzyq.problem('dc-motor'), 'parallel')\n"
             "big = np.random.default_rng(1).uniform(-0.9, 0.9, (4000000, 2))\n"
+            "many = np.repeat(big, 8, axis=0)\n"
+            "signalled = []\n"
+            "def handler(number, frame):\n"
+            "    signalled.append(time.monotonic())\n"
+            "    raise KeyboardInterrupt\n"
+            "signal.signal(signal.SIGINT, handler)\n"
             "work = {'evaluate': lambda: r.evaluate(big[:400000], epsilon=1e-12),\n"
-            "        'policy': lambda: r.policy(np.repeat(big, 8, axis=0), interpolated=True),\n"
+            "        'policy': lambda: r.policy(many, interpolated=True),\n"
             "        'simulate': lambda: motor.simulate([0.5, 0.0], 10**7)}\n"
             "for name, run in work.items():\n"
+            "    signalled.clear()\n"
             "    threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()\n"
             "    began = time.monotonic()\n"
             "    try:\n"
             "        run()\n"
             "        print(name, 'finished', time.monotonic() - began)\n"
             "    except KeyboardInterrupt:\n"
-            "        print(name, 'interrupted', time.monotonic() - began)\n")
+            "        print(name, 'interrupted', time.monotonic() - signalled[0])\n"
+            "    time.sleep(0.4)\n")
         out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                              timeout=120, check=True)
         for line in out.stdout.splitlines():
@@ -551,7 +560,7 @@ class Callbacks(unittest.TestCase):
             if what == "finished":  # a machine fast enough to finish first: nothing to stop
                 self.assertLess(float(seconds), 0.4, line)
             else:
-                self.assertLess(float(seconds), 1.3, line)
+                self.assertLess(float(seconds), 1.0, line)
         self.assertEqual(len(out.stdout.splitlines()), 3, out.stdout + out.stderr)
 
     def test_ctrl_c_stops_after_the_sweep_and_leaves_a_resumable_checkpoint(self):

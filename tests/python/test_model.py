@@ -85,6 +85,13 @@ class Calls(unittest.TestCase):
         self.assertEqual(sum(sizes), 50)
         self.assertLessEqual(max(sizes), 16)
 
+    def test_the_problems_serial_order_holds(self):
+        matlab = fuzzyq.solve(small(drift, serial_order="matlab"), "serial")
+        self.assertTrue(np.array_equal(
+            matlab.theta, fuzzyq.solve(small(drift), "serial", serial_order="matlab").theta))
+        with self.assertRaisesRegex(ValueError, "serial"):
+            small(drift, serial_order="sideways")
+
     def test_the_same_theta_whatever_the_batch(self):
         a = fuzzyq.solve(small(drift), "serial")
         b = fuzzyq.solve(small(drift, batch=3), "serial", threads=2)
