@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // fuzzyq.problem(name, grid=..., **parameters), fuzzyq.problem_file(path), fuzzyq.problems(), and
 // what a Problem shows: its centres, periods, actions and the solver settings it asks for.
+#include <fmt/format.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -212,6 +213,22 @@ void bind_problems(py::module_& m) {
       .def(
           "to_problem_file", [](const ProblemDefinition& d) { return to_problem_file(d); },
           "The problem as a problem file's text (TOML) that rebuilds it exactly.")
+      // Pickled as that text (joblib, multiprocessing, caches, copy.deepcopy): a problem file
+      // rebuilds it exactly. A model written in Python has no such text, and says so.
+      .def(py::pickle(
+          [](const ProblemDefinition& d) {
+            try {
+              return py::make_tuple(to_problem_file(d));
+            } catch (const std::invalid_argument& e) {
+              throw py::type_error(
+                  fmt::format("problem '{}' cannot be pickled: {}", d.problem.name, e.what()));
+            }
+          },
+          [](const py::tuple& state) {
+            if (state.size() != 1) throw std::invalid_argument("a pickled Problem holds its text");
+            return std::make_shared<ProblemDefinition>(
+                parse_problem_file(state[0].cast<std::string>(), "a pickled problem"));
+          }))
       .def("__repr__", [](const ProblemDefinition& d) {
         return "<fuzzyq.Problem '" + d.problem.name +
                "': " + std::to_string(d.problem.partition.size()) + " states, " +

@@ -3,9 +3,11 @@
 a copy and bitwise the command line's, options by name, policies at the centres, progress
 callbacks, the GIL released during a solve, and Ctrl-C. Run by ctest (python.module) with
 PYTHONPATH at the build tree's python/ and FUZZYQ_CLI naming the fuzzyq program."""
+import copy
 import inspect
 import json
 import os
+import pickle
 import re
 import signal
 import subprocess
@@ -330,6 +332,18 @@ class Options(unittest.TestCase):
             fuzzyq.problem("nope")
         with self.assertRaisesRegex(OSError, "does not exist"):
             fuzzyq.problem_file("/nonexistent/problem.toml")
+
+    def test_problems_pickle_as_their_problem_file(self):
+        p = fuzzyq.problem("dc-motor", grid=[7, 7], damping=2e-6)
+        for again in (pickle.loads(pickle.dumps(p)), copy.deepcopy(p)):
+            self.assertEqual(again.to_problem_file(), p.to_problem_file())
+            self.assertTrue(np.array_equal(fuzzyq.solve(again, "serial").theta,
+                                           fuzzyq.solve(p, "serial").theta))
+        numpy_model = fuzzyq.model_problem(lambda X, U: (X, -np.abs(X[:, 0])),
+                                           centers=[np.linspace(0, 1, 3)], actions=[0.0, 1.0],
+                                           max_abs_reward=1.0, gamma=0.9)
+        with self.assertRaisesRegex(TypeError, "cannot be pickled"):
+            pickle.dumps(numpy_model)
 
     def test_problem_parameters_and_files(self):
         with self.assertRaisesRegex(ValueError, "has no parameter 'no_such_parameter'"):
