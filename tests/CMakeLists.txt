@@ -129,6 +129,13 @@ if(FUZZYQ_WITH_PYTHON)
   set_tests_properties(python.example_car_on_hill PROPERTIES
     LABELS python ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
     PASS_REGULAR_EXPRESSION "numpy model: 32 sweeps, built-in: 32")
+  # pip install . (pyproject.toml, python/packaging/fuzzyq_backend.py) into a fresh venv, offline,
+  # over this build tree.
+  add_test(NAME python.pip_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR} ${DEBIAN_PYTHON} ${CMAKE_CURRENT_BINARY_DIR}/pip-work)
+  set_tests_properties(python.pip_install PROPERTIES
+    LABELS python PASS_REGULAR_EXPRESSION "pip-installed fuzzyq [0-9.]+: serial 339")
 endif()
 
 # The distributed solver against one process: mpirun as root, more ranks than cores.

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# `pip install .` as a Python user runs it, offline, into a fresh virtual environment (with the
+# system's numpy): the package imports from there, pip and importlib.metadata know it, and it
+# solves the paper's problem.
+#   pip_install.sh SOURCE_DIR BUILD_DIR PYTHON WORK_DIR
+set -euo pipefail
+source=$1 build=$2 python=$3 work=$4
+rm -rf "$work" && mkdir -p "$work"
+"$python" -m venv --system-site-packages "$work/venv"
+FUZZYQ_BUILD_DIR=$build "$work/venv/bin/pip" install --quiet --no-build-isolation --no-index \
+  "$source"
+cd "$work"  # not the source tree: the installed copy is the one imported
+"$work/venv/bin/python" - "$source" <<'PY'
+import importlib.metadata
+import inspect
+import os
+import re
+import sys
+
+import fuzzyq
+
+assert fuzzyq.__file__.startswith(sys.prefix), fuzzyq.__file__
+cmake = open(os.path.join(sys.argv[1], "CMakeLists.txt")).read()
+version = re.search(r"project\(fuzzyq VERSION ([0-9.]+)", cmake).group(1)
+assert importlib.metadata.version("fuzzyq") == version == fuzzyq.__version__, version
+assert "gamma" in inspect.signature(fuzzyq.solve).parameters
+r = fuzzyq.solve(fuzzyq.problem("navigation-uniform"), "serial")
+print(f"pip-installed fuzzyq {version}: serial {r.iterations}")
+PY
+"$work/venv/bin/pip" show --quiet fuzzyq >/dev/null
