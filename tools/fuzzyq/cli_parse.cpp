@@ -172,6 +172,9 @@ CLI::Validator non_empty(const std::string& flag) {
 
 void throw_for_flag(const std::invalid_argument& refused, const OptionFlags& flags) {
   const std::string_view what = refused.what();
+  // A model's or a file's mistake found during the work (an InputError) stays one: status 3, not
+  // a bad option.
+  if (dynamic_cast<const InputError*>(&refused) != nullptr) throw InputError(std::string(what));
   const std::size_t end = what.find_first_of(" :");
   const std::string_view name = what.substr(0, end);
   for (const auto& [option, flag] : flags) {
