@@ -117,8 +117,7 @@ void add_plot_command(CLI::App& app) {
                   "PATH's python3 when it has them, else /usr/bin/python3)");
   cmd->add_option("--script", args->script,
                   "The drawing script (default: $FUZZYQ_PLOT_SCRIPT, else share/fuzzyq/plot.py "
-                  "beside the program, else the installed one; in the build tree the source "
-                  "tree's tools/plot.py)");
+                  "beside the program, the installed one or the source tree's tools/plot.py)");
   cmd->add_option("--max-memory", args->max_memory,
                   "Refuse figure data larger than this (8G, 512M; default: the memory available)");
   cmd->callback([args] { run_plot(*args); });
