@@ -158,7 +158,9 @@ TableVerdict verify_table(const Problem& problem, const CompiledModel& model, st
   out.rows = model.rows();
   CompileOptions co;
   co.threads = threads;
-  for (const auto& [first, end] : state_runs(states, actions, sample, seed)) {
+  for (const auto& run : state_runs(states, actions, sample, seed)) {
+    // Not a structured binding: clang 14 (the fuzzing build's) cannot capture one in a lambda.
+    const std::size_t first = run.first, end = run.second;
     const ModelSamples s = sample_model(problem, co, first, end);
     std::visit(
         [&](const auto& table) {
