@@ -13,6 +13,7 @@ add_library(fuzzyq_engine
   src/memory.cpp
   src/model.cpp
   src/npy.cpp
+  src/ode45.cpp
   src/npy_header.cpp
   src/partition.cpp
   src/policy.cpp

@@ -14,6 +14,7 @@ add_executable(fuzzyq_tests
   kernels_test.cpp
   navigation_test.cpp
   npy_test.cpp
+  ode45_test.cpp
   partition_test.cpp
   policy_test.cpp
   problem_file_test.cpp
@@ -42,7 +43,8 @@ add_executable(fuzzyq_tests
 target_include_directories(fuzzyq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                 ${PROJECT_SOURCE_DIR}/engine/src
                                                 ${PROJECT_SOURCE_DIR}/io/src)
-target_compile_definitions(fuzzyq_tests PRIVATE FUZZYQ_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
+target_compile_definitions(fuzzyq_tests PRIVATE FUZZYQ_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems"
+                                             FUZZYQ_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(fuzzyq_tests PRIVATE fuzzyq::fuzzyq fuzzyq_cli_lib Catch2::Catch2 TBB::tbb spdlog::spdlog
                                            nlohmann_json::nlohmann_json
                                            fuzzyq_flags)

@@ -23,7 +23,15 @@ const char* to_string(ExpressionModel::Kind kind) noexcept {
   return kind == ExpressionModel::Kind::ode ? "ode" : "map";
 }
 const char* to_string(ExpressionModel::Integrator integrator) noexcept {
-  return integrator == ExpressionModel::Integrator::rk4 ? "rk4" : "dopri5";
+  switch (integrator) {
+    case ExpressionModel::Integrator::rk4:
+      return "rk4";
+    case ExpressionModel::Integrator::dopri5:
+      return "dopri5";
+    case ExpressionModel::Integrator::ode45:
+      return "ode45";
+  }
+  return "rk4";
 }
 const char* to_string(ExpressionModel::AfterStep after) noexcept {
   switch (after) {
@@ -33,6 +41,10 @@ const char* to_string(ExpressionModel::AfterStep after) noexcept {
       return "clip";
     case ExpressionModel::AfterStep::wrap:
       return "wrap";
+    case ExpressionModel::AfterStep::clip_below:
+      return "clip_below";
+    case ExpressionModel::AfterStep::clip_above:
+      return "clip_above";
   }
   return "none";
 }
@@ -229,6 +241,8 @@ struct ExpressionModel::PerThread {
 
 ExpressionModel::ExpressionModel(Spec spec)
     : spec_(std::move(spec)), per_thread_(std::make_unique<PerThread>()) {
+  spec_.ode45.rel_tol = spec_.rel_tol;
+  spec_.ode45.abs_tol = spec_.abs_tol;
   const Spec& s = spec_;
   const std::size_t d = s.state_names.size();
   if (d == 0 || d > kMaxIntegratorDim) {
@@ -290,6 +304,7 @@ ExpressionModel::ExpressionModel(Spec spec)
         "(what double precision can honour)",
         s.rel_tol, s.abs_tol, kMinRelTol, kMinAbsTol));
   }
+  if (s.integrator == Integrator::ode45) validate(s.ode45);
   if (!(s.max_abs_reward > 0.0) || !std::isfinite(s.max_abs_reward)) {
     throw std::invalid_argument(fmt::format(
         "expression model: max_abs_reward {} must be a positive number", s.max_abs_reward));
@@ -359,8 +374,18 @@ std::string ExpressionModel::definition() const {
     out += fmt::format("integrator = {}\n", to_string(s.integrator));
     if (s.integrator == Integrator::rk4) {
       out += fmt::format("substeps = {}\n", s.substeps);
-    } else {
+    } else if (s.integrator == Integrator::dopri5) {
       out += fmt::format("rel_tol = {}\nabs_tol = {}\n", s.rel_tol, s.abs_tol);
+    } else {
+      const Ode45Options& o = s.ode45;
+      const auto or_default = [](const std::optional<double>& v) {
+        return v ? fmt::format("{}", *v) : std::string("default");
+      };
+      out += fmt::format(
+          "rel_tol = {}\nabs_tol = {}\nmax_step = {}\ninitial_step = {}\nnorm_control = {}\n"
+          "outputs = {}\n",
+          o.rel_tol, o.abs_tol, or_default(o.max_step), or_default(o.initial_step),
+          o.norm_control, o.outputs);
     }
   }
   out += fmt::format("states = [{}]\nactions = [{}]\nbounds = [{}]\nafter_step = [{}]\n",
@@ -399,14 +424,21 @@ StepOutcome ExpressionModel::step(std::span<const double> x, std::span<const dou
     if (s.integrator == Integrator::rk4) {
       std::copy(x.begin(), x.end(), next.begin());
       runge_kutta4(rhs, next, s.sample_time, s.substeps);
-    } else {
+    } else if (s.integrator == Integrator::dopri5) {
       std::copy(x.begin(), x.end(), next.begin());
       dormand_prince(rhs, next, s.sample_time, s.rel_tol, s.abs_tol);
+    } else {
+      std::copy(x.begin(), x.end(), next.begin());
+      ode45([&](std::span<const double> y, std::span<double> dy,
+                std::size_t) { rhs(y, dy); },
+            next, d, s.sample_time, s.ode45);
     }
   }
   for (std::size_t k = 0; k < d; ++k) {
     const double lo = s.bounds.lower[k], hi = s.bounds.upper[k];
     if (s.after_step[k] == AfterStep::clip) next[k] = std::clamp(next[k], lo, hi);
+    if (s.after_step[k] == AfterStep::clip_below) next[k] = std::max(next[k], lo);
+    if (s.after_step[k] == AfterStep::clip_above) next[k] = std::min(next[k], hi);
     if (s.after_step[k] == AfterStep::wrap) next[k] = wrap_into(next[k], lo, hi);
   }
   std::copy(x.begin(), x.end(), e.x());

@@ -177,8 +177,14 @@ StateSection read_state_names(const Reader& r, const toml::table& t, const std::
       s.after = ExpressionModel::AfterStep::clip;
     } else if (a == "wrap") {
       s.after = ExpressionModel::AfterStep::wrap;
+    } else if (a == "clip_below") {
+      s.after = ExpressionModel::AfterStep::clip_below;
+    } else if (a == "clip_above") {
+      s.after = ExpressionModel::AfterStep::clip_above;
     } else {
-      throw r.error(n, path + ".after_step", fmt::format("'{}' is not one of none, clip, wrap", a));
+      throw r.error(
+          n, path + ".after_step",
+          fmt::format("'{}' is not one of none, clip, clip_below, clip_above, wrap", a));
     }
   }
   return s;
@@ -297,7 +303,9 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
       m, "model",
       kind == ExpressionModel::Kind::ode
           ? std::initializer_list<std::string_view>{"kind", "name", "sample_time", "integrator",
-                                                    "substeps", "rel_tol", "abs_tol", "constants",
+                                                    "substeps", "rel_tol", "abs_tol", "max_step",
+                                                    "initial_step", "norm_control", "outputs",
+                                                    "constants",
                                                     "variables", "derivatives", "reward",
                                                     "terminal", "goal", "max_abs_reward"}
           : std::initializer_list<std::string_view>{"kind", "name", "sample_time", "constants",
@@ -322,8 +330,11 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
       spec.integrator = ExpressionModel::Integrator::rk4;
     } else if (i == "dopri5") {
       spec.integrator = ExpressionModel::Integrator::dopri5;
+    } else if (i == "ode45") {
+      spec.integrator = ExpressionModel::Integrator::ode45;
     } else {
-      throw r.error(n, "model.integrator", fmt::format("'{}' is not one of rk4, dopri5", i));
+      throw r.error(n, "model.integrator",
+                    fmt::format("'{}' is not one of rk4, dopri5, ode45", i));
     }
   }
   if (const toml::node* n = m.get("substeps")) {
@@ -338,9 +349,9 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
   }
   for (const char* key : {"rel_tol", "abs_tol"}) {
     if (const toml::node* n = m.get(key)) {
-      if (spec.integrator != ExpressionModel::Integrator::dopri5) {
+      if (spec.integrator == ExpressionModel::Integrator::rk4) {
         throw r.error(n, fmt::format("model.{}", key),
-                      "tolerances belong to integrator = \"dopri5\"");
+                      "tolerances belong to integrator = \"dopri5\" or \"ode45\"");
       }
       const double v = r.number(*n, fmt::format("model.{}", key));
       const double least = std::string_view(key) == "rel_tol" ? kMinRelTol : kMinAbsTol;
@@ -351,6 +362,29 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
       }
       (std::string_view(key) == "rel_tol" ? spec.rel_tol : spec.abs_tol) = v;
     }
+  }
+  // ode45's own settings, odeset's names in snake case.
+  const auto ode45_key = [&](const char* key) -> const toml::node* {
+    const toml::node* n = m.get(key);
+    if (n != nullptr && spec.integrator != ExpressionModel::Integrator::ode45) {
+      throw r.error(n, fmt::format("model.{}", key),
+                    fmt::format("{} belongs to integrator = \"ode45\"", key));
+    }
+    return n;
+  };
+  for (const char* key : {"max_step", "initial_step"}) {
+    if (const toml::node* n = ode45_key(key)) {
+      const double v = r.number(*n, fmt::format("model.{}", key));
+      if (!(v > 0.0)) throw r.error(n, fmt::format("model.{}", key), "must be a positive time");
+      (std::string_view(key) == "max_step" ? spec.ode45.max_step : spec.ode45.initial_step) = v;
+    }
+  }
+  if (const toml::node* n = ode45_key("norm_control"))
+    spec.ode45.norm_control = r.boolean(*n, "model.norm_control");
+  if (const toml::node* n = ode45_key("outputs")) {
+    spec.ode45.outputs = static_cast<std::size_t>(r.integer(*n, "model.outputs", 1));
+    if (spec.ode45.outputs > 1000)
+      throw r.error(n, "model.outputs", fmt::format("{} is above 1000", spec.ode45.outputs));
   }
   // Constants and variables in the order written: each may use those above it.
   const auto ordered_table = [&](const char* key) {
@@ -723,6 +757,13 @@ std::string to_problem_file(const ProblemDefinition& def) {
       } else {
         out += fmt::format("rel_tol = {}\nabs_tol = {}\n", number_text(s.rel_tol),
                            number_text(s.abs_tol));
+      }
+      if (s.integrator == ExpressionModel::Integrator::ode45) {
+        const Ode45Options& o = s.ode45;
+        if (o.max_step) out += fmt::format("max_step = {}\n", number_text(*o.max_step));
+        if (o.initial_step)
+          out += fmt::format("initial_step = {}\n", number_text(*o.initial_step));
+        out += fmt::format("norm_control = {}\noutputs = {}\n", o.norm_control, o.outputs);
       }
     }
     std::vector<std::string> dyn;

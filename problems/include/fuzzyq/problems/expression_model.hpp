@@ -9,15 +9,18 @@
 #include <vector>
 
 #include "fuzzyq/model.hpp"
+#include "fuzzyq/ode45.hpp"
 
 namespace fuzzyq {
 
 // A model whose dynamics, reward, terminal and goal are expressions in a problem file, parsed with
 // muParser: no compiler needed. Two kinds:
 // - ode: the right-hand sides x' = f(x, u), one per state component, integrated over the sample
-//   time by Runge-Kutta 4 (`substeps` steps) or adaptive Dormand-Prince 5(4);
+//   time by Runge-Kutta 4 (`substeps` steps), adaptive Dormand-Prince 5(4) (Odeint's), or GNU
+//   Octave's ode45 reproduced to the bit (fuzzyq/ode45.hpp);
 // - map: the next state directly, x_{k+1} = f(x_k, u_k).
-// After the step each component may be wrapped into its bounds [lower, upper) or clipped to them.
+// After the step each component may be wrapped into its bounds [lower, upper), clipped to them, or
+// clipped on one side only (a concentration that cannot fall below its lower bound).
 // The expressions name the state and action components, the constants and the variables; reward
 // and terminal also see the next state as next_<name>. Terminal is true where its expression is
 // nonzero; the goal (a set of states, for evaluation) likewise.
@@ -46,8 +49,8 @@ class ExpressionError : public std::invalid_argument {
 class ExpressionModel final : public Model {
  public:
   enum class Kind { ode, map };
-  enum class Integrator { rk4, dopri5 };
-  enum class AfterStep { none, clip, wrap };
+  enum class Integrator { rk4, dopri5, ode45 };
+  enum class AfterStep { none, clip, wrap, clip_below, clip_above };
 
   struct Spec {
     std::string name = "expression";
@@ -63,6 +66,9 @@ class ExpressionModel final : public Model {
     std::size_t substeps = 1;  // rk4
     double rel_tol = 1e-3;     // dopri5: MATLAB ode45's defaults
     double abs_tol = 1e-6;
+    // ode45: its steps, norm and output times; its tolerances are rel_tol and abs_tol above (the
+    // model's constructor copies them in).
+    Ode45Options ode45;
     // Named constants in the order given; each is a number or an expression in earlier ones.
     std::vector<std::pair<std::string, std::string>> constants;
     // Named intermediate expressions in the order given (see above).
