@@ -89,8 +89,9 @@ TEST_CASE("ode45 reproduces Octave's ode45 next states bit for bit", "[ode45]") 
 TEST_CASE("ode45 gives every row the bits it gets alone, however the rows are batched",
           "[ode45]") {
   // x' = (-x0 x1, x0 - x1^3): nonlinear, so that each row takes its own steps.
-  const BatchRhs f = [](std::span<const double> x, std::span<double> dx, std::size_t rows) {
-    for (std::size_t r = 0; r < rows; ++r) {
+  const BatchRhs f = [](std::span<const double> x, std::span<double> dx,
+                        std::span<const std::size_t> rows) {
+    for (std::size_t r = 0; r < rows.size(); ++r) {
       dx[2 * r] = -x[2 * r] * x[2 * r + 1];
       dx[2 * r + 1] = x[2 * r] - x[2 * r + 1] * x[2 * r + 1] * x[2 * r + 1];
     }
@@ -111,7 +112,7 @@ TEST_CASE("ode45 gives every row the bits it gets alone, however the rows are ba
 }
 
 TEST_CASE("ode45's error follows its tolerance on x' = -x", "[ode45]") {
-  const BatchRhs f = [](std::span<const double> x, std::span<double> dx, std::size_t) {
+  const BatchRhs f = [](std::span<const double> x, std::span<double> dx, std::span<const std::size_t>) {
     dx[0] = -x[0];
   };
   double previous = 1.0;
@@ -129,7 +130,7 @@ TEST_CASE("ode45's error follows its tolerance on x' = -x", "[ode45]") {
 }
 
 TEST_CASE("ode45 refuses settings it cannot honour and dynamics it cannot follow", "[ode45]") {
-  const BatchRhs decay = [](std::span<const double> x, std::span<double> dx, std::size_t) {
+  const BatchRhs decay = [](std::span<const double> x, std::span<double> dx, std::span<const std::size_t>) {
     dx[0] = -x[0];
   };
   std::vector<double> x = {1.0};
@@ -144,7 +145,7 @@ TEST_CASE("ode45 refuses settings it cannot honour and dynamics it cannot follow
   CHECK_THROWS_AS(ode45(decay, x, 1, 1.0, o), std::invalid_argument);
   CHECK_THROWS_AS(ode45(decay, x, 1, -1.0, {}), std::invalid_argument);
   // x' = x^2 from 1 blows up at t = 1: the step shrinks below eps before the end.
-  const BatchRhs blowup = [](std::span<const double> y, std::span<double> dy, std::size_t) {
+  const BatchRhs blowup = [](std::span<const double> y, std::span<double> dy, std::span<const std::size_t>) {
     dy[0] = y[0] * y[0];
   };
   std::vector<double> y = {1.0};

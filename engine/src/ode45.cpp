@@ -157,7 +157,7 @@ void ode45(const BatchRhs& f, std::span<double> x, std::size_t dims, double ts,
       const std::span<const double> v = in(which[q]);
       std::copy(v.begin(), v.end(), packed_in.begin() + static_cast<std::ptrdiff_t>(q * d));
     }
-    f(packed_in, packed_out, which.size());
+    f(packed_in, packed_out, which);
     for (std::size_t q = 0; q < which.size(); ++q) {
       const std::span<double> v = out(which[q]);
       std::copy_n(packed_out.begin() + static_cast<std::ptrdiff_t>(q * d), d, v.begin());

@@ -430,7 +430,7 @@ StepOutcome ExpressionModel::step(std::span<const double> x, std::span<const dou
     } else {
       std::copy(x.begin(), x.end(), next.begin());
       ode45([&](std::span<const double> y, std::span<double> dy,
-                std::size_t) { rhs(y, dy); },
+                std::span<const std::size_t>) { rhs(y, dy); },
             next, d, s.sample_time, s.ode45);
     }
   }

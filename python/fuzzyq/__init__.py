@@ -23,6 +23,7 @@ from ._fuzzyq import (  # noqa: F401
     __version__,
     linspace,
     load,
+    ode45,
     problem,
     problem_file,
     problems,
@@ -41,7 +42,7 @@ _options = [o["keyword"] for o in solve_options() if not o["python"]]
 solve = with_signature(solve, _options)
 solve_all = with_signature(solve_all, [k for k in _options if k != "theta0"])
 problem, problem_file, problems = (with_signature(f) for f in (problem, problem_file, problems))
-load, save, linspace = (with_signature(f) for f in (load, save, linspace))
+load, save, linspace, ode45 = (with_signature(f) for f in (load, save, linspace, ode45))
 solve_options = with_signature(solve_options)
 del _options
 
@@ -76,6 +77,7 @@ __all__ = [
     "linspace",
     "load",
     "model_problem",
+    "ode45",
     "plot",
     "problem",
     "problem_file",

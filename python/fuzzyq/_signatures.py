@@ -16,13 +16,21 @@ def _signature_of(function, options=None):
     tree = ast.parse(f"def {line}: pass")
     arguments = tree.body[0].args
     params = []
+
+    def parameter(arg, kind, default):
+        return inspect.Parameter(
+            arg.arg, kind,
+            default=inspect.Parameter.empty if default is None else ast.literal_eval(default),
+            annotation=ast.unparse(arg.annotation) if arg.annotation else inspect.Parameter.empty)
+
     positional = arguments.posonlyargs + arguments.args
     defaults = [None] * (len(positional) - len(arguments.defaults)) + list(arguments.defaults)
     for arg, default in zip(positional, defaults):
-        params.append(inspect.Parameter(
-            arg.arg, inspect.Parameter.POSITIONAL_OR_KEYWORD,
-            default=inspect.Parameter.empty if default is None else ast.literal_eval(default),
-            annotation=ast.unparse(arg.annotation) if arg.annotation else inspect.Parameter.empty))
+        params.append(parameter(arg, inspect.Parameter.POSITIONAL_OR_KEYWORD, default))
+    # Keyword-only ones (after a bare *): kw_defaults holds None (the AST's, not a default of
+    # None, which is a Constant node) where there is no default.
+    for arg, default in zip(arguments.kwonlyargs, arguments.kw_defaults):
+        params.append(parameter(arg, inspect.Parameter.KEYWORD_ONLY, default))
     if arguments.kwarg is not None:
         if options is not None:
             params += [inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None)

@@ -51,5 +51,6 @@ void bind_results(pybind11::module_& m);
 void bind_solve(pybind11::module_& m);
 void bind_files(pybind11::module_& m);
 void bind_figures(pybind11::module_& m);
+void bind_integrators(pybind11::module_& m);
 
 }  // namespace fuzzyq::python

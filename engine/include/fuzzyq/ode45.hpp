@@ -34,10 +34,11 @@ struct Ode45Options {
 // integrators bound them, positive steps, 1 to 1000 outputs).
 void validate(const Ode45Options& options);
 
-// The right-hand side over a batch: dx[r, :] = f(x[r, :]) for `rows` rows of x.size() / rows
-// components each, packed row after row.
+// The right-hand side over a batch: dx[q, :] = f(x[q, :]) for rows.size() rows of x.size() /
+// rows.size() components each, packed row after row; rows[q] is the index of row q among those
+// ode45 was given (so that a right-hand side with inputs per row, an action, finds them).
 using BatchRhs = std::function<void(std::span<const double> x, std::span<double> dx,
-                                    std::size_t rows)>;
+                                    std::span<const std::size_t> rows)>;
 
 // Integrates x' = f(x) over [0, ts] from each of the rows of `x` (rows x dims, packed), in place.
 // Every row takes its own steps, exactly as one call of Octave's ode45 from that row would; the
