@@ -36,7 +36,9 @@ void BM_sample_model(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   std::size_t rows = 0;
   for (auto _ : state) {
-    const auto s = fuzzyq::sample_model(p, {threads, std::nullopt, {}, {}});
+    fuzzyq::CompileOptions options;
+    options.threads = threads;
+    const auto s = fuzzyq::sample_model(p, options);
     rows = s.rows();
     benchmark::DoNotOptimize(s.next.data());
   }

@@ -28,6 +28,7 @@ add_library(fuzzyq_engine
   src/solve_option_table.cpp
   src/sweep_loop.cpp
   src/text_file.cpp
+  src/thread_count.cpp
   src/sweep_plan.cpp
   src/solver_options.cpp
   src/stencil_table.cpp

@@ -11,7 +11,8 @@ pybind11_add_module(fuzzyq_python MODULE NO_EXTRAS
   src/python_model.cpp
   src/results.cpp
   src/solve.cpp
-  src/integrators.cpp)
+  src/integrators.cpp
+  src/tables.cpp)
 set_target_properties(fuzzyq_python PROPERTIES
   OUTPUT_NAME _fuzzyq
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq)

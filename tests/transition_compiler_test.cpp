@@ -3,13 +3,22 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "batched_model.hpp"
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/problems/navigation.hpp"
+#include "fuzzyq/problems/problem_file.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
 namespace {
+
+fuzzyq::CompileOptions threads_only(int threads) {
+  fuzzyq::CompileOptions o;
+  o.threads = threads;
+  return o;
+}
 
 void check_rows(const fuzzyq::Problem& p, const fuzzyq::TransitionTable& t) {
   REQUIRE(t.rows() == p.partition.size() * p.actions.size());
@@ -104,10 +113,10 @@ TEST_CASE("a model of expensive calls is called once per block, and compiles the
   fuzzyq::Problem q = p;
   q.model = batched;
   const std::size_t rows = p.partition.size() * p.actions.size();
-  const auto expected = fuzzyq::compile_transitions(p, {1, std::nullopt, {}, {}});
+  const auto expected = fuzzyq::compile_transitions(p, threads_only(1));
   for (int threads : {1, 2}) {
     const auto before = batched->sizes().size();
-    const auto table = fuzzyq::compile_transitions(q, {threads, std::nullopt, {}, {}});
+    const auto table = fuzzyq::compile_transitions(q, threads_only(threads));
     CHECK(table.col() == expected.col());
     CHECK(table.weight() == expected.weight());
     CHECK(table.reward() == expected.reward());
@@ -125,9 +134,66 @@ TEST_CASE("a model of expensive calls is called once per block, and compiles the
   // A block the model refuses is named by its rows, states and first center.
   batched->fail(true);
   // (How TBB splits the rows decides the block's length: about 820 of them here.)
-  CHECK_THROWS_WITH(fuzzyq::compile_transitions(q, {1, std::nullopt, {}, {}}),
+  CHECK_THROWS_WITH(fuzzyq::compile_transitions(q, threads_only(1)),
                     Catch::Matchers::Matches("model 'navigation-uniform' failed on the ([0-9]+) "
                                              "samples of rows 0 to [0-9]+ \\(states 0 to [0-9]+; "
                                              "the first is center \\[-5, -5, -2, -2\\] with "
                                              "action 0\\): refused by the test"));
+}
+
+namespace {
+
+// x' = x + shift on [0, 1] (centres 0, 0.5, 1), one action: a shift of 0.5 sends the last centre
+// to 1.5, outside; `extra` goes into [model].
+fuzzyq::ProblemDefinition shifted(const std::string& extra, const std::string& state = "") {
+  return fuzzyq::parse_problem_file(
+      "[model]\nkind = \"map\"\nsample_time = 1\nnext = [\"x + 0.5\"]\nreward = \"x\"\n"
+      "max_abs_reward = 1\n" +
+          extra + "\n[[state]]\nname = \"x\"\nbounds = [0, 1]\nlinspace = 3\n" + state +
+          "\n[[action]]\nname = \"u\"\nvalues = [0]\n",
+      "shifted.toml");
+}
+
+}  // namespace
+
+TEST_CASE("next states outside the bounds are counted and reported as the problem asks",
+          "[compiler][bounds]") {
+  std::vector<std::string> warnings;
+  fuzzyq::CompileOptions o;
+  o.on_warning = [&](const std::string& w) { warnings.push_back(w); };
+  SECTION("a warning by default, with the count and the first sample") {
+    (void)fuzzyq::compile_model(shifted("").problem, o);
+    REQUIRE(warnings.size() == 1);
+    CHECK_THAT(warnings[0], Catch::Contains("1 of 3 next states") &&
+                                Catch::Contains("state 2 (center [1])") &&
+                                Catch::Contains("x = 1.5 is above its bound 1"));
+  }
+  SECTION("an error when the file or the options say so") {
+    CHECK_THROWS_AS(fuzzyq::compile_model(shifted("out_of_bounds = \"error\"").problem, o),
+                    fuzzyq::InputError);
+    o.strict_bounds = true;
+    CHECK_THROWS_WITH(fuzzyq::compile_model(shifted("").problem, o),
+                      Catch::Contains("1 of 3 next states"));
+    CHECK(warnings.empty());
+  }
+  SECTION("nothing when the problem ignores it, or none leaves") {
+    (void)fuzzyq::compile_model(shifted("out_of_bounds = \"ignore\"").problem, o);
+    (void)fuzzyq::compile_model(shifted("", "after_step = \"clip\"\n").problem, o);
+    CHECK(warnings.empty());
+  }
+  SECTION("a periodic dimension wraps: nothing leaves it") {
+    (void)fuzzyq::compile_model(shifted("", "periodic = true\n").problem, o);
+    CHECK(warnings.empty());
+  }
+  SECTION("a terminal next state is not a state of the table") {
+    (void)fuzzyq::compile_model(shifted("terminal = \"next_x > 1\"").problem, o);
+    CHECK(warnings.empty());
+  }
+  SECTION("the setting survives the resolved problem file, and a bad one is named") {
+    const auto def = shifted("out_of_bounds = \"error\"");
+    CHECK(fuzzyq::parse_problem_file(fuzzyq::to_problem_file(def), "again").problem.out_of_bounds ==
+          fuzzyq::OutOfBounds::error);
+    CHECK_THROWS_WITH(shifted("out_of_bounds = \"loud\""),
+                      Catch::Contains("model.out_of_bounds") && Catch::Contains("loud"));
+  }
 }

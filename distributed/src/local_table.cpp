@@ -299,6 +299,7 @@ LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, 
   CompileOptions sampling;
   sampling.threads = threads;
   const ModelSamples s = sample_model(problem, sampling, own.begin, own.end);
+  report_out_of_bounds(problem, s, sampling);  // this process's states only
   LocalTable t;
   t.own = own;
   t.actions = s.actions;

@@ -6,6 +6,25 @@
 
 namespace fuzzyq {
 
+const char* to_string(OutOfBounds policy) noexcept {
+  switch (policy) {
+    case OutOfBounds::warn:
+      return "warn";
+    case OutOfBounds::error:
+      return "error";
+    case OutOfBounds::ignore:
+      return "ignore";
+  }
+  return "warn";
+}
+
+OutOfBounds parse_out_of_bounds(std::string_view text) {
+  for (OutOfBounds p : {OutOfBounds::warn, OutOfBounds::error, OutOfBounds::ignore})
+    if (text == to_string(p)) return p;
+  throw std::invalid_argument(
+      fmt::format("out_of_bounds = '{}' is not one of warn, error, ignore", text));
+}
+
 void validate(const Problem& problem) {
   if (!problem.model)
     throw std::invalid_argument(fmt::format("problem '{}' has no model", problem.name));

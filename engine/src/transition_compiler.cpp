@@ -132,10 +132,14 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
     options.on_progress({rows_done, rows, now});
   };
 
-  // The largest |reward| seen and its row, for the check of the model's declared bound below.
+  // The largest |reward| seen and its row, for the check of the model's declared bound below;
+  // the next states outside the bounds, for report_out_of_bounds.
   std::mutex largest_mutex;
   double largest = -1.0;
   std::size_t largest_row = 0;
+  const Box box = model.state_bounds();
+  std::vector<std::uint8_t> clamped(d);
+  for (std::size_t k = 0; k < d; ++k) clamped[k] = part.dim(k).is_periodic() ? 0 : 1;
   // The model is called once per block of at most batch_size() rows, over the centers and
   // actions of the block laid out as rows; the TBB ranges are at least that long, so a model of
   // expensive calls gets its whole batches.
@@ -148,6 +152,7 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
         std::vector<double> x(most * d), u(most * du);
         double block_largest = -1.0;
         std::size_t block_row = 0;
+        BoundsCount block_bounds;
         for (std::size_t begin = range.begin(); begin < range.end(); begin += batch) {
           if (options.stop_requested && options.stop_requested()) {
             throw Cancelled(fmt::format("the compile of '{}' was asked to stop", problem.name));
@@ -179,6 +184,17 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
               block_largest = std::abs(s.reward[r]);
               block_row = r;
             }
+            if (s.terminal[r] != 0) continue;
+            ++block_bounds.checked;
+            for (std::size_t k = 0; k < d; ++k) {
+              if (clamped[k] != 0 && (next[k] < box.lower[k] || next[k] > box.upper[k])) {
+                if (block_bounds.outside++ == 0) {
+                  block_bounds.first_row = r;
+                  block_bounds.first_dim = k;
+                }
+                break;
+              }
+            }
           }
         }
         {
@@ -188,6 +204,13 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
             largest = block_largest;
             largest_row = block_row;
           }
+          if (block_bounds.outside > 0 &&
+              (s.bounds.outside == 0 || block_bounds.first_row < s.bounds.first_row)) {
+            s.bounds.first_row = block_bounds.first_row;
+            s.bounds.first_dim = block_bounds.first_dim;
+          }
+          s.bounds.outside += block_bounds.outside;
+          s.bounds.checked += block_bounds.checked;
         }
         report(done.fetch_add(range.size()) + range.size());
       },
@@ -197,6 +220,37 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
       std::any_of(s.terminal.begin(), s.terminal.end(), [](std::uint8_t t) { return t != 0; });
   if (options.on_progress) options.on_progress({rows, rows, seconds_since(start)});
   return s;
+}
+
+void report_out_of_bounds(const Problem& problem, const ModelSamples& s,
+                          const CompileOptions& options) {
+  const OutOfBounds policy = options.strict_bounds ? OutOfBounds::error : problem.out_of_bounds;
+  if (s.bounds.outside == 0 || policy == OutOfBounds::ignore) return;
+  const std::size_t r = s.bounds.first_row, k = s.bounds.first_dim, d = s.dims;
+  const std::size_t state = s.first_state + r / s.actions;
+  std::vector<double> x(d), u(problem.actions.dims());
+  problem.partition.center(state, x);
+  problem.actions.action(r % s.actions, u);
+  const Box box = problem.model->state_bounds();
+  const double v = s.next[r * d + k];
+  const std::string names = problem.model->state_names()[k];
+  const std::string what = fmt::format(
+      "model '{}': {} of {} next states ({:.1f}%) lie outside the state bounds, where the "
+      "partition saturates them at its outer centres; the first: state {} (center [{}]) under "
+      "action {} ([{}]) goes to [{}], whose {} = {} is {} its bound {}. Wrap a periodic "
+      "dimension, clip in the model, or widen the bounds; out_of_bounds = \"ignore\" if the "
+      "saturation is meant",
+      problem.name, s.bounds.outside, s.bounds.checked,
+      100.0 * static_cast<double>(s.bounds.outside) / static_cast<double>(s.bounds.checked), state,
+      fmt::join(x, ", "), r % s.actions, fmt::join(u, ", "),
+      fmt::join(std::span<const double>(s.next.data() + r * d, d), ", "), names, v,
+      v < box.lower[k] ? "below" : "above", v < box.lower[k] ? box.lower[k] : box.upper[k]);
+  if (policy == OutOfBounds::error) throw InputError(what);
+  if (options.on_warning) {
+    options.on_warning(what);
+  } else {
+    logger()->warn("{}", what);
+  }
 }
 
 template <class Weight>
@@ -311,6 +365,7 @@ CompiledModel compile_model(const Problem& problem, const CompileOptions& option
       mib(mem.table_bytes), mib(mem.peak_bytes));
   const auto start = Clock::now();
   const ModelSamples samples = sample_model(problem, options);
+  report_out_of_bounds(problem, samples, options);
   const double model_s = seconds_since(start);
   const GridShape shape = grid_shape(problem);
   CompiledModel compiled = [&]() -> CompiledModel {
@@ -334,7 +389,9 @@ CompiledModel compile_model(const Problem& problem, const CompileOptions& option
 }
 
 TransitionTable compile_transitions(const Problem& problem, const CompileOptions& options) {
-  return build_csr<double>(sample_model(problem, options), problem.partition, options.threads);
+  const ModelSamples samples = sample_model(problem, options);
+  report_out_of_bounds(problem, samples, options);
+  return build_csr<double>(samples, problem.partition, options.threads);
 }
 
 }  // namespace fuzzyq

@@ -307,10 +307,11 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
                                                     "initial_step", "norm_control", "outputs",
                                                     "constants",
                                                     "variables", "derivatives", "reward",
-                                                    "terminal", "goal", "max_abs_reward"}
+                                                    "terminal", "goal", "max_abs_reward",
+                                                    "out_of_bounds"}
           : std::initializer_list<std::string_view>{"kind", "name", "sample_time", "constants",
                                                     "variables", "next", "reward", "terminal",
-                                                    "goal", "max_abs_reward"});
+                                                    "goal", "max_abs_reward", "out_of_bounds"});
   const auto required = [&](const char* key) -> const toml::node& {
     const toml::node* n = m.get(key);
     if (n == nullptr) {
@@ -521,7 +522,7 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
       throw r.error(model_node, "model", e.what());
     }
   } else {
-    r.only(m, "model", {"name", "parameters"});
+    r.only(m, "model", {"name", "parameters", "out_of_bounds"});
     const toml::node* n = m.get("name");
     if (n == nullptr) {
       throw r.error(model_node, "model",
@@ -669,6 +670,13 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
   }
   ProblemDefinition def{Problem{model->name(), model, std::move(*partition), std::move(*grid)},
                         options, std::move(description), std::move(variants)};
+  if (const toml::node* n = m.get("out_of_bounds")) {
+    try {
+      def.problem.out_of_bounds = parse_out_of_bounds(r.string(*n, "model.out_of_bounds"));
+    } catch (const std::invalid_argument& e) {
+      throw r.error(n, "model.out_of_bounds", e.what());
+    }
+  }
   try {
     validate(def.problem);
   } catch (const std::invalid_argument& e) {
@@ -746,6 +754,8 @@ std::string to_problem_file(const ProblemDefinition& def) {
   if (!def.description.empty())
     out += fmt::format("description = {}\n", toml_string(def.description));
   out += "\n[model]\n";
+  if (p.out_of_bounds != OutOfBounds::warn)
+    out += fmt::format("out_of_bounds = {}\n", toml_string(to_string(p.out_of_bounds)));
   if (expr != nullptr) {
     const ExpressionModel::Spec& s = expr->spec();
     out += fmt::format("kind = {}\nname = {}\nsample_time = {}\n", toml_string(to_string(s.kind)),

@@ -13,21 +13,28 @@ docs/PYTHON.md has the whole interface.
 """
 import numpy as np
 
+from . import _fuzzyq
+
 from ._fuzzyq import (  # noqa: F401
+    BoundsWarning,
     InputError,
     IoError,
     NumericalFailure,
     Problem,
     ResourceError,
     Result,
+    Table,
     __version__,
+    compile,
     linspace,
     load,
+    load_table,
     ode45,
     problem,
     problem_file,
     problems,
     save,
+    save_table,
     solve,
     solve_all,
     solve_options,
@@ -43,6 +50,7 @@ solve = with_signature(solve, _options)
 solve_all = with_signature(solve_all, [k for k in _options if k != "theta0"])
 problem, problem_file, problems = (with_signature(f) for f in (problem, problem_file, problems))
 load, save, linspace, ode45 = (with_signature(f) for f in (load, save, linspace, ode45))
+compile, save_table, load_table = (with_signature(f) for f in (compile, save_table, load_table))
 solve_options = with_signature(solve_options)
 del _options
 
@@ -60,11 +68,30 @@ def degrees(problem, X):
 
 Problem.degrees = degrees
 
+
+def _problem_from_text(text):
+    """The unpickling of a built-in or file problem: its resolved problem file."""
+    return _fuzzyq._problem_from_text(text)
+
+
+def _reduce_problem(self):
+    """Pickling (joblib, multiprocessing, copy.deepcopy): a problem over a model written in Python
+    as the model_problem call that made it (its functions by reference), any other as its
+    resolved problem file, which rebuilds it exactly."""
+    if self._rebuild is not None:
+        from .model import _rebuild_model_problem
+        return _rebuild_model_problem, self._rebuild
+    return _problem_from_text, (self.to_problem_file(),)
+
+
+Problem.__reduce__ = _reduce_problem
+
 from .env import Env  # noqa: E402  (after the extension: it uses Problem.step)
 from .model import model_problem  # noqa: E402
 from .plot import figure_data, plot  # noqa: E402
 
 __all__ = [
+    "BoundsWarning",
     "Env",
     "InputError",
     "IoError",
@@ -72,10 +99,13 @@ __all__ = [
     "Problem",
     "ResourceError",
     "Result",
+    "Table",
+    "compile",
     "degrees",
     "figure_data",
     "linspace",
     "load",
+    "load_table",
     "model_problem",
     "ode45",
     "plot",
@@ -83,6 +113,7 @@ __all__ = [
     "problem_file",
     "problems",
     "save",
+    "save_table",
     "solve",
     "solve_all",
     "solve_options",

@@ -19,7 +19,7 @@ def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, 
                   bound=0.0, serial_order="c", periods=None, bounds=None, name="python-model",
                   sample_time=1.0,
                   goal=None, state_names=None, action_names=None, parameters=None,
-                  definition=None, batch=16384, description=""):
+                  definition=None, batch=16384, description="", out_of_bounds="warn"):
     """A problem over a model written in Python.
 
     step(X, U) -> (X_next, R) or (X_next, R, terminal): one step of the dynamics for n samples at
@@ -40,7 +40,19 @@ def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, 
     goal(X) -> bool array (n,): the goal set of evaluation, or None.
     name, parameters (a dict of numbers) and definition (default: the source of step and goal)
         identify the model in saved solutions: a solution is loaded only by the same ones.
+    out_of_bounds: what a compile does with next states outside `bounds` (the partition saturates
+        them at its outer centres): "warn" (a fuzzyq.BoundsWarning with their count and the first),
+        "error" (fuzzyq.InputError) or "ignore".
+
+    The problem pickles (joblib, multiprocessing, copy.deepcopy) as this call: step and goal by
+    reference, so they must be importable functions (a lambda or a closure is not).
     """
+    call = ((step, centers, actions), dict(
+        max_abs_reward=max_abs_reward, gamma=gamma, delta=delta, max_iter=max_iter, bound=bound,
+        serial_order=serial_order, periods=periods, bounds=bounds, name=name,
+        sample_time=sample_time, goal=goal, state_names=state_names, action_names=action_names,
+        parameters=parameters, definition=definition, batch=batch, description=description,
+        out_of_bounds=out_of_bounds))
     centers = [np.asarray(c, dtype=float).tolist() for c in centers]
     actions = list(actions)
     if actions and np.ndim(actions[0]) == 0:  # one action dimension given as its values
@@ -62,4 +74,9 @@ def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, 
                                   upper, name, float(sample_time), goal, list(state_names or []),
                                   list(action_names or []), params, definition, int(batch),
                                   float(gamma), float(delta), int(max_iter), float(bound),
-                                  str(serial_order), description)
+                                  str(serial_order), description, str(out_of_bounds), call)
+
+
+def _rebuild_model_problem(args, kwargs):
+    """The unpickling of a problem over a model written in Python: the call that made it."""
+    return model_problem(*args, **kwargs)

@@ -14,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/policy.hpp"
+#include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
 #include "fuzzyq/solver.hpp"
 
@@ -45,6 +47,30 @@ struct ResultHandle {
   std::unique_ptr<InterpolatedPolicy> interpolated;
 };
 
+// A compiled problem (fuzzyq.Table): shared, so that solves on it keep it alive.
+struct TableHandle {
+  ProblemHandle problem;
+  std::shared_ptr<const CompiledModel> table;
+  double compile_seconds = 0.0;
+};
+
+// Compiles the problem without the GIL, stopped by Ctrl-C (KeyboardInterrupt), and raises the
+// compile's out-of-bounds warnings as fuzzyq.BoundsWarning once it is done (tables.cpp).
+[[nodiscard]] std::shared_ptr<TableHandle> compile_table(const ProblemHandle& problem,
+                                                         CompileOptions options);
+
+// max_memory= as Python gives it: None, a number of bytes, or a size such as '8G' (solve.cpp).
+[[nodiscard]] std::optional<std::size_t> memory_limit(const pybind11::object& value);
+
+// The (args, kwargs) fuzzyq.model_problem made a problem from, for pickling it by reference to its
+// functions; None for a problem whose model is not written in Python (python_model.cpp).
+[[nodiscard]] pybind11::object model_rebuild(const ProblemDefinition& d);
+
+// A Result's pickled state and back (files.cpp): its problem, the files of its solution saved to a
+// scratch directory, and what results.json does not hold (compile seconds, plan, warm start).
+[[nodiscard]] pybind11::tuple result_state(const ResultHandle& r);
+[[nodiscard]] std::shared_ptr<ResultHandle> result_from_state(const pybind11::tuple& state);
+
 void bind_problems(pybind11::module_& m);
 void bind_models(pybind11::module_& m);
 void bind_results(pybind11::module_& m);
@@ -52,5 +78,6 @@ void bind_solve(pybind11::module_& m);
 void bind_files(pybind11::module_& m);
 void bind_figures(pybind11::module_& m);
 void bind_integrators(pybind11::module_& m);
+void bind_tables(pybind11::module_& m);
 
 }  // namespace fuzzyq::python

@@ -7,7 +7,12 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <unistd.h>
+
+#include <atomic>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -22,6 +27,106 @@ namespace py = pybind11;
 using namespace pybind11::literals;
 
 namespace fuzzyq::python {
+
+namespace {
+
+// What results.json records beside the results: each variant's warm start from a coarser grid
+// (warm_grid), by its own fields, and the solve plan.
+nlohmann::json extra_of(const std::vector<std::shared_ptr<ResultHandle>>& rs) {
+  nlohmann::json extra = nlohmann::json::object();
+  for (const auto& r : rs) {
+    if (!r->warm_start) continue;
+    const WarmStartRecord& w = *r->warm_start;
+    extra["warm_start"][std::string(to_string(r->result.variant))] = {
+        {"grid", fmt::format("{}", fmt::join(w.grid, ","))},
+        {"variant", w.variant},
+        {"certificate", w.certificate},
+        {"rows", w.rows},
+        {"iterations", w.iterations},
+        {"solve_seconds", w.solve_seconds},
+        {"seconds", w.seconds}};
+  }
+  if (!rs.front()->solve_plan.empty())
+    extra["solve_plan"] = nlohmann::json::parse(rs.front()->solve_plan);
+  return extra;
+}
+
+// A directory of its own under the system's temporary one, removed with this.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    static std::atomic<unsigned> count{0};
+    path = std::filesystem::temp_directory_path() /
+           fmt::format("fuzzyq-pickle-{}-{}", ::getpid(), count++);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+}  // namespace
+
+py::tuple result_state(const ResultHandle& r) {
+  // The solution format is the one serialisation of a result (its checksums included): saved to
+  // a scratch directory and carried as its files' bytes, with the problem pickled on its own.
+  const ScratchDir scratch;
+  const auto handle = std::make_shared<ResultHandle>();
+  handle->result = r.result;
+  handle->warm_start = r.warm_start;
+  handle->solve_plan = r.solve_plan;
+  const std::string extra = extra_of({handle}).dump();
+  {
+    const py::gil_scoped_release unlocked;
+    save_solution(scratch.path, r.problem->problem, {r.result}, {}, extra);
+  }
+  py::dict files;
+  for (const auto& entry : std::filesystem::directory_iterator(scratch.path)) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    files[py::str(entry.path().filename().string())] = py::bytes(bytes);
+  }
+  py::object warm = py::none();
+  if (r.warm_start) {
+    const WarmStartRecord& w = *r.warm_start;
+    warm = py::make_tuple(w.grid, w.variant, w.certificate, w.rows, w.iterations, w.solve_seconds,
+                          w.seconds);
+  }
+  return py::make_tuple(py::cast(r.problem), files, r.compile_seconds, r.solve_plan, warm);
+}
+
+std::shared_ptr<ResultHandle> result_from_state(const py::tuple& state) {
+  if (state.size() != 5) throw std::invalid_argument("a pickled Result holds five parts");
+  const ScratchDir scratch;
+  std::filesystem::create_directories(scratch.path);
+  for (const auto& [name, bytes] : state[1].cast<py::dict>()) {
+    const auto file = std::filesystem::path(name.cast<std::string>()).filename();
+    std::ofstream out(scratch.path / file, std::ios::binary);
+    out << bytes.cast<std::string>();
+  }
+  auto h = std::make_shared<ResultHandle>();
+  h->problem = state[0].cast<ProblemHandle>();
+  {
+    const py::gil_scoped_release unlocked;
+    Solution s = load_solution(scratch.path, h->problem->problem);
+    h->result = std::move(s.results.at(s.chosen));
+  }
+  h->compile_seconds = state[2].cast<double>();
+  h->solve_plan = state[3].cast<std::string>();
+  if (!state[4].is_none()) {
+    const auto w = state[4].cast<py::tuple>();
+    h->warm_start = WarmStartRecord{w[0].cast<std::vector<std::size_t>>(),
+                                    w[1].cast<std::string>(),
+                                    w[2].cast<std::string>(),
+                                    w[3].cast<std::size_t>(),
+                                    w[4].cast<int>(),
+                                    w[5].cast<double>(),
+                                    w[6].cast<double>()};
+  }
+  return h;
+}
 
 void bind_files(py::module_& m) {
   m.def(
@@ -44,23 +149,7 @@ void bind_files(py::module_& m) {
           problem_file = to_problem_file(*problem);
         } catch (const std::invalid_argument&) {
         }
-        // What the command line's results.json records beside the results: each variant's warm
-        // start from a coarser grid (warm_grid), by its own fields.
-        nlohmann::json extra = nlohmann::json::object();
-        for (const auto& r : rs) {
-          if (!r->warm_start) continue;
-          const WarmStartRecord& w = *r->warm_start;
-          extra["warm_start"][std::string(to_string(r->result.variant))] = {
-              {"grid", fmt::format("{}", fmt::join(w.grid, ","))},
-              {"variant", w.variant},
-              {"certificate", w.certificate},
-              {"rows", w.rows},
-              {"iterations", w.iterations},
-              {"solve_seconds", w.solve_seconds},
-              {"seconds", w.seconds}};
-        }
-        if (!rs.front()->solve_plan.empty())
-          extra["solve_plan"] = nlohmann::json::parse(rs.front()->solve_plan);
+        const nlohmann::json extra = extra_of(rs);
         py::gil_scoped_release unlocked;
         save_solution(dir, problem->problem, results, problem_file, extra.dump());
       },

@@ -28,4 +28,5 @@ PYBIND11_MODULE(_fuzzyq, m) {
   fuzzyq::python::bind_files(m);
   fuzzyq::python::bind_figures(m);
   fuzzyq::python::bind_integrators(m);
+  fuzzyq::python::bind_tables(m);
 }

@@ -213,22 +213,12 @@ void bind_problems(py::module_& m) {
       .def(
           "to_problem_file", [](const ProblemDefinition& d) { return to_problem_file(d); },
           "The problem as a problem file's text (TOML) that rebuilds it exactly.")
-      // Pickled as that text (joblib, multiprocessing, caches, copy.deepcopy): a problem file
-      // rebuilds it exactly. A model written in Python has no such text, and says so.
-      .def(py::pickle(
-          [](const ProblemDefinition& d) {
-            try {
-              return py::make_tuple(to_problem_file(d));
-            } catch (const std::invalid_argument& e) {
-              throw py::type_error(
-                  fmt::format("problem '{}' cannot be pickled: {}", d.problem.name, e.what()));
-            }
-          },
-          [](const py::tuple& state) {
-            if (state.size() != 1) throw std::invalid_argument("a pickled Problem holds its text");
-            return std::make_shared<ProblemDefinition>(
-                parse_problem_file(state[0].cast<std::string>(), "a pickled problem"));
-          }))
+      // Pickled (joblib, multiprocessing, caches, copy.deepcopy) by fuzzyq's Problem.__reduce__:
+      // a built-in or file problem as this text, which rebuilds it exactly; a model written in
+      // Python as the call of model_problem that made it, its functions by reference.
+      .def_property_readonly(
+          "_rebuild", [](const ProblemDefinition& d) { return model_rebuild(d); },
+          "(args, kwargs) of the fuzzyq.model_problem call that made it, or None")
       .def("__repr__", [](const ProblemDefinition& d) {
         return "<fuzzyq.Problem '" + d.problem.name +
                "': " + std::to_string(d.problem.partition.size()) + " states, " +
@@ -256,6 +246,10 @@ void bind_problems(py::module_& m) {
       "problem_file", [](const std::filesystem::path& path) { return load_problem_file(path); },
       "path"_a, "A problem file (TOML, docs/PROBLEM_FILES.md).");
   m.def("problems", &problem_names, "The names of the built-in problems.");
+  m.def(
+      "_problem_from_text",
+      [](const std::string& text) { return parse_problem_file(text, "a pickled problem"); },
+      "text"_a, "A problem from its resolved problem file's text (unpickling).");
   m.def(
       "linspace",
       [](double a, double b, std::size_t n) {

@@ -81,20 +81,28 @@ void set_probes(PythonModelSpec& spec, const std::vector<TriangularPartition>& d
 // that do not hold it); the functions are released with the GIL too.
 class PythonModel final : public Model {
  public:
-  PythonModel(PythonModelSpec spec, py::function step, py::object goal)
-      : spec_(std::move(spec)), step_(std::move(step)), goal_(std::move(goal)) {}
+  PythonModel(PythonModelSpec spec, py::function step, py::object goal, py::object rebuild)
+      : spec_(std::move(spec)),
+        step_(std::move(step)),
+        goal_(std::move(goal)),
+        rebuild_(std::move(rebuild)) {}
   PythonModel(const PythonModel&) = delete;
   PythonModel& operator=(const PythonModel&) = delete;
   ~PythonModel() override {
     if (!Py_IsInitialized()) {  // at interpreter exit: nothing left to release them to
       step_.release();
       goal_.release();
+      rebuild_.release();
       return;
     }
     const py::gil_scoped_acquire gil;
     step_ = py::function();
     goal_ = py::object();
+    rebuild_ = py::object();
   }
+
+  // What model_problem was called with, (args, kwargs), for pickling; with the GIL held.
+  [[nodiscard]] py::object rebuild() const { return rebuild_; }
 
   [[nodiscard]] std::string name() const override { return spec_.name; }
   [[nodiscard]] std::size_t state_dim() const override { return spec_.state_dim; }
@@ -261,6 +269,7 @@ class PythonModel final : public Model {
   mutable std::string fingerprint_;
   py::function step_;
   py::object goal_;
+  py::object rebuild_;
 };
 
 // The partition of one dimension from its centres and its period (None: clamped); the messages
@@ -277,6 +286,11 @@ TriangularPartition dimension(std::size_t k, std::vector<double> centers,
 
 }  // namespace
 
+py::object model_rebuild(const ProblemDefinition& d) {
+  const auto* model = dynamic_cast<const PythonModel*>(d.problem.model.get());
+  return model != nullptr ? model->rebuild() : py::none();
+}
+
 void bind_models(py::module_& m) {
   m.def(
       "_model_problem",
@@ -288,7 +302,8 @@ void bind_models(py::module_& m) {
          const std::vector<std::string>& state_names, const std::vector<std::string>& action_names,
          const std::vector<std::pair<std::string, double>>& parameters,
          const std::string& definition, std::size_t batch, double gamma, double delta, int max_iter,
-         double bound, const std::string& serial_order, const std::string& description) {
+         double bound, const std::string& serial_order, const std::string& description,
+         const std::string& out_of_bounds, const py::object& rebuild) {
         const std::size_t d = centers.size();
         if (d == 0) throw std::invalid_argument("centers: at least one state dimension");
         if (periods.size() != d || lower.size() != d || upper.size() != d) {
@@ -349,8 +364,9 @@ void bind_models(py::module_& m) {
         options.bound = bound;
         options.serial_order = parse_serial_order(serial_order);
         auto d_out = std::make_shared<ProblemDefinition>(ProblemDefinition{
-            Problem{name, std::make_shared<PythonModel>(std::move(spec), step, goal),
-                    ProductPartition(std::move(dims)), ActionGrid(actions)},
+            Problem{name, std::make_shared<PythonModel>(std::move(spec), step, goal, rebuild),
+                    ProductPartition(std::move(dims)), ActionGrid(actions),
+                    parse_out_of_bounds(out_of_bounds)},
             options,
             description,
             {}});
@@ -361,7 +377,7 @@ void bind_models(py::module_& m) {
       "step"_a, "centers"_a, "periods"_a, "actions"_a, "max_abs_reward"_a, "lower"_a, "upper"_a,
       "name"_a, "sample_time"_a, "goal"_a, "state_names"_a, "action_names"_a, "parameters"_a,
       "definition"_a, "batch"_a, "gamma"_a, "delta"_a, "max_iter"_a, "bound"_a, "serial_order"_a,
-      "description"_a,
+      "description"_a, "out_of_bounds"_a, "rebuild"_a,
       "The problem of a model written in Python; fuzzyq.model_problem fills in its defaults.");
 }
 

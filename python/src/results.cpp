@@ -283,6 +283,8 @@ void bind_results(py::module_& m) {
           "`epsilon` (which sets the horizon), as `fuzzyq evaluate` computes them: a dict of the "
           "horizon, the mean, min and max return, the returns and whether each start reached the "
           "model's goal (fraction_reaching_goal is None for a model without one).")
+      // Pickled and deep-copied (joblib, multiprocessing, caches) through the solution format.
+      .def(py::pickle(&result_state, &result_from_state))
       .def("__repr__", [](const ResultHandle& h) {
         return fmt::format("<fuzzyq.Result {}: {} iterations, {}, bound {:.4g}>",
                            to_string(h.result.variant), h.result.iterations,

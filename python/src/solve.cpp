@@ -34,6 +34,7 @@
 #include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/warm_start.hpp"
 #include "interruption.hpp"
@@ -42,6 +43,22 @@ namespace py = pybind11;
 using namespace pybind11::literals;
 
 namespace fuzzyq::python {
+
+std::optional<std::size_t> memory_limit(const py::object& value) {
+  if (value.is_none()) return std::nullopt;
+  if (py::isinstance<py::int_>(value)) {
+    const auto bytes = py::cast<long long>(value);
+    if (bytes < 1) {
+      throw std::invalid_argument(fmt::format("max_memory = {}: a size is at least one byte", bytes));
+    }
+    return static_cast<std::size_t>(bytes);
+  }
+  try {
+    return parse_memory_size(py::cast<std::string>(value));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("max_memory = ") + e.what());
+  }
+}
 
 namespace {
 
@@ -64,6 +81,7 @@ struct SolveArgs {
   std::optional<double> max_sweep_terms;
   std::optional<std::size_t> max_memory;  // bytes; unset: the memory available
   std::string max_memory_text;            // as given, for the refusal
+  bool strict_bounds = false;
 };
 
 // What type each keyword takes, for the TypeError of a value of another type.
@@ -71,6 +89,7 @@ std::string expected_type(const std::string& name) {
   for (const char* number : {"gamma", "delta", "bound", "checkpoint_every", "max_sweep_terms"})
     if (name == number) return "a number";
   if (name == "max_iter" || name == "threads") return "an int";
+  if (name == "strict_bounds") return "a bool";
   if (name == "checkpoint" || name == "resume" || name == "wisdom")
     return "a path (str or os.PathLike)";
   if (name == "warm_grid") return "a list of ints";
@@ -126,21 +145,9 @@ void set_option(SolveArgs& a, const std::string& name, const py::handle& value) 
   if (name == "max_sweep_terms") a.max_sweep_terms = py::cast<double>(value);
   if (name == "max_memory") {
     a.max_memory_text = py::cast<std::string>(py::str(value));
-    if (py::isinstance<py::int_>(value)) {
-      const auto bytes = py::cast<long long>(value);
-      if (bytes < 1) {
-        throw std::invalid_argument(
-            fmt::format("max_memory = {}: a size is at least one byte", bytes));
-      }
-      a.max_memory = static_cast<std::size_t>(bytes);
-    } else {
-      try {
-        a.max_memory = parse_memory_size(py::cast<std::string>(value));
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("max_memory = ") + e.what());
-      }
-    }
+    a.max_memory = memory_limit(py::reinterpret_borrow<py::object>(value));
   }
+  if (name == "strict_bounds") a.strict_bounds = py::cast<bool>(value);
 }
 
 // The options from keyword arguments; an unknown one is a ValueError naming it and the known, a
@@ -253,21 +260,14 @@ std::shared_ptr<ResultHandle> handle(const ProblemHandle& problem, SolveResult r
   return h;
 }
 
-// The compile's options: the threads and layout asked for, stopped by Ctrl-C.
+// The compile's options: the threads, layout and bounds asked for, stopped by Ctrl-C.
 CompileOptions compile_options_of(const SolveArgs& a, Interruption& interruption) {
   CompileOptions c;
   c.stop_requested = [&interruption] { return interruption.stop(); };
   c.threads = a.threads;
+  c.strict_bounds = a.strict_bounds;
   if (a.layout) c.layout = parse_layout(*a.layout);
   return c;
-}
-
-CompiledModel compile(const ProblemDefinition& d, const SolveArgs& a, Interruption& interruption,
-                      double& seconds) {
-  const auto t0 = std::chrono::steady_clock::now();
-  CompiledModel table = compile_model(d.problem, compile_options_of(a, interruption));
-  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return table;
 }
 
 // theta_0 from Python: states x actions, any float array (copied).
@@ -330,11 +330,29 @@ std::vector<SolveStart> coarse_starts(const ProblemDefinition& d, const SolvePla
 // a.checkpoint_every seconds, and a last one however the solve ends (Ctrl-C included, before
 // KeyboardInterrupt is raised).
 std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& problem,
+                                                      std::shared_ptr<TableHandle> compiled,
                                                       const std::vector<Variant>& named,
-                                                      const SolveArgs& a,
+                                                      const SolveArgs& given,
                                                       std::vector<SolveStart> starts) {
-  const SolvePlan plan = plan_of(*problem, named, a, !starts.empty());
+  SolveArgs a = given;
+  if (compiled && a.layout && parse_layout(*a.layout) != compiled->table->layout()) {
+    throw std::invalid_argument(fmt::format(
+        "layout = '{}', but the table given was compiled in '{}': compile again to change it",
+        *a.layout, to_string(compiled->table->layout())));
+  }
+  if (compiled && a.strict_bounds) {
+    throw std::invalid_argument(
+        "strict_bounds applies to a compile, and the table given is compiled: pass it to "
+        "fuzzyq.compile");
+  }
+  // The plan from the threads as given (it does not depend on them); then the threads the solve
+  // runs on, as the command line decides them (fuzzyq/thread_count.hpp), held for the call.
+  SolvePlan plan = plan_of(*problem, named, a, !starts.empty());
   const std::vector<Variant>& variants = plan.variants;
+  a.threads = usable_threads(a.threads, std::any_of(variants.begin(), variants.end(), is_block),
+                             "threads =");
+  const ThreadCap thread_cap(a.threads);
+  plan.options.threads = a.threads;
   const SolverOptions& o = plan.options;
   logger()->info("plan: {} ({})", plan.route,
                  plan.decided_by == "goal" ? "chosen for the bound: no variant named" : "as named");
@@ -358,17 +376,21 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
   const Problem& p = problem->problem;
   check_sweep_terms(p.partition.size() * p.actions.size(), p.partition.max_nonzeros(),
                     p.actions.size(), o);
-  const Layout layout = a.layout ? parse_layout(*a.layout) : auto_layout(p);
+  const Layout layout = compiled  ? compiled->table->layout()
+                        : a.layout ? parse_layout(*a.layout)
+                                   : auto_layout(p);
   const MemoryNeed need = plan_memory_need(p, layout, plan);
-  check_memory(need.bytes, need.detail, a.max_memory,
+  // A table given is in memory already: only the rest of the need is still to be allocated.
+  const std::size_t held = compiled ? std::min(need.bytes, compiled->table->bytes()) : 0;
+  check_memory(need.bytes - held, need.detail, a.max_memory,
                a.max_memory ? "max_memory = " + a.max_memory_text : std::string("max_memory"));
+  if (!compiled) {
+    // Its own Ctrl-C scope: a KeyboardInterrupt during the compile is raised from here.
+    compiled = compile_table(problem, compile_options_of(a, interruption));
+  }
+  compile_s = compiled->compile_seconds;
+  const CompiledModel& table = *compiled->table;
   std::vector<SolveResult> rs = run_interruptibly(interruption, [&] {
-    std::optional<CompiledModel> table;
-    try {
-      table.emplace(compile(*problem, a, interruption, compile_s));
-    } catch (const Cancelled&) {
-      return std::vector<SolveResult>{};  // Ctrl-C during the compile: KeyboardInterrupt follows
-    }
     if (!plan.warm_grid.empty()) {
       try {
         starts = coarse_starts(*problem, plan, a, interruption, warm);
@@ -378,7 +400,7 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
       if (interruption.stop()) return std::vector<SolveResult>{};
     }
     std::vector<SolveResult> out =
-        solve_all(*table, variants, o, observer, starts, [&] { return interruption.stop(); });
+        solve_all(table, variants, o, observer, starts, [&] { return interruption.stop(); });
     checkpoints.finish(out);
     if (a.wisdom) write_plan_wisdom(*a.wisdom);
     if (interruption.stop() && a.checkpoint) {
@@ -394,6 +416,20 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
     out.back()->solve_plan = to_json_text(plan);
   }
   return out;
+}
+
+// The first argument of solve and solve_all: a Problem, or a Table (compiled already) and its
+// problem; a TypeError naming both otherwise.
+std::pair<ProblemHandle, std::shared_ptr<TableHandle>> problem_or_table(const py::object& what) {
+  if (py::isinstance<TableHandle>(what)) {
+    auto t = what.cast<std::shared_ptr<TableHandle>>();
+    return {t->problem, t};
+  }
+  if (py::isinstance<ProblemDefinition>(what)) return {what.cast<ProblemHandle>(), nullptr};
+  throw py::type_error(fmt::format(
+      "problem = {}: a fuzzyq.Problem or a fuzzyq.Table expected, not {}",
+      py::repr(what).cast<std::string>(),
+      py::type::handle_of(what).attr("__name__").cast<std::string>()));
 }
 
 // The options part of solve's and solve_all's docstrings: each keyword with the help text the
@@ -430,8 +466,9 @@ void bind_solve(py::module_& m) {
       "has no such keyword, cli: what the command line does instead when it has no such flag).");
   m.def(
       "solve",
-      [](const ProblemHandle& problem, const std::optional<std::string>& variant,
+      [](const py::object& what, const std::optional<std::string>& variant,
          const py::kwargs& kwargs) {
+        const auto [problem, compiled] = problem_or_table(what);
         const SolveArgs a = args_of(kwargs, true);
         std::vector<SolveStart> starts;
         if (a.theta0) {
@@ -445,11 +482,11 @@ void bind_solve(py::module_& m) {
         } else if (!a.replay && !(options_of(*problem, a).bound > 0.0)) {
           named = {Variant::parallel};
         }
-        return run_solves(problem, named, a, std::move(starts)).front();
+        return run_solves(problem, compiled, named, a, std::move(starts)).front();
       },
       "problem"_a, "variant"_a = py::none(),
-      (std::string("solve(problem, variant=None, **options): compiles the problem and "
-                   "solves one variant ('parallel', 'serial', 'parallel-self', 'serial-self', "
+      (std::string("solve(problem, variant=None, **options): compiles the problem (or takes "
+                   "the fuzzyq.Table given in its place: no model calls) and solves one variant ('parallel', 'serial', 'parallel-self', 'serial-self', "
                    "'block-gs', 'block-gs-self'); None: with a bound, the solve plan's fastest "
                    "route to it (Result.solve_plan says which and why), else 'parallel'; theta0 "
                    "(states x actions) starts it from a given theta (default zero).\n") +
@@ -457,17 +494,18 @@ void bind_solve(py::module_& m) {
           .c_str());
   m.def(
       "solve_all",
-      [](const ProblemHandle& problem, const std::optional<std::string>& variants,
+      [](const py::object& what, const std::optional<std::string>& variants,
          const py::kwargs& kwargs) {
+        const auto [problem, compiled] = problem_or_table(what);
         const SolveArgs a = args_of(kwargs, false);
         // None: the recorded plan's when plan= replays one, else the paper's two.
         std::vector<Variant> named;
         if (variants || !a.replay) named = parse_variants(variants.value_or("both"));
-        return run_solves(problem, named, a, {});
+        return run_solves(problem, compiled, named, a, {});
       },
       "problem"_a, "variants"_a = py::none(),
       (std::string("solve_all(problem, variants=None, **options): compiles the problem once "
-                   "and solves several variants side by side where the threads allow ('both', "
+                   "(or takes the fuzzyq.Table given in its place) and solves several variants side by side where the threads allow ('both', "
                    "which None means unless plan= replays a recorded route: the paper's parallel "
                    "and serial; 'all'; or a comma-separated list); the "
                    "progress callback may be called from several threads.\n") +

@@ -2,7 +2,6 @@
 #include "cli_parse.hpp"
 
 #include <spdlog/spdlog.h>
-#include <tbb/info.h>
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -133,32 +132,6 @@ void check_memory(std::size_t need, const std::string& detail, const std::string
     fuzzyq::check_memory(need, detail, parse_bytes(max_memory, "--max-memory"),
                          "--max-memory " + max_memory);
   }
-}
-
-int usable_threads(int requested, bool blocks) {
-  const int cores = tbb::info::default_concurrency();
-  if (requested <= cores || requested > kMaxThreads)
-    return requested;  // the range is checked later
-  if (blocks) {
-    spdlog::warn(
-        "--threads {} is more than the {} cores here: block Gauss-Seidel keeps {} blocks (its "
-        "result depends on their number), and the cores are oversubscribed",
-        requested, cores, requested);
-    return requested;
-  }
-  spdlog::warn(
-      "--threads {} is more than the {} cores here: using {} (more threads than cores only "
-      "slow the work down; every result is the same)",
-      requested, cores, cores);
-  return cores;
-}
-
-std::unique_ptr<tbb::global_control> raise_thread_cap(int threads) {
-  const auto cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-  if (threads <= 0 || threads > kMaxThreads || static_cast<std::size_t>(threads) <= cap)
-    return nullptr;
-  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                               static_cast<std::size_t>(threads));
 }
 
 CLI::Validator non_empty(const std::string& flag) {

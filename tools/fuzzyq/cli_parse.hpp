@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
-#include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
 #include <cstddef>
 #include <filesystem>
@@ -88,18 +87,6 @@ void check_output_files(const std::filesystem::path& out, const std::filesystem:
 // Refuses (fuzzyq::ResourceError) a job whose estimate exceeds --max-memory, or the memory
 // available when that is empty; both numbers and the estimate's parts in the message.
 void check_memory(std::size_t need, const std::string& detail, const std::string& max_memory);
-
-// The threads a command runs on for `--threads requested`: at most the cores oneTBB sees (more
-// only slow a compute-bound sweep down: 70x on a small solve at 1024), with a warning when capped;
-// except where `blocks` (block Gauss-Seidel's blocks are its threads, and its result depends on
-// their number), which keeps the request and warns that it oversubscribes. 0 stays 0 (all cores).
-[[nodiscard]] int usable_threads(int requested, bool blocks);
-
-// oneTBB runs no more threads than cores, whatever an arena asks, unless its process-wide cap is
-// raised: the commands hold this for their duration, so that `--threads N` runs (and records) N
-// threads even above the cores. Null when N is 0 or within the cap. Out-of-range N is left to the
-// library's check.
-[[nodiscard]] std::unique_ptr<tbb::global_control> raise_thread_cap(int threads);
 
 // A CLI11 check that refuses an empty value (`--grid ''` would otherwise mean "not given").
 [[nodiscard]] CLI::Validator non_empty(const std::string& flag);

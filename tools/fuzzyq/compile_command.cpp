@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_parse.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/memory.hpp"
 #include "fuzzyq/table_files.hpp"
 #include "problem_args.hpp"
@@ -25,7 +26,7 @@ struct CompileArgs {
 
 void run_compile(const CompileArgs& args) {
   const int threads = usable_threads(args.threads, false);
-  const auto thread_cap = raise_thread_cap(threads);
+  const ThreadCap thread_cap(threads);
   check_output_dir(args.out, "--out", "table.json");
   const ProblemDefinition def = resolve_problem(args.problem.choice);
   const CompileOptions options = compile_options(args.problem, threads);

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli_parse.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/evaluation.hpp"
 #include "fuzzyq/memory.hpp"
@@ -63,7 +64,7 @@ nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
 
 void run_evaluate(const EvaluateArgs& args) {
   const int threads = usable_threads(args.threads, false);
-  const auto thread_cap = raise_thread_cap(threads);
+  const ThreadCap thread_cap(threads);
   if (!(args.epsilon > 0.0) || !std::isfinite(args.epsilon))
     throw UsageError(fmt::format("--epsilon {} must be a positive number", args.epsilon));
   if (args.threads < 0 || args.threads > kMaxThreads) {

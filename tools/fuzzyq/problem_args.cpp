@@ -7,6 +7,7 @@
 #include "cli_parse.hpp"
 #include "fuzzyq/problems/registry.hpp"
 #include "fuzzyq/solution_files.hpp"
+#include "fuzzyq/solve_option_table.hpp"
 #include "logging.hpp"
 
 namespace fuzzyq::cli {
@@ -78,10 +79,15 @@ void add_problem_options(CLI::App& cmd, ProblemArgs& args) {
   add_problem_choice(cmd, args.choice);
   cmd.add_option("--layout", args.layout, "Transition layout: csr, csr-float, stencil or auto")
       ->capture_default_str();
+  cmd.add_flag("--strict-bounds", args.strict_bounds,
+               std::string(solve_option("strict_bounds").help));
 }
 
 CompileOptions compile_options(const ProblemArgs& args, int threads) {
-  CompileOptions options{threads, std::nullopt, compile_progress_logger(), {}};
+  CompileOptions options;
+  options.threads = threads;
+  options.on_progress = compile_progress_logger();
+  options.strict_bounds = args.strict_bounds;
   if (args.layout != "auto") {
     try {
       options.layout = parse_layout(args.layout);

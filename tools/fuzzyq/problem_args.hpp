@@ -33,11 +33,12 @@ void add_problem_choice(CLI::App& cmd, ProblemChoice& args);
 struct ProblemArgs {
   ProblemChoice choice;
   std::string layout = "auto";
+  bool strict_bounds = false;
 };
 
 void add_problem_options(CLI::App& cmd, ProblemArgs& args);
 
-// --layout parsed, threads and progress logging set.
+// --layout parsed, --strict-bounds, threads and progress logging set.
 [[nodiscard]] CompileOptions compile_options(const ProblemArgs& args, int threads);
 
 }  // namespace fuzzyq::cli

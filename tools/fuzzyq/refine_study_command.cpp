@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli_parse.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/refinement_study.hpp"
 #include "problem_args.hpp"
 #include "study_args.hpp"
@@ -44,7 +45,7 @@ nlohmann::json reached(const Reached& r) {
 
 void run_refine(const RefineArgs& args) {
   const int threads = usable_threads(args.study.threads, false);
-  const auto thread_cap = raise_thread_cap(threads);
+  const ThreadCap thread_cap(threads);
   RefinementStudyOptions o;
   o.refine.variant = check_study_args(args.study);
   const ProblemDefinition def = resolve_problem(args.problem);

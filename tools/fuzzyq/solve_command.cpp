@@ -18,6 +18,7 @@
 
 #include "checkpointer.hpp"
 #include "cli_parse.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/checkpoint_recorder.hpp"
 #include "fuzzyq/errors.hpp"
@@ -508,7 +509,7 @@ void run_solve(const SolveArgs& given) {
   const std::vector<Variant>& variants = plan.variants;
   args.threads =
       usable_threads(given.threads, std::any_of(variants.begin(), variants.end(), is_block));
-  const auto thread_cap = raise_thread_cap(args.threads);
+  const ThreadCap thread_cap(args.threads);
   SolverOptions options = plan.options;
   options.threads = args.threads;
   if (options.certificate == Certificate::span) {

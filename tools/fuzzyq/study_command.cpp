@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli_parse.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/consistency_study.hpp"
 #include "problem_args.hpp"
 #include "study_args.hpp"
@@ -52,7 +53,7 @@ nlohmann::json rate(double r) { return std::isfinite(r) ? nlohmann::json(r) : nu
 
 void run_consistency(const ConsistencyArgs& args) {
   const int threads = usable_threads(args.study.threads, false);
-  const auto thread_cap = raise_thread_cap(threads);
+  const ThreadCap thread_cap(threads);
   ConsistencyOptions o;
   o.variant = check_study_args(args.study);
   const ProblemDefinition def = resolve_problem(args.problem);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli_parse.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/solution_verification.hpp"
 #include "problem_args.hpp"
@@ -40,7 +41,7 @@ void run_verify(const VerifyArgs& args) {
     o.table_rows = 0;
   }
   o.threads = usable_threads(args.threads, false);
-  const auto thread_cap = raise_thread_cap(o.threads);
+  const ThreadCap thread_cap(o.threads);
   const ProblemDefinition def = read_problem_file(args.solution / "results.json", "--solution");
   SolutionVerdict v;
   try {

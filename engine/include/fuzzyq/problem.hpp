@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fuzzyq/action_grid.hpp"
@@ -12,6 +13,14 @@
 
 namespace fuzzyq {
 
+// What a compile does with next states outside the model's state bounds (a model that forgot to
+// wrap an angle, say): the partition saturates them at its outer centres, which is rarely meant.
+// warn: a warning with their count and the first of them; error: fuzzyq::InputError saying the
+// same; ignore: nothing (a model that relies on the saturation).
+enum class OutOfBounds { warn, error, ignore };
+[[nodiscard]] const char* to_string(OutOfBounds policy) noexcept;
+[[nodiscard]] OutOfBounds parse_out_of_bounds(std::string_view text);  // invalid_argument
+
 // Everything fuzzy Q-iteration needs: the model, the fuzzy partition of its state space, and the
 // discrete actions. theta is (partition.size() x actions.size()).
 struct Problem {
@@ -19,6 +28,7 @@ struct Problem {
   std::shared_ptr<const Model> model;
   ProductPartition partition;
   ActionGrid actions;
+  OutOfBounds out_of_bounds = OutOfBounds::warn;  // not part of the identity: it changes no bit
 };
 
 // Throws std::invalid_argument when the parts disagree on dimensions.

@@ -69,6 +69,9 @@ inline constexpr std::array kSolveOptions = {
                     "bits for the same problem, options and threads"},
     SolveOptionSpec{"layout", "--layout",
                     "The compiled table's layout: auto, stencil, csr or csr-float"},
+    SolveOptionSpec{"strict_bounds", "--strict-bounds",
+                    "Refuse a model whose next states leave the state bounds (by default a "
+                    "warning with their count and the first; the problem's out_of_bounds)"},
     SolveOptionSpec{"wisdom", "--wisdom",
                     "Keep what the planner measured in this file (read before the solve, written "
                     "after it): a later solve of the same shape on the same CPU takes the body "

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "fuzzyq/compiled_model.hpp"
@@ -27,6 +28,21 @@ struct CompileOptions {
   // Optional: asked before each block of model calls; once it returns true the compile throws
   // fuzzyq::Cancelled (Ctrl-C in Python during a long compile of a model written there).
   std::function<bool()> stop_requested;
+  // Next states outside the state bounds are an error whatever the problem's out_of_bounds says
+  // (--strict-bounds, strict_bounds=True).
+  bool strict_bounds = false;
+  // Optional: receives the out-of-bounds warning instead of the log (Python makes it a warning of
+  // its own).
+  std::function<void(const std::string&)> on_warning;
+};
+
+// The non-terminal next states a sampling found outside the model's state bounds (a periodic
+// dimension has none: it wraps), and the lowest row of them with the dimension it left by.
+struct BoundsCount {
+  std::size_t outside = 0;
+  std::size_t checked = 0;  // the non-terminal rows
+  std::size_t first_row = 0;
+  std::size_t first_dim = 0;
 };
 
 // f(x_i, u_j), rho(x_i, u_j) and the terminal flag for every row r = i * actions + j: the model's
@@ -40,9 +56,18 @@ struct ModelSamples {
   std::vector<double> reward;
   std::vector<std::uint8_t> terminal;
   bool any_terminal = false;
+  BoundsCount bounds;
 
   [[nodiscard]] std::size_t rows() const noexcept { return reward.size(); }
 };
+
+// What the problem's out_of_bounds (or options.strict_bounds) asks for the next states `samples`
+// found outside the state bounds: nothing when there are none or it says ignore, else a warning
+// (options.on_warning, or the log) or fuzzyq::InputError, each with the count, the share and the
+// first sample. compile_model and the distributed compile call it; a check that only recomputes
+// rows (verification) does not.
+void report_out_of_bounds(const Problem& problem, const ModelSamples& samples,
+                          const CompileOptions& options);
 
 // Calls the model once for every (center, action), in parallel on oneTBB. Throws
 // fuzzyq::InputError naming the state and action when the model returns a non-finite next state or
