@@ -23,10 +23,31 @@ set(fuzzyq_python_files fuzzyq/__init__.py fuzzyq/_signatures.py fuzzyq/env.py f
 foreach(file ${fuzzyq_python_files})
   configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
 endforeach()
+# The package carries its own copy of the drawing script, so that fuzzyq.plot needs no source tree
+# and no installed share/fuzzyq; and py.typed, for type checkers (the stubs are generated below).
+configure_file(${PROJECT_SOURCE_DIR}/tools/plot.py ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq/_draw.py
+               COPYONLY)
+configure_file(fuzzyq/py.typed ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq/py.typed COPYONLY)
+# The type stubs, from the built package itself (python/make_stubs.py): again whenever the
+# extension, the package's Python files or the generator change.
+set(fuzzyq_python_sources)
+foreach(file ${fuzzyq_python_files})
+  list(APPEND fuzzyq_python_sources ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+endforeach()
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq/__init__.pyi
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py ${CMAKE_CURRENT_BINARY_DIR}
+  DEPENDS fuzzyq_python ${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py ${fuzzyq_python_sources}
+  COMMENT "Writing the fuzzyq type stubs (fuzzyq/__init__.pyi)"
+  VERBATIM)
+add_custom_target(fuzzyq_python_stubs ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq/__init__.pyi)
 # Into the interpreter's site-packages under the install prefix (Debian's python3 reads
 # PREFIX/lib/python3.X/dist-packages for /usr/local; another prefix goes on PYTHONPATH).
 set(FUZZYQ_PYTHON_INSTALL_DIR
     "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the fuzzyq Python package, under the prefix")
 install(TARGETS fuzzyq_python LIBRARY DESTINATION ${FUZZYQ_PYTHON_INSTALL_DIR}/fuzzyq)
-install(FILES ${fuzzyq_python_files} DESTINATION ${FUZZYQ_PYTHON_INSTALL_DIR}/fuzzyq)
+install(FILES ${fuzzyq_python_files} ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq/_draw.py
+              ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq/py.typed
+              ${CMAKE_CURRENT_BINARY_DIR}/fuzzyq/__init__.pyi
+        DESTINATION ${FUZZYQ_PYTHON_INSTALL_DIR}/fuzzyq)

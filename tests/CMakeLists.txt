@@ -135,9 +135,9 @@ if(FUZZYQ_WITH_PYTHON)
   # over this build tree.
   add_test(NAME python.pip_install
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install.sh ${PROJECT_SOURCE_DIR}
-                   ${PROJECT_BINARY_DIR} ${DEBIAN_PYTHON} ${CMAKE_CURRENT_BINARY_DIR}/pip-work)
-  set_tests_properties(python.pip_install PROPERTIES
-    LABELS python PASS_REGULAR_EXPRESSION "pip-installed fuzzyq [0-9.]+: serial 339")
+                   ${PROJECT_BINARY_DIR} ${DEBIAN_PYTHON} ${CMAKE_CURRENT_BINARY_DIR}/pip-work
+                   $<TARGET_FILE:fuzzyq_cli>)
+  set_tests_properties(python.pip_install PROPERTIES LABELS python)
 endif()
 
 # The distributed solver against one process: mpirun as root, more ranks than cores.

@@ -312,7 +312,7 @@ TEST_CASE("every mistake in a problem file is refused with the file, the key and
   refused(replaced(kExpression, "c = 0.5", "c = \"d + 1\""), "constant c = \"d + 1\"");
   refused(
       replaced(kExpression, "after_step = \"clip\"\nlinspace", "after_step = \"fold\"\nlinspace"),
-      "state[0].after_step: 'fold' is not one of none, clip, wrap");
+      "state[0].after_step: 'fold' is not one of none, clip, clip_below, clip_above, wrap");
   refused(replaced(kExpression, "name = \"x\"", "name = \"2x\""), "state name '2x' is not a name");
   refused(replaced(kExpression, "name = \"u\"", "name = \"x\""), "the name 'x' is used twice");
   refused(replaced(kExpression, "sample_time = 0.1", "sample_time = 0.1\nsubsteps = 0"),

@@ -23,6 +23,11 @@ class Discrete:
     def sample(self):
         return np.int64(self._rng.integers(self.n))
 
+    def seed(self, seed=None):
+        """A generator of its own for sample(), from `seed`, as gymnasium's spaces seed."""
+        self._rng = np.random.default_rng(seed)
+        return [seed]
+
     def contains(self, x):
         a = np.asarray(x)
         return a.ndim == 0 and np.issubdtype(a.dtype, np.integer) and 0 <= int(a) < self.n
@@ -41,12 +46,31 @@ class Box:
     def sample(self):
         return self.low + (self.high - self.low) * self._rng.random(self.shape)
 
+    def seed(self, seed=None):
+        """A generator of its own for sample(), from `seed`, as gymnasium's spaces seed."""
+        self._rng = np.random.default_rng(seed)
+        return [seed]
+
     def contains(self, x):
         a = np.asarray(x, dtype=float)
         return a.shape == self.shape and bool(np.all(a >= self.low) and np.all(a <= self.high))
 
     def __repr__(self):
         return f"Box({self.low.tolist()}, {self.high.tolist()}, {self.shape}, float64)"
+
+
+def _spaces(n, low, high, rng):
+    """The action and observation spaces: gymnasium's own when it imports (so that its wrappers
+    and checkers accept them), else the duck-typed ones above; seeded from the environment's
+    generator either way."""
+    try:
+        from gymnasium import spaces
+    except ImportError:
+        return Discrete(n, rng), Box(low, high, rng)
+    seed = int(rng.integers(2**31))
+    return (spaces.Discrete(n, seed=seed),
+            spaces.Box(np.asarray(low, dtype=np.float64), np.asarray(high, dtype=np.float64),
+                       dtype=np.float64, seed=seed + 1))
 
 
 class Env:
@@ -64,6 +88,8 @@ class Env:
         self.gamma = problem.options["gamma"]
         self._x0 = None if x0 is None else self._inside(np.asarray(x0, dtype=float))
         self._rng = np.random.default_rng(seed)
+        self._action_space, self._observation_space = _spaces(len(self.actions), self.lower,
+                                                              self.upper, self._rng)
         self._state = None
         self._steps = 0
 
@@ -75,12 +101,12 @@ class Env:
     @property
     def action_space(self):
         """Discrete(len(problem.actions)): an action is an index into problem.actions."""
-        return Discrete(len(self.actions), self._rng)
+        return self._action_space
 
     @property
     def observation_space(self):
         """Box(lower, upper): the model's state bounds."""
-        return Box(self.lower, self.upper, self._rng)
+        return self._observation_space
 
     def close(self):
         """Nothing to release (gymnasium's interface)."""
@@ -103,7 +129,7 @@ class Env:
     def reset(self, seed=None, options=None):
         """Starts a run: at options["x0"], else the fixed x0, else uniformly inside the bounds.
         Returns (observation, info)."""
-        if seed is not None:
+        if seed is not None:  # the starts' generator; the spaces keep theirs, as in gymnasium
             self._rng = np.random.default_rng(seed)
         if options and "x0" in options:
             x = self._inside(np.asarray(options["x0"], dtype=float))

@@ -45,5 +45,7 @@ def plot(result, out, formats="png,svg", samples=101, axes=None, at=None, starts
     convergence, in each of `formats`, with plot-data.json beside them. `out` is replaced as a
     whole only when the drawing succeeded. Returns the paths written."""
     text = _data_text(result, samples, axes, at, starts, seconds)
-    _fuzzyq._draw_figures(os.fspath(out), text, formats, sys.executable)
+    # The package's own copy of the command line's script (tools/plot.py), wherever it is installed.
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "_draw.py")
+    _fuzzyq._draw_figures(os.fspath(out), text, formats, sys.executable, script)
     return sorted(os.path.join(out, f) for f in os.listdir(out))

@@ -45,11 +45,14 @@ def _build_extension():
     if not os.path.exists(os.path.join(build, "CMakeCache.txt")):
         subprocess.run(["cmake", "-S", ROOT, "-B", build, "-DCMAKE_BUILD_TYPE=Release",
                         f"-DPython_EXECUTABLE={sys.executable}"], check=True)
-    subprocess.run(["cmake", "--build", build, "--target", "fuzzyq_python", "--parallel"],
-                   check=True)
+    subprocess.run(["cmake", "--build", build, "--target", "fuzzyq_python_stubs", "--parallel"],
+                   check=True)  # the extension, then its stubs
     package = os.path.join(build, "python", NAME)
+    # The pure-Python files (the drawing script _draw.py among them), the type stubs and py.typed
+    # the build wrote, and the extension.
     files = sorted(f for f in os.listdir(package)
-                   if f.endswith(".py") or (f.startswith("_fuzzyq") and f.endswith(".so")))
+                   if f.endswith((".py", ".pyi")) or f == "py.typed"
+                   or (f.startswith("_fuzzyq") and f.endswith(".so")))
     if not any(f.endswith(".so") for f in files):
         raise RuntimeError(f"no extension was built in {package}")
     return package, files
@@ -81,7 +84,6 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     for f in files:
         with open(os.path.join(package, f), "rb") as data:
             entries.append((f"{NAME}/{f}", data.read()))
-    entries.append((f"{NAME}/py.typed", b""))
     entries.append((f"{info}/METADATA", _metadata().encode()))
     entries.append((f"{info}/WHEEL", (f"Wheel-Version: 1.0\nGenerator: fuzzyq_backend\n"
                                       f"Root-Is-Purelib: false\nTag: {tag}\n").encode()))

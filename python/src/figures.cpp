@@ -64,15 +64,16 @@ void bind_figures(py::module_& m) {
   m.def(
       "_draw_figures",
       [](const std::filesystem::path& out, const std::string& data, const std::string& formats,
-         const std::string& python) {
+         const std::string& python, const std::filesystem::path& script) {
         check_formats(formats);
         DrawOptions draw;
         draw.python = python;
+        draw.script = script;
         draw.formats = formats;
         const py::gil_scoped_release unlocked;
         draw_figures(out, data, draw);
       },
-      "out"_a, "data"_a, "formats"_a, "python"_a);
+      "out"_a, "data"_a, "formats"_a, "python"_a, "script"_a);
 }
 
 }  // namespace fuzzyq::python

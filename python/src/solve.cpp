@@ -53,6 +53,12 @@ std::optional<std::size_t> memory_limit(const py::object& value) {
     }
     return static_cast<std::size_t>(bytes);
   }
+  if (!py::isinstance<py::str>(value)) {
+    throw py::type_error(fmt::format(
+        "max_memory = {}: an int (bytes) or a str such as '8G' expected, not {}",
+        py::repr(value).cast<std::string>(),
+        py::type::handle_of(value).attr("__name__").cast<std::string>()));
+  }
   try {
     return parse_memory_size(py::cast<std::string>(value));
   } catch (const std::invalid_argument& e) {

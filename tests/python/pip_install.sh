@@ -2,10 +2,10 @@
 # SPDX-License-Identifier: MIT
 # `pip install .` as a Python user runs it, offline, into a fresh virtual environment (with the
 # system's numpy): the package imports from there, pip and importlib.metadata know it, and it
-# solves the paper's problem.
-#   pip_install.sh SOURCE_DIR BUILD_DIR PYTHON WORK_DIR
+# solves the paper's problem; then the Python test suite runs against that installed copy.
+#   pip_install.sh SOURCE_DIR BUILD_DIR PYTHON WORK_DIR CLI
 set -euo pipefail
-source=$1 build=$2 python=$3 work=$4
+source=$1 build=$2 python=$3 work=$4 cli=$5
 rm -rf "$work" && mkdir -p "$work"
 "$python" -m venv --system-site-packages "$work/venv"
 FUZZYQ_BUILD_DIR=$build "$work/venv/bin/pip" install --quiet --no-build-isolation --no-index \
@@ -25,7 +25,15 @@ cmake = open(os.path.join(sys.argv[1], "CMakeLists.txt")).read()
 version = re.search(r"project\(fuzzyq VERSION ([0-9.]+)", cmake).group(1)
 assert importlib.metadata.version("fuzzyq") == version == fuzzyq.__version__, version
 assert "gamma" in inspect.signature(fuzzyq.solve).parameters
+# The package carries its drawing script, its stubs and py.typed.
+here = os.path.dirname(fuzzyq.__file__)
+for f in ("_draw.py", "__init__.pyi", "py.typed"):
+    assert os.path.exists(os.path.join(here, f)), f
 r = fuzzyq.solve(fuzzyq.problem("navigation-uniform"), "serial")
+assert r.iterations == 339, r.iterations
 print(f"pip-installed fuzzyq {version}: serial {r.iterations}")
 PY
 "$work/venv/bin/pip" show --quiet fuzzyq >/dev/null
+# The whole Python suite against the installed copy (PYTHONPATH unset: the venv's site-packages).
+env -u PYTHONPATH FUZZYQ_CLI="$cli" "$work/venv/bin/python" -m pytest -q -p no:cacheprovider \
+  "$source/tests/python/test_fuzzyq.py" "$source/tests/python/test_model.py"

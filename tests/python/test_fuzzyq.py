@@ -16,10 +16,45 @@ import tempfile
 import threading
 import time
 import unittest
+import warnings
 
 import numpy as np
 
 import fuzzyq
+
+
+CLI = os.environ["FUZZYQ_CLI"]
+
+
+def hold(X, U):
+    """A model that stays where it is (module level, so that its problem pickles)."""
+    return X, -np.abs(X[:, 0])
+
+
+def push(X, U):
+    """A model that forgets to clip: its outer centres leave the bounds [-1, 1]."""
+    return X + U, -np.abs(X[:, 0]) / 2
+
+
+_HIV = dict(l1=10000, d1=0.01, k1=8e-7, l2=31.98, d2=0.01, f=0.34, k2=1e-4, delta=0.7, m1=1e-5,
+            m2=1e-5, NT=100, c=13, rho1=1, rho2=1, lE=1, bE=0.3, Kb=100, dE=0.25, Kd=500,
+            deltaE=0.1)
+
+
+def hiv_rhs(X, U):
+    """problems/hiv-therapy.toml's derivatives in numpy, the same operations in the same order."""
+    g = _HIV
+    T1, T2, T1s, T2s, V, E = X.T
+    e1, e2 = U.T
+    return np.stack([
+        g["l1"] - g["d1"] * T1 - (1 - e1) * g["k1"] * V * T1,
+        g["l2"] - g["d2"] * T2 - (1 - g["f"] * e1) * g["k2"] * V * T2,
+        (1 - e1) * g["k1"] * V * T1 - g["delta"] * T1s - g["m1"] * E * T1s,
+        (1 - g["f"] * e1) * g["k2"] * V * T2 - g["delta"] * T2s - g["m2"] * E * T2s,
+        (1 - e2) * g["NT"] * g["delta"] * (T1s + T2s) - g["c"] * V
+        - ((1 - e1) * g["rho1"] * g["k1"] * T1 + (1 - g["f"] * e1) * g["rho2"] * g["k2"] * T2) * V,
+        g["lE"] + g["bE"] * (T1s + T2s) / (T1s + T2s + g["Kb"]) * E
+        - g["dE"] * (T1s + T2s) / (T1s + T2s + g["Kd"]) * E - g["deltaE"] * E], axis=1)
 
 
 class PaperExperiment(unittest.TestCase):
@@ -339,11 +374,134 @@ class Options(unittest.TestCase):
             self.assertEqual(again.to_problem_file(), p.to_problem_file())
             self.assertTrue(np.array_equal(fuzzyq.solve(again, "serial").theta,
                                            fuzzyq.solve(p, "serial").theta))
-        numpy_model = fuzzyq.model_problem(lambda X, U: (X, -np.abs(X[:, 0])),
-                                           centers=[np.linspace(0, 1, 3)], actions=[0.0, 1.0],
-                                           max_abs_reward=1.0, gamma=0.9)
-        with self.assertRaisesRegex(TypeError, "cannot be pickled"):
-            pickle.dumps(numpy_model)
+        # A numpy model pickles as the call that made it, its functions by reference: an
+        # importable function round-trips, a lambda is refused by pickle itself.
+        numpy_model = fuzzyq.model_problem(hold, centers=[np.linspace(0, 1, 3)],
+                                           actions=[0.0, 1.0], max_abs_reward=1.0, gamma=0.9,
+                                           serial_order="matlab")
+        for again in (pickle.loads(pickle.dumps(numpy_model)), copy.deepcopy(numpy_model)):
+            self.assertEqual(again.options["serial_order"], "matlab")
+            self.assertTrue(np.array_equal(fuzzyq.solve(again, "serial").theta,
+                                           fuzzyq.solve(numpy_model, "serial").theta))
+        lam = fuzzyq.model_problem(lambda X, U: (X, -np.abs(X[:, 0])),
+                                   centers=[np.linspace(0, 1, 3)], actions=[0.0, 1.0],
+                                   max_abs_reward=1.0, gamma=0.9)
+        with self.assertRaises((pickle.PicklingError, AttributeError)):
+            pickle.dumps(lam)
+
+    def test_results_pickle_and_deep_copy(self):
+        p = fuzzyq.problem("car-on-hill")
+        for r in (fuzzyq.solve(p, "serial"), fuzzyq.solve(p, bound=0.5)):
+            for again in (pickle.loads(pickle.dumps(r)), copy.deepcopy(r)):
+                self.assertTrue(np.array_equal(again.theta, r.theta))
+                self.assertEqual(again.iterations, r.iterations)
+                self.assertEqual(again.variant, r.variant)
+                self.assertEqual(again.stop_reason, r.stop_reason)
+                self.assertEqual(list(again.deltas), list(r.deltas))
+                self.assertEqual(again.solve_plan, r.solve_plan)
+                self.assertEqual(again.problem.to_problem_file(), r.problem.to_problem_file())
+                states = [[-0.5, 0.1], [0.3, -1.0]]
+                self.assertTrue(np.array_equal(again.policy(states), r.policy(states)))
+
+    def test_compile_once_solve_many(self):
+        p = fuzzyq.problem("car-on-hill")
+        table = fuzzyq.compile(p, layout="csr")
+        self.assertEqual((table.rows, table.states, table.actions, table.layout),
+                         (p.states * len(p.actions), p.states, len(p.actions), "csr"))
+        self.assertIs(table.problem, table.problem)
+        for gamma in (0.9, 0.95):
+            self.assertTrue(np.array_equal(fuzzyq.solve(table, "serial", gamma=gamma).theta,
+                                           fuzzyq.solve(p, "serial", gamma=gamma,
+                                                        layout="csr").theta))
+        both = fuzzyq.solve_all(table)
+        self.assertEqual([r.variant for r in both], ["parallel", "serial"])
+        with self.assertRaisesRegex(ValueError, "compiled in 'csr'"):
+            fuzzyq.solve(table, layout="stencil")
+        with self.assertRaisesRegex(ValueError, "strict_bounds applies to a compile"):
+            fuzzyq.solve(table, strict_bounds=True)
+        with self.assertRaisesRegex(TypeError, "a fuzzyq.Problem or a fuzzyq.Table expected"):
+            fuzzyq.solve("car-on-hill")
+        with tempfile.TemporaryDirectory() as d:
+            fuzzyq.save_table(table, os.path.join(d, "t"))
+            self.assertTrue(os.path.exists(os.path.join(d, "t", "table.json")))
+            loaded = fuzzyq.load_table(os.path.join(d, "t"), p, check_rows=0)
+            self.assertEqual(loaded.compile_seconds, 0.0)
+            self.assertTrue(np.array_equal(fuzzyq.solve(loaded, "parallel").theta,
+                                           fuzzyq.solve(table, "parallel").theta))
+            # The command line reads the same files.
+            out = subprocess.run([CLI, "-q", "solve", "--problem", "car-on-hill", "--table",
+                                  os.path.join(d, "t"), "--variant", "parallel", "--out",
+                                  os.path.join(d, "s")], capture_output=True, text=True)
+            self.assertEqual(out.returncode, 0, out.stderr)
+            self.assertTrue(np.array_equal(fuzzyq.load(os.path.join(d, "s")).theta,
+                                           fuzzyq.solve(table, "parallel").theta))
+            with self.assertRaisesRegex(ValueError, "another|identity|problem"):
+                fuzzyq.load_table(os.path.join(d, "t"), fuzzyq.problem("dc-motor"))
+        with self.assertRaisesRegex(MemoryError, "max_memory = 1000"):
+            fuzzyq.compile(p, max_memory=1000)
+        with self.assertRaisesRegex(TypeError, "max_memory"):
+            fuzzyq.compile(p, max_memory=[1])
+
+    def test_out_of_bounds_next_states_are_reported(self):
+        unwrapped = fuzzyq.model_problem(push, centers=[np.linspace(-1, 1, 5)],
+                                         actions=[-0.5, 0.5], max_abs_reward=1.0, gamma=0.9)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            fuzzyq.compile(unwrapped)
+            fuzzyq.solve(unwrapped)
+        messages = [str(w.message) for w in caught if w.category is fuzzyq.BoundsWarning]
+        self.assertEqual(len(messages), 2)
+        self.assertIn("2 of 10 next states (20.0%)", messages[0])
+        self.assertIn("state 0 (center [-1]) under action 0 ([-0.5])", messages[0])
+        self.assertTrue(issubclass(fuzzyq.BoundsWarning, UserWarning))
+        with self.assertRaisesRegex(fuzzyq.InputError, "2 of 10 next states"):
+            fuzzyq.compile(unwrapped, strict_bounds=True)
+        with self.assertRaisesRegex(fuzzyq.InputError, "2 of 10 next states"):
+            fuzzyq.solve(unwrapped, strict_bounds=True)
+        with self.assertRaisesRegex(TypeError, "strict_bounds = 'yes': a bool expected"):
+            fuzzyq.solve(unwrapped, strict_bounds="yes")
+        strict = fuzzyq.model_problem(push, centers=[np.linspace(-1, 1, 5)], actions=[-0.5, 0.5],
+                                      max_abs_reward=1.0, gamma=0.9, out_of_bounds="error")
+        with self.assertRaises(fuzzyq.InputError):
+            fuzzyq.compile(strict)
+        quiet = fuzzyq.model_problem(push, centers=[np.linspace(-1, 1, 5)], actions=[-0.5, 0.5],
+                                     max_abs_reward=1.0, gamma=0.9, out_of_bounds="ignore")
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            fuzzyq.compile(quiet)
+        with self.assertRaisesRegex(ValueError, "out_of_bounds = 'loud'"):
+            fuzzyq.model_problem(push, centers=[np.linspace(-1, 1, 5)], actions=[-0.5, 0.5],
+                                 max_abs_reward=1.0, gamma=0.9, out_of_bounds="loud")
+
+    def test_more_threads_than_cores_warn_once_in_our_words(self):
+        code = ("import fuzzyq; p = fuzzyq.problem('car-on-hill')\n"
+                "fuzzyq.solve(p, threads=64); fuzzyq.solve(p, threads=1)\n"
+                "r = fuzzyq.solve(p, 'block-gs', threads=64); print(r.blocks)")
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+        self.assertEqual(out.returncode, 0, out.stderr)
+        self.assertNotIn("TBB Warning", out.stderr)
+        self.assertIn("threads = 64 is more than the", out.stderr)
+        self.assertEqual(out.stdout.strip(), "64")
+
+    def test_ode45_from_numpy_is_octaves(self):
+        rows = [line.split(",") for line in open(os.path.join(
+            os.path.dirname(__file__), "..", "data", "ode45_hiv_octave.csv")).read().split()]
+        rows = [r for r in rows if r[0] == "defaults"]
+        X = np.array([[float(v) for v in r[1:7]] for r in rows])
+        U = np.array([[float(v) for v in r[7:9]] for r in rows])
+        want = np.array([[float(v) for v in r[9:]] for r in rows])
+        self.assertTrue(np.array_equal(fuzzyq.ode45(hiv_rhs, X, 5.0, args=(U,)), want))
+        one = fuzzyq.ode45(hiv_rhs, X[0], 5.0, args=(U[:1],))
+        self.assertEqual(one.shape, (6,))
+        self.assertTrue(np.array_equal(one, want[0]))
+        with self.assertRaisesRegex(ValueError, "args\\[0\\] must be an array of 48 rows"):
+            fuzzyq.ode45(hiv_rhs, X, 5.0, args=(U[:3],))
+        with self.assertRaisesRegex(TypeError, "expected an array of shape"):
+            fuzzyq.ode45(lambda Y: Y[:, :2], X, 5.0)
+        with self.assertRaisesRegex(ValueError, "rel_tol"):
+            fuzzyq.ode45(lambda Y: -Y, X, 5.0, rel_tol=1e-30)
+        self.assertIn("rel_tol", str(inspect.signature(fuzzyq.ode45)))
 
     def test_problem_parameters_and_files(self):
         with self.assertRaisesRegex(ValueError, "has no parameter 'no_such_parameter'"):
@@ -464,6 +622,22 @@ class Environment(unittest.TestCase):
         self.assertTrue(np.array_equal(np.array(states), want["states"]))
         self.assertEqual(rewards, list(want["rewards"]))
         self.assertTrue(terminated and info["in_goal"])
+
+    def test_spaces_are_seeded_and_kept(self):
+        env = fuzzyq.Env(fuzzyq.problem("car-on-hill"), seed=1)
+        self.assertIs(env.action_space, env.action_space)
+        env.action_space.seed(3)
+        first = [int(env.action_space.sample()) for _ in range(20)]
+        env.action_space.seed(3)
+        self.assertEqual([int(env.action_space.sample()) for _ in range(20)], first)
+        self.assertTrue(all(env.action_space.contains(a) for a in first))
+        self.assertFalse(env.action_space.contains(len(env.actions)))
+        env.observation_space.seed(4)
+        x = env.observation_space.sample()
+        self.assertTrue(env.observation_space.contains(x))
+        self.assertFalse(env.observation_space.contains(env.observation_space.high + 1))
+        self.assertEqual(env.observation_space.shape, (2,))
+        env.close()
 
     def test_indices_random_starts_and_truncation(self):
         p = fuzzyq.problem("dc-motor")

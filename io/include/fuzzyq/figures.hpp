@@ -58,10 +58,9 @@ struct DrawOptions {
 [[nodiscard]] DrawOptions resolve_drawing(const DrawOptions& options);
 
 // The drawing script: `given` when not empty, else $FUZZYQ_PLOT_SCRIPT, else the first that exists
-// of share/fuzzyq/plot.py beside the running program (../share/fuzzyq from its directory), the
-// installed one (under the prefix the library was configured with) and the source tree's
-// tools/plot.py (before the installed one for a program of the build tree). IoError listing where
-// it looked when none exists.
+// of the source tree's tools/plot.py (for a program of the build tree only), share/fuzzyq/plot.py
+// beside the running program (../share/fuzzyq from its directory) and the installed one (under
+// the prefix the library was configured with). IoError listing where it looked when none exists.
 [[nodiscard]] std::filesystem::path find_plot_script(const std::filesystem::path& given = {});
 
 // A comma-separated list of png, svg, pdf, eps and ps; std::invalid_argument naming the first
