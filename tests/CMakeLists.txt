@@ -108,10 +108,12 @@ endif()
 if(FUZZYQ_WITH_PYTHON)
   # pytest (Debian's python3-pytest) runs each file; two tests so that ctest runs them side by
   # side. No cache: the source tree stays clean.
-  foreach(case module model)
+  foreach(case module model docs)
     set(file test_fuzzyq.py)
     if(case STREQUAL "model")
       set(file test_model.py)
+    elseif(case STREQUAL "docs")
+      set(file test_docs.py)
     endif()
     add_test(NAME python.${case}
              COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider

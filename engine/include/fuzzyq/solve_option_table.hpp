@@ -106,11 +106,11 @@ inline constexpr std::array kSolveOptions = {
                     "scipy.io.savemat with Result.theta"},
     SolveOptionSpec{"save_table", "--save-table",
                     "Also write the compiled model to DIR/table, for --table later",
-                    "none: Python compiles within the call"},
+                    "t = fuzzyq.compile(problem); fuzzyq.save_table(t, dir); fuzzyq.solve(t)"},
     SolveOptionSpec{"table", "--table",
                     "Solve a compiled model saved by --save-table or fuzzyq compile instead of "
                     "compiling (the same problem)",
-                    "none: Python compiles within the call"},
+                    "fuzzyq.solve(fuzzyq.load_table(dir, problem)): a Table in the problem's place"},
     SolveOptionSpec{"out", "--out", "Directory for results.json and theta-*.npy",
                     "fuzzyq.save(dir, results)"},
     SolveOptionSpec{"theta0", "",
