@@ -48,13 +48,14 @@ std::vector<OctaveRow> octave_rows() {
 
 // The HIV problem file with the [model] settings each reference line names, as odeset gave them.
 ProblemDefinition hiv_with(const std::string& settings) {
-  std::string text = read_text_file(std::string(FUZZYQ_PROBLEMS_DIR) + "/hiv-therapy.toml",
-                                    1 << 20, "the HIV problem file");
+  std::string text = read_text_file(std::string(FUZZYQ_PROBLEMS_DIR) + "/hiv-therapy.toml", 1 << 20,
+                                    "the HIV problem file");
   const std::map<std::string, std::string> keys = {
       {"defaults", ""},
       {"outputs2", "outputs = 2\n"},
       {"tuned",
-       "rel_tol = 1e-6\nabs_tol = 1e-9\nmax_step = 0.2\ninitial_step = 0.01\nnorm_control = true\n"}};
+       "rel_tol = 1e-6\nabs_tol = 1e-9\nmax_step = 0.2\ninitial_step = 0.01\nnorm_control = "
+       "true\n"}};
   const std::string marker = "integrator = \"ode45\"";
   const auto at = text.find(marker);
   REQUIRE(at != std::string::npos);
@@ -86,8 +87,7 @@ TEST_CASE("ode45 reproduces Octave's ode45 next states bit for bit", "[ode45]") 
   CHECK(equal == rows.size() * 6);
 }
 
-TEST_CASE("ode45 gives every row the bits it gets alone, however the rows are batched",
-          "[ode45]") {
+TEST_CASE("ode45 gives every row the bits it gets alone, however the rows are batched", "[ode45]") {
   // x' = (-x0 x1, x0 - x1^3): nonlinear, so that each row takes its own steps.
   const BatchRhs f = [](std::span<const double> x, std::span<double> dx,
                         std::span<const std::size_t> rows) {
@@ -112,9 +112,8 @@ TEST_CASE("ode45 gives every row the bits it gets alone, however the rows are ba
 }
 
 TEST_CASE("ode45's error follows its tolerance on x' = -x", "[ode45]") {
-  const BatchRhs f = [](std::span<const double> x, std::span<double> dx, std::span<const std::size_t>) {
-    dx[0] = -x[0];
-  };
+  const BatchRhs f = [](std::span<const double> x, std::span<double> dx,
+                        std::span<const std::size_t>) { dx[0] = -x[0]; };
   double previous = 1.0;
   for (double tol : {1e-3, 1e-6, 1e-9}) {
     Ode45Options o;
@@ -130,9 +129,8 @@ TEST_CASE("ode45's error follows its tolerance on x' = -x", "[ode45]") {
 }
 
 TEST_CASE("ode45 refuses settings it cannot honour and dynamics it cannot follow", "[ode45]") {
-  const BatchRhs decay = [](std::span<const double> x, std::span<double> dx, std::span<const std::size_t>) {
-    dx[0] = -x[0];
-  };
+  const BatchRhs decay = [](std::span<const double> x, std::span<double> dx,
+                            std::span<const std::size_t>) { dx[0] = -x[0]; };
   std::vector<double> x = {1.0};
   Ode45Options o;
   o.rel_tol = 1e-20;
@@ -145,9 +143,8 @@ TEST_CASE("ode45 refuses settings it cannot honour and dynamics it cannot follow
   CHECK_THROWS_AS(ode45(decay, x, 1, 1.0, o), std::invalid_argument);
   CHECK_THROWS_AS(ode45(decay, x, 1, -1.0, {}), std::invalid_argument);
   // x' = x^2 from 1 blows up at t = 1: the step shrinks below eps before the end.
-  const BatchRhs blowup = [](std::span<const double> y, std::span<double> dy, std::span<const std::size_t>) {
-    dy[0] = y[0] * y[0];
-  };
+  const BatchRhs blowup = [](std::span<const double> y, std::span<double> dy,
+                             std::span<const std::size_t>) { dy[0] = y[0] * y[0]; };
   std::vector<double> y = {1.0};
   CHECK_THROWS_AS(ode45(blowup, y, 1, 2.0, {}), NumericalFailure);
 }
@@ -160,18 +157,18 @@ TEST_CASE("a problem file's ode45 settings are checked where they are written", 
     t.replace(t.find(from), from.size(), to);
     return t;
   };
-  CHECK_THROWS_WITH(parse_problem_file(with("integrator = \"ode45\"",
-                                            "integrator = \"ode45\"\nmax_step = 0"),
-                                       "f.toml"),
-                    Catch::Contains("model.max_step") && Catch::Contains("positive"));
-  CHECK_THROWS_WITH(parse_problem_file(with("integrator = \"ode45\"",
-                                            "integrator = \"rk4\"\nnorm_control = true"),
-                                       "f.toml"),
-                    Catch::Contains("ode45"));
-  CHECK_THROWS_WITH(parse_problem_file(with("after_step = \"clip_below\"",
-                                            "after_step = \"clip-below\""),
-                                       "f.toml"),
-                    Catch::Contains("clip_below"));
+  CHECK_THROWS_WITH(
+      parse_problem_file(with("integrator = \"ode45\"", "integrator = \"ode45\"\nmax_step = 0"),
+                         "f.toml"),
+      Catch::Contains("model.max_step") && Catch::Contains("positive"));
+  CHECK_THROWS_WITH(
+      parse_problem_file(
+          with("integrator = \"ode45\"", "integrator = \"rk4\"\nnorm_control = true"), "f.toml"),
+      Catch::Contains("ode45"));
+  CHECK_THROWS_WITH(
+      parse_problem_file(with("after_step = \"clip_below\"", "after_step = \"clip-below\""),
+                         "f.toml"),
+      Catch::Contains("clip_below"));
   // Written back as a problem file, the settings come back.
   const ProblemDefinition tuned = parse_problem_file(
       with("integrator = \"ode45\"", "integrator = \"ode45\"\nmax_step = 0.25\noutputs = 3"),

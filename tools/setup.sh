@@ -15,7 +15,7 @@ packages=(
   # The Python module (python/, docs/PYTHON.md).
   python3-dev pybind11-dev python3-pybind11 python3-pytest
   # pip install . into a virtual environment (pyproject.toml; ctest python.pip_install).
-  python3-pip python3-venv
+  python3-pip python3-venv python3-build
   # The fuzzing job of .ci/run (tests/fuzz): clang 14 and its libFuzzer and sanitizer runtimes.
   clang-14 libclang-rt-14-dev
   # The distributed build (FUZZYQ_WITH_MPI, docs/DISTRIBUTED.md) and its tests.

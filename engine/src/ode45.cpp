@@ -22,7 +22,7 @@ namespace fuzzyq {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr int kMaxRejects = 5000;          // integrate_adaptive's own limit
+constexpr int kMaxRejects = 5000;           // integrate_adaptive's own limit
 constexpr std::size_t kMaxSteps = 1000000;  // ours: a bound on one integration's work
 constexpr std::size_t kStages = 7;
 constexpr int kOrder = 5;
@@ -36,11 +36,11 @@ constexpr double kA[6][6] = {
     {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729, 0, 0},
     {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656, 0}};
 constexpr double kC[6] = {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84};
-constexpr double kCPrime[7] = {5179.0 / 57600,     0,           7571.0 / 16695, 393.0 / 640,
-                               -92097.0 / 339200, 187.0 / 2100, 1.0 / 40};
+constexpr double kCPrime[7] = {
+    5179.0 / 57600, 0, 7571.0 / 16695, 393.0 / 640, -92097.0 / 339200, 187.0 / 2100, 1.0 / 40};
 // hermite_quartic_interpolation's coefficients of the midpoint.
-constexpr double kUHalf[7] = {6025192743.0 / 30085553152.0,   0,
-                              51252292925.0 / 65400821598.0,  -2691868925.0 / 45128329728.0,
+constexpr double kUHalf[7] = {6025192743.0 / 30085553152.0,     0,
+                              51252292925.0 / 65400821598.0,    -2691868925.0 / 45128329728.0,
                               187940372067.0 / 1594534317056.0, -1776094331.0 / 19743644256.0,
                               11237099.0 / 235043384.0};
 
@@ -88,7 +88,7 @@ double abs_rel_norm(std::span<const double> x, std::span<const double> x_old,
 // One integration's bookkeeping (integrate_adaptive's locals).
 struct Row {
   double t_old = 0.0, comp = 0.0, dt = 0.0, t_new = 0.0;
-  double t_last = 0.0;  // t(end): the last output time recorded
+  double t_last = 0.0;   // t(end): the last output time recorded
   std::size_t iout = 0;  // the last output index caught (0-based into tspan)
   bool have_k = false;   // k_vals from the last accepted step (FSAL)
   bool done = false;
@@ -105,15 +105,14 @@ void validate(const Ode45Options& o) {
         "ode45: rel_tol = {} and abs_tol = {} must be finite and at least {:.3g} and {:.0e}",
         o.rel_tol, o.abs_tol, kMinRelTol, kMinAbsTol));
   }
-  for (const auto& [name, v] : {std::pair{"max_step", o.max_step},
-                                std::pair{"initial_step", o.initial_step}}) {
+  for (const auto& [name, v] :
+       {std::pair{"max_step", o.max_step}, std::pair{"initial_step", o.initial_step}}) {
     if (v && !(*v > 0.0 && std::isfinite(*v))) {
       throw std::invalid_argument(fmt::format("ode45: {} = {} must be a positive time", name, *v));
     }
   }
   if (o.outputs < 1 || o.outputs > 1000) {
-    throw std::invalid_argument(
-        fmt::format("ode45: outputs = {} is outside [1, 1000]", o.outputs));
+    throw std::invalid_argument(fmt::format("ode45: outputs = {} is outside [1, 1000]", o.outputs));
   }
 }
 
@@ -137,8 +136,8 @@ void ode45(const BatchRhs& f, std::span<double> x, std::size_t dims, double ts,
   // Per row: the state at the last accepted step, the stages (7 columns of d), the step's result,
   // its error estimate, and what is returned.
   const std::vector<double> start(x.begin(), x.end());
-  std::vector<double> x_old(start), k(rows * kStages * d), kn(rows * kStages * d),
-      x_new(rows * d), x_est(rows * d);
+  std::vector<double> x_old(start), k(rows * kStages * d), kn(rows * kStages * d), x_new(rows * d),
+      x_est(rows * d);
   std::vector<Row> row(rows);
   const auto col = [&](std::vector<double>& m, std::size_t r, std::size_t c) {
     return std::span<double>(m.data() + (r * kStages + c) * d, d);
@@ -167,8 +166,8 @@ void ode45(const BatchRhs& f, std::span<double> x, std::size_t dims, double ts,
     return NumericalFailure(fmt::format(
         "ode45 could not integrate {} s from [{}] within rel_tol {} and abs_tol {}: {} (the "
         "dynamics may be stiff or blow up there; loosen the tolerances or shorten the sample time)",
-        ts, fmt::join(std::span<const double>(start.data() + r * d, d), ", "), o.rel_tol,
-        o.abs_tol, why));
+        ts, fmt::join(std::span<const double>(start.data() + r * d, d), ", "), o.rel_tol, o.abs_tol,
+        why));
   };
 
   std::vector<std::size_t> all(rows);
@@ -178,7 +177,8 @@ void ode45(const BatchRhs& f, std::span<double> x, std::size_t dims, double ts,
   std::vector<double> h(rows, o.initial_step.value_or(0.0));
   if (!o.initial_step) {
     std::vector<double> y(rows * d), x1(rows * d), yh(rows * d), zero(d, 0.0), diff(d);
-    call(all, [&](std::size_t r) { return of(x_old, r); }, [&](std::size_t r) { return of(y, r); });
+    call(
+        all, [&](std::size_t r) { return of(x_old, r); }, [&](std::size_t r) { return of(y, r); });
     std::vector<double> d1(rows), h0(rows);
     for (std::size_t r = 0; r < rows; ++r) {
       const double d0 = abs_rel_norm(of(x_old, r), of(x_old, r), zero, o);
@@ -186,7 +186,8 @@ void ode45(const BatchRhs& f, std::span<double> x, std::size_t dims, double ts,
       h0[r] = (d0 < 1e-5 || d1[r] < 1e-5) ? 1e-6 : .01 * (d0 / d1[r]);
       for (std::size_t i = 0; i < d; ++i) x1[r * d + i] = x_old[r * d + i] + h0[r] * y[r * d + i];
     }
-    call(all, [&](std::size_t r) { return of(x1, r); }, [&](std::size_t r) { return of(yh, r); });
+    call(
+        all, [&](std::size_t r) { return of(x1, r); }, [&](std::size_t r) { return of(yh, r); });
     for (std::size_t r = 0; r < rows; ++r) {
       for (std::size_t i = 0; i < d; ++i) diff[i] = yh[r * d + i] - y[r * d + i];
       const double d2 = (1 / h0[r]) * abs_rel_norm(diff, diff, zero, o);
@@ -235,8 +236,9 @@ void ode45(const BatchRhs& f, std::span<double> x, std::size_t dims, double ts,
         std::copy(last.begin(), last.end(), col(kn, r, 0).begin());
       }
     }
-    call(fresh, [&](std::size_t r) { return of(x_old, r); },
-         [&](std::size_t r) { return col(kn, r, 0); });
+    call(
+        fresh, [&](std::size_t r) { return of(x_old, r); },
+        [&](std::size_t r) { return col(kn, r, 0); });
     for (std::size_t s = 1; s < 6; ++s) {
       for (std::size_t r : active) {
         // x + k(:,1:s) * aa(s+1, 1:s).': the product as dgemv forms it, from zero, column by
@@ -244,23 +246,27 @@ void ode45(const BatchRhs& f, std::span<double> x, std::size_t dims, double ts,
         const double dt = row[r].dt;
         for (std::size_t i = 0; i < d; ++i) {
           double acc = 0.0;
-          for (std::size_t j = 0; j < s; ++j) acc = acc + (dt * kA[s][j]) * kn[(r * kStages + j) * d + i];
+          for (std::size_t j = 0; j < s; ++j)
+            acc = acc + (dt * kA[s][j]) * kn[(r * kStages + j) * d + i];
           stage[r * d + i] = x_old[r * d + i] + acc;
         }
       }
-      call(active, [&](std::size_t r) { return of(stage, r); },
-           [&](std::size_t r) { return col(kn, r, s); });
+      call(
+          active, [&](std::size_t r) { return of(stage, r); },
+          [&](std::size_t r) { return col(kn, r, s); });
     }
     for (std::size_t r : active) {
       const double dt = row[r].dt;
       for (std::size_t i = 0; i < d; ++i) {
         double acc = 0.0;
-        for (std::size_t j = 0; j < 6; ++j) acc = acc + (dt * kC[j]) * kn[(r * kStages + j) * d + i];
+        for (std::size_t j = 0; j < 6; ++j)
+          acc = acc + (dt * kC[j]) * kn[(r * kStages + j) * d + i];
         x_new[r * d + i] = x_old[r * d + i] + acc;
       }
     }
-    call(active, [&](std::size_t r) { return of(x_new, r); },
-         [&](std::size_t r) { return col(kn, r, 6); });
+    call(
+        active, [&](std::size_t r) { return of(x_new, r); },
+        [&](std::size_t r) { return col(kn, r, 6); });
     for (std::size_t r : active) {
       const double dt = row[r].dt;
       for (std::size_t i = 0; i < d; ++i) {

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fuzzyq/thread_count.hpp"
 
-#include <tbb/global_control.h>
 #include <spdlog/logger.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 
 #include "fuzzyq/log.hpp"

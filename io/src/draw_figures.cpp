@@ -114,16 +114,17 @@ std::filesystem::path find_plot_script(const std::filesystem::path& given) {
     }
     return env;
   }
-  // A program of this build tree (the tests, the command line before an install) draws with the
-  // source tree's script, not with one an older install left; any other program with its own
-  // share/fuzzyq's or the installed one, never with a source tree it may not have. (Python passes
-  // the copy its package carries.)
+  // A program's own share/fuzzyq first (an installed prefix, wherever it was moved); then, for a
+  // program of this build tree (the tests, the command line before an install), the source
+  // tree's script rather than one an older install left; then the installed one. A program
+  // outside the build tree never draws with a source tree it may not have. (Python passes the
+  // copy its package carries.)
   std::vector<std::filesystem::path> places;
   const auto dir = program_dir();
   const std::string build_dir = FUZZYQ_BUILD_DIR;
   const bool in_build_tree = !dir.empty() && dir.string().starts_with(build_dir + "/");
-  if (in_build_tree) places.emplace_back(FUZZYQ_SOURCE_PLOT_SCRIPT);
   if (!dir.empty()) places.push_back(dir.parent_path() / "share" / "fuzzyq" / "plot.py");
+  if (in_build_tree) places.emplace_back(FUZZYQ_SOURCE_PLOT_SCRIPT);
   places.emplace_back(FUZZYQ_INSTALLED_PLOT_SCRIPT);
   for (const auto& p : places) {
     if (std::filesystem::is_regular_file(p)) return p;

@@ -384,8 +384,8 @@ std::string ExpressionModel::definition() const {
       out += fmt::format(
           "rel_tol = {}\nabs_tol = {}\nmax_step = {}\ninitial_step = {}\nnorm_control = {}\n"
           "outputs = {}\n",
-          o.rel_tol, o.abs_tol, or_default(o.max_step), or_default(o.initial_step),
-          o.norm_control, o.outputs);
+          o.rel_tol, o.abs_tol, or_default(o.max_step), or_default(o.initial_step), o.norm_control,
+          o.outputs);
     }
   }
   out += fmt::format("states = [{}]\nactions = [{}]\nbounds = [{}]\nafter_step = [{}]\n",

@@ -182,9 +182,8 @@ StateSection read_state_names(const Reader& r, const toml::table& t, const std::
     } else if (a == "clip_above") {
       s.after = ExpressionModel::AfterStep::clip_above;
     } else {
-      throw r.error(
-          n, path + ".after_step",
-          fmt::format("'{}' is not one of none, clip, clip_below, clip_above, wrap", a));
+      throw r.error(n, path + ".after_step",
+                    fmt::format("'{}' is not one of none, clip, clip_below, clip_above, wrap", a));
     }
   }
   return s;
@@ -299,19 +298,17 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
   ExpressionModel::Spec spec;
   spec.kind = kind;
   const char* dyn_key = kind == ExpressionModel::Kind::ode ? "derivatives" : "next";
-  r.only(
-      m, "model",
-      kind == ExpressionModel::Kind::ode
-          ? std::initializer_list<std::string_view>{"kind", "name", "sample_time", "integrator",
-                                                    "substeps", "rel_tol", "abs_tol", "max_step",
-                                                    "initial_step", "norm_control", "outputs",
-                                                    "constants",
-                                                    "variables", "derivatives", "reward",
-                                                    "terminal", "goal", "max_abs_reward",
-                                                    "out_of_bounds"}
-          : std::initializer_list<std::string_view>{"kind", "name", "sample_time", "constants",
-                                                    "variables", "next", "reward", "terminal",
-                                                    "goal", "max_abs_reward", "out_of_bounds"});
+  r.only(m, "model",
+         kind == ExpressionModel::Kind::ode
+             ? std::initializer_list<std::string_view>{"kind", "name", "sample_time", "integrator",
+                                                       "substeps", "rel_tol", "abs_tol", "max_step",
+                                                       "initial_step", "norm_control", "outputs",
+                                                       "constants", "variables", "derivatives",
+                                                       "reward", "terminal", "goal",
+                                                       "max_abs_reward", "out_of_bounds"}
+             : std::initializer_list<std::string_view>{"kind", "name", "sample_time", "constants",
+                                                       "variables", "next", "reward", "terminal",
+                                                       "goal", "max_abs_reward", "out_of_bounds"});
   const auto required = [&](const char* key) -> const toml::node& {
     const toml::node* n = m.get(key);
     if (n == nullptr) {
@@ -334,8 +331,7 @@ ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& 
     } else if (i == "ode45") {
       spec.integrator = ExpressionModel::Integrator::ode45;
     } else {
-      throw r.error(n, "model.integrator",
-                    fmt::format("'{}' is not one of rk4, dopri5, ode45", i));
+      throw r.error(n, "model.integrator", fmt::format("'{}' is not one of rk4, dopri5, ode45", i));
     }
   }
   if (const toml::node* n = m.get("substeps")) {
@@ -771,8 +767,7 @@ std::string to_problem_file(const ProblemDefinition& def) {
       if (s.integrator == ExpressionModel::Integrator::ode45) {
         const Ode45Options& o = s.ode45;
         if (o.max_step) out += fmt::format("max_step = {}\n", number_text(*o.max_step));
-        if (o.initial_step)
-          out += fmt::format("initial_step = {}\n", number_text(*o.initial_step));
+        if (o.initial_step) out += fmt::format("initial_step = {}\n", number_text(*o.initial_step));
         out += fmt::format("norm_control = {}\noutputs = {}\n", o.norm_control, o.outputs);
       }
     }

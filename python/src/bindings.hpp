@@ -16,9 +16,9 @@
 
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/policy.hpp"
-#include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
 #include "fuzzyq/solver.hpp"
+#include "fuzzyq/transition_compiler.hpp"
 
 namespace fuzzyq::python {
 

@@ -43,7 +43,10 @@ void register_callback_errors(py::module_& /*m*/, const py::object& input_error)
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
       const py::object cause = take_callback_error();
-      if (!cause.is_none() && PyErr_GivenExceptionMatches(cause.ptr(), PyExc_KeyboardInterrupt)) {
+      // Ctrl-C and sys.exit() inside the user's function are not input errors: raised as
+      // themselves, unchanged.
+      if (!cause.is_none() && (PyErr_GivenExceptionMatches(cause.ptr(), PyExc_KeyboardInterrupt) ||
+                               PyErr_GivenExceptionMatches(cause.ptr(), PyExc_SystemExit))) {
         PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(cause.ptr())), cause.ptr());
         return;
       }

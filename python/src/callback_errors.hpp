@@ -4,7 +4,7 @@
 // An exception raised by the user's own function (a model's step or goal) crosses the library as
 // a fuzzyq::InputError naming the samples; the Python exception itself is kept here, so that the
 // InputError Python sees has it as its __cause__ (with its traceback), and a KeyboardInterrupt
-// raised inside the function is raised again as itself.
+// or SystemExit raised inside the function is raised again as itself.
 #include <pybind11/pybind11.h>
 
 namespace fuzzyq::python {

@@ -31,9 +31,9 @@ py::array integrate(const py::function& f, const py::object& x0, double t, const
                     std::optional<double> initial_step, bool norm_control, std::size_t outputs) {
   const Doubles given = Doubles::ensure(x0);
   if (!given || given.ndim() < 1 || given.ndim() > 2 || given.size() == 0) {
-    throw py::type_error(fmt::format(
-        "ode45: X = {} is not an array of states (n, dims) or one state (dims,)",
-        py::repr(x0).cast<std::string>()));
+    throw py::type_error(
+        fmt::format("ode45: X = {} is not an array of states (n, dims) or one state (dims,)",
+                    py::repr(x0).cast<std::string>()));
   }
   const bool one = given.ndim() == 1;
   const auto n = static_cast<std::size_t>(one ? 1 : given.shape(0));
@@ -65,15 +65,17 @@ py::array integrate(const py::function& f, const py::object& x0, double t, const
     call.append(Y);
     if (!per_row.empty()) {
       py::array_t<std::int64_t> index(static_cast<py::ssize_t>(m));
-      for (std::size_t q = 0; q < m; ++q) index.mutable_data()[q] = static_cast<std::int64_t>(rows[q]);
+      for (std::size_t q = 0; q < m; ++q)
+        index.mutable_data()[q] = static_cast<std::int64_t>(rows[q]);
       for (const py::object& a : per_row) call.append(m == n ? a : a[index]);
     }
     const py::object out = f(*py::tuple(call));
     const Doubles values = Doubles::ensure(out);
-    const bool fits = values && ((values.ndim() == 2 && static_cast<std::size_t>(values.shape(0)) == m &&
-                                  static_cast<std::size_t>(values.shape(1)) == d) ||
-                                 (m == 1 && values.ndim() == 1 &&
-                                  static_cast<std::size_t>(values.shape(0)) == d));
+    const bool fits =
+        values &&
+        ((values.ndim() == 2 && static_cast<std::size_t>(values.shape(0)) == m &&
+          static_cast<std::size_t>(values.shape(1)) == d) ||
+         (m == 1 && values.ndim() == 1 && static_cast<std::size_t>(values.shape(0)) == d));
     if (!fits) {
       throw py::type_error(fmt::format(
           "ode45: f returned {} for {} states of {} components; expected an array of shape ({}, "
@@ -85,8 +87,8 @@ py::array integrate(const py::function& f, const py::object& x0, double t, const
     std::memcpy(dy.data(), values.data(), dy.size_bytes());
   };
   ode45(rhs, x, d, t, o);
-  py::array_t<double> result = one ? py::array_t<double>(static_cast<py::ssize_t>(d))
-                                   : py::array_t<double>({n, d});
+  py::array_t<double> result =
+      one ? py::array_t<double>(static_cast<py::ssize_t>(d)) : py::array_t<double>({n, d});
   std::memcpy(result.mutable_data(), x.data(), x.size() * sizeof(double));
   return result;
 }
@@ -94,18 +96,19 @@ py::array integrate(const py::function& f, const py::object& x0, double t, const
 }  // namespace
 
 void bind_integrators(py::module_& m) {
-  m.def("ode45", &integrate, "f"_a, "X"_a, "t"_a, py::kw_only(), "args"_a = py::tuple(),
-        "rel_tol"_a = 1e-3, "abs_tol"_a = 1e-6, "max_step"_a = py::none(),
-        "initial_step"_a = py::none(), "norm_control"_a = false, "outputs"_a = 1,
-        "GNU Octave's ode45, bit for bit: the states X ((n, dims), or one state (dims,)) integrated "
-        "over [0, t] by x' = f(x), each row with its own steps exactly as Octave's ode45 from that "
-        "row, returned as the states at t. f(Y, *args) -> dY is called once per stage with the "
-        "rows at that stage (Y of shape (m, dims)) and their rows of each array in `args` (e.g. "
-        "the actions U, sliced with the states). rel_tol, abs_tol, max_step (default t / 10), "
-        "initial_step (default Octave's starting step) and norm_control are odeset's RelTol, "
-        "AbsTol, MaxStep, InitialStep and NormControl; outputs = k > 1 reads the state at t from "
-        "the interpolant, as ode45(f, linspace(0, t, k + 1), x0) does. A problem file's "
-        "integrator = \"ode45\" is the same code.");
+  m.def(
+      "ode45", &integrate, "f"_a, "X"_a, "t"_a, py::kw_only(), "args"_a = py::tuple(),
+      "rel_tol"_a = 1e-3, "abs_tol"_a = 1e-6, "max_step"_a = py::none(),
+      "initial_step"_a = py::none(), "norm_control"_a = false, "outputs"_a = 1,
+      "GNU Octave's ode45, bit for bit: the states X ((n, dims), or one state (dims,)) integrated "
+      "over [0, t] by x' = f(x), each row with its own steps exactly as Octave's ode45 from that "
+      "row, returned as the states at t. f(Y, *args) -> dY is called once per stage with the "
+      "rows at that stage (Y of shape (m, dims)) and their rows of each array in `args` (e.g. "
+      "the actions U, sliced with the states). rel_tol, abs_tol, max_step (default t / 10), "
+      "initial_step (default Octave's starting step) and norm_control are odeset's RelTol, "
+      "AbsTol, MaxStep, InitialStep and NormControl; outputs = k > 1 reads the state at t from "
+      "the interpolant, as ode45(f, linspace(0, t, k + 1), x0) does. A problem file's "
+      "integrator = \"ode45\" is the same code.");
 }
 
 }  // namespace fuzzyq::python

@@ -49,15 +49,16 @@ std::optional<std::size_t> memory_limit(const py::object& value) {
   if (py::isinstance<py::int_>(value)) {
     const auto bytes = py::cast<long long>(value);
     if (bytes < 1) {
-      throw std::invalid_argument(fmt::format("max_memory = {}: a size is at least one byte", bytes));
+      throw std::invalid_argument(
+          fmt::format("max_memory = {}: a size is at least one byte", bytes));
     }
     return static_cast<std::size_t>(bytes);
   }
   if (!py::isinstance<py::str>(value)) {
-    throw py::type_error(fmt::format(
-        "max_memory = {}: an int (bytes) or a str such as '8G' expected, not {}",
-        py::repr(value).cast<std::string>(),
-        py::type::handle_of(value).attr("__name__").cast<std::string>()));
+    throw py::type_error(
+        fmt::format("max_memory = {}: an int (bytes) or a str such as '8G' expected, not {}",
+                    py::repr(value).cast<std::string>(),
+                    py::type::handle_of(value).attr("__name__").cast<std::string>()));
   }
   try {
     return parse_memory_size(py::cast<std::string>(value));
@@ -382,7 +383,7 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
   const Problem& p = problem->problem;
   check_sweep_terms(p.partition.size() * p.actions.size(), p.partition.max_nonzeros(),
                     p.actions.size(), o);
-  const Layout layout = compiled  ? compiled->table->layout()
+  const Layout layout = compiled   ? compiled->table->layout()
                         : a.layout ? parse_layout(*a.layout)
                                    : auto_layout(p);
   const MemoryNeed need = plan_memory_need(p, layout, plan);
@@ -432,10 +433,10 @@ std::pair<ProblemHandle, std::shared_ptr<TableHandle>> problem_or_table(const py
     return {t->problem, t};
   }
   if (py::isinstance<ProblemDefinition>(what)) return {what.cast<ProblemHandle>(), nullptr};
-  throw py::type_error(fmt::format(
-      "problem = {}: a fuzzyq.Problem or a fuzzyq.Table expected, not {}",
-      py::repr(what).cast<std::string>(),
-      py::type::handle_of(what).attr("__name__").cast<std::string>()));
+  throw py::type_error(
+      fmt::format("problem = {}: a fuzzyq.Problem or a fuzzyq.Table expected, not {}",
+                  py::repr(what).cast<std::string>(),
+                  py::type::handle_of(what).attr("__name__").cast<std::string>()));
 }
 
 // The options part of solve's and solve_all's docstrings: each keyword with the help text the
@@ -492,7 +493,8 @@ void bind_solve(py::module_& m) {
       },
       "problem"_a, "variant"_a = py::none(),
       (std::string("solve(problem, variant=None, **options): compiles the problem (or takes "
-                   "the fuzzyq.Table given in its place: no model calls) and solves one variant ('parallel', 'serial', 'parallel-self', 'serial-self', "
+                   "the fuzzyq.Table given in its place: no model calls) and solves one variant "
+                   "('parallel', 'serial', 'parallel-self', 'serial-self', "
                    "'block-gs', 'block-gs-self'); None: with a bound, the solve plan's fastest "
                    "route to it (Result.solve_plan says which and why), else 'parallel'; theta0 "
                    "(states x actions) starts it from a given theta (default zero).\n") +
@@ -511,7 +513,8 @@ void bind_solve(py::module_& m) {
       },
       "problem"_a, "variants"_a = py::none(),
       (std::string("solve_all(problem, variants=None, **options): compiles the problem once "
-                   "(or takes the fuzzyq.Table given in its place) and solves several variants side by side where the threads allow ('both', "
+                   "(or takes the fuzzyq.Table given in its place) and solves several variants "
+                   "side by side where the threads allow ('both', "
                    "which None means unless plan= replays a recorded route: the paper's parallel "
                    "and serial; 'all'; or a comma-separated list); the "
                    "progress callback may be called from several threads.\n") +

@@ -83,8 +83,8 @@ void bind_tables(py::module_& m) {
           "compile_seconds", [](const TableHandle& t) { return t.compile_seconds; },
           "what the compile took (0 for a loaded table)")
       .def("__repr__", [](const TableHandle& t) {
-        return fmt::format("<fuzzyq.Table of '{}': {} rows, {}, {:.1f} MiB>", t.problem->problem.name,
-                           t.table->rows(), to_string(t.table->layout()),
+        return fmt::format("<fuzzyq.Table of '{}': {} rows, {}, {:.1f} MiB>",
+                           t.problem->problem.name, t.table->rows(), to_string(t.table->layout()),
                            static_cast<double>(t.table->bytes()) / (1024.0 * 1024.0));
       });
 
@@ -102,8 +102,9 @@ void bind_tables(py::module_& m) {
         const std::optional<std::size_t> limit = memory_limit(max_memory);
         check_memory(need.peak_bytes,
                      fmt::format("the {} table and its samples while compiling", to_string(chosen)),
-                     limit, limit ? "max_memory = " + py::str(max_memory).cast<std::string>()
-                                  : std::string("max_memory"));
+                     limit,
+                     limit ? "max_memory = " + py::str(max_memory).cast<std::string>()
+                           : std::string("max_memory"));
         return compile_table(problem, c);
       },
       "problem"_a, py::kw_only(), "layout"_a = py::none(), "threads"_a = 0,

@@ -37,6 +37,21 @@ grep -q "drawing: .* $work/moved/share/fuzzyq/plot.py " "$work/plot.log" ||
   { echo "the installed fuzzyq plot did not draw with its own plot.py:"; cat "$work/plot.log"; exit 1; }
 [ -f "$work/plotted/figures/policy.png" ] || { echo "the installed fuzzyq plot drew nothing"; exit 1; }
 echo "installed plot: drew with $work/moved/share/fuzzyq/plot.py"
+# Moved out of the build tree and without its share/fuzzyq, it finds no script: never the source
+# tree's (unless this machine has one installed at the configured prefix).
+outside=$(mktemp -d)
+trap 'rm -rf "$outside"' EXIT
+cp -a "$work/prefix" "$outside/prefix"
+rm -rf "$outside/prefix/share/fuzzyq"
+if "$outside/prefix/bin/fuzzyq" -q plot --solution "$work/plotted" --formats png \
+  --out "$outside/figures" 2>"$outside/plot.log"; then
+  if grep -q "$root/tools/plot.py" "$outside/plot.log"; then
+    echo "an installed fuzzyq plot drew with the source tree's script"; exit 1
+  fi
+elif ! grep -q "cannot find the plot script" "$outside/plot.log"; then
+  echo "an installed fuzzyq plot without its script failed otherwise:"; cat "$outside/plot.log"
+  exit 1
+fi
 # The Python module from the installed prefix alone (Debian's python3, which has numpy).
 python_dir=$(find "$work/prefix" -path '*/dist-packages/fuzzyq' -type d | head -1)
 if [ -n "$python_dir" ]; then

@@ -34,6 +34,24 @@ assert r.iterations == 339, r.iterations
 print(f"pip-installed fuzzyq {version}: serial {r.iterations}")
 PY
 "$work/venv/bin/pip" show --quiet fuzzyq >/dev/null
+# python3 -m build makes the same wheel (Debian's python3-build), offline.
+if "$python" -c "import build" 2>/dev/null; then
+  FUZZYQ_BUILD_DIR=$build "$python" -m build --no-isolation --wheel --outdir "$work/dist" \
+    "$source" >/dev/null
+  "$python" - "$work/dist" <<'PY'
+import glob
+import sys
+import zipfile
+
+wheels = glob.glob(sys.argv[1] + "/fuzzyq-*.whl")
+assert len(wheels) == 1, wheels
+names = zipfile.ZipFile(wheels[0]).namelist()
+for f in ("fuzzyq/__init__.py", "fuzzyq/__init__.pyi", "fuzzyq/py.typed", "fuzzyq/_draw.py"):
+    assert f in names, (f, names)
+assert any(n.startswith("fuzzyq/_fuzzyq") and n.endswith(".so") for n in names), names
+print("python -m build made", wheels[0].split("/")[-1])
+PY
+fi
 # The whole Python suite against the installed copy (PYTHONPATH unset: the venv's site-packages).
 env -u PYTHONPATH FUZZYQ_CLI="$cli" "$work/venv/bin/python" -m pytest -q -p no:cacheprovider \
   "$source/tests/python/test_fuzzyq.py" "$source/tests/python/test_model.py"

@@ -127,6 +127,13 @@ class Errors(unittest.TestCase):
         with self.assertRaises(KeyboardInterrupt):
             fuzzyq.solve(small(interrupted))
 
+        def exits(X, U):
+            sys.exit(7)
+
+        with self.assertRaises(SystemExit) as stopped:
+            fuzzyq.compile(small(exits))
+        self.assertEqual(stopped.exception.code, 7)
+
     def test_wrong_shapes_and_types(self):
         cases = [
             (lambda X, U: (X[:, :1], np.zeros(len(X))), r"X_next has shape \(50, 1\) .* "

@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_parse.hpp"
-#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/memory.hpp"
 #include "fuzzyq/table_files.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "problem_args.hpp"
 
 namespace fuzzyq::cli {

@@ -12,11 +12,11 @@
 #include <sstream>
 
 #include "cli_parse.hpp"
-#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/evaluation.hpp"
 #include "fuzzyq/memory.hpp"
 #include "fuzzyq/solver_options.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "policy_source.hpp"
 #include "results_json.hpp"
 

@@ -115,9 +115,11 @@ void add_plot_command(CLI::App& app) {
   cmd->add_option("--python", args->python,
                   "Interpreter with numpy and matplotlib, a name on PATH or a path (default: "
                   "PATH's python3 when it has them, else /usr/bin/python3)");
-  cmd->add_option("--script", args->script,
-                  "The drawing script (default: $FUZZYQ_PLOT_SCRIPT, else share/fuzzyq/plot.py "
-                  "beside the program, the installed one or the source tree's tools/plot.py)");
+  cmd->add_option(
+      "--script", args->script,
+      "The drawing script (default: $FUZZYQ_PLOT_SCRIPT, else share/fuzzyq/plot.py "
+      "beside the program, the source tree's tools/plot.py for a program of the build tree, "
+      "else the installed one)");
   cmd->add_option("--max-memory", args->max_memory,
                   "Refuse figure data larger than this (8G, 512M; default: the memory available)");
   cmd->callback([args] { run_plot(*args); });

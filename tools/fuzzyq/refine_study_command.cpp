@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "cli_parse.hpp"
-#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/refinement_study.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "problem_args.hpp"
 #include "study_args.hpp"
 #include "study_command.hpp"

@@ -18,7 +18,6 @@
 
 #include "checkpointer.hpp"
 #include "cli_parse.hpp"
-#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/checkpoint_recorder.hpp"
 #include "fuzzyq/errors.hpp"
@@ -30,6 +29,7 @@
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/warm_start.hpp"
 #include "logging.hpp"

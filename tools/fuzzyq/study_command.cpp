@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "cli_parse.hpp"
-#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/consistency_study.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "problem_args.hpp"
 #include "study_args.hpp"
 

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "cli_parse.hpp"
-#include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/solution_verification.hpp"
+#include "fuzzyq/thread_count.hpp"
 #include "problem_args.hpp"
 
 namespace fuzzyq::cli {

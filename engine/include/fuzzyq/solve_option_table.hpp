@@ -107,10 +107,11 @@ inline constexpr std::array kSolveOptions = {
     SolveOptionSpec{"save_table", "--save-table",
                     "Also write the compiled model to DIR/table, for --table later",
                     "t = fuzzyq.compile(problem); fuzzyq.save_table(t, dir); fuzzyq.solve(t)"},
-    SolveOptionSpec{"table", "--table",
-                    "Solve a compiled model saved by --save-table or fuzzyq compile instead of "
-                    "compiling (the same problem)",
-                    "fuzzyq.solve(fuzzyq.load_table(dir, problem)): a Table in the problem's place"},
+    SolveOptionSpec{
+        "table", "--table",
+        "Solve a compiled model saved by --save-table or fuzzyq compile instead of "
+        "compiling (the same problem)",
+        "fuzzyq.solve(fuzzyq.load_table(dir, problem)): a Table in the problem's place"},
     SolveOptionSpec{"out", "--out", "Directory for results.json and theta-*.npy",
                     "fuzzyq.save(dir, results)"},
     SolveOptionSpec{"theta0", "",

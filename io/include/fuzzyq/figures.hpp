@@ -58,8 +58,8 @@ struct DrawOptions {
 [[nodiscard]] DrawOptions resolve_drawing(const DrawOptions& options);
 
 // The drawing script: `given` when not empty, else $FUZZYQ_PLOT_SCRIPT, else the first that exists
-// of the source tree's tools/plot.py (for a program of the build tree only), share/fuzzyq/plot.py
-// beside the running program (../share/fuzzyq from its directory) and the installed one (under
+// of share/fuzzyq/plot.py beside the running program (../share/fuzzyq from its directory), the
+// source tree's tools/plot.py (for a program of the build tree only) and the installed one (under
 // the prefix the library was configured with). IoError listing where it looked when none exists.
 [[nodiscard]] std::filesystem::path find_plot_script(const std::filesystem::path& given = {});
 
