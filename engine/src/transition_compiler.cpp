@@ -233,7 +233,7 @@ void report_out_of_bounds(const Problem& problem, const ModelSamples& s,
   problem.actions.action(r % s.actions, u);
   const Box box = problem.model->state_bounds();
   const double v = s.next[r * d + k];
-  const std::string names = problem.model->state_names()[k];
+  const std::string name = problem.model->state_names()[k];
   const std::string what = fmt::format(
       "model '{}': {} of {} next states ({:.1f}%) lie outside the state bounds, where the "
       "partition saturates them at its outer centres; the first: state {} (center [{}]) under "
@@ -243,7 +243,7 @@ void report_out_of_bounds(const Problem& problem, const ModelSamples& s,
       problem.name, s.bounds.outside, s.bounds.checked,
       100.0 * static_cast<double>(s.bounds.outside) / static_cast<double>(s.bounds.checked), state,
       fmt::join(x, ", "), r % s.actions, fmt::join(u, ", "),
-      fmt::join(std::span<const double>(s.next.data() + r * d, d), ", "), names, v,
+      fmt::join(std::span<const double>(s.next.data() + r * d, d), ", "), name, v,
       v < box.lower[k] ? "below" : "above", v < box.lower[k] ? box.lower[k] : box.upper[k]);
   if (policy == OutOfBounds::error) throw InputError(what);
   if (options.on_warning) {
