@@ -20,6 +20,21 @@ PYBIND11_MODULE(_fuzzyq, m) {
   py::register_exception<fuzzyq::ResourceError>(m, "ResourceError", PyExc_MemoryError);
   // Tried before the plain translation above: an InputError from the user's own function carries
   // that function's exception as its __cause__.
+  // Their docstrings: what each means and which Python exception it also is.
+  const auto doc = [&m](const char* name, const char* text) {
+    py::setattr(m.attr(name), "__doc__", py::str(text));
+  };
+  doc("InputError",
+      "Invalid input, named with its value and where it came from (a problem file's line and key, "
+      "an option, a model's sample); also a ValueError. A user function's own exception is its "
+      "__cause__.");
+  doc("NumericalFailure",
+      "A computation that cannot be carried out as asked (an integration that cannot reach the "
+      "sample time, a solve whose delta is not finite); also an ArithmeticError.");
+  doc("IoError", "A file that cannot be read or written, named; also an OSError.");
+  doc("ResourceError",
+      "Work refused before it starts because it would need more memory than allowed or "
+      "available (the need and its parts named); also a MemoryError.");
   fuzzyq::python::register_callback_errors(m, input_error);
   fuzzyq::python::bind_problems(m);
   fuzzyq::python::bind_models(m);
