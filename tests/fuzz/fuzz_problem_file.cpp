@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: MIT
 // libFuzzer target: the problem-file parser and the expression models it builds. A file that
 // parses is also stepped once from its first center with every action, so that muParser's
-// evaluation runs too. Anything else must be refused with an InputError (or std::invalid_argument).
+// evaluation runs too. Anything else must be refused with an InputError (or std::invalid_argument);
+// a model that parses but cannot be followed from that state (ode45 rejecting every step of
+// dynamics that blow up) is a NumericalFailure, which the command line reports with exit 4.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -22,6 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)p.model->step(x, p.actions.action(j), next);
     }
   } catch (const std::invalid_argument&) {
+  } catch (const fuzzyq::NumericalFailure&) {
   }
   return 0;
 }

@@ -26,7 +26,7 @@ for target in npy problem_file solution table checkpoint cli_parse; do
       -print_final_stats=1 -artifact_prefix="$work/" "$corpus" "${seeds[@]}" >"$log" 2>&1; then
     tail -n 80 "$log"
     for f in "$work"/crash-* "$work"/leak-* "$work"/timeout-* "$work"/oom-*; do
-      [ -e "$f" ] && { echo "fuzz_$target: the input, $(wc -c <"$f") bytes:"; od -c "$f" | head -n 40; }
+      [ -e "$f" ] && { echo "fuzz_$target: the input, $(wc -c <"$f") bytes:"; head -c 640 "$f" | od -c; }
     done
     echo "fuzz_$target: a finding (above)" >&2
     exit 1
