@@ -74,12 +74,13 @@ target_compile_options(fuzzyq_flags INTERFACE
   $<$<BOOL:${FUZZYQ_WERROR}>:-Werror>
   $<$<BOOL:${FUZZYQ_NATIVE}>:-march=native>)
 
-# The layers, each a target of its own: kernels <- engine <- io, problems <- tools.
+# The layers, each a target of its own: kernels <- engine <- io, problems <- jobs <- tools.
 include(cmake/FuzzyqCpuTargets.cmake)  # the kernels' copies per CPU target
 add_subdirectory(kernels)
 add_subdirectory(engine)
 add_subdirectory(io)
 add_subdirectory(problems)
+add_subdirectory(jobs)
 if(FUZZYQ_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   add_subdirectory(distributed)
@@ -88,7 +89,7 @@ endif()
 # What users link: the whole library.
 add_library(fuzzyq INTERFACE)
 add_library(fuzzyq::fuzzyq ALIAS fuzzyq)
-target_link_libraries(fuzzyq INTERFACE fuzzyq_engine fuzzyq_io fuzzyq_problems)
+target_link_libraries(fuzzyq INTERFACE fuzzyq_engine fuzzyq_io fuzzyq_problems fuzzyq_jobs)
 target_include_directories(fuzzyq INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -122,10 +123,11 @@ endif()
 # Installation: `find_package(fuzzyq)` then link `fuzzyq::fuzzyq`.
 include(CMakePackageConfigHelpers)
 # Exported as fuzzyq::engine, fuzzyq::io, ... (the names the build tree's aliases have).
-foreach(layer kernels engine io problems)
+foreach(layer kernels engine io problems jobs)
   set_target_properties(fuzzyq_${layer} PROPERTIES EXPORT_NAME ${layer})
 endforeach()
-set(fuzzyq_installed_targets fuzzyq fuzzyq_engine fuzzyq_io fuzzyq_problems fuzzyq_kernels)
+set(fuzzyq_installed_targets fuzzyq fuzzyq_engine fuzzyq_io fuzzyq_problems fuzzyq_jobs
+    fuzzyq_kernels)
 if(FUZZYQ_WITH_MPI)
   set_target_properties(fuzzyq_distributed PROPERTIES EXPORT_NAME distributed)
   list(APPEND fuzzyq_installed_targets fuzzyq_distributed)
@@ -137,7 +139,7 @@ install(TARGETS ${fuzzyq_installed_targets}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/fuzzyq engine/include/fuzzyq kernels/include/fuzzyq io/include/fuzzyq
-                  problems/include/fuzzyq
+                  problems/include/fuzzyq jobs/include/fuzzyq
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # The drawing script of fuzzyq plot and fuzzyq::draw_figures (found as ../share/fuzzyq/plot.py
 # from the program, so an installed prefix draws with the source tree gone).

@@ -23,6 +23,7 @@ add_executable(fuzzyq_tests
   consistency_study_test.cpp
   refinement_test.cpp
   plan_wisdom_test.cpp
+  solve_job_test.cpp
   solve_plan_test.cpp
   solver_test.cpp
   span_certificate_test.cpp

@@ -9,7 +9,9 @@
 #include <pybind11/pybind11.h>
 
 #include <cstddef>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/policy.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
+#include "fuzzyq/solve_job.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
@@ -27,16 +30,6 @@ using ProblemHandle = std::shared_ptr<ProblemDefinition>;
 
 // A solve's result and the problem it belongs to (its policies read the problem's partition);
 // the policies are made on first use and kept.
-// What a warm start from a coarser grid cost (results.json's warm_start record).
-struct WarmStartRecord {
-  std::vector<std::size_t> grid;
-  std::string variant, certificate;
-  std::size_t rows = 0;
-  int iterations = 0;
-  double solve_seconds = 0.0;  // the coarse sweeps
-  double seconds = 0.0;        // the coarse compile and sweeps, and the interpolation
-};
-
 struct ResultHandle {
   ProblemHandle problem;
   SolveResult result;
@@ -53,6 +46,21 @@ struct TableHandle {
   std::shared_ptr<const CompiledModel> table;
   double compile_seconds = 0.0;
 };
+
+// What a compile warns about (CompileOptions::on_warning, from its threads), kept until Python's
+// thread raises each as fuzzyq.BoundsWarning at the caller's line (tables.cpp).
+class CompileWarnings {
+ public:
+  [[nodiscard]] std::function<void(const std::string&)> sink();
+  void raise();  // with the GIL
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::string> warnings_;
+};
+
+// The warm start record as Python's Result.warm_start gives it: a dict, or None (results.cpp).
+[[nodiscard]] pybind11::object warm_start_dict(const std::optional<WarmStartRecord>& record);
 
 // Compiles the problem without the GIL, stopped by Ctrl-C (KeyboardInterrupt), and raises the
 // compile's out-of-bounds warnings as fuzzyq.BoundsWarning once it is done (tables.cpp).

@@ -36,15 +36,8 @@ nlohmann::json extra_of(const std::vector<std::shared_ptr<ResultHandle>>& rs) {
   nlohmann::json extra = nlohmann::json::object();
   for (const auto& r : rs) {
     if (!r->warm_start) continue;
-    const WarmStartRecord& w = *r->warm_start;
-    extra["warm_start"][std::string(to_string(r->result.variant))] = {
-        {"grid", fmt::format("{}", fmt::join(w.grid, ","))},
-        {"variant", w.variant},
-        {"certificate", w.certificate},
-        {"rows", w.rows},
-        {"iterations", w.iterations},
-        {"solve_seconds", w.solve_seconds},
-        {"seconds", w.seconds}};
+    extra["warm_start"][std::string(to_string(r->result.variant))] =
+        nlohmann::json::parse(to_json_text(*r->warm_start));
   }
   if (!rs.front()->solve_plan.empty())
     extra["solve_plan"] = nlohmann::json::parse(rs.front()->solve_plan);
@@ -91,8 +84,8 @@ py::tuple result_state(const ResultHandle& r) {
   py::object warm = py::none();
   if (r.warm_start) {
     const WarmStartRecord& w = *r.warm_start;
-    warm = py::make_tuple(w.grid, w.variant, w.certificate, w.rows, w.iterations, w.solve_seconds,
-                          w.seconds);
+    warm = py::make_tuple(w.grid, w.solution, w.variant, w.certificate, w.rows, w.iterations,
+                          w.solve_seconds, w.seconds);
   }
   return py::make_tuple(py::cast(r.problem), files, r.compile_seconds, r.solve_plan, warm);
 }
@@ -117,13 +110,16 @@ std::shared_ptr<ResultHandle> result_from_state(const py::tuple& state) {
   h->solve_plan = state[3].cast<std::string>();
   if (!state[4].is_none()) {
     const auto w = state[4].cast<py::tuple>();
-    h->warm_start = WarmStartRecord{w[0].cast<std::vector<std::size_t>>(),
-                                    w[1].cast<std::string>(),
-                                    w[2].cast<std::string>(),
-                                    w[3].cast<std::size_t>(),
-                                    w[4].cast<int>(),
-                                    w[5].cast<double>(),
-                                    w[6].cast<double>()};
+    WarmStartRecord r;
+    r.grid = w[0].cast<std::vector<std::size_t>>();
+    r.solution = w[1].cast<std::filesystem::path>();
+    r.variant = w[2].cast<std::string>();
+    r.certificate = w[3].cast<std::string>();
+    r.rows = w[4].cast<std::size_t>();
+    r.iterations = w[5].cast<int>();
+    r.solve_seconds = w[6].cast<double>();
+    r.seconds = w[7].cast<double>();
+    h->warm_start = std::move(r);
   }
   return h;
 }

@@ -94,6 +94,18 @@ py::dict plan_dict(const SweepPlan& p) {
 
 }  // namespace
 
+py::object warm_start_dict(const std::optional<WarmStartRecord>& record) {
+  if (!record) return py::none();
+  const WarmStartRecord& w = *record;
+  if (!w.solution.empty()) {
+    return py::dict("solution"_a = w.solution.string(), "variant"_a = w.variant,
+                    "seconds"_a = w.seconds);
+  }
+  return py::dict("grid"_a = w.grid, "variant"_a = w.variant, "certificate"_a = w.certificate,
+                  "rows"_a = w.rows, "iterations"_a = w.iterations,
+                  "solve_seconds"_a = w.solve_seconds, "seconds"_a = w.seconds);
+}
+
 void bind_results(py::module_& m) {
   py::class_<ResultHandle, std::shared_ptr<ResultHandle>>(
       m, "Result", "One variant's solve: its iterations, deltas, stop reason, bound and theta.")
@@ -136,18 +148,11 @@ void bind_results(py::module_& m) {
           "compile_seconds", [](const ResultHandle& h) { return h.compile_seconds; },
           "the seconds of compiling the table it was solved on (0 for a loaded solution)")
       .def_property_readonly(
-          "warm_start",
-          [](const ResultHandle& h) -> py::object {
-            if (!h.warm_start) return py::none();
-            const WarmStartRecord& w = *h.warm_start;
-            return py::dict("grid"_a = w.grid, "variant"_a = w.variant,
-                            "certificate"_a = w.certificate, "rows"_a = w.rows,
-                            "iterations"_a = w.iterations, "solve_seconds"_a = w.solve_seconds,
-                            "seconds"_a = w.seconds);
-          },
-          "warm_grid's coarse solve (results.json's warm_start record: its grid, variant, "
-          "certificate, rows, iterations, solve_seconds, and seconds, its compile, sweeps and "
-          "interpolation), or None")
+          "warm_start", [](const ResultHandle& h) { return warm_start_dict(h.warm_start); },
+          "where the solve started when not from zero or theta0 (results.json's warm_start "
+          "record): warm_grid's coarse solve (its grid, variant, certificate, rows, iterations, "
+          "solve_seconds, and seconds, its compile, sweeps and interpolation), or warm_start's "
+          "saved solution (its solution directory, variant and seconds); None otherwise")
       .def_property_readonly(
           "solve_plan",
           [](const ResultHandle& h) -> py::object {

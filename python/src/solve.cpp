@@ -83,7 +83,7 @@ struct SolveArgs {
   std::optional<std::vector<std::size_t>> warm_grid;
   std::optional<std::string> warm_variant;
   std::optional<Variant> coarse_variant;  // warm_variant's, parsed before anything is compiled
-  std::optional<std::filesystem::path> checkpoint, resume, wisdom;
+  std::optional<std::filesystem::path> checkpoint, resume, wisdom, warm_start;
   double checkpoint_every = 60.0;
   std::optional<double> max_sweep_terms;
   std::optional<std::size_t> max_memory;  // bytes; unset: the memory available
@@ -97,7 +97,7 @@ std::string expected_type(const std::string& name) {
     if (name == number) return "a number";
   if (name == "max_iter" || name == "threads") return "an int";
   if (name == "strict_bounds") return "a bool";
-  if (name == "checkpoint" || name == "resume" || name == "wisdom")
+  if (name == "checkpoint" || name == "resume" || name == "wisdom" || name == "warm_start")
     return "a path (str or os.PathLike)";
   if (name == "warm_grid") return "a list of ints";
   if (name == "progress") return "a callable";
@@ -146,6 +146,7 @@ void set_option(SolveArgs& a, const std::string& name, const py::handle& value) 
   if (name == "checkpoint") a.checkpoint = py::cast<std::filesystem::path>(value);
   if (name == "resume") a.resume = py::cast<std::filesystem::path>(value);
   if (name == "wisdom") a.wisdom = py::cast<std::filesystem::path>(value);
+  if (name == "warm_start") a.warm_start = py::cast<std::filesystem::path>(value);
   if (name == "checkpoint_every") a.checkpoint_every = py::cast<double>(value);
   if (name == "warm_grid") a.warm_grid = py::cast<std::vector<std::size_t>>(value);
   if (name == "warm_variant") a.warm_variant = py::cast<std::string>(value);
@@ -195,10 +196,10 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
         *a.warm_variant));
   }
   if (a.warm_variant) a.coarse_variant = parse_variant(*a.warm_variant);
-  if (a.warm_grid && (a.theta0 || a.resume)) {
-    throw std::invalid_argument(
-        fmt::format("warm_grid = {} is a start: give at most one of warm_grid, theta0 and resume",
-                    fmt::join(*a.warm_grid, ",")));
+  if (a.warm_grid && (a.theta0 || a.resume || a.warm_start)) {
+    throw std::invalid_argument(fmt::format(
+        "warm_grid = {} is a start: give at most one of warm_grid, theta0, warm_start and resume",
+        fmt::join(*a.warm_grid, ",")));
   }
   if (!(a.checkpoint_every > 0.0) || !std::isfinite(a.checkpoint_every)) {
     throw std::invalid_argument(fmt::format(
@@ -290,57 +291,16 @@ std::vector<double> start_of(const std::optional<py::object>& theta0, const Prob
   return {a.data(), a.data() + a.size()};
 }
 
-// Each variant's start from warm_grid: the coarse grid solved (solve_coarse_grid: by warm_variant,
-// once for all, or by each variant) and interpolated onto the problem's centers; what each cost
-// into `records`. The command line's --warm-grid, the same bits.
-std::vector<SolveStart> coarse_starts(const ProblemDefinition& d, const SolvePlan& plan,
-                                      const SolveArgs& a, Interruption& interruption,
-                                      std::vector<std::optional<WarmStartRecord>>& records) {
-  const std::vector<Variant>& variants = plan.variants;
-  const SolverOptions& o = plan.options;
-  const CoarseGrid coarse{plan.warm_grid, plan.warm_variant};
-  std::optional<CoarseStart> shared;  // warm_variant's solve, for every variant
-  std::vector<SolveStart> starts;
-  for (std::size_t k = 0; k < variants.size(); ++k) {
-    std::optional<CoarseStart> own;
-    const bool solves = !coarse.variant || !shared;  // this variant pays for the coarse solve
-    if (solves) {
-      try {
-        (coarse.variant ? shared : own) = solve_coarse_grid(
-            d.problem, coarse, variants[k], o, compile_options_of(a, interruption),
-            [&interruption] { return interruption.stop(); });
-      } catch (const Cancelled&) {
-        throw;
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(
-            fmt::format("warm_grid = {}: {}", fmt::join(coarse.counts, ","), e.what()));
-      }
-    }
-    const CoarseStart& c = own ? *own : *shared;
-    const auto began = std::chrono::steady_clock::now();
-    starts.push_back({interpolate_theta(c.grid, c.theta, d.problem), 0, {}});
-    const double interpolation =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-    records[k] = WarmStartRecord{coarse.counts,
-                                 std::string(to_string(c.variant)),
-                                 std::string(to_string(c.certificate)),
-                                 c.rows,
-                                 c.iterations,
-                                 c.solve_seconds,
-                                 (solves ? c.seconds : 0.0) + interpolation};
-  }
-  return starts;
-}
-
-// Compiles the problem and solves `variants` side by side (solve_all), from `starts` or from the
-// checkpoint a.resume names, writing checkpoints to a.checkpoint as the command line does: every
-// a.checkpoint_every seconds, and a last one however the solve ends (Ctrl-C included, before
-// KeyboardInterrupt is raised).
+// Compiles the problem (unless a table is given) and solves the plan's variants side by side
+// (fuzzyq/solve_job.hpp, as the command line does) without the GIL: from theta0, warm_start's
+// saved solution, the plan's coarser grid or the checkpoint a.resume names, writing checkpoints
+// to a.checkpoint (a last one however the solve ends, Ctrl-C included, before KeyboardInterrupt
+// is raised).
 std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& problem,
-                                                      std::shared_ptr<TableHandle> compiled,
+                                                      const std::shared_ptr<TableHandle>& compiled,
                                                       const std::vector<Variant>& named,
                                                       const SolveArgs& given,
-                                                      std::vector<SolveStart> starts) {
+                                                      std::vector<double> theta0) {
   SolveArgs a = given;
   if (compiled && a.layout && parse_layout(*a.layout) != compiled->table->layout()) {
     throw std::invalid_argument(fmt::format(
@@ -354,73 +314,55 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
   }
   // The plan from the threads as given (it does not depend on them); then the threads the solve
   // runs on, as the command line decides them (fuzzyq/thread_count.hpp), held for the call.
-  SolvePlan plan = plan_of(*problem, named, a, !starts.empty());
-  const std::vector<Variant>& variants = plan.variants;
+  SolveJob job;
+  job.plan = plan_of(*problem, named, a, !theta0.empty() || a.warm_start.has_value());
+  const std::vector<Variant>& variants = job.plan.variants;
   a.threads = usable_threads(a.threads, std::any_of(variants.begin(), variants.end(), is_block),
                              "threads =");
   const ThreadCap thread_cap(a.threads);
-  plan.options.threads = a.threads;
-  const SolverOptions& o = plan.options;
-  logger()->info("plan: {} ({})", plan.route,
-                 plan.decided_by == "goal" ? "chosen for the bound: no variant named" : "as named");
-  std::vector<int> threads;
-  for (Variant v : variants) threads.push_back(checkpoint_threads(v, o));
-  if (a.resume) {
-    starts = checkpoint_starts(read_checkpoint(*a.resume, problem->problem, o), variants, threads,
-                               fmt::format("resume '{}'", a.resume->string()), "threads=");
-  }
-  if (a.wisdom) read_plan_wisdom(*a.wisdom);
+  job.plan.options.threads = a.threads;
+  logger()->info(
+      "plan: {} ({})", job.plan.route,
+      job.plan.decided_by == "goal" ? "chosen for the bound: no variant named" : "as named");
   Interruption interruption;
-  CheckpointRecorder checkpoints(a.checkpoint.value_or(std::filesystem::path()), a.checkpoint_every,
-                                 problem->problem, o, variants, starts, threads,
-                                 [&] { return interruption.stop(); });
-  const IterationObserver observer = checkpoints.observe(interruption.observer(a.progress));
-  double compile_s = 0.0;
-  std::vector<std::optional<WarmStartRecord>> warm(variants.size());
-  // Refused before anything large is allocated, as the command line refuses it: a table whose
-  // every sweep would take minutes, and a solve estimated above max_memory or the memory
-  // available (a MemoryError naming the need and its parts, not a killed kernel).
-  const Problem& p = problem->problem;
-  check_sweep_terms(p.partition.size() * p.actions.size(), p.partition.max_nonzeros(),
-                    p.actions.size(), o);
-  const Layout layout = compiled   ? compiled->table->layout()
-                        : a.layout ? parse_layout(*a.layout)
-                                   : auto_layout(p);
-  const MemoryNeed need = plan_memory_need(p, layout, plan);
-  // A table given is in memory already: only the rest of the need is still to be allocated.
-  const std::size_t held = compiled ? std::min(need.bytes, compiled->table->bytes()) : 0;
-  check_memory(need.bytes - held, need.detail, a.max_memory,
-               a.max_memory ? "max_memory = " + a.max_memory_text : std::string("max_memory"));
-  if (!compiled) {
-    // Its own Ctrl-C scope: a KeyboardInterrupt during the compile is raised from here.
-    compiled = compile_table(problem, compile_options_of(a, interruption));
-  }
-  compile_s = compiled->compile_seconds;
-  const CompiledModel& table = *compiled->table;
-  std::vector<SolveResult> rs = run_interruptibly(interruption, [&] {
-    if (!plan.warm_grid.empty()) {
-      try {
-        starts = coarse_starts(*problem, plan, a, interruption, warm);
-      } catch (const Cancelled&) {
-        return std::vector<SolveResult>{};
-      }
-      if (interruption.stop()) return std::vector<SolveResult>{};
-    }
-    std::vector<SolveResult> out =
-        solve_all(table, variants, o, observer, starts, [&] { return interruption.stop(); });
-    checkpoints.finish(out);
-    if (a.wisdom) write_plan_wisdom(*a.wisdom);
-    if (interruption.stop() && a.checkpoint) {
-      logger()->warn("stopped ({}); checkpoint written to '{}': resume='{}' continues",
-                     checkpoints.where(), a.checkpoint->string(), a.checkpoint->string());
-    }
-    return out;
-  });
+  CompileWarnings warnings;
+  job.compile = compile_options_of(a, interruption);
+  job.compile.on_warning = warnings.sink();
+  if (compiled) job.table = compiled->table;
+  job.theta0 = std::move(theta0);
+  job.warm_start = a.warm_start.value_or(std::filesystem::path());
+  job.resume = a.resume.value_or(std::filesystem::path());
+  job.checkpoint = a.checkpoint.value_or(std::filesystem::path());
+  job.checkpoint_every = a.checkpoint_every;
+  job.wisdom = a.wisdom.value_or(std::filesystem::path());
+  job.max_memory = a.max_memory;
+  job.max_memory_text = a.max_memory_text;
+  job.progress = interruption.observer(a.progress);
+  job.stop = [&interruption] { return interruption.stop(); };
+  job.front = FrontEnd::python;
+  std::optional<SolveJobResult> solved =
+      run_interruptibly(interruption, [&]() -> std::optional<SolveJobResult> {
+        try {
+          SolveJobResult r = run_solve_job(problem->problem, job);
+          // Said here: a KeyboardInterrupt is raised as soon as this returns.
+          if (r.stopped && a.checkpoint) {
+            logger()->warn("stopped ({}); checkpoint written to '{}': resume='{}' continues",
+                           r.where_stopped, a.checkpoint->string(), a.checkpoint->string());
+          }
+          return r;
+        } catch (const Cancelled&) {
+          if (!interruption.stop()) throw;
+          return std::nullopt;  // Ctrl-C in a compile: its KeyboardInterrupt is raised
+        }
+      });
+  warnings.raise();
+  const double compile_s = compiled ? compiled->compile_seconds : solved->compile_seconds;
+  const std::string plan_json = to_json_text(job.plan);
   std::vector<std::shared_ptr<ResultHandle>> out;
-  for (std::size_t k = 0; k < rs.size(); ++k) {
-    out.push_back(handle(problem, std::move(rs[k]), compile_s));
-    out.back()->warm_start = std::move(warm[k]);
-    out.back()->solve_plan = to_json_text(plan);
+  for (std::size_t k = 0; k < solved->results.size(); ++k) {
+    out.push_back(handle(problem, std::move(solved->results[k]), compile_s));
+    out.back()->warm_start = std::move(solved->warm_starts[k]);
+    out.back()->solve_plan = plan_json;
   }
   return out;
 }
@@ -477,11 +419,8 @@ void bind_solve(py::module_& m) {
          const py::kwargs& kwargs) {
         const auto [problem, compiled] = problem_or_table(what);
         const SolveArgs a = args_of(kwargs, true);
-        std::vector<SolveStart> starts;
-        if (a.theta0) {
-          if (a.resume) throw std::invalid_argument("give theta0 or resume, not both");
-          starts.push_back({start_of(a.theta0, *problem), 0, {}});
-        }
+        if (a.theta0 && a.resume) throw std::invalid_argument("give theta0 or resume, not both");
+        std::vector<double> theta0 = start_of(a.theta0, *problem);
         // No variant named: with a bound the plan's route to it (one variant), else parallel.
         std::vector<Variant> named;
         if (variant) {
@@ -489,7 +428,7 @@ void bind_solve(py::module_& m) {
         } else if (!a.replay && !(options_of(*problem, a).bound > 0.0)) {
           named = {Variant::parallel};
         }
-        return run_solves(problem, compiled, named, a, std::move(starts)).front();
+        return run_solves(problem, compiled, named, a, std::move(theta0)).front();
       },
       "problem"_a, "variant"_a = py::none(),
       (std::string("solve(problem, variant=None, **options): compiles the problem (or takes "

@@ -33,13 +33,27 @@ PyObject* bounds_warning = nullptr;  // fuzzyq.BoundsWarning, kept alive by the 
 
 }  // namespace
 
-std::shared_ptr<TableHandle> compile_table(const ProblemHandle& problem, CompileOptions options) {
-  std::mutex mutex;
-  std::vector<std::string> warnings;
-  options.on_warning = [&](const std::string& w) {
-    const std::lock_guard lock(mutex);
-    warnings.push_back(w);
+std::function<void(const std::string&)> CompileWarnings::sink() {
+  return [this](const std::string& w) {
+    const std::lock_guard lock(mutex_);
+    warnings_.push_back(w);
   };
+}
+
+void CompileWarnings::raise() {
+  std::vector<std::string> warnings;
+  {
+    const std::lock_guard lock(mutex_);
+    warnings.swap(warnings_);
+  }
+  for (const std::string& w : warnings) {
+    if (PyErr_WarnEx(bounds_warning, w.c_str(), 2) < 0) throw py::error_already_set();
+  }
+}
+
+std::shared_ptr<TableHandle> compile_table(const ProblemHandle& problem, CompileOptions options) {
+  CompileWarnings warnings;
+  options.on_warning = warnings.sink();
   const auto began = std::chrono::steady_clock::now();
   std::optional<CompiledModel> table = interruptibly([&](const auto& stop) {
     CompileOptions c = options;
@@ -51,9 +65,7 @@ std::shared_ptr<TableHandle> compile_table(const ProblemHandle& problem, Compile
   h->table = std::make_shared<const CompiledModel>(std::move(*table));
   h->compile_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  for (const std::string& w : warnings) {
-    if (PyErr_WarnEx(bounds_warning, w.c_str(), 2) < 0) throw py::error_already_set();
-  }
+  warnings.raise();
   return h;
 }
 

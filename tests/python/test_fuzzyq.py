@@ -196,6 +196,36 @@ class Options(unittest.TestCase):
             saved = np.load(os.path.join(d, "cli", "theta-block-gs-self.npy"))
             self.assertTrue(np.array_equal(saved, ours.theta))
 
+    def test_warm_start_from_a_saved_solution_is_the_command_lines_bitwise(self):
+        # warm_start= a saved solution on another grid: interpolated onto the centres, the same
+        # bits and record as fuzzyq solve --warm-start; another model's solution is refused.
+        coarse = fuzzyq.problem("navigation-uniform").with_grid([9, 9, 3, 3])
+        fine = fuzzyq.problem("navigation-uniform").with_grid([13, 13, 5, 5])
+        with tempfile.TemporaryDirectory() as d:
+            start = os.path.join(d, "start")
+            fuzzyq.save(start, [fuzzyq.solve(coarse, "serial", bound=0.5)])
+            ours = fuzzyq.solve(fine, "parallel", bound=0.49, warm_start=start)
+            self.assertEqual(ours.warm_start["solution"], start)
+            self.assertEqual(ours.warm_start["variant"], "serial")
+            self.assertIsNone(ours.solve_plan["warm_grid"])
+            cold = fuzzyq.solve(fine, "parallel", bound=0.49)
+            self.assertLess(ours.iterations, cold.iterations)
+            subprocess.run([os.environ["FUZZYQ_CLI"], "--quiet", "solve", "--problem",
+                            "navigation-uniform", "--grid", "13,13,5,5", "--variant", "parallel",
+                            "--bound", "0.49", "--warm-start", start,
+                            "--out", os.path.join(d, "cli")], check=True,
+                           stdout=subprocess.DEVNULL)
+            saved = np.load(os.path.join(d, "cli", "theta-parallel.npy"))
+            self.assertTrue(np.array_equal(saved, ours.theta))
+            with open(os.path.join(d, "cli", "results.json")) as f:
+                self.assertEqual(json.load(f)["warm_start"]["parallel"]["solution"], start)
+            with self.assertRaisesRegex(fuzzyq.InputError,
+                                        "warm_start = .* is a solution of model "
+                                        "'navigation-uniform', not of this problem's 'car-on-hill'"):
+                fuzzyq.solve(fuzzyq.problem("car-on-hill"), "parallel", warm_start=start)
+            with self.assertRaisesRegex(ValueError, "at most one of warm_grid, theta0, warm_start"):
+                fuzzyq.solve(fine, "parallel", warm_start=start, warm_grid=[7, 7, 3, 3])
+
     def test_warm_grid_is_the_command_lines_bitwise(self):
         # The one-call certified path: a coarse grid solved by the parallel variant under the span
         # certificate, then Gauss-Seidel in the value order of its interpolated theta; the same
@@ -328,7 +358,7 @@ class Options(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "warm_variant = 'serial' names the variant of "
                                                 "warm_grid's coarse solve: give warm_grid"):
             fuzzyq.solve(p, warm_variant="serial")
-        with self.assertRaisesRegex(ValueError, "at most one of warm_grid, theta0 and resume"):
+        with self.assertRaisesRegex(ValueError, "at most one of warm_grid, theta0, warm_start and resume"):
             fuzzyq.solve(p, warm_grid=(5, 5, 3, 3), theta0=np.zeros((729, 9)))
         with self.assertRaisesRegex(ValueError, "unknown variant 'fast'"):
             fuzzyq.solve(p, warm_grid=(5, 5, 3, 3), warm_variant="fast")

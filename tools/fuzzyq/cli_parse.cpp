@@ -157,21 +157,19 @@ void throw_for_flag(const std::invalid_argument& refused, const OptionFlags& fla
 }
 
 void rethrow_in(const std::string& context) {
-  const auto text = [&](const std::exception& e) {
-    return context.empty() ? std::string(e.what()) : fmt::format("{}: {}", context, e.what());
-  };
   try {
     throw;
-  } catch (const InputError& e) {
-    throw InputError(text(e));
-  } catch (const IoError& e) {
-    throw IoError(text(e));
-  } catch (const NumericalFailure& e) {
-    throw NumericalFailure(text(e));
   } catch (const UsageError& e) {
-    throw UsageError(text(e));
+    throw UsageError(context.empty() ? std::string(e.what())
+                                     : fmt::format("{}: {}", context, e.what()));
+  } catch (const InputError&) {
+    fuzzyq::rethrow_in(context);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(text(e));
+    // A value the library refused: the command line's usage error.
+    throw UsageError(context.empty() ? std::string(e.what())
+                                     : fmt::format("{}: {}", context, e.what()));
+  } catch (...) {
+    fuzzyq::rethrow_in(context);
   }
 }
 

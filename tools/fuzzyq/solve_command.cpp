@@ -21,10 +21,12 @@
 #include "fuzzyq/checkpoint_files.hpp"
 #include "fuzzyq/checkpoint_recorder.hpp"
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/job_starts.hpp"
 #include "fuzzyq/mat_file.hpp"
 #include "fuzzyq/memory.hpp"
 #include "fuzzyq/plan_wisdom_file.hpp"
 #include "fuzzyq/solution_files.hpp"
+#include "fuzzyq/solve_job.hpp"
 #include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
@@ -77,102 +79,6 @@ struct SolveArgs {
   std::optional<double> max_sweep_terms;
 };
 
-// Where a solve starts when not from theta_0 = 0 (a solution of the same model on another grid,
-// interpolated onto the problem's centers), and what it cost to get there.
-struct WarmStart {
-  std::optional<Problem> from;  // empty: theta_0 = 0
-  std::vector<double> theta;    // from's
-  nlohmann::json record;
-  // What the start cost: --warm-grid's coarse compile and solve, --warm-start's reading, and
-  // either's interpolation onto the problem's centers (the solve's own seconds do not hold it).
-  double seconds = 0.0;
-
-  // theta_0 of the problem's states [first, first + count) (a distributed solve's rank: its own).
-  [[nodiscard]] std::vector<double> theta0(const Problem& to, std::size_t first,
-                                           std::size_t count) const {
-    return from ? interpolate_theta(*from, theta, to, first, count) : std::vector<double>{};
-  }
-  [[nodiscard]] std::vector<double> theta0(const Problem& to) const {
-    return theta0(to, 0, to.partition.size());
-  }
-  // The same, its interpolation counted in seconds (and in the record, when there is one).
-  [[nodiscard]] std::vector<double> timed_theta0(const Problem& to, std::size_t first,
-                                                 std::size_t count) {
-    const auto began = std::chrono::steady_clock::now();
-    std::vector<double> out = theta0(to, first, count);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-    if (!record.is_null()) record["seconds"] = seconds;
-    return out;
-  }
-};
-
-// The problem on a coarser grid, compiled and solved with the same settings (solve_coarse_grid:
-// by --warm-variant's variant, else `fine_variant`), its theta interpolated onto the problem's
-// centers later (theta0).
-WarmStart warm_from_grid(const Problem& problem, const std::vector<std::size_t>& counts,
-                         Variant fine_variant, const std::optional<Variant>& coarse_variant,
-                         const SolverOptions& options, const CompileOptions& compile_opts) {
-  const std::string grid = fmt::format("{}", fmt::join(counts, ","));
-  CoarseGrid coarse{counts, coarse_variant};
-  CoarseStart c = [&] {
-    try {
-      return solve_coarse_grid(problem, coarse, fine_variant, options, compile_opts);
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(fmt::format("--warm-grid '{}': {}", grid, e.what()));
-    }
-  }();
-  WarmStart w;
-  w.seconds = c.seconds;
-  w.record = {{"grid", grid},
-              {"variant", std::string(to_string(c.variant))},
-              {"certificate", std::string(to_string(c.certificate))},
-              {"rows", c.rows},
-              {"iterations", c.iterations},
-              {"solve_seconds", c.solve_seconds},
-              {"seconds", w.seconds}};
-  spdlog::info("warm start: {} on the {} grid in {} iterations, {:.3f} s", to_string(c.variant),
-               grid, c.iterations, w.seconds);
-  w.from = std::move(c.grid);
-  w.theta = std::move(c.theta);
-  return w;
-}
-
-// A saved solution of the same model and actions (any grid), interpolated onto the problem.
-WarmStart warm_from_solution(const Problem& problem, const std::filesystem::path& dir) {
-  const ProblemDefinition saved = read_problem_file(dir / "results.json", "--warm-start");
-  const Model& a = *saved.problem.model;
-  const Model& b = *problem.model;
-  if (a.name() != b.name() || a.parameters() != b.parameters() ||
-      a.definition() != b.definition()) {
-    throw UsageError(
-        fmt::format("--warm-start '{}' is a solution of model '{}', not of this "
-                    "problem's '{}' with its parameters",
-                    dir.string(), a.name(), b.name()));
-  }
-  try {
-    Solution s = load_solution(dir, saved.problem);
-    WarmStart w;
-    w.from = saved.problem;
-    w.theta = std::move(s.results[s.chosen].theta);
-    w.record = {{"solution", dir.string()},
-                {"variant", std::string(to_string(s.result().variant))}};
-    return w;
-  } catch (const std::exception&) {
-    rethrow_in("--warm-start");
-  }
-}
-
-// The same, its reading counted in its seconds; no directory: theta_0 = 0.
-WarmStart timed_warm_from_solution(const Problem& problem, const std::filesystem::path& dir) {
-  if (dir.empty()) return {};
-  const auto began = std::chrono::steady_clock::now();
-  WarmStart w = warm_from_solution(problem, dir);
-  w.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  return w;
-}
-
 // --warm-variant's variant, checked: one variant, and only with --warm-grid (whose coarse solve it
 // runs); unset: each variant's coarse solve is its own.
 std::optional<Variant> warm_variant(const SolveArgs& args) {
@@ -206,8 +112,8 @@ std::vector<Variant> named_variants(const std::optional<std::string>& flag,
   }
 }
 
-void print_table(const std::vector<SolveResult>& results, const std::vector<WarmStart>& warm,
-                 double compile_s) {
+void print_table(const std::vector<SolveResult>& results,
+                 const std::vector<std::optional<WarmStartRecord>>& warm, double compile_s) {
   std::string head = fmt::format("{:<22}", "");
   for (const auto& r : results) head += fmt::format("{:>16}", to_string(r.variant));
   fmt::print("{}\n", head);
@@ -229,10 +135,12 @@ void print_table(const std::vector<SolveResult>& results, const std::vector<Warm
                                       static_cast<double>(r.states * r.actions)));
   });
   row("solve seconds", [](const SolveResult& r) { return fmt::format("{:.4f}", r.seconds); });
-  if (!warm.empty() && warm.front().seconds > 0.0) {
+  if (std::any_of(warm.begin(), warm.end(), [](const auto& w) { return w.has_value(); })) {
     std::size_t k = 0;
-    row("warm start seconds",
-        [&](const SolveResult&) { return fmt::format("{:.4f}", warm[k++].seconds); });
+    row("warm start seconds", [&](const SolveResult&) {
+      const auto& w = warm[k++];
+      return fmt::format("{:.4f}", w ? w->seconds : 0.0);
+    });
   }
 }
 
@@ -277,28 +185,6 @@ SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def
                        {"max_sweep_terms", "--max-sweep-terms"}});
   }
   return o;
-}
-
-// Where each variant continues from the checkpoint --resume names, read by `read` (one process's
-// reader, or the distributed one): InputError when it is of another problem or options, lacks a
-// variant, or ran a block variant with other blocks. `blocks_flag` is what sets a block variant's
-// blocks: "--threads" on one process, "mpirun -np" under mpirun.
-std::vector<SolveStart> resume_starts(const SolveArgs& args,
-                                      const std::function<std::vector<CheckpointEntry>()>& read,
-                                      const std::vector<Variant>& variants,
-                                      const std::vector<int>& threads,
-                                      std::string_view blocks_flag = "--threads") {
-  if (!args.warm_grid.empty() || !args.warm_start.empty()) {
-    throw UsageError("--resume continues a solve: give no --warm-grid or --warm-start with it");
-  }
-  std::vector<CheckpointEntry> entries;
-  try {
-    entries = read();
-  } catch (const std::exception&) {
-    rethrow_in("--resume");
-  }
-  return checkpoint_starts(entries, variants, threads,
-                           fmt::format("--resume '{}'", args.resume.string()), blocks_flag);
 }
 
 // --warm-grid's counts, checked against the problem's dimensions; empty when not given.
@@ -385,6 +271,29 @@ void log_plan(const SolvePlan& plan) {
     spdlog::debug("plan: {} = '{}': {}", c.what, c.value, c.why);
 }
 
+// The job (fuzzyq/solve_job.hpp) of the plan and what the command line names: the table file,
+// the starts, the checkpoints, the wisdom file, the memory limit and the progress line.
+SolveJob job_of(const SolveArgs& args, const SolvePlan& plan, const SolverOptions& options,
+                const CompileOptions& compile) {
+  SolveJob job;
+  job.plan = plan;
+  job.plan.options = options;
+  job.compile = compile;
+  job.table_file = args.table;
+  job.warm_start = args.warm_start;
+  job.resume = args.resume;
+  job.checkpoint = args.checkpoint;
+  job.checkpoint_every = args.checkpoint_every;
+  job.wisdom = args.wisdom;
+  if (!args.max_memory.empty()) {
+    job.max_memory = parse_bytes(args.max_memory, "--max-memory");
+    job.max_memory_text = args.max_memory;
+  }
+  job.progress = solve_progress_logger();
+  job.front = FrontEnd::command_line;
+  return job;
+}
+
 #ifdef FUZZYQ_WITH_MPI
 // Under mpirun: every rank solves its block of the states (fuzzyq::distributed), each starting
 // and checkpointing only its own rows; rank 0 prints the table and writes the solution, as one
@@ -403,9 +312,8 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   refuse(args.mat, "--mat");
   refuse(def.options.sweep_order == SweepOrder::cells, "--sweep-order cells");
   refuse(def.options.certificate == Certificate::span, "--certificate span");
-  if (!args.warm_grid.empty() && !args.warm_start.empty())
-    throw UsageError("give at most one of --warm-grid and --warm-start");
-  const std::optional<Variant> coarse_variant = plan.warm_variant;
+  check_sweep_terms(def.problem.partition.size() * def.problem.actions.size(),
+                    def.problem.partition.max_nonzeros(), def.problem.actions.size(), def.options);
   const int rank = MpiSession::rank(), ranks = MpiSession::ranks();
   if (rank != 0) spdlog::set_level(spdlog::level::warn);  // one log, rank 0's
   const Problem& problem = def.problem;
@@ -416,36 +324,38 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   run.checkpoint = args.checkpoint;
   run.checkpoint_every = args.checkpoint_every;
   run.progress = solve_progress_logger();
-  // Where each variant starts: a checkpoint's state, or a warm start's theta_0 on this rank's own
-  // states (the coarse grid solved whole on every rank: it is small, and the same everywhere).
-  std::vector<WarmStart> warm(variants.size());
+  // Where each variant starts: a warm start's theta_0 on this rank's own states (a coarse grid is
+  // solved whole on every rank, a block variant's with as many blocks as the fine one: it is
+  // small, and the same everywhere whatever the ranks' cores), or a checkpoint's state.
+  if (!args.wisdom.empty()) {
+    try {
+      read_plan_wisdom(args.wisdom);
+    } catch (const std::exception&) {
+      rethrow_in("--wisdom");
+    }
+  }
   std::vector<Variant> run_as;
   std::vector<int> blocks;
   for (Variant v : variants) {
     run_as.push_back(distributed::variant_on(v, ranks));
     blocks.push_back(is_block(run_as.back()) ? ranks : 1);
   }
+  const SolveJob job = job_of(args, plan, def.options, compile_opts);
+  std::vector<std::optional<WarmStartRecord>> warm;
+  on_every_rank([&] {
+    JobStarts starts = job_starts(problem, job, run_as, ranks, own.begin, own.size());
+    run.starts = std::move(starts.starts);
+    warm = std::move(starts.records);
+  });
   if (!args.resume.empty()) {
-    run.starts = resume_starts(
-        args, [&] { return read_distributed_checkpoint(args.resume, problem, def.options); },
-        run_as, blocks, "mpirun -np");
-  } else {
-    on_every_rank([&] {
-      const WarmStart saved = timed_warm_from_solution(problem, args.warm_start);
-      for (std::size_t k = 0; k < variants.size(); ++k) {
-        if (!plan.warm_grid.empty()) {
-          // A block variant's coarse solve has as many blocks as the fine one: the same on every
-          // rank whatever its cores.
-          SolverOptions coarse = def.options;
-          coarse.threads = is_block(coarse_variant.value_or(run_as[k])) ? ranks : args.threads;
-          warm[k] = warm_from_grid(problem, plan.warm_grid, run_as[k], coarse_variant, coarse,
-                                   compile_opts);
-        } else {
-          warm[k] = saved;
-        }
-        run.starts.push_back({warm[k].timed_theta0(problem, own.begin, own.size()), 0, {}});
-      }
-    });
+    std::vector<CheckpointEntry> entries;
+    try {
+      entries = read_distributed_checkpoint(args.resume, problem, def.options);
+    } catch (const std::exception&) {
+      rethrow_in("--resume");
+    }
+    run.starts = checkpoint_starts(
+        entries, run_as, blocks, fmt::format("--resume '{}'", args.resume.string()), "mpirun -np");
   }
   spdlog::info("solving {} on {} ranks", problem.name, ranks);
   const DistributedSolve solved =
@@ -468,8 +378,9 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
         {"peak_rss_bytes", peak_rss_bytes()},
         {"solve_plan", nlohmann::json::parse(to_json_text(plan))}};
     for (std::size_t k = 0; k < variants.size(); ++k) {
-      if (!warm[k].record.is_null()) {
-        extra["warm_start"][std::string(to_string(solved.results[k].variant))] = warm[k].record;
+      if (warm[k]) {
+        extra["warm_start"][std::string(to_string(solved.results[k].variant))] =
+            nlohmann::json::parse(to_json_text(*warm[k]));
       }
     }
   }
@@ -524,7 +435,6 @@ void run_solve(const SolveArgs& given) {
     }
   }
   log_plan(plan);
-  const std::optional<Variant> coarse_variant = plan.warm_variant;
   // What rebuilds this problem later, from results.json alone (empty for a model no file can
   // describe): the problem's settings and what was named, so that solving it again plans the same
   // route.
@@ -539,92 +449,31 @@ void run_solve(const SolveArgs& given) {
   def.options = options;
   def.variants = variants;
   const Problem& problem = def.problem;
-  const CompileOptions compile_opts = compile_options(args.problem, args.threads);
 
-  // Read before any work: a wisdom file that is not one is refused before the compile.
-  if (!args.wisdom.empty()) {
-    try {
-      read_plan_wisdom(args.wisdom);
-    } catch (const std::exception&) {
-      rethrow_in("--wisdom");
-    }
-  }
-  // Before the compile: a table whose every sweep would take minutes is refused, not started.
-  check_sweep_terms(problem.partition.size() * problem.actions.size(),
-                    problem.partition.max_nonzeros(), problem.actions.size(), def.options);
 #ifdef FUZZYQ_WITH_MPI
   if (MpiSession::active()) {
     run_solve_distributed(args, def, plan, problem_file);
     return;
   }
 #endif
-  // Refused before anything large is allocated, the warm grid's solve included.
-  const MemoryNeed need =
-      plan_memory_need(problem, compile_opts.layout.value_or(auto_layout(problem)), plan);
-  check_memory(need.bytes, need.detail, args.max_memory);
-  spdlog::debug("memory: about {:.1f} MiB ({})", need.bytes / 1048576.0, need.detail);
-
-  const auto start = std::chrono::steady_clock::now();
-  const CompiledModel table = [&] {
-    if (args.table.empty()) return compile_model(problem, compile_opts);
+  // Ctrl-C or SIGTERM stops the compile, or the solve after its sweep with a last checkpoint.
+  const SignalStop signals;
+  SolveJob job = job_of(args, plan, options, compile_options(args.problem, args.threads));
+  job.stop = [] { return SignalStop::received() != 0; };
+  job.compile.stop_requested = job.stop;
+  const SolveJobResult solved = [&] {
     try {
-      return read_table(args.table, problem);
-    } catch (const std::exception&) {
-      rethrow_in("--table");
+      return run_solve_job(problem, job);
+    } catch (const Cancelled&) {
+      throw_interrupted(SignalStop::received(), "in the compile, before any sweep", {});
     }
   }();
-  if (!args.table.empty()) spdlog::info("loaded the compiled model from {}", args.table.string());
-  const double compile_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  if (!args.warm_grid.empty() && !args.warm_start.empty())
-    throw UsageError("give at most one of --warm-grid and --warm-start");
-  const WarmStart saved_start = timed_warm_from_solution(problem, args.warm_start);
-
-  std::vector<WarmStart> warm;
-  std::vector<SolveStart> starts;
-  for (Variant v : variants) {
-    warm.push_back(
-        !plan.warm_grid.empty()
-            ? warm_from_grid(problem, plan.warm_grid, v, coarse_variant, def.options, compile_opts)
-            : saved_start);
-    starts.push_back({warm.back().timed_theta0(problem, 0, problem.partition.size()), 0, {}});
-  }
-  // The threads each variant runs on (solve_all): a block variant's are its blocks, which a
-  // resume must keep.
-  std::vector<int> threads;
-  for (Variant v : variants) threads.push_back(checkpoint_threads(v, def.options));
-  if (!args.resume.empty()) {
-    starts = resume_starts(
-        args, [&] { return read_checkpoint(args.resume, problem, def.options); }, variants,
-        threads);
-  }
-  std::vector<std::string> names;
-  for (Variant v : variants) names.emplace_back(to_string(v));
-  spdlog::info("solving {}: {} (gamma {}, {} {}{})", problem.name, fmt::join(names, ", "),
-               def.options.gamma, def.options.bound > 0 ? "bound" : "delta",
-               def.options.bound > 0 ? def.options.bound : def.options.delta,
-               std::any_of(variants.begin(), variants.end(), is_serial)
-                   ? fmt::format(", serial in {} order", to_string(def.options.serial_order))
-                   : std::string());
-  // Side by side where the threads allow (solve_all): the results are those of solving each alone.
-  const SignalStop signals;
-  CheckpointRecorder checkpoints(args.checkpoint, args.checkpoint_every, problem, def.options,
-                                 variants, starts, threads,
-                                 [] { return SignalStop::received() != 0; });
-  const std::vector<SolveResult> results =
-      solve_all(table, variants, def.options, checkpoints.observe(solve_progress_logger()), starts,
-                [] { return SignalStop::received() != 0; });
   end_progress_line();
-  if (const int signal = SignalStop::received();
-      signal != 0 && std::any_of(results.begin(), results.end(), [](const SolveResult& r) {
-        return r.stop_reason == StopReason::stopped_by_observer;
-      })) {
-    checkpoints.finish(results);  // the last checkpoint, then no solution is written
-    throw_interrupted(signal, checkpoints.where(), args.checkpoint);
-  }
-  checkpoints.finish(results);
-  if (!args.wisdom.empty()) write_plan_wisdom(args.wisdom);
+  if (solved.stopped)
+    throw_interrupted(SignalStop::received(), solved.where_stopped, args.checkpoint);
+  const std::vector<SolveResult>& results = solved.results;
+  const CompiledModel& table = *solved.table;
+  const double compile_s = solved.compile_seconds;
   for (const SolveResult& r : results) {
     if (!r.converged() && def.options.bound > 0.0) {
       spdlog::warn(
@@ -636,7 +485,7 @@ void run_solve(const SolveArgs& given) {
                    r.iterations, to_string(r.stop_reason), r.final_delta(), def.options.delta);
     }
   }
-  print_table(results, warm, compile_s);
+  print_table(results, solved.warm_starts, compile_s);
   spdlog::info("compiled model {:.1f} MiB ({}), peak memory {:.1f} MiB", table.bytes() / 1048576.0,
                to_string(table.layout()), peak_rss_bytes() / 1048576.0);
 
@@ -654,8 +503,9 @@ void run_solve(const SolveArgs& given) {
          args.table.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.table.string())}}}};
   if (args.save_table) extra["table_dir"] = "table";
   for (std::size_t k = 0; k < results.size(); ++k) {
-    if (!warm[k].record.is_null()) {
-      extra["warm_start"][std::string(to_string(results[k].variant))] = warm[k].record;
+    if (const auto& w = solved.warm_starts[k]) {
+      extra["warm_start"][std::string(to_string(results[k].variant))] =
+          nlohmann::json::parse(to_json_text(*w));
     }
   }
   extra["peak_rss_bytes"] = peak_rss_bytes();

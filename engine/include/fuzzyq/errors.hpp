@@ -6,6 +6,7 @@
 // that catches std::invalid_argument or std::runtime_error keeps working. Messages name the value
 // and where it came from (the file and key, or the option).
 #include <stdexcept>
+#include <string>
 
 namespace fuzzyq {
 
@@ -42,5 +43,28 @@ class Cancelled : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Inside a catch block: the exception being handled, again, its message prefixed with `context`
+// (an option and its value, a file; nothing when empty) and of the same kind among the above and
+// std::invalid_argument, so that a caller still tells a bad input from a failing disk. Any other
+// exception passes on as it is.
+[[noreturn]] inline void rethrow_in(const std::string& context) {
+  const auto text = [&](const std::exception& e) {
+    return context.empty() ? std::string(e.what()) : context + ": " + e.what();
+  };
+  try {
+    throw;
+  } catch (const InputError& e) {
+    throw InputError(text(e));
+  } catch (const IoError& e) {
+    throw IoError(text(e));
+  } catch (const NumericalFailure& e) {
+    throw NumericalFailure(text(e));
+  } catch (const ResourceError& e) {
+    throw ResourceError(text(e));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(text(e));
+  }
+}
 
 }  // namespace fuzzyq

@@ -97,9 +97,8 @@ inline constexpr std::array kSolveOptions = {
                     "The variant of the warm grid's coarse solve (default: the plan's, else each "
                     "variant's own); parallel stops it on the span certificate"},
     SolveOptionSpec{"warm_start", "--warm-start",
-                    "Start from a saved solution of the same model and actions on any grid, "
-                    "interpolated onto the centers",
-                    "theta0=, e.g. fuzzyq.load(dir).theta on the same grid"},
+                    "Start from a saved solution (a directory) of the same model and actions on any "
+                    "grid, interpolated onto the centers"},
     SolveOptionSpec{"mat", "--mat",
                     "Also write DIR/solution.mat for MATLAB and Octave: theta in the toolbox's "
                     "index order (docs/FORMATS.md)",
