@@ -25,6 +25,7 @@ add_library(fuzzyq_engine
   src/plan_wisdom.cpp
   src/solver.cpp
   src/solve_plan.cpp
+  src/solve_settings.cpp
   src/solve_option_table.cpp
   src/sweep_loop.cpp
   src/text_file.cpp

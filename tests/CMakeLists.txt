@@ -24,6 +24,7 @@ add_executable(fuzzyq_tests
   refinement_test.cpp
   plan_wisdom_test.cpp
   solve_job_test.cpp
+  solve_settings_test.cpp
   solve_plan_test.cpp
   solver_test.cpp
   span_certificate_test.cpp

@@ -13,4 +13,16 @@ const SolveOptionSpec& solve_option(std::string_view keyword) {
   throw std::logic_error("no solve option '" + std::string(keyword) + "' in kSolveOptions");
 }
 
+std::string_view option_name(FrontEnd front, std::string_view keyword) {
+  const SolveOptionSpec& o = solve_option(keyword);
+  return front == FrontEnd::command_line && !o.flag.empty() ? o.flag : o.keyword;
+}
+
+std::string option_text(FrontEnd front, std::string_view keyword, std::string_view value,
+                        bool is_str) {
+  const std::string name(option_name(front, keyword));
+  if (front == FrontEnd::command_line) return name + " '" + std::string(value) + "'";
+  return is_str ? name + " = '" + std::string(value) + "'" : name + " = " + std::string(value);
+}
+
 }  // namespace fuzzyq

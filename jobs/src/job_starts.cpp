@@ -109,7 +109,7 @@ Source coarse_source(const Problem& problem, const SolveJob& job, Variant varian
 void check_starts(const Problem& problem, const SolveJob& job) {
   std::vector<std::string> given;
   const auto name = [&](std::string_view keyword) {
-    return std::string(job.front == FrontEnd::command_line ? solve_option(keyword).flag : keyword);
+    return std::string(option_name(job.front, keyword));
   };
   if (!job.plan.warm_grid.empty()) given.push_back(name("warm_grid"));
   if (!job.theta0.empty()) given.push_back(name("theta0"));

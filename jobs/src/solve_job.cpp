@@ -24,12 +24,6 @@
 
 namespace fuzzyq {
 
-std::string option_text(FrontEnd front, std::string_view keyword, std::string_view value) {
-  const SolveOptionSpec& o = solve_option(keyword);
-  return front == FrontEnd::command_line ? fmt::format("{} '{}'", o.flag, value)
-                                         : fmt::format("{} = {}", o.keyword, value);
-}
-
 std::string to_json_text(const WarmStartRecord& w) {
   nlohmann::json j;
   if (!w.solution.empty()) {
@@ -95,10 +89,9 @@ SolveJobResult run_solve_job(const Problem& problem, const SolveJob& job) {
   const MemoryNeed need = plan_memory_need(problem, layout, plan);
   // A table given is in memory already: only the rest of the need is still to be allocated.
   const std::size_t held = job.table ? std::min(need.bytes, job.table->bytes()) : 0;
-  const std::string limit_name =
-      job.front == FrontEnd::command_line
-          ? (job.max_memory ? "--max-memory " + job.max_memory_text : std::string("--max-memory"))
-          : (job.max_memory ? "max_memory = " + job.max_memory_text : std::string("max_memory"));
+  std::string limit_name(option_name(job.front, "max_memory"));
+  if (job.max_memory)
+    limit_name += (job.front == FrontEnd::command_line ? " " : " = ") + job.max_memory_text;
   check_memory(need.bytes - held, need.detail, job.max_memory, limit_name);
   logger()->debug("memory: about {:.1f} MiB ({})", need.bytes / 1048576.0, need.detail);
 
@@ -120,9 +113,8 @@ SolveJobResult run_solve_job(const Problem& problem, const SolveJob& job) {
     } catch (const std::exception&) {
       rethrow_in(origin);
     }
-    starts.starts = checkpoint_starts(
-        entries, variants, threads, origin,
-        job.front == FrontEnd::command_line ? solve_option("threads").flag : "threads");
+    starts.starts =
+        checkpoint_starts(entries, variants, threads, origin, option_name(job.front, "threads"));
   }
   out.warm_starts = std::move(starts.records);
 

@@ -31,8 +31,10 @@
 #include "fuzzyq/memory.hpp"
 #include "fuzzyq/plan_wisdom_file.hpp"
 #include "fuzzyq/solution_files.hpp"
+#include "fuzzyq/solve_job.hpp"
 #include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/solve_plan.hpp"
+#include "fuzzyq/solve_settings.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -71,21 +73,15 @@ namespace {
 
 // The keyword options of solve and solve_all: the command line's, by its names.
 struct SolveArgs {
-  std::optional<double> gamma, delta, bound;
-  std::optional<int> max_iter;
-  int threads = 0;
-  std::optional<std::string> serial_order, layout;
-  std::string sweep_order = "auto", plan = "auto";
-  std::optional<std::string> certificate;  // unset: the solve plan's
-  std::optional<std::string> replay;       // plan= a recorded solve plan, as JSON text
+  // The options both front ends name alike (fuzzyq/solve_settings.hpp), set by their keywords; the
+  // variants, the start and a replayed plan are the call's.
+  SolveSettings settings;
+  std::optional<std::string> layout;
+  std::optional<std::string> replay;  // plan= a recorded solve plan, as JSON text
   std::optional<py::function> progress;
   std::optional<py::object> theta0;  // solve's only: any array-like
-  std::optional<std::vector<std::size_t>> warm_grid;
-  std::optional<std::string> warm_variant;
-  std::optional<Variant> coarse_variant;  // warm_variant's, parsed before anything is compiled
   std::optional<std::filesystem::path> checkpoint, resume, wisdom, warm_start;
   double checkpoint_every = 60.0;
-  std::optional<double> max_sweep_terms;
   std::optional<std::size_t> max_memory;  // bytes; unset: the memory available
   std::string max_memory_text;            // as given, for the refusal
   bool strict_bounds = false;
@@ -108,14 +104,14 @@ std::string expected_type(const std::string& name) {
 
 // One keyword's value into `a`; py::cast_error for a value of another type.
 void set_option(SolveArgs& a, const std::string& name, const py::handle& value) {
-  if (name == "gamma") a.gamma = py::cast<double>(value);
-  if (name == "delta") a.delta = py::cast<double>(value);
-  if (name == "bound") a.bound = py::cast<double>(value);
-  if (name == "max_iter") a.max_iter = py::cast<int>(value);
-  if (name == "threads") a.threads = py::cast<int>(value);
-  if (name == "serial_order") a.serial_order = py::cast<std::string>(value);
+  if (name == "gamma") a.settings.gamma = py::cast<double>(value);
+  if (name == "delta") a.settings.delta = py::cast<double>(value);
+  if (name == "bound") a.settings.bound = py::cast<double>(value);
+  if (name == "max_iter") a.settings.max_iter = py::cast<int>(value);
+  if (name == "threads") a.settings.threads = py::cast<int>(value);
+  if (name == "serial_order") a.settings.serial_order = py::cast<std::string>(value);
   if (name == "layout") a.layout = py::cast<std::string>(value);
-  if (name == "sweep_order") a.sweep_order = py::cast<std::string>(value);
+  if (name == "sweep_order") a.settings.sweep_order = py::cast<std::string>(value);
   if (name == "plan") {
     // A sweep planner's mode, or a recorded solve plan to replay: Result.solve_plan's dict, or
     // a solution directory whose results.json records one.
@@ -124,7 +120,7 @@ void set_option(SolveArgs& a, const std::string& name, const py::handle& value) 
     } else if (py::isinstance<py::str>(value) &&
                (value.cast<std::string>() == "auto" || value.cast<std::string>() == "estimate" ||
                 value.cast<std::string>() == "measure")) {
-      a.plan = py::cast<std::string>(value);
+      a.settings.plan = py::cast<std::string>(value);
     } else {
       const auto dir = py::cast<std::filesystem::path>(value);
       std::error_code ec;
@@ -140,7 +136,7 @@ void set_option(SolveArgs& a, const std::string& name, const py::handle& value) 
       }
     }
   }
-  if (name == "certificate") a.certificate = py::cast<std::string>(value);
+  if (name == "certificate") a.settings.certificate = py::cast<std::string>(value);
   if (name == "progress") a.progress = py::cast<py::function>(value);
   if (name == "theta0") a.theta0 = py::reinterpret_borrow<py::object>(value);
   if (name == "checkpoint") a.checkpoint = py::cast<std::filesystem::path>(value);
@@ -148,9 +144,9 @@ void set_option(SolveArgs& a, const std::string& name, const py::handle& value) 
   if (name == "wisdom") a.wisdom = py::cast<std::filesystem::path>(value);
   if (name == "warm_start") a.warm_start = py::cast<std::filesystem::path>(value);
   if (name == "checkpoint_every") a.checkpoint_every = py::cast<double>(value);
-  if (name == "warm_grid") a.warm_grid = py::cast<std::vector<std::size_t>>(value);
-  if (name == "warm_variant") a.warm_variant = py::cast<std::string>(value);
-  if (name == "max_sweep_terms") a.max_sweep_terms = py::cast<double>(value);
+  if (name == "warm_grid") a.settings.warm_grid = py::cast<std::vector<std::size_t>>(value);
+  if (name == "warm_variant") a.settings.warm_variant = py::cast<std::string>(value);
+  if (name == "max_sweep_terms") a.settings.max_sweep_terms = py::cast<double>(value);
   if (name == "max_memory") {
     a.max_memory_text = py::cast<std::string>(py::str(value));
     a.max_memory = memory_limit(py::reinterpret_borrow<py::object>(value));
@@ -190,16 +186,11 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
       throw refused();
     }
   }
-  if (a.warm_variant && !a.warm_grid) {
-    throw std::invalid_argument(fmt::format(
-        "warm_variant = '{}' names the variant of warm_grid's coarse solve: give warm_grid",
-        *a.warm_variant));
-  }
-  if (a.warm_variant) a.coarse_variant = parse_variant(*a.warm_variant);
-  if (a.warm_grid && (a.theta0 || a.resume || a.warm_start)) {
+
+  if (!a.settings.warm_grid.empty() && (a.theta0 || a.resume || a.warm_start)) {
     throw std::invalid_argument(fmt::format(
         "warm_grid = {} is a start: give at most one of warm_grid, theta0, warm_start and resume",
-        fmt::join(*a.warm_grid, ",")));
+        fmt::join(a.settings.warm_grid, ",")));
   }
   if (!(a.checkpoint_every > 0.0) || !std::isfinite(a.checkpoint_every)) {
     throw std::invalid_argument(fmt::format(
@@ -208,55 +199,23 @@ SolveArgs args_of(const py::kwargs& kwargs, bool with_theta0) {
   return a;
 }
 
-SolverOptions options_of(const ProblemDefinition& d, const SolveArgs& a) {
-  SolverOptions o = d.options;
-  if (a.gamma) o.gamma = *a.gamma;
-  if (a.delta) o.delta = *a.delta;
-  if (a.bound) o.bound = *a.bound;
-  if (a.max_iter) o.max_iter = *a.max_iter;
-  o.threads = a.threads;
-  if (a.serial_order) o.serial_order = parse_serial_order(*a.serial_order);
-  o.sweep_order = parse_sweep_order(a.sweep_order);
-  o.plan = parse_plan_mode(a.plan);
-  if (a.certificate) o.certificate = parse_certificate(*a.certificate);
-  if (a.max_sweep_terms) o.max_sweep_terms = *a.max_sweep_terms;
-  validate(o);
-  return o;
+// What the keywords name (fuzzyq/solve_settings.hpp), with the variants named and the start given.
+SolveSettings settings_of(const SolveArgs& a, const std::vector<Variant>& named,
+                          SolveRequest::Start start) {
+  SolveSettings s = a.settings;
+  s.front = FrontEnd::python;
+  s.variants = named;
+  if (a.replay) {
+    s.replay = *a.replay;
+    s.replay_where = "plan";
+  }
+  s.start = start;
+  return s;
 }
 
-// The solve's plan (fuzzyq/solve_plan.hpp) from the variants and options named, as the command
-// line makes it.
-SolvePlan plan_of(const ProblemDefinition& d, const std::vector<Variant>& named, const SolveArgs& a,
-                  bool theta0) {
-  const SolverOptions o = options_of(d, a);
-  if (a.replay) {
-    if (!named.empty() || a.certificate || a.serial_order || a.warm_grid) {
-      throw std::invalid_argument(
-          "plan = a recorded solve plan names its variants, certificate, serial order and warm "
-          "grid: give no variant, certificate, serial_order or warm_grid with it");
-    }
-    SolvePlan plan = replay_plan(*a.replay, d.problem, o, "plan");
-    if (a.resume || theta0) plan.warm_grid.clear();
-    return plan;
-  }
-  SolveRequest request;
-  request.variants = named;
-  if (a.certificate) request.certificate = o.certificate;
-  if (a.serial_order) request.serial_order = o.serial_order;
-  if (a.warm_grid) {
-    try {
-      check_coarse_counts(d.problem, *a.warm_grid);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(
-          fmt::format("warm_grid = {}: {}", fmt::join(*a.warm_grid, ","), e.what()));
-    }
-    request.warm_grid = *a.warm_grid;
-  }
-  request.warm_variant = a.coarse_variant;
-  request.start = a.resume ? SolveRequest::Start::checkpoint
-                  : theta0 ? SolveRequest::Start::theta
-                           : SolveRequest::Start::none;
-  return plan_solve(d.problem, o, request);
+// The problem's options with the keywords on top (fuzzyq.Problem.solver_options' view too).
+SolverOptions options_of(const ProblemDefinition& d, const SolveArgs& a) {
+  return solver_options(d.options, settings_of(a, {}, SolveRequest::Start::none));
 }
 
 std::shared_ptr<ResultHandle> handle(const ProblemHandle& problem, SolveResult r,
@@ -272,7 +231,7 @@ std::shared_ptr<ResultHandle> handle(const ProblemHandle& problem, SolveResult r
 CompileOptions compile_options_of(const SolveArgs& a, Interruption& interruption) {
   CompileOptions c;
   c.stop_requested = [&interruption] { return interruption.stop(); };
-  c.threads = a.threads;
+  c.threads = a.settings.threads;
   c.strict_bounds = a.strict_bounds;
   if (a.layout) c.layout = parse_layout(*a.layout);
   return c;
@@ -315,12 +274,17 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
   // The plan from the threads as given (it does not depend on them); then the threads the solve
   // runs on, as the command line decides them (fuzzyq/thread_count.hpp), held for the call.
   SolveJob job;
-  job.plan = plan_of(*problem, named, a, !theta0.empty() || a.warm_start.has_value());
+  const SolveSettings settings =
+      settings_of(a, named,
+                  a.resume                          ? SolveRequest::Start::checkpoint
+                  : !theta0.empty() || a.warm_start ? SolveRequest::Start::theta
+                                                    : SolveRequest::Start::none);
+  job.plan = plan_of(problem->problem, solver_options(problem->options, settings), settings);
   const std::vector<Variant>& variants = job.plan.variants;
-  a.threads = usable_threads(a.threads, std::any_of(variants.begin(), variants.end(), is_block),
-                             "threads =");
-  const ThreadCap thread_cap(a.threads);
-  job.plan.options.threads = a.threads;
+  a.settings.threads = usable_threads(
+      a.settings.threads, std::any_of(variants.begin(), variants.end(), is_block), "threads =");
+  const ThreadCap thread_cap(a.settings.threads);
+  job.plan.options.threads = a.settings.threads;
   logger()->info(
       "plan: {} ({})", job.plan.route,
       job.plan.decided_by == "goal" ? "chosen for the bound: no variant named" : "as named");

@@ -397,7 +397,7 @@ PY
     "$python" -c "
 import json; w = json.load(open('warm6/results.json'))['warm_start']['parallel']
 assert w['certificate'] == 'span' and w['iterations'] > 0, w" || fail "no span coarse solve"
-    expect_status 2 "--warm-variant parallel names the variant of --warm-grid's coarse solve" \
+    expect_status 2 "--warm-variant 'parallel' names the variant of --warm-grid's coarse solve" \
       solve --warm-variant parallel --out out
     expect_status 2 "--warm-variant 'both' names 2 variants" \
       solve --warm-grid 7,7,3,3 --warm-variant both --out out

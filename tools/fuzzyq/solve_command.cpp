@@ -29,6 +29,7 @@
 #include "fuzzyq/solve_job.hpp"
 #include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/solve_plan.hpp"
+#include "fuzzyq/solve_settings.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/table_files.hpp"
 #include "fuzzyq/thread_count.hpp"
@@ -53,53 +54,23 @@ std::size_t peak_rss_bytes() {
 
 struct SolveArgs {
   ProblemArgs problem;
-  std::optional<std::string> variant;  // unset: the problem file's, else both
-  // Unset: the problem's own (the file's, or the built-in problem's defaults).
-  std::optional<double> gamma;
-  std::optional<double> delta;
-  std::optional<int> max_iter;
-  std::optional<double> bound;
-  std::optional<std::string> certificate;  // unset: the plan's
-  int threads = 0;
-  std::optional<std::string> serial_order;
-  std::string sweep_order = "auto";
-  std::string plan = "auto";
+  std::optional<std::string> variant;  // unset: the problem file's, else the plan's
+  // The options both front ends name alike (fuzzyq/solve_settings.hpp), set by their flags; the
+  // variants, the warm grid's counts and the plan are parsed from the texts below.
+  SolveSettings settings;
+  std::string plan = "auto";     // a sweep planner's mode, or a solution directory to replay
+  std::string warm_grid;         // solve this coarser grid first and start from it
   std::filesystem::path wisdom;  // the planner's measurements, read before and kept after
   std::filesystem::path out = "fuzzyq-results";
   bool save_table = false;
-  bool mat = false;                         // also DIR/solution.mat
-  std::filesystem::path table;              // load instead of compiling
-  std::string warm_grid;                    // solve this coarser grid first and start from it
-  std::optional<std::string> warm_variant;  // the coarse solve's variant; unset: the solve's own
-  std::filesystem::path warm_start;         // or start from this saved solution, interpolated
-  std::filesystem::path checkpoint;         // write checkpoints here
-  double checkpoint_every = 60.0;           // seconds between them
-  std::filesystem::path resume;             // continue from this checkpoint
-  std::string max_memory;                   // empty: the memory available
-  std::optional<double> max_sweep_terms;
+  bool mat = false;                  // also DIR/solution.mat
+  std::filesystem::path table;       // load instead of compiling
+  std::filesystem::path warm_start;  // or start from this saved solution, interpolated
+  std::filesystem::path checkpoint;  // write checkpoints here
+  double checkpoint_every = 60.0;    // seconds between them
+  std::filesystem::path resume;      // continue from this checkpoint
+  std::string max_memory;            // empty: the memory available
 };
-
-// --warm-variant's variant, checked: one variant, and only with --warm-grid (whose coarse solve it
-// runs); unset: each variant's coarse solve is its own.
-std::optional<Variant> warm_variant(const SolveArgs& args) {
-  if (!args.warm_variant) return std::nullopt;
-  if (args.warm_grid.empty()) {
-    throw UsageError(fmt::format(
-        "--warm-variant {} names the variant of --warm-grid's coarse solve: give --warm-grid",
-        *args.warm_variant));
-  }
-  std::vector<Variant> v;
-  try {
-    v = parse_variants(*args.warm_variant);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(fmt::format("--warm-variant {}", e.what()));
-  }
-  if (v.size() != 1) {
-    throw UsageError(fmt::format("--warm-variant '{}' names {} variants: the coarse solve is one",
-                                 *args.warm_variant, v.size()));
-  }
-  return v.front();
-}
 
 // The variants named: --variant's, else the problem file's; empty: none (the plan's).
 std::vector<Variant> named_variants(const std::optional<std::string>& flag,
@@ -149,117 +120,46 @@ bool replays_plan(const SolveArgs& args) {
   return args.plan != "auto" && args.plan != "estimate" && args.plan != "measure";
 }
 
-// The problem's solver settings with the command line's on top.
-SolverOptions solver_options(const SolveArgs& args, const ProblemDefinition& def) {
-  SolverOptions o = def.options;
-  const auto parsed = [](const char* flag, const auto& parse) {
-    try {
-      return parse();
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(fmt::format("{}: {}", flag, e.what()));
-    }
-  };
-  if (args.gamma) o.gamma = *args.gamma;
-  if (args.delta) o.delta = *args.delta;
-  if (args.max_iter) o.max_iter = *args.max_iter;
-  o.threads = args.threads;
-  if (args.bound) o.bound = *args.bound;
-  if (args.certificate)
-    o.certificate = parsed("--certificate", [&] { return parse_certificate(*args.certificate); });
-  if (args.max_sweep_terms) o.max_sweep_terms = *args.max_sweep_terms;
-  if (args.serial_order)
-    o.serial_order =
-        parsed("--serial-order", [&] { return parse_serial_order(*args.serial_order); });
-  o.sweep_order = parsed("--sweep-order", [&] { return parse_sweep_order(args.sweep_order); });
-  if (!replays_plan(args)) o.plan = parsed("--plan", [&] { return parse_plan_mode(args.plan); });
-  try {
-    validate(o);
-  } catch (const std::invalid_argument& e) {
-    // The problem file's values were checked where it was read: a refusal here is a flag's.
-    throw_for_flag(e, {{"gamma", "--gamma"},
-                       {"delta", "--delta"},
-                       {"max_iter", "--max-iter"},
-                       {"threads", "--threads"},
-                       {"bound", "--bound"},
-                       {"certificate", "--certificate"},
-                       {"max_sweep_terms", "--max-sweep-terms"}});
-  }
-  return o;
-}
-
-// --warm-grid's counts, checked against the problem's dimensions; empty when not given.
-std::vector<std::size_t> warm_grid_counts(const SolveArgs& args, const Problem& problem) {
-  if (args.warm_grid.empty()) return {};
-  std::vector<std::size_t> counts =
-      parse_counts(args.warm_grid, "--warm-grid", problem.partition.dims(), 2);
-  try {
-    check_coarse_counts(problem, counts);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(fmt::format("--warm-grid '{}': {}", args.warm_grid, e.what()));
-  }
-  return counts;
-}
-
-// The solve's plan (fuzzyq/solve_plan.hpp) from what the command line and the problem file name.
-SolvePlan plan_of(const SolveArgs& args, const ProblemDefinition& def,
-                  const std::vector<Variant>& named, const SolverOptions& options) {
-  if (replays_plan(args)) {
-    const auto given = [&](bool set, const char* flag) {
-      if (set) {
-        throw UsageError(fmt::format(
-            "--plan '{}' replays a recorded route, which names its variants, certificate, serial "
-            "order and warm grid: give no {} with it",
-            args.plan, flag));
-      }
-    };
-    given(args.variant.has_value(), "--variant");
-    given(args.certificate.has_value(), "--certificate");
-    given(args.serial_order.has_value(), "--serial-order");
-    given(!args.warm_grid.empty(), "--warm-grid");
-    given(args.warm_variant.has_value(), "--warm-variant");
-    const std::filesystem::path path(args.plan);
-    const std::filesystem::path dir = path.filename() == "results.json" ? path.parent_path() : path;
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) {
-      throw UsageError(fmt::format(
-          "--plan '{}' is neither a mode (auto, estimate, measure) nor a solution directory to "
-          "replay",
-          args.plan));
-    }
-    std::string text;
-    try {
-      text = recorded_solve_plan(dir);
-    } catch (const std::exception&) {
-      rethrow_in("--plan");
-    }
-    const std::string where = fmt::format("--plan '{}'", args.plan);
-    if (text.empty()) {
-      throw InputError(fmt::format(
-          "{}: its results.json records no solve_plan (an older solution): give its route as "
-          "flags",
-          where));
-    }
-    SolvePlan plan = replay_plan(text, def.problem, options, where);
-    if (!args.resume.empty() || !args.warm_start.empty()) plan.warm_grid.clear();
-    return plan;
-  }
-  SolveRequest request;
-  request.variants = named;
-  if (args.certificate) request.certificate = options.certificate;
-  if (args.serial_order) request.serial_order = options.serial_order;
-  request.warm_grid = warm_grid_counts(args, def.problem);
-  request.warm_variant = warm_variant(args);
-  request.start = !args.resume.empty()       ? SolveRequest::Start::checkpoint
-                  : !args.warm_start.empty() ? SolveRequest::Start::theta
-                                             : SolveRequest::Start::none;
+// What the command line names (fuzzyq/solve_settings.hpp): the flags, --warm-grid's counts parsed,
+// and --plan's recorded route read when it names a solution directory.
+SolveSettings settings_of(const SolveArgs& args, const ProblemDefinition& def,
+                          const std::vector<Variant>& named) {
+  SolveSettings s = args.settings;
+  s.front = FrontEnd::command_line;
+  s.variants = named;
+  if (!args.warm_grid.empty())
+    s.warm_grid = parse_counts(args.warm_grid, "--warm-grid", def.problem.partition.dims(), 2);
+  s.start = !args.resume.empty()       ? SolveRequest::Start::checkpoint
+            : !args.warm_start.empty() ? SolveRequest::Start::theta
+                                       : SolveRequest::Start::none;
 #ifdef FUZZYQ_WITH_MPI
-  request.distributed = MpiSession::active();
+  s.distributed = MpiSession::active();
 #endif
-  try {
-    return plan_solve(def.problem, options, request);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+  if (!replays_plan(args)) {
+    s.plan = args.plan;
+    return s;
   }
+  const std::filesystem::path path(args.plan);
+  const std::filesystem::path dir = path.filename() == "results.json" ? path.parent_path() : path;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw UsageError(fmt::format(
+        "--plan '{}' is neither a mode (auto, estimate, measure) nor a solution directory to "
+        "replay",
+        args.plan));
+  }
+  try {
+    s.replay = recorded_solve_plan(dir);
+  } catch (const std::exception&) {
+    rethrow_in("--plan");
+  }
+  s.replay_where = fmt::format("--plan '{}'", args.plan);
+  if (s.replay.empty()) {
+    throw InputError(fmt::format(
+        "{}: its results.json records no solve_plan (an older solution): give its route as flags",
+        s.replay_where));
+  }
+  return s;
 }
 
 void log_plan(const SolvePlan& plan) {
@@ -317,7 +217,7 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   const int rank = MpiSession::rank(), ranks = MpiSession::ranks();
   if (rank != 0) spdlog::set_level(spdlog::level::warn);  // one log, rank 0's
   const Problem& problem = def.problem;
-  const CompileOptions compile_opts = compile_options(args.problem, args.threads);
+  const CompileOptions compile_opts = compile_options(args.problem, args.settings.threads);
   const distributed::StateBlock own =
       distributed::state_block(problem.partition.size(), ranks, rank);
   DistributedRun run;
@@ -358,8 +258,8 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
         entries, run_as, blocks, fmt::format("--resume '{}'", args.resume.string()), "mpirun -np");
   }
   spdlog::info("solving {} on {} ranks", problem.name, ranks);
-  const DistributedSolve solved =
-      solve_distributed(problem, variants, def.options, compile_opts.layout, args.threads, run);
+  const DistributedSolve solved = solve_distributed(
+      problem, variants, def.options, compile_opts.layout, args.settings.threads, run);
   end_progress_line();
   nlohmann::json extra;
   if (rank == 0) {
@@ -370,7 +270,7 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
     }
     print_table(solved.results, warm, compile_s);
     extra = {
-        {"threads_requested", args.threads},
+        {"threads_requested", args.settings.threads},
         {"distributed",
          {{"ranks", ranks},
           {"layout", std::string(to_string(compile_opts.layout.value_or(auto_layout(problem))))},
@@ -415,14 +315,15 @@ void run_solve(const SolveArgs& given) {
   SolveArgs args = given;
   // The options before the plan: the problem's with the command line's on top (its threads as
   // given, for the plan does not depend on them).
-  const SolverOptions asked = solver_options(args, def);
-  const SolvePlan plan = plan_of(args, def, named, asked);
+  const SolveSettings settings = settings_of(args, def, named);
+  const SolverOptions asked = solver_options(def.options, settings);
+  const SolvePlan plan = plan_of(def.problem, asked, settings);
   const std::vector<Variant>& variants = plan.variants;
-  args.threads =
-      usable_threads(given.threads, std::any_of(variants.begin(), variants.end(), is_block));
-  const ThreadCap thread_cap(args.threads);
+  args.settings.threads = usable_threads(given.settings.threads,
+                                         std::any_of(variants.begin(), variants.end(), is_block));
+  const ThreadCap thread_cap(args.settings.threads);
   SolverOptions options = plan.options;
-  options.threads = args.threads;
+  options.threads = args.settings.threads;
   if (options.certificate == Certificate::span) {
     for (Variant v : variants) {
       if (v != Variant::parallel) {
@@ -458,7 +359,7 @@ void run_solve(const SolveArgs& given) {
 #endif
   // Ctrl-C or SIGTERM stops the compile, or the solve after its sweep with a last checkpoint.
   const SignalStop signals;
-  SolveJob job = job_of(args, plan, options, compile_options(args.problem, args.threads));
+  SolveJob job = job_of(args, plan, options, compile_options(args.problem, args.settings.threads));
   job.stop = [] { return SignalStop::received() != 0; };
   job.compile.stop_requested = job.stop;
   const SolveJobResult solved = [&] {
@@ -491,7 +392,7 @@ void run_solve(const SolveArgs& given) {
 
   // Everything is computed; only now touch the output directory.
   nlohmann::json extra = {
-      {"threads_requested", given.threads},
+      {"threads_requested", given.settings.threads},
       {"compile",
        {{"seconds", compile_s},
         {"rows", table.rows()},
@@ -539,23 +440,23 @@ void add_solve_command(CLI::App& app) {
     return cmd->add_flag(std::string(o.flag), value, std::string(o.help));
   };
   option("variant", args->variant);
-  option("gamma", args->gamma);
-  option("delta", args->delta);
-  option("max_iter", args->max_iter);
-  option("bound", args->bound);
-  option("certificate", args->certificate)->check(CLI::IsMember({"contraction", "span"}));
-  option("threads", args->threads)->capture_default_str();
-  option("serial_order", args->serial_order);
-  option("sweep_order", args->sweep_order)->capture_default_str();
+  option("gamma", args->settings.gamma);
+  option("delta", args->settings.delta);
+  option("max_iter", args->settings.max_iter);
+  option("bound", args->settings.bound);
+  option("certificate", args->settings.certificate)->check(CLI::IsMember({"contraction", "span"}));
+  option("threads", args->settings.threads)->capture_default_str();
+  option("serial_order", args->settings.serial_order);
+  option("sweep_order", args->settings.sweep_order)->capture_default_str();
   option("plan", args->plan)->capture_default_str();
   option("wisdom", args->wisdom);
   option("max_memory", args->max_memory);
-  option("max_sweep_terms", args->max_sweep_terms);
+  option("max_sweep_terms", args->settings.max_sweep_terms);
   option("checkpoint", args->checkpoint);
   option("checkpoint_every", args->checkpoint_every)->capture_default_str();
   option("resume", args->resume)->check(non_empty("--resume"));
   option("warm_grid", args->warm_grid)->check(non_empty("--warm-grid"));
-  option("warm_variant", args->warm_variant)->check(non_empty("--warm-variant"));
+  option("warm_variant", args->settings.warm_variant)->check(non_empty("--warm-variant"));
   option("warm_start", args->warm_start);
   flag("mat", args->mat);
   flag("save_table", args->save_table);

@@ -8,6 +8,7 @@
 // with the other's way to the same thing.
 
 #include <array>
+#include <string>
 #include <string_view>
 
 namespace fuzzyq {
@@ -96,9 +97,10 @@ inline constexpr std::array kSolveOptions = {
     SolveOptionSpec{"warm_variant", "--warm-variant",
                     "The variant of the warm grid's coarse solve (default: the plan's, else each "
                     "variant's own); parallel stops it on the span certificate"},
-    SolveOptionSpec{"warm_start", "--warm-start",
-                    "Start from a saved solution (a directory) of the same model and actions on any "
-                    "grid, interpolated onto the centers"},
+    SolveOptionSpec{
+        "warm_start", "--warm-start",
+        "Start from a saved solution (a directory) of the same model and actions on any "
+        "grid, interpolated onto the centers"},
     SolveOptionSpec{"mat", "--mat",
                     "Also write DIR/solution.mat for MATLAB and Octave: theta in the toolbox's "
                     "index order (docs/FORMATS.md)",
@@ -125,5 +127,17 @@ inline constexpr std::array kSolveOptions = {
 // The option whose keyword this is; std::logic_error when there is none (a front end's typo,
 // caught by the tests).
 [[nodiscard]] const SolveOptionSpec& solve_option(std::string_view keyword);
+
+// Who asks, for how a message names an option.
+enum class FrontEnd { command_line, python };
+
+// Option `keyword` as the front end spells it: "--warm-grid" or "warm_grid".
+[[nodiscard]] std::string_view option_name(FrontEnd front, std::string_view keyword);
+
+// Option `keyword` with `value`, as the front end spells it: "--warm-grid '21,21,11,11'" on the
+// command line, "warm_grid = 21,21,11,11" in Python, where a str value is quoted as Python
+// writes it (`is_str`: "warm_variant = 'serial'").
+[[nodiscard]] std::string option_text(FrontEnd front, std::string_view keyword,
+                                      std::string_view value, bool is_str = false);
 
 }  // namespace fuzzyq

@@ -19,19 +19,12 @@
 #include <vector>
 
 #include "fuzzyq/compiled_model.hpp"
+#include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
 namespace fuzzyq {
-
-// Who runs the job, for how its messages name an option.
-enum class FrontEnd { command_line, python };
-
-// Option `keyword` (the table of solve options' name) with `value`, as the front end spells it:
-// "--warm-grid '21,21,11,11'" on the command line, "warm_grid = 21,21,11,11" in Python.
-[[nodiscard]] std::string option_text(FrontEnd front, std::string_view keyword,
-                                      std::string_view value);
 
 // Where a variant started when not from zero, and what getting there cost: results.json's
 // warm_start record and Python's Result.warm_start.
@@ -75,10 +68,10 @@ struct SolveJob {
   std::filesystem::path wisdom;
   // Refuse a job estimated above this many bytes (unset: the memory available).
   std::optional<std::size_t> max_memory;
-  std::string max_memory_text;  // as given, for the refusal
-  IterationObserver progress;   // each sweep of each variant (may be empty)
-  StopRequest stop;             // asked between sweeps and during the compiles
-  FrontEnd front = FrontEnd::command_line;
+  std::string max_memory_text;              // as given, for the refusal
+  IterationObserver progress;               // each sweep of each variant (may be empty)
+  StopRequest stop;                         // asked between sweeps and during the compiles
+  FrontEnd front = FrontEnd::command_line;  // how messages name the options
 };
 
 struct SolveJobResult {
