@@ -115,13 +115,13 @@ TEST_CASE("a job refuses before any work what it can, naming the option as its f
   };
 
   SECTION("two starts") {
-    job.warm_start = "somewhere";
-    job.resume = "elsewhere";
+    job.start.warm_start = "somewhere";
+    job.start.resume = "elsewhere";
     CHECK_THROWS_WITH(fuzzyq::run_solve_job(p, job),
                       Contains("--warm-start and --resume are both starts"));
     job.front = FrontEnd::python;
-    job.warm_start.clear();
-    job.theta0.assign(p.partition.size() * p.actions.size(), 0.0);
+    job.start.warm_start.clear();
+    job.start.theta0.assign(p.partition.size() * p.actions.size(), 0.0);
     CHECK_THROWS_WITH(fuzzyq::run_solve_job(p, job), Contains("theta0 and resume are both starts"));
   }
   SECTION("a memory limit below the need") {
@@ -145,7 +145,7 @@ TEST_CASE("a job refuses before any work what it can, naming the option as its f
   }
   SECTION("a theta0 of the wrong size") {
     job.front = FrontEnd::python;
-    job.theta0.assign(3, 0.0);
+    job.start.theta0.assign(3, 0.0);
     CHECK_THROWS_WITH(fuzzyq::run_solve_job(p, job), Contains("3 values for the problem's"));
   }
   CHECK(models == 0);
@@ -162,7 +162,7 @@ TEST_CASE("a start from a saved solution is its theta interpolated; another mode
 
   SolveJob job =
       job_of(fine.problem, bound(0.49), {Variant::parallel}, fuzzyq::SolveRequest::Start::theta);
-  job.warm_start = dir.path;
+  job.start.warm_start = dir.path;
   const fuzzyq::SolveJobResult got = fuzzyq::run_solve_job(fine.problem, job);
   fuzzyq::SolveStart start{
       fuzzyq::interpolate_theta(coarse.problem, saved.theta, fine.problem), 0, {}};
@@ -175,7 +175,7 @@ TEST_CASE("a start from a saved solution is its theta interpolated; another mode
 
   const fuzzyq::ProblemDefinition car = fuzzyq::builtin_definition("car-on-hill");
   SolveJob other = job_of(car.problem, bound(0.49), {Variant::parallel});
-  other.warm_start = dir.path;
+  other.start.warm_start = dir.path;
   other.front = FrontEnd::python;
   CHECK_THROWS_AS(fuzzyq::run_solve_job(car.problem, other), fuzzyq::InputError);
   CHECK_THROWS_WITH(fuzzyq::run_solve_job(car.problem, other),
@@ -204,7 +204,7 @@ TEST_CASE("a job stopped after some sweeps resumes from its checkpoint to the sa
   CHECK(stopped.results[0].iterations < uninterrupted.results[0].iterations);
 
   SolveJob rest = whole;
-  rest.resume = dir.path;
+  rest.start.resume = dir.path;
   const fuzzyq::SolveJobResult resumed = fuzzyq::run_solve_job(p, rest);
   for (std::size_t k = 0; k < 2; ++k) {
     CHECK(resumed.results[k].iterations == uninterrupted.results[k].iterations);

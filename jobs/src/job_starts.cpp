@@ -7,6 +7,7 @@
 #include <spdlog/logger.h>
 
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -18,6 +19,22 @@
 #include "fuzzyq/warm_start.hpp"
 
 namespace fuzzyq {
+
+std::string to_json_text(const WarmStartRecord& w) {
+  nlohmann::json j;
+  if (!w.solution.empty()) {
+    j = {{"solution", w.solution.string()}, {"variant", w.variant}};
+  } else {
+    j = {{"grid", fmt::format("{}", fmt::join(w.grid, ","))},
+         {"variant", w.variant},
+         {"certificate", w.certificate},
+         {"rows", w.rows},
+         {"iterations", w.iterations},
+         {"solve_seconds", w.solve_seconds}};
+  }
+  j["seconds"] = w.seconds;
+  return j.dump();
+}
 
 namespace {
 
@@ -71,23 +88,22 @@ Source solution_source(const Problem& problem, const std::filesystem::path& dir,
 }
 
 // The plan's coarser grid, solved by `variant` (or plan.warm_variant) with the plan's options.
-Source coarse_source(const Problem& problem, const SolveJob& job, Variant variant,
-                     int coarse_blocks) {
-  const SolvePlan& plan = job.plan;
+Source coarse_source(const Problem& problem, const SolvePlan& plan, const CompileOptions& compile,
+                     const StopRequest& stop, FrontEnd front, Variant variant, int coarse_blocks) {
   const std::string grid = fmt::format("{}", fmt::join(plan.warm_grid, ","));
   SolverOptions options = plan.options;
   if (is_block(plan.warm_variant.value_or(variant))) options.threads = coarse_blocks;
   CoarseStart c = [&] {
     try {
       return solve_coarse_grid(problem, CoarseGrid{plan.warm_grid, plan.warm_variant}, variant,
-                               options, job.compile, job.stop);
+                               options, compile, stop);
     } catch (const Cancelled&) {
       throw;
     } catch (const InputError&) {
       throw;
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(
-          fmt::format("{}: {}", option_text(job.front, "warm_grid", grid), e.what()));
+          fmt::format("{}: {}", option_text(front, "warm_grid", grid), e.what()));
     }
   }();
   logger()->info("warm start: {} on the {} grid in {} iterations, {:.3f} s", to_string(c.variant),
@@ -106,35 +122,37 @@ Source coarse_source(const Problem& problem, const SolveJob& job, Variant varian
 
 }  // namespace
 
-void check_starts(const Problem& problem, const SolveJob& job) {
-  std::vector<std::string> given;
+void check_starts(const Problem& problem, const SolvePlan& plan, const GivenStart& given,
+                  FrontEnd front) {
+  std::vector<std::string> named;
   const auto name = [&](std::string_view keyword) {
-    return std::string(option_name(job.front, keyword));
+    return std::string(option_name(front, keyword));
   };
-  if (!job.plan.warm_grid.empty()) given.push_back(name("warm_grid"));
-  if (!job.theta0.empty()) given.push_back(name("theta0"));
-  if (!job.warm_start.empty()) given.push_back(name("warm_start"));
-  if (!job.resume.empty()) given.push_back(name("resume"));
-  if (given.size() > 1) {
+  if (!plan.warm_grid.empty()) named.push_back(name("warm_grid"));
+  if (!given.theta0.empty()) named.push_back(name("theta0"));
+  if (!given.warm_start.empty()) named.push_back(name("warm_start"));
+  if (!given.resume.empty()) named.push_back(name("resume"));
+  if (named.size() > 1) {
     throw std::invalid_argument(
-        fmt::format("{} and {} are both starts: give at most one", given[0], given[1]));
+        fmt::format("{} and {} are both starts: give at most one", named[0], named[1]));
   }
   const std::size_t states = problem.partition.size(), actions = problem.actions.size();
-  if (!job.theta0.empty() && job.theta0.size() != states * actions) {
+  if (!given.theta0.empty() && given.theta0.size() != states * actions) {
     throw std::invalid_argument(
         fmt::format("{}: {} values for the problem's {} states x {} actions",
-                    option_text(job.front, "theta0", "..."), job.theta0.size(), states, actions));
+                    option_text(front, "theta0", "..."), given.theta0.size(), states, actions));
   }
 }
 
-JobStarts job_starts(const Problem& problem, const SolveJob& job,
+JobStarts job_starts(const Problem& problem, const SolvePlan& plan, const GivenStart& given,
+                     const CompileOptions& compile, const StopRequest& stop, FrontEnd front,
                      const std::vector<Variant>& variants, int coarse_blocks, std::size_t first,
                      std::size_t count) {
-  check_starts(problem, job);
+  check_starts(problem, plan, given, front);
   JobStarts out;
   const std::size_t actions = problem.actions.size();
-  if (!job.theta0.empty()) {
-    const auto begin = job.theta0.begin() + static_cast<std::ptrdiff_t>(first * actions);
+  if (!given.theta0.empty()) {
+    const auto begin = given.theta0.begin() + static_cast<std::ptrdiff_t>(first * actions);
     for (std::size_t k = 0; k < variants.size(); ++k) {
       out.starts.push_back(
           {std::vector<double>(begin, begin + static_cast<std::ptrdiff_t>(count * actions)),
@@ -145,24 +163,24 @@ JobStarts job_starts(const Problem& problem, const SolveJob& job,
     return out;
   }
   std::optional<Source> shared;  // a saved solution's, or plan.warm_variant's coarse solve
-  if (!job.warm_start.empty()) shared = solution_source(problem, job.warm_start, job.front);
+  if (!given.warm_start.empty()) shared = solution_source(problem, given.warm_start, front);
   for (Variant v : variants) {
-    if (job.warm_start.empty() && job.plan.warm_grid.empty()) {
+    if (given.warm_start.empty() && plan.warm_grid.empty()) {
       out.starts.emplace_back();
       out.records.emplace_back();
       continue;
     }
     std::optional<Source> own;
     WarmStartRecord record;
-    if (!shared && job.plan.warm_variant) {
-      shared = coarse_source(problem, job, v, coarse_blocks);
+    if (!shared && plan.warm_variant) {
+      shared = coarse_source(problem, plan, compile, stop, front, v, coarse_blocks);
       record = shared->record;
     } else if (shared) {
       record = shared->record;
       // A coarse solve already paid for by the first variant costs the others nothing more.
       if (record.solution.empty() && !out.records.empty()) record.seconds = 0.0;
     } else {
-      own = coarse_source(problem, job, v, coarse_blocks);
+      own = coarse_source(problem, plan, compile, stop, front, v, coarse_blocks);
       record = own->record;
     }
     const Source& src = own ? *own : *shared;

@@ -24,22 +24,6 @@
 
 namespace fuzzyq {
 
-std::string to_json_text(const WarmStartRecord& w) {
-  nlohmann::json j;
-  if (!w.solution.empty()) {
-    j = {{"solution", w.solution.string()}, {"variant", w.variant}};
-  } else {
-    j = {{"grid", fmt::format("{}", fmt::join(w.grid, ","))},
-         {"variant", w.variant},
-         {"certificate", w.certificate},
-         {"rows", w.rows},
-         {"iterations", w.iterations},
-         {"solve_seconds", w.solve_seconds}};
-  }
-  j["seconds"] = w.seconds;
-  return j.dump();
-}
-
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point began) {
@@ -66,7 +50,7 @@ SolveJobResult run_solve_job(const Problem& problem, const SolveJob& job) {
   const SolvePlan& plan = job.plan;
   const std::vector<Variant>& variants = plan.variants;
   const SolverOptions& o = plan.options;
-  check_starts(problem, job);
+  check_starts(problem, plan, job.start, job.front);
   if (!(job.checkpoint_every > 0.0) || !std::isfinite(job.checkpoint_every)) {
     throw std::invalid_argument(fmt::format(
         "{}: must be a positive number of seconds",
@@ -102,14 +86,15 @@ SolveJobResult run_solve_job(const Problem& problem, const SolveJob& job) {
 
   // Where each variant starts, and the threads each runs on (a block variant's are its blocks,
   // which a checkpoint records and its resume must keep).
-  JobStarts starts = job_starts(problem, job, variants, o.threads, 0, problem.partition.size());
+  JobStarts starts = job_starts(problem, plan, job.start, job.compile, job.stop, job.front,
+                                variants, o.threads, 0, problem.partition.size());
   std::vector<int> threads;
   for (Variant v : variants) threads.push_back(checkpoint_threads(v, o));
-  if (!job.resume.empty()) {
-    const std::string origin = option_text(job.front, "resume", job.resume.string());
+  if (!job.start.resume.empty()) {
+    const std::string origin = option_text(job.front, "resume", job.start.resume.string());
     std::vector<CheckpointEntry> entries;
     try {
-      entries = read_checkpoint(job.resume, problem, o);
+      entries = read_checkpoint(job.start.resume, problem, o);
     } catch (const std::exception&) {
       rethrow_in(origin);
     }

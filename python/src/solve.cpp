@@ -293,9 +293,9 @@ std::vector<std::shared_ptr<ResultHandle>> run_solves(const ProblemHandle& probl
   job.compile = compile_options_of(a, interruption);
   job.compile.on_warning = warnings.sink();
   if (compiled) job.table = compiled->table;
-  job.theta0 = std::move(theta0);
-  job.warm_start = a.warm_start.value_or(std::filesystem::path());
-  job.resume = a.resume.value_or(std::filesystem::path());
+  job.start.theta0 = std::move(theta0);
+  job.start.warm_start = a.warm_start.value_or(std::filesystem::path());
+  job.start.resume = a.resume.value_or(std::filesystem::path());
   job.checkpoint = a.checkpoint.value_or(std::filesystem::path());
   job.checkpoint_every = a.checkpoint_every;
   job.wisdom = a.wisdom.value_or(std::filesystem::path());

@@ -180,8 +180,8 @@ SolveJob job_of(const SolveArgs& args, const SolvePlan& plan, const SolverOption
   job.plan.options = options;
   job.compile = compile;
   job.table_file = args.table;
-  job.warm_start = args.warm_start;
-  job.resume = args.resume;
+  job.start.warm_start = args.warm_start;
+  job.start.resume = args.resume;
   job.checkpoint = args.checkpoint;
   job.checkpoint_every = args.checkpoint_every;
   job.wisdom = args.wisdom;
@@ -243,7 +243,8 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   const SolveJob job = job_of(args, plan, def.options, compile_opts);
   std::vector<std::optional<WarmStartRecord>> warm;
   on_every_rank([&] {
-    JobStarts starts = job_starts(problem, job, run_as, ranks, own.begin, own.size());
+    JobStarts starts = job_starts(problem, job.plan, job.start, job.compile, job.stop, job.front,
+                                  run_as, ranks, own.begin, own.size());
     run.starts = std::move(starts.starts);
     warm = std::move(starts.records);
   });

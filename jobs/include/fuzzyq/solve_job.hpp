@@ -19,29 +19,13 @@
 #include <vector>
 
 #include "fuzzyq/compiled_model.hpp"
+#include "fuzzyq/job_starts.hpp"
 #include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 
 namespace fuzzyq {
-
-// Where a variant started when not from zero, and what getting there cost: results.json's
-// warm_start record and Python's Result.warm_start.
-struct WarmStartRecord {
-  std::vector<std::size_t> grid;     // the coarser grid solved first; empty for a saved solution
-  std::filesystem::path solution;    // the saved solution started from; empty for a coarser grid
-  std::string variant, certificate;  // what solved it (a saved solution's certificate: empty)
-  std::size_t rows = 0;
-  int iterations = 0;
-  double solve_seconds = 0.0;  // the coarse grid's sweeps
-  // Everything the start cost: the coarse compile and sweeps or the solution's reading, and the
-  // interpolation onto the problem's centers (the solve's own seconds hold none of it).
-  double seconds = 0.0;
-};
-
-// The record as results.json writes it (JSON text of an object).
-[[nodiscard]] std::string to_json_text(const WarmStartRecord& record);
 
 struct SolveJob {
   // The route (plan_solve's or replay_plan's), its options' threads those the solve runs on
@@ -54,12 +38,9 @@ struct SolveJob {
   // table_file (--table), recompiling a sample of rows to check it. Neither: compiled here.
   std::shared_ptr<const CompiledModel> table;
   std::filesystem::path table_file;
-  // At most one start: theta_0 given (states x actions), a saved solution of the same model on
-  // any grid (warm_start, interpolated), or a checkpoint to continue (resume). The plan's warm
-  // grid is a start too, and excludes the three.
-  std::vector<double> theta0;
-  std::filesystem::path warm_start;
-  std::filesystem::path resume;
+  // At most one start given: theta_0, a saved solution or a checkpoint; the plan's warm grid is a
+  // start too, and excludes them.
+  GivenStart start;
   // Checkpoints: written to `checkpoint` every checkpoint_every seconds and once more however the
   // solve ends; empty: none.
   std::filesystem::path checkpoint;
