@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <random>
@@ -20,13 +21,17 @@
 
 namespace {
 
-constexpr double kRows = 5e6;
+// About 5 M rows per table, or FUZZYQ_SHAPE_ROWS (to see a shape's sweep from the caches).
+double table_rows() {
+  const char* env = std::getenv("FUZZYQ_SHAPE_ROWS");
+  return env != nullptr ? std::atof(env) : 5e6;
+}
 
 // A local stencil table of `dims` dimensions, n centers each, M actions.
 std::unique_ptr<fuzzyq::StencilTable> local_table(std::size_t dims, std::size_t actions) {
-  const auto n = static_cast<std::size_t>(std::max(
-      3.0,
-      std::round(std::pow(kRows / static_cast<double>(actions), 1.0 / static_cast<double>(dims)))));
+  const auto n = static_cast<std::size_t>(
+      std::max(3.0, std::round(std::pow(table_rows() / static_cast<double>(actions),
+                                        1.0 / static_cast<double>(dims)))));
   std::vector<std::int64_t> strides(dims);
   std::size_t states = 1;
   for (std::size_t k = dims; k-- > 0;) {

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Every row body the kernels build, against the reference twins, bitwise: the chunked body for any
 // action count (its chunks of 8, 4, 2 and 1), the bodies for 2, 3 and 5 actions (CSR tables and
-// stencils of 1 or 2 dimensions), the 9-action body, each in 1 to 8 dimensions, both rules, with
+// stencils of 1 or 2 dimensions), the Jacobi sweep's groups of 4 or 8 rows for 2 to 5 actions
+// (groups with a terminal or seam row and a block's last rows taking the one-row body), the
+// 9-action body, each in 1 to 8 dimensions, both rules, with
 // terminal rows and periodic seams; Jacobi on 1, 2 and 4 threads, Gauss-Seidel, and block
 // Gauss-Seidel on 1, 2 and 3 blocks.
 #include <tbb/task_arena.h>
@@ -72,10 +74,11 @@ void check_all_sweeps(const View& view, std::size_t actions, RowRule rule,
 // Action counts that take every path: each specialised count, and the chunked body with every
 // mix of chunks (1, 4 + 2 + 1, 8, 8 + 4 + 1, 16, 16 + 1, 8 + 8 + 8 + 1).
 const std::vector<std::size_t> kActions = {1, 2, 3, 4, 5, 7, 8, 9, 13, 16, 17, 25};
-// Above 2 dimensions only the 9-action and chunked bodies exist: 15 = 8 + 4 + 2 + 1 runs every
-// chunk (the reference's 2^d corners make more counts slow to check).
-const std::vector<std::size_t> kActionsMidDims = {1, 9, 15, 25};
-const std::vector<std::size_t> kActionsHighDims = {9, 15};
+// Above 2 dimensions: the grouped Jacobi body's counts (2 to 5), the 9-action body and the chunked
+// one, where 15 = 8 + 4 + 2 + 1 runs every chunk (the reference's 2^d corners make more counts
+// slow to check).
+const std::vector<std::size_t> kActionsMidDims = {1, 2, 3, 4, 5, 9, 15, 25};
+const std::vector<std::size_t> kActionsHighDims = {2, 3, 5, 9, 15};
 
 }  // namespace
 

@@ -27,6 +27,10 @@ inline constexpr int kBodies = 3;
 }
 
 // The estimate, from the table's corners and actions per row (terms = corners x actions):
+//  - rows for 2 or 3 actions, whose Jacobi rows run in groups of 4 or 8 side by side
+//    (kernels/src/stencil_row_group.hpp): on the shape benchmark that body beat the cell order on
+//    every shape of 2 and 3 actions in both the avx512 and the avx2 copy, by 1.4x to 2.8x
+//    (docs/PERFORMANCE.md, the shapes' table); from 5 actions on the cells won with 8 lanes.
 //  - with 8-lane vectors (the kernels' AVX-512 copy), cells where a row has at least 16 terms,
 //    else split9 where the table allows it, else rows. Below 16 terms a group's fixed work is
 //    spread over too little arithmetic.
@@ -41,12 +45,14 @@ inline constexpr int kBodies = 3;
 // 0.050 and 0.13): it cannot be counted on to pay for itself in fewer than about 20 sweeps, so a
 // solve capped below that never estimates it.
 inline constexpr int kCellsFromMaxIter = 20;
+inline constexpr std::size_t kGroupedRowsActions = 3;
 
 [[nodiscard]] inline int estimated_body(std::size_t corners, std::size_t actions, bool wide_cells,
                                         bool split9_fits,
                                         int max_iter = kCellsFromMaxIter) noexcept {
   const bool cells_pay = max_iter >= kCellsFromMaxIter;
   const std::size_t terms = corners * actions;
+  if (actions <= kGroupedRowsActions) return kRows;
   if (wide_cells) {
     if (cells_pay && terms >= 16) return kCells;
     return split9_fits ? kSplit9 : kRows;

@@ -2,6 +2,7 @@
 #include "target.hpp"  // first: what the kernels include, then this copy's CPU target
 
 #include "entry_points.hpp"
+#include "stencil_row_group.hpp"
 #include "stencil_split9.hpp"
 #include "sweep_drivers.hpp"
 
@@ -15,6 +16,15 @@ double jacobi_any(const Table& t, std::size_t actions, double gamma, std::span<c
     return detail::jacobi_rows(rows.begin, rows.end, actions, theta, next, row);
   };
   if constexpr (std::is_same_v<Table, StencilView>) {
+    if constexpr (!FUZZYQ_KERNEL_LEAN) {
+      if (actions >= 2 && actions <= detail::kMaxGroupActions) {
+        return detail::with_row_group(t, actions, gamma, rule,
+                                      [&](const auto& body, const auto& row) {
+                                        return detail::jacobi_row_groups(
+                                            rows.begin, rows.end, actions, theta, next, body, row);
+                                      });
+      }
+    }
     return detail::with_stencil_row(t, actions, gamma, rule, sweep);
   } else {
     return detail::with_csr_row(t, actions, gamma, rule, sweep);

@@ -66,6 +66,42 @@ double jacobi_rows(std::size_t begin, std::size_t end, std::size_t actions,
   });
 }
 
+// jacobi_rows through a body of groups of rows (stencil_row_group.hpp): body.group(src, r, out)
+// gives rows r .. r + kRows - 1 where body.plain(r), `row` the others and a block's last rows.
+template <class Body, class Row>
+double jacobi_row_groups(std::size_t begin, std::size_t end, std::size_t actions,
+                         std::span<const double> theta, std::span<double> theta_next,
+                         const Body& body, const Row& row) {
+  constexpr std::size_t kGrain = 4096;  // as jacobi_rows
+  constexpr std::size_t kRows = Body::kRows;
+  return parallel_block_max(begin, end, kGrain, [&](std::size_t b, std::size_t e) {
+    ActionScratch acc(actions);
+    CancelCheck check(actions * kRows);  // asked once a group
+    const OneTheta src{theta.data()};
+    double change = 0.0;
+    std::size_t r = b;
+    for (; e - r >= kRows; r += kRows) {
+      if (check.cancelled()) return change;
+      double value[kRows];
+      if (body.plain(r)) {
+        body.group(src, r, value);
+      } else {
+        for (std::size_t g = 0; g < kRows; ++g) value[g] = row(src, r + g, acc.data());
+      }
+      for (std::size_t g = 0; g < kRows; ++g) {
+        change = std::max(change, abs_diff(value[g], theta[r + g]));
+        theta_next[r + g] = value[g];
+      }
+    }
+    for (; r != e; ++r) {
+      const double value = row(src, r, acc.data());
+      change = std::max(change, abs_diff(value, theta[r]));
+      theta_next[r] = value;
+    }
+    return change;
+  });
+}
+
 template <class Row>
 double gauss_seidel_rows(std::size_t rows, std::size_t actions, std::span<double> theta,
                          const Row& row, const VisitOrder& order) {
