@@ -13,12 +13,14 @@ machine with the shipped command line, the CPU named:
   the span certificate, each cold and from a 21 x 21 x 11 x 11 warm start, its coarse solve
   counted; block-gs-self in the warm start's value order, its coarse grid solved by itself and
   by the parallel variant under the span certificate, --warm-variant parallel);
+- one Jacobi sweep of a smooth 4-D map of about 1 M rows per action count (2, 3, 9, 25) by the
+  default plan, beside the SciPy sweep of the same table;
 - the compile's rows per second at that size;
 - the floors of the same run: the FMA rate and the row skeleton (bench/limits_bench.cpp).
 
 FUZZYQ_CPU=avx2 (or baseline) measures that copy of the kernels on a machine with more.
 
-About 2 minutes on 2 cores. Prints a Markdown table; --out keeps every figure as JSON.
+About 4 minutes on 2 cores. Prints a Markdown table; --out keeps every figure as JSON.
 """
 import argparse
 import json
@@ -27,6 +29,10 @@ import statistics
 import subprocess
 import sys
 import tempfile
+
+
+# The action counts of the per-shape lines (4-D smooth maps).
+SHAPE_ACTIONS = (2, 3, 9, 25)
 
 
 def cpu():
@@ -86,6 +92,35 @@ def main():
                         fuzzyq, "--grids", "41x41x21x21", "--repeat", "3", "--out", scipy],
                        check=True, stdout=subprocess.DEVNULL)
         r["scipy_ns_per_row"] = json.load(open(scipy))["scipy"][0]["ns_per_row"]
+
+        # One line per action count: a smooth 4-D map of about 1 M rows (plan_estimate.py's
+        # shape_file), the default plan's Jacobi sweep (30 sweeps, 2 threads) against SciPy's
+        # sweep of the same table.
+        sys.path.insert(0, here)
+        from plan_estimate import shape_file
+        paths = []
+        for m in SHAPE_ACTIONS:
+            paths.append(os.path.join(work, f"shape-4d-{m}a.toml"))
+            with open(paths[-1], "w") as f:
+                f.write(shape_file(4, m, 1e6))
+        scipy = os.path.join(work, "scipy-shapes.json")
+        subprocess.run(["/usr/bin/python3", os.path.join(here, "scipy_baseline.py"), "--fuzzyq",
+                        fuzzyq, "--grids", "", "--repeat", "3", "--out", scipy,
+                        *[arg for path in paths for arg in ("--problem-file", path)]],
+                       check=True, stdout=subprocess.DEVNULL)
+        scipy_shapes = json.load(open(scipy))["scipy"]
+        r["shapes"] = []
+        for m, path, theirs in zip(SHAPE_ACTIONS, paths, scipy_shapes):
+            table = os.path.join(work, f"table-{m}")
+            subprocess.run([fuzzyq, "-q", "compile", "--problem-file", path, "--out", table],
+                           check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            d = solve(fuzzyq, work, "--problem-file", path, "--table", table, "--variant",
+                      "parallel", "--threads", "2", "--max-iter", "30", "--delta", "1e-300")
+            v = d["variants"]["parallel"]
+            ours = 1e9 * v["seconds"]["solve"] / v["iterations"] / d["compile"]["rows"]
+            r["shapes"].append({"actions": m, "rows": d["compile"]["rows"], "ns_per_row": ours,
+                                "body": f"{d['compile']['layout']}/{v['plan']['body']}",
+                                "scipy_ns_per_row": theirs["ns_per_row"]})
 
         # The certified solve to 0.49.
         d = solve(fuzzyq, work, "--problem", "navigation-uniform", "--grid", "41,41,21,21",
@@ -155,6 +190,11 @@ def main():
         print(f"| 41 x 41 x 21 x 21 Jacobi sweep, 2 threads, `{body}`{mark} | {s[body]:.2f} ns/row |")
     print(f"| the SciPy sweep of the same table | {r['scipy_ns_per_row']:.0f} ns/row "
           f"({r['scipy_ns_per_row'] / fastest:.0f}x the fastest order) |")
+    for sh in r["shapes"]:
+        print(f"| a smooth 4-D map, {sh['actions']} actions ({sh['rows']:,} rows), Jacobi sweep, "
+              f"2 threads, `{sh['body']}` (the default plan) | {sh['ns_per_row']:.2f} ns/row "
+              f"(SciPy {sh['scipy_ns_per_row']:.0f}: "
+              f"{sh['scipy_ns_per_row'] / sh['ns_per_row']:.1f}x) |")
     print(f"| the 41 grid to the certified bound 0.49, parallel-self, 2 threads | "
           f"{r['certified_self']['seconds']:.2f} s ({r['certified_self']['iterations']} sweeps) |")
     warm_row = ("| the same from a 21 x 21 x 11 x 11 warm start (its compile, solve and "

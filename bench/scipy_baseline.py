@@ -4,8 +4,8 @@
 
     theta_next = R + gamma * max_j (F @ theta)      (F: rows x states, scipy.sparse CSR)
 
-For each grid it runs `fuzzyq compile --layout csr`, loads the arrays, and times sweeps (median of
---repeat). With --check it also runs the whole parallel solve of the paper's problem and exits
+For each grid of the navigation problem (and each --problem-file, on its own grid) it runs
+`fuzzyq compile --layout csr`, loads the arrays, and times sweeps (median of --repeat). With --check it also runs the whole parallel solve of the paper's problem and exits
 non-zero unless it takes 343 iterations: an independent implementation agreeing with libfuzzyq.
 
 Needs Debian's python3-numpy and python3-scipy (/usr/bin/python3).
@@ -26,10 +26,10 @@ GRIDS = {"9x9x3x3": None, "21x21x11x11": "21,21,11,11", "41x41x21x21": "41,41,21
          "61x61x31x31": "61,61,31,31"}
 
 
-def load_table(fuzzyq, grid, workdir):
+def load_table(fuzzyq, grid, workdir, problem=("--problem", "navigation-uniform")):
+    """The CSR table fuzzyq compiles for `problem` (its command-line arguments) on `grid`."""
     out = os.path.join(workdir, "table")
-    cmd = [fuzzyq, "--quiet", "compile", "--problem", "navigation-uniform", "--layout", "csr",
-           "--out", out]
+    cmd = [fuzzyq, "--quiet", "compile", *problem, "--layout", "csr", "--out", out]
     if grid:
         cmd += ["--grid", grid]
     subprocess.run(cmd, check=True)
@@ -57,6 +57,8 @@ def main():
                     help="comma-separated, of: " + ", ".join(GRIDS))
     ap.add_argument("--repeat", type=int, default=5, help="sweeps timed per grid")
     ap.add_argument("--check", action="store_true", help="solve the paper's problem, expect 343")
+    ap.add_argument("--problem-file", action="append", default=[],
+                    help="also time this problem file's table on its own grid (repeatable)")
     ap.add_argument("--out", help="JSON file for the timings")
     args = ap.parse_args()
 
@@ -73,8 +75,11 @@ def main():
                 sys.exit(f"expected 343 iterations, got {it}")
 
         results = []
-        for name in filter(None, args.grids.split(",")):
-            F, R, terminal, states, actions = load_table(args.fuzzyq, GRIDS[name], work)
+        tables = [(name, GRIDS[name], ("--problem", "navigation-uniform"))
+                  for name in filter(None, args.grids.split(","))]
+        tables += [(path, None, ("--problem-file", path)) for path in args.problem_file]
+        for name, grid, problem in tables:
+            F, R, terminal, states, actions = load_table(args.fuzzyq, grid, work, problem)
             theta = np.ones((states, actions))
             times = []
             for _ in range(args.repeat):

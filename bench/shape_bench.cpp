@@ -2,10 +2,13 @@
 // One sweep of every problem shape: M actions in {2, 3, 5, 9, 15, 25} and d state dimensions in
 // {2, 4, 6}, about 5 M rows each, on stencil tables whose next states lie in a cell next to the
 // state's own (as a smooth model's do). Counters: ns per row and ns per row x corner x action
-// (2^d corners), the unit in which shapes compare.
+// (2^d corners), the unit in which shapes compare; and the sweep's floors, measured in the same
+// run: floor_bytes_ns (the bytes it must move at the triad bandwidth), floor_fma_ns (its
+// multiply-adds at the FMA rate) and over_floor, the sweep's time over the larger.
 //   build/bench/fuzzyq_bench_shapes --benchmark_repetitions=3 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -17,6 +20,7 @@
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/stencil_table.hpp"
+#include "machine_limits.hpp"
 #include "random_theta.hpp"
 
 namespace {
@@ -87,6 +91,48 @@ void counters(benchmark::State& state, const fuzzyq::StencilTable& t) {
       benchmark::Counter(units * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// This machine's limits on `threads` threads, measured once per run (machine_limits.hpp): the
+// triad's bytes per second and the lane multiply-adds per second.
+struct Limits {
+  double bytes_per_second;
+  double fma_per_second;
+};
+const Limits& limits(int threads) {
+  static std::map<int, Limits> known;
+  auto it = known.find(threads);
+  if (it == known.end()) {
+    it = known
+             .emplace(threads, Limits{fuzzyq::bench::measure_triad_bandwidth(threads),
+                                      fuzzyq::bench::measure_peak_fma(threads)})
+             .first;
+  }
+  return it->second;
+}
+
+// The sweep's floors beside its time: the bytes it must move (the stencil table's row, theta
+// read and theta written, 8 bytes each) at the triad bandwidth, its corner x action multiply-adds
+// at the FMA rate, and the sweep's time over the larger of the two. `seconds`: the timed sweeps'
+// wall time.
+void floors(benchmark::State& state, const fuzzyq::StencilTable& t, int threads, double seconds) {
+  const Limits& l = limits(threads);
+  const auto dims = static_cast<double>(t.dims());
+  const double table_bytes = 4.0 + 8.0 * dims + 8.0 + (t.view().terminal.empty() ? 0.0 : 1.0);
+  const double bytes_ns = (table_bytes + 16.0) / l.bytes_per_second * 1e9;
+  const double terms =
+      static_cast<double>(std::size_t{1} << t.dims()) * static_cast<double>(t.actions());
+  const double fma_ns = terms / l.fma_per_second * 1e9;
+  const double ns =
+      seconds * 1e9 / (static_cast<double>(t.rows()) * static_cast<double>(state.iterations()));
+  state.counters["floor_bytes_ns"] = bytes_ns;
+  state.counters["floor_fma_ns"] = fma_ns;
+  state.counters["over_floor"] = ns / std::max(bytes_ns, fma_ns);
+}
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
 void BM_shape_jacobi(benchmark::State& state) {
   const auto dims = static_cast<std::size_t>(state.range(0));
   const auto actions = static_cast<std::size_t>(state.range(1));
@@ -98,13 +144,17 @@ void BM_shape_jacobi(benchmark::State& state) {
   auto theta = fuzzyq::bench::random_theta(t.rows());
   fuzzyq::bench::AlignedVector next(t.rows());
   tbb::task_arena arena(threads);
+  limits(threads);
+  const auto start = Clock::now();
   for (auto _ : state) {
     arena.execute([&] {
       benchmark::DoNotOptimize(
           fuzzyq::kernels::jacobi_sweep(t.view(), actions, 0.98, theta, next, layout));
     });
   }
+  const double seconds = since(start);
   counters(state, t);
+  floors(state, t, threads, seconds);
 }
 
 // The same sweep over the table's cell-major form (built once per table, not timed).
@@ -118,11 +168,15 @@ void BM_shape_jacobi_cells(benchmark::State& state) {
       arena.execute([&] { return fuzzyq::kernels::build_cell_table(t.view(), actions); });
   auto theta = fuzzyq::bench::random_theta(t.rows());
   fuzzyq::bench::AlignedVector next(t.rows());
+  limits(threads);
+  const auto start = Clock::now();
   for (auto _ : state) {
     arena.execute(
         [&] { benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(cells, 0.98, theta, next)); });
   }
+  const double seconds = since(start);
   counters(state, t);
+  floors(state, t, threads, seconds);
   state.counters["rows_per_group"] = cells.rows_per_group();
 }
 
@@ -132,11 +186,15 @@ void BM_shape_gauss_seidel(benchmark::State& state) {
   const auto& t = table(dims, actions);
   const auto layout = fuzzyq::kernels::preferred_theta_layout(t.view(), actions);
   auto theta = fuzzyq::bench::random_theta(t.rows());
+  limits(1);
+  const auto start = Clock::now();
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         fuzzyq::kernels::gauss_seidel_sweep(t.view(), actions, 0.98, theta, layout));
   }
+  const double seconds = since(start);
   counters(state, t);
+  floors(state, t, 1, seconds);
 }
 
 void shapes(benchmark::internal::Benchmark* b, bool threads, bool layout = true) {
