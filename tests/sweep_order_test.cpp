@@ -138,17 +138,21 @@ TEST_CASE("the planner: the estimate's rule, the sweeps left, the trials' schedu
   CHECK(fuzzyq::detail::estimated_body(16, 9, false, true) == kSplit9);
   CHECK(fuzzyq::detail::estimated_body(16, 9, false, false) == kRows);
   CHECK(fuzzyq::detail::estimated_body(16, 15, false, false) == kCells);
-  CHECK(fuzzyq::detail::estimated_body(64, 5, false, false) == kCells);
-  // 2 and 3 actions: the grouped row body, in any dimension and copy.
-  CHECK(fuzzyq::detail::estimated_body(64, 2, false, false) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(64, 6, false, false) == kCells);
+  // 2 and 3 actions: the grouped row body, in any dimension and copy; 4 and 5 too, but for the
+  // cells from 4-D with 8 lanes.
+  CHECK(fuzzyq::detail::estimated_body(64, 2, true, false) == kRows);
   CHECK(fuzzyq::detail::estimated_body(16, 3, true, false) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(64, 5, false, false) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(4, 5, true, false) == kRows);
   CHECK(fuzzyq::detail::estimated_body(16, 4, true, false) == kCells);
+  CHECK(fuzzyq::detail::estimated_body(16, 5, true, false, 19) == kRows);
   CHECK(fuzzyq::detail::estimated_body(4, 25, false, false) == kRows);
   CHECK(fuzzyq::detail::estimated_body(4, 2, true, false) == kRows);
   // A solve capped below the sweeps that pay for the cell table never estimates the cells.
   CHECK(fuzzyq::detail::estimated_body(16, 9, true, true, 19) == kSplit9);
   CHECK(fuzzyq::detail::estimated_body(16, 9, true, true, 20) == kCells);
-  CHECK(fuzzyq::detail::estimated_body(64, 5, false, false, 19) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(64, 6, false, false, 19) == kRows);
   // delta_k <= gamma^(k-1) delta_1: from 1 to 0.01 at gamma 0.98 in ceil(log 0.01 / log 0.98).
   CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.98, 1000) == 228);
   CHECK(fuzzyq::detail::estimated_sweeps_left(1.0, 0.01, 0.98, 50) == 50);

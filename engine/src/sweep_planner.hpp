@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/sweep_plan.hpp"
 
 namespace fuzzyq::detail {
@@ -27,10 +28,12 @@ inline constexpr int kBodies = 3;
 }
 
 // The estimate, from the table's corners and actions per row (terms = corners x actions):
-//  - rows for 2 or 3 actions, whose Jacobi rows run in groups of 4 or 8 side by side
-//    (kernels/src/stencil_row_group.hpp): on the shape benchmark that body beat the cell order on
-//    every shape of 2 and 3 actions in both the avx512 and the avx2 copy, by 1.4x to 2.8x
-//    (docs/PERFORMANCE.md, the shapes' table); from 5 actions on the cells won with 8 lanes.
+//  - rows for 2 to 5 actions (kernels::kGroupedRowsMaxActions), whose Jacobi rows run in groups
+//    of 4 or 8 side by side (kernels/src/stencil_row_group.hpp), except that with 8-lane vectors
+//    the cells take 4 to 5 actions from 4-D on: on the shape benchmark the grouped rows beat the
+//    cell order on every shape of 2 and 3 actions and at 5 actions on the avx2 copy and in 2-D,
+//    and lost to it on the avx512 copy at 5 actions from 4-D (docs/PERFORMANCE.md, the shapes'
+//    table);
 //  - with 8-lane vectors (the kernels' AVX-512 copy), cells where a row has at least 16 terms,
 //    else split9 where the table allows it, else rows. Below 16 terms a group's fixed work is
 //    spread over too little arithmetic.
@@ -38,21 +41,22 @@ inline constexpr int kBodies = 3;
 //    where a row has 64 corners or more (6-D) or at least 240 terms, else rows. The cell order
 //    keeps its 8 rows in two 4-lane halves there and wins only where the row bodies' per-row work
 //    is largest: the avx2 copy on the Zen 5 (random tables, 2 threads, ns/row, rows against cells)
-//    ran d = 6 at 71 / 56 (M = 2) to 155 / 75 (M = 25) and d = 4, M = 15 at 29 / 25, but
-//    d = 4, M = 9 at 19 / 24 and every d = 2 shape faster in rows (docs/PERFORMANCE.md).
+//    ran d = 6 at 140 / 57 (M = 15) and 154 / 74 (M = 25) and d = 4, M = 15 at 29 / 23, but
+//    d = 2, M = 25 at 17 / 25 (docs/PERFORMANCE.md).
 // The cell order's table costs about 6 sweeps to build (below); the cell sweep has measured up to
 // 3x the rows body's speed but often only 1.1x to 1.3x split9's (the 41 grid: 0.045 s against
 // 0.050 and 0.13): it cannot be counted on to pay for itself in fewer than about 20 sweeps, so a
 // solve capped below that never estimates it.
 inline constexpr int kCellsFromMaxIter = 20;
-inline constexpr std::size_t kGroupedRowsActions = 3;
 
 [[nodiscard]] inline int estimated_body(std::size_t corners, std::size_t actions, bool wide_cells,
                                         bool split9_fits,
                                         int max_iter = kCellsFromMaxIter) noexcept {
   const bool cells_pay = max_iter >= kCellsFromMaxIter;
   const std::size_t terms = corners * actions;
-  if (actions <= kGroupedRowsActions) return kRows;
+  if (actions <= kernels::kGroupedRowsMaxActions) {
+    return wide_cells && cells_pay && actions >= 4 && corners >= 16 ? kCells : kRows;
+  }
   if (wide_cells) {
     if (cells_pay && terms >= 16) return kCells;
     return split9_fits ? kSplit9 : kRows;

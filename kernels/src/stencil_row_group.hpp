@@ -21,6 +21,7 @@
 #include <string>
 #include <type_traits>
 
+#include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/row_rule.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
 #include "madd.hpp"
@@ -31,7 +32,7 @@ namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 
 // The action counts that have a grouped body: from 8 actions on, the chunked body's chunks of 8
 // already hold 8 chains per pass.
-inline constexpr std::size_t kMaxGroupActions = 5;
+inline constexpr std::size_t kMaxGroupActions = kGroupedRowsMaxActions;
 
 // Rows per group: 4 in 1 or 2 dimensions, 8 above, where a row's 2^d corners make its chains
 // long (measured in docs/PERFORMANCE.md, the shapes' table).
@@ -96,19 +97,39 @@ class StencilRowGroup : BodyDims<D> {
       }
       n *= 2;
     }
+    double acc[kRows][M] = {};
     const double* row[kRows];
     for (std::size_t g = 0; g < kRows; ++g)
       row[g] = src.row(static_cast<std::ptrdiff_t>(t_.base[r0 + g]), M);
-    double acc[kRows][M] = {};
+    // A row's first 4 or 2 actions as one vector (lane j: action j's chain), the rest scalar.
+    constexpr std::size_t kWide = M >= 4 ? 4 : 2;
+    using Wide = std::conditional_t<kWide == 4, v4d, v2d>;
+    Wide wide[kRows] = {};
+    double rest[kRows][M - kWide + 1] = {};
     for (std::size_t c = 0; c < n_corners(); ++c) {
 #pragma GCC unroll 8
       for (std::size_t g = 0; g < kRows; ++g) {
         const double wc = w[c][g];
         const double* p = row[g] + offset_[c];
-#pragma GCC unroll 5
-        for (std::size_t j = 0; j < M; ++j) acc[g][j] = madd(wc, p[j], acc[g][j]);
+        Wide x;
+        std::memcpy(&x, p, sizeof(x));
+        wide[g] = wc * x + wide[g];  // fused under -ffp-contract=fast, per lane as madd()
+        for (std::size_t j = kWide; j < M; ++j)
+          rest[g][j - kWide] = madd(wc, p[j], rest[g][j - kWide]);
       }
     }
+    for (std::size_t g = 0; g < kRows; ++g) {
+      for (std::size_t j = 0; j < kWide; ++j) acc[g][j] = wide[g][j];
+      for (std::size_t j = kWide; j < M; ++j) acc[g][j] = rest[g][j - kWide];
+    }
+    finish(src, r0, w, acc, out);
+  }
+
+ private:
+  // Each row's value from its sums, by the rule.
+  template <class Src>
+  void finish(const Src& src, std::size_t r0, const Lanes* w, const double (&acc)[kRows][M],
+              double* out) const noexcept {
     for (std::size_t g = 0; g < kRows; ++g) {
       const std::size_t r = r0 + g;
       double own = 0.0;
@@ -122,7 +143,6 @@ class StencilRowGroup : BodyDims<D> {
     }
   }
 
- private:
   // Whether the kRows bytes at p are all zero.
   static bool none(const std::uint8_t* p) noexcept {
     std::conditional_t<kRows == 4, std::uint32_t, std::uint64_t> v;

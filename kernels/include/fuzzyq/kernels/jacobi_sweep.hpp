@@ -44,6 +44,10 @@ double jacobi_sweep(const CsrViewFloat& table, std::size_t actions, double gamma
 double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> theta_next, RowRange rows,
                     RowRule rule = RowRule::paper);
+// The stencil Jacobi sweeps run rows of 2 to this many actions in groups of 4 or 8 rows side by
+// side, except in a lean copy (docs/DESIGN.md, the kernel surface): the planner's estimate reads
+// it.
+inline constexpr std::size_t kGroupedRowsMaxActions = 5;
 // The stencil sweep also takes theta (both buffers) in the split9 layout, where it is fastest; see
 // preferred_theta_layout().
 double jacobi_sweep(const StencilView& table, std::size_t actions, double gamma,
