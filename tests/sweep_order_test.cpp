@@ -139,10 +139,11 @@ TEST_CASE("the planner: the estimate's rule, the sweeps left, the trials' schedu
   CHECK(fuzzyq::detail::estimated_body(16, 9, false, false) == kRows);
   CHECK(fuzzyq::detail::estimated_body(16, 15, false, false) == kCells);
   CHECK(fuzzyq::detail::estimated_body(64, 6, false, false) == kCells);
-  // 2 and 3 actions: the grouped row body, in any dimension and copy; 4 and 5 too, but for the
-  // cells from 4-D with 8 lanes.
+  // 2 to 5 actions: the grouped row body, but for the cells from 3 actions and 64 terms with 8
+  // lanes.
   CHECK(fuzzyq::detail::estimated_body(64, 2, true, false) == kRows);
   CHECK(fuzzyq::detail::estimated_body(16, 3, true, false) == kRows);
+  CHECK(fuzzyq::detail::estimated_body(64, 3, true, false) == kCells);
   CHECK(fuzzyq::detail::estimated_body(64, 5, false, false) == kRows);
   CHECK(fuzzyq::detail::estimated_body(4, 5, true, false) == kRows);
   CHECK(fuzzyq::detail::estimated_body(16, 4, true, false) == kCells);

@@ -30,10 +30,11 @@ inline constexpr int kBodies = 3;
 // The estimate, from the table's corners and actions per row (terms = corners x actions):
 //  - rows for 2 to 5 actions (kernels::kGroupedRowsMaxActions), whose Jacobi rows run in groups
 //    of 4 or 8 side by side (kernels/src/stencil_row_group.hpp), except that with 8-lane vectors
-//    the cells take 4 to 5 actions from 4-D on: on the shape benchmark the grouped rows beat the
-//    cell order on every shape of 2 and 3 actions and at 5 actions on the avx2 copy and in 2-D,
-//    and lost to it on the avx512 copy at 5 actions from 4-D (docs/PERFORMANCE.md, the shapes'
-//    table);
+//    the cells take 3 to 5 actions from 64 terms a row: on the shape benchmark's random tables
+//    the grouped rows beat the cell order on every shape of 2 and 3 actions, and of 5 on the avx2
+//    copy and in 2-D, and lost to it with 8 lanes at 5 actions from 4-D; on the smooth maps of
+//    bench/plan_estimate.py the cells won with 8 lanes at 6-D and 3 actions as well
+//    (docs/PERFORMANCE.md);
 //  - with 8-lane vectors (the kernels' AVX-512 copy), cells where a row has at least 16 terms,
 //    else split9 where the table allows it, else rows. Below 16 terms a group's fixed work is
 //    spread over too little arithmetic.
@@ -55,7 +56,7 @@ inline constexpr int kCellsFromMaxIter = 20;
   const bool cells_pay = max_iter >= kCellsFromMaxIter;
   const std::size_t terms = corners * actions;
   if (actions <= kernels::kGroupedRowsMaxActions) {
-    return wide_cells && cells_pay && actions >= 4 && corners >= 16 ? kCells : kRows;
+    return wide_cells && cells_pay && actions >= 3 && terms >= 64 ? kCells : kRows;
   }
   if (wide_cells) {
     if (cells_pay && terms >= 16) return kCells;
