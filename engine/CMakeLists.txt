@@ -24,6 +24,7 @@ add_library(fuzzyq_engine
   src/simulation.cpp
   src/plan_wisdom.cpp
   src/solver.cpp
+  src/variant.cpp
   src/solve_plan.cpp
   src/solve_settings.cpp
   src/solve_option_table.cpp

@@ -8,6 +8,7 @@
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/problems/navigation.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
+#include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/transition_compiler.hpp"
 #include "random_problem.hpp"
@@ -304,4 +305,45 @@ TEST_CASE("a serial sweep in slices, as under a stop request, is the whole sweep
       CHECK(sliced.theta == whole.theta);
     }
   }
+}
+
+TEST_CASE("a variant is a sweep and a row rule, named once in the variants' table", "[solver]") {
+  using fuzzyq::kernels::RowRule;
+  // Every pair of a sweep and a rule is one variant, and back.
+  for (fuzzyq::Sweep sweep :
+       {fuzzyq::Sweep::jacobi, fuzzyq::Sweep::gauss_seidel, fuzzyq::Sweep::block_gauss_seidel}) {
+    for (RowRule rule : {RowRule::paper, RowRule::self}) {
+      const fuzzyq::Variant v = fuzzyq::variant_of(sweep, rule);
+      CHECK(fuzzyq::sweep_of(v) == sweep);
+      CHECK(fuzzyq::rule_of(v) == rule);
+    }
+  }
+  // Each name parses back to its variant; "all" is the table in order; the option's help and
+  // the parser's message name every variant.
+  const auto all = fuzzyq::parse_variants("all");
+  REQUIRE(all.size() == fuzzyq::kVariants.size());
+  std::string_view help;
+  for (const auto& o : fuzzyq::kSolveOptions) {
+    if (o.flag == "--variant") help = o.help;
+  }
+  std::string message;
+  try {
+    (void)fuzzyq::parse_variant("jacobi");
+  } catch (const std::invalid_argument& e) {
+    message = e.what();
+  }
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const auto& spec = fuzzyq::kVariants[k];
+    INFO(spec.name);
+    CHECK(all[k] == spec.variant);
+    CHECK(fuzzyq::parse_variant(spec.name) == spec.variant);
+    CHECK(fuzzyq::to_string(spec.variant) == spec.name);
+    CHECK(help.find(spec.name) != std::string_view::npos);
+    CHECK(message.find(spec.name) != std::string::npos);
+  }
+  CHECK(fuzzyq::variants_text(all) ==
+        "parallel,serial,parallel-self,serial-self,block-gs,"
+        "block-gs-self");
+  CHECK(fuzzyq::parse_variants("both") ==
+        std::vector<fuzzyq::Variant>{fuzzyq::Variant::parallel, fuzzyq::Variant::serial});
 }

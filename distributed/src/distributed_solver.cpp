@@ -39,8 +39,8 @@ StateBlock state_block(std::size_t states, int ranks, int rank) noexcept {
 }
 
 Variant variant_on(Variant variant, int ranks) noexcept {
-  if (ranks == 1 || (!is_serial(variant) && !is_block(variant))) return variant;
-  return is_self(variant) ? Variant::block_gs_self : Variant::block_gs;
+  if (ranks == 1 || sweep_of(variant) == Sweep::jacobi) return variant;
+  return variant_of(Sweep::block_gauss_seidel, rule_of(variant));
 }
 
 namespace {
@@ -77,8 +77,8 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &ranks);
   const std::size_t states = problem.partition.size(), m = problem.actions.size();
-  const bool jacobi = !is_serial(variant) && !is_block(variant);
-  const kernels::RowRule rule = is_self(variant) ? kernels::RowRule::self : kernels::RowRule::paper;
+  const bool jacobi = sweep_of(variant) == Sweep::jacobi;
+  const kernels::RowRule rule = rule_of(variant);
   // Every rank checks the same things and so refuses together (the start is checked after the
   // compile, with the other checks that may fail on one rank only).
   validate(options);

@@ -116,7 +116,7 @@ MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
   std::size_t thetas = 0, cells = 0;
   for (Variant v : variants) {
     thetas += 3 * rows * sizeof(double);
-    const bool jacobi = !is_serial(v) && !is_block(v);
+    const bool jacobi = sweep_of(v) == Sweep::jacobi;
     // The value order (fuzzyq/value_order.hpp) while it is built: the states' values and two
     // orders of 32-bit states (a block variant's regrouped one replaces the first).
     if (!jacobi && options.serial_order == SerialOrder::value)

@@ -38,24 +38,6 @@
 
 namespace fuzzyq {
 
-std::string_view to_string(Variant v) noexcept {
-  switch (v) {
-    case Variant::parallel:
-      return "parallel";
-    case Variant::serial:
-      return "serial";
-    case Variant::parallel_self:
-      return "parallel-self";
-    case Variant::serial_self:
-      return "serial-self";
-    case Variant::block_gs:
-      return "block-gs";
-    case Variant::block_gs_self:
-      return "block-gs-self";
-  }
-  return "unknown";
-}
-
 std::string_view to_string(StopReason r) noexcept {
   switch (r) {
     case StopReason::converged:
@@ -66,55 +48,6 @@ std::string_view to_string(StopReason r) noexcept {
       return "stopped_by_observer";
   }
   return "unknown";
-}
-
-Variant parse_variant(std::string_view text) {
-  for (Variant v : {Variant::parallel, Variant::serial, Variant::parallel_self,
-                    Variant::serial_self, Variant::block_gs, Variant::block_gs_self}) {
-    if (text == to_string(v)) return v;
-  }
-  throw std::invalid_argument(fmt::format(
-      "unknown variant '{}' (known: parallel, serial, parallel-self, serial-self, block-gs, "
-      "block-gs-self)",
-      text));
-}
-
-std::vector<Variant> parse_variants(std::string_view text) {
-  if (text == "both") return {Variant::parallel, Variant::serial};
-  if (text == "all") {
-    return {Variant::parallel,    Variant::serial,   Variant::parallel_self,
-            Variant::serial_self, Variant::block_gs, Variant::block_gs_self};
-  }
-  std::vector<Variant> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string_view item =
-        text.substr(start, comma == std::string_view::npos ? comma : comma - start);
-    Variant v{};
-    try {
-      v = parse_variant(item);
-    } catch (const std::invalid_argument&) {
-      throw std::invalid_argument(
-          fmt::format("'{}': '{}' is not one of parallel, serial, parallel-self, serial-self, "
-                      "block-gs, block-gs-self (or both, all)",
-                      text, item));
-    }
-    if (std::find(out.begin(), out.end(), v) != out.end())
-      throw std::invalid_argument(fmt::format("'{}' names {} twice", text, item));
-    out.push_back(v);
-    if (comma == std::string_view::npos) return out;
-    start = comma + 1;
-  }
-}
-
-std::string variants_text(const std::vector<Variant>& variants) {
-  std::string out;
-  for (Variant v : variants) {
-    if (!out.empty()) out += ',';
-    out += to_string(v);
-  }
-  return out;
 }
 
 namespace detail {

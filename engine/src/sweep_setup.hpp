@@ -136,7 +136,7 @@ void check_sweep_request(const Table& table, Variant variant, const SolverOption
         "which commutes with adding a constant), not for {}: use certificate = contraction",
         to_string(variant)));
   }
-  const bool jacobi = !is_serial(variant) && !is_block(variant);
+  const bool jacobi = sweep_of(variant) == Sweep::jacobi;
   // The Gauss-Seidel variants keep their row order whatever is asked (their counts depend on it).
   if ((options.sweep_order == SweepOrder::cells || options.sweep_order == SweepOrder::split9) &&
       jacobi && !kStencil) {
@@ -227,7 +227,7 @@ SweepSetup setup_sweeps(const Table& table, Variant variant, const SolverOptions
   s.serial = is_serial(variant);
   s.block = is_block(variant);
   s.jacobi = !s.serial && !s.block;
-  s.rule = is_self(variant) ? kernels::RowRule::self : kernels::RowRule::paper;
+  s.rule = rule_of(variant);
   s.by_value = (s.serial || s.block) && options.serial_order == SerialOrder::value;
   check_sweep_request(table, variant, options, start, s.by_value);
   s.visit = visit_of(table, variant, options, shape, start, s.by_value);

@@ -397,8 +397,9 @@ void bind_solve(py::module_& m) {
       "problem"_a, "variant"_a = py::none(),
       (std::string("solve(problem, variant=None, **options): compiles the problem (or takes "
                    "the fuzzyq.Table given in its place: no model calls) and solves one variant "
-                   "('parallel', 'serial', 'parallel-self', 'serial-self', "
-                   "'block-gs', 'block-gs-self'); None: with a bound, the solve plan's fastest "
+                   "(") +
+       variant_names() +
+       std::string("); None: with a bound, the solve plan's fastest "
                    "route to it (Result.solve_plan says which and why), else 'parallel'; theta0 "
                    "(states x actions) starts it from a given theta (default zero).\n") +
        options_doc())

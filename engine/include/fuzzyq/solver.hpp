@@ -14,32 +14,9 @@
 #include "fuzzyq/solver_options.hpp"
 #include "fuzzyq/sweep_plan.hpp"
 #include "fuzzyq/transition_table.hpp"
+#include "fuzzyq/variant.hpp"
 
 namespace fuzzyq {
-
-enum class Variant {
-  parallel,       // Algorithm 1: Jacobi sweeps, every entry from theta_tau, rows split over threads
-  serial,         // Algorithm 2: Gauss-Seidel sweeps, in place, rows in index order
-  parallel_self,  // Algorithm 1 with each row's own term solved exactly (kernels::RowRule::self)
-  serial_self,    // Algorithm 2 likewise
-  block_gs,       // block Gauss-Seidel: one block of states per thread, in place within a block,
-                  // Jacobi between blocks (kernels::block_gauss_seidel_sweep)
-  block_gs_self,  // the same with each row's own term solved exactly
-};
-
-// Whether a variant sweeps all rows in place on one thread (Gauss-Seidel).
-[[nodiscard]] constexpr bool is_serial(Variant v) noexcept {
-  return v == Variant::serial || v == Variant::serial_self;
-}
-// Whether it solves each row's own term exactly.
-[[nodiscard]] constexpr bool is_self(Variant v) noexcept {
-  return v == Variant::parallel_self || v == Variant::serial_self || v == Variant::block_gs_self;
-}
-// Whether it is block Gauss-Seidel (its blocks are its threads: the result depends on their
-// number, and on nothing else).
-[[nodiscard]] constexpr bool is_block(Variant v) noexcept {
-  return v == Variant::block_gs || v == Variant::block_gs_self;
-}
 
 // The blocks block Gauss-Seidel sweeps `states` states in: one per thread asked for
 // (options.threads; 0: the calling arena's cores), at most one a state; 0 for the other variants.
@@ -50,16 +27,7 @@ enum class Variant {
 
 enum class StopReason { converged, max_iterations, stopped_by_observer };
 
-[[nodiscard]] std::string_view to_string(Variant v) noexcept;
 [[nodiscard]] std::string_view to_string(StopReason r) noexcept;
-// "parallel", "serial", "parallel-self", "serial-self", "block-gs" or "block-gs-self";
-// std::invalid_argument naming the text otherwise.
-[[nodiscard]] Variant parse_variant(std::string_view text);
-// "both" (the paper's parallel and serial), "all", or a comma-separated list of variants, each
-// once; std::invalid_argument naming the item otherwise.
-[[nodiscard]] std::vector<Variant> parse_variants(std::string_view text);
-// The text parse_variants reads back as `variants`: a comma-separated list.
-[[nodiscard]] std::string variants_text(const std::vector<Variant>& variants);
 
 // What an observer sees after each sweep.
 struct IterationReport {
