@@ -30,14 +30,14 @@
 
 namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET::detail {
 
-// The action counts that have a grouped body: from 8 actions on, the chunked body's chunks of 8
-// already hold 8 chains per pass.
+// The action counts that have a grouped body (2 to 5, the counts measured). From 8 actions on the
+// chunked body's chunks of 8 hold 8 chains per pass already; 6 and 7 keep it too.
 inline constexpr std::size_t kMaxGroupActions = kGroupedRowsMaxActions;
 
 // Rows per group: 4 in 1 or 2 dimensions, 8 above, where a row's 2^d corners make its chains
 // long (measured in docs/PERFORMANCE.md, the shapes' table).
 template <std::size_t D>
-inline constexpr std::size_t kGroupRows = D != kDimsAtRunTime&& D <= 2 ? 4 : 8;
+inline constexpr std::size_t kGroupRows = (D != kDimsAtRunTime && D <= 2) ? 4 : 8;
 
 template <std::size_t N>
 struct LanesOf;
