@@ -12,6 +12,7 @@ add_library(fuzzyq_engine
   src/log.cpp
   src/memory.cpp
   src/model.cpp
+  src/noise.cpp
   src/npy.cpp
   src/ode45.cpp
   src/npy_header.cpp
@@ -34,6 +35,7 @@ add_library(fuzzyq_engine
   src/sweep_plan.cpp
   src/solver_options.cpp
   src/stencil_table.cpp
+  src/stochastic_table.cpp
   src/transition_compiler.cpp
   src/transition_table.cpp
   src/value_order.cpp

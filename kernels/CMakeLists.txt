@@ -11,6 +11,7 @@
 set(fuzzyq_kernel_target_sources
   src/block_gauss_seidel_sweep.cpp
   src/cell_sweep.cpp
+  src/expected_sweep.cpp
   src/jacobi_sweep.cpp
   src/gauss_seidel_sweep.cpp)
 set(fuzzyq_kernel_reference_sources
@@ -18,7 +19,8 @@ set(fuzzyq_kernel_reference_sources
   reference/jacobi_sweep_reference.cpp
   reference/gauss_seidel_sweep_reference.cpp)
 # simd9.hpp's vector FMAs: see the comment there. The reference twins keep contraction off.
-set_source_files_properties(src/cell_sweep.cpp src/jacobi_sweep.cpp src/gauss_seidel_sweep.cpp
+set_source_files_properties(src/cell_sweep.cpp src/expected_sweep.cpp src/jacobi_sweep.cpp
+                            src/gauss_seidel_sweep.cpp
                             src/block_gauss_seidel_sweep.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 

@@ -180,6 +180,15 @@ add_test(NAME scipy.span_sweeps
 set_tests_properties(scipy.span_sweeps PROPERTIES LABELS scipy
                      PASS_REGULAR_EXPRESSION "\"max_sweeps\": 201,")
 
+# A stochastic model's fixed point (the expectation over its disturbance in every backup) from an
+# independent numpy implementation of the model and the backup, against every variant's theta.
+add_test(NAME scipy.stochastic_theta
+         COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/stochastic/scipy_expectation.py
+                 --fuzzyq $<TARGET_FILE:fuzzyq_cli>
+                 --problem-file ${CMAKE_CURRENT_SOURCE_DIR}/data/noisy-map.toml)
+set_tests_properties(scipy.stochastic_theta PROPERTIES LABELS scipy
+                     PASS_REGULAR_EXPRESSION "\"within\": true")
+
 # The longest tests first: ctest -j runs tests in their order on a clean clone (no cost data yet),
 # and a long test started last runs alone on one core at the end of the stage (cli.kill_artifacts
 # took the last 3 minutes of the ASan stage that way). A COST makes ctest start them first.

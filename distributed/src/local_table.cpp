@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fuzzyq/errors.hpp"
 #include "fuzzyq/kernels/stencil_corners.hpp"
 #include "fuzzyq/stencil_table.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -298,6 +299,13 @@ LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, 
   }
   CompileOptions sampling;
   sampling.threads = threads;
+  if (const std::size_t nodes = noise_nodes(problem.model->noise()).count(); nodes > 1) {
+    throw InputError(fmt::format(
+        "model '{}' has {} disturbance nodes a row: the distributed solve takes deterministic "
+        "models only (its ghost exchange is built for one next state a row); solve it on one "
+        "process",
+        problem.name, nodes));
+  }
   const ModelSamples s = sample_model(problem, sampling, own.begin, own.end);
   report_out_of_bounds(problem, s, sampling);  // this process's states only
   LocalTable t;

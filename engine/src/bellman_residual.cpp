@@ -26,25 +26,37 @@ std::vector<double> bellman_residual(const Problem& solved, std::span<const doub
   CompileOptions c;
   c.threads = threads;
   const ModelSamples s = sample_model(at, c);
-  const std::size_t m = s.actions, d = s.dims;
+  const std::size_t m = s.actions, d = s.dims, nodes = s.samples;
   detail::run_with_threads(threads, [&] {
     tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, s.rows(), 1024),
+        tbb::blocked_range<std::size_t>(0, residual.size(), 1024),
         [&](const tbb::blocked_range<std::size_t>& range) {
           detail::MembershipBuffer mu(solved.partition);
-          for (std::size_t r = range.begin(); r != range.end(); ++r) {
+          // The backup of sub-row q: its reward and the discounted best of theta at its next state.
+          const auto backup = [&](std::size_t q) {
             double future = 0.0;
-            if (s.terminal[r] == 0) {
-              const std::size_t n = mu.evaluate(std::span<const double>(s.next).subspan(r * d, d));
+            if (s.terminal[q] == 0) {
+              const std::size_t n = mu.evaluate(std::span<const double>(s.next).subspan(q * d, d));
               future = -std::numeric_limits<double>::infinity();
               for (std::size_t j = 0; j < m; ++j) {
-                double q = 0.0;
+                double v = 0.0;
                 for (std::size_t k = 0; k < n; ++k)
-                  q += mu.degree[k] * theta[static_cast<std::size_t>(mu.index[k]) * m + j];
-                future = std::max(future, q);
+                  v += mu.degree[k] * theta[static_cast<std::size_t>(mu.index[k]) * m + j];
+                future = std::max(future, v);
               }
             }
-            residual[r] = s.reward[r] + gamma * future - residual[r];
+            return s.reward[q] + gamma * future;
+          };
+          for (std::size_t r = range.begin(); r != range.end(); ++r) {
+            if (nodes == 1) {
+              residual[r] = backup(r) - residual[r];
+              continue;
+            }
+            // A stochastic model's: the expectation over the row's disturbance nodes.
+            double expected = 0.0;
+            for (std::size_t n = 0; n < nodes; ++n)
+              expected += s.probability[n] * backup(r * nodes + n);
+            residual[r] = expected - residual[r];
           }
         });
   });

@@ -10,7 +10,7 @@
 namespace fuzzyq {
 
 static_assert(
-    std::variant_size_v<CompiledModel::Table> == 3 &&
+    std::variant_size_v<CompiledModel::Table> == 4 &&
         std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(Layout::stencil),
                                                   CompiledModel::Table>,
                        StencilTable>,
@@ -48,6 +48,16 @@ CompiledModel::CompiledModel(Table table, GridShape shape)
         "grid shape ({}) x ({}) does not match a table of {} states x {} actions",
         fmt::join(shape_.states, ", "), fmt::join(shape_.actions, ", "), states(), actions()));
   }
+}
+
+Layout CompiledModel::layout() const noexcept {
+  if (std::holds_alternative<StochasticTable>(table_)) return Layout::stencil;
+  return static_cast<Layout>(table_.index());
+}
+
+std::size_t CompiledModel::samples() const noexcept {
+  const auto* t = std::get_if<StochasticTable>(&table_);
+  return t != nullptr ? t->samples() : 1;
 }
 
 std::size_t CompiledModel::states() const {

@@ -84,6 +84,12 @@ SolvePlan plan_solve(const Problem& problem, const SolverOptions& options,
   const std::size_t coarse_rows = rows_of(coarse, problem.actions.size());
   const bool big = kWarmGridRowsRatio * coarse_rows <= rows;
   const bool may_add_warm = request.start == SolveRequest::Start::none && request.warm_grid.empty();
+  // A stochastic model's rows are expectations, which the self rule cannot solve in closed form:
+  // its routes take the paper's rule.
+  const std::size_t nodes = noise_nodes(problem.model->noise()).count();
+  const bool stochastic = nodes > 1;
+  const std::string no_self =
+      fmt::format("; the model's {} disturbance nodes a row rule out the self rule", nodes);
 
   if (request.certificate == Certificate::span) {
     // The span certificate holds for the parallel variant alone.
@@ -96,13 +102,15 @@ SolvePlan plan_solve(const Problem& problem, const SolverOptions& options,
   }
   if (request.serial_order == SerialOrder::matlab) {
     // Block Gauss-Seidel sweeps in the c or value order; the toolbox's order is the serial one's.
-    plan.variants = {Variant::serial_self};
+    const Variant serial = stochastic ? Variant::serial : Variant::serial_self;
+    plan.variants = {serial};
     plan.options.certificate = Certificate::contraction;
-    plan.route = "serial-self in the toolbox's order";
+    plan.route = fmt::format("{} in the toolbox's order", to_string(serial));
     plan.choices.push_back(
-        {"variants", "serial-self",
-         "the matlab order is named, which only the serial variants sweep; the self rule takes "
-         "a fraction of the paper's sweeps to the same fixed point"});
+        {"variants", std::string(to_string(serial)),
+         stochastic ? "the matlab order is named, which only the serial variants sweep" + no_self
+                    : "the matlab order is named, which only the serial variants sweep; the self "
+                      "rule takes a fraction of the paper's sweeps to the same fixed point"});
     plan.choices.push_back({"certificate", "contraction", "the only one for a serial variant"});
     return plan;
   }
@@ -110,13 +118,18 @@ SolvePlan plan_solve(const Problem& problem, const SolverOptions& options,
   // Gauss-Seidel with each row's own term solved exactly (block-gs-self: one block per thread)
   // carries the goal's value across the grid within a sweep; in the order of decreasing value of
   // a warm start it needs a few sweeps from a good start (docs/DESIGN.md, the value order).
-  plan.variants = {Variant::block_gs_self};
+  const Variant block = stochastic ? Variant::block_gs : Variant::block_gs_self;
+  plan.variants = {block};
   plan.options.certificate = Certificate::contraction;
   plan.choices.push_back(
-      {"variants", "block-gs-self",
-       "the fastest route to a certified bound the planner knows: Gauss-Seidel with each row's "
-       "own term solved exactly, one block per thread (on the paper's problem 65 sweeps against "
-       "the parallel variant's 343, and 201 under the span certificate)"});
+      {"variants", std::string(to_string(block)),
+       stochastic
+           ? "Gauss-Seidel, one block per thread: it carries the goal's value across the grid "
+             "within a sweep" +
+                 no_self
+           : "the fastest route to a certified bound the planner knows: Gauss-Seidel with each "
+             "row's own term solved exactly, one block per thread (on the paper's problem 65 "
+             "sweeps against the parallel variant's 343, and 201 under the span certificate)"});
   plan.choices.push_back(
       {"certificate", "contraction",
        "the span certificate holds for the parallel variant only; the contraction bound holds for "
@@ -170,11 +183,10 @@ SolvePlan plan_solve(const Problem& problem, const SolverOptions& options,
        request.serial_order ? "named"
        : warm ? "decreasing value of the warm start: the goal's value crosses the grid in one sweep"
               : "the row order: from theta_0 = 0 every state ties in value"});
-  plan.route =
-      plan.warm_grid.empty()
-          ? fmt::format("block-gs-self in the {} order", to_string(plan.options.serial_order))
-          : fmt::format("block-gs-self in the value order from the {} grid",
-                        grid_text(plan.warm_grid));
+  plan.route = plan.warm_grid.empty() ? fmt::format("{} in the {} order", to_string(block),
+                                                    to_string(plan.options.serial_order))
+                                      : fmt::format("{} in the value order from the {} grid",
+                                                    to_string(block), grid_text(plan.warm_grid));
   return plan;
 }
 

@@ -194,7 +194,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   };
   SweepLoop loop;
   if (options.certificate == Certificate::span) {
-    loop.terminal_rows = std::any_of(view.terminal.begin(), view.terminal.end(),
+    loop.terminal_rows = std::any_of(table.terminal().begin(), table.terminal().end(),
                                      [](std::uint8_t t) { return t != 0; });
     // After a sweep, spare holds the iterate before it, in theta's layout.
     loop.change_range = [&] { return detail::change_range(buffers.theta(), buffers.spare()); };

@@ -63,8 +63,9 @@ std::size_t view_terms(const View& view, std::size_t actions) {
   }
 }
 
-// The most entries (corners) a row of the table has.
+// The most entries (corners) a row of the table has; a stochastic row's are its sub-rows'.
 inline std::size_t table_corners(const StencilTable& t) { return std::size_t{1} << t.dims(); }
+inline std::size_t table_corners(const StochasticTable& t) { return t.samples() << t.dims(); }
 template <class Table>
 std::size_t table_corners(const Table& t) {
   std::size_t most = 0;
@@ -137,6 +138,21 @@ void check_sweep_request(const Table& table, Variant variant, const SolverOption
         to_string(variant)));
   }
   const bool jacobi = sweep_of(variant) == Sweep::jacobi;
+  if constexpr (std::is_same_v<Table, StochasticTable>) {
+    if (rule_of(variant) == kernels::RowRule::self) {
+      throw std::invalid_argument(fmt::format(
+          "{} is not defined for a stochastic model: the self rule solves a row's own term in "
+          "closed form, which the maximum inside the expectation over the {} disturbance nodes "
+          "does not allow; use parallel, serial or block-gs",
+          to_string(variant), table.samples()));
+    }
+    if (options.sweep_order == SweepOrder::cells || options.sweep_order == SweepOrder::split9) {
+      throw std::invalid_argument(fmt::format(
+          "sweep order {} is a body of deterministic stencil rows; a stochastic table's rows "
+          "have one body (sweep order rows or auto)",
+          to_string(options.sweep_order)));
+    }
+  }
   // The Gauss-Seidel variants keep their row order whatever is asked (their counts depend on it).
   if ((options.sweep_order == SweepOrder::cells || options.sweep_order == SweepOrder::split9) &&
       jacobi && !kStencil) {
@@ -168,8 +184,9 @@ void choose_first_body(const Table& table, const SolverOptions& options, SweepSe
   if (!s.choice) {
     plan.body = s.serial ? "gauss-seidel" : s.block ? "block-gauss-seidel" : "rows";
     plan.decided_by = "only";
-    plan.why = std::is_same_v<Table, StencilTable> ? "one body for this variant"
-                                                   : "one body for a CSR table";
+    plan.why = std::is_same_v<Table, StencilTable>      ? "one body for this variant"
+               : std::is_same_v<Table, StochasticTable> ? "one body for a stochastic table"
+                                                        : "one body for a CSR table";
     return;
   }
   if (options.sweep_order != SweepOrder::automatic) {

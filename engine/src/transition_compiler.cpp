@@ -54,39 +54,43 @@ void require_whole(const ModelSamples& s, const ProductPartition& part) {
 // `largest`, at sample row `row` counted from `first_state`): evaluation sets its horizon from the
 // bound, so an understated one cuts returns short without a word. A relative slack of 1e-12 lets a
 // bound computed by a formula differ from the reward in the last bits.
-void check_reward_bound(const Problem& problem, std::size_t first_state, double largest,
+void check_reward_bound(const Problem& problem, const ModelSamples& s, double largest,
                         std::size_t row) {
   const double bound = problem.model->max_abs_reward();
   if (largest <= bound * (1.0 + 1e-12)) return;
-  const std::size_t actions = problem.actions.size();
-  const std::size_t state = first_state + row / actions;
+  const std::size_t state = s.state_of(row), action = s.action_of(row);
   std::vector<double> x(problem.partition.dims()), u(problem.actions.dims());
   problem.partition.center(state, x);
-  problem.actions.action(row % actions, u);
+  problem.actions.action(action, u);
   throw InputError(fmt::format(
       "model '{}' declares max_abs_reward = {}, but |reward| reaches {} at state {} (center "
-      "[{}]) with action {} ([{}]), the largest over the compiled samples: max_abs_reward bounds "
+      "[{}]) with action {} ([{}]){}, the largest over the compiled samples: max_abs_reward bounds "
       "|reward| everywhere, and evaluation sets its horizon from it; declare at least {}",
-      problem.name, bound, largest, state, fmt::join(x, ", "), row % actions, fmt::join(u, ", "),
+      problem.name, bound, largest, state, fmt::join(x, ", "), action, fmt::join(u, ", "),
+      s.samples > 1 ? fmt::format(" at disturbance node {}", s.node_of(row)) : std::string(),
       largest));
 }
 
 // One step_batch call for rows [begin, begin + reward.size()) counted from first_state. A model
 // that refuses its input (a Python model whose function raised or returned the wrong shape) throws
 // InputError about the block; the message gains the rows, states and first center it was given.
-void step_block(const Problem& problem, std::size_t first_state, std::size_t begin,
-                std::span<const double> x, std::span<const double> u, std::span<double> next,
-                std::span<double> reward, std::span<std::uint8_t> terminal) {
+void step_block(const Problem& problem, const ModelSamples& s, std::size_t begin,
+                std::span<const double> x, std::span<const double> u, std::span<const double> w,
+                std::span<double> next, std::span<double> reward,
+                std::span<std::uint8_t> terminal) {
   try {
-    problem.model->step_batch(x, u, next, reward, terminal);
+    if (w.empty()) {
+      problem.model->step_batch(x, u, next, reward, terminal);
+    } else {
+      problem.model->step_batch_disturbed(x, u, w, next, reward, terminal);
+    }
   } catch (const InputError& e) {
-    const std::size_t m = problem.actions.size(), n = reward.size();
+    const std::size_t n = reward.size();
     throw InputError(fmt::format(
         "model '{}' failed on the {} samples of rows {} to {} (states {} to {}; the first is "
         "center [{}] with action {}): {}",
-        problem.name, n, begin, begin + n - 1, first_state + begin / m,
-        first_state + (begin + n - 1) / m, fmt::join(x.first(problem.partition.dims()), ", "),
-        begin % m, e.what()));
+        problem.name, n, begin, begin + n - 1, s.state_of(begin), s.state_of(begin + n - 1),
+        fmt::join(x.first(problem.partition.dims()), ", "), s.action_of(begin), e.what()));
   }
 }
 
@@ -111,7 +115,15 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
   s.states = end_state - first_state;
   s.actions = problem.actions.size();
   s.dims = part.dims();
-  const std::size_t rows = s.states * s.actions;
+  // A stochastic model's rows are K sub-rows, one per node of its disturbances; one node (every
+  // disturbance of zero spread) is the deterministic table at that node.
+  const NoiseNodes nodes = noise_nodes(model.noise());
+  const std::size_t dw = nodes.dims;
+  if (nodes.count() > 1) {
+    s.samples = nodes.count();
+    s.probability = nodes.probability;
+  }
+  const std::size_t rows = s.states * s.actions * s.samples;
   const std::size_t d = s.dims;
   kernels::resize_on_huge_pages(s.next, rows * d);
   kernels::resize_on_huge_pages(s.reward, rows);
@@ -149,7 +161,7 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
       options.threads, rows,
       [&](const tbb::blocked_range<std::size_t>& range) {
         const std::size_t most = std::min(batch, range.size());
-        std::vector<double> x(most * d), u(most * du);
+        std::vector<double> x(most * d), u(most * du), w(most * dw);
         double block_largest = -1.0;
         std::size_t block_row = 0;
         BoundsCount block_bounds;
@@ -160,11 +172,13 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
           const std::size_t n = std::min(batch, range.end() - begin);
           for (std::size_t i = 0; i < n; ++i) {
             const std::size_t r = begin + i;
-            part.center(first_state + r / s.actions, std::span<double>(x.data() + i * d, d));
-            problem.actions.action(r % s.actions, std::span<double>(u.data() + i * du, du));
+            part.center(s.state_of(r), std::span<double>(x.data() + i * d, d));
+            problem.actions.action(s.action_of(r), std::span<double>(u.data() + i * du, du));
+            std::copy_n(nodes.w.data() + s.node_of(r) * dw, dw, w.data() + i * dw);
           }
-          step_block(problem, first_state, begin, std::span<const double>(x.data(), n * d),
+          step_block(problem, s, begin, std::span<const double>(x.data(), n * d),
                      std::span<const double>(u.data(), n * du),
+                     std::span<const double>(w.data(), n * dw),
                      std::span<double>(s.next.data() + begin * d, n * d),
                      std::span<double>(s.reward.data() + begin, n),
                      std::span<std::uint8_t>(s.terminal.data() + begin, n));
@@ -176,9 +190,14 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
               const std::span<const double> ur(u.data() + (r - begin) * du, du);
               throw InputError(fmt::format(
                   "model '{}' returned next state [{}] and reward {} for state {} (center [{}]) "
-                  "and action {} ([{}])",
-                  problem.name, fmt::join(next, ", "), s.reward[r], first_state + r / s.actions,
-                  fmt::join(xr, ", "), r % s.actions, fmt::join(ur, ", ")));
+                  "and action {} ([{}]){}",
+                  problem.name, fmt::join(next, ", "), s.reward[r], s.state_of(r),
+                  fmt::join(xr, ", "), s.action_of(r), fmt::join(ur, ", "),
+                  dw == 0 ? std::string()
+                          : fmt::format(
+                                " under the disturbance [{}]",
+                                fmt::join(std::span<const double>(w.data() + (r - begin) * dw, dw),
+                                          ", "))));
             }
             if (std::abs(s.reward[r]) > block_largest) {
               block_largest = std::abs(s.reward[r]);
@@ -215,7 +234,7 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
         report(done.fetch_add(range.size()) + range.size());
       },
       std::max(kGrain, batch));
-  check_reward_bound(problem, first_state, largest, largest_row);
+  check_reward_bound(problem, s, largest, largest_row);
   s.any_terminal =
       std::any_of(s.terminal.begin(), s.terminal.end(), [](std::uint8_t t) { return t != 0; });
   if (options.on_progress) options.on_progress({rows, rows, seconds_since(start)});
@@ -227,10 +246,10 @@ void report_out_of_bounds(const Problem& problem, const ModelSamples& s,
   const OutOfBounds policy = options.strict_bounds ? OutOfBounds::error : problem.out_of_bounds;
   if (s.bounds.outside == 0 || policy == OutOfBounds::ignore) return;
   const std::size_t r = s.bounds.first_row, k = s.bounds.first_dim, d = s.dims;
-  const std::size_t state = s.first_state + r / s.actions;
+  const std::size_t state = s.state_of(r);
   std::vector<double> x(d), u(problem.actions.dims());
   problem.partition.center(state, x);
-  problem.actions.action(r % s.actions, u);
+  problem.actions.action(s.action_of(r), u);
   const Box box = problem.model->state_bounds();
   const double v = s.next[r * d + k];
   const std::string name = problem.model->state_names()[k];
@@ -242,7 +261,7 @@ void report_out_of_bounds(const Problem& problem, const ModelSamples& s,
       "saturation is meant",
       problem.name, s.bounds.outside, s.bounds.checked,
       100.0 * static_cast<double>(s.bounds.outside) / static_cast<double>(s.bounds.checked), state,
-      fmt::join(x, ", "), r % s.actions, fmt::join(u, ", "),
+      fmt::join(x, ", "), s.action_of(r), fmt::join(u, ", "),
       fmt::join(std::span<const double>(s.next.data() + r * d, d), ", "), name, v,
       v < box.lower[k] ? "below" : "above", v < box.lower[k] ? box.lower[k] : box.upper[k]);
   if (policy == OutOfBounds::error) throw InputError(what);
@@ -256,6 +275,12 @@ void report_out_of_bounds(const Problem& problem, const ModelSamples& s,
 template <class Weight>
 CsrTable<Weight> build_csr(const ModelSamples& s, const ProductPartition& part, int threads) {
   require_whole(s, part);
+  if (s.samples > 1) {
+    throw std::invalid_argument(fmt::format(
+        "a stochastic model's {} disturbance nodes a row are compiled in the stencil layout only, "
+        "not CSR",
+        s.samples));
+  }
   const std::size_t rows = s.rows();
   const std::size_t d = s.dims;
   const std::size_t width = part.max_nonzeros();
@@ -324,9 +349,19 @@ StencilTable build_stencil(const ModelSamples& s, const ProductPartition& part, 
     if (wrapped) any_wrap = true;
   });
   if (!any_wrap) wrap.clear();
-  return StencilTable(s.states, s.actions, std::move(strides), std::move(base), std::move(frac),
-                      s.reward, s.any_terminal ? s.terminal : std::vector<std::uint8_t>{},
+  // A stochastic model's sub-rows are the table's columns (action, node): build_stochastic.
+  return StencilTable(s.states, s.actions * s.samples, std::move(strides), std::move(base),
+                      std::move(frac), s.reward,
+                      s.any_terminal ? s.terminal : std::vector<std::uint8_t>{},
                       std::move(wrap_strides), std::move(wrap));
+}
+
+StochasticTable build_stochastic(const ModelSamples& s, const ProductPartition& part, int threads) {
+  if (s.samples < 2) {
+    throw std::invalid_argument(
+        "build_stochastic: the samples have one disturbance node a row, a deterministic table");
+  }
+  return StochasticTable(s.actions, build_stencil(s, part, threads), s.probability);
 }
 
 Layout auto_layout(const Problem& problem) {
@@ -334,7 +369,9 @@ Layout auto_layout(const Problem& problem) {
 }
 
 MemoryEstimate estimate_memory(const Problem& problem, Layout layout) {
-  const std::size_t rows = problem.partition.size() * problem.actions.size();
+  // A stochastic model's sub-rows cost what rows do.
+  const std::size_t rows = problem.partition.size() * problem.actions.size() *
+                           std::max<std::size_t>(1, noise_nodes(problem.model->noise()).count());
   const std::size_t d = problem.partition.dims();
   const std::size_t per_row_common = sizeof(double) + 1;  // reward, terminal flag
   std::size_t table = 0;
@@ -357,12 +394,24 @@ MemoryEstimate estimate_memory(const Problem& problem, Layout layout) {
 CompiledModel compile_model(const Problem& problem, const CompileOptions& options) {
   const Layout layout = options.layout.value_or(auto_layout(problem));
   const std::size_t rows = problem.partition.size() * problem.actions.size();
+  const std::size_t nodes = noise_nodes(problem.model->noise()).count();
+  if (nodes > 1 && layout != Layout::stencil) {
+    throw InputError(fmt::format(
+        "model '{}' has {} disturbance nodes a row, which compile in the stencil layout only, not "
+        "{}{}",
+        problem.name, nodes, to_string(layout),
+        problem.partition.dims() > kernels::kMaxStencilDims
+            ? fmt::format(" (its {} dimensions are above the stencil's {})",
+                          problem.partition.dims(), kernels::kMaxStencilDims)
+            : std::string()));
+  }
   const MemoryEstimate mem = estimate_memory(problem, layout);
   logger()->info(
-      "compiling {}: {} states x {} actions = {} rows, layout {}, at most {:.1f} MiB ({:.1f} "
+      "compiling {}: {} states x {} actions = {} rows{}, layout {}, at most {:.1f} MiB ({:.1f} "
       "MiB peak while compiling)",
-      problem.name, problem.partition.size(), problem.actions.size(), rows, to_string(layout),
-      mib(mem.table_bytes), mib(mem.peak_bytes));
+      problem.name, problem.partition.size(), problem.actions.size(), rows,
+      nodes > 1 ? fmt::format(" of {} disturbance nodes each", nodes) : std::string(),
+      to_string(layout), mib(mem.table_bytes), mib(mem.peak_bytes));
   const auto start = Clock::now();
   const ModelSamples samples = sample_model(problem, options);
   report_out_of_bounds(problem, samples, options);
@@ -376,6 +425,9 @@ CompiledModel compile_model(const Problem& problem, const CompileOptions& option
         return CompiledModel(build_csr<float>(samples, problem.partition, options.threads), shape);
       case Layout::stencil:
         break;
+    }
+    if (samples.samples > 1) {
+      return CompiledModel(build_stochastic(samples, problem.partition, options.threads), shape);
     }
     return CompiledModel(build_stencil(samples, problem.partition, options.threads), shape);
   }();

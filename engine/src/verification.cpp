@@ -162,16 +162,37 @@ TableVerdict verify_table(const Problem& problem, const CompiledModel& model, st
     // Not a structured binding: clang 14 (the fuzzing build's) cannot capture one in a lambda.
     const std::size_t first = run.first, end = run.second;
     const ModelSamples s = sample_model(problem, co, first, end);
+    // A stochastic table's sub-rows are checked as rows, and its node probabilities too.
+    const std::size_t k = s.samples;
+    if (model.samples() != k) {
+      throw InputError(fmt::format(
+          "the table has {} disturbance nodes a row, the problem's model {}", model.samples(), k));
+    }
+    const auto check = [&](const auto& table) {
+      for (std::size_t r = 0; r < s.rows(); ++r) {
+        const std::size_t row = first * actions * k + r;
+        const std::string why = row_difference(table, s, r, row, problem.partition);
+        if (!why.empty()) {
+          throw InputError(fmt::format(
+              "the table's row {} (state {}, action {}{}) is not the model's: {}", row / k,
+              s.state_of(r), s.action_of(r),
+              k > 1 ? fmt::format(", disturbance node {}", s.node_of(r)) : std::string(), why));
+        }
+      }
+    };
     std::visit(
         [&](const auto& table) {
-          for (std::size_t r = 0; r < s.rows(); ++r) {
-            const std::size_t row = first * actions + r;
-            const std::string why = row_difference(table, s, r, row, problem.partition);
-            if (!why.empty()) {
-              throw InputError(
-                  fmt::format("the table's row {} (state {}, action {}) is not the model's: {}",
-                              row, row / actions, row % actions, why));
+          if constexpr (std::is_same_v<std::decay_t<decltype(table)>, StochasticTable>) {
+            for (std::size_t n = 0; n < k; ++n) {
+              if (!same_bits(table.probability()[n], s.probability[n])) {
+                throw InputError(fmt::format(
+                    "the table's disturbance node {} has probability {}, the model's {}", n,
+                    table.probability()[n], s.probability[n]));
+              }
             }
+            check(table.sub_rows());
+          } else {
+            check(table);
           }
         },
         model.table());

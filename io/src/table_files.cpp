@@ -54,26 +54,35 @@ void write_table_files(const std::filesystem::path& dir, const Problem& problem,
   doc["rows"] = model.rows();
   doc["states"] = model.states();
   doc["bytes"] = model.bytes();
+  // A stochastic model's disturbance nodes per row (its arrays are the sub-rows'); 1 otherwise.
+  doc["samples"] = model.samples();
   detail::merge_json(doc, extra_json);
   std::filesystem::create_directories(dir);
   nlohmann::json files = nlohmann::json::object(), hashes = nlohmann::json::object();
+  const auto write_stencil = [&](const StencilTable& t) {
+    write_array(dir, "strides", t.strides(), files, hashes);
+    write_array(dir, "base", t.base(), files, hashes);
+    write_array(dir, "frac", t.frac(), files, hashes);
+    write_array(dir, "terminal", t.terminal(), files, hashes);
+    write_array(dir, "wrap_strides", t.wrap_strides(), files, hashes);
+    write_array(dir, "wrap", t.wrap(), files, hashes);
+    write_array(dir, "reward", t.reward(), files, hashes);
+  };
   std::visit(
       [&](const auto& t) {
         using Table = std::decay_t<decltype(t)>;
-        if constexpr (std::is_same_v<Table, StencilTable>) {
-          write_array(dir, "strides", t.strides(), files, hashes);
-          write_array(dir, "base", t.base(), files, hashes);
-          write_array(dir, "frac", t.frac(), files, hashes);
-          write_array(dir, "terminal", t.terminal(), files, hashes);
-          write_array(dir, "wrap_strides", t.wrap_strides(), files, hashes);
-          write_array(dir, "wrap", t.wrap(), files, hashes);
+        if constexpr (std::is_same_v<Table, StochasticTable>) {
+          write_stencil(t.sub_rows());
+          write_array(dir, "probability", t.probability(), files, hashes);
+        } else if constexpr (std::is_same_v<Table, StencilTable>) {
+          write_stencil(t);
         } else {
           write_array(dir, "row_ptr", t.row_ptr(), files, hashes);
           write_array(dir, "col", t.col(), files, hashes);
           write_array(dir, "weight", t.weight(), files, hashes);
           write_array(dir, "terminal", t.terminal(), files, hashes);
+          write_array(dir, "reward", t.reward(), files, hashes);
         }
-        write_array(dir, "reward", t.reward(), files, hashes);
       },
       model.table());
   doc["files"] = files;
@@ -180,6 +189,14 @@ CompiledModel read_table_arrays(const std::filesystem::path& dir, const Problem&
     };
     const Layout layout = parse_layout(doc.at("layout").get<std::string>());
     const std::size_t states = problem.partition.size(), actions = problem.actions.size();
+    // Written by every version that stores stochastic tables; a table without it has 1.
+    const std::size_t samples = doc.contains("samples") ? doc.at("samples").get<std::size_t>() : 1;
+    if (samples == 0 || (samples > 1 && layout != Layout::stencil)) {
+      throw bad(
+          fmt::format("samples = {} with layout {}: a stochastic table's sub-rows are a "
+                      "stencil's, of at least 1 node",
+                      samples, to_string(layout)));
+    }
     const GridShape shape = grid_shape(problem);
     switch (layout) {
       case Layout::csr:
@@ -204,7 +221,7 @@ CompiledModel read_table_arrays(const std::filesystem::path& dir, const Problem&
       case Layout::stencil:
         break;
     }
-    StencilTable table(states, actions,
+    StencilTable table(states, actions * samples,
                        checked("strides", read_npy_vector<std::int64_t>(path("strides"))),
                        checked("base", read_npy_vector<std::int32_t>(path("base"))),
                        checked("frac", read_npy_vector<double>(path("frac"))),
@@ -213,6 +230,12 @@ CompiledModel read_table_arrays(const std::filesystem::path& dir, const Problem&
                        checked("wrap_strides", read_npy_vector<std::int64_t>(path("wrap_strides"))),
                        checked("wrap", read_npy_vector<std::uint8_t>(path("wrap"))));
     check_against_grid(table, problem.partition);
+    if (samples > 1) {
+      return CompiledModel(
+          StochasticTable(actions, std::move(table),
+                          checked("probability", read_npy_vector<double>(path("probability")))),
+          shape);
+    }
     return CompiledModel(std::move(table), shape);
   } catch (const nlohmann::json::exception& e) {
     throw bad(fmt::format("a field is missing or of the wrong type ({})", e.what()));

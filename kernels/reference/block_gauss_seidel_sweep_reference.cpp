@@ -53,4 +53,11 @@ double block_gauss_seidel_sweep_reference(const StencilView& t, std::size_t acti
   return block_gauss_seidel(t, actions, gamma, theta, next, blocks, rule, order);
 }
 
+double block_gauss_seidel_sweep_reference(const ExpectedStencilView& t, std::size_t actions,
+                                          double gamma, std::span<const double> theta,
+                                          std::span<double> next, std::size_t blocks,
+                                          BlockOrder order) {
+  return block_gauss_seidel(t, actions, gamma, theta, next, blocks, RowRule::paper, order);
+}
+
 }  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

@@ -44,4 +44,9 @@ double gauss_seidel_sweep_reference(const StencilView& t, std::size_t actions, d
   return gauss_seidel(t, actions, gamma, theta, order, rule);
 }
 
+double gauss_seidel_sweep_reference(const ExpectedStencilView& t, std::size_t actions, double gamma,
+                                    std::span<double> theta, const VisitOrder& order) {
+  return gauss_seidel(t, actions, gamma, theta, order, RowRule::paper);
+}
+
 }  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

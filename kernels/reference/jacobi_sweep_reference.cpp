@@ -34,4 +34,9 @@ double jacobi_sweep_reference(const StencilView& t, std::size_t actions, double 
   return jacobi(t, actions, gamma, theta, next, rule);
 }
 
+double jacobi_sweep_reference(const ExpectedStencilView& t, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> next) {
+  return jacobi(t, actions, gamma, theta, next, RowRule::paper);
+}
+
 }  // namespace fuzzyq::kernels::FUZZYQ_KERNEL_TARGET

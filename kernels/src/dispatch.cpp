@@ -9,6 +9,7 @@
 
 #include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/cpu_target.hpp"
+#include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
@@ -63,6 +64,30 @@ void check_block_order(std::size_t states, std::size_t blocks, BlockOrder order)
       }
       seen[i] = 1;
     }
+  }
+}
+
+// A stochastic table's samples and the rule its sweeps are asked for, checked once for every copy
+// and the reference: the sub-rows must be whole rows, and only the paper's rule is defined there.
+void check_expected(const ExpectedStencilView& t, std::size_t actions, RowRule rule) {
+  if (t.samples() == 0 || t.sub.rows() % t.samples() != 0 || actions == 0 ||
+      t.rows() % actions != 0) {
+    throw std::invalid_argument("expected sweep: " + std::to_string(t.sub.rows()) +
+                                " sub-rows are not whole rows of " + std::to_string(t.samples()) +
+                                " samples and " + std::to_string(actions) + " actions");
+  }
+  if (rule != RowRule::paper) {
+    throw std::invalid_argument(
+        "the self rule is not defined for a stochastic table: it solves a row's own term in "
+        "closed form, which the maximum inside the expectation over the samples does not allow "
+        "(use the parallel, serial or block-gs variant)");
+  }
+}
+
+void check_blocks(std::size_t states, std::size_t blocks) {
+  if (blocks == 0 || blocks > states) {
+    throw std::invalid_argument("block_gauss_seidel_sweep: " + std::to_string(blocks) +
+                                " blocks for " + std::to_string(states) + " states");
   }
 }
 
@@ -333,6 +358,51 @@ double block_gauss_seidel_sweep_reference(const StencilView& t, std::size_t acti
   check_block_order(t.rows() / actions, blocks, order);
   FUZZYQ_DISPATCH_REFERENCE(
       block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule, order))
+}
+
+double jacobi_sweep(const ExpectedStencilView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, RowRule rule) {
+  return jacobi_sweep(t, actions, gamma, theta, next, RowRange{0, t.rows()}, rule);
+}
+double jacobi_sweep(const ExpectedStencilView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, RowRange rows,
+                    RowRule rule) {
+  check_expected(t, actions, rule);
+  FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, rows))
+}
+double gauss_seidel_sweep(const ExpectedStencilView& t, std::size_t actions, double gamma,
+                          std::span<double> theta, const VisitOrder& order, RowRule rule) {
+  check_expected(t, actions, rule);
+  FUZZYQ_DISPATCH(gauss_seidel_sweep(t, actions, gamma, theta, order))
+}
+double block_gauss_seidel_sweep(const ExpectedStencilView& t, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> next,
+                                std::size_t blocks, RowRule rule, BlockOrder order) {
+  check_expected(t, actions, rule);
+  check_blocks(t.rows() / actions, blocks);
+  check_block_order(t.rows() / actions, blocks, order);
+  FUZZYQ_DISPATCH(block_gauss_seidel_sweep(t, actions, gamma, theta, next, blocks, order))
+}
+double jacobi_sweep_reference(const ExpectedStencilView& t, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> next, RowRule rule) {
+  check_expected(t, actions, rule);
+  FUZZYQ_DISPATCH_REFERENCE(jacobi_sweep_reference(t, actions, gamma, theta, next))
+}
+double gauss_seidel_sweep_reference(const ExpectedStencilView& t, std::size_t actions, double gamma,
+                                    std::span<double> theta, const VisitOrder& order,
+                                    RowRule rule) {
+  check_expected(t, actions, rule);
+  FUZZYQ_DISPATCH_REFERENCE(gauss_seidel_sweep_reference(t, actions, gamma, theta, order))
+}
+double block_gauss_seidel_sweep_reference(const ExpectedStencilView& t, std::size_t actions,
+                                          double gamma, std::span<const double> theta,
+                                          std::span<double> next, std::size_t blocks, RowRule rule,
+                                          BlockOrder order) {
+  check_expected(t, actions, rule);
+  check_blocks(t.rows() / actions, blocks);
+  check_block_order(t.rows() / actions, blocks, order);
+  FUZZYQ_DISPATCH_REFERENCE(
+      block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, order))
 }
 
 }  // namespace fuzzyq::kernels

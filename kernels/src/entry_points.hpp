@@ -73,6 +73,24 @@ double block_gauss_seidel_sweep_reference(const StencilView& table, std::size_t 
                                           std::span<double> theta_next, std::size_t blocks,
                                           RowRule rule, BlockOrder order);
 
+// The expected rows of a stochastic table (expected_stencil_view.hpp): the paper's rule only, which
+// dispatch.cpp checks once for every copy.
+double jacobi_sweep(const ExpectedStencilView& table, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> theta_next, RowRange rows);
+double gauss_seidel_sweep(const ExpectedStencilView& table, std::size_t actions, double gamma,
+                          std::span<double> theta, const VisitOrder& order);
+double block_gauss_seidel_sweep(const ExpectedStencilView& table, std::size_t actions, double gamma,
+                                std::span<const double> theta, std::span<double> theta_next,
+                                std::size_t blocks, BlockOrder order);
+double jacobi_sweep_reference(const ExpectedStencilView& table, std::size_t actions, double gamma,
+                              std::span<const double> theta, std::span<double> theta_next);
+double gauss_seidel_sweep_reference(const ExpectedStencilView& table, std::size_t actions,
+                                    double gamma, std::span<double> theta, const VisitOrder& order);
+double block_gauss_seidel_sweep_reference(const ExpectedStencilView& table, std::size_t actions,
+                                          double gamma, std::span<const double> theta,
+                                          std::span<double> theta_next, std::size_t blocks,
+                                          BlockOrder order);
+
 // Whether this copy's cell sweep has 8-lane registers and scatters (cell_table.hpp).
 bool cell_sweep_is_wide() noexcept;
 

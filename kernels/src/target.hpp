@@ -34,6 +34,7 @@
 
 #include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/csr_view.hpp"
+#include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/row_rule.hpp"

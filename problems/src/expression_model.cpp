@@ -78,6 +78,7 @@ enum Scope : unsigned {
   kConstant = 8,
   kVariable = 16,           // every variable before the expression (or all of them)
   kStateOnlyVariable = 32,  // only the variables that use no action (the goal's)
+  kNoise = 64,
 };
 
 std::string next_name(const std::string& state) { return "next_" + state; }
@@ -105,10 +106,11 @@ std::string dynamics_key(ExpressionModel::Kind kind, std::size_t i) {
 
 }  // namespace
 
-// One thread's parsers, bound by pointer to its own slots: x, u, next x, constants, variables.
+// One thread's parsers, bound by pointer to its own slots: x, u, next x, constants, variables,
+// disturbances.
 struct ExpressionModel::Evaluator {
   std::vector<double> vars;
-  std::size_t d, m, c;
+  std::size_t d, m, c, v;
   std::vector<std::unique_ptr<mu::Parser>> variables;
   std::vector<bool> variable_uses_action;
   std::vector<std::unique_ptr<mu::Parser>> dynamics;
@@ -116,20 +118,23 @@ struct ExpressionModel::Evaluator {
 
   Evaluator(const Spec& s, const std::vector<double>& constants)
       : vars(2 * s.state_names.size() + s.action_names.size() + constants.size() +
-             s.variables.size()),
+             s.variables.size() + s.noise.size()),
         d(s.state_names.size()),
         m(s.action_names.size()),
-        c(constants.size()) {
+        c(constants.size()),
+        v(s.variables.size()) {
     std::copy(constants.begin(), constants.end(), vars.begin() + static_cast<long>(2 * d + m));
     for (std::size_t i = 0; i < s.variables.size(); ++i) {
       const auto& [name, text] = s.variables[i];
       variables.push_back(
-          make(s, "variables." + name, text, kState | kAction | kConstant | kVariable, i));
-      // A variable uses the actions when it names one, or a variable that does.
+          make(s, "variables." + name, text, kState | kAction | kConstant | kVariable | kNoise, i));
+      // A variable uses the actions when it names one (or a disturbance, which acts at a step),
+      // or a variable that does.
       bool uses = false;
       for (const auto& [used, where] : variables.back()->GetUsedVar()) {
         (void)where;
         for (const auto& a : s.action_names) uses = uses || used == a;
+        for (const auto& n : s.noise) uses = uses || used == n.name;
         for (std::size_t j = 0; j < i; ++j)
           uses = uses || (used == s.variables[j].first && variable_uses_action[j]);
       }
@@ -138,12 +143,13 @@ struct ExpressionModel::Evaluator {
     const std::size_t all = s.variables.size();
     for (std::size_t i = 0; i < s.dynamics.size(); ++i) {
       dynamics.push_back(make(s, dynamics_key(s.kind, i), s.dynamics[i],
-                              kState | kAction | kConstant | kVariable, all));
+                              kState | kAction | kConstant | kVariable | kNoise, all));
     }
-    reward = make(s, "reward", s.reward, kState | kAction | kNext | kConstant | kVariable, all);
+    reward =
+        make(s, "reward", s.reward, kState | kAction | kNext | kConstant | kVariable | kNoise, all);
     if (!s.terminal.empty()) {
-      terminal =
-          make(s, "terminal", s.terminal, kState | kAction | kNext | kConstant | kVariable, all);
+      terminal = make(s, "terminal", s.terminal,
+                      kState | kAction | kNext | kConstant | kVariable | kNoise, all);
     }
     if (!s.goal.empty())
       goal = make(s, "goal", s.goal, kState | kConstant | kStateOnlyVariable, all);
@@ -153,6 +159,7 @@ struct ExpressionModel::Evaluator {
   double* u() { return vars.data() + d; }
   double* next() { return vars.data() + d + m; }
   double* variable(std::size_t i) { return vars.data() + 2 * d + m + c + i; }
+  double* noise() { return vars.data() + 2 * d + m + c + v; }
 
   // The variables at the current x and u, in order; only those without actions for the goal.
   void update_variables(bool with_actions) {
@@ -185,6 +192,9 @@ struct ExpressionModel::Evaluator {
       for (std::size_t i = 0; i < s.constants.size(); ++i)
         define(s.constants[i].first, vars.data() + 2 * d + m + i);
     }
+    if (scope & kNoise) {
+      for (std::size_t i = 0; i < s.noise.size(); ++i) define(s.noise[i].name, noise() + i);
+    }
     if (scope & (kVariable | kStateOnlyVariable)) {
       for (std::size_t i = 0; i < variables_seen; ++i) {
         if ((scope & kVariable) || !variable_uses_action[i])
@@ -204,7 +214,11 @@ struct ExpressionModel::Evaluator {
           if (s.variables[i].first != e.GetToken()) continue;
           why = i >= variables_seen
                     ? "a variable defined later (a variable sees those above it)"
-                    : "a variable that uses an action (the goal is a set of states)";
+                    : "a variable that uses an action or a disturbance (the goal is a set of "
+                      "states)";
+        }
+        for (const auto& n : s.noise) {
+          if (n.name == e.GetToken()) why = "a disturbance (the goal is a set of states)";
         }
         throw ExpressionError(
             what, fmt::format("expression {} = \"{}\" names '{}', {} (known: {}; and muParser's "
@@ -280,6 +294,11 @@ ExpressionModel::ExpressionModel(Spec spec)
   for (const auto& n : s.state_names) claim(next_name(n), "next state");
   for (const auto& [n, text] : s.constants) claim(n, "constant");
   for (const auto& [n, text] : s.variables) claim(n, "variable");
+  for (const auto& n : s.noise) {
+    claim(n.name, "noise");
+    validate(n);
+    nominal_noise_.push_back(nominal_value(n));
+  }
   for (std::size_t k = 0; k < d; ++k) {
     if (!std::isfinite(s.bounds.lower[k]) || !std::isfinite(s.bounds.upper[k]) ||
         !(s.bounds.lower[k] < s.bounds.upper[k])) {
@@ -394,6 +413,12 @@ std::string ExpressionModel::definition() const {
   // Written only when there are variables, so that the definition of a model without them (and
   // the solutions recorded against it) stays what it was.
   if (!variables.empty()) out += fmt::format("variables = [{}]\n", fmt::join(variables, "; "));
+  // Likewise the disturbances.
+  if (!s.noise.empty()) {
+    std::vector<std::string> noise;
+    for (const Noise& n : s.noise) noise.push_back(describe(n));
+    out += fmt::format("noise = [{}]\n", fmt::join(noise, "; "));
+  }
   out += fmt::format(
       "constants = [{}]\ndynamics = [{}]\nreward = {}\nterminal = {}\ngoal = {}\n"
       "max_abs_reward = {}\n",
@@ -404,13 +429,24 @@ std::string ExpressionModel::definition() const {
 
 StepOutcome ExpressionModel::step(std::span<const double> x, std::span<const double> u,
                                   std::span<double> next) const {
+  return step_disturbed(x, u, nominal_noise_, next);
+}
+
+StepOutcome ExpressionModel::step_disturbed(std::span<const double> x, std::span<const double> u,
+                                            std::span<const double> w,
+                                            std::span<double> next) const {
   auto& slot = per_thread_->local.local();
   if (!slot) slot = std::make_unique<Evaluator>(spec_, constant_values_);
   Evaluator& e = *slot;
   const Spec& s = spec_;
   const std::size_t d = e.d;
+  if (w.size() != s.noise.size()) {
+    throw std::invalid_argument(fmt::format("model '{}' has {} disturbances, given {} values",
+                                            s.name, s.noise.size(), w.size()));
+  }
   assert(x.size() == d && u.size() == e.m && next.size() == d);
   std::copy(u.begin(), u.end(), e.u());
+  std::copy(w.begin(), w.end(), e.noise());
   if (s.kind == Kind::map) {
     std::copy(x.begin(), x.end(), e.x());
     e.update_variables(true);

@@ -293,6 +293,91 @@ const toml::node* expression_node(const toml::table& m, const std::string& key) 
   return &m;
 }
 
+// One [[noise]] section: a disturbance the expressions name, and its distribution
+// (fuzzyq/noise.hpp). Every refusal names the section's key and line.
+Noise read_noise(const Reader& r, const toml::table& t, const std::string& path) {
+  Noise n;
+  const toml::node* name = t.get("name");
+  if (name == nullptr) throw r.error(&t, path, "needs a name (the expressions use it)");
+  n.name = r.string(*name, path + ".name");
+  const toml::node* dist = t.get("distribution");
+  if (dist == nullptr) {
+    throw r.error(&t, path, "needs distribution = \"normal\", \"uniform\" or \"discrete\"");
+  }
+  const std::string text = r.string(*dist, path + ".distribution");
+  const auto parsed = parse_noise_distribution(text);
+  if (!parsed) {
+    throw r.error(dist, path + ".distribution",
+                  fmt::format("'{}' is not one of normal, uniform, discrete", text));
+  }
+  n.distribution = *parsed;
+  const auto key = [&](const char* k) { return path + "." + k; };
+  const auto needed = [&](const char* k) -> const toml::node& {
+    const toml::node* v = t.get(k);
+    if (v == nullptr) throw r.error(&t, path, fmt::format("a {} distribution needs '{}'", text, k));
+    return *v;
+  };
+  switch (n.distribution) {
+    case NoiseDistribution::normal:
+      r.only(t, path, {"name", "distribution", "mean", "std", "samples"});
+      n.mean = r.number(needed("mean"), key("mean"));
+      n.std = r.number(needed("std"), key("std"));
+      if (n.std < 0.0)
+        throw r.error(t.get("std"), key("std"), fmt::format("{} is negative", n.std));
+      break;
+    case NoiseDistribution::uniform:
+      r.only(t, path, {"name", "distribution", "low", "high", "samples"});
+      n.low = r.number(needed("low"), key("low"));
+      n.high = r.number(needed("high"), key("high"));
+      if (!(n.low <= n.high)) {
+        throw r.error(t.get("high"), key("high"),
+                      fmt::format("{} is below low = {}", n.high, n.low));
+      }
+      break;
+    case NoiseDistribution::discrete: {
+      r.only(t, path, {"name", "distribution", "values", "probabilities"});
+      n.values = r.numbers(needed("values"), key("values"));
+      n.probabilities = r.numbers(needed("probabilities"), key("probabilities"));
+      const toml::node* probs = t.get("probabilities");
+      if (n.values.empty())
+        throw r.error(t.get("values"), key("values"), "needs at least one value");
+      if (n.values.size() != n.probabilities.size()) {
+        throw r.error(probs, key("probabilities"),
+                      fmt::format("{} probabilities for {} values: one per value",
+                                  n.probabilities.size(), n.values.size()));
+      }
+      for (std::size_t i = 0; i < n.probabilities.size(); ++i) {
+        if (n.probabilities[i] < 0.0) {
+          throw r.error(probs, fmt::format("{}[{}]", key("probabilities"), i),
+                        fmt::format("{} is negative", n.probabilities[i]));
+        }
+      }
+      break;
+    }
+  }
+  if (n.distribution != NoiseDistribution::discrete) {
+    if (const toml::node* v = t.get("samples")) {
+      const std::int64_t k = r.integer(*v, key("samples"), 1);
+      if (k > kMaxNoiseSamples) {
+        throw r.error(
+            v, key("samples"),
+            fmt::format("{} is above the {} nodes a disturbance may have", k, kMaxNoiseSamples));
+      }
+      n.samples = static_cast<int>(k);
+    } else {
+      throw r.error(&t, path,
+                    fmt::format("a {} distribution needs samples = its quadrature nodes (1 to {})",
+                                text, kMaxNoiseSamples));
+    }
+  }
+  try {
+    validate(n);
+  } catch (const std::invalid_argument& e) {
+    throw r.error(&t, path, e.what());
+  }
+  return n;
+}
+
 ExpressionModel::Spec read_expression_model(const Reader& r, const toml::table& m,
                                             ExpressionModel::Kind kind) {
   ExpressionModel::Spec spec;
@@ -448,7 +533,7 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
         fmt::format("problem file '{}', line {}, column {}: not valid TOML: {}", origin,
                     e.source().begin.line, e.source().begin.column, e.description()));
   }
-  r.only(root, "", {"description", "model", "state", "action", "solver"});
+  r.only(root, "", {"description", "model", "state", "action", "noise", "solver"});
   SolverOptions options;
   std::vector<Variant> variants;
   std::string description;
@@ -503,6 +588,24 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
       const toml::node* u = actions[j]->get("unit");
       spec.action_units.push_back(u != nullptr ? r.string(*u, path + ".unit") : std::string());
     }
+    // The disturbances, whose names may not be any other name the expressions see.
+    const std::vector<const toml::table*> noise = r.tables(root, "noise");
+    for (std::size_t k = 0; k < noise.size(); ++k) {
+      const std::string path = fmt::format("noise[{}]", k);
+      Noise n = read_noise(r, *noise[k], path);
+      std::vector<std::string> taken = spec.state_names;
+      taken.insert(taken.end(), spec.action_names.begin(), spec.action_names.end());
+      for (const auto& [c, text] : spec.constants) taken.push_back(c);
+      for (const auto& [v, text] : spec.variables) taken.push_back(v);
+      for (const Noise& other : spec.noise) taken.push_back(other.name);
+      if (std::find(taken.begin(), taken.end(), n.name) != taken.end()) {
+        throw r.error(noise[k]->get("name"), path + ".name",
+                      fmt::format("'{}' is already the name of a state, action, constant, "
+                                  "variable or disturbance",
+                                  n.name));
+      }
+      spec.noise.push_back(std::move(n));
+    }
     if (spec.dynamics.size() != spec.state_names.size()) {
       const char* key = spec.kind == ExpressionModel::Kind::ode ? "derivatives" : "next";
       throw r.error(m.get(key), fmt::format("model.{}", key),
@@ -519,6 +622,11 @@ ProblemDefinition parse_problem_text(std::string_view text, const std::string& o
     }
   } else {
     r.only(m, "model", {"name", "parameters", "out_of_bounds"});
+    if (const toml::node* n = root.get("noise")) {
+      throw r.error(n, "noise",
+                    "[[noise]] sections belong to a model of expressions (kind = \"ode\" or "
+                    "\"map\"), whose expressions name the disturbances");
+    }
     const toml::node* n = m.get("name");
     if (n == nullptr) {
       throw r.error(model_node, "model",
@@ -832,6 +940,24 @@ std::string to_problem_file(const ProblemDefinition& def) {
     out += fmt::format("\n[[action]]\nname = {}\n", toml_string(action_names[j]));
     if (!action_units[j].empty()) out += fmt::format("unit = {}\n", toml_string(action_units[j]));
     out += fmt::format("values = {}\n", numbers_text(p.actions.values()[j]));
+  }
+  for (const Noise& n : m.noise()) {
+    out += fmt::format("\n[[noise]]\nname = {}\ndistribution = {}\n", toml_string(n.name),
+                       toml_string(to_string(n.distribution)));
+    switch (n.distribution) {
+      case NoiseDistribution::normal:
+        out += fmt::format("mean = {}\nstd = {}\nsamples = {}\n", number_text(n.mean),
+                           number_text(n.std), n.samples);
+        break;
+      case NoiseDistribution::uniform:
+        out += fmt::format("low = {}\nhigh = {}\nsamples = {}\n", number_text(n.low),
+                           number_text(n.high), n.samples);
+        break;
+      case NoiseDistribution::discrete:
+        out += fmt::format("values = {}\nprobabilities = {}\n", numbers_text(n.values),
+                           numbers_text(n.probabilities));
+        break;
+    }
   }
   out += fmt::format(
       "\n[solver]\ngamma = {}\ndelta = {}\nmax_iter = {}\nbound = {}\nserial_order = {}\n",

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fuzzyq/stencil_table.hpp"
+#include "fuzzyq/stochastic_table.hpp"
 #include "fuzzyq/transition_table.hpp"
 
 namespace fuzzyq {
@@ -31,15 +32,18 @@ struct GridShape {
   std::vector<std::size_t> actions;
 };
 
-// A compiled model in one of the layouts, as the solver takes it.
+// A compiled model in one of the layouts, as the solver takes it: a stochastic model's is a
+// StochasticTable, whose sub-rows are in the stencil layout.
 class CompiledModel {
  public:
-  using Table = std::variant<TransitionTable, TransitionTableFloat, StencilTable>;
+  using Table = std::variant<TransitionTable, TransitionTableFloat, StencilTable, StochasticTable>;
   // An empty shape means a single dimension of each kind. std::invalid_argument when the shape's
   // products disagree with the table.
   explicit CompiledModel(Table table, GridShape shape = {});
 
-  [[nodiscard]] Layout layout() const noexcept { return static_cast<Layout>(table_.index()); }
+  [[nodiscard]] Layout layout() const noexcept;
+  // The disturbance nodes per row: 1 for a deterministic model.
+  [[nodiscard]] std::size_t samples() const noexcept;
   [[nodiscard]] const Table& table() const noexcept { return table_; }
   [[nodiscard]] const GridShape& shape() const noexcept { return shape_; }
   [[nodiscard]] std::size_t states() const;

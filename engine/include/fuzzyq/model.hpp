@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "fuzzyq/noise.hpp"
+
 namespace fuzzyq {
 
 // What one step of a model returns besides the next state.
@@ -37,8 +39,9 @@ struct Drawing {
   bool actions_as_arrows = false;
 };
 
-// A deterministic control problem in discrete time: x_{k+1} = f(x_k, u_k), with a reward and a
-// terminal flag per transition.
+// A control problem in discrete time: x_{k+1} = f(x_k, u_k), with a reward and a terminal flag per
+// transition; or, for a model that declares disturbances (noise()), x_{k+1} = f(x_k, u_k, w_k)
+// with w_k drawn independently at each step from their distributions.
 //
 // An abstract class rather than a concept: problems are chosen at run time (by name on the command
 // line, or from a problem file), the engine and its compiled library are not templates, and one
@@ -80,6 +83,17 @@ class Model {
   virtual StepOutcome step(std::span<const double> x, std::span<const double> u,
                            std::span<double> next) const = 0;
 
+  // The model's disturbances w, in the order step_disturbed takes them: none unless a model says.
+  // A model that declares some overrides step_disturbed (and may override step_batch_disturbed);
+  // its step() is then the nominal model (each w at its mean), and the compiler samples every
+  // (center, action) at the nodes of their product rule (fuzzyq/noise.hpp).
+  [[nodiscard]] virtual std::vector<Noise> noise() const { return {}; }
+  // f(x, u, w) for one sample w (noise().size() values). The default is step(x, u, next) for a
+  // model without disturbances, and std::logic_error for one that declares them without saying
+  // how they act.
+  virtual StepOutcome step_disturbed(std::span<const double> x, std::span<const double> u,
+                                     std::span<const double> w, std::span<double> next) const;
+
   // n = reward.size() steps at once: row i of x (n x state_dim(), row-major), of u (n x
   // action_dim()) and of next, reward[i] and terminal[i] (1 or 0) are step()'s for that row. The
   // compiler calls this once per block of at most batch_size() rows. The default calls step() row
@@ -89,6 +103,12 @@ class Model {
   virtual void step_batch(std::span<const double> x, std::span<const double> u,
                           std::span<double> next, std::span<double> reward,
                           std::span<std::uint8_t> terminal) const;
+  // The same with row i of w (n x noise().size()) as the disturbance of row i; the default calls
+  // step_disturbed row by row, or step_batch for a model without disturbances.
+  virtual void step_batch_disturbed(std::span<const double> x, std::span<const double> u,
+                                    std::span<const double> w, std::span<double> next,
+                                    std::span<double> reward,
+                                    std::span<std::uint8_t> terminal) const;
   // The most rows the compiler gives step_batch at once: small for a model of per-sample calls
   // (the x and u it fills stay in cache), large for one whose calls are expensive.
   [[nodiscard]] virtual std::size_t batch_size() const { return 64; }

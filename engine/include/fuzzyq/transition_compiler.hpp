@@ -46,19 +46,31 @@ struct BoundsCount {
 };
 
 // f(x_i, u_j), rho(x_i, u_j) and the terminal flag for every row r = i * actions + j: the model's
-// part of compiling, kept apart so that one sampling can feed several layouts.
+// part of compiling, kept apart so that one sampling can feed several layouts. A stochastic model
+// (one of several disturbance nodes, Model::noise) has `samples` = K sub-rows per row: sub-row
+// q = r * K + s is row r at node s, of probability probability[s]. Every array below is indexed by
+// sub-row (K = 1: by row).
 struct ModelSamples {
-  std::size_t first_state = 0;  // row r is state first_state + r / actions
+  std::size_t first_state = 0;  // sub-row q is state first_state + q / (actions * samples)
   std::size_t states = 0;
   std::size_t actions = 0;
   std::size_t dims = 0;
-  std::vector<double> next;  // rows x dims
+  std::size_t samples = 1;
+  std::vector<double> probability;  // K entries when K > 1, else empty
+  std::vector<double> next;         // sub-rows x dims
   std::vector<double> reward;
   std::vector<std::uint8_t> terminal;
   bool any_terminal = false;
   BoundsCount bounds;
 
-  [[nodiscard]] std::size_t rows() const noexcept { return reward.size(); }
+  [[nodiscard]] std::size_t rows() const noexcept { return reward.size(); }  // sub-rows
+  [[nodiscard]] std::size_t state_of(std::size_t q) const noexcept {
+    return first_state + q / (actions * samples);
+  }
+  [[nodiscard]] std::size_t action_of(std::size_t q) const noexcept {
+    return (q / samples) % actions;
+  }
+  [[nodiscard]] std::size_t node_of(std::size_t q) const noexcept { return q % samples; }
 };
 
 // What the problem's out_of_bounds (or options.strict_bounds) asks for the next states `samples`
@@ -69,9 +81,9 @@ struct ModelSamples {
 void report_out_of_bounds(const Problem& problem, const ModelSamples& samples,
                           const CompileOptions& options);
 
-// Calls the model once for every (center, action), in parallel on oneTBB. Throws
-// fuzzyq::InputError naming the state and action when the model returns a non-finite next state or
-// reward (the problem is not defined there).
+// Calls the model once for every (center, action) (and disturbance node), in parallel on oneTBB.
+// Throws fuzzyq::InputError naming the state and action when the model returns a non-finite next
+// state or reward (the problem is not defined there).
 [[nodiscard]] ModelSamples sample_model(const Problem& problem, const CompileOptions& options = {});
 // The same for the states [first_state, end_state) only: the rows one process of a distributed
 // solve compiles (std::invalid_argument for a range outside the partition).
@@ -84,6 +96,9 @@ template <class Weight>
                                          const ProductPartition& partition, int threads = 0);
 [[nodiscard]] StencilTable build_stencil(const ModelSamples& samples,
                                          const ProductPartition& partition, int threads = 0);
+// The samples of a stochastic model (samples.samples > 1): its sub-rows in the stencil layout.
+[[nodiscard]] StochasticTable build_stochastic(const ModelSamples& samples,
+                                               const ProductPartition& partition, int threads = 0);
 
 // The stencil when the partition allows it (a product of at most 8 triangular partitions), CSR
 // otherwise.

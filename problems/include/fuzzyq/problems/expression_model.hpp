@@ -22,7 +22,9 @@ namespace fuzzyq {
 // After the step each component may be wrapped into its bounds [lower, upper), clipped to them, or
 // clipped on one side only (a concentration that cannot fall below its lower bound).
 // The expressions name the state and action components, the constants and the variables; reward
-// and terminal also see the next state as next_<name>. Terminal is true where its expression is
+// and terminal also see the next state as next_<name>. A model with disturbances (noise) names
+// them too, in the dynamics, reward, terminal and variables: in an ode model a disturbance is held
+// constant over the sample time. Terminal is true where its expression is
 // nonzero; the goal (a set of states, for evaluation) likewise.
 //
 // Variables are named intermediate quantities of the states and actions (a mass matrix's entries,
@@ -78,6 +80,8 @@ class ExpressionModel final : public Model {
     std::string terminal;  // empty: never
     std::string goal;      // empty: no goal set
     double max_abs_reward = 0.0;
+    // Disturbances, by name; none: a deterministic model.
+    std::vector<Noise> noise;
   };
 
   // Parses every expression once and evaluates the constants; ExpressionError names the
@@ -107,8 +111,12 @@ class ExpressionModel final : public Model {
   // Everything else that defines the model, one "key = value" line each, in a fixed order.
   [[nodiscard]] std::string definition() const override;
   [[nodiscard]] double max_abs_reward() const override { return spec_.max_abs_reward; }
+  [[nodiscard]] std::vector<Noise> noise() const override { return spec_.noise; }
+  // The nominal model: every disturbance at its mean.
   StepOutcome step(std::span<const double> x, std::span<const double> u,
                    std::span<double> next) const override;
+  StepOutcome step_disturbed(std::span<const double> x, std::span<const double> u,
+                             std::span<const double> w, std::span<double> next) const override;
   [[nodiscard]] bool has_goal() const override { return !spec_.goal.empty(); }
   [[nodiscard]] bool in_goal(std::span<const double> x) const override;
 
@@ -117,6 +125,7 @@ class ExpressionModel final : public Model {
   struct PerThread;
   Spec spec_;
   std::vector<double> constant_values_;
+  std::vector<double> nominal_noise_;
   std::unique_ptr<PerThread> per_thread_;
 };
 
