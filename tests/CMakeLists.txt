@@ -28,6 +28,7 @@ add_executable(fuzzyq_tests
   solve_plan_test.cpp
   solver_test.cpp
   span_certificate_test.cpp
+  stochastic_test.cpp
   row_bodies_test.cpp
   stencil_kernels_test.cpp
   sweep_loop_test.cpp
