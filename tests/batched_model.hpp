@@ -45,6 +45,23 @@ class BatchedModel final : public Model {
     inner_->step_batch(x, u, next, reward, terminal);
   }
 
+  [[nodiscard]] std::vector<Noise> noise() const override { return inner_->noise(); }
+  StepOutcome step_disturbed(std::span<const double> x, std::span<const double> u,
+                             std::span<const double> w, std::span<double> next) const override {
+    return inner_->step_disturbed(x, u, w, next);
+  }
+  void step_batch_disturbed(std::span<const double> x, std::span<const double> u,
+                            std::span<const double> w, std::span<double> next,
+                            std::span<double> reward,
+                            std::span<std::uint8_t> terminal) const override {
+    {
+      const std::lock_guard lock(mutex_);
+      sizes_.push_back(reward.size());
+    }
+    if (fail_) throw InputError("refused by the test");
+    inner_->step_batch_disturbed(x, u, w, next, reward, terminal);
+  }
+
   // The sizes of the step_batch calls so far, in no particular order.
   [[nodiscard]] std::vector<std::size_t> sizes() const {
     const std::lock_guard lock(mutex_);

@@ -6,6 +6,7 @@
 // test (tests/stochastic/scipy_expectation.py).
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -15,10 +16,15 @@
 #include <string>
 #include <vector>
 
+#include "batched_model.hpp"
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/evaluation.hpp"
 #include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/noise.hpp"
+#include "fuzzyq/policy.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
+#include "fuzzyq/problems/registry.hpp"
+#include "fuzzyq/simulation.hpp"
 #include "fuzzyq/solve_plan.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/stochastic_table.hpp"
@@ -374,4 +380,55 @@ TEST_CASE("a stochastic problem round-trips through its resolved file and its sa
       "moved.toml");
   CHECK_THROWS_AS(fuzzyq::read_table(dir, moved.problem), fuzzyq::InputError);
   fs::remove_all(dir);
+}
+
+TEST_CASE("a stochastic model's runs draw from the distribution: the same seed, the same numbers",
+          "[stochastic][evaluation]") {
+  const auto def = fuzzyq::load_problem_file(kProblems / "dc-motor-load.toml");
+  const auto theta =
+      fuzzyq::solve(fuzzyq::compile_model(def.problem), fuzzyq::Variant::serial, def.options).theta;
+  const fuzzyq::InterpolatedPolicy policy(def.problem, theta);
+  const std::vector<std::vector<double>> starts{{1.0, 0.0}, {-2.0, 10.0}};
+  fuzzyq::EvaluationOptions o{def.options.gamma, 0.1, 1, 8, 11};
+  const auto one = fuzzyq::evaluate_policy(*def.problem.model, policy, starts, o);
+  o.threads = 2;
+  const auto two = fuzzyq::evaluate_policy(*def.problem.model, policy, starts, o);
+  // In lockstep (a model of expensive calls): each run's draws are its own, the same numbers.
+  const fuzzyq::testing::BatchedModel batched(def.problem.model, 100);
+  const auto lockstep = fuzzyq::evaluate_policy(batched, policy, starts, o);
+  REQUIRE(one.runs == 8);
+  for (std::size_t s = 0; s < starts.size(); ++s) {
+    CHECK(two.starts[s].discounted_return == one.starts[s].discounted_return);
+    CHECK(lockstep.starts[s].discounted_return == one.starts[s].discounted_return);
+    CHECK(one.starts[s].runs == 8);
+    CHECK(one.starts[s].return_standard_error > 0.0);
+  }
+  CHECK(one.mean_return_standard_error > 0.0);
+  // The runs are simulate's with their own seeds; another seed gives other runs.
+  double mean0 = 0.0;
+  for (std::size_t k = 0; k < 8; ++k) {
+    mean0 += fuzzyq::simulate(*def.problem.model, policy, starts[0], one.horizon, o.gamma, {},
+                              fuzzyq::run_seed(11, k))
+                 .discounted_return;
+  }
+  CHECK(std::abs(mean0 / 8 - one.starts[0].discounted_return) <= 1e-12 * std::abs(mean0));
+  o.seed = 12;
+  CHECK(fuzzyq::evaluate_policy(*def.problem.model, policy, starts, o).mean_return !=
+        one.mean_return);
+  // The draws are the distribution's, not the nodes': a run's disturbances spread continuously.
+  std::mt19937_64 random(5);
+  const auto noise = def.problem.model->noise();
+  const auto nodes = fuzzyq::noise_nodes(noise);
+  double w = 0.0;
+  fuzzyq::draw_disturbances(noise, random, std::span<double>(&w, 1));
+  CHECK(std::find(nodes.w.begin(), nodes.w.end(), w) == nodes.w.end());
+  // A deterministic model runs once a start whatever is asked.
+  const auto det = fuzzyq::builtin_definition("dc-motor");
+  const fuzzyq::InterpolatedPolicy det_policy(
+      det.problem,
+      fuzzyq::solve(fuzzyq::compile_model(det.problem), fuzzyq::Variant::serial, det.options)
+          .theta);
+  const auto once = fuzzyq::evaluate_policy(*det.problem.model, det_policy, starts, o);
+  CHECK(once.runs == 1);
+  CHECK(once.mean_return_standard_error == 0.0);
 }

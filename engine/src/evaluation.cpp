@@ -61,16 +61,20 @@ void check_rewards(const Model& model, const Trajectory& t, std::size_t horizon)
   }
 }
 
-// Each start on its own (simulate), the starts in parallel: for a model of cheap calls.
+// Each run on its own (simulate), the runs in parallel: for a model of cheap calls. Run s starts
+// from starts[s] and draws its disturbances with seeds[s]; its outcome goes to out[s].
 void evaluate_each(const Model& model, const Policy& policy,
-                   const std::vector<std::vector<double>>& starts, const EvaluationOptions& options,
-                   const std::function<bool()>& stop, PolicyEvaluation& ev) {
+                   const std::vector<std::vector<double>>& starts,
+                   const std::vector<std::uint64_t>& seeds, const EvaluationOptions& options,
+                   const std::function<bool()>& stop, std::size_t horizon,
+                   std::vector<StartOutcome>& outcomes) {
   detail::run_with_threads(options.threads, [&] {
     tbb::parallel_for(std::size_t{0}, starts.size(), [&](std::size_t s) {
       if (stop && stop()) throw Cancelled("the evaluation was asked to stop");
-      const Trajectory t = simulate(model, policy, starts[s], ev.horizon, options.gamma, stop);
-      check_rewards(model, t, ev.horizon);
-      StartOutcome& out = ev.starts[s];
+      const Trajectory t =
+          simulate(model, policy, starts[s], horizon, options.gamma, stop, seeds[s]);
+      check_rewards(model, t, horizon);
+      StartOutcome& out = outcomes[s];
       out.discounted_return = t.discounted_return;
       out.terminated = t.terminated;
       out.steps = t.steps();
@@ -94,20 +98,27 @@ void evaluate_each(const Model& model, const Policy& policy,
 // evaluate_each gives it: the same operations in the same order.
 void evaluate_in_lockstep(const Model& model, const Policy& policy,
                           const std::vector<std::vector<double>>& starts,
-                          const EvaluationOptions& options, const std::function<bool()>& stop,
-                          PolicyEvaluation& ev) {
+                          const std::vector<std::uint64_t>& seeds, const EvaluationOptions& options,
+                          const std::function<bool()>& stop, std::size_t horizon,
+                          std::vector<StartOutcome>& outcomes) {
   const std::size_t n = starts.size(), d = model.state_dim(), du = model.action_dim();
   const std::size_t batch = std::max<std::size_t>(1, model.batch_size());
+  const bool has_goal = model.has_goal();
+  const std::vector<Noise> noise = model.noise();
+  const std::size_t dw = noise.size();
   std::vector<double> x(n * d), xs(n * d), us(n * du), next(n * d), reward(n), discount(n, 1.0);
+  std::vector<double> ws(n * dw);
   std::vector<std::uint8_t> terminal(n);
   std::vector<std::size_t> live(n);
+  std::vector<std::mt19937_64> random;
   for (std::size_t s = 0; s < n; ++s) {
     std::copy(starts[s].begin(), starts[s].end(), x.begin() + static_cast<long>(s * d));
     live[s] = s;
-    ev.starts[s].reached_goal =
-        ev.has_goal && model.in_goal(std::span<const double>(x.data() + s * d, d));
+    outcomes[s].reached_goal =
+        has_goal && model.in_goal(std::span<const double>(x.data() + s * d, d));
+    if (dw > 0) random.emplace_back(seeds[s]);
   }
-  for (std::size_t k = 0; k < ev.horizon && !live.empty(); ++k) {
+  for (std::size_t k = 0; k < horizon && !live.empty(); ++k) {
     if (stop && stop())
       throw Cancelled(fmt::format("the evaluation was asked to stop at step {}", k));
     const std::size_t m = live.size();
@@ -118,26 +129,30 @@ void evaluate_in_lockstep(const Model& model, const Policy& policy,
         policy.act(xi, std::span<double>(us.data() + j * du, du));
       });
     });
+    // Each run's disturbances from its own generator, as simulate draws them.
+    for (std::size_t j = 0; j < m && dw > 0; ++j)
+      draw_disturbances(noise, random[live[j]], std::span<double>(ws.data() + j * dw, dw));
     for (std::size_t b = 0; b < m; b += batch) {
       const std::size_t c = std::min(batch, m - b);
-      model.step_batch(std::span<const double>(xs.data() + b * d, c * d),
-                       std::span<const double>(us.data() + b * du, c * du),
-                       std::span<double>(next.data() + b * d, c * d),
-                       std::span<double>(reward.data() + b, c),
-                       std::span<std::uint8_t>(terminal.data() + b, c));
+      model.step_batch_disturbed(std::span<const double>(xs.data() + b * d, c * d),
+                                 std::span<const double>(us.data() + b * du, c * du),
+                                 std::span<const double>(ws.data() + b * dw, c * dw),
+                                 std::span<double>(next.data() + b * d, c * d),
+                                 std::span<double>(reward.data() + b, c),
+                                 std::span<std::uint8_t>(terminal.data() + b, c));
     }
     std::size_t still = 0;
     for (std::size_t j = 0; j < m; ++j) {
       const std::size_t s = live[j];
-      StartOutcome& out = ev.starts[s];
+      StartOutcome& out = outcomes[s];
       const std::span<const double> xn(next.data() + j * d, d);
       check_reward(model, starts[s], std::span<const double>(xs.data() + j * d, d), k, reward[j],
-                   ev.horizon);
+                   horizon);
       out.discounted_return += discount[s] * reward[j];
       discount[s] *= options.gamma;
       out.steps = k + 1;
       std::copy(xn.begin(), xn.end(), x.begin() + static_cast<long>(s * d));
-      if (ev.has_goal && !out.reached_goal && model.in_goal(xn)) {
+      if (has_goal && !out.reached_goal && model.in_goal(xn)) {
         out.reached_goal = true;
         out.steps_to_goal = k + 1;
       }
@@ -160,27 +175,68 @@ PolicyEvaluation evaluate_policy(const Model& model, const Policy& policy,
   PolicyEvaluation ev;
   ev.has_goal = model.has_goal();
   ev.horizon = horizon_for_precision(options.epsilon, options.gamma, model.max_abs_reward());
-  ev.starts.resize(starts.size());
-  for (std::size_t s = 0; s < starts.size(); ++s) ev.starts[s].x0 = starts[s];
+  if (options.runs == 0) throw std::invalid_argument("runs = 0: a start needs at least one run");
+  ev.runs = model.noise().empty() ? 1 : options.runs;
+  const std::size_t runs = ev.runs, total = starts.size() * runs;
+  // Every run of every start, run k of start s at s * runs + k, with its own seed.
+  std::vector<std::vector<double>> run_starts;
+  std::vector<std::uint64_t> seeds;
+  run_starts.reserve(total);
+  for (std::size_t i = 0; i < total; ++i) {
+    run_starts.push_back(starts[i / runs]);
+    seeds.push_back(run_seed(options.seed, i));
+  }
+  std::vector<StartOutcome> outcomes(total);
   // 64 is Model::batch_size()'s default, the mark of a model of per-sample calls.
   if (model.batch_size() > 64) {
-    evaluate_in_lockstep(model, policy, starts, options, stop, ev);
+    evaluate_in_lockstep(model, policy, run_starts, seeds, options, stop, ev.horizon, outcomes);
   } else {
-    evaluate_each(model, policy, starts, options, stop, ev);
+    evaluate_each(model, policy, run_starts, seeds, options, stop, ev.horizon, outcomes);
   }
-  if (!starts.empty()) {
-    double sum = 0.0;
-    std::size_t reached = 0, terminated = 0;
-    ev.min_return = ev.max_return = ev.starts[0].discounted_return;
-    for (const StartOutcome& o : ev.starts) {  // in start order: the same sum on any thread count
-      sum += o.discounted_return;
-      ev.min_return = std::min(ev.min_return, o.discounted_return);
-      ev.max_return = std::max(ev.max_return, o.discounted_return);
-      reached += o.reached_goal ? 1 : 0;
-      terminated += o.terminated ? 1 : 0;
+  // The runs of each start folded in run order, and the starts in start order: the same sums on
+  // any thread count.
+  ev.starts.resize(starts.size());
+  double sum = 0.0;
+  std::size_t reached = 0, terminated = 0;
+  for (std::size_t s = 0; s < starts.size(); ++s) {
+    StartOutcome& o = ev.starts[s];
+    o.x0 = starts[s];
+    o.runs = runs;
+    o.reached_goal = true;
+    o.terminated = true;
+    double start_sum = 0.0, start_sq = 0.0;
+    for (std::size_t k = 0; k < runs; ++k) {
+      const StartOutcome& r = outcomes[s * runs + k];
+      start_sum += r.discounted_return;
+      start_sq += r.discounted_return * r.discounted_return;
+      o.goal_runs += r.reached_goal ? 1 : 0;
+      o.terminated_runs += r.terminated ? 1 : 0;
+      o.reached_goal = o.reached_goal && r.reached_goal;
+      o.terminated = o.terminated && r.terminated;
+      o.steps = std::max(o.steps, r.steps);
+      if (r.reached_goal) o.steps_to_goal = std::max(o.steps_to_goal, r.steps_to_goal);
     }
-    const auto n = static_cast<double>(starts.size());
+    const auto n = static_cast<double>(runs);
+    o.discounted_return = start_sum / n;
+    if (runs > 1) {
+      const double var = std::max(0.0, (start_sq - start_sum * start_sum / n) / (n - 1.0));
+      o.return_standard_error = std::sqrt(var / n);
+    }
+    if (!o.reached_goal) o.steps_to_goal = 0;
+    sum += start_sum;
+    reached += o.goal_runs;
+    terminated += o.terminated_runs;
+    ev.min_return = s == 0 ? o.discounted_return : std::min(ev.min_return, o.discounted_return);
+    ev.max_return = s == 0 ? o.discounted_return : std::max(ev.max_return, o.discounted_return);
+  }
+  if (total > 0) {
+    const auto n = static_cast<double>(total);
     ev.mean_return = sum / n;
+    // The starts are given, not drawn: the mean's error is the runs', sqrt(sum_s se_s^2) / S.
+    double se_sq = 0.0;
+    for (const StartOutcome& o : ev.starts)
+      se_sq += o.return_standard_error * o.return_standard_error;
+    ev.mean_return_standard_error = std::sqrt(se_sq) / static_cast<double>(ev.starts.size());
     ev.fraction_reaching_goal = static_cast<double>(reached) / n;
     ev.fraction_terminated = static_cast<double>(terminated) / n;
   }

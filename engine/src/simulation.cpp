@@ -11,8 +11,22 @@
 
 namespace fuzzyq {
 
+std::uint64_t run_seed(std::uint64_t seed, std::uint64_t run) noexcept {
+  // SplitMix64 of the pair: nearby seeds and runs give unrelated generators.
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (run + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+void draw_disturbances(const std::vector<Noise>& noise, std::mt19937_64& random,
+                       std::span<double> w) {
+  for (std::size_t k = 0; k < noise.size(); ++k) w[k] = draw_noise(noise[k], random);
+}
+
 Trajectory simulate(const Model& model, const Policy& policy, std::span<const double> x0,
-                    std::size_t steps, double gamma, const std::function<bool()>& stop_requested) {
+                    std::size_t steps, double gamma, const std::function<bool()>& stop_requested,
+                    std::uint64_t seed) {
   const std::size_t d = model.state_dim();
   const std::size_t du = model.action_dim();
   if (steps > kMaxSimulationSteps) {
@@ -36,6 +50,9 @@ Trajectory simulate(const Model& model, const Policy& policy, std::span<const do
   t.states.assign(x0.begin(), x0.end());
   t.states.reserve((steps + 1) * d);
   std::vector<double> x(x0.begin(), x0.end()), u(du), next(d);
+  const std::vector<Noise> noise = model.noise();
+  std::vector<double> w(noise.size());
+  std::mt19937_64 random(seed);
   double discount = 1.0;
   for (std::size_t k = 0; k < steps; ++k) {
     if (stop_requested && k % 1024 == 0 && stop_requested()) {
@@ -43,7 +60,13 @@ Trajectory simulate(const Model& model, const Policy& policy, std::span<const do
           fmt::format("the run from [{}] was asked to stop at step {}", fmt::join(x0, ", "), k));
     }
     policy.act(x, u);
-    const StepOutcome out = model.step(x, u, next);
+    StepOutcome out;
+    if (noise.empty()) {
+      out = model.step(x, u, next);
+    } else {
+      draw_disturbances(noise, random, w);
+      out = model.step_disturbed(x, u, w, next);
+    }
     t.actions.insert(t.actions.end(), u.begin(), u.end());
     t.rewards.push_back(out.reward);
     t.states.insert(t.states.end(), next.begin(), next.end());

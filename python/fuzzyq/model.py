@@ -19,7 +19,7 @@ def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, 
                   bound=0.0, serial_order="c", periods=None, bounds=None, name="python-model",
                   sample_time=1.0,
                   goal=None, state_names=None, action_names=None, parameters=None,
-                  definition=None, batch=16384, description="", out_of_bounds="warn"):
+                  definition=None, batch=16384, description="", out_of_bounds="warn", noise=None):
     """A problem over a model written in Python.
 
     step(X, U) -> (X_next, R) or (X_next, R, terminal): one step of the dynamics for n samples at
@@ -43,6 +43,11 @@ def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, 
     out_of_bounds: what a compile does with next states outside `bounds` (the partition saturates
         them at its outer centres): "warn" (a fuzzyq.BoundsWarning with their count and the first),
         "error" (fuzzyq.InputError) or "ignore".
+    noise: the model's disturbances, a list of dicts with a problem file's [[noise]] keys:
+        {"name": "w", "distribution": "normal", "mean": 0, "std": 0.1, "samples": 5}, "uniform"
+        (low, high, samples) or "discrete" (values, probabilities). step is then step(X, U, W),
+        W of shape (n, len(noise)); the solver takes the expectation over the quadrature nodes
+        of their product rule, and simulation and evaluation draw W from the distributions.
 
     The problem pickles (joblib, multiprocessing, copy.deepcopy) as this call: step and goal by
     reference, so they must be importable functions (a lambda or a closure is not).
@@ -52,7 +57,7 @@ def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, 
         serial_order=serial_order, periods=periods, bounds=bounds, name=name,
         sample_time=sample_time, goal=goal, state_names=state_names, action_names=action_names,
         parameters=parameters, definition=definition, batch=batch, description=description,
-        out_of_bounds=out_of_bounds))
+        out_of_bounds=out_of_bounds, noise=noise))
     centers = [np.asarray(c, dtype=float).tolist() for c in centers]
     actions = list(actions)
     if actions and np.ndim(actions[0]) == 0:  # one action dimension given as its values
@@ -74,7 +79,8 @@ def model_problem(step, centers, actions, *, max_abs_reward, gamma, delta=0.01, 
                                   upper, name, float(sample_time), goal, list(state_names or []),
                                   list(action_names or []), params, definition, int(batch),
                                   float(gamma), float(delta), int(max_iter), float(bound),
-                                  str(serial_order), description, str(out_of_bounds), call)
+                                  str(serial_order), description, str(out_of_bounds), call,
+                                  [dict(n) for n in (noise or [])])
 
 
 def _rebuild_model_problem(args, kwargs):

@@ -58,6 +58,8 @@ struct PythonModelSpec {
   std::vector<std::pair<std::string, double>> parameters;
   std::string definition;
   std::size_t batch = 16384;
+  // Disturbances: step is then step(X, U, W), W of shape (n, noise.size()).
+  std::vector<Noise> noise;
   // The samples the behaviour's fingerprint is taken at (PythonModel::definition): a few centres
   // spread over the grid, each with the first or the last action.
   std::vector<double> probe_x, probe_u;
@@ -143,17 +145,28 @@ class PythonModel final : public Model {
       fingerprint_ =
           fmt::format("\n# behaviour: FNV-1a 64 {:016x} of step at {} probe samples", h, n);
     });
-    return spec_.definition + fingerprint_;
+    std::string noise;
+    for (const Noise& n : spec_.noise) noise += "\n# noise: " + describe(n);
+    return spec_.definition + noise + fingerprint_;
   }
   [[nodiscard]] double max_abs_reward() const override { return spec_.max_abs_reward; }
   [[nodiscard]] std::size_t batch_size() const override { return spec_.batch; }
+  [[nodiscard]] std::vector<Noise> noise() const override { return spec_.noise; }
 
+  // A model with disturbances steps at their means here (the nominal model).
   StepOutcome step(std::span<const double> x, std::span<const double> u,
                    std::span<double> next) const override {
+    std::vector<double> w;
+    for (const Noise& n : spec_.noise) w.push_back(nominal_value(n));
+    return step_disturbed(x, u, w, next);
+  }
+  StepOutcome step_disturbed(std::span<const double> x, std::span<const double> u,
+                             std::span<const double> w, std::span<double> next) const override {
     double reward = 0.0;
     std::uint8_t terminal = 0;
     try {
-      step_batch(x, u, next, std::span<double>(&reward, 1), std::span<std::uint8_t>(&terminal, 1));
+      step_batch_disturbed(x, u, w, next, std::span<double>(&reward, 1),
+                           std::span<std::uint8_t>(&terminal, 1));
     } catch (const InputError& e) {
       throw InputError(fmt::format("model '{}' at state [{}] with action [{}]: {}", spec_.name,
                                    fmt::join(x, ", "), fmt::join(u, ", "), e.what()));
@@ -163,9 +176,26 @@ class PythonModel final : public Model {
 
   void step_batch(std::span<const double> x, std::span<const double> u, std::span<double> next,
                   std::span<double> reward, std::span<std::uint8_t> terminal) const override {
+    if (!spec_.noise.empty()) {
+      // The nominal model, as step(): each disturbance at its mean.
+      std::vector<double> w;
+      for (std::size_t i = 0; i < reward.size(); ++i)
+        for (const Noise& n : spec_.noise) w.push_back(nominal_value(n));
+      step_batch_disturbed(x, u, w, next, reward, terminal);
+      return;
+    }
+    step_batch_disturbed(x, u, {}, next, reward, terminal);
+  }
+
+  void step_batch_disturbed(std::span<const double> x, std::span<const double> u,
+                            std::span<const double> w, std::span<double> next,
+                            std::span<double> reward,
+                            std::span<std::uint8_t> terminal) const override {
     const std::size_t n = reward.size(), dx = spec_.state_dim, du = spec_.action_dim;
+    const std::size_t dw = spec_.noise.size();
+    const char* call = dw == 0 ? "step(X, U)" : "step(X, U, W)";
     const py::gil_scoped_acquire gil;
-    // X and U are copies the function may keep or change: the compiler's buffers are reused.
+    // X, U and W are copies the function may keep or change: the compiler's buffers are reused.
     const auto rows_of = [n](std::span<const double> values, std::size_t dims) {
       py::array_t<double> a({n, dims});
       std::memcpy(a.mutable_data(), values.data(), values.size_bytes());
@@ -173,17 +203,18 @@ class PythonModel final : public Model {
     };
     py::object out;
     try {
-      out = step_(rows_of(x, dx), rows_of(u, du));
+      out = dw == 0 ? step_(rows_of(x, dx), rows_of(u, du))
+                    : step_(rows_of(x, dx), rows_of(u, du), rows_of(w, dw));
     } catch (py::error_already_set& e) {
       const std::string what = raised(e);
       keep_callback_error(e);
-      throw InputError(fmt::format("its step(X, U) raised {}", what));
+      throw InputError(fmt::format("its {} raised {}", call, what));
     }
     const std::string got = py::str(py::type::handle_of(out).attr("__name__"));
     if (!py::isinstance<py::tuple>(out) || (py::len(out) != 2 && py::len(out) != 3)) {
-      throw InputError(fmt::format(
-          "its step(X, U) returned a {} where (X_next, R) or (X_next, R, terminal) is expected",
-          got));
+      throw InputError(
+          fmt::format("its {} returned a {} where (X_next, R) or (X_next, R, terminal) is expected",
+                      call, got));
     }
     const auto parts = out.cast<py::tuple>();
     const Doubles next_rows = array_of<Doubles>(parts[0], "X_next", n, dx);
@@ -199,7 +230,7 @@ class PythonModel final : public Model {
         for (std::size_t i = 0; i < n; ++i) {
           if (std::isnan(values.data()[i])) {
             throw InputError(fmt::format(
-                "its step(X, U) returned terminal = nan for the state [{}] under the action [{}]",
+                "its {} returned terminal = nan for the state [{}] under the action [{}]", call,
                 fmt::join(x.subspan(i * dx, dx), ", "), fmt::join(u.subspan(i * du, du), ", ")));
           }
         }
@@ -284,6 +315,84 @@ TriangularPartition dimension(std::size_t k, std::vector<double> centers,
   }
 }
 
+// The disturbances from Python: dicts with the keys of a problem file's [[noise]] section.
+std::vector<Noise> noise_of(const py::list& given) {
+  std::vector<Noise> out;
+  for (std::size_t k = 0; k < given.size(); ++k) {
+    const std::string where = fmt::format("noise[{}]", k);
+    if (!py::isinstance<py::dict>(given[k])) {
+      throw std::invalid_argument(
+          fmt::format("{}: a dict of name, distribution and its parameters, not a {}", where,
+                      py::str(py::type::handle_of(given[k]).attr("__name__")).cast<std::string>()));
+    }
+    const auto d = given[k].cast<py::dict>();
+    Noise n;
+    const auto text = [&](const char* key) -> std::string {
+      if (!d.contains(key)) throw std::invalid_argument(fmt::format("{}: needs '{}'", where, key));
+      return py::str(d[key]).cast<std::string>();
+    };
+    const auto number = [&](const char* key) -> double {
+      if (!d.contains(key)) throw std::invalid_argument(fmt::format("{}: needs '{}'", where, key));
+      try {
+        return d[key].cast<double>();
+      } catch (const py::cast_error&) {
+        throw std::invalid_argument(fmt::format("{}.{} = {} is not a number", where, key,
+                                                py::repr(d[key]).cast<std::string>()));
+      }
+    };
+    n.name = text("name");
+    const std::string dist = text("distribution");
+    const auto parsed = parse_noise_distribution(dist);
+    if (!parsed) {
+      throw std::invalid_argument(fmt::format(
+          "{}.distribution = '{}' is not one of normal, uniform, discrete", where, dist));
+    }
+    n.distribution = *parsed;
+    std::vector<std::string> allowed{"name", "distribution"};
+    if (n.distribution == NoiseDistribution::normal) {
+      n.mean = number("mean");
+      n.std = number("std");
+      allowed.insert(allowed.end(), {"mean", "std", "samples"});
+    } else if (n.distribution == NoiseDistribution::uniform) {
+      n.low = number("low");
+      n.high = number("high");
+      allowed.insert(allowed.end(), {"low", "high", "samples"});
+    } else {
+      if (!d.contains("values") || !d.contains("probabilities"))
+        throw std::invalid_argument(fmt::format("{}: needs 'values' and 'probabilities'", where));
+      n.values = d["values"].cast<std::vector<double>>();
+      n.probabilities = d["probabilities"].cast<std::vector<double>>();
+      allowed.insert(allowed.end(), {"values", "probabilities"});
+    }
+    if (n.distribution != NoiseDistribution::discrete) {
+      if (!d.contains("samples")) {
+        throw std::invalid_argument(fmt::format(
+            "{}: needs samples = its quadrature nodes (1 to {})", where, kMaxNoiseSamples));
+      }
+      n.samples = d["samples"].cast<int>();
+    }
+    for (const auto& [key, value] : d) {
+      (void)value;
+      const std::string name = py::str(key);
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        throw std::invalid_argument(fmt::format("{}: unknown key '{}' (known here: {})", where,
+                                                name, fmt::join(allowed, ", ")));
+      }
+    }
+    try {
+      validate(n);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("{}: {}", where, e.what()));
+    }
+    for (const Noise& other : out) {
+      if (other.name == n.name)
+        throw std::invalid_argument(fmt::format("{}: the name '{}' is used twice", where, n.name));
+    }
+    out.push_back(std::move(n));
+  }
+  return out;
+}
+
 }  // namespace
 
 py::object model_rebuild(const ProblemDefinition& d) {
@@ -303,7 +412,7 @@ void bind_models(py::module_& m) {
          const std::vector<std::pair<std::string, double>>& parameters,
          const std::string& definition, std::size_t batch, double gamma, double delta, int max_iter,
          double bound, const std::string& serial_order, const std::string& description,
-         const std::string& out_of_bounds, const py::object& rebuild) {
+         const std::string& out_of_bounds, const py::object& rebuild, const py::list& noise) {
         const std::size_t d = centers.size();
         if (d == 0) throw std::invalid_argument("centers: at least one state dimension");
         if (periods.size() != d || lower.size() != d || upper.size() != d) {
@@ -354,6 +463,7 @@ void bind_models(py::module_& m) {
                              parameters,
                              definition,
                              batch,
+                             noise_of(noise),
                              {},
                              {}};
         set_probes(spec, dims, actions);
@@ -377,7 +487,7 @@ void bind_models(py::module_& m) {
       "step"_a, "centers"_a, "periods"_a, "actions"_a, "max_abs_reward"_a, "lower"_a, "upper"_a,
       "name"_a, "sample_time"_a, "goal"_a, "state_names"_a, "action_names"_a, "parameters"_a,
       "definition"_a, "batch"_a, "gamma"_a, "delta"_a, "max_iter"_a, "bound"_a, "serial_order"_a,
-      "description"_a, "out_of_bounds"_a, "rebuild"_a,
+      "description"_a, "out_of_bounds"_a, "rebuild"_a, "noise"_a = py::list(),
       "The problem of a model written in Python; fuzzyq.model_problem fills in its defaults.");
 }
 

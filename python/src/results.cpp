@@ -225,7 +225,8 @@ void bind_results(py::module_& m) {
           "(actions,) for one state.")
       .def(
           "simulate",
-          [](ResultHandle& h, const py::object& x0, std::size_t steps, bool interpolated) {
+          [](ResultHandle& h, const py::object& x0, std::size_t steps, bool interpolated,
+             std::uint64_t seed) {
             const Model& model = *h.problem->problem.model;
             const std::vector<std::vector<double>> start = starts_of(x0, model, "x0");
             if (start.size() != 1) throw std::invalid_argument("x0 must be one state");
@@ -239,7 +240,7 @@ void bind_results(py::module_& m) {
                            std::nullopt, "");
             }
             const Trajectory t = interruptibly([&](const auto& stop) {
-              return simulate(model, policy, start[0], steps, h.result.options.gamma, stop);
+              return simulate(model, policy, start[0], steps, h.result.options.gamma, stop, seed);
             });
             const auto n = static_cast<py::ssize_t>(t.steps());
             const auto matrix = [](const std::vector<double>& v, py::ssize_t rows,
@@ -252,14 +253,16 @@ void bind_results(py::module_& m) {
                             "discounted_return"_a = t.discounted_return,
                             "terminated"_a = t.terminated, "sample_time"_a = t.sample_time);
           },
-          "x0"_a, "steps"_a, "interpolated"_a = false,
+          "x0"_a, "steps"_a, "interpolated"_a = false, "seed"_a = 0,
           "Runs the policy on the model's true dynamics from x0 for at most `steps` steps (fewer "
           "when a terminal state is reached): a dict of states ((steps + 1) x dims), actions, "
-          "rewards, the discounted return (the solve's gamma), terminated and sample_time.")
+          "rewards, the discounted return (the solve's gamma), terminated and sample_time. A "
+          "model with disturbances draws them at every step from their distributions with "
+          "`seed`: the same seed, the same run.")
       .def(
           "evaluate",
           [](ResultHandle& h, const py::object& starts, bool interpolated, double epsilon,
-             int threads) {
+             int threads, std::size_t runs, std::uint64_t seed) {
             const Model& model = *h.problem->problem.model;
             const std::vector<std::vector<double>> x0 = starts_of(starts, model, "starts");
             const Policy& policy = policy_of(h, interpolated);
@@ -267,27 +270,37 @@ void bind_results(py::module_& m) {
             o.gamma = h.result.options.gamma;
             o.epsilon = epsilon;
             o.threads = threads;
+            o.runs = runs;
+            o.seed = seed;
             const PolicyEvaluation e = interruptibly(
                 [&](const auto& stop) { return evaluate_policy(model, policy, x0, o, stop); });
-            py::array_t<double> returns(static_cast<py::ssize_t>(e.starts.size()));
-            py::array_t<bool> reached(static_cast<py::ssize_t>(e.starts.size()));
-            for (std::size_t i = 0; i < e.starts.size(); ++i) {
-              returns.mutable_at(static_cast<py::ssize_t>(i)) = e.starts[i].discounted_return;
-              reached.mutable_at(static_cast<py::ssize_t>(i)) = e.starts[i].reached_goal;
+            const auto n = static_cast<py::ssize_t>(e.starts.size());
+            py::array_t<double> returns(n), errors(n);
+            py::array_t<bool> reached(n);
+            for (py::ssize_t i = 0; i < n; ++i) {
+              const StartOutcome& o = e.starts[static_cast<std::size_t>(i)];
+              returns.mutable_at(i) = o.discounted_return;
+              errors.mutable_at(i) = o.return_standard_error;
+              reached.mutable_at(i) = o.reached_goal;
             }
             return py::dict(
-                "horizon"_a = e.horizon, "mean_return"_a = e.mean_return,
+                "horizon"_a = e.horizon, "runs"_a = e.runs, "mean_return"_a = e.mean_return,
+                "mean_return_standard_error"_a = e.mean_return_standard_error,
                 "min_return"_a = e.min_return, "max_return"_a = e.max_return, "returns"_a = returns,
-                "reached_goal"_a = reached,
+                "return_standard_errors"_a = errors, "reached_goal"_a = reached,
                 "fraction_reaching_goal"_a =
                     e.has_goal ? py::object(py::float_(e.fraction_reaching_goal)) : py::none(),
                 "fraction_terminated"_a = e.fraction_terminated);
           },
-          "starts"_a, "interpolated"_a = false, "epsilon"_a = 0.01, "threads"_a = 0,
+          "starts"_a, "interpolated"_a = false, "epsilon"_a = 0.01, "threads"_a = 0, "runs"_a = 1,
+          "seed"_a = 0,
           "The policy's discounted returns from each start ((n, dims)), each to precision "
           "`epsilon` (which sets the horizon), as `fuzzyq evaluate` computes them: a dict of the "
           "horizon, the mean, min and max return, the returns and whether each start reached the "
-          "model's goal (fraction_reaching_goal is None for a model without one).")
+          "model's goal (fraction_reaching_goal is None for a model without one). A model with "
+          "disturbances runs `runs` times from each start, drawing them with seeds from `seed`: "
+          "each return is then the mean over the runs, with its standard error (0 for one "
+          "run).")
       // Pickled and deep-copied (joblib, multiprocessing, caches) through the solution format.
       .def(py::pickle(&result_state, &result_from_state))
       .def("__repr__", [](const ResultHandle& h) {

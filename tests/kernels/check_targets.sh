@@ -22,6 +22,9 @@ for object in "$@"; do
   mapfile -t demangled < <(printf '%s\n' "${mangled[@]}" | c++filt)
   for i in "${!mangled[@]}"; do
     [[ "${demangled[$i]}" == *"fuzzyq::kernels::$ns::"* ]] && continue
+    # A name c++filt leaves mangled (a lambda inside nested templates) is checked on its mangled
+    # form: the target's namespace is the prefix 6fuzzyq7kernels<length><target>.
+    [[ "${mangled[$i]}" == *"6fuzzyq7kernels${#ns}${ns}"* ]] && continue
     # ymm/zmm registers, mask registers or a VEX/EVEX-only mnemonic (v...).
     if objdump -d --no-show-raw-insn --disassemble="${mangled[$i]}" "$object" |
         awk 'NR > 6' | grep -Eq '%[yz]mm|%k[0-7]|^\s+[0-9a-f]+:\s+v[a-z]'; then

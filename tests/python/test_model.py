@@ -281,5 +281,76 @@ class Interrupts(unittest.TestCase):
         self.assertLess(int(out.stdout.split()[-1]), 100)  # of 1000 blocks
 
 
+def noisy_map(X, U, W):
+    """tests/data/noisy-map.toml in numpy: a damped double integrator pushed by W."""
+    p, v = X[:, 0], X[:, 1]
+    next_p = np.clip(p + 0.1 * v, -1, 1)
+    next_v = np.clip(0.9 * v + 0.1 * U[:, 0] + W[:, 0], -1, 1)
+    goal = next_p > 0.8
+    return (np.stack([next_p, next_v], axis=1),
+            np.where(goal, 1.0, -0.1 * p**2 - 0.01 * U[:, 0]**2), goal)
+
+
+PUSH = {"name": "push", "distribution": "discrete", "values": [-0.2, 0.3],
+        "probabilities": [0.6, 0.4]}
+
+
+class NoisyModel(unittest.TestCase):
+    """A numpy model with disturbances: step(X, U, W), the expectation in the solve, draws in the
+    runs."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.file = fuzzyq.problem_file(os.path.join(os.path.dirname(__file__), "..", "data",
+                                                    "noisy-map.toml"))
+        cls.numpy = fuzzyq.model_problem(
+            noisy_map, [np.linspace(-1, 1, 11), np.linspace(-1, 1, 9)], [-1.0, 0.0, 1.0],
+            max_abs_reward=1.0, gamma=0.9, delta=1e-12, name="noisy-map-numpy", noise=[PUSH])
+
+    def test_the_numpy_model_gives_the_problem_files_theta(self):
+        a = fuzzyq.solve(self.numpy, variant="serial")
+        b = fuzzyq.solve(self.file, variant="serial")
+        self.assertEqual(a.iterations, b.iterations)
+        self.assertLess(np.abs(a.theta - b.theta).max(), 1e-9)
+
+    def test_w_holds_the_nodes(self):
+        seen = []
+
+        def record(X, U, W):
+            seen.append(W.copy())
+            return noisy_map(X, U, W)
+
+        p = fuzzyq.model_problem(record, [np.linspace(-1, 1, 3), np.linspace(-1, 1, 3)], [0.0],
+                                 max_abs_reward=1.0, gamma=0.9, noise=[PUSH])
+        fuzzyq.solve(p, variant="parallel")
+        w = np.concatenate(seen)
+        self.assertEqual(w.shape[1], 1)
+        self.assertEqual(sorted(set(w[:, 0])), [-0.2, 0.3])
+
+    def test_runs_draw_from_the_distribution_with_a_seed(self):
+        r = fuzzyq.solve(self.numpy, variant="serial")
+        starts = np.array([[0.0, 0.0], [0.5, 0.2]])
+        a = r.evaluate(starts, runs=12, seed=4)
+        b = r.evaluate(starts, runs=12, seed=4, threads=1)
+        self.assertEqual(a["runs"], 12)
+        np.testing.assert_array_equal(a["returns"], b["returns"])
+        self.assertTrue((a["return_standard_errors"] > 0).all())
+        self.assertNotEqual(r.evaluate(starts, runs=12, seed=5)["mean_return"], a["mean_return"])
+        one = r.simulate([0.0, 0.0], 30, seed=9)
+        self.assertEqual(one["discounted_return"],
+                         r.simulate([0.0, 0.0], 30, seed=9)["discounted_return"])
+
+    def test_bad_noise_is_refused_naming_the_key(self):
+        for noise, what in (([{"name": "w", "distribution": "normal", "mean": 0, "std": -1,
+                               "samples": 3}], "std = -1"),
+                            ([dict(PUSH, probabilities=[0.5, 0.4])], "not 1 within"),
+                            ([dict(PUSH, distribution="poisson")], "'poisson' is not one of"),
+                            ([dict(PUSH, samples=3)], "unknown key 'samples'"),
+                            ([PUSH, PUSH], "used twice")):
+            with self.subTest(what=what), self.assertRaisesRegex(ValueError, what):
+                fuzzyq.model_problem(noisy_map, [np.linspace(-1, 1, 3)] * 2, [0.0],
+                                     max_abs_reward=1.0, gamma=0.9, noise=noise)
+
+
 if __name__ == "__main__":
     unittest.main()

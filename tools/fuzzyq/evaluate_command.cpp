@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -34,31 +36,46 @@ struct EvaluateArgs {
   int threads = 0;
   std::filesystem::path out = "evaluation.json";
   std::filesystem::path csv;
-  std::string max_memory;  // empty: the memory available
+  std::string max_memory;           // empty: the memory available
+  std::optional<std::size_t> runs;  // unset: 1, or kStochasticRuns for a model with disturbances
+  std::uint64_t seed = 0;
 };
+
+// Runs per start of a model with disturbances when --runs is not given: enough for a standard
+// error of about a fifth of the returns' spread.
+constexpr std::size_t kStochasticRuns = 20;
 
 nlohmann::json evaluation_json(const PolicyEvaluation& ev, double sample_time) {
   nlohmann::json starts = nlohmann::json::array();
   for (const StartOutcome& o : ev.starts) {
-    starts.push_back({{"x0", o.x0},
-                      {"return", o.discounted_return},
-                      {"steps", o.steps},
-                      {"terminated", o.terminated},
-                      {"reached_goal", ev.has_goal ? nlohmann::json(o.reached_goal) : nullptr},
-                      {"steps_to_goal", o.reached_goal ? nlohmann::json(o.steps_to_goal) : nullptr},
-                      {"time_to_goal",
-                       o.reached_goal ? nlohmann::json(o.steps_to_goal * sample_time) : nullptr}});
+    nlohmann::json start = {
+        {"x0", o.x0},
+        {"return", o.discounted_return},
+        {"steps", o.steps},
+        {"terminated", o.terminated},
+        {"reached_goal", ev.has_goal ? nlohmann::json(o.reached_goal) : nullptr},
+        {"steps_to_goal", o.reached_goal ? nlohmann::json(o.steps_to_goal) : nullptr},
+        {"time_to_goal", o.reached_goal ? nlohmann::json(o.steps_to_goal * sample_time) : nullptr}};
+    if (ev.runs > 1) {
+      start["runs"] = o.runs;
+      start["return_standard_error"] = o.return_standard_error;
+      start["goal_runs"] = ev.has_goal ? nlohmann::json(o.goal_runs) : nullptr;
+      start["terminated_runs"] = o.terminated_runs;
+    }
+    starts.push_back(std::move(start));
   }
   return {{"horizon_steps", ev.horizon},
           {"summary",
            {{"mean_return", ev.mean_return},
+            {"mean_return_standard_error", ev.mean_return_standard_error},
             {"min_return", ev.min_return},
             {"max_return", ev.max_return},
             {"has_goal", ev.has_goal},
             {"fraction_reaching_goal",
              ev.has_goal ? nlohmann::json(ev.fraction_reaching_goal) : nullptr},
             {"fraction_terminated", ev.fraction_terminated},
-            {"starts", ev.starts.size()}}},
+            {"starts", ev.starts.size()},
+            {"runs_per_start", ev.runs}}},
           {"starts", starts}};
 }
 
@@ -92,6 +109,15 @@ void run_evaluate(const EvaluateArgs& args) {
                                              ? std::vector<std::string>{"crisp", "interpolated"}
                                              : std::vector<std::string>{args.policy};
   const std::size_t d = problem.model->state_dim();
+  const bool stochastic = !problem.model->noise().empty();
+  if (args.runs && *args.runs == 0) throw UsageError("--runs 0: a start needs at least one run");
+  const std::size_t runs = stochastic ? args.runs.value_or(kStochasticRuns) : 1;
+  if (!stochastic && args.runs && *args.runs > 1) {
+    spdlog::warn(
+        "--runs {}: model '{}' has no disturbances, so every run of a start is the same; "
+        "one run a start",
+        *args.runs, problem.name);
+  }
   std::vector<std::vector<double>> starts;
   for (const std::string& text : args.x0) starts.push_back(parse_state(text, "--x0", problem));
   if (starts.empty()) {
@@ -104,7 +130,11 @@ void run_evaluate(const EvaluateArgs& args) {
       total = total > std::numeric_limits<std::size_t>::max() / c
                   ? std::numeric_limits<std::size_t>::max()
                   : total * c;
-    const MemoryNeed need = evaluation_memory_need(total, d, kinds.size());
+    const MemoryNeed need =
+        evaluation_memory_need(total > std::numeric_limits<std::size_t>::max() / runs
+                                   ? std::numeric_limits<std::size_t>::max()
+                                   : total * runs,
+                               d, kinds.size());
     check_memory(need.bytes, need.detail, args.max_memory);
     starts = grid_of_starts(problem.model->state_bounds(), counts);
   }
@@ -112,6 +142,9 @@ void run_evaluate(const EvaluateArgs& args) {
   nlohmann::json doc = problem_json(problem);
   doc["gamma"] = gamma;
   doc["epsilon"] = args.epsilon;
+  // A model with disturbances: the runs per start and the seed they were drawn with.
+  doc["runs_per_start"] = runs;
+  doc["seed"] = stochastic ? nlohmann::json(args.seed) : nullptr;
   doc["policies"] = nlohmann::json::object();
   std::ostringstream csv;
   csv << fmt::format("policy,start,{},return,terminated,reached_goal,time_to_goal\n",
@@ -120,8 +153,8 @@ void run_evaluate(const EvaluateArgs& args) {
              "min return", "max return", "reach the goal");
   for (const std::string& kind : kinds) {
     const auto policy = make_policy(kind, problem, source.theta);
-    const PolicyEvaluation ev =
-        evaluate_policy(*problem.model, *policy, starts, {gamma, args.epsilon, threads});
+    const PolicyEvaluation ev = evaluate_policy(*problem.model, *policy, starts,
+                                                {gamma, args.epsilon, threads, runs, args.seed});
     doc["policies"][kind] = evaluation_json(ev, problem.model->sample_time());
     fmt::print("{:<14}{:>10}{:>14.4f}{:>14.4f}{:>14.4f}{:>16}\n", kind, ev.starts.size(),
                ev.mean_return, ev.min_return, ev.max_return,
@@ -136,6 +169,10 @@ void run_evaluate(const EvaluateArgs& args) {
                          : std::string());
     }
     spdlog::info("{}: horizon {} steps for precision {}", kind, ev.horizon, args.epsilon);
+    if (stochastic) {
+      spdlog::info("{}: {} runs a start (seed {}), mean return {:.6g} +- {:.3g} (standard error)",
+                   kind, runs, args.seed, ev.mean_return, ev.mean_return_standard_error);
+    }
   }
   // Both files, or neither: each is written whole before either replaces an old one.
   std::vector<FileWriter> files{{args.out, [&](std::ostream& o) { o << doc.dump(2) << '\n'; }}};
@@ -169,6 +206,14 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("--max-memory", args->max_memory,
                   "Refuse a start grid whose outcomes need more than this (8G, 512M; default: the "
                   "memory available)");
+  cmd->add_option("--runs", args->runs,
+                  fmt::format("Runs per start of a model with disturbances, each drawing them "
+                              "from their distributions (default {}; a deterministic model runs "
+                              "once)",
+                              kStochasticRuns));
+  cmd->add_option("--seed", args->seed,
+                  "Seed of the disturbances' draws: the same seed, the same numbers")
+      ->capture_default_str();
   cmd->callback([args] { run_evaluate(*args); });
 }
 

@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -29,6 +31,8 @@ struct SimulateArgs {
   double seconds = 15.0;
   std::optional<double> gamma;  // unset: the solution's, else the problem's
   std::filesystem::path out;    // empty: stdout
+  std::size_t runs = 1;         // per start, for a model with disturbances
+  std::uint64_t seed = 0;
 };
 
 void write_csv(std::ostream& out, const Problem& problem, const std::vector<Trajectory>& runs) {
@@ -79,11 +83,36 @@ void run_simulate(const SimulateArgs& args) {
   }
   const auto steps = static_cast<std::size_t>(std::llround(step_count));
 
+  if (args.runs == 0) throw UsageError("--runs 0: a start needs at least one run");
+  const bool stochastic = !problem.model->noise().empty();
+  if (!stochastic && args.runs > 1) {
+    spdlog::warn(
+        "--runs {}: model '{}' has no disturbances, so every run of a start is the same; "
+        "one run a start",
+        args.runs, problem.name);
+  }
+  const std::size_t per_start = stochastic ? args.runs : 1;
+  // Run k of start s draws its disturbances with run_seed(seed, s * runs + k), as evaluate does.
   std::vector<Trajectory> runs;
-  for (const auto& x0 : starts) {
-    runs.push_back(simulate(*problem.model, *policy, x0, steps, gamma));
-    spdlog::info("start [{}]: {} steps, discounted return {:.6g}", fmt::join(x0, ", "),
-                 runs.back().steps(), runs.back().discounted_return);
+  for (std::size_t s = 0; s < starts.size(); ++s) {
+    double sum = 0.0, sum_sq = 0.0;
+    for (std::size_t k = 0; k < per_start; ++k) {
+      runs.push_back(simulate(*problem.model, *policy, starts[s], steps, gamma, {},
+                              run_seed(args.seed, s * per_start + k)));
+      sum += runs.back().discounted_return;
+      sum_sq += runs.back().discounted_return * runs.back().discounted_return;
+    }
+    const auto n = static_cast<double>(per_start);
+    if (per_start == 1) {
+      spdlog::info("start [{}]: {} steps, discounted return {:.6g}", fmt::join(starts[s], ", "),
+                   runs.back().steps(), runs.back().discounted_return);
+    } else {
+      const double se = std::sqrt(std::max(0.0, (sum_sq - sum * sum / n) / (n - 1.0)) / n);
+      spdlog::info(
+          "start [{}]: {} runs (seed {}), discounted return {:.6g} +- {:.3g} (standard "
+          "error)",
+          fmt::join(starts[s], ", "), per_start, args.seed, sum / n, se);
+    }
   }
   if (args.out.empty()) {
     write_csv(std::cout, problem, runs);
@@ -109,6 +138,13 @@ void add_simulate_command(CLI::App& app) {
                   "Discount factor of the reported returns (default: the solution's or the "
                   "problem's)");
   cmd->add_option("--out", args->out, "CSV file to write (default: standard output)");
+  cmd->add_option("--runs", args->runs,
+                  "Runs per start of a model with disturbances, each drawing them from their "
+                  "distributions (numbered in the CSV's run column, start by start)")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed,
+                  "Seed of the disturbances' draws: the same seed, the same runs")
+      ->capture_default_str();
   cmd->callback([args] { run_simulate(*args); });
 }
 

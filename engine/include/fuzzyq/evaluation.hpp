@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -20,10 +21,19 @@ struct EvaluationOptions {
   double gamma = 0.98;
   double epsilon = 0.01;  // precision of each return; sets the horizon
   int threads = 0;        // 0: all cores
+  // A model with disturbances (Model::noise) is run `runs` times from each start, run k of start s
+  // drawing them from their distributions with the seed run_seed(seed, s * runs + k)
+  // (fuzzyq/simulation.hpp): the same seed gives the same numbers on any thread count. A
+  // deterministic model is run once whatever `runs` says.
+  std::size_t runs = 1;
+  std::uint64_t seed = 0;
 };
 
 // One start: its return and whether (and after how many steps) the model's goal set was reached
-// (Model::in_goal; never, for a model without one).
+// (Model::in_goal; never, for a model without one). Over several runs (a stochastic model's): the
+// mean return and its standard error, the goal reached and the run terminated when every run did
+// (goal_runs and terminated_runs count them), the slowest run's steps to the goal and the longest
+// run's steps.
 struct StartOutcome {
   std::vector<double> x0;
   double discounted_return = 0.0;
@@ -31,17 +41,26 @@ struct StartOutcome {
   std::size_t steps_to_goal = 0;  // the first k with x_k in the goal set
   bool terminated = false;        // the run ended in a terminal state before the horizon
   std::size_t steps = 0;          // steps simulated
+  std::size_t runs = 1;
+  double return_standard_error = 0.0;  // 0 for one run
+  std::size_t goal_runs = 0;
+  std::size_t terminated_runs = 0;
 };
 
 struct PolicyEvaluation {
   std::size_t horizon = 0;
+  std::size_t runs = 1;  // per start
   std::vector<StartOutcome> starts;
+  // Over every run of every start; min and max over the starts' means. The standard error is the
+  // mean's over the disturbances, the starts being given: sqrt(sum of the starts' squared
+  // standard errors) / starts (0 for one run a start).
   double mean_return = 0.0;
+  double mean_return_standard_error = 0.0;
   double min_return = 0.0;
   double max_return = 0.0;
   bool has_goal = false;                // the model has a goal set; the fraction below means it
-  double fraction_reaching_goal = 0.0;  // 0 when it has none
-  double fraction_terminated = 0.0;
+  double fraction_reaching_goal = 0.0;  // of the runs; 0 when it has none
+  double fraction_terminated = 0.0;     // of the runs
 };
 
 // Simulates `policy` on `model` from every start for the horizon the precision asks for. Starts

@@ -15,10 +15,14 @@ namespace fuzzyq::kernels {
 // D = 0 (kDimsAtRunTime) is the table's own dimension, read at run time: the same operations in
 // the same order, for the bodies that serve the larger dimensions with one copy (with_dims,
 // kernels/src/row_backup.hpp).
+//
+// Always inlined: the kernels' per-CPU copies call it from their own namespaces, and an
+// out-of-line copy compiled with one copy's instructions would be this namespace's one definition
+// for every caller (tests/kernels/check_targets.sh).
 inline constexpr std::size_t kDimsAtRunTime = 0;
 template <std::size_t D>
-inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* index,
-                            double* weight) noexcept {
+[[gnu::always_inline]] inline void stencil_corners(const StencilView& t, std::size_t r,
+                                                   std::int64_t* index, double* weight) noexcept {
   const std::size_t dims = D == kDimsAtRunTime ? t.dims : D;
   const double* f = t.frac.data() + r * dims;
   const unsigned wrap = t.wrap.empty() ? 0U : t.wrap[r];
@@ -42,8 +46,9 @@ inline void stencil_corners(const StencilView& t, std::size_t r, std::int64_t* i
 
 // The same for the table's own dimension, known at run time: 2^dims corners are written (0 for a
 // dimension outside 1 to kMaxStencilDims).
-inline std::size_t stencil_corners(const StencilView& t, std::size_t r, std::int64_t* index,
-                                   double* weight) noexcept {
+[[gnu::always_inline]] inline std::size_t stencil_corners(const StencilView& t, std::size_t r,
+                                                          std::int64_t* index,
+                                                          double* weight) noexcept {
   if (t.dims < 1 || t.dims > kMaxStencilDims) return 0;
   stencil_corners<kDimsAtRunTime>(t, r, index, weight);
   return std::size_t{1} << t.dims;
