@@ -4,10 +4,14 @@
 // state's own (as a smooth model's do). Counters: ns per row and ns per row x corner x action
 // (2^d corners), the unit in which shapes compare; and the sweep's floors, measured in the same
 // run: floor_bytes_ns (the bytes it must move at the triad bandwidth), floor_fma_ns (its
-// multiply-adds at the FMA rate) and over_floor, the sweep's time over the larger.
+// multiply-adds at the FMA rate) and over_floor, the sweep's time over the larger. The stochastic
+// shapes (BM_shape_expected): K = 5 disturbance nodes a row, their sweep's ns per row over K times
+// the deterministic sweep's ns per row of the same shape, timed in the same benchmark
+// (over_deterministic: at most 1.3 is the goal).
 //   build/bench/fuzzyq_bench_shapes --benchmark_repetitions=3 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -17,6 +21,7 @@
 
 #include "aligned_vector.hpp"
 #include "fuzzyq/kernels/cell_table.hpp"
+#include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/stencil_table.hpp"
@@ -197,6 +202,54 @@ void BM_shape_gauss_seidel(benchmark::State& state) {
   floors(state, t, 1, seconds);
 }
 
+// One Jacobi sweep of a stochastic table of K nodes a row (the sub-rows a local table's, K times
+// the columns), and of the deterministic table of the same shape and sub-row count.
+void BM_shape_expected(benchmark::State& state) {
+  const auto dims = static_cast<std::size_t>(state.range(0));
+  const auto actions = static_cast<std::size_t>(state.range(1));
+  const int threads = static_cast<int>(state.range(2));
+  constexpr std::size_t kSamples = 5;
+  const auto sub = local_table(dims, actions * kSamples);
+  std::vector<double> p(kSamples, 1.0 / kSamples);
+  const fuzzyq::kernels::ExpectedStencilView view{sub->view(), p};
+  const std::size_t rows = view.rows();
+  auto theta = fuzzyq::bench::random_theta(rows);
+  fuzzyq::bench::AlignedVector next(rows);
+  tbb::task_arena arena(threads);
+  const auto start = Clock::now();
+  for (auto _ : state) {
+    arena.execute([&] {
+      benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(view, actions, 0.98, theta, next));
+    });
+  }
+  const double seconds = since(start);
+  const double ns = seconds * 1e9 / (static_cast<double>(rows) * state.iterations());
+  // The deterministic sweep of as many rows as the sub-rows, its median of 3.
+  const auto& det = table(dims, actions);
+  auto det_theta = fuzzyq::bench::random_theta(det.rows());
+  fuzzyq::bench::AlignedVector det_next(det.rows());
+  std::vector<double> det_ns;
+  for (int k = 0; k < 3; ++k) {
+    const auto t0 = Clock::now();
+    arena.execute([&] {
+      benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(
+          det.view(), actions, 0.98, det_theta, det_next, fuzzyq::kernels::ThetaLayout::row_major));
+    });
+    det_ns.push_back(since(t0) * 1e9 / static_cast<double>(det.rows()));
+  }
+  std::sort(det_ns.begin(), det_ns.end());
+  state.counters["samples"] = kSamples;
+  state.counters["rows"] = static_cast<double>(rows);
+  state.counters["ns_per_row"] = ns;
+  state.counters["ns_per_sub_row"] = ns / kSamples;
+  state.counters["deterministic_ns_per_row"] = det_ns[1];
+  state.counters["over_deterministic"] = ns / (kSamples * det_ns[1]);
+  // Table bytes per sub-row: a deterministic row's, the probabilities shared.
+  state.counters["bytes_per_sub_row"] =
+      static_cast<double>(sub->bytes() + p.size() * sizeof(double)) /
+      static_cast<double>(sub->rows());
+}
+
 void shapes(benchmark::internal::Benchmark* b, bool threads, bool layout = true) {
   for (long d : {2, 4, 6}) {
     for (long m : {2, 3, 5, 9, 15, 25}) {
@@ -224,6 +277,11 @@ BENCHMARK(BM_shape_jacobi)
 BENCHMARK(BM_shape_jacobi_cells)
     ->Apply([](auto* b) { shapes(b, true, false); }) -> ArgNames({"d", "M", "threads"})
         -> Unit(benchmark::kMillisecond) -> UseRealTime();
+BENCHMARK(BM_shape_expected)
+    ->Apply([](auto* b) {
+      for (long d : {2, 4})
+        for (long m : {2, 3, 5, 9}) b->Args({d, m, 2});
+    }) -> ArgNames({"d", "M", "threads"}) -> Unit(benchmark::kMillisecond) -> UseRealTime();
 BENCHMARK(BM_shape_gauss_seidel)
     ->Apply([](auto* b) { shapes(b, false); }) -> ArgNames({"d", "M"})
         -> Unit(benchmark::kMillisecond) -> UseRealTime();
