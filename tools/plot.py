@@ -241,6 +241,12 @@ def trajectories_figure(d, out, formats):
         xt = broken(np.column_stack([x, t]), d["state_spans"] + [np.inf], range(x.shape[1]))
         for i in range(x.shape[1]):
             axes[i, 0].plot(xt[:, -1], xt[:, i], color=c, lw=1)
+        if "band" in traj:  # a model with disturbances: the runs' 10th to 90th percentiles
+            band = traj["band"]
+            lo, hi = np.array(band["lower"]), np.array(band["upper"])
+            tb = np.arange(len(lo)) * ts
+            for i in range(x.shape[1]):
+                axes[i, 0].fill_between(tb, lo[:, i], hi[:, i], color=c, alpha=0.2, lw=0)
         if traj["actions"]:
             u = np.array(traj["actions"])
             for j in range(u.shape[1]):
@@ -249,7 +255,10 @@ def trajectories_figure(d, out, formats):
         a.set_ylabel(label)
         a.grid(True, alpha=0.3)
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(f"{d['problem']}: closed-loop trajectories of the interpolated policy")
+    runs = next((t["band"]["runs"] for t in d["trajectories"] if "band" in t), None)
+    fig.suptitle(f"{d['problem']}: closed-loop trajectories of the interpolated policy" +
+                 (f"\none run each; shaded: the 10th to 90th percentile of {runs} runs" if runs
+                  else ""))
     fig.tight_layout()
     save(fig, out, "trajectories", formats)
 

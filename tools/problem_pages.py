@@ -36,6 +36,34 @@ def actions_text(doc):
     return " x ".join("{" + ", ".join(f"{v:g}" for v in vals) + "}" for vals in doc["action_values"])
 
 
+def noise_levels(name, fig_dir):
+    """The noise study's section (tools/noise_study.py), when its results are in fig_dir."""
+    path = os.path.join(fig_dir, "noise-levels.json")
+    if not os.path.exists(path):
+        return []
+    d = json.load(open(path))
+    lines = ["## The noise level", "",
+             "The problem solved for each standard deviation of its disturbance, and two policies "
+             f"run on that noisy system from a {d['starts_grid'].replace(',', ' x ')} grid of starts, "
+             f"{d['runs_per_start']} runs a start, the same draws for both (seed {d['seed']}): the "
+             "one solved for that noise (the expectation over its nodes in every backup) and the "
+             "one solved for none:", "",
+             "```sh",
+             f"/usr/bin/python3 tools/noise_study.py --fuzzyq build/tools/fuzzyq/fuzzyq "
+             f"--problem-file problems/{d['problem_file']} --out docs/figures/{name}",
+             "```", "",
+             "| std | nodes | serial sweeps | return, solved for this noise | "
+             "return, solved for no noise |",
+             "|---|---|---|---|---|"]
+    for r in d["levels"]:
+        lines.append(f"| {r['std']:g} | {r['nodes']} | {r['iterations']} | "
+                     f"{r['mean_return']:.3f} +- {r['mean_return_standard_error']:.3f} | "
+                     f"{r['nominal_policy_mean_return']:.3f} +- "
+                     f"{r['nominal_policy_standard_error']:.3f} |")
+    lines += ["", f"![noise levels](../figures/{name}/noise-levels.png)", ""]
+    return lines
+
+
 def page(name, file, res, out_docs):
     doc = json.load(open(os.path.join(res, "results.json")))
     matlab = json.load(open(os.path.join(res, "matlab", "results.json")))["variants"]["serial"]
@@ -67,19 +95,27 @@ def page(name, file, res, out_docs):
         lines.append(f"| {label} | {v['iterations']} | {v['final_delta']:.3g} | {v['bound']:.3g} | "
                      f"{v['seconds']['solve']:.4f} |")
     starts = ev["policies"]["crisp"]["summary"]["starts"]
+    runs = ev.get("runs_per_start", 1)
+    drawn = (f"; a model with disturbances: {runs} runs a start drawing them from their "
+             f"distributions, seed {ev['seed']}, each mean with its standard error"
+             if runs > 1 else "")
     lines += ["", f"Evaluation from {starts} starts (`fuzzyq evaluate`, horizon "
-              f"{ev['policies']['crisp']['horizon_steps']} steps for precision {ev['epsilon']:g}):", "",
+              f"{ev['policies']['crisp']['horizon_steps']} steps for precision {ev['epsilon']:g}"
+              f"{drawn}):", "",
               "| policy | mean return | min | max | reach the goal | end in a terminal state |",
               "|---|---|---|---|---|---|"]
     for kind in ("crisp", "interpolated"):
         s = ev["policies"][kind]["summary"]
         goal = f"{100 * s['fraction_reaching_goal']:.1f}%" if s["has_goal"] else "no goal set"
-        lines.append(f"| {kind} | {s['mean_return']:.4g} | {s['min_return']:.4g} | "
+        mean = f"{s['mean_return']:.4g}" + (
+            f" +- {s['mean_return_standard_error']:.2g}" if runs > 1 else "")
+        lines.append(f"| {kind} | {mean} | {s['min_return']:.4g} | "
                      f"{s['max_return']:.4g} | {goal} | {100 * s['fraction_terminated']:.1f}% |")
     lines += [""]
     for f in FIGURES:
         lines.append(f"![{f}](../figures/{name}/{f}.png)")
         lines.append("")
+    lines += noise_levels(name, fig_dir)
     with open(os.path.join(out_docs, "problems", name + ".md"), "w") as out:
         out.write("\n".join(lines))
     return doc, par, ser, matlab, ev
@@ -101,6 +137,9 @@ def main():
                     f"{doc['gamma']:g} / {doc['delta']:g} | {par['iterations']} / {ser['iterations']} / "
                     f"{matlab['iterations']} | {par['seconds']['solve']:.3f} / "
                     f"{ser['seconds']['solve']:.3f} | {interp['mean_return']:.4g} | {goal} |")
+    stochastic = [name for name in sorted(f[:-5] for f in os.listdir(problems) if f.endswith(".toml"))
+                  if json.load(open(os.path.join(results, name, "results.json")))["compile"]
+                  .get("samples", 1) > 1]
     iterations = json.load(open(os.path.join(results, "iterations.json")))["benchmarks"]
     text = ["# The shipped problems", "",
             "Every problem file in `problems/`, solved on its own grid and settings by "
@@ -111,7 +150,15 @@ def main():
             "| problem | centers | actions | gamma / delta | iterations | solve s (par / ser) | "
             "mean return | reach the goal |",
             "|---|---|---|---|---|---|---|---|"] + rows + [
-            "", "## Parallel against serial over gamma and delta", "",
+            "", "## Stochastic problems", "",
+            "A problem with disturbances (`[[noise]]`, docs/PROBLEM_FILES.md) is solved with the "
+            "expectation over their quadrature nodes in every backup, and evaluated over runs that "
+            "draw them from their distributions (its return is then a mean over 20 runs a start, "
+            "its trajectories a band over runs): " +
+            ", ".join(f"[{n}](problems/{n}.md)" for n in stochastic) +
+            ". Each page shows how the policy and the return change with the noise level "
+            "(`tools/noise_study.py`).", "",
+            "## Parallel against serial over gamma and delta", "",
             "On the built-in problems' own grids (`build/bench/fuzzyq_bench_iterations "
             "--benchmark_out=it.json && /usr/bin/python3 bench/iteration_table.py it.json`):", "",
             iteration_table.table(iterations), ""]

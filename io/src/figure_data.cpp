@@ -211,10 +211,17 @@ std::string figure_data(const Problem& p, std::span<const double> theta,
     background = {{"label", r.background_label}, {"x", gx}, {"y", gy}, {"values", f}};
   }
 
-  // Fig. 2/3 right: trajectories of the interpolated policy, and their time series.
+  // Fig. 2/3 right: trajectories of the interpolated policy, and their time series. A model with
+  // disturbances runs kBandRuns times from each start (seeds run_seed(0, s * runs + k), as
+  // evaluate's): the first run is the line, and the band holds each state component's 10th and
+  // 90th percentiles over the runs still going at each step.
+  constexpr std::size_t kBandRuns = 20;
+  const bool noisy = !model.noise().empty();
   nlohmann::json trajectories = nlohmann::json::array();
-  for (const auto& x0 : r.starts) {
-    const Trajectory t = simulate(model, interp, x0, r.steps, options.gamma);
+  for (std::size_t s = 0; s < r.starts.size(); ++s) {
+    const auto& x0 = r.starts[s];
+    const Trajectory t = simulate(model, interp, x0, r.steps, options.gamma, {},
+                                  noisy ? run_seed(0, s * kBandRuns) : 0);
     std::vector<std::vector<double>> states, actions;
     for (std::size_t k = 0; k <= t.steps(); ++k)
       states.emplace_back(t.states.begin() + static_cast<long>(k * d),
@@ -227,6 +234,38 @@ std::string figure_data(const Problem& p, std::span<const double> theta,
                             {"rewards", t.rewards},
                             {"return", t.discounted_return},
                             {"terminated", t.terminated}});
+    if (!noisy) continue;
+    std::vector<Trajectory> runs{t};
+    for (std::size_t k = 1; k < kBandRuns; ++k) {
+      runs.push_back(
+          simulate(model, interp, x0, r.steps, options.gamma, {}, run_seed(0, s * kBandRuns + k)));
+    }
+    std::vector<std::vector<double>> lower, upper;
+    std::vector<double> at;
+    for (std::size_t k = 0; k <= r.steps; ++k) {
+      std::vector<double> lo(d), hi(d);
+      bool any = false;
+      for (std::size_t i = 0; i < d; ++i) {
+        at.clear();
+        for (const Trajectory& run : runs)
+          if (k <= run.steps()) at.push_back(run.states[k * d + i]);
+        if (at.empty()) break;
+        any = true;
+        std::sort(at.begin(), at.end());
+        lo[i] = at[(at.size() - 1) / 10];
+        hi[i] = at[(at.size() - 1) * 9 / 10];
+      }
+      if (!any) break;
+      lower.push_back(lo);
+      upper.push_back(hi);
+    }
+    double mean_return = 0.0;
+    for (const Trajectory& run : runs) mean_return += run.discounted_return;
+    trajectories.back()["band"] = {{"runs", kBandRuns},
+                                   {"lower", lower},
+                                   {"upper", upper},
+                                   {"percentiles", {10, 90}},
+                                   {"mean_return", mean_return / kBandRuns}};
   }
 
   nlohmann::json convergence = nlohmann::json::object();

@@ -401,6 +401,8 @@ void run_solve(const SolveArgs& given) {
         {"bytes", table.bytes()},
         {"bytes_per_row", static_cast<double>(table.bytes()) / static_cast<double>(table.rows())},
         {"layout", std::string(to_string(table.layout()))},
+        // A stochastic model's disturbance nodes a row (its sub-rows each a row's bytes); 1 else.
+        {"samples", table.samples()},
         {"loaded_from",
          args.table.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.table.string())}}}};
   if (args.save_table) extra["table_dir"] = "table";
