@@ -101,7 +101,7 @@ def main():
            "runs_per_start": args.runs, "seed": args.seed, "centers": centers,
            "actions": actions, "levels": rows}
     with open(os.path.join(args.out, "noise-levels.json"), "w") as f:
-        json.dump(doc, f, indent=1)
+        json.dump(doc, f)  # one line: the greedy actions are a few thousand numbers
 
     import matplotlib
     matplotlib.use("Agg")
