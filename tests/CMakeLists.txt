@@ -147,7 +147,8 @@ endif()
 
 # The distributed solver against one process: mpirun as root, more ranks than cores.
 if(FUZZYQ_WITH_MPI AND FUZZYQ_BUILD_TOOLS)
-  foreach(case paper_bitwise larger_bitwise rank_failure rank_memory checkpoint_resume warm_starts)
+  foreach(case paper_bitwise larger_bitwise stochastic_bitwise rank_failure rank_memory
+               checkpoint_resume warm_starts)
     add_test(NAME mpi.${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh ${case}
                      $<TARGET_FILE:fuzzyq_cli> ${MPIEXEC_EXECUTABLE} ${DEBIAN_PYTHON}

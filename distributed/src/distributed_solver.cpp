@@ -21,6 +21,7 @@
 
 #include "fuzzyq/distributed.hpp"
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/kernels/gauss_seidel_sweep.hpp"
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
@@ -100,6 +101,22 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
         "the distributed serial variant sweeps in the c or matlab order; serial_order = value "
         "runs in one process (fuzzyq/value_order.hpp)");
   }
+  // A stochastic model (several disturbance nodes a row) sweeps its expected rows: the paper's
+  // rule only, row-major.
+  const std::size_t nodes = noise_nodes(problem.model->noise()).count();
+  const bool stochastic = nodes > 1;
+  if (stochastic && rule == kernels::RowRule::self) {
+    throw std::invalid_argument(fmt::format(
+        "{} is not defined for a stochastic model: the self rule solves a row's own term in "
+        "closed form, which the maximum inside the expectation over the {} disturbance nodes "
+        "does not allow; use parallel, serial or block-gs",
+        to_string(variant), nodes));
+  }
+  if (stochastic && options.sweep_order == SweepOrder::split9) {
+    throw std::invalid_argument(
+        "sweep order split9 is a body of deterministic stencil rows; a stochastic table's rows "
+        "have one body (sweep order rows or auto)");
+  }
   if (how.threads < 0 || how.threads > kMaxThreads) {
     throw std::invalid_argument(
         fmt::format("threads = {} is outside 0 to {} (0: all cores)", how.threads, kMaxThreads));
@@ -129,9 +146,11 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   // across a periodic seam) for the Jacobi variants: the fastest row order there, and the same
   // bits (kernels/jacobi_sweep.hpp). `--sweep-order rows` keeps theta row-major; split9 asked of
   // a table it does not fit is refused, as one process refuses it.
-  const auto theta_layout = jacobi && table.stencil && options.sweep_order != SweepOrder::rows
-                                ? kernels::preferred_theta_layout(table.stencil_view(), m)
-                                : kernels::ThetaLayout::row_major;
+  // A stochastic table's sub-rows have the row-major bodies only.
+  const auto theta_layout =
+      jacobi && table.stencil && !stochastic && options.sweep_order != SweepOrder::rows
+          ? kernels::preferred_theta_layout(table.stencil_view(), m)
+          : kernels::ThetaLayout::row_major;
   const bool split9 = theta_layout == kernels::ThetaLayout::split9;
   on_every_rank(comm, [&] {
     if (options.sweep_order == SweepOrder::split9 && jacobi && !split9) {
@@ -185,6 +204,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   const auto view = table.view();
   const auto view_float = table.view_float();
   const auto stencil = table.stencil_view();
+  const auto expected = table.expected_view();
   const auto from_own = [&](std::vector<double>& buffer) {
     return std::span<double>(buffer).subspan(own_at);
   };
@@ -202,6 +222,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
     }
     const std::span<const double> now = from_own(theta);
     const std::span<double> into = from_own(next);
+    if (stochastic) return kernels::jacobi_sweep(expected, m, options.gamma, now, into, rows);
     if (table.stencil)
       return kernels::jacobi_sweep(stencil, m, options.gamma, now, into, rows, rule);
     return float_weights
@@ -210,6 +231,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   };
   const auto gauss_seidel = [&] {
     const std::span<double> now = from_own(theta);
+    if (stochastic) return kernels::gauss_seidel_sweep(expected, m, options.gamma, now, order);
     if (table.stencil) {
       return kernels::gauss_seidel_sweep(stencil, m, options.gamma, now,
                                          kernels::ThetaLayout::row_major, order, rule);
@@ -272,6 +294,8 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   result.plan.decided_by = "only";
   result.plan.why = split9 ? "the distributed solver sweeps its own stencil rows over a window of "
                              "theta in the split9 layout (9 actions, 3 to 8 dimensions)"
+                    : stochastic    ? "the distributed solver sweeps its own stochastic rows (the "
+                                      "expectation over their sub-rows) over a window of theta"
                     : table.stencil ? "the distributed solver sweeps its own stencil rows over a "
                                       "window of theta"
                                     : "the distributed solver sweeps its local CSR rows";

@@ -24,7 +24,12 @@ std::size_t LocalTable::bytes() const noexcept {
          weight.size() * sizeof(double) + weight_float.size() * sizeof(float) +
          reward.size() * sizeof(double) + terminal.size() + ghosts.size() * sizeof(std::size_t) +
          base.size() * sizeof(std::int32_t) + frac.size() * sizeof(double) + wrap.size() +
-         (strides.size() + wrap_strides.size()) * sizeof(std::int64_t);
+         (strides.size() + wrap_strides.size()) * sizeof(std::int64_t) +
+         probability.size() * sizeof(double);
+}
+
+kernels::ExpectedStencilView LocalTable::expected_view() const noexcept {
+  return {stencil_view(), probability};
 }
 
 kernels::StencilView LocalTable::stencil_view() const noexcept {
@@ -103,8 +108,14 @@ void parallel_rows(std::size_t rows, const Body& body) {
                     [&](const tbb::blocked_range<std::size_t>& range) { body(range); });
 }
 
-// The rows of a run of one interior: the longest run of rows for which reads_ghost is 0.
-void set_interior(LocalTable& t, const std::vector<std::uint8_t>& reads_ghost) {
+// The rows of a run of one interior: the longest run of rows for which reads_ghost is 0 (given per
+// sub-row: a row reads a ghost when any of its t.samples sub-rows does).
+void set_interior(LocalTable& t, std::vector<std::uint8_t> reads_ghost) {
+  if (t.samples > 1) {
+    std::vector<std::uint8_t> rows_read(reads_ghost.size() / t.samples, 0);
+    for (std::size_t q = 0; q < reads_ghost.size(); ++q) rows_read[q / t.samples] |= reads_ghost[q];
+    reads_ghost = std::move(rows_read);
+  }
   const std::size_t rows = reads_ghost.size();
   std::size_t run_begin = 0;
   for (std::size_t r = 0; r <= rows; ++r) {
@@ -119,7 +130,7 @@ void set_interior(LocalTable& t, const std::vector<std::uint8_t>& reads_ghost) {
 }
 
 // The stencil form of the rows (t.stencil set), unless expanding them into CSR would hold less
-// (then false, and t's stencil fields are left empty).
+// (then false, and t's stencil fields are left empty); a stochastic model's always.
 bool stencil_rows(LocalTable& t, const ModelSamples& s, const ProductPartition& part) {
   const std::size_t d = s.dims, rows = s.rows(), m = s.actions;
   const StateBlock own = t.own;
@@ -193,7 +204,7 @@ bool stencil_rows(LocalTable& t, const ModelSamples& s, const ProductPartition& 
   const std::size_t as_csr =
       non_terminal * (std::size_t{1} << d) * (sizeof(std::int32_t) + sizeof(double)) +
       (rows + 1) * sizeof(std::uint64_t) + (own.size() + ghosts.size()) * theta_row;
-  if (as_stencil > as_csr) return false;
+  if (as_stencil > as_csr && s.samples == 1) return false;
   if (hi - lo > static_cast<std::size_t>(INT32_MAX)) {
     throw std::invalid_argument(
         fmt::format("a window of {} states exceeds the 32-bit stencil bases", hi - lo));
@@ -299,12 +310,12 @@ LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, 
   }
   CompileOptions sampling;
   sampling.threads = threads;
-  if (const std::size_t nodes = noise_nodes(problem.model->noise()).count(); nodes > 1) {
+  if (const std::size_t nodes = noise_nodes(problem.model->noise()).count();
+      nodes > 1 && layout != Layout::stencil) {
     throw InputError(fmt::format(
-        "model '{}' has {} disturbance nodes a row: the distributed solve takes deterministic "
-        "models only (its ghost exchange is built for one next state a row); solve it on one "
-        "process",
-        problem.name, nodes));
+        "model '{}' has {} disturbance nodes a row, which compile in the stencil layout only, not "
+        "{}",
+        problem.name, nodes, to_string(layout)));
   }
   const ModelSamples s = sample_model(problem, sampling, own.begin, own.end);
   report_out_of_bounds(problem, s, sampling);  // this process's states only
@@ -314,6 +325,8 @@ LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, 
   t.layout = layout;
   t.reward = s.reward;
   t.terminal = s.terminal;
+  t.samples = s.samples;
+  t.probability = s.probability;
   if (layout != Layout::stencil || !stencil_rows(t, s, problem.partition))
     csr_rows(t, s, problem.partition);
   return t;

@@ -9,6 +9,9 @@
 //    The kernels read theta at the own states' row (a negative base reaches below it).
 //  - CSR over local state numbers: own states first, then the ghosts in ascending global order
 //    (window_begin unused); the stencil layout's rows are expanded into their 2^d corners.
+// A stochastic model's rows (samples > 1) are K sub-rows each, sub-row r * K + s of the arrays
+// below being row r at disturbance node s (as StochasticTable holds them), in the stencil form
+// only; rows() counts rows, the arrays sub-rows.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -16,6 +19,7 @@
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/distributed.hpp"
 #include "fuzzyq/kernels/csr_view.hpp"
+#include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
 #include "fuzzyq/problem.hpp"
 
@@ -44,8 +48,11 @@ struct LocalTable {
   // The longest run of rows that read no ghost: swept while the ghosts are in flight.
   std::size_t interior_begin = 0;
   std::size_t interior_end = 0;
+  // A stochastic model's nodes a row and their probabilities (empty: deterministic).
+  std::size_t samples = 1;
+  std::vector<double> probability;
 
-  [[nodiscard]] std::size_t rows() const noexcept { return reward.size(); }
+  [[nodiscard]] std::size_t rows() const noexcept { return reward.size() / samples; }
   [[nodiscard]] std::size_t theta_states() const noexcept {
     return stencil ? window_states : own.size() + ghosts.size();
   }
@@ -58,7 +65,8 @@ struct LocalTable {
   [[nodiscard]] std::size_t bytes() const noexcept;
   [[nodiscard]] kernels::CsrView view() const noexcept;
   [[nodiscard]] kernels::CsrViewFloat view_float() const noexcept;
-  [[nodiscard]] kernels::StencilView stencil_view() const noexcept;
+  [[nodiscard]] kernels::StencilView stencil_view() const noexcept;  // the sub-rows, K > 1
+  [[nodiscard]] kernels::ExpectedStencilView expected_view() const noexcept;
 };
 
 // Samples the model for the rows of `own` only and builds them in `layout`'s arithmetic: CSR rows
@@ -67,7 +75,8 @@ struct LocalTable {
 // would cost more memory than expanding them (a first dimension periodic across the ranks' slabs,
 // say), are expanded into their 2^d corners with the weights formed and ordered as the stencil
 // kernels form them (kernels::stencil_corners). Either way every row sums exactly as in a
-// single-process solve. Terminal rows hold no entries (their value is their reward).
+// single-process solve. Terminal rows hold no entries (their value is their reward). A stochastic
+// model's sub-rows stay a stencil (the only form its sweeps take); the ghosts are every sub-row's.
 [[nodiscard]] LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own,
                                        int threads);
 

@@ -97,6 +97,29 @@ assert v['blocks'] == $k, v['blocks']" || fail "K=$k: the block count is not rec
     done
     mpi 2 solve "${grid[@]}" --threads 2 --out h2 >/dev/null
     same h2 one parallel ;;
+  stochastic_bitwise)
+    # A stochastic model (problems/dc-motor-load.toml, 5 disturbance nodes a row): its ghosts are
+    # every sub-row's, and the expected rows sum as on one process. Jacobi bitwise one process's
+    # for K = 1 to 3; the serial variant on one rank bitwise the serial one, on K ranks bitwise
+    # block Gauss-Seidel with K blocks and never slower than Jacobi; the self rule refused.
+    file=(--problem-file "$problems/dc-motor-load.toml")
+    single solve "${file[@]}" --variant parallel,serial --out one >/dev/null
+    for k in 1 2 3; do
+      mpi "$k" solve "${file[@]}" --variant parallel,serial --threads 1 --out d$k >/dev/null
+      same d$k one parallel
+      if [ "$k" -eq 1 ]; then
+        same d1 one serial
+      else
+        single solve "${file[@]}" --variant block-gs --threads "$k" --out b$k >/dev/null
+        same d$k b$k block-gs  # the serial variant over K ranks is block-gs with K blocks
+        [ "$(iterations d$k block-gs)" -le "$(iterations d$k parallel)" ] ||
+          fail "K=$k: block Gauss-Seidel slower than Jacobi on the stochastic model"
+      fi
+    done
+    if mpi 2 solve "${file[@]}" --variant parallel-self --out self >err.txt 2>&1; then
+      fail "the self rule was accepted for a stochastic model under mpirun"
+    fi
+    grep -q "not defined for a stochastic model" err.txt || fail "the refusal: $(cat err.txt)" ;;
   rank_failure)
     # A model that is NaN only for x > 1.5, the last rank's states: every rank stops, with one
     # message naming that rank, the input error's status, and no solution written.
