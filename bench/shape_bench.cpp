@@ -6,8 +6,8 @@
 // run: floor_bytes_ns (the bytes it must move at the triad bandwidth), floor_fma_ns (its
 // multiply-adds at the FMA rate) and over_floor, the sweep's time over the larger. The stochastic
 // shapes (BM_shape_expected): K = 5 disturbance nodes a row, their sweep's ns per row over K times
-// the deterministic sweep's ns per row of the same shape, timed in the same benchmark
-// (over_deterministic: at most 1.3 is the goal).
+// the deterministic sweep's ns per row of the same shape (both in their preferred theta layout,
+// row order), timed in the same benchmark (over_deterministic: at most 1.3 is the goal).
 //   build/bench/fuzzyq_bench_shapes --benchmark_repetitions=3 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
@@ -213,13 +213,17 @@ void BM_shape_expected(benchmark::State& state) {
   std::vector<double> p(kSamples, 1.0 / kSamples);
   const fuzzyq::kernels::ExpectedStencilView view{sub->view(), p};
   const std::size_t rows = view.rows();
+  // theta in the layout the engine gives a stochastic Jacobi sweep (split9 where it fits), and the
+  // deterministic sweep in its own preferred layout.
+  const auto layout = fuzzyq::kernels::preferred_theta_layout(view.sub, actions);
   auto theta = fuzzyq::bench::random_theta(rows);
   fuzzyq::bench::AlignedVector next(rows);
   tbb::task_arena arena(threads);
   const auto start = Clock::now();
   for (auto _ : state) {
     arena.execute([&] {
-      benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(view, actions, 0.98, theta, next));
+      benchmark::DoNotOptimize(
+          fuzzyq::kernels::jacobi_sweep(view, actions, 0.98, theta, next, layout));
     });
   }
   const double seconds = since(start);
@@ -233,7 +237,8 @@ void BM_shape_expected(benchmark::State& state) {
     const auto t0 = Clock::now();
     arena.execute([&] {
       benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(
-          det.view(), actions, 0.98, det_theta, det_next, fuzzyq::kernels::ThetaLayout::row_major));
+          det.view(), actions, 0.98, det_theta, det_next,
+          fuzzyq::kernels::preferred_theta_layout(det.view(), actions)));
     });
     det_ns.push_back(since(t0) * 1e9 / static_cast<double>(det.rows()));
   }

@@ -20,6 +20,7 @@
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/evaluation.hpp"
 #include "fuzzyq/kernels/expected_stencil_view.hpp"
+#include "fuzzyq/kernels/theta_layout.hpp"
 #include "fuzzyq/noise.hpp"
 #include "fuzzyq/policy.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
@@ -221,7 +222,7 @@ TEST_CASE("every expected sweep equals its reference twin bitwise", "[stochastic
     }
   }
   // The reference is the formula: row r is sum_s p_s times the deterministic backup of sub-row
-  // r K + s, and one node of probability 1 is the deterministic sweep itself.
+  // s R + r, and one node of probability 1 is the deterministic sweep itself.
   const auto one = fuzzyq::test::random_stencil(rng, 2, 3, 0.1, 5, false);
   const std::vector<double> certain{1.0};
   const fuzzyq::kernels::ExpectedStencilView as_expected{one.view(), certain};
@@ -234,6 +235,50 @@ TEST_CASE("every expected sweep equals its reference twin bitwise", "[stochastic
   std::vector<double> out(theta.size());
   CHECK_THROWS_WITH(fuzzyq::kernels::jacobi_sweep(as_expected, 3, gamma, theta, out, RowRule::self),
                     Contains("self rule is not defined for a stochastic table"));
+}
+
+TEST_CASE("the expected Jacobi sweep in the split9 layout is the reference's, bitwise",
+          "[stochastic][kernel]") {
+  // 9 actions, 3 and 4 dimensions: each node's table through the split9 body (a lean copy has
+  // none, and its solves keep row-major theta).
+  const bool built = fuzzyq::kernels::split9_sweeps_built();
+  std::mt19937_64 rng(393);
+  for (std::size_t dims : {3, 4}) {
+    for (std::size_t samples : {2, 3}) {
+      INFO("dims " << dims << ", samples " << samples);
+      const auto table = random_stochastic(rng, dims, 9, samples, false);
+      const auto view = table.view();
+      REQUIRE(
+          fuzzyq::kernels::preferred_theta_layout(view.sub, 9) ==
+          (built ? fuzzyq::kernels::ThetaLayout::split9 : fuzzyq::kernels::ThetaLayout::row_major));
+      const auto theta = fuzzyq::test::random_vector(rng, table.rows(), -20, 20);
+      std::vector<double> want(theta.size());
+      const double want_change =
+          fuzzyq::kernels::jacobi_sweep_reference(view, 9, 0.93, theta, want);
+      std::vector<double> split(theta.size()), next(theta.size()), back(theta.size());
+      fuzzyq::kernels::to_theta_layout(fuzzyq::kernels::ThetaLayout::split9, 9, theta, split);
+      for (int threads : {1, 2}) {
+        if (!built) break;
+        const double change = tbb::task_arena(threads).execute([&] {
+          return fuzzyq::kernels::jacobi_sweep(view, 9, 0.93, split, next,
+                                               fuzzyq::kernels::ThetaLayout::split9);
+        });
+        fuzzyq::kernels::from_theta_layout(fuzzyq::kernels::ThetaLayout::split9, 9, next, back);
+        REQUIRE(back == want);
+        REQUIRE(change == want_change);
+      }
+      // The solver takes split9 for it by itself, and rows when asked: the same bits.
+      const fuzzyq::CompiledModel model(table);
+      fuzzyq::SolverOptions o{0.9, 1e-6, 200};
+      const auto planned = fuzzyq::solve(model, fuzzyq::Variant::parallel, o);
+      o.sweep_order = fuzzyq::SweepOrder::rows;
+      const auto rows = fuzzyq::solve(model, fuzzyq::Variant::parallel, o);
+      CHECK(planned.plan.body == (built ? "split9" : "rows"));
+      CHECK(rows.plan.body == "rows");
+      CHECK(planned.theta == rows.theta);
+      CHECK(planned.iterations == rows.iterations);
+    }
+  }
 }
 
 TEST_CASE("the expected backup is a monotone gamma-contraction", "[stochastic][theory]") {

@@ -114,8 +114,8 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   }
   if (stochastic && options.sweep_order == SweepOrder::split9) {
     throw std::invalid_argument(
-        "sweep order split9 is a body of deterministic stencil rows; a stochastic table's rows "
-        "have one body (sweep order rows or auto)");
+        "sweep order split9: under mpirun a stochastic table's rows run row-major (sweep order "
+        "rows or auto)");
   }
   if (how.threads < 0 || how.threads > kMaxThreads) {
     throw std::invalid_argument(

@@ -112,8 +112,10 @@ void parallel_rows(std::size_t rows, const Body& body) {
 // sub-row: a row reads a ghost when any of its t.samples sub-rows does).
 void set_interior(LocalTable& t, std::vector<std::uint8_t> reads_ghost) {
   if (t.samples > 1) {
-    std::vector<std::uint8_t> rows_read(reads_ghost.size() / t.samples, 0);
-    for (std::size_t q = 0; q < reads_ghost.size(); ++q) rows_read[q / t.samples] |= reads_ghost[q];
+    // Node-major sub-rows (ModelSamples): sub-row q is row q % rows.
+    const std::size_t rows = reads_ghost.size() / t.samples;
+    std::vector<std::uint8_t> rows_read(rows, 0);
+    for (std::size_t q = 0; q < reads_ghost.size(); ++q) rows_read[q % rows] |= reads_ghost[q];
     reads_ghost = std::move(rows_read);
   }
   const std::size_t rows = reads_ghost.size();

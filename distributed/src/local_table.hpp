@@ -9,9 +9,9 @@
 //    The kernels read theta at the own states' row (a negative base reaches below it).
 //  - CSR over local state numbers: own states first, then the ghosts in ascending global order
 //    (window_begin unused); the stencil layout's rows are expanded into their 2^d corners.
-// A stochastic model's rows (samples > 1) are K sub-rows each, sub-row r * K + s of the arrays
-// below being row r at disturbance node s (as StochasticTable holds them), in the stencil form
-// only; rows() counts rows, the arrays sub-rows.
+// A stochastic model's rows (samples > 1) are K sub-rows each, node-major: sub-row s * rows() + r
+// of the arrays below is row r at disturbance node s (as StochasticTable holds them), in the
+// stencil form only; rows() counts rows, the arrays sub-rows.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -55,7 +55,7 @@ std::vector<double> bellman_residual(const Problem& solved, std::span<const doub
             // A stochastic model's: the expectation over the row's disturbance nodes.
             double expected = 0.0;
             for (std::size_t n = 0; n < nodes; ++n)
-              expected += s.probability[n] * backup(r * nodes + n);
+              expected += s.probability[n] * backup(n * residual.size() + r);
             residual[r] = expected - residual[r];
           }
         });

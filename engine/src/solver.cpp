@@ -181,6 +181,9 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
           return kernels::jacobi_sweep(buffers.cells(), gamma, theta, buffers.spare(), s.rule);
         return kernels::jacobi_sweep(view, m, gamma, theta, buffers.spare(), buffers.layout(),
                                      s.rule);
+      } else if constexpr (std::is_same_v<Table, StochasticTable>) {
+        return kernels::jacobi_sweep(view, m, gamma, theta, buffers.spare(), buffers.layout(),
+                                     s.rule);
       } else {
         return kernels::jacobi_sweep(view, m, gamma, theta, buffers.spare(), s.rule);
       }
@@ -219,9 +222,9 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   result.plan = std::move(s.plan);
   if (s.choice) result.plan.body = detail::body_name(s.body);
   result.plan.layout = buffers.layout() == kernels::ThetaLayout::split9 ? "split9" : "row-major";
-  result.options.sweep_order = !s.choice || s.body == detail::kRows ? SweepOrder::rows
-                               : s.body == detail::kCells           ? SweepOrder::cells
-                                                                    : SweepOrder::split9;
+  result.options.sweep_order = s.body == detail::kCells    ? SweepOrder::cells
+                               : s.body == detail::kSplit9 ? SweepOrder::split9
+                                                           : SweepOrder::rows;
   kernels::resize_on_huge_pages(result.theta, table.rows());
   buffers.write_row_major(result.theta);
   // The span certificate's midpoint, unless theta is a finished span solve's start as it was.

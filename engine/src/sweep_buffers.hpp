@@ -24,6 +24,7 @@
 #include "fuzzyq/log.hpp"
 #include "fuzzyq/solver.hpp"
 #include "fuzzyq/stencil_table.hpp"
+#include "fuzzyq/stochastic_table.hpp"
 #include "sweep_planner.hpp"
 
 namespace fuzzyq::detail {
@@ -96,6 +97,9 @@ class SweepBuffers {
   kernels::ThetaLayout layout_of(int b) const {
     if constexpr (kStencil) {
       if (!choice_) return kernels::preferred_theta_layout(table_.view(), table_.actions());
+    }
+    // The split9 body, and a stochastic table's Jacobi sweep of split9 node tables (setup_sweeps).
+    if constexpr (kStencil || std::is_same_v<Table, StochasticTable>) {
       if (b == kSplit9) return kernels::ThetaLayout::split9;
     }
     return kernels::ThetaLayout::row_major;

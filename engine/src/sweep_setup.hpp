@@ -146,11 +146,17 @@ void check_sweep_request(const Table& table, Variant variant, const SolverOption
           "does not allow; use parallel, serial or block-gs",
           to_string(variant), table.samples()));
     }
-    if (options.sweep_order == SweepOrder::cells || options.sweep_order == SweepOrder::split9) {
-      throw std::invalid_argument(fmt::format(
-          "sweep order {} is a body of deterministic stencil rows; a stochastic table's rows "
-          "have one body (sweep order rows or auto)",
-          to_string(options.sweep_order)));
+    if (options.sweep_order == SweepOrder::cells) {
+      throw std::invalid_argument(
+          "sweep order cells has no stochastic form: a stochastic table's Jacobi sweep runs its "
+          "nodes' tables in rows or split9 (sweep order rows, split9 or auto)");
+    }
+    if (options.sweep_order == SweepOrder::split9 && jacobi &&
+        kernels::preferred_theta_layout(table.view().sub, table.actions()) !=
+            kernels::ThetaLayout::split9) {
+      throw std::invalid_argument(
+          "sweep order split9 needs 9 actions, 3 to 8 dimensions, a last stride of 1 and no row "
+          "across a periodic seam");
     }
   }
   // The Gauss-Seidel variants keep their row order whatever is asked (their counts depend on it).
@@ -182,11 +188,19 @@ void choose_first_body(const Table& table, const SolverOptions& options, SweepSe
   const auto view = table.view();
   const std::size_t m = table.actions();
   if (!s.choice) {
-    plan.body = s.serial ? "gauss-seidel" : s.block ? "block-gauss-seidel" : "rows";
+    plan.body = s.serial            ? "gauss-seidel"
+                : s.block           ? "block-gauss-seidel"
+                : s.body == kSplit9 ? "split9"
+                                    : "rows";
     plan.decided_by = "only";
-    plan.why = std::is_same_v<Table, StencilTable>      ? "one body for this variant"
-               : std::is_same_v<Table, StochasticTable> ? "one body for a stochastic table"
-                                                        : "one body for a CSR table";
+    plan.why =
+        std::is_same_v<Table, StencilTable> ? "one body for this variant"
+        : std::is_same_v<Table, StochasticTable>
+            ? (s.body == kSplit9 ? "a stochastic table's Jacobi sweep runs each disturbance node's "
+                                   "table by the split9 body (9 actions, 3 to 8 dimensions), the "
+                                   "expectation added after"
+                                 : "one body for a stochastic table")
+            : "one body for a CSR table";
     return;
   }
   if (options.sweep_order != SweepOrder::automatic) {
@@ -258,6 +272,13 @@ SweepSetup setup_sweeps(const Table& table, Variant variant, const SolverOptions
   if constexpr (kStencil) {
     s.split9_fits = kernels::preferred_theta_layout(table.view(), table.actions()) ==
                     kernels::ThetaLayout::split9;
+  }
+  if constexpr (std::is_same_v<Table, StochasticTable>) {
+    // The expected Jacobi sweep is each node's deterministic sweep: split9 where it fits (the
+    // Gauss-Seidel sweeps take row-major theta).
+    s.split9_fits = kernels::preferred_theta_layout(table.view().sub, table.actions()) ==
+                    kernels::ThetaLayout::split9;
+    if (s.jacobi && s.split9_fits && options.sweep_order != SweepOrder::rows) s.body = kSplit9;
   }
   s.plan.cpu_target = kernels_cpu_target();
   s.wisdom_key = wisdom_key(s.plan.cpu_target, table.view(), table.actions(), s.rule, s.threads);

@@ -349,7 +349,7 @@ StencilTable build_stencil(const ModelSamples& s, const ProductPartition& part, 
     if (wrapped) any_wrap = true;
   });
   if (!any_wrap) wrap.clear();
-  // A stochastic model's sub-rows are the table's columns (action, node): build_stochastic.
+  // A stochastic model's sub-rows, node-major, sized as actions x nodes columns: build_stochastic.
   return StencilTable(s.states, s.actions * s.samples, std::move(strides), std::move(base),
                       std::move(frac), s.reward,
                       s.any_terminal ? s.terminal : std::vector<std::uint8_t>{},

@@ -169,12 +169,15 @@ TableVerdict verify_table(const Problem& problem, const CompiledModel& model, st
           "the table has {} disturbance nodes a row, the problem's model {}", model.samples(), k));
     }
     const auto check = [&](const auto& table) {
+      // The samples' sub-rows are node-major over their own rows, the table's over all rows.
+      const std::size_t sampled = s.states * actions, all = states * actions;
       for (std::size_t r = 0; r < s.rows(); ++r) {
-        const std::size_t row = first * actions * k + r;
-        const std::string why = row_difference(table, s, r, row, problem.partition);
+        const std::size_t row = first * actions + r % sampled;
+        const std::size_t at = s.node_of(r) * all + row;
+        const std::string why = row_difference(table, s, r, at, problem.partition);
         if (!why.empty()) {
           throw InputError(fmt::format(
-              "the table's row {} (state {}, action {}{}) is not the model's: {}", row / k,
+              "the table's row {} (state {}, action {}{}) is not the model's: {}", row,
               s.state_of(r), s.action_of(r),
               k > 1 ? fmt::format(", disturbance node {}", s.node_of(r)) : std::string(), why));
         }

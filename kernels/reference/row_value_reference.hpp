@@ -81,15 +81,15 @@ inline double row_value(const StencilView& table, std::size_t actions, double ga
   return row_value_from(index, weight, table.reward[r], actions, gamma, theta, r, rule);
 }
 
-// A stochastic table's row: the probability-weighted sum of its sub-rows' values, sample by sample
-// from 0 (the paper's rule; the sweeps refuse the self rule before they get here).
+// A stochastic table's row: the probability-weighted sum of its sub-rows' values (node-major),
+// sample by sample from 0 (the paper's rule; the sweeps refuse the self rule before they get here).
 inline double row_value(const ExpectedStencilView& table, std::size_t actions, double gamma,
                         const double* theta, std::size_t r, RowRule rule = RowRule::paper) {
-  const std::size_t k = table.samples();
+  const std::size_t k = table.samples(), rows = table.rows();
   double value = 0.0;
   for (std::size_t s = 0; s < k; ++s) {
-    value = madd(table.probability[s], row_value(table.sub, actions, gamma, theta, r * k + s, rule),
-                 value);
+    value = madd(table.probability[s],
+                 row_value(table.sub, actions, gamma, theta, s * rows + r, rule), value);
   }
   return value;
 }

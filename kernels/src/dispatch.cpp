@@ -3,6 +3,7 @@
 // per call, over a value read once: nothing next to a sweep.
 #include <atomic>
 #include <cstdlib>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -360,6 +361,36 @@ double block_gauss_seidel_sweep_reference(const StencilView& t, std::size_t acti
       block_gauss_seidel_sweep_reference(t, actions, gamma, theta, next, blocks, rule, order))
 }
 
+namespace {
+// acc (+)= p values over [begin, end) in the active copy's rounding; the change on the last node.
+double accumulate(double p, std::span<const double> values, std::span<double> acc,
+                  std::span<const double> theta, std::size_t begin, std::size_t end, bool first,
+                  bool last) {
+  FUZZYQ_DISPATCH(expected_accumulate(p, values, acc, theta, begin, end, first, last))
+}
+
+// The expected Jacobi sweep over entries [begin, end) of theta_next: node s's deterministic sweep
+// (sweep_node(s, into)) into theta_next for the first node and into a scratch for the others,
+// each added into the expectation in node order, so that every value is
+// madd(p_{K-1}, v_{K-1}, ... madd(p_0, v_0, 0)), the reference's chain.
+template <class SweepNode>
+double expected_jacobi(const ExpectedStencilView& t, std::span<const double> theta,
+                       std::span<double> next, std::size_t begin, std::size_t end,
+                       const SweepNode& sweep_node) {
+  const std::size_t k = t.samples();
+  // Uninitialised: every entry of [begin, end) is written by the node's sweep before it is read.
+  std::unique_ptr<double[]> scratch(k > 1 ? new double[next.size()] : nullptr);
+  const std::span<double> other(scratch.get(), k > 1 ? next.size() : 0);
+  double change = 0.0;
+  for (std::size_t s = 0; s < k; ++s) {
+    const std::span<double> into = s == 0 ? next : other;
+    sweep_node(s, into);
+    change = accumulate(t.probability[s], into, next, theta, begin, end, s == 0, s + 1 == k);
+  }
+  return change;
+}
+}  // namespace
+
 double jacobi_sweep(const ExpectedStencilView& t, std::size_t actions, double gamma,
                     std::span<const double> theta, std::span<double> next, RowRule rule) {
   return jacobi_sweep(t, actions, gamma, theta, next, RowRange{0, t.rows()}, rule);
@@ -368,7 +399,21 @@ double jacobi_sweep(const ExpectedStencilView& t, std::size_t actions, double ga
                     std::span<const double> theta, std::span<double> next, RowRange rows,
                     RowRule rule) {
   check_expected(t, actions, rule);
-  FUZZYQ_DISPATCH(jacobi_sweep(t, actions, gamma, theta, next, rows))
+  return expected_jacobi(
+      t, theta, next, rows.begin, rows.end, [&](std::size_t s, std::span<double> into) {
+        (void)jacobi_sweep(t.node(s), actions, gamma, theta, into, rows, RowRule::paper);
+      });
+}
+double jacobi_sweep(const ExpectedStencilView& t, std::size_t actions, double gamma,
+                    std::span<const double> theta, std::span<double> next, ThetaLayout layout,
+                    RowRule rule) {
+  if (layout == ThetaLayout::row_major) return jacobi_sweep(t, actions, gamma, theta, next, rule);
+  check_expected(t, actions, rule);
+  // Elementwise over the whole buffers: the expectation does not care where a row sits.
+  return expected_jacobi(
+      t, theta, next, 0, next.size(), [&](std::size_t s, std::span<double> into) {
+        (void)jacobi_sweep(t.node(s), actions, gamma, theta, into, layout, RowRule::paper);
+      });
 }
 double gauss_seidel_sweep(const ExpectedStencilView& t, std::size_t actions, double gamma,
                           std::span<double> theta, const VisitOrder& order, RowRule rule) {

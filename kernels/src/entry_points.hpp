@@ -74,9 +74,12 @@ double block_gauss_seidel_sweep_reference(const StencilView& table, std::size_t 
                                           RowRule rule, BlockOrder order);
 
 // The expected rows of a stochastic table (expected_stencil_view.hpp): the paper's rule only, which
-// dispatch.cpp checks once for every copy.
-double jacobi_sweep(const ExpectedStencilView& table, std::size_t actions, double gamma,
-                    std::span<const double> theta, std::span<double> theta_next, RowRange rows);
+// dispatch.cpp checks once for every copy. expected_accumulate adds one node's values into the
+// expectation, acc[k] = p values[k] + (first ? 0 : acc[k]) for k in [begin, end) by madd(), as the
+// reference adds them, and on the last node returns the largest |acc[k] - theta[k]|.
+double expected_accumulate(double p, std::span<const double> values, std::span<double> acc,
+                           std::span<const double> theta, std::size_t begin, std::size_t end,
+                           bool first, bool last);
 double gauss_seidel_sweep(const ExpectedStencilView& table, std::size_t actions, double gamma,
                           std::span<double> theta, const VisitOrder& order);
 double block_gauss_seidel_sweep(const ExpectedStencilView& table, std::size_t actions, double gamma,

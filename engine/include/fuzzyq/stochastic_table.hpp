@@ -13,13 +13,14 @@ namespace fuzzyq {
 // The compiled model of a stochastic system (Model::noise): every row r = i * actions + j is K
 // sub-rows, one per node s of the disturbances, each a deterministic stencil row of its own (the
 // cell of f(x_i, u_j, w_s), its reward and terminal flag), and the node's probability p_s. The
-// sweeps take the expectation over the sub-rows, the maximum inside it
-// (kernels::ExpectedStencilView). A sub-row costs what a deterministic row does (4 + 8 d bytes and
-// the reward); the K probabilities are shared by every row.
+// sub-rows are node-major, sub-row s * rows() + r, so node s's are a deterministic table and the
+// Jacobi sweep runs each by the deterministic body of its shape. The sweeps take the expectation
+// over the sub-rows, the maximum inside it (kernels::ExpectedStencilView). A sub-row costs what a
+// deterministic row does (4 + 8 d bytes and the reward); the K probabilities are shared.
 class StochasticTable {
  public:
-  // `sub_rows` holds the sub-rows as a stencil table of the same states whose columns are the
-  // (action, node) pairs: its row (i * actions + j) * K + s is row (i, j) at node s. Throws
+  // `sub_rows` holds the sub-rows as a stencil table of the same states and actions x K columns, a
+  // shape that only sizes it: its row s * rows() + i * actions + j is row (i, j) at node s. Throws
   // std::invalid_argument when its columns are not actions x K, or a probability is not finite and
   // positive, or they do not sum to 1 within kProbabilitySumTolerance (fuzzyq/noise.hpp).
   StochasticTable(std::size_t actions, StencilTable sub_rows, std::vector<double> probability);

@@ -47,11 +47,12 @@ struct BoundsCount {
 
 // f(x_i, u_j), rho(x_i, u_j) and the terminal flag for every row r = i * actions + j: the model's
 // part of compiling, kept apart so that one sampling can feed several layouts. A stochastic model
-// (one of several disturbance nodes, Model::noise) has `samples` = K sub-rows per row: sub-row
-// q = r * K + s is row r at node s, of probability probability[s]. Every array below is indexed by
-// sub-row (K = 1: by row).
+// (one of several disturbance nodes, Model::noise) has `samples` = K sub-rows per row, node-major:
+// sub-row q = s * R + r (R = states x actions, the rows sampled) is row r at node s, of probability
+// probability[s], so that each node's sub-rows are a deterministic table's rows. Every array below
+// is indexed by sub-row (K = 1: by row).
 struct ModelSamples {
-  std::size_t first_state = 0;  // sub-row q is state first_state + q / (actions * samples)
+  std::size_t first_state = 0;  // sub-row q is state first_state + (q % R) / actions
   std::size_t states = 0;
   std::size_t actions = 0;
   std::size_t dims = 0;
@@ -65,12 +66,10 @@ struct ModelSamples {
 
   [[nodiscard]] std::size_t rows() const noexcept { return reward.size(); }  // sub-rows
   [[nodiscard]] std::size_t state_of(std::size_t q) const noexcept {
-    return first_state + q / (actions * samples);
+    return first_state + (q % (states * actions)) / actions;
   }
-  [[nodiscard]] std::size_t action_of(std::size_t q) const noexcept {
-    return (q / samples) % actions;
-  }
-  [[nodiscard]] std::size_t node_of(std::size_t q) const noexcept { return q % samples; }
+  [[nodiscard]] std::size_t action_of(std::size_t q) const noexcept { return q % actions; }
+  [[nodiscard]] std::size_t node_of(std::size_t q) const noexcept { return q / (states * actions); }
 };
 
 // What the problem's out_of_bounds (or options.strict_bounds) asks for the next states `samples`
