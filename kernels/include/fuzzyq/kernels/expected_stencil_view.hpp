@@ -14,7 +14,8 @@ namespace fuzzyq::kernels {
 // The table of a stochastic model (the paper's footnote 4): each row r = i * actions + j stands for
 // K = probability.size() samples of the disturbance, and its value is the expectation of the
 // deterministic backup over them, the maximum inside it:
-//   theta_next[r] = sum_s p_s (reward[rK+s] + gamma max_j' sum_k w_k(rK+s) theta[k * actions + j'])
+//   theta_next[r] = sum_s p_s (reward[q] + gamma max_j' sum_k w_k(q) theta[k * actions + j']),
+//   q = s * rows() + r
 // The sub-rows are node-major: sub-row s * rows() + r of `sub` is row r's sample s, encoded as a
 // deterministic stencil row (a terminal sub-row gives its reward alone), so node s's sub-rows are
 // a deterministic table of their own (node(s)). The expectation adds the samples in order through
