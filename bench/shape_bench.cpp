@@ -5,9 +5,10 @@
 // (2^d corners), the unit in which shapes compare; and the sweep's floors, measured in the same
 // run: floor_bytes_ns (the bytes it must move at the triad bandwidth), floor_fma_ns (its
 // multiply-adds at the FMA rate) and over_floor, the sweep's time over the larger. The stochastic
-// shapes (BM_shape_expected): K = 5 disturbance nodes a row, their sweep's ns per row over K times
-// the deterministic sweep's ns per row of the same shape (both in their preferred theta layout,
-// row order), timed in the same benchmark (over_deterministic: at most 1.3 is the goal).
+// shapes (BM_shape_expected): K = 5 disturbance nodes a row, their sweep's ns per row by its best
+// body over K times the deterministic sweep's by its best (each by the row order in its preferred
+// theta layout and by the cell order), timed in the same benchmark (over_deterministic: at most
+// 1.3 is the goal).
 //   build/bench/fuzzyq_bench_shapes --benchmark_repetitions=3 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
@@ -36,11 +37,18 @@ double table_rows() {
   return env != nullptr ? std::atof(env) : 5e6;
 }
 
-// A local stencil table of `dims` dimensions, n centers each, M actions.
-std::unique_ptr<fuzzyq::StencilTable> local_table(std::size_t dims, std::size_t actions) {
-  const auto n = static_cast<std::size_t>(
+// The centers per dimension of a shape's table of about table_rows() rows.
+std::size_t centers(std::size_t dims, std::size_t actions) {
+  return static_cast<std::size_t>(
       std::max(3.0, std::round(std::pow(table_rows() / static_cast<double>(actions),
                                         1.0 / static_cast<double>(dims)))));
+}
+
+// A local stencil table of `dims` dimensions, n centers each (centers() by default), M actions.
+std::unique_ptr<fuzzyq::StencilTable> local_table(std::size_t dims, std::size_t actions,
+                                                  std::size_t n = 0,
+                                                  std::uint64_t seed = 20261215) {
+  if (n == 0) n = centers(dims, actions);
   std::vector<std::int64_t> strides(dims);
   std::size_t states = 1;
   for (std::size_t k = dims; k-- > 0;) {
@@ -50,7 +58,7 @@ std::unique_ptr<fuzzyq::StencilTable> local_table(std::size_t dims, std::size_t 
   const std::size_t rows = states * actions;
   std::vector<std::int32_t> base(rows);
   std::vector<double> frac(rows * dims), reward(rows);
-  std::mt19937_64 rng(20261215);
+  std::mt19937_64 rng(seed);
   std::uniform_int_distribution<int> shift(-1, 1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (std::size_t i = 0; i < states; ++i) {
@@ -202,19 +210,56 @@ void BM_shape_gauss_seidel(benchmark::State& state) {
   floors(state, t, 1, seconds);
 }
 
+// A stochastic table's sub-rows, node-major: K local tables of the same states (about
+// table_rows() sub-rows in all), node s's sub-row of state i near state i as a smooth model's.
+std::unique_ptr<fuzzyq::StencilTable> stochastic_sub_rows(std::size_t dims, std::size_t actions,
+                                                          std::size_t samples) {
+  const std::size_t n = centers(dims, actions * samples);
+  std::vector<std::int32_t> base;
+  std::vector<double> frac, reward;
+  std::vector<std::int64_t> strides;
+  std::size_t states = 0;
+  for (std::size_t s = 0; s < samples; ++s) {
+    const auto node = local_table(dims, actions, n, 20261215 + s);
+    const auto v = node->view();
+    base.insert(base.end(), v.base.begin(), v.base.end());
+    frac.insert(frac.end(), v.frac.begin(), v.frac.end());
+    reward.insert(reward.end(), v.reward.begin(), v.reward.end());
+    strides.assign(v.strides.begin(), v.strides.end());
+    states = node->states();
+  }
+  return std::make_unique<fuzzyq::StencilTable>(states, actions * samples, std::move(strides),
+                                                std::move(base), std::move(frac), std::move(reward),
+                                                std::vector<std::uint8_t>{});
+}
+
+// The median of 3 timed calls of `sweep`, in ns per row of `rows`.
+template <class Sweep>
+double median_ns(std::size_t rows, const Sweep& sweep) {
+  std::vector<double> ns;
+  for (int k = 0; k < 3; ++k) {
+    const auto t0 = Clock::now();
+    sweep();
+    ns.push_back(since(t0) * 1e9 / static_cast<double>(rows));
+  }
+  std::sort(ns.begin(), ns.end());
+  return ns[1];
+}
+
 // One Jacobi sweep of a stochastic table of K nodes a row (the sub-rows a local table's, K times
-// the columns), and of the deterministic table of the same shape and sub-row count.
+// the columns) by each body the engine has for it, and the deterministic table of the same shape
+// and sub-row count by each of its own: the row order in its preferred theta layout (split9 where
+// it fits) and the cell order. The deterministic table has the stochastic one's states, so each of
+// its sweeps is one node's over the same theta. over_deterministic compares the best of each.
 void BM_shape_expected(benchmark::State& state) {
   const auto dims = static_cast<std::size_t>(state.range(0));
   const auto actions = static_cast<std::size_t>(state.range(1));
   const int threads = static_cast<int>(state.range(2));
   constexpr std::size_t kSamples = 5;
-  const auto sub = local_table(dims, actions * kSamples);
+  const auto sub = stochastic_sub_rows(dims, actions, kSamples);
   std::vector<double> p(kSamples, 1.0 / kSamples);
   const fuzzyq::kernels::ExpectedStencilView view{sub->view(), p};
   const std::size_t rows = view.rows();
-  // theta in the layout the engine gives a stochastic Jacobi sweep (split9 where it fits), and the
-  // deterministic sweep in its own preferred layout.
   const auto layout = fuzzyq::kernels::preferred_theta_layout(view.sub, actions);
   auto theta = fuzzyq::bench::random_theta(rows);
   fuzzyq::bench::AlignedVector next(rows);
@@ -228,27 +273,45 @@ void BM_shape_expected(benchmark::State& state) {
   }
   const double seconds = since(start);
   const double ns = seconds * 1e9 / (static_cast<double>(rows) * state.iterations());
-  // The deterministic sweep of as many rows as the sub-rows, its median of 3.
-  const auto& det = table(dims, actions);
+  const double cells_ns = [&] {
+    const auto cells =
+        arena.execute([&] { return fuzzyq::kernels::build_cell_table(view, actions); });
+    return median_ns(rows, [&] {
+      arena.execute([&] {
+        benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(cells, 0.98, theta, next));
+      });
+    });
+  }();
+  // The deterministic table over the same states (the same theta), one node's rows.
+  const auto det_table = local_table(dims, actions, centers(dims, actions * kSamples));
+  const auto& det = *det_table;
   auto det_theta = fuzzyq::bench::random_theta(det.rows());
   fuzzyq::bench::AlignedVector det_next(det.rows());
-  std::vector<double> det_ns;
-  for (int k = 0; k < 3; ++k) {
-    const auto t0 = Clock::now();
+  const auto det_layout = fuzzyq::kernels::preferred_theta_layout(det.view(), actions);
+  const double det_ns = median_ns(det.rows(), [&] {
     arena.execute([&] {
-      benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(
-          det.view(), actions, 0.98, det_theta, det_next,
-          fuzzyq::kernels::preferred_theta_layout(det.view(), actions)));
+      benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(det.view(), actions, 0.98, det_theta,
+                                                             det_next, det_layout));
     });
-    det_ns.push_back(since(t0) * 1e9 / static_cast<double>(det.rows()));
-  }
-  std::sort(det_ns.begin(), det_ns.end());
+  });
+  const double det_cells_ns = [&] {
+    const auto cells =
+        arena.execute([&] { return fuzzyq::kernels::build_cell_table(det.view(), actions); });
+    return median_ns(det.rows(), [&] {
+      arena.execute([&] {
+        benchmark::DoNotOptimize(fuzzyq::kernels::jacobi_sweep(cells, 0.98, det_theta, det_next));
+      });
+    });
+  }();
   state.counters["samples"] = kSamples;
   state.counters["rows"] = static_cast<double>(rows);
   state.counters["ns_per_row"] = ns;
-  state.counters["ns_per_sub_row"] = ns / kSamples;
-  state.counters["deterministic_ns_per_row"] = det_ns[1];
-  state.counters["over_deterministic"] = ns / (kSamples * det_ns[1]);
+  state.counters["cells_ns_per_row"] = cells_ns;
+  state.counters["ns_per_sub_row"] = std::min(ns, cells_ns) / kSamples;
+  state.counters["deterministic_ns_per_row"] = det_ns;
+  state.counters["deterministic_cells_ns_per_row"] = det_cells_ns;
+  state.counters["over_deterministic"] =
+      std::min(ns, cells_ns) / (kSamples * std::min(det_ns, det_cells_ns));
   // Table bytes per sub-row: a deterministic row's, the probabilities shared.
   state.counters["bytes_per_sub_row"] =
       static_cast<double>(sub->bytes() + p.size() * sizeof(double)) /
@@ -284,8 +347,8 @@ BENCHMARK(BM_shape_jacobi_cells)
         -> Unit(benchmark::kMillisecond) -> UseRealTime();
 BENCHMARK(BM_shape_expected)
     ->Apply([](auto* b) {
-      for (long d : {2, 4})
-        for (long m : {2, 3, 5, 9}) b->Args({d, m, 2});
+      for (long d : {2, 4, 6})
+        for (long m : {2, 3, 5, 9, 15, 25}) b->Args({d, m, 2});
     }) -> ArgNames({"d", "M", "threads"}) -> Unit(benchmark::kMillisecond) -> UseRealTime();
 BENCHMARK(BM_shape_gauss_seidel)
     ->Apply([](auto* b) { shapes(b, false); }) -> ArgNames({"d", "M"})

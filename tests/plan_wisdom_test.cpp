@@ -40,6 +40,17 @@ TEST_CASE("a measured plan is kept, reused for the same shape, and changes no bi
   o.plan = fuzzyq::PlanMode::automatic;
   o.threads = 1;
   CHECK(fuzzyq::solve(table, fuzzyq::Variant::parallel, o).plan.decided_by != "wisdom");
+  // A kept cell order is taken only by a solve that may sweep cells (sweep_planner.hpp's
+  // may_sweep_cells, which the memory estimate reads too): not by one capped below 20 sweeps.
+  o.threads = 2;
+  fuzzyq::remember_plan(kept.begin()->first, {"cells", {}});
+  CHECK(fuzzyq::solve(table, fuzzyq::Variant::parallel, o).plan.body == "cells");
+  o.max_iter = 10;
+  const auto capped = fuzzyq::solve(table, fuzzyq::Variant::parallel, o);
+  CHECK(capped.plan.decided_by == "estimate");
+  CHECK(capped.plan.body != "cells");
+  fuzzyq::remember_plan(kept.begin()->first, kept.begin()->second);
+  o.max_iter = 40;
 
   // Through a file: written, cleared, read back the same; a second writer's entries are kept.
   const auto dir =

@@ -19,8 +19,10 @@
 #include "batched_model.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/evaluation.hpp"
+#include "fuzzyq/kernels/cell_table.hpp"
 #include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/kernels/theta_layout.hpp"
+#include "fuzzyq/memory.hpp"
 #include "fuzzyq/noise.hpp"
 #include "fuzzyq/policy.hpp"
 #include "fuzzyq/problems/problem_file.hpp"
@@ -203,6 +205,17 @@ TEST_CASE("every expected sweep equals its reference twin bitwise", "[stochastic
           REQUIRE(got == want);
           REQUIRE(change == want_change);
         }
+        // Each node's cell form, its sweep added into the expectation alike.
+        const auto cells = fuzzyq::kernels::build_cell_table(view, actions);
+        REQUIRE(cells.samples() == samples);
+        REQUIRE(cells.rows() == table.rows());
+        for (int threads : {1, 2}) {
+          std::vector<double> got(theta.size());
+          const double change = tbb::task_arena(threads).execute(
+              [&] { return fuzzyq::kernels::jacobi_sweep(cells, gamma, theta, got); });
+          REQUIRE(got == want);
+          REQUIRE(change == want_change);
+        }
         auto a = theta, b = theta;
         const double ca = fuzzyq::kernels::gauss_seidel_sweep(view, actions, gamma, a);
         REQUIRE(ca == fuzzyq::kernels::gauss_seidel_sweep_reference(view, actions, gamma, b));
@@ -235,9 +248,14 @@ TEST_CASE("every expected sweep equals its reference twin bitwise", "[stochastic
   std::vector<double> out(theta.size());
   CHECK_THROWS_WITH(fuzzyq::kernels::jacobi_sweep(as_expected, 3, gamma, theta, out, RowRule::self),
                     Contains("self rule is not defined for a stochastic table"));
+  const auto cells = fuzzyq::kernels::build_cell_table(as_expected, 3);
+  CHECK_THROWS_WITH(fuzzyq::kernels::jacobi_sweep(cells, gamma, theta, out, RowRule::self),
+                    Contains("self rule is not defined for a stochastic table"));
+  fuzzyq::kernels::jacobi_sweep(cells, gamma, theta, out);
+  CHECK(out == det);
 }
 
-TEST_CASE("the expected Jacobi sweep in the split9 layout is the reference's, bitwise",
+TEST_CASE("the expected Jacobi sweep in split9 and cells is the reference's, bitwise",
           "[stochastic][kernel]") {
   // 9 actions, 3 and 4 dimensions: each node's table through the split9 body (a lean copy has
   // none, and its solves keep row-major theta).
@@ -267,16 +285,22 @@ TEST_CASE("the expected Jacobi sweep in the split9 layout is the reference's, bi
         REQUIRE(back == want);
         REQUIRE(change == want_change);
       }
-      // The solver takes split9 for it by itself, and rows when asked: the same bits.
+      // The solver's every body for it (planned as for a deterministic table of its shape, or
+      // asked for): the same bits.
       const fuzzyq::CompiledModel model(table);
       fuzzyq::SolverOptions o{0.9, 1e-6, 200};
       const auto planned = fuzzyq::solve(model, fuzzyq::Variant::parallel, o);
-      o.sweep_order = fuzzyq::SweepOrder::rows;
-      const auto rows = fuzzyq::solve(model, fuzzyq::Variant::parallel, o);
-      CHECK(planned.plan.body == (built ? "split9" : "rows"));
-      CHECK(rows.plan.body == "rows");
-      CHECK(planned.theta == rows.theta);
-      CHECK(planned.iterations == rows.iterations);
+      CHECK(planned.plan.decided_by != "only");
+      for (const auto order :
+           {fuzzyq::SweepOrder::rows, fuzzyq::SweepOrder::split9, fuzzyq::SweepOrder::cells}) {
+        if (order == fuzzyq::SweepOrder::split9 && !built) continue;
+        o.sweep_order = order;
+        const auto asked = fuzzyq::solve(model, fuzzyq::Variant::parallel, o);
+        INFO("sweep order " << fuzzyq::to_string(order));
+        CHECK(asked.plan.body == fuzzyq::to_string(order));
+        CHECK(asked.theta == planned.theta);
+        CHECK(asked.iterations == planned.iterations);
+      }
     }
   }
 }
@@ -313,6 +337,17 @@ TEST_CASE("a stochastic problem file: solved, pinned, serial never slower than p
   // A sub-row costs a deterministic row's bytes; the probabilities are shared.
   const auto& table = std::get<fuzzyq::StochasticTable>(model.table());
   CHECK(table.bytes() == table.sub_rows().bytes() + 5 * sizeof(double));
+  // The memory estimate covers what a cell-order Jacobi solve holds: the table, a cell table per
+  // node, the iterate, its spare, the result and the expectation's scratch.
+  {
+    fuzzyq::SolverOptions cells = def.options;
+    cells.sweep_order = fuzzyq::SweepOrder::cells;
+    const auto need = fuzzyq::solve_memory_need(def.problem, fuzzyq::Layout::stencil,
+                                                {fuzzyq::Variant::parallel}, cells);
+    const auto built = fuzzyq::kernels::build_cell_table(table.view(), 5);
+    CHECK(need.bytes >= table.bytes() + built.bytes() + 4 * model.rows() * sizeof(double));
+    CHECK_THAT(need.detail, Contains("cell-order tables"));
+  }
   const auto par = fuzzyq::solve(model, fuzzyq::Variant::parallel, def.options);
   const auto ser = fuzzyq::solve(model, fuzzyq::Variant::serial, def.options);
   const auto blk = fuzzyq::solve(model, fuzzyq::Variant::block_gs, def.options);

@@ -14,6 +14,8 @@
 #include <string_view>
 
 #include "fuzzyq/errors.hpp"
+#include "fuzzyq/kernels/cell_table.hpp"
+#include "fuzzyq/noise.hpp"
 #include "fuzzyq/warm_start.hpp"
 #include "sweep_planner.hpp"
 
@@ -111,26 +113,25 @@ MemoryNeed solve_memory_need(const Problem& problem, Layout layout,
                              const std::vector<Variant>& variants, const SolverOptions& options) {
   const std::size_t rows = problem.partition.size() * problem.actions.size();
   const MemoryEstimate compile = estimate_memory(problem, layout);
+  // A stochastic model's disturbance nodes a row: its cell form is one a node, and its Jacobi
+  // sweep holds one node's values beside the expectation (kernels/expected_stencil_view.hpp).
+  const std::size_t nodes = noise_nodes(problem.model->noise()).count();
   // Per variant: the iterate, the result's theta, and the Jacobi spare or (serial, under a stop
   // request, which the command line and Python always give) the copy of a sweep's start.
   std::size_t thetas = 0, cells = 0;
   for (Variant v : variants) {
     thetas += 3 * rows * sizeof(double);
     const bool jacobi = sweep_of(v) == Sweep::jacobi;
+    if (jacobi && nodes > 1) thetas += rows * sizeof(double);
     // The value order (fuzzyq/value_order.hpp) while it is built: the states' values and two
     // orders of 32-bit states (a block variant's regrouped one replaces the first).
     if (!jacobi && options.serial_order == SerialOrder::value)
       thetas += problem.partition.size() * (sizeof(double) + 2 * sizeof(std::int32_t));
-    // The cell form, where the solve may take it (kernels/cell_table.hpp: about 52 bytes per row
-    // at 4 dimensions; 8 per dimension, reward, row and action indices, flags): asked for, or
-    // possible under the automatic plan (sweep_planner.hpp: never below kCellsFromMaxIter sweeps
-    // unless every order is measured).
-    const bool automatic_may =
-        options.sweep_order == SweepOrder::automatic &&
-        (options.plan == PlanMode::measure || options.max_iter >= detail::kCellsFromMaxIter);
+    // The cell form, where the solve may take it (sweep_planner.hpp), one a disturbance node.
     if (jacobi && layout == Layout::stencil &&
-        (automatic_may || options.sweep_order == SweepOrder::cells)) {
-      cells += rows * (problem.partition.dims() * sizeof(double) + 2 * sizeof(double) + 4 + 1);
+        detail::may_sweep_cells(options.sweep_order, options.plan, options.max_iter)) {
+      cells += std::max<std::size_t>(1, nodes) *
+               kernels::CellTable::estimated_bytes(rows, problem.partition.dims());
     }
   }
   const std::size_t solving = compile.table_bytes + thetas + cells;

@@ -176,12 +176,9 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
           });
     }
     return double_buffered([&] {
-      if constexpr (kStencil) {
+      if constexpr (detail::SweepBuffers<Table>::kBodies) {
         if (s.body == detail::kCells)
           return kernels::jacobi_sweep(buffers.cells(), gamma, theta, buffers.spare(), s.rule);
-        return kernels::jacobi_sweep(view, m, gamma, theta, buffers.spare(), buffers.layout(),
-                                     s.rule);
-      } else if constexpr (std::is_same_v<Table, StochasticTable>) {
         return kernels::jacobi_sweep(view, m, gamma, theta, buffers.spare(), buffers.layout(),
                                      s.rule);
       } else {

@@ -33,6 +33,9 @@ template <class Table>
 class SweepBuffers {
  public:
   static constexpr bool kStencil = std::is_same_v<Table, StencilTable>;
+  // The tables whose Jacobi sweep has several bodies (a stochastic table's sweeps its nodes').
+  static constexpr bool kBodies = kStencil || std::is_same_v<Table, StochasticTable>;
+  using Cells = std::conditional_t<kStencil, kernels::CellTable, kernels::ExpectedCellTable>;
   using Clock = std::chrono::steady_clock;
 
   // `choice`: the Jacobi variants over a stencil, whose layout follows their body; the others
@@ -52,19 +55,19 @@ class SweepBuffers {
   [[nodiscard]] std::span<double> theta() { return theta_.span(); }
   [[nodiscard]] std::span<double> spare() { return spare_.span(); }
   [[nodiscard]] kernels::ThetaLayout layout() const noexcept { return layout_; }
-  [[nodiscard]] const kernels::CellTable& cells() const noexcept { return cells_; }
+  [[nodiscard]] const Cells& cells() const noexcept { return cells_; }
   void swap() { theta_.swap(spare_); }
 
   // Makes body b the one that sweeps: its cell form built, theta moved into its layout.
   void use_body(int b) {
-    if constexpr (kStencil) {
+    if constexpr (kBodies) {
       const std::size_t m = table_.actions();
-      if (b == kCells && cells_.rows == 0) {
+      if (b == kCells && cells_.groups() == 0 && table_.rows() > 0) {
         const auto built = Clock::now();
         cells_ = kernels::build_cell_table(table_.view(), m);
         logger()->debug(
             "{}: {} rows in {} cell groups ({:.2f} rows per group, {:.1f} MiB) in {:.3f} s",
-            to_string(variant_), cells_.rows, cells_.groups(), cells_.rows_per_group(),
+            to_string(variant_), table_.rows(), cells_.groups(), cells_.rows_per_group(),
             static_cast<double>(cells_.bytes()) / (1024.0 * 1024.0),
             std::chrono::duration<double>(Clock::now() - built).count());
       }
@@ -110,7 +113,7 @@ class SweepBuffers {
   Variant variant_;
   AlignedBuffer theta_, spare_;
   kernels::ThetaLayout layout_ = kernels::ThetaLayout::row_major;
-  kernels::CellTable cells_;
+  Cells cells_;
 };
 
 // A serial sweep that a stop request can interrupt. It updates theta in place, so a sweep that may

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
+#include "fuzzyq/solver_options.hpp"
 #include "fuzzyq/sweep_plan.hpp"
 
 namespace fuzzyq::detail {
@@ -49,6 +50,15 @@ inline constexpr int kBodies = 3;
 // 0.050 and 0.13): it cannot be counted on to pay for itself in fewer than about 20 sweeps, so a
 // solve capped below that never estimates it.
 inline constexpr int kCellsFromMaxIter = 20;
+
+// Whether a Jacobi solve with these options may sweep in the cell order at all: asked for, or under
+// the automatic plan when every order is measured or the solve may be long enough for the cells
+// to pay (the estimate, the trials and a kept measurement all hold to it). The memory estimate
+// reads it to count the cell form.
+[[nodiscard]] inline bool may_sweep_cells(SweepOrder order, PlanMode plan, int max_iter) noexcept {
+  if (order != SweepOrder::automatic) return order == SweepOrder::cells;
+  return plan == PlanMode::measure || max_iter >= kCellsFromMaxIter;
+}
 
 [[nodiscard]] inline int estimated_body(std::size_t corners, std::size_t actions, bool wide_cells,
                                         bool split9_fits,

@@ -53,11 +53,14 @@ struct SweepSetup {
   SweepPlan plan;
 };
 
-// 2^d x M for a stencil table: the multiply-adds of one row (0 for CSR, which has one body).
+// 2^d x M for a stencil table: the multiply-adds of one row, a stochastic table's of one sub-row
+// (0 for CSR, which has one body).
 template <class View>
 std::size_t view_terms(const View& view, std::size_t actions) {
   if constexpr (std::is_same_v<View, kernels::StencilView>) {
     return (std::size_t{1} << view.dims) * actions;
+  } else if constexpr (std::is_same_v<View, kernels::ExpectedStencilView>) {
+    return view_terms(view.sub, actions);
   } else {
     return 0;
   }
@@ -146,11 +149,6 @@ void check_sweep_request(const Table& table, Variant variant, const SolverOption
           "does not allow; use parallel, serial or block-gs",
           to_string(variant), table.samples()));
     }
-    if (options.sweep_order == SweepOrder::cells) {
-      throw std::invalid_argument(
-          "sweep order cells has no stochastic form: a stochastic table's Jacobi sweep runs its "
-          "nodes' tables in rows or split9 (sweep order rows, split9 or auto)");
-    }
     if (options.sweep_order == SweepOrder::split9 && jacobi &&
         kernels::preferred_theta_layout(table.view().sub, table.actions()) !=
             kernels::ThetaLayout::split9) {
@@ -161,7 +159,7 @@ void check_sweep_request(const Table& table, Variant variant, const SolverOption
   }
   // The Gauss-Seidel variants keep their row order whatever is asked (their counts depend on it).
   if ((options.sweep_order == SweepOrder::cells || options.sweep_order == SweepOrder::split9) &&
-      jacobi && !kStencil) {
+      jacobi && !kStencil && !std::is_same_v<Table, StochasticTable>) {
     throw std::invalid_argument(fmt::format(
         "sweep order {} needs the stencil layout; this table is CSR (compile with --layout "
         "stencil or auto)",
@@ -193,14 +191,9 @@ void choose_first_body(const Table& table, const SolverOptions& options, SweepSe
                 : s.body == kSplit9 ? "split9"
                                     : "rows";
     plan.decided_by = "only";
-    plan.why =
-        std::is_same_v<Table, StencilTable> ? "one body for this variant"
-        : std::is_same_v<Table, StochasticTable>
-            ? (s.body == kSplit9 ? "a stochastic table's Jacobi sweep runs each disturbance node's "
-                                   "table by the split9 body (9 actions, 3 to 8 dimensions), the "
-                                   "expectation added after"
-                                 : "one body for a stochastic table")
-            : "one body for a CSR table";
+    plan.why = std::is_same_v<Table, StencilTable> || std::is_same_v<Table, StochasticTable>
+                   ? "one body for this variant"
+                   : "one body for a CSR table";
     return;
   }
   if (options.sweep_order != SweepOrder::automatic) {
@@ -212,7 +205,9 @@ void choose_first_body(const Table& table, const SolverOptions& options, SweepSe
     return;
   }
   const auto known = options.plan == PlanMode::automatic ? recall_plan(s.wisdom_key) : std::nullopt;
-  if (known && (known->body != "split9" || s.split9_fits)) {
+  if (known && (known->body != "split9" || s.split9_fits) &&
+      (known->body != "cells" ||
+       may_sweep_cells(options.sweep_order, options.plan, options.max_iter))) {
     s.body = known->body == "cells" ? kCells : known->body == "split9" ? kSplit9 : kRows;
     plan.decided_by = "wisdom";
     plan.why = "measured before on this CPU for a table of this shape (fuzzyq/plan_wisdom.hpp)";
@@ -237,7 +232,11 @@ void choose_first_body(const Table& table, const SolverOptions& options, SweepSe
 template <class View>
 std::string wisdom_key(const std::string& cpu_target, const View& view, std::size_t actions,
                        kernels::RowRule rule, int threads) {
-  if constexpr (!std::is_same_v<View, kernels::StencilView>) {
+  if constexpr (std::is_same_v<View, kernels::ExpectedStencilView>) {
+    // The expectation's passes make a stochastic table's bodies compare otherwise.
+    return wisdom_key(cpu_target, view.sub, actions, rule, threads) +
+           fmt::format(", {} disturbance nodes", view.samples());
+  } else if constexpr (!std::is_same_v<View, kernels::StencilView>) {
     return {};
   } else {
     std::size_t rows_log2 = 0;
@@ -267,18 +266,18 @@ SweepSetup setup_sweeps(const Table& table, Variant variant, const SolverOptions
   s.threads = s.serial ? 1 : threads_that_run(options.threads);
   s.blocks = block_count(variant, options, table.states());
   if (s.block && s.by_value) s.block_order = order_within_blocks(s.visit.states, s.blocks);
+  // A stochastic table's Jacobi sweep is each node's deterministic sweep, so it has the stencil's
+  // bodies, planned alike (the Gauss-Seidel sweeps take row-major theta).
   constexpr bool kStencil = std::is_same_v<Table, StencilTable>;
-  s.choice = kStencil && s.jacobi;
+  constexpr bool kStochastic = std::is_same_v<Table, StochasticTable>;
+  s.choice = (kStencil || kStochastic) && s.jacobi;
   if constexpr (kStencil) {
     s.split9_fits = kernels::preferred_theta_layout(table.view(), table.actions()) ==
                     kernels::ThetaLayout::split9;
   }
-  if constexpr (std::is_same_v<Table, StochasticTable>) {
-    // The expected Jacobi sweep is each node's deterministic sweep: split9 where it fits (the
-    // Gauss-Seidel sweeps take row-major theta).
+  if constexpr (kStochastic) {
     s.split9_fits = kernels::preferred_theta_layout(table.view().sub, table.actions()) ==
                     kernels::ThetaLayout::split9;
-    if (s.jacobi && s.split9_fits && options.sweep_order != SweepOrder::rows) s.body = kSplit9;
   }
   s.plan.cpu_target = kernels_cpu_target();
   s.wisdom_key = wisdom_key(s.plan.cpu_target, table.view(), table.actions(), s.rule, s.threads);

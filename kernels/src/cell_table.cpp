@@ -20,6 +20,35 @@ std::size_t CellTable::bytes() const noexcept {
          wrap.size() + terminal.size();
 }
 
+std::size_t ExpectedCellTable::groups() const noexcept {
+  std::size_t g = 0;
+  for (const CellTable& n : nodes) g += n.groups();
+  return g;
+}
+double ExpectedCellTable::rows_per_group() const noexcept {
+  const std::size_t g = groups();
+  return g == 0 ? 0.0 : static_cast<double>(rows() * samples()) / static_cast<double>(g);
+}
+std::size_t ExpectedCellTable::bytes() const noexcept {
+  std::size_t b = probability.size() * sizeof(double);
+  for (const CellTable& n : nodes) b += n.bytes();
+  return b;
+}
+
+ExpectedCellTable build_cell_table(const ExpectedStencilView& t, std::size_t actions) {
+  if (t.samples() == 0 || t.sub.rows() % t.samples() != 0) {
+    throw std::invalid_argument("build_cell_table: " + std::to_string(t.sub.rows()) +
+                                " sub-rows are not whole rows of " + std::to_string(t.samples()) +
+                                " samples");
+  }
+  ExpectedCellTable c;
+  c.probability.assign(t.probability.begin(), t.probability.end());
+  c.nodes.reserve(t.samples());
+  for (std::size_t s = 0; s < t.samples(); ++s)
+    c.nodes.push_back(build_cell_table(t.node(s), actions));
+  return c;
+}
+
 CellTable build_cell_table(const StencilView& t, std::size_t actions) {
   const std::size_t rows = t.rows();
   if (actions == 0 || rows % actions != 0) {

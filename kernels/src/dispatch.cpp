@@ -68,6 +68,15 @@ void check_block_order(std::size_t states, std::size_t blocks, BlockOrder order)
   }
 }
 
+void check_expected_rule(RowRule rule) {
+  if (rule != RowRule::paper) {
+    throw std::invalid_argument(
+        "the self rule is not defined for a stochastic table: it solves a row's own term in "
+        "closed form, which the maximum inside the expectation over the samples does not allow "
+        "(use the parallel, serial or block-gs variant)");
+  }
+}
+
 // A stochastic table's samples and the rule its sweeps are asked for, checked once for every copy
 // and the reference: the sub-rows must be whole rows, and only the paper's rule is defined there.
 void check_expected(const ExpectedStencilView& t, std::size_t actions, RowRule rule) {
@@ -77,12 +86,7 @@ void check_expected(const ExpectedStencilView& t, std::size_t actions, RowRule r
                                 " sub-rows are not whole rows of " + std::to_string(t.samples()) +
                                 " samples and " + std::to_string(actions) + " actions");
   }
-  if (rule != RowRule::paper) {
-    throw std::invalid_argument(
-        "the self rule is not defined for a stochastic table: it solves a row's own term in "
-        "closed form, which the maximum inside the expectation over the samples does not allow "
-        "(use the parallel, serial or block-gs variant)");
-  }
+  check_expected_rule(rule);
 }
 
 void check_blocks(std::size_t states, std::size_t blocks) {
@@ -374,10 +378,10 @@ double accumulate(double p, std::span<const double> values, std::span<double> ac
 // each added into the expectation in node order, so that every value is
 // madd(p_{K-1}, v_{K-1}, ... madd(p_0, v_0, 0)), the reference's chain.
 template <class SweepNode>
-double expected_jacobi(const ExpectedStencilView& t, std::span<const double> theta,
+double expected_jacobi(std::span<const double> probability, std::span<const double> theta,
                        std::span<double> next, std::size_t begin, std::size_t end,
                        const SweepNode& sweep_node) {
-  const std::size_t k = t.samples();
+  const std::size_t k = probability.size();
   // Uninitialised: every entry of [begin, end) is written by the node's sweep before it is read.
   std::unique_ptr<double[]> scratch(k > 1 ? new double[next.size()] : nullptr);
   const std::span<double> other(scratch.get(), k > 1 ? next.size() : 0);
@@ -385,7 +389,7 @@ double expected_jacobi(const ExpectedStencilView& t, std::span<const double> the
   for (std::size_t s = 0; s < k; ++s) {
     const std::span<double> into = s == 0 ? next : other;
     sweep_node(s, into);
-    change = accumulate(t.probability[s], into, next, theta, begin, end, s == 0, s + 1 == k);
+    change = accumulate(probability[s], into, next, theta, begin, end, s == 0, s + 1 == k);
   }
   return change;
 }
@@ -400,7 +404,7 @@ double jacobi_sweep(const ExpectedStencilView& t, std::size_t actions, double ga
                     RowRule rule) {
   check_expected(t, actions, rule);
   return expected_jacobi(
-      t, theta, next, rows.begin, rows.end, [&](std::size_t s, std::span<double> into) {
+      t.probability, theta, next, rows.begin, rows.end, [&](std::size_t s, std::span<double> into) {
         (void)jacobi_sweep(t.node(s), actions, gamma, theta, into, rows, RowRule::paper);
       });
 }
@@ -411,9 +415,28 @@ double jacobi_sweep(const ExpectedStencilView& t, std::size_t actions, double ga
   check_expected(t, actions, rule);
   // Elementwise over the whole buffers: the expectation does not care where a row sits.
   return expected_jacobi(
-      t, theta, next, 0, next.size(), [&](std::size_t s, std::span<double> into) {
+      t.probability, theta, next, 0, next.size(), [&](std::size_t s, std::span<double> into) {
         (void)jacobi_sweep(t.node(s), actions, gamma, theta, into, layout, RowRule::paper);
       });
+}
+double jacobi_sweep(const ExpectedCellTable& t, double gamma, std::span<const double> theta,
+                    std::span<double> next, RowRule rule) {
+  if (t.samples() == 0 || t.probability.size() != t.samples()) {
+    throw std::invalid_argument("expected cell sweep: " + std::to_string(t.samples()) +
+                                " node tables for " + std::to_string(t.probability.size()) +
+                                " probabilities");
+  }
+  for (const CellTable& n : t.nodes) {
+    if (n.rows != t.rows() || n.actions != t.nodes[0].actions) {
+      throw std::invalid_argument("expected cell sweep: node tables of " + std::to_string(n.rows) +
+                                  " and " + std::to_string(t.rows()) + " rows");
+    }
+  }
+  check_expected_rule(rule);
+  return expected_jacobi(t.probability, theta, next, 0, t.rows(),
+                         [&](std::size_t s, std::span<double> into) {
+                           (void)jacobi_sweep(t.nodes[s], gamma, theta, into, RowRule::paper);
+                         });
 }
 double gauss_seidel_sweep(const ExpectedStencilView& t, std::size_t actions, double gamma,
                           std::span<double> theta, const VisitOrder& order, RowRule rule) {

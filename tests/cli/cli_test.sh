@@ -548,7 +548,7 @@ w = np.load('table/weight.npy'); np.save('table/weight.npy', 2 * w)"
       --out out
     expect_status 5 "fuzzyq-out" solve --out /proc/fuzzyq-out
     # 6: refused for memory before anything large is allocated.
-    expect_status 6 "needs about 44.3. GiB .*more than --max-memory 20G" \
+    expect_status 6 "needs about 45.6. GiB .*more than --max-memory 20G" \
       solve --grid 3000,3000,2,2 --max-memory 20G --out out
     expect_status 6 "more than --max-memory 100K" solve --max-memory 100K --out out
     expect_status 2 "--max-memory '12Q' is not a size" solve --max-memory 12Q --out out

@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/kernels/row_rule.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
 
@@ -58,6 +59,17 @@ struct CellTable {
   }
   // Bytes held, for memory reports.
   [[nodiscard]] std::size_t bytes() const noexcept;
+  // The bytes of the cell form of `rows` rows of `dims` dimensions, for memory estimates: per row
+  // its fractions, reward, row and action indices and flag, per group its cell and first row
+  // (counted as one group every 4 rows: the 41 x 41 x 21 x 21 navigation grid's hold 5.1), and
+  // the padding.
+  [[nodiscard]] static constexpr std::size_t estimated_bytes(std::size_t rows,
+                                                             std::size_t dims) noexcept {
+    const std::size_t per_row =
+        dims * sizeof(double) + sizeof(double) + sizeof(std::int64_t) + sizeof(std::int32_t) + 1;
+    const std::size_t per_group = 2 * sizeof(std::int64_t) + 1;
+    return (rows + kPadding) * per_row + (rows / 4 + 1) * per_group;
+  }
 };
 
 // The cell-major form of a stencil table with `actions` actions. Groups are in the order of their
@@ -70,6 +82,32 @@ struct CellTable {
 // overlap); returns ||theta_next - theta||_inf. The same contract as jacobi_sweep, whose reference
 // twin is this sweep's oracle too.
 double jacobi_sweep(const CellTable& table, double gamma, std::span<const double> theta,
+                    std::span<double> theta_next, RowRule rule = RowRule::paper);
+
+// The cell form of a stochastic table (expected_stencil_view.hpp): each disturbance node's table
+// (its sub-rows, a deterministic stencil table) in cell-major order, the probabilities beside.
+// Its Jacobi sweep is each node's cell sweep, added into the expectation in node order as the
+// expected stencil sweep adds them, so it gives jacobi_sweep_reference(ExpectedStencilView)'s
+// bits too.
+struct ExpectedCellTable {
+  std::vector<CellTable> nodes;     // K node tables of the same rows
+  std::vector<double> probability;  // K entries
+
+  [[nodiscard]] std::size_t samples() const noexcept { return nodes.size(); }
+  [[nodiscard]] std::size_t rows() const noexcept { return nodes.empty() ? 0 : nodes[0].rows; }
+  [[nodiscard]] std::size_t groups() const noexcept;
+  [[nodiscard]] double rows_per_group() const noexcept;
+  [[nodiscard]] std::size_t bytes() const noexcept;
+};
+
+// Each node's cell form (as above, per node); the same refusals, and the sub-rows must be whole
+// rows of the samples and actions.
+[[nodiscard]] ExpectedCellTable build_cell_table(const ExpectedStencilView& table,
+                                                 std::size_t actions);
+
+// The expected Jacobi sweep over the nodes' cell forms, theta and theta_next row-major; the
+// paper's rule only (the self rule is refused, as for every stochastic sweep).
+double jacobi_sweep(const ExpectedCellTable& table, double gamma, std::span<const double> theta,
                     std::span<double> theta_next, RowRule rule = RowRule::paper);
 
 // Whether the cell sweep was built with 8-lane vector registers and scatters (AVX-512): without
