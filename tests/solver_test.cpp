@@ -322,10 +322,7 @@ TEST_CASE("a variant is a sweep and a row rule, named once in the variants' tabl
   // the parser's message name every variant.
   const auto all = fuzzyq::parse_variants("all");
   REQUIRE(all.size() == fuzzyq::kVariants.size());
-  std::string_view help;
-  for (const auto& o : fuzzyq::kSolveOptions) {
-    if (o.flag == "--variant") help = o.help;
-  }
+  const std::string help = fuzzyq::option_help(fuzzyq::solve_option("variant"));
   std::string message;
   try {
     (void)fuzzyq::parse_variant("jacobi");
@@ -346,4 +343,42 @@ TEST_CASE("a variant is a sweep and a row rule, named once in the variants' tabl
         "block-gs-self");
   CHECK(fuzzyq::parse_variants("both") ==
         std::vector<fuzzyq::Variant>{fuzzyq::Variant::parallel, fuzzyq::Variant::serial});
+}
+
+namespace {
+// Every value of a named table prints as its name and parses back; its option's help names each
+// with its meaning, and a bad name's message lists them all.
+template <class E, std::size_t N, class Parse>
+void check_named(const std::array<fuzzyq::NamedValue<E>, N>& table, std::string_view keyword,
+                 const Parse& parse) {
+  const std::string help = fuzzyq::option_help(fuzzyq::solve_option(keyword));
+  std::string message;
+  try {
+    (void)parse("no-such-name");
+  } catch (const std::invalid_argument& e) {
+    message = e.what();
+  }
+  CHECK_THAT(message, Catch::Matchers::Contains("'no-such-name'"));
+  for (const auto& v : table) {
+    INFO(keyword << ": " << v.name);
+    CHECK(fuzzyq::to_string(v.value) == v.name);
+    CHECK(parse(v.name) == v.value);
+    CHECK(help.find(std::string(v.name) + " (" + std::string(v.help) + ")") != std::string::npos);
+    CHECK(message.find(v.name) != std::string::npos);
+  }
+}
+}  // namespace
+
+TEST_CASE("each choice's names are written once, and --help and Python read them",
+          "[solver][options]") {
+  check_named(fuzzyq::kSweepOrders, "sweep_order", fuzzyq::parse_sweep_order);
+  check_named(fuzzyq::kSerialOrders, "serial_order", fuzzyq::parse_serial_order);
+  check_named(fuzzyq::kPlanModes, "plan", fuzzyq::parse_plan_mode);
+  check_named(fuzzyq::kCertificates, "certificate", fuzzyq::parse_certificate);
+  check_named(fuzzyq::kLayouts, "layout", fuzzyq::parse_layout);
+  // No placeholder is left in any help text.
+  for (const auto& o : fuzzyq::kSolveOptions) {
+    INFO(o.keyword);
+    CHECK(fuzzyq::option_help(o).find('{') == std::string::npos);
+  }
 }

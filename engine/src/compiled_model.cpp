@@ -16,24 +16,12 @@ static_assert(
                        StencilTable>,
     "Layout values index the Table alternatives");
 
-std::string_view to_string(Layout layout) noexcept {
-  switch (layout) {
-    case Layout::csr:
-      return "csr";
-    case Layout::csr_float:
-      return "csr-float";
-    case Layout::stencil:
-      return "stencil";
-  }
-  return "unknown";
-}
+std::string_view to_string(Layout layout) noexcept { return name_in(kLayouts, layout); }
 
 Layout parse_layout(std::string_view text) {
-  if (text == "csr") return Layout::csr;
-  if (text == "csr-float") return Layout::csr_float;
-  if (text == "stencil") return Layout::stencil;
+  if (const auto v = value_named(kLayouts, text)) return *v;
   throw std::invalid_argument(
-      fmt::format("unknown layout '{}' (known: csr, csr-float, stencil)", text));
+      fmt::format("unknown layout '{}' (known: {})", text, names_in(kLayouts)));
 }
 
 CompiledModel::CompiledModel(Table table, GridShape shape)

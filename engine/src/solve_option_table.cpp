@@ -3,6 +3,11 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "fuzzyq/compiled_model.hpp"
+#include "fuzzyq/solver_options.hpp"
+#include "fuzzyq/variant.hpp"
 
 namespace fuzzyq {
 
@@ -11,6 +16,23 @@ const SolveOptionSpec& solve_option(std::string_view keyword) {
     if (o.keyword == keyword) return o;
   }
   throw std::logic_error("no solve option '" + std::string(keyword) + "' in kSolveOptions");
+}
+
+std::string option_help(const SolveOptionSpec& option) {
+  const std::pair<std::string_view, std::string> tables[] = {
+      {"{variants}", variant_names()},
+      {"{sweep_orders}", described(kSweepOrders)},
+      {"{serial_orders}", described(kSerialOrders)},
+      {"{plans}", described(kPlanModes)},
+      {"{layouts}", described(kLayouts)},
+      {"{certificates}", described(kCertificates)},
+  };
+  std::string help(option.help);
+  for (const auto& [key, names] : tables) {
+    for (auto at = help.find(key); at != std::string::npos; at = help.find(key, at + names.size()))
+      help.replace(at, key.size(), names);
+  }
+  return help;
 }
 
 std::string_view option_name(FrontEnd front, std::string_view keyword) {

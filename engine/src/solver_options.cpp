@@ -10,78 +10,34 @@
 
 namespace fuzzyq {
 
-std::string_view to_string(SerialOrder order) noexcept {
-  switch (order) {
-    case SerialOrder::c:
-      return "c";
-    case SerialOrder::matlab:
-      return "matlab";
-    case SerialOrder::value:
-      return "value";
-  }
-  return "unknown";
+namespace {
+// The value of `table` named `text`, or std::invalid_argument naming it and the known names.
+template <class E, std::size_t N>
+E parse_named(const std::array<NamedValue<E>, N>& table, std::string_view what,
+              std::string_view text) {
+  if (const auto v = value_named(table, text)) return *v;
+  throw std::invalid_argument(
+      fmt::format("unknown {} '{}' (known: {})", what, text, names_in(table)));
 }
+}  // namespace
 
+std::string_view to_string(SerialOrder order) noexcept { return name_in(kSerialOrders, order); }
 SerialOrder parse_serial_order(std::string_view text) {
-  if (text == "c") return SerialOrder::c;
-  if (text == "matlab") return SerialOrder::matlab;
-  if (text == "value") return SerialOrder::value;
-  throw std::invalid_argument(
-      fmt::format("unknown serial order '{}' (known: c, matlab, value)", text));
+  return parse_named(kSerialOrders, "serial order", text);
 }
-
-std::string_view to_string(SweepOrder order) noexcept {
-  switch (order) {
-    case SweepOrder::automatic:
-      return "auto";
-    case SweepOrder::rows:
-      return "rows";
-    case SweepOrder::split9:
-      return "split9";
-    case SweepOrder::cells:
-      return "cells";
-  }
-  return "unknown";
-}
-
+std::string_view to_string(SweepOrder order) noexcept { return name_in(kSweepOrders, order); }
 SweepOrder parse_sweep_order(std::string_view text) {
-  for (SweepOrder o :
-       {SweepOrder::automatic, SweepOrder::rows, SweepOrder::split9, SweepOrder::cells}) {
-    if (text == to_string(o)) return o;
-  }
-  throw std::invalid_argument(
-      fmt::format("unknown sweep order '{}' (known: auto, rows, split9, cells)", text));
+  return parse_named(kSweepOrders, "sweep order", text);
 }
-
-std::string_view to_string(PlanMode mode) noexcept {
-  switch (mode) {
-    case PlanMode::automatic:
-      return "auto";
-    case PlanMode::estimate:
-      return "estimate";
-    case PlanMode::measure:
-      return "measure";
-  }
-  return "unknown";
-}
-
+std::string_view to_string(PlanMode mode) noexcept { return name_in(kPlanModes, mode); }
 PlanMode parse_plan_mode(std::string_view text) {
-  for (PlanMode m : {PlanMode::automatic, PlanMode::estimate, PlanMode::measure}) {
-    if (text == to_string(m)) return m;
-  }
-  throw std::invalid_argument(
-      fmt::format("unknown plan mode '{}' (known: auto, estimate, measure)", text));
+  return parse_named(kPlanModes, "plan mode", text);
 }
-
 std::string_view to_string(Certificate certificate) noexcept {
-  return certificate == Certificate::span ? "span" : "contraction";
+  return name_in(kCertificates, certificate);
 }
-
 Certificate parse_certificate(std::string_view text) {
-  if (text == "contraction") return Certificate::contraction;
-  if (text == "span") return Certificate::span;
-  throw std::invalid_argument(
-      fmt::format("unknown certificate '{}' (known: contraction, span)", text));
+  return parse_named(kCertificates, "certificate", text);
 }
 
 SpanInterval span_interval(double gamma, double low, double high, bool terminal_rows) noexcept {

@@ -354,7 +354,7 @@ std::string options_doc() {
   for (const SolveOptionSpec& o : kSolveOptions) {
     if (!o.python.empty()) continue;
     out += fmt::format("\n  {}{}: {}", o.keyword,
-                       o.flag.empty() ? "" : fmt::format(" ({})", o.flag), o.help);
+                       o.flag.empty() ? "" : fmt::format(" ({})", o.flag), option_help(o));
   }
   out += "\nCtrl-C stops the solve after its sweep and raises KeyboardInterrupt.";
   return out;
@@ -369,7 +369,7 @@ void bind_solve(py::module_& m) {
         py::list out;
         for (const SolveOptionSpec& o : kSolveOptions) {
           out.append(py::dict("keyword"_a = std::string(o.keyword), "flag"_a = std::string(o.flag),
-                              "help"_a = std::string(o.help), "python"_a = std::string(o.python),
+                              "help"_a = option_help(o), "python"_a = std::string(o.python),
                               "cli"_a = std::string(o.cli)));
         }
         return out;

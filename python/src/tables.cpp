@@ -17,6 +17,7 @@
 
 #include "bindings.hpp"
 #include "fuzzyq/memory.hpp"
+#include "fuzzyq/solve_option_table.hpp"
 #include "fuzzyq/table_files.hpp"
 #include "fuzzyq/thread_count.hpp"
 #include "fuzzyq/transition_compiler.hpp"
@@ -70,6 +71,14 @@ std::shared_ptr<TableHandle> compile_table(const ProblemHandle& problem, Compile
 }
 
 void bind_tables(py::module_& m) {
+  // pybind11 keeps the docstring's pointer: the text lives as long as the module.
+  static const std::string compile_doc = fmt::format(
+      "Compiles the problem into a Table: the model called once for every centre and action, in "
+      "parallel without the GIL (Ctrl-C stops it). layout (None: 'auto'): {}. Next states outside "
+      "the state bounds raise fuzzyq.BoundsWarning (an InputError with strict_bounds=True). "
+      "max_memory (bytes, or a str such as '8G'; default the memory available) refuses a compile "
+      "estimated above it with a MemoryError, before anything large is allocated.",
+      option_help(solve_option("layout")));
   bounds_warning = PyErr_NewExceptionWithDoc(
       "fuzzyq.BoundsWarning",
       "Next states outside the model's state bounds, which the partition saturates at its outer "
@@ -120,13 +129,7 @@ void bind_tables(py::module_& m) {
         return compile_table(problem, c);
       },
       "problem"_a, py::kw_only(), "layout"_a = py::none(), "threads"_a = 0,
-      "strict_bounds"_a = false, "max_memory"_a = py::none(),
-      "Compiles the problem into a Table: the model called once for every centre and action, in "
-      "parallel without the GIL (Ctrl-C stops it). layout: 'auto' (None), 'stencil', 'csr' or "
-      "'csr-float'. Next states outside the state bounds raise fuzzyq.BoundsWarning (an "
-      "InputError with strict_bounds=True). max_memory (bytes, or a str such as '8G'; default "
-      "the memory available) refuses a compile estimated above it with a MemoryError, before "
-      "anything large is allocated.");
+      "strict_bounds"_a = false, "max_memory"_a = py::none(), compile_doc.c_str());
   m.def(
       "save_table",
       [](const TableHandle& table, const std::filesystem::path& dir) {

@@ -77,10 +77,9 @@ ProblemDefinition resolve_problem(const ProblemChoice& args) {
 
 void add_problem_options(CLI::App& cmd, ProblemArgs& args) {
   add_problem_choice(cmd, args.choice);
-  cmd.add_option("--layout", args.layout, "Transition layout: csr, csr-float, stencil or auto")
+  cmd.add_option("--layout", args.layout, option_help(solve_option("layout")))
       ->capture_default_str();
-  cmd.add_flag("--strict-bounds", args.strict_bounds,
-               std::string(solve_option("strict_bounds").help));
+  cmd.add_flag("--strict-bounds", args.strict_bounds, option_help(solve_option("strict_bounds")));
 }
 
 CompileOptions compile_options(const ProblemArgs& args, int threads) {

@@ -436,18 +436,20 @@ void add_solve_command(CLI::App& app) {
   // which Python's keywords read too.
   const auto option = [&](std::string_view keyword, auto& value) {
     const SolveOptionSpec& o = solve_option(keyword);
-    return cmd->add_option(std::string(o.flag), value, std::string(o.help));
+    return cmd->add_option(std::string(o.flag), value, option_help(o));
   };
   const auto flag = [&](std::string_view keyword, bool& value) {
     const SolveOptionSpec& o = solve_option(keyword);
-    return cmd->add_flag(std::string(o.flag), value, std::string(o.help));
+    return cmd->add_flag(std::string(o.flag), value, option_help(o));
   };
   option("variant", args->variant);
   option("gamma", args->settings.gamma);
   option("delta", args->settings.delta);
   option("max_iter", args->settings.max_iter);
   option("bound", args->settings.bound);
-  option("certificate", args->settings.certificate)->check(CLI::IsMember({"contraction", "span"}));
+  std::vector<std::string> certificates;
+  for (const auto& c : kCertificates) certificates.emplace_back(c.name);
+  option("certificate", args->settings.certificate)->check(CLI::IsMember(certificates));
   option("threads", args->settings.threads)->capture_default_str();
   option("serial_order", args->settings.serial_order);
   option("sweep_order", args->settings.sweep_order)->capture_default_str();

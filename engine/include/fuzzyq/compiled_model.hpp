@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <string_view>
 #include <variant>
 #include <vector>
 
+#include "fuzzyq/named_values.hpp"
 #include "fuzzyq/stencil_table.hpp"
 #include "fuzzyq/stochastic_table.hpp"
 #include "fuzzyq/transition_table.hpp"
@@ -20,8 +22,14 @@ enum class Layout {
   stencil,    // base index + d fractions: products of triangular partitions, d <= 8
 };
 
+inline constexpr std::array kLayouts = {
+    NamedValue<Layout>{Layout::stencil, "stencil", "base state and fractions, up to 8 dimensions"},
+    NamedValue<Layout>{Layout::csr, "csr", "sparse rows of double weights, any partition"},
+    NamedValue<Layout>{Layout::csr_float, "csr-float", "the same with float weights"},
+};
+
 [[nodiscard]] std::string_view to_string(Layout layout) noexcept;
-// "csr", "csr-float" or "stencil"; throws std::invalid_argument naming the text otherwise.
+// A name of kLayouts; throws std::invalid_argument naming the text and the known names otherwise.
 [[nodiscard]] Layout parse_layout(std::string_view text);
 
 // The grid a table was compiled on: the number of centers of each state dimension and of values

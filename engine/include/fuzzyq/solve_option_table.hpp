@@ -16,6 +16,8 @@ namespace fuzzyq {
 struct SolveOptionSpec {
   std::string_view keyword;  // Python's keyword (empty: none, see python)
   std::string_view flag;     // the command line's flag
+  // Read through option_help: {variants}, {sweep_orders}, {serial_orders}, {plans}, {layouts} and
+  // {certificates} stand for their tables' names with their meanings (fuzzyq/named_values.hpp).
   std::string_view help;
   // Empty when Python takes the keyword; else what Python does instead, for the docs and the test.
   std::string_view python = {};
@@ -30,13 +32,13 @@ inline constexpr std::array kSolveOptions = {
                     "fuzzyq.problem_file(path)"},
     SolveOptionSpec{"grid", "--grid", "Evenly spaced centers per dimension, e.g. 41,41,21,21",
                     "Problem.with_grid(counts)"},
-    SolveOptionSpec{"variant", "--variant",
-                    "parallel, serial, parallel-self, serial-self, block-gs, block-gs-self, a "
-                    "comma-separated list of them, both (the paper's parallel and serial) or all "
-                    "(default: the problem file's [solver] variant; else with --bound the plan's "
-                    "fastest route to it, recorded in results.json's solve_plan, and otherwise "
-                    "both)",
-                    "solve's variant and solve_all's variants, by position"},
+    SolveOptionSpec{
+        "variant", "--variant",
+        "{variants}, a comma-separated list of them, both (the paper's parallel and serial) or all "
+        "(default: the problem file's [solver] variant; else with --bound the plan's "
+        "fastest route to it, recorded in results.json's solve_plan, and otherwise "
+        "both)",
+        "solve's variant and solve_all's variants, by position"},
     SolveOptionSpec{"gamma", "--gamma", "Discount factor in [0, 1) (default: the problem's)"},
     SolveOptionSpec{"delta", "--delta",
                     "Stop when ||theta_tau - theta_tau-1||_inf <= delta (default: the problem's)"},
@@ -46,30 +48,23 @@ inline constexpr std::array kSolveOptions = {
                     "instead of on delta (0: off; default: the problem's); with no variant named, "
                     "by the solve plan's fastest route to it"},
     SolveOptionSpec{"certificate", "--certificate",
-                    "What certifies the bound: contraction (gamma delta / (1 - gamma), any "
-                    "variant) or span (McQueen-Porteus: the parallel variant; theta is returned "
-                    "shifted to the interval's midpoint; far fewer sweeps when gamma is near 1); "
-                    "default: the plan's, contraction for named variants"},
+                    "What certifies the bound: {certificates}; default: the plan's, contraction "
+                    "for named variants"},
     SolveOptionSpec{"threads", "--threads", "oneTBB threads, 0 for all cores"},
     SolveOptionSpec{"serial_order", "--serial-order",
-                    "Row order of the serial and block variants: c (last dimension fastest), "
-                    "matlab (first dimension fastest, as the toolbox; serial only) or value "
-                    "(decreasing value of the start, with a warm start; default: the plan's, else "
-                    "the problem's, else c)"},
+                    "Row order of the serial and block variants: {serial_orders}; default: the "
+                    "plan's, else the problem's, else c"},
     SolveOptionSpec{"sweep_order", "--sweep-order",
-                    "How the parallel variants sweep the table: auto (the planner's choice), rows "
-                    "(row order), split9 (row order, theta split for 9 actions) or cells (rows "
-                    "grouped by the cell of the next state); stencil layout. Every order gives "
-                    "the same theta, bit for bit"},
+                    "How the parallel variants sweep the table: {sweep_orders}; stencil layout. "
+                    "Every order gives the same theta, bit for bit"},
     SolveOptionSpec{"plan", "--plan",
-                    "How sweep order auto chooses: auto (time the orders on the solve's own "
-                    "sweeps when it is long enough, else estimate), estimate (a rule from the "
-                    "table's shape and the CPU; nothing timed) or measure (always time them). "
-                    "Or a solution directory (DIR or DIR/results.json; in Python also "
+                    "How sweep order auto chooses: {plans}. Or a solution directory (DIR or "
+                    "DIR/results.json; in Python also "
                     "Result.solve_plan's dict): replay the route its solve_plan records, the same "
                     "bits for the same problem, options and threads"},
     SolveOptionSpec{"layout", "--layout",
-                    "The compiled table's layout: auto, stencil, csr or csr-float"},
+                    "The compiled table's layout: auto (the stencil where it fits, else csr), "
+                    "{layouts}"},
     SolveOptionSpec{"strict_bounds", "--strict-bounds",
                     "Refuse a model whose next states leave the state bounds (by default a "
                     "warning with their count and the first; the problem's out_of_bounds)"},
@@ -127,6 +122,9 @@ inline constexpr std::array kSolveOptions = {
 // The option whose keyword this is; std::logic_error when there is none (a front end's typo,
 // caught by the tests).
 [[nodiscard]] const SolveOptionSpec& solve_option(std::string_view keyword);
+
+// The option's help text with its tables' names in place: what --help and Python's docstrings say.
+[[nodiscard]] std::string option_help(const SolveOptionSpec& option);
 
 // Who asks, for how a message names an option.
 enum class FrontEnd { command_line, python };

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <string_view>
+
+#include "fuzzyq/named_values.hpp"
 
 namespace fuzzyq {
 
@@ -15,8 +18,16 @@ enum class SerialOrder {
            // grid (fuzzyq/value_order.hpp); actions in index order. Serial and block variants.
 };
 
+inline constexpr std::array kSerialOrders = {
+    NamedValue<SerialOrder>{SerialOrder::c, "c", "last dimension fastest"},
+    NamedValue<SerialOrder>{SerialOrder::matlab, "matlab",
+                            "first dimension fastest, as the toolbox; serial only"},
+    NamedValue<SerialOrder>{SerialOrder::value, "value",
+                            "decreasing value of the start, with a warm start"},
+};
+
 [[nodiscard]] std::string_view to_string(SerialOrder order) noexcept;
-// "c", "matlab" or "value"; std::invalid_argument naming the text otherwise.
+// A name of kSerialOrders; std::invalid_argument naming the text otherwise.
 [[nodiscard]] SerialOrder parse_serial_order(std::string_view text);
 
 // How the Jacobi variants (parallel, parallel-self) sweep a stencil table. Their theta does not
@@ -36,12 +47,29 @@ enum class PlanMode {
   measure,    // time each candidate on the solve's own sweeps, keep the fastest
 };
 
+inline constexpr std::array kPlanModes = {
+    NamedValue<PlanMode>{PlanMode::automatic, "auto",
+                         "time the orders on the solve's own sweeps when it is long enough, else "
+                         "estimate"},
+    NamedValue<PlanMode>{PlanMode::estimate, "estimate",
+                         "a rule from the table's shape and the CPU; nothing timed"},
+    NamedValue<PlanMode>{PlanMode::measure, "measure", "always time them"},
+};
+
 [[nodiscard]] std::string_view to_string(PlanMode mode) noexcept;
-// "auto", "estimate" or "measure"; std::invalid_argument naming the text otherwise.
+// A name of kPlanModes; std::invalid_argument naming the text otherwise.
 [[nodiscard]] PlanMode parse_plan_mode(std::string_view text);
 
+inline constexpr std::array kSweepOrders = {
+    NamedValue<SweepOrder>{SweepOrder::automatic, "auto", "the planner's choice"},
+    NamedValue<SweepOrder>{SweepOrder::rows, "rows", "row order"},
+    NamedValue<SweepOrder>{SweepOrder::split9, "split9", "row order, theta split for 9 actions"},
+    NamedValue<SweepOrder>{SweepOrder::cells, "cells",
+                           "rows grouped by the cell of the next state"},
+};
+
 [[nodiscard]] std::string_view to_string(SweepOrder order) noexcept;
-// "auto", "rows", "split9" or "cells"; std::invalid_argument naming the text otherwise.
+// A name of kSweepOrders; std::invalid_argument naming the text otherwise.
 [[nodiscard]] SweepOrder parse_sweep_order(std::string_view text);
 
 // What certifies the error of a solve stopped on `bound` (SolverOptions::bound > 0), from the
@@ -57,8 +85,16 @@ enum class Certificate {
   // one-sided [theta_k + f min(min d, 0), theta_k + f max(max d, 0)].
   span,
 };
+inline constexpr std::array kCertificates = {
+    NamedValue<Certificate>{Certificate::contraction, "contraction",
+                            "gamma delta / (1 - gamma), any variant"},
+    NamedValue<Certificate>{Certificate::span, "span",
+                            "McQueen-Porteus: the parallel variant; theta is returned shifted to "
+                            "the interval's midpoint; far fewer sweeps when gamma is near 1"},
+};
+
 [[nodiscard]] std::string_view to_string(Certificate certificate) noexcept;
-// "contraction" or "span"; std::invalid_argument naming the text otherwise.
+// A name of kCertificates; std::invalid_argument naming the text otherwise.
 [[nodiscard]] Certificate parse_certificate(std::string_view text);
 
 // The span certificate's interval for a sweep whose changes lie in [low, high]: its midpoint's
