@@ -80,6 +80,20 @@ TEST_CASE("a measured plan is kept, reused for the same shape, and changes no bi
   CHECK_THROWS_WITH(fuzzyq::read_plan_wisdom(dir / "bad.json"),
                     Contains("bad.json") && Contains("'fastest'"));
   {
+    std::ofstream out(dir / "slow.json");
+    out << R"({"format": "fuzzyq-plan-wisdom", "format_version": 1, "entries": [)"
+        << R"({"key": "k", "body": "rows", "measured": [{"body": "rows", "seconds": [-1]}]}]})";
+  }
+  CHECK_THROWS_WITH(fuzzyq::read_plan_wisdom(dir / "slow.json"),
+                    Contains("slow.json") && Contains("at -1 s, not a positive number"));
+  {
+    std::ofstream out(dir / "auto.json");
+    out << R"({"format": "fuzzyq-plan-wisdom", "format_version": 1, "entries": [)"
+        << R"({"key": "k", "body": "auto", "measured": []}]})";
+  }
+  CHECK_THROWS_WITH(fuzzyq::read_plan_wisdom(dir / "auto.json"),
+                    Contains("'auto', not rows, split9, cells"));
+  {
     std::ofstream out(dir / "other.json");
     out << R"({"format": "fuzzyq-table"})";
   }

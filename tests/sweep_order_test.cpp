@@ -171,7 +171,7 @@ TEST_CASE("the planner: the estimate's rule, the sweeps left, the trials' schedu
   CHECK(clear.winner() == kRows);
 
   fuzzyq::detail::PlanTrials close(kCells, {kRows, kSplit9, kCells});
-  for (const int body : {kCells, kRows, kSplit9}) {
+  for (const fuzzyq::detail::Body body : {kCells, kRows, kSplit9}) {
     REQUIRE(close.next() == body);
     close.record(body == kCells ? 1.0 : body == kRows ? 0.95 : 2.0);
   }

@@ -286,8 +286,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
   result.actions = m;
   result.threads = threads;
   result.blocks = is_block(result.variant) ? ranks : 0;
-  result.plan.body = split9       ? "split9"
-                     : jacobi     ? "rows"
+  result.plan.body = jacobi       ? std::string(to_string(result.options.sweep_order))
                      : ranks == 1 ? "gauss-seidel"
                                   : "block-gauss-seidel";
   result.plan.layout = split9 ? "split9" : "row-major";

@@ -26,14 +26,14 @@ class BodyTrials {
       : s_(setup), options_(options), variant_(variant) {}
 
   // The body the next sweep runs, when the trials change it.
-  [[nodiscard]] std::optional<int> before_sweep() const {
+  [[nodiscard]] std::optional<Body> before_sweep() const {
     return trials_ ? trials_->next() : std::nullopt;
   }
 
   // After each sweep: its change and seconds, and the sweeps done so far. Returns the body to
   // keep once the trials have decided.
-  std::optional<int> after_sweep(int swept, double change, double took, bool converged,
-                                 int iterations) {
+  std::optional<Body> after_sweep(int swept, double change, double took, bool converged,
+                                  int iterations) {
     if (trials_ && trials_->next()) {
       trials_->record(took);
       if (!trials_->decided()) return std::nullopt;
@@ -45,7 +45,7 @@ class BodyTrials {
                  std::to_string(iterations) +
                  (untried == std::string::npos ? std::string() : plan.why.substr(untried));
       plan.measured = trials_->timings();
-      remember_plan(s_.wisdom_key, {body_name(s_.body), plan.measured});
+      remember_plan(s_.wisdom_key, {std::string(body_name(s_.body)), plan.measured});
       return s_.body;
     }
     if (s_.may_measure && swept == 1 && !converged) start_trials(change, iterations);
@@ -70,7 +70,7 @@ class BodyTrials {
     logger()->debug("{}: about {} sweeps left after the first (the planner's estimate)",
                     to_string(variant_), left);
     const bool always = options_.plan == PlanMode::measure;
-    std::vector<int> others;
+    std::vector<Body> others;
     if (always || left >= kMeasureRowsFromSweeps) {
       others.push_back(kRows);
       if (s_.split9_fits) others.push_back(kSplit9);

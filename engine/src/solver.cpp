@@ -188,7 +188,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   };
 
   detail::BodyTrials trials(s, options, variant);
-  const auto use_body = [&](int b) {
+  const auto use_body = [&](detail::Body b) {
     buffers.use_body(b);
     s.body = b;
   };
@@ -219,9 +219,7 @@ SolveResult solve_table(const Table& table, Variant variant, const SolverOptions
   result.plan = std::move(s.plan);
   if (s.choice) result.plan.body = detail::body_name(s.body);
   result.plan.layout = buffers.layout() == kernels::ThetaLayout::split9 ? "split9" : "row-major";
-  result.options.sweep_order = s.body == detail::kCells    ? SweepOrder::cells
-                               : s.body == detail::kSplit9 ? SweepOrder::split9
-                                                           : SweepOrder::rows;
+  result.options.sweep_order = s.body;
   kernels::resize_on_huge_pages(result.theta, table.rows());
   buffers.write_row_major(result.theta);
   // The span certificate's midpoint, unless theta is a finished span solve's start as it was.

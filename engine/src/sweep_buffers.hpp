@@ -42,7 +42,7 @@ class SweepBuffers {
   // keep the table's preferred layout. `double_buffered`: a Jacobi or block sweep, which writes
   // into a spare copy.
   SweepBuffers(const Table& table, bool choice, bool double_buffered,
-               std::span<const double> theta0, int body, Variant variant)
+               std::span<const double> theta0, Body body, Variant variant)
       : table_(table),
         choice_(choice),
         variant_(variant),
@@ -59,7 +59,7 @@ class SweepBuffers {
   void swap() { theta_.swap(spare_); }
 
   // Makes body b the one that sweeps: its cell form built, theta moved into its layout.
-  void use_body(int b) {
+  void use_body(Body b) {
     if constexpr (kBodies) {
       const std::size_t m = table_.actions();
       if (b == kCells && cells_.groups() == 0 && table_.rows() > 0) {
@@ -97,7 +97,7 @@ class SweepBuffers {
   }
 
  private:
-  kernels::ThetaLayout layout_of(int b) const {
+  kernels::ThetaLayout layout_of(Body b) const {
     if constexpr (kStencil) {
       if (!choice_) return kernels::preferred_theta_layout(table_.view(), table_.actions());
     }

@@ -6,10 +6,13 @@
 // trials. It knows nothing of tables or kernels: the solver runs the sweeps and reports their
 // times.
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "fuzzyq/kernels/jacobi_sweep.hpp"
@@ -18,15 +21,14 @@
 
 namespace fuzzyq::detail {
 
-// The candidate bodies of a Jacobi sweep over a stencil table.
-inline constexpr int kRows = 0;    // row order, theta row-major
-inline constexpr int kSplit9 = 1;  // row order, theta split9 (9 actions, 3 to 8 dimensions)
-inline constexpr int kCells = 2;   // the cell-major form
-inline constexpr int kBodies = 3;
+// The candidate bodies of a Jacobi sweep over a stencil table: the sweep orders other than auto,
+// named in their table (fuzzyq/solver_options.hpp's kSweepOrders).
+using Body = SweepOrder;
+inline constexpr Body kRows = SweepOrder::rows;      // row order, theta row-major
+inline constexpr Body kSplit9 = SweepOrder::split9;  // row order, theta split9 (9 actions, 3-8 D)
+inline constexpr Body kCells = SweepOrder::cells;    // the cell-major form
 
-[[nodiscard]] inline const char* body_name(int body) noexcept {
-  return body == kCells ? "cells" : body == kSplit9 ? "split9" : "rows";
-}
+[[nodiscard]] inline std::string_view body_name(Body body) noexcept { return to_string(body); }
 
 // The estimate, from the table's corners and actions per row (terms = corners x actions):
 //  - rows for 2 to 5 actions (kernels::kGroupedRowsMaxActions), whose Jacobi rows run in groups
@@ -60,9 +62,9 @@ inline constexpr int kCellsFromMaxIter = 20;
   return plan == PlanMode::measure || max_iter >= kCellsFromMaxIter;
 }
 
-[[nodiscard]] inline int estimated_body(std::size_t corners, std::size_t actions, bool wide_cells,
-                                        bool split9_fits,
-                                        int max_iter = kCellsFromMaxIter) noexcept {
+[[nodiscard]] inline Body estimated_body(std::size_t corners, std::size_t actions, bool wide_cells,
+                                         bool split9_fits,
+                                         int max_iter = kCellsFromMaxIter) noexcept {
   const bool cells_pay = max_iter >= kCellsFromMaxIter;
   const std::size_t terms = corners * actions;
   if (actions <= kernels::kGroupedRowsMaxActions) {
@@ -98,56 +100,67 @@ inline constexpr int kMeasureCellsFromSweeps = 400;
 // 25% of the best once more; the lowest best time wins. Every trial sweep is a real iteration.
 class PlanTrials {
  public:
-  PlanTrials(int first, const std::vector<int>& others) {
+  PlanTrials(Body first, const std::vector<Body>& others) {
     order_.push_back(first);
-    for (int b : others) {
+    for (Body b : others) {
       if (b != first) order_.push_back(b);
     }
     round_ = order_.size();
   }
 
   // The body of the next trial sweep, or nullopt once decided.
-  [[nodiscard]] std::optional<int> next() const {
+  [[nodiscard]] std::optional<Body> next() const {
     if (decided()) return std::nullopt;
     return order_[done_];
   }
 
   void record(double seconds) {
-    const int body = order_[done_];
+    const std::size_t body = slot(order_[done_]);
     best_[body] = std::min(best_[body], seconds);
     times_[body].push_back(seconds);
     if (++done_ == round_) {
       // The second round: the close ones again.
-      const double best = best_[winner()];
+      const double best = best_[slot(winner())];
       for (std::size_t k = 0; k < round_; ++k) {
-        if (best_[order_[k]] <= 1.25 * best) order_.push_back(order_[k]);
+        if (best_[slot(order_[k])] <= 1.25 * best) order_.push_back(order_[k]);
       }
       if (order_.size() == round_ + 1) order_.pop_back();  // the winner alone: decided
     }
   }
 
   [[nodiscard]] bool decided() const noexcept { return done_ >= round_ && done_ == order_.size(); }
-  [[nodiscard]] int winner() const noexcept {
-    int w = order_[0];
-    for (int b = 0; b < kBodies; ++b) w = best_[b] < best_[w] ? b : w;
+  // The lowest best time; a tie goes to the first candidate (the estimate's).
+  [[nodiscard]] Body winner() const noexcept {
+    Body w = order_[0];
+    for (const auto& b : kSweepOrders) {
+      if (best_[slot(b.value)] < best_[slot(w)]) w = b.value;
+    }
     return w;
   }
   [[nodiscard]] std::vector<PlanTiming> timings() const {
     std::vector<PlanTiming> out;
-    for (int b = 0; b < kBodies; ++b) {
-      if (!times_[b].empty()) out.push_back({body_name(b), times_[b]});
+    for (const auto& b : kSweepOrders) {
+      if (!times_[slot(b.value)].empty())
+        out.push_back({std::string(b.name), times_[slot(b.value)]});
     }
     return out;
   }
 
  private:
-  std::vector<int> order_;
+  static constexpr std::size_t kSlots = kSweepOrders.size();
+  static constexpr std::size_t slot(Body b) noexcept { return static_cast<std::size_t>(b); }
+
+  std::vector<Body> order_;
   std::size_t round_ = 0;
   std::size_t done_ = 0;
-  double best_[kBodies] = {std::numeric_limits<double>::infinity(),
-                           std::numeric_limits<double>::infinity(),
-                           std::numeric_limits<double>::infinity()};
-  std::vector<double> times_[kBodies];
+  std::array<double, kSlots> best_ = filled(std::numeric_limits<double>::infinity());
+  std::array<std::vector<double>, kSlots> times_;
+
+  static constexpr std::array<double, kSlots> filled(double v) noexcept {
+    std::array<double, kSlots> a{};
+    for (double& x : a) x = v;
+    return a;
+  }
 };
 
 }  // namespace fuzzyq::detail

@@ -47,7 +47,7 @@ struct SweepSetup {
   // its first.
   bool choice = false;
   bool split9_fits = false;
-  int body = kRows;
+  Body body = kRows;
   bool may_measure = false;  // the estimate's choice, which the solve's own sweeps may time
   std::string wisdom_key;    // where a measured plan is kept (empty: nothing to keep)
   SweepPlan plan;
@@ -186,10 +186,9 @@ void choose_first_body(const Table& table, const SolverOptions& options, SweepSe
   const auto view = table.view();
   const std::size_t m = table.actions();
   if (!s.choice) {
-    plan.body = s.serial            ? "gauss-seidel"
-                : s.block           ? "block-gauss-seidel"
-                : s.body == kSplit9 ? "split9"
-                                    : "rows";
+    plan.body = s.serial  ? "gauss-seidel"
+                : s.block ? "block-gauss-seidel"
+                          : std::string(body_name(s.body));
     plan.decided_by = "only";
     plan.why = std::is_same_v<Table, StencilTable> || std::is_same_v<Table, StochasticTable>
                    ? "one body for this variant"
@@ -197,18 +196,16 @@ void choose_first_body(const Table& table, const SolverOptions& options, SweepSe
     return;
   }
   if (options.sweep_order != SweepOrder::automatic) {
-    s.body = options.sweep_order == SweepOrder::cells    ? kCells
-             : options.sweep_order == SweepOrder::split9 ? kSplit9
-                                                         : kRows;
+    s.body = options.sweep_order;
     plan.decided_by = "option";
     plan.why = fmt::format("sweep_order = {}", to_string(options.sweep_order));
     return;
   }
   const auto known = options.plan == PlanMode::automatic ? recall_plan(s.wisdom_key) : std::nullopt;
-  if (known && (known->body != "split9" || s.split9_fits) &&
-      (known->body != "cells" ||
-       may_sweep_cells(options.sweep_order, options.plan, options.max_iter))) {
-    s.body = known->body == "cells" ? kCells : known->body == "split9" ? kSplit9 : kRows;
+  const auto kept = known ? value_named(kSweepOrders, known->body) : std::nullopt;
+  if (kept && *kept != SweepOrder::automatic && (*kept != kSplit9 || s.split9_fits) &&
+      (*kept != kCells || may_sweep_cells(options.sweep_order, options.plan, options.max_iter))) {
+    s.body = *kept;
     plan.decided_by = "wisdom";
     plan.why = "measured before on this CPU for a table of this shape (fuzzyq/plan_wisdom.hpp)";
     plan.measured = known->measured;

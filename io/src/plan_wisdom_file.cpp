@@ -3,18 +3,31 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "fuzzyq/atomic_file.hpp"
 #include "fuzzyq/errors.hpp"
 #include "fuzzyq/plan_wisdom.hpp"
+#include "fuzzyq/solver_options.hpp"
 #include "fuzzyq/text_file.hpp"
 #include "fuzzyq/version.hpp"
 
 namespace fuzzyq {
 
 namespace {
+
+// "rows, split9, cells": the bodies a plan may keep.
+std::string body_names() {
+  std::string out;
+  for (const auto& o : kSweepOrders) {
+    if (o.value == SweepOrder::automatic) continue;
+    if (!out.empty()) out += ", ";
+    out += o.name;
+  }
+  return out;
+}
 
 PlanWisdom parse(const std::filesystem::path& file) {
   const std::string text = read_text_file(file, kMaxJsonFileBytes, "wisdom file");
@@ -27,17 +40,30 @@ PlanWisdom parse(const std::filesystem::path& file) {
                                    file.string(), kWisdomFormat, kWisdomFormatVersion));
     }
     for (const auto& e : doc.at("entries")) {
+      const std::string key = e.at("key").get<std::string>();
+      // A body is one of the sweep orders a plan runs (kSweepOrders, not auto).
+      const auto check_body = [&](const std::string& body) {
+        const auto order = value_named(kSweepOrders, body);
+        if (!order || *order == SweepOrder::automatic) {
+          throw InputError(fmt::format("wisdom file '{}': entry '{}' names the body '{}', not {}",
+                                       file.string(), key, body, body_names()));
+        }
+      };
       PlanWisdomEntry entry;
       entry.body = e.at("body").get<std::string>();
-      if (entry.body != "rows" && entry.body != "split9" && entry.body != "cells") {
-        throw InputError(
-            fmt::format("wisdom file '{}': entry '{}' names the body '{}', not rows, "
-                        "split9 or cells",
-                        file.string(), e.at("key").get<std::string>(), entry.body));
-      }
+      check_body(entry.body);
       for (const auto& t : e.at("measured")) {
-        entry.measured.push_back(
-            {t.at("body").get<std::string>(), t.at("seconds").get<std::vector<double>>()});
+        PlanTiming timing{t.at("body").get<std::string>(),
+                          t.at("seconds").get<std::vector<double>>()};
+        check_body(timing.body);
+        for (double sec : timing.seconds) {
+          if (!(sec > 0.0) || !std::isfinite(sec)) {
+            throw InputError(fmt::format(
+                "wisdom file '{}': entry '{}' times the body '{}' at {} s, not a positive number",
+                file.string(), key, timing.body, sec));
+          }
+        }
+        entry.measured.push_back(std::move(timing));
       }
       w[e.at("key").get<std::string>()] = std::move(entry);
     }
