@@ -87,6 +87,13 @@ struct SolveArgs {
   bool strict_bounds = false;
 };
 
+// "'auto', 'estimate', 'measure'": the plan modes as Python writes them (kPlanModes).
+std::string plan_modes_quoted() {
+  std::string out;
+  for (const auto& m : kPlanModes) out += (out.empty() ? "'" : ", '") + std::string(m.name) + "'";
+  return out;
+}
+
 // What type each keyword takes, for the TypeError of a value of another type.
 std::string expected_type(const std::string& name) {
   for (const char* number : {"gamma", "delta", "bound", "checkpoint_every", "max_sweep_terms"})
@@ -98,7 +105,7 @@ std::string expected_type(const std::string& name) {
   if (name == "warm_grid") return "a list of ints";
   if (name == "progress") return "a callable";
   if (name == "max_memory") return "an int (bytes) or a str such as '8G'";
-  if (name == "plan") return "'auto', 'estimate', 'measure', a solve_plan dict or a directory";
+  if (name == "plan") return plan_modes_quoted() + ", a solve_plan dict or a directory";
   return "a str";
 }
 
@@ -118,16 +125,14 @@ void set_option(SolveArgs& a, const std::string& name, const py::handle& value) 
     if (py::isinstance<py::dict>(value)) {
       a.replay = py::cast<std::string>(py::module_::import("json").attr("dumps")(value));
     } else if (py::isinstance<py::str>(value) &&
-               (value.cast<std::string>() == "auto" || value.cast<std::string>() == "estimate" ||
-                value.cast<std::string>() == "measure")) {
+               value_named(kPlanModes, value.cast<std::string>())) {
       a.settings.plan = py::cast<std::string>(value);
     } else {
       const auto dir = py::cast<std::filesystem::path>(value);
       std::error_code ec;
       if (!std::filesystem::exists(dir, ec)) {
-        throw std::invalid_argument("plan = '" + dir.string() +
-                                    "' is neither a mode ('auto', 'estimate', 'measure') nor a "
-                                    "solution directory to replay");
+        throw std::invalid_argument("plan = '" + dir.string() + "' is neither a mode (" +
+                                    plan_modes_quoted() + ") nor a solution directory to replay");
       }
       a.replay = recorded_solve_plan(dir.filename() == "results.json" ? dir.parent_path() : dir);
       if (a.replay->empty()) {

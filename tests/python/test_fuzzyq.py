@@ -313,8 +313,12 @@ class Options(unittest.TestCase):
                 self.assertTrue(np.array_equal(again.theta, planned.theta))
             with self.assertRaisesRegex(ValueError, "give no variant"):
                 fuzzyq.solve(p, "parallel", bound=0.49, plan=plan)
-            with self.assertRaisesRegex(ValueError, "'mesure' is neither a mode"):
+            with self.assertRaisesRegex(ValueError, r"'mesure' is neither a mode \('auto', "
+                                                    r"'estimate', 'measure'\)"):
                 fuzzyq.solve(p, bound=0.49, plan="mesure")
+            with self.assertRaisesRegex(TypeError, r"plan = 3: 'auto', 'estimate', 'measure', a "
+                                                   r"solve_plan dict or a directory expected"):
+                fuzzyq.solve(p, bound=0.49, plan=3)
 
     def test_keywords_and_flags_come_from_one_table(self):
         # The command line's solve flags and Python's keywords, listed from each front end, are
