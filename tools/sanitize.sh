@@ -10,8 +10,10 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 cmake --preset asan
 cmake --build --preset asan
-# Six kills instead of 24 in cli.kill_artifacts: each costs a whole solve, 4x slower here.
-FUZZYQ_KILLS=6 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E '^install\.' \
+# cli.kill_artifacts is left out too: its runs are SIGKILLed, so the sanitizers never report on
+# them, and its whole runs (solve, checkpoint, resume) are cli.checkpoint_resume's, which runs
+# here. Under ASan it would be the stage's longest test; the tests stage runs it.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E '^(install\.|cli\.kill_artifacts$)' \
     --output-junit ctest-junit.xml
 
