@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <tbb/parallel_invoke.h>
 
 #include <nlohmann/json.hpp>
 #include <random>
@@ -151,6 +152,15 @@ void check_against_grid(const StencilTable& t, const ProductPartition& part) {
 
 namespace {
 
+// Runs each read (an array's file and its checksum) as a task of its own, in oneTBB's arena: the
+// checksum, FNV-1a, takes a byte at a time, so the largest array's costs as long as the others'
+// together, and reading them one after another left a core idle. The first exception thrown is
+// the one that propagates (oneTBB rethrows it as it was thrown).
+template <class... Reads>
+void read_side_by_side(const Reads&... reads) {
+  tbb::parallel_invoke(reads...);
+}
+
 CompiledModel read_table_arrays(const std::filesystem::path& dir, const Problem& problem) {
   const std::string file = (dir / "table.json").string();
   const auto bad = [&](const std::string& what) {
@@ -200,41 +210,65 @@ CompiledModel read_table_arrays(const std::filesystem::path& dir, const Problem&
     const GridShape shape = grid_shape(problem);
     switch (layout) {
       case Layout::csr:
+      case Layout::csr_float: {
+        std::vector<std::uint64_t> row_ptr;
+        std::vector<std::int32_t> col;
+        std::vector<double> weight, reward;
+        std::vector<float> weight_float;
+        std::vector<std::uint8_t> terminal;
+        read_side_by_side(
+            [&] { row_ptr = checked("row_ptr", read_npy_vector<std::uint64_t>(path("row_ptr"))); },
+            [&] { col = checked("col", read_npy_vector<std::int32_t>(path("col"))); },
+            [&] {
+              if (layout == Layout::csr) {
+                weight = checked("weight", read_npy_vector<double>(path("weight")));
+              } else {
+                weight_float = checked("weight", read_npy_vector<float>(path("weight")));
+              }
+            },
+            [&] { reward = checked("reward", read_npy_vector<double>(path("reward"))); },
+            [&] {
+              terminal = checked("terminal", read_npy_vector<std::uint8_t>(path("terminal")));
+            });
+        if (layout == Layout::csr) {
+          return CompiledModel(
+              TransitionTable(states, actions, std::move(row_ptr), std::move(col),
+                              std::move(weight), std::move(reward), std::move(terminal)),
+              shape);
+        }
         return CompiledModel(
-            TransitionTable(states, actions,
-                            checked("row_ptr", read_npy_vector<std::uint64_t>(path("row_ptr"))),
-                            checked("col", read_npy_vector<std::int32_t>(path("col"))),
-                            checked("weight", read_npy_vector<double>(path("weight"))),
-                            checked("reward", read_npy_vector<double>(path("reward"))),
-                            checked("terminal", read_npy_vector<std::uint8_t>(path("terminal")))),
+            TransitionTableFloat(states, actions, std::move(row_ptr), std::move(col),
+                                 std::move(weight_float), std::move(reward), std::move(terminal)),
             shape);
-      case Layout::csr_float:
-        return CompiledModel(
-            TransitionTableFloat(
-                states, actions,
-                checked("row_ptr", read_npy_vector<std::uint64_t>(path("row_ptr"))),
-                checked("col", read_npy_vector<std::int32_t>(path("col"))),
-                checked("weight", read_npy_vector<float>(path("weight"))),
-                checked("reward", read_npy_vector<double>(path("reward"))),
-                checked("terminal", read_npy_vector<std::uint8_t>(path("terminal")))),
-            shape);
+      }
       case Layout::stencil:
         break;
     }
-    StencilTable table(states, actions * samples,
-                       checked("strides", read_npy_vector<std::int64_t>(path("strides"))),
-                       checked("base", read_npy_vector<std::int32_t>(path("base"))),
-                       checked("frac", read_npy_vector<double>(path("frac"))),
-                       checked("reward", read_npy_vector<double>(path("reward"))),
-                       checked("terminal", read_npy_vector<std::uint8_t>(path("terminal"))),
-                       checked("wrap_strides", read_npy_vector<std::int64_t>(path("wrap_strides"))),
-                       checked("wrap", read_npy_vector<std::uint8_t>(path("wrap"))));
+    std::vector<std::int64_t> strides, wrap_strides;
+    std::vector<std::int32_t> base;
+    std::vector<double> frac, reward, probability;
+    std::vector<std::uint8_t> terminal, wrap;
+    read_side_by_side(
+        [&] { strides = checked("strides", read_npy_vector<std::int64_t>(path("strides"))); },
+        [&] { base = checked("base", read_npy_vector<std::int32_t>(path("base"))); },
+        [&] { frac = checked("frac", read_npy_vector<double>(path("frac"))); },
+        [&] { reward = checked("reward", read_npy_vector<double>(path("reward"))); },
+        [&] { terminal = checked("terminal", read_npy_vector<std::uint8_t>(path("terminal"))); },
+        [&] {
+          wrap_strides =
+              checked("wrap_strides", read_npy_vector<std::int64_t>(path("wrap_strides")));
+          wrap = checked("wrap", read_npy_vector<std::uint8_t>(path("wrap")));
+          if (samples > 1) {
+            probability = checked("probability", read_npy_vector<double>(path("probability")));
+          }
+        });
+    StencilTable table(states, actions * samples, std::move(strides), std::move(base),
+                       std::move(frac), std::move(reward), std::move(terminal),
+                       std::move(wrap_strides), std::move(wrap));
     check_against_grid(table, problem.partition);
     if (samples > 1) {
-      return CompiledModel(
-          StochasticTable(actions, std::move(table),
-                          checked("probability", read_npy_vector<double>(path("probability")))),
-          shape);
+      return CompiledModel(StochasticTable(actions, std::move(table), std::move(probability)),
+                           shape);
     }
     return CompiledModel(std::move(table), shape);
   } catch (const nlohmann::json::exception& e) {
