@@ -25,6 +25,13 @@
 
 namespace fuzzyq::python {
 
+// A thread count as a keyword argument (compile's, load_table's): pybind11's own refusal of a
+// float names neither the keyword nor the value, so this type's caster raises solve's TypeError
+// ("threads = 2.5: an int expected, not float") and still shows `int` in the signature.
+struct Threads {
+  int value = 0;
+};
+
 // A problem as Python holds it: shared, so that results and policies keep it alive.
 using ProblemHandle = std::shared_ptr<ProblemDefinition>;
 
@@ -89,3 +96,22 @@ void bind_integrators(pybind11::module_& m);
 void bind_tables(pybind11::module_& m);
 
 }  // namespace fuzzyq::python
+
+namespace pybind11::detail {
+template <>
+struct type_caster<fuzzyq::python::Threads> {
+  PYBIND11_TYPE_CASTER(fuzzyq::python::Threads, const_name("int"));
+  bool load(handle src, bool) {
+    // A bool is an int to Python, never a thread count.
+    if (PyLong_Check(src.ptr()) == 0 || PyBool_Check(src.ptr()) != 0) {
+      throw type_error("threads = " + repr(src).cast<std::string>() + ": an int expected, not " +
+                       type::handle_of(src).attr("__name__").cast<std::string>());
+    }
+    value.value = src.cast<int>();
+    return true;
+  }
+  static handle cast(fuzzyq::python::Threads t, return_value_policy, handle) {
+    return PyLong_FromLong(t.value);
+  }
+};
+}  // namespace pybind11::detail

@@ -111,10 +111,10 @@ void bind_tables(py::module_& m) {
 
   m.def(
       "compile",
-      [](const ProblemHandle& problem, const std::optional<std::string>& layout, int threads,
+      [](const ProblemHandle& problem, const std::optional<std::string>& layout, Threads threads,
          bool strict_bounds, const py::object& max_memory) {
         CompileOptions c;
-        c.threads = usable_threads(threads, false, "threads =");
+        c.threads = usable_threads(threads.value, false, "threads =");
         const ThreadCap thread_cap(c.threads);
         c.strict_bounds = strict_bounds;
         if (layout && *layout != "auto") c.layout = parse_layout(*layout);
@@ -142,7 +142,7 @@ void bind_tables(py::module_& m) {
   m.def(
       "load_table",
       [](const std::filesystem::path& dir, const ProblemHandle& problem,
-         const std::optional<std::size_t>& check_rows, int threads) {
+         const std::optional<std::size_t>& check_rows, Threads threads) {
         auto h = std::make_shared<TableHandle>();
         h->problem = problem;
         {
@@ -150,7 +150,7 @@ void bind_tables(py::module_& m) {
           // GIL for each call.
           const py::gil_scoped_release unlocked;
           h->table = std::make_shared<const CompiledModel>(
-              read_table(dir, problem->problem, check_rows, threads));
+              read_table(dir, problem->problem, check_rows, threads.value));
         }
         return h;
       },

@@ -475,6 +475,15 @@ class Options(unittest.TestCase):
             fuzzyq.compile(p, max_memory=1000)
         with self.assertRaisesRegex(TypeError, "max_memory"):
             fuzzyq.compile(p, max_memory=[1])
+        # compile's and load_table's thread count: the TypeError solve's keywords give, and the
+        # signature still says int.
+        for value, kind in [(2.5, "float"), (True, "bool"), ("2", "str")]:
+            with self.assertRaisesRegex(TypeError, rf"^threads = .*: an int expected, not {kind}$"):
+                fuzzyq.compile(p, threads=value)
+        with self.assertRaisesRegex(TypeError, r"^threads = 1\.0: an int expected, not float$"):
+            fuzzyq.load_table("never-read", p, threads=1.0)  # refused before any file is read
+        self.assertIn("threads: int = 0", fuzzyq.compile.__doc__.splitlines()[0])
+        self.assertIn("threads: int = 0", fuzzyq.load_table.__doc__.splitlines()[0])
 
     def test_out_of_bounds_next_states_are_reported(self):
         unwrapped = fuzzyq.model_problem(push, centers=[np.linspace(-1, 1, 5)],
