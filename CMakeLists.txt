@@ -59,6 +59,8 @@ find_package(muparser CONFIG REQUIRED)
 # matio (solutions as .mat files) has no CMake package on Debian: pkg-config finds it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# xxHash (a compiled table's array checksums) has none either.
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 # One place for the flags every target of ours shares.
 add_library(fuzzyq_flags INTERFACE)

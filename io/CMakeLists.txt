@@ -18,7 +18,8 @@ target_include_directories(fuzzyq_io PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(fuzzyq_io
   PUBLIC fuzzyq_engine
-  PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::MATIO $<BUILD_INTERFACE:fuzzyq_flags>)
+  PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::MATIO PkgConfig::XXHASH
+          $<BUILD_INTERFACE:fuzzyq_flags>)
 # Where draw_figures finds plot.py when the program's own share/fuzzyq does not hold it: the
 # prefix this build installs into, and the source tree (first for programs of the build tree).
 target_compile_definitions(fuzzyq_io PRIVATE

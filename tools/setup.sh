@@ -10,6 +10,8 @@ packages=(
   libeigen3-dev libtomlplusplus-dev libmuparser-dev
   # Solutions as MATLAB / Octave .mat files (fuzzyq solve --mat).
   libmatio-dev
+  # A compiled table's array checksums (XXH3, docs/FORMATS.md), and the probe's re-signing.
+  libxxhash-dev python3-xxhash
   catch2 libbenchmark-dev
   python3 python3-numpy python3-scipy python3-matplotlib
   # The Python module (python/, docs/PYTHON.md).

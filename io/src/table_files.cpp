@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_invoke.h>
+#include <xxhash.h>
 
 #include <nlohmann/json.hpp>
 #include <random>
@@ -20,10 +21,11 @@
 namespace fuzzyq {
 
 namespace {
+// XXH3 64 of an array's data, as 16 hex digits: about 20 bytes a cycle, where FNV-1a's byte at a
+// time made the checksum of a large table cost more than reading it.
 template <class T>
 std::string array_hash(const std::vector<T>& v) {
-  return detail::fnv1a_hex(
-      std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T)));
+  return fmt::format("{:016x}", XXH3_64bits(v.data(), v.size() * sizeof(T)));
 }
 
 template <class T>
@@ -87,7 +89,7 @@ void write_table_files(const std::filesystem::path& dir, const Problem& problem,
       },
       model.table());
   doc["files"] = files;
-  doc["fnv1a"] = hashes;  // of each array's data, checked when it is read back
+  doc["xxh3"] = hashes;  // of each array's data, checked when it is read back
   doc["content_fnv1a"] = detail::content_hash(doc, "content_fnv1a");
   // table.json last: a directory without it is not a table.
   detail::write_json_file((dir / "table.json").string(), doc);
@@ -169,7 +171,11 @@ CompiledModel read_table_arrays(const std::filesystem::path& dir, const Problem&
   const nlohmann::json doc = detail::read_json_file(file);
   if (!doc.is_object() || !doc.contains("format") || doc.at("format") != kTableFormat ||
       !doc.contains("format_version") || doc.at("format_version") != kTableFormatVersion) {
-    throw bad(fmt::format("not a '{}' of version {}", kTableFormat, kTableFormatVersion));
+    const std::string found = doc.is_object() && doc.contains("format_version")
+                                  ? doc.at("format_version").dump()
+                                  : std::string("none");
+    throw bad(fmt::format("not a '{}' of version {} (its format_version: {}; compile it again)",
+                          kTableFormat, kTableFormatVersion, found));
   }
   if (!doc.contains("content_fnv1a") ||
       doc.at("content_fnv1a") != detail::content_hash(doc, "content_fnv1a")) {
@@ -181,7 +187,7 @@ CompiledModel read_table_arrays(const std::filesystem::path& dir, const Problem&
   try {
     // Each array, checked against the checksum table.json records for it.
     const auto checked = [&](const char* name, auto v) {
-      if (array_hash(v) != doc.at("fnv1a").at(name).template get<std::string>()) {
+      if (array_hash(v) != doc.at("xxh3").at(name).template get<std::string>()) {
         throw bad(
             fmt::format("array '{}' does not match its checksum: its file was edited, "
                         "damaged or replaced",

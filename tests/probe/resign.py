@@ -1,17 +1,18 @@
 # SPDX-License-Identifier: MIT
-"""The adversary's tool: re-sign a fuzzyq record after an edit, as anyone can (FNV-1a is
-documented in docs/FORMATS.md), so that only the checks that recompute stand.
+"""The adversary's tool: re-sign a fuzzyq record after an edit, as anyone can (FNV-1a and
+XXH3 are documented in docs/FORMATS.md), so that only the checks that recompute stand.
 
     resign.py json FILE                 content_fnv1a of FILE (results.json, checkpoint.json,
                                         table.json) recomputed
     resign.py theta DIR VARIANT         theta_fnv1a of DIR/results.json's VARIANT from its .npy
                                         (then re-signs results.json)
-    resign.py table DIR                 every array's fnv1a in DIR/table.json (then re-signs it)
+    resign.py table DIR                 every array's xxh3 in DIR/table.json (then re-signs it)
 """
 import json
 import sys
 
 import numpy as np
+import xxhash  # Debian's python3-xxhash
 
 
 def fnv1a(data: bytes) -> str:
@@ -53,7 +54,8 @@ def resign_table(directory: str) -> None:
     with open(path) as f:
         doc = json.load(f)
     for name, file in doc["files"].items():
-        doc["fnv1a"][name] = fnv1a(np.ascontiguousarray(np.load(f"{directory}/{file}")).tobytes())
+        data = np.ascontiguousarray(np.load(f"{directory}/{file}")).tobytes()
+        doc["xxh3"][name] = xxhash.xxh3_64_hexdigest(data)
     with open(path, "w") as f:
         json.dump(doc, f, indent=2)
     resign_json(path)

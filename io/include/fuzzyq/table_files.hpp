@@ -13,7 +13,9 @@
 namespace fuzzyq {
 
 inline constexpr const char* kTableFormat = "fuzzyq-table";
-inline constexpr int kTableFormatVersion = 3;
+// 4: each array's checksum is XXH3 64 (`xxh3`), not FNV-1a, whose byte at a time took as long as
+// the read. An older table is refused; compiling again writes this version.
+inline constexpr int kTableFormatVersion = 4;
 
 // A compiled model on disk (docs/FORMATS.md): dir/table.json (the problem's identity, as in a
 // solution, plus layout, rows, states, bytes) and one .npy file per array, so that changing gamma
