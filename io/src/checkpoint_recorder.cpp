@@ -60,7 +60,8 @@ CheckpointRecorder::CheckpointRecorder(std::filesystem::path dir, double every_s
     v.threads = threads[k];
     if (k < starts.size()) {
       v.deltas = starts[k].deltas;
-      v.snapshot = starts[k];
+      // A snapshot holds theta, hundreds of megabytes on a large grid: kept only to be written.
+      if (!dir_.empty()) v.snapshot = starts[k];
     }
   }
 }
@@ -96,7 +97,7 @@ void CheckpointRecorder::finish(const std::vector<SolveResult>& results) {
   const std::lock_guard lock(mutex_);
   for (const SolveResult& r : results) {
     Progress& v = state_.at(r.variant);
-    v.snapshot = continue_from(r);
+    if (!dir_.empty()) v.snapshot = continue_from(r);
     v.deltas = r.deltas;
   }
   if (!dir_.empty()) write_locked();

@@ -64,7 +64,7 @@ class CheckpointRecorder {
   struct Progress {
     int threads = 1;
     std::vector<double> deltas;  // every delta so far, a resume's included
-    SolveStart snapshot;         // the last state kept for a checkpoint
+    SolveStart snapshot;         // the last state kept for a checkpoint (none without a dir)
   };
   void write_locked();
 
