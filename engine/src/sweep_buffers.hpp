@@ -38,9 +38,9 @@ class SweepBuffers {
   using Cells = std::conditional_t<kStencil, kernels::CellTable, kernels::ExpectedCellTable>;
   using Clock = std::chrono::steady_clock;
 
-  // `choice`: the Jacobi variants over a stencil, whose layout follows their body; the others
-  // keep the table's preferred layout. `double_buffered`: a Jacobi or block sweep, which writes
-  // into a spare copy.
+  // `choice`: the Jacobi variants over a stencil (or stochastic) table, whose layout follows
+  // their body; the others keep the table's preferred layout. `double_buffered`: a Jacobi or block
+  // sweep, which writes into a spare copy.
   SweepBuffers(const Table& table, bool choice, bool double_buffered,
                std::span<const double> theta0, Body body, Variant variant)
       : table_(table),

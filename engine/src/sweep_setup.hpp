@@ -43,8 +43,8 @@ struct SweepSetup {
   std::size_t blocks =
       0;  // block Gauss-Seidel's blocks: the threads asked for, at most one a state
   std::vector<std::int32_t> block_order;  // the value order grouped by block
-  // Whether the sweep plan has bodies to choose from (a Jacobi variant over a stencil table), and
-  // its first.
+  // Whether the sweep plan has bodies to choose from (a Jacobi variant over a stencil table or a
+  // stochastic table of stencil sub-rows), and its first.
   bool choice = false;
   bool split9_fits = false;
   Body body = kRows;
