@@ -320,8 +320,14 @@ LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, 
         problem.name, nodes, to_string(layout)));
   }
   const ModelSamples s = sample_model(problem, sampling, own.begin, own.end);
-  report_out_of_bounds(problem, s, sampling);  // this process's states only
   LocalTable t;
+  t.bounds = s.bounds;
+  if (s.bounds.outside > 0) {
+    const std::size_t r = s.bounds.first_row;
+    const std::size_t rows = problem.partition.size() * s.actions;  // a single process's
+    t.first_outside = first_out_of_bounds(problem, s);
+    t.first_outside_at = s.node_of(r) * rows + s.state_of(r) * s.actions + s.action_of(r);
+  }
   t.own = own;
   t.actions = s.actions;
   t.layout = layout;
@@ -332,6 +338,20 @@ LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, 
   if (layout != Layout::stencil || !stencil_rows(t, s, problem.partition))
     csr_rows(t, s, problem.partition);
   return t;
+}
+
+void report_bounds(const Problem& problem, const LocalTable& table, MPI_Comm comm) {
+  const unsigned long long mine[2] = {table.bounds.outside, table.bounds.checked};
+  unsigned long long all[2] = {0, 0};
+  MPI_Allreduce(mine, all, 2, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
+  const unsigned long long at = table.first_outside_at;
+  unsigned long long first = 0;
+  MPI_Allreduce(&at, &first, 1, MPI_UNSIGNED_LONG_LONG, MPI_MIN, comm);
+  if (all[0] == 0 || at != first) return;
+  BoundsCount count = table.bounds;
+  count.outside = all[0];
+  count.checked = all[1];
+  report_out_of_bounds(problem, count, table.first_outside, CompileOptions{});
 }
 
 }  // namespace fuzzyq::distributed::detail

@@ -14,10 +14,12 @@
 // stencil form only; rows() counts rows, the arrays sub-rows.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/distributed.hpp"
+#include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/kernels/csr_view.hpp"
 #include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
@@ -51,6 +53,12 @@ struct LocalTable {
   // A stochastic model's nodes a row and their probabilities (empty: deterministic).
   std::size_t samples = 1;
   std::vector<double> probability;
+  // What this rank's sampling found outside the state bounds, for report_bounds: the counts, the
+  // first's words, and where it stands among every rank's sub-rows in a single process's order
+  // (node-major, then row; the largest value when there is none).
+  BoundsCount bounds;
+  std::string first_outside;
+  std::uint64_t first_outside_at = UINT64_MAX;
 
   [[nodiscard]] std::size_t rows() const noexcept { return reward.size() / samples; }
   [[nodiscard]] std::size_t theta_states() const noexcept {
@@ -77,7 +85,14 @@ struct LocalTable {
 // kernels form them (kernels::stencil_corners). Either way every row sums exactly as in a
 // single-process solve. Terminal rows hold no entries (their value is their reward). A stochastic
 // model's sub-rows stay a stencil (the only form its sweeps take); the ghosts are every sub-row's.
+// The out-of-bounds next states are not reported here, since each rank sees its own: see below.
 [[nodiscard]] LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own,
                                        int threads);
+
+// The out-of-bounds report of every rank's compile as a single process gives it
+// (report_out_of_bounds): the counts summed and the first the lowest in a single process's order,
+// reported by the rank that sampled it alone. Collective over `comm`, inside on_every_rank: an
+// error raised there (out_of_bounds = "error") reaches every rank.
+void report_bounds(const Problem& problem, const LocalTable& table, MPI_Comm comm);
 
 }  // namespace fuzzyq::distributed::detail

@@ -241,10 +241,8 @@ ModelSamples sample_model(const Problem& problem, const CompileOptions& options,
   return s;
 }
 
-void report_out_of_bounds(const Problem& problem, const ModelSamples& s,
-                          const CompileOptions& options) {
-  const OutOfBounds policy = options.strict_bounds ? OutOfBounds::error : problem.out_of_bounds;
-  if (s.bounds.outside == 0 || policy == OutOfBounds::ignore) return;
+std::string first_out_of_bounds(const Problem& problem, const ModelSamples& s) {
+  if (s.bounds.outside == 0) return {};
   const std::size_t r = s.bounds.first_row, k = s.bounds.first_dim, d = s.dims;
   const std::size_t state = s.state_of(r);
   std::vector<double> x(d), u(problem.actions.dims());
@@ -253,17 +251,30 @@ void report_out_of_bounds(const Problem& problem, const ModelSamples& s,
   const Box box = problem.model->state_bounds();
   const double v = s.next[r * d + k];
   const std::string name = problem.model->state_names()[k];
-  const std::string what = fmt::format(
-      "model '{}': {} of {} next states ({:.1f}%) lie outside the state bounds, where the "
-      "partition saturates them at its outer centres; the first: state {} (center [{}]) under "
-      "action {} ([{}]) goes to [{}], whose {} = {} is {} its bound {}. Wrap a periodic "
-      "dimension, clip in the model, or widen the bounds; out_of_bounds = \"ignore\" if the "
-      "saturation is meant",
-      problem.name, s.bounds.outside, s.bounds.checked,
-      100.0 * static_cast<double>(s.bounds.outside) / static_cast<double>(s.bounds.checked), state,
-      fmt::join(x, ", "), s.action_of(r), fmt::join(u, ", "),
+  return fmt::format(
+      "state {} (center [{}]) under action {} ([{}]) goes to [{}], whose {} = {} is "
+      "{} its bound {}",
+      state, fmt::join(x, ", "), s.action_of(r), fmt::join(u, ", "),
       fmt::join(std::span<const double>(s.next.data() + r * d, d), ", "), name, v,
       v < box.lower[k] ? "below" : "above", v < box.lower[k] ? box.lower[k] : box.upper[k]);
+}
+
+void report_out_of_bounds(const Problem& problem, const ModelSamples& s,
+                          const CompileOptions& options) {
+  report_out_of_bounds(problem, s.bounds, first_out_of_bounds(problem, s), options);
+}
+
+void report_out_of_bounds(const Problem& problem, const BoundsCount& count,
+                          const std::string& first, const CompileOptions& options) {
+  const OutOfBounds policy = options.strict_bounds ? OutOfBounds::error : problem.out_of_bounds;
+  if (count.outside == 0 || policy == OutOfBounds::ignore) return;
+  const std::string what = fmt::format(
+      "model '{}': {} of {} next states ({:.1f}%) lie outside the state bounds, where the "
+      "partition saturates them at its outer centres; the first: {}. Wrap a periodic dimension, "
+      "clip in the model, or widen the bounds; out_of_bounds = \"ignore\" if the saturation is "
+      "meant",
+      problem.name, count.outside, count.checked,
+      100.0 * static_cast<double>(count.outside) / static_cast<double>(count.checked), first);
   if (policy == OutOfBounds::error) throw InputError(what);
   if (options.on_warning) {
     options.on_warning(what);

@@ -166,7 +166,30 @@ assert v['blocks'] == $k, v['blocks']" || fail "K=$k: the block count is not rec
     mpi 2 solve --variant parallel --threads 1 --out old >/dev/null
     [ -e old/theta-parallel.npy ] && [ ! -e old/theta-serial.npy ] ||
       fail "the old solution's files survived: $(ls old)"
-    [ -z "$(ls -A . | grep fuzzyq-tmp)" ] || fail "a temporary survived: $(ls -A .)" ;;
+    [ -z "$(ls -A . | grep fuzzyq-tmp)" ] || fail "a temporary survived: $(ls -A .)"
+    # Next states outside the bounds, on every rank's states: one warning with every rank's
+    # count and the first of all, the words one process prints; as an error, one error of them.
+    sed 's/^next = .*/next = ["x + 1.5 * u"]/; s/^terminal = .*/terminal = "0"/;
+         s/^linspace = 5/linspace = 41/' "$data/walk.toml" >drift.toml
+    # Without --quiet, which keeps the warnings back.
+    "$fuzzyq" solve --problem-file drift.toml --variant parallel --out one >/dev/null 2>one.txt
+    want=$(grep -o "model 'expression': .* lie outside the state bounds.*" one.txt)
+    [ -n "$want" ] || fail "one process gave no out-of-bounds warning: $(cat one.txt)"
+    for k in 2 3; do
+      "$mpiexec" --allow-run-as-root --oversubscribe --bind-to none -np "$k" "$fuzzyq" solve \
+        --problem-file drift.toml --variant parallel --threads 1 --out many >/dev/null 2>many.txt
+      [ "$(grep -c 'lie outside the state bounds' many.txt)" -eq 1 ] ||
+        fail "$k ranks: not exactly one out-of-bounds warning: $(cat many.txt)"
+      [ "$(grep -o "model 'expression': .* lie outside the state bounds.*" many.txt)" = "$want" ] ||
+        fail "$k ranks warn otherwise than one process: $(cat many.txt)"
+    done
+    sed 's/^max_abs_reward = 1$/max_abs_reward = 1\nout_of_bounds = "error"/' drift.toml >strict.toml
+    status=0
+    mpi 2 solve --problem-file strict.toml --variant parallel --threads 1 --out out \
+      >/dev/null 2>err.txt || status=$?
+    [ "$status" -eq 3 ] || fail "exit $status, not 3, for out_of_bounds = error"
+    [ "$(grep -c 'fuzzyq: error:' err.txt)" -eq 1 ] || fail "not exactly one error line"
+    grep -qF "${want#model \'expression\': }" err.txt || fail "the error's counts: $(cat err.txt)" ;;
   checkpoint_resume)
     # A distributed checkpoint is the single-process format: a capped solve's final checkpoint
     # resumes to bitwise the uninterrupted solve on the same ranks, on other ranks (Jacobi), and

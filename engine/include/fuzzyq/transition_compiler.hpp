@@ -79,6 +79,12 @@ struct ModelSamples {
 // rows (verification) does not.
 void report_out_of_bounds(const Problem& problem, const ModelSamples& samples,
                           const CompileOptions& options);
+// The same in two parts, for samples taken apart (the distributed compile's ranks): the words for
+// the first next state outside the bounds that `samples` found (bounds.first_row; empty when there
+// is none), and the report of `count` next states outside whose first is so described.
+[[nodiscard]] std::string first_out_of_bounds(const Problem& problem, const ModelSamples& samples);
+void report_out_of_bounds(const Problem& problem, const BoundsCount& count,
+                          const std::string& first, const CompileOptions& options);
 
 // Calls the model once for every (center, action) (and disturbance node), in parallel on oneTBB.
 // Throws fuzzyq::InputError naming the state and action when the model returns a non-finite next
