@@ -154,10 +154,10 @@ void check_against_grid(const StencilTable& t, const ProductPartition& part) {
 
 namespace {
 
-// Runs each read (an array's file and its checksum) as a task of its own, in oneTBB's arena: the
-// checksum, FNV-1a, takes a byte at a time, so the largest array's costs as long as the others'
-// together, and reading them one after another left a core idle. The first exception thrown is
-// the one that propagates (oneTBB rethrows it as it was thrown).
+// Runs each read (an array's file and its checksum) as a task of its own, in oneTBB's arena: a
+// read is mostly a fresh buffer faulted in and filled, and one after another they left a core
+// idle. The first exception thrown is the one that propagates (oneTBB rethrows it as it was
+// thrown), so with two arrays damaged either may be the one named.
 template <class... Reads>
 void read_side_by_side(const Reads&... reads) {
   tbb::parallel_invoke(reads...);
