@@ -141,7 +141,7 @@ DistributedResult solve_distributed(MPI_Comm comm, const Problem& problem, Varia
     check_start(start, own.size() * m);
     arena.execute([&] { table = detail::compile_local(problem, layout, own, threads); });
   });
-  on_every_rank(comm, [&] { detail::report_bounds(problem, table, comm); });
+  on_every_rank(comm, [&] { detail::report_bounds(problem, table, how.strict_bounds, comm); });
   report.compile_seconds = since(t0);
   // The split9 layout where one process would take it (9 actions, 3 to 8 dimensions, no row
   // across a periodic seam) for the Jacobi variants: the fastest row order there, and the same

@@ -340,7 +340,7 @@ LocalTable compile_local(const Problem& problem, Layout layout, StateBlock own, 
   return t;
 }
 
-void report_bounds(const Problem& problem, const LocalTable& table, MPI_Comm comm) {
+void report_bounds(const Problem& problem, const LocalTable& table, bool strict, MPI_Comm comm) {
   const unsigned long long mine[2] = {table.bounds.outside, table.bounds.checked};
   unsigned long long all[2] = {0, 0};
   MPI_Allreduce(mine, all, 2, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
@@ -351,7 +351,9 @@ void report_bounds(const Problem& problem, const LocalTable& table, MPI_Comm com
   BoundsCount count = table.bounds;
   count.outside = all[0];
   count.checked = all[1];
-  report_out_of_bounds(problem, count, table.first_outside, CompileOptions{});
+  CompileOptions policy;
+  policy.strict_bounds = strict;
+  report_out_of_bounds(problem, count, table.first_outside, policy);
 }
 
 }  // namespace fuzzyq::distributed::detail

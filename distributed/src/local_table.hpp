@@ -19,11 +19,11 @@
 
 #include "fuzzyq/compiled_model.hpp"
 #include "fuzzyq/distributed.hpp"
-#include "fuzzyq/transition_compiler.hpp"
 #include "fuzzyq/kernels/csr_view.hpp"
 #include "fuzzyq/kernels/expected_stencil_view.hpp"
 #include "fuzzyq/kernels/stencil_view.hpp"
 #include "fuzzyq/problem.hpp"
+#include "fuzzyq/transition_compiler.hpp"
 
 namespace fuzzyq::distributed::detail {
 
@@ -91,8 +91,8 @@ struct LocalTable {
 
 // The out-of-bounds report of every rank's compile as a single process gives it
 // (report_out_of_bounds): the counts summed and the first the lowest in a single process's order,
-// reported by the rank that sampled it alone. Collective over `comm`, inside on_every_rank: an
-// error raised there (out_of_bounds = "error") reaches every rank.
-void report_bounds(const Problem& problem, const LocalTable& table, MPI_Comm comm);
+// reported by the rank that sampled it alone; `strict` makes it an error whatever the problem
+// says. Collective over `comm`, inside on_every_rank: an error raised there reaches every rank.
+void report_bounds(const Problem& problem, const LocalTable& table, bool strict, MPI_Comm comm);
 
 }  // namespace fuzzyq::distributed::detail

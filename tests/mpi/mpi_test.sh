@@ -189,7 +189,12 @@ assert v['blocks'] == $k, v['blocks']" || fail "K=$k: the block count is not rec
       >/dev/null 2>err.txt || status=$?
     [ "$status" -eq 3 ] || fail "exit $status, not 3, for out_of_bounds = error"
     [ "$(grep -c 'fuzzyq: error:' err.txt)" -eq 1 ] || fail "not exactly one error line"
-    grep -qF "$want" err.txt || fail "the error's counts and first: $(cat err.txt)" ;;
+    grep -qF "$want" err.txt || fail "the error's counts and first: $(cat err.txt)"
+    status=0
+    mpi 2 solve --problem-file drift.toml --strict-bounds --variant parallel --threads 1 --out out \
+      >/dev/null 2>err.txt || status=$?
+    [ "$status" -eq 3 ] || fail "exit $status, not 3, for --strict-bounds"
+    grep -qF "$want" err.txt || fail "--strict-bounds under mpirun: $(cat err.txt)" ;;
   checkpoint_resume)
     # A distributed checkpoint is the single-process format: a capped solve's final checkpoint
     # resumes to bitwise the uninterrupted solve on the same ranks, on other ranks (Jacobi), and

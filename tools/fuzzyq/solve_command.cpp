@@ -260,7 +260,8 @@ void run_solve_distributed(const SolveArgs& args, const ProblemDefinition& def,
   }
   spdlog::info("solving {} on {} ranks", problem.name, ranks);
   const DistributedSolve solved = solve_distributed(
-      problem, variants, def.options, compile_opts.layout, args.settings.threads, run);
+      problem, variants, def.options,
+      {compile_opts.layout, args.settings.threads, compile_opts.strict_bounds}, run);
   end_progress_line();
   nlohmann::json extra;
   if (rank == 0) {

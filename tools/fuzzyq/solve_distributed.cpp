@@ -65,8 +65,9 @@ void on_every_rank(const std::function<void()>& work) {
 }
 
 DistributedSolve solve_distributed(const Problem& problem, const std::vector<Variant>& variants,
-                                   const SolverOptions& options, std::optional<Layout> layout,
-                                   int threads, const DistributedRun& run) {
+                                   const SolverOptions& options,
+                                   const distributed::DistributedOptions& how,
+                                   const DistributedRun& run) {
   const int rank = MpiSession::rank(), ranks = MpiSession::ranks();
   // Every variant's state as the checkpoints record it: those done, the one under way, and those
   // not begun (no sweep, no theta on any rank).
@@ -107,7 +108,7 @@ DistributedSolve solve_distributed(const Problem& problem, const std::vector<Var
       return SignalStop::received() != 0 ? ObserverAction::stop : ObserverAction::proceed;
     };
     distributed::DistributedResult r = distributed::solve_distributed(
-        MPI_COMM_WORLD, problem, v, options, {layout, threads}, observer, entry.start);
+        MPI_COMM_WORLD, problem, v, options, how, observer, entry.start);
     entry.start = {r.own_theta, r.result.iterations, r.result.deltas};
     if (r.result.stop_reason == StopReason::stopped_by_observer) {
       // Agreed by every rank in the solve's loop; the signal may have reached only some.

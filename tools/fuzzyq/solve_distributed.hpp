@@ -56,7 +56,7 @@ struct DistributedRun {
 [[nodiscard]] DistributedSolve solve_distributed(const Problem& problem,
                                                  const std::vector<Variant>& variants,
                                                  const SolverOptions& options,
-                                                 std::optional<Layout> layout, int threads,
+                                                 const distributed::DistributedOptions& how,
                                                  const DistributedRun& run);
 
 // The checkpoint `dir` read on every rank, each its own rows (collective).

@@ -41,6 +41,9 @@ struct StateBlock {
 struct DistributedOptions {
   std::optional<Layout> layout;  // how the rows are compiled; empty: auto_layout(problem)
   int threads = 0;               // oneTBB threads per rank; 0: the node's cores over its ranks
+  // Next states outside the state bounds are an error whatever the problem's out_of_bounds says
+  // (CompileOptions::strict_bounds, --strict-bounds).
+  bool strict_bounds = false;
 };
 
 // What one rank held and did, for the benchmark tables and results.json.
